@@ -1,0 +1,19 @@
+# app/: the robocal command-line front end and, in report/, the VTK offscreen
+# report renderer as its own library.
+add_subdirectory(report)
+
+add_executable(robocal
+  robocal_main.cc
+  cli_common.cc
+  cmd_simulate.cc
+  cmd_detect.cc
+  cmd_calibrate.cc
+  cmd_evaluate.cc
+  cmd_report.cc
+  cmd_discover.cc
+  cmd_bench.cc
+  cmd_plugins.cc
+)
+target_link_libraries(robocal PRIVATE cal robocal_report CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+robocal_enable_warnings(robocal)
+install(TARGETS robocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,58 @@
+// What every robocal subcommand shares: failure reporting and exit codes
+// (docs/cli.md). A command never aborts: it throws CommandError, which main()
+// turns into one line on stderr and the exit code below.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "robocal/status.h"
+
+namespace robocal::cli {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,         // the computation failed (not converged, degenerate, ...)
+  kExitBadInput = 2,        // a file, field or option is wrong
+  kExitNotImplemented = 3,  // the feature is not there yet
+};
+
+class CommandError : public std::runtime_error {
+ public:
+  CommandError(int exit_code, const std::string& message)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+// Throws CommandError(exit_code, status.message()) when status is an error.
+void ThrowIfError(const Status& status, int exit_code = kExitBadInput);
+
+template <typename T>
+T ValueOrThrow(StatusOr<T> result, int exit_code = kExitBadInput) {
+  ThrowIfError(result.status(), exit_code);
+  return std::move(result).value();
+}
+
+// Writes `text` to `path` atomically (temporary file in the same folder,
+// then rename), so a failed run never leaves a half-written file.
+Status WriteFileAtomically(const std::string& path, const std::string& text);
+
+// Creates a directory (and parents); error names the path.
+Status EnsureDirectory(const std::string& path);
+
+// Registration of each subcommand (one file per command).
+void AddSimulateCommand(CLI::App& app);
+void AddDetectCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
+void AddEvaluateCommand(CLI::App& app);
+void AddReportCommand(CLI::App& app);
+void AddDiscoverCommand(CLI::App& app);
+void AddBenchCommand(CLI::App& app);
+void AddPluginsCommand(CLI::App& app);
+
+}  // namespace robocal::cli

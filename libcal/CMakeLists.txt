@@ -1,0 +1,47 @@
+# libcal: the calibration library. Depends on Eigen, Ceres, SuiteSparse (through
+# Ceres), OpenCV and nlohmann-json only; never on VTK, PCL, AprilTag or Qt
+# (docs/architecture.md). Sources are listed explicitly, grouped by concept.
+
+set(CAL_CORE_SOURCES
+  src/rigid3.cc
+)
+set(CAL_KINEMATICS_SOURCES
+)
+set(CAL_PLUGIN_SOURCES
+)
+set(CAL_DATASET_SOURCES
+)
+set(CAL_ADJUSTMENT_SOURCES
+)
+set(CAL_SIMULATION_SOURCES
+)
+set(CAL_DETECTION_SOURCES
+)
+set(CAL_RENDERING_SOURCES
+)
+
+add_library(cal
+  ${CAL_CORE_SOURCES}
+  ${CAL_KINEMATICS_SOURCES}
+  ${CAL_PLUGIN_SOURCES}
+  ${CAL_DATASET_SOURCES}
+  ${CAL_ADJUSTMENT_SOURCES}
+  ${CAL_SIMULATION_SOURCES}
+  ${CAL_DETECTION_SOURCES}
+  ${CAL_RENDERING_SOURCES}
+)
+add_library(robocal::cal ALIAS cal)
+set_target_properties(cal PROPERTIES OUTPUT_NAME robocal_cal)
+target_include_directories(cal PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cal
+  PUBLIC Eigen3::Eigen Ceres::ceres
+  PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_definitions(cal PRIVATE
+  ROBOCAL_SOURCE_SHARE_DIR="${PROJECT_SOURCE_DIR}/share"
+  ROBOCAL_BUILD_PLUGIN_DIR="${ROBOCAL_PLUGIN_BUILD_DIR}"
+  ROBOCAL_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}"
+  ROBOCAL_INSTALL_PLUGIN_DIR="${ROBOCAL_PLUGIN_INSTALL_DIR}"
+  ROBOCAL_INSTALL_SHARE_DIR="${ROBOCAL_SHARE_INSTALL_DIR}")
+robocal_enable_warnings(cal)

@@ -1,0 +1,81 @@
+// Dataset format v1 in memory (docs/dataset-format.md). All values SI; all
+// paths absolute (relative paths in the file resolve against the file's folder).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robocal/rigid3.h"
+#include "robocal/robot_model.h"
+#include "robocal/status.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+enum class ObservationSource { kImage, kPoints, kCloud };
+
+struct Capture {
+  // Exactly one of joints / T_b_t is set. T_b_t (flange pose) selects the
+  // hand-eye-only mode for the whole dataset.
+  std::optional<std::vector<double>> joints;  // rad or m per joint
+  std::optional<Rigid3d> T_b_t;
+  std::optional<double> time_s;
+
+  ObservationSource source = ObservationSource::kPoints;
+  std::string image_file;            // kImage
+  std::vector<ImagePoint> points;    // kPoints (and filled by detection for kImage)
+  std::string cloud_file;            // kCloud
+  std::vector<double> point_weights; // optional, one per point (P_ll diagonal)
+};
+
+struct Station {
+  std::string name;
+  std::vector<Capture> captures;
+};
+
+struct SensorConfig {
+  std::string plugin;          // e.g. "camera"
+  int image_width = 0;
+  int image_height = 0;
+  std::string distortion;      // "division" | "polynomial" (cameras)
+  std::map<std::string, double> start;  // start values by parameter name, SI
+  std::string config_json;     // the whole "sensor" object, for the plugin
+};
+
+struct TargetConfig {
+  std::string plugin;            // e.g. "halcon_circles"
+  std::string definition_file;   // absolute; empty when only points are given
+  std::vector<ControlPoint> control_points;  // explicit list, if given
+};
+
+// Job options that may live in the dataset ("calibration" object) and be
+// overridden on the command line.
+struct JobOptions {
+  std::vector<std::string> fix;   // parameter names to fix, e.g. "joint2.theta"
+  std::vector<std::string> free;  // parameter names to free, e.g. "camera.sy"
+};
+
+struct Dataset {
+  std::string path;       // absolute path of the dataset file
+  std::string base_dir;   // its folder
+  RobotModel robot;
+  SensorConfig sensor;
+  TargetConfig target;
+  std::vector<Station> stations;
+  JobOptions options;
+
+  bool HandEyeOnly() const;   // captures carry flange poses, not joints
+  int NumCaptures() const;
+};
+
+// Loads and validates a dataset file. Every failure names the file, the field
+// (JSON path) and what was expected.
+StatusOr<Dataset> LoadDataset(const std::string& path);
+
+// Writes a dataset (observation-level: pre-extracted points) to `path`,
+// atomically (temporary file, then rename).
+Status SaveDataset(const Dataset& dataset, const std::string& path);
+
+}  // namespace robocal

@@ -1,0 +1,70 @@
+// The calibration-target interface that target plugins implement
+// (docs/plugins.md). Doubles, Eigen and std types only: it crosses dlopen.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace robocal {
+
+// A control point of the target in the world (object) frame w, metres.
+// `radius` is the radius of a circular mark (0 for corners); it lets the
+// host remove the perspective bias of circle centres (paper Section 5.6).
+struct ControlPoint {
+  int id = 0;
+  Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+// An observed control point: id and pixel position (x = column, y = row,
+// (0, 0) = centre of the top-left pixel).
+struct ImagePoint {
+  int id = 0;
+  Eigen::Vector2d p_i = Eigen::Vector2d::Zero();
+};
+
+// 8-bit grey image, row-major, no padding.
+struct GrayImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> pixels;
+  std::uint8_t at(int x, int y) const { return pixels[static_cast<size_t>(y) * width + x]; }
+};
+
+struct Detection {
+  bool found = false;
+  std::string message;                 // Why nothing was found, or notes.
+  std::vector<ImagePoint> points;      // Identified control points.
+  // For overlays: one closed polyline (pixels) per mark/tag outline, with the
+  // id to draw beside it.
+  std::vector<std::vector<Eigen::Vector2d>> outlines;
+  std::vector<int> outline_ids;
+};
+
+class TargetModel {
+ public:
+  virtual ~TargetModel() = default;
+
+  virtual std::string Name() const = 0;
+
+  virtual const std::vector<ControlPoint>& ControlPoints() const = 0;
+
+  // Planar targets lie in the plane z = 0 of w.
+  virtual bool IsPlanar() const { return true; }
+
+  // Extent of the plate in w (for rendering and plotting): [x0, x1] x [y0, y1].
+  virtual Eigen::Vector4d PlateExtent() const = 0;
+
+  // Reflectance in [0, 1] at plate point (x, y) of w; used by the image
+  // simulator. Points outside the plate return a negative value.
+  virtual double Reflectance(double x, double y) const = 0;
+
+  // Finds and identifies the control points in an image. A target that is
+  // not in the image is a normal outcome: found = false with a message.
+  virtual Detection Detect(const GrayImage& image) const = 0;
+};
+
+}  // namespace robocal

@@ -1,0 +1,1 @@
+robocal_add_plugin(apriltag_board SOURCES apriltag_board_plugin.cc)

@@ -1,0 +1,1 @@
+robocal_add_plugin(cad_frustum SOURCES cad_frustum_plugin.cc)

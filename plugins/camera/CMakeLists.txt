@@ -1,0 +1,1 @@
+robocal_add_plugin(camera SOURCES camera_plugin.cc)

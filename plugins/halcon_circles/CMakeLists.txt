@@ -1,0 +1,1 @@
+robocal_add_plugin(halcon_circles SOURCES halcon_circles_plugin.cc)

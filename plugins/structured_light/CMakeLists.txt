@@ -1,0 +1,1 @@
+robocal_add_plugin(structured_light SOURCES structured_light_plugin.cc)

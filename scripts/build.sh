@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs missing dependencies, then configures and builds robocal (Release)
+# into ${ROBOCAL_BUILD_DIR:-build}. Prints the build folder on its last line.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${ROBOCAL_BUILD_DIR:-$root/build}
+bash "$root/scripts/install-deps.sh"
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+cmake --build "$build" -j "$(nproc)"
+echo "$build"

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The main job of the README: installs missing dependencies, builds, then on
+# the built-in default scenario (the paper's UR5e camera cell) simulates a
+# dataset, calibrates it and writes the report. Prints the output folder.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${ROBOCAL_BUILD_DIR:-$root/build}
+out=${1:-$root/out/default}
+ROBOCAL_BUILD_DIR=$build bash "$root/scripts/build.sh" >/dev/null
+robocal="$build/app/robocal"
+"$robocal" simulate --out "$out"
+"$robocal" calibrate "$out/dataset.json" -o "$out/result.json"
+"$robocal" evaluate "$out/dataset.json" --result "$out/result.json" --truth "$out/truth.json" -o "$out/evaluation.json"
+"$robocal" report "$out/result.json" --out "$out/report"
+echo "robocal: results written to $out"
