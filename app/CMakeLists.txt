@@ -12,7 +12,10 @@ add_executable(robocal
   cmd_report.cc
   cmd_discover.cc
   cmd_bench.cc
+  bench_paper_camera.cc
+  bench_detect.cc
   cmd_plugins.cc
+  cmd_validate.cc
 )
 target_link_libraries(robocal PRIVATE cal robocal_report CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 robocal_enable_warnings(robocal)

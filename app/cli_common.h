@@ -39,7 +39,8 @@ T ValueOrThrow(StatusOr<T> result, int exit_code = kExitBadInput) {
 }
 
 // Writes `text` to `path` atomically (temporary file in the same folder,
-// then rename), so a failed run never leaves a half-written file.
+// fsync, then rename), so a failed run never leaves a half-written file.
+// Same as robocal::WriteFileAtomically (robocal/file_io.h).
 Status WriteFileAtomically(const std::string& path, const std::string& text);
 
 // Creates a directory (and parents); error names the path.
@@ -54,5 +55,6 @@ void AddReportCommand(CLI::App& app);
 void AddDiscoverCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddPluginsCommand(CLI::App& app);
+void AddValidateCommand(CLI::App& app);
 
 }  // namespace robocal::cli

@@ -1,14 +1,15 @@
-// robocal bench (docs/cli.md).
+// robocal bench (docs/cli.md): benchmarks, one subcommand each (bench_commands.h).
+#include "bench_commands.h"
 #include "cli_common.h"
 
 namespace robocal::cli {
 
 void AddBenchCommand(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("bench", "bench (not implemented yet)");
-  command->allow_extras();
-  command->callback([] {
-    throw CommandError(kExitNotImplemented, "bench: not implemented yet");
-  });
+  CLI::App* command = app.add_subcommand(
+      "bench", "Benchmarks: print a table and write CSV (not tests; see docs/simulation.md)");
+  command->require_subcommand(1);
+  AddBenchPaperCameraCommand(*command);
+  AddBenchDetectCommand(*command);
 }
 
 }  // namespace robocal::cli

@@ -1,14 +1,126 @@
-// robocal simulate (docs/cli.md).
+// robocal simulate (docs/cli.md, docs/simulation.md): a scenario -> DIR/dataset.json
+// (observation-level) + DIR/truth.json (+ DIR/images/*.png with --images).
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
 #include "cli_common.h"
+#include "robocal/dataset.h"
+#include "robocal/image_renderer.h"
+#include "robocal/plugin_registry.h"
+#include "robocal/file_io.h"
+#include "robocal/scenario_io.h"
+#include "robocal/simulator.h"
+#include "robocal/truth_io.h"
 
 namespace robocal::cli {
+namespace {
+
+struct SimulateArguments {
+  std::string out;
+  std::string scenario = "paper_camera";
+  std::uint64_t seed = 1;
+  std::optional<double> noise_px;
+  double error_factor = 1.0;
+  std::optional<int> poses;
+  std::string fixed_at = "truth";
+  bool images = false;
+};
+
+// Renders one PNG per capture from the true camera pose (image_renderer.h).
+void RenderImages(const Scenario& scenario, const Simulation& simulation, const std::string& dir) {
+  if (!scenario.target_from_plugin) {
+    throw CommandError(kExitNotImplemented,
+                       "simulate --images: the scenario's target plugin \"" +
+                           scenario.target_plugin +
+                           "\" is not installed (only its generated point grid is available), "
+                           "so there is nothing to render");
+  }
+  const std::string text =
+      ValueOrThrow(ReadTextFile(scenario.target_definition_file), kExitBadInput);
+  const std::string folder =
+      scenario.target_definition_file.substr(0, scenario.target_definition_file.find_last_of('/'));
+  std::unique_ptr<TargetModel> target = ValueOrThrow(
+      PluginRegistry::Global().CreateTarget(scenario.target_plugin, text, folder), kExitBadInput);
+  std::unique_ptr<SensorModel> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
+  ThrowIfError(EnsureDirectory(dir + "/images"));
+  PixelRayCache cache;
+  RenderOptions options;
+  for (size_t k = 0; k < simulation.captures.size(); ++k) {
+    const SimulatedCapture& capture = simulation.captures[k];
+    GrayImage image =
+        ValueOrThrow(RenderTargetImage(*target, *sensor, simulation.truth.intrinsics,
+                                       capture.T_s_w, options, &cache),
+                     kExitFailure);
+    char name[64];
+    std::snprintf(name, sizeof(name), "/images/station%d_capture%03zu.png", capture.station, k);
+    ThrowIfError(WritePng(image, dir + name), kExitFailure);
+  }
+}
+
+void RunSimulate(const SimulateArguments& arguments) {
+  const Scenario scenario = ValueOrThrow(LoadScenario(arguments.scenario), kExitBadInput);
+  SimulationOptions options;
+  options.seed = arguments.seed;
+  options.noise_px = arguments.noise_px;
+  options.error_factor = arguments.error_factor;
+  options.poses = arguments.poses;
+  options.fixed_at = arguments.fixed_at == "nominal" ? FixedAt::kNominal : FixedAt::kTruth;
+  const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+
+  ThrowIfError(EnsureDirectory(arguments.out));
+  if (arguments.images) RenderImages(scenario, simulation, arguments.out);
+  ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
+  ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json"), kExitFailure);
+
+  size_t points = 0;
+  for (const Station& station : simulation.dataset.stations) {
+    for (const Capture& capture : station.captures) points += capture.points.size();
+  }
+  std::cout << "robocal simulate: scenario " << scenario.name << ", seed " << simulation.seed
+            << ", noise " << simulation.noise_px << " px, error factor "
+            << simulation.error_factor << ", fixed parameters at "
+            << FixedAtName(simulation.fixed_at) << "\n"
+            << "  " << simulation.captures.size() << " captures, " << points << " image points, "
+            << scenario.control_points.size() << " control points ("
+            << (scenario.target_from_plugin ? "target " + scenario.target_plugin
+                                            : std::string("generated grid"))
+            << ")\n"
+            << "  wrote " << arguments.out << "/dataset.json, " << arguments.out << "/truth.json"
+            << (arguments.images ? ", " + arguments.out + "/images/" : std::string()) << "\n";
+}
+
+}  // namespace
 
 void AddSimulateCommand(CLI::App& app) {
-  CLI::App* command = app.add_subcommand("simulate", "simulate (not implemented yet)");
-  command->allow_extras();
-  command->callback([] {
-    throw CommandError(kExitNotImplemented, "simulate: not implemented yet");
-  });
+  auto arguments = std::make_shared<SimulateArguments>();
+  CLI::App* command = app.add_subcommand(
+      "simulate",
+      "Simulates a robot cell (default: the paper's UR5e camera cell) and writes an "
+      "observation-level dataset.json plus the ground truth truth.json (docs/simulation.md)");
+  command->add_option("--out", arguments->out, "output folder")->required();
+  command->add_option("--scenario", arguments->scenario,
+                      "scenario file, or a name under share/scenarios/")
+      ->capture_default_str();
+  command->add_option("--seed", arguments->seed, "random seed")->capture_default_str();
+  command->add_option("--noise-px", arguments->noise_px,
+                      "sigma of the Gaussian pixel noise (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--error-factor", arguments->error_factor,
+                      "factor on the Table 1 joint error amplitudes")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command->add_option("--poses", arguments->poses,
+                      "poses per station (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--fixed-at", arguments->fixed_at,
+                      "where the parameters that are not estimated stand in the dataset: "
+                      "their true values (folded into the robot model) or nominal")
+      ->check(CLI::IsMember({"truth", "nominal"}))
+      ->capture_default_str();
+  command->add_flag("--images", arguments->images,
+                    "also render one PNG per capture (needs the target plugin)");
+  command->callback([arguments] { RunSimulate(*arguments); });
 }
 
 }  // namespace robocal::cli

@@ -6,18 +6,51 @@ set(CAL_CORE_SOURCES
   src/rigid3.cc
 )
 set(CAL_KINEMATICS_SOURCES
+  src/robot_model.cc
+  src/kinematics.cc
+  src/kinematics_jacobian.cc
+  src/robot_io.cc
+  src/parameter_selection.cc
+  src/inverse_kinematics.cc
 )
 set(CAL_PLUGIN_SOURCES
+  src/plugin_registry.cc
 )
 set(CAL_DATASET_SOURCES
+  src/file_io.cc
+  src/json_node.cc
+  src/dataset.cc
+  src/dataset_robot.cc
+  src/dataset_sections.cc
+  src/dataset_stations.cc
+  src/dataset_save.cc
 )
 set(CAL_ADJUSTMENT_SOURCES
+  src/f_distribution.cc
+  src/reprojection_cost.cc
+  src/adjustment_statistics.cc
+  src/degeneracy.cc
+  src/gauss_markov.cc
+  src/initialization.cc
+  src/result_io.cc
 )
 set(CAL_SIMULATION_SOURCES
+  src/system_state.cc
+  src/scenario_io.cc
+  src/simulator.cc
+  src/truth_io.cc
+  src/model_inverse_kinematics.cc
+  src/plate_pose.cc
+  src/evaluation.cc
+  src/nominal_model.cc
 )
 set(CAL_DETECTION_SOURCES
+  src/ellipse_fit.cc
+  src/circle_bias.cc
+  src/homography_renderer.cc
 )
 set(CAL_RENDERING_SOURCES
+  src/image_renderer.cc
 )
 
 add_library(cal

@@ -7,20 +7,44 @@ set(TEST_CORE_SOURCES
   test_rigid3.cc
 )
 set(TEST_KINEMATICS_SOURCES
+  test_kinematics.cc
+  test_parameter_selection.cc
+  test_inverse_kinematics.cc
+  test_robot_io.cc
 )
 set(TEST_CAMERA_SOURCES
+  test_camera_model.cc
 )
 set(TEST_PLUGIN_SOURCES
+  test_plugin_registry.cc
+  test_cad_frustum_plugin.cc
 )
 set(TEST_DATASET_SOURCES
+  test_dataset.cc
+  test_dataset_save.cc
+  test_dataset_schema.cc
 )
 set(TEST_ADJUSTMENT_SOURCES
+  adjustment_fixtures.cc
+  test_f_distribution.cc
+  test_reprojection_cost.cc
+  test_calibration.cc
+  test_degeneracy.cc
+  test_initialization.cc
+  test_result_io.cc
 )
 set(TEST_SIMULATION_SOURCES
+  simulation_test_util.cc
+  test_system_state.cc
+  test_simulator.cc
+  test_calibration_statistics.cc
 )
 set(TEST_DETECTION_SOURCES
+  test_halcon_circles.cc
 )
 set(TEST_RENDERING_SOURCES
+  test_image_renderer.cc
+  test_apriltag_board.cc
 )
 
 add_executable(robocal_tests
@@ -35,7 +59,7 @@ add_executable(robocal_tests
   ${TEST_RENDERING_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
-                      ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+                      ${OpenCV_LIBS} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(robocal_tests PRIVATE
   ROBOCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ROBOCAL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
@@ -49,6 +73,8 @@ gtest_discover_tests(robocal_tests DISCOVERY_TIMEOUT 60
 
 # Command-line tests: tests/cli/<name>.sh, each run as `bash script ROBOCAL_EXE`.
 set(CLI_TESTS
+  dataset_errors.sh
+  help_and_failures.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
@@ -56,3 +82,13 @@ foreach(script ${CLI_TESTS})
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:robocal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+
+# Test-only plugins that the host must refuse (tests/test_plugin_registry.cc);
+# kept out of the plugin folder so that `robocal plugins` never sees them.
+set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+foreach(test_plugin bad_abi bad_build_tag misnamed)
+  robocal_add_plugin(${test_plugin} SOURCES plugins/${test_plugin}_plugin.cc
+                     OUTPUT_DIRECTORY ${ROBOCAL_TEST_PLUGIN_DIR} NO_INSTALL)
+  add_dependencies(robocal_tests robocal_plugin_${test_plugin})
+endforeach()
+target_compile_definitions(robocal_tests PRIVATE ROBOCAL_TEST_PLUGIN_DIR="${ROBOCAL_TEST_PLUGIN_DIR}")

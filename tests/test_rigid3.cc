@@ -50,5 +50,47 @@ TEST(Rigid3, GimbalLockKeepsRotation) {
   EXPECT_LT((back.Matrix() - T.Matrix()).norm(), 1e-9);
 }
 
+TEST(Rigid3, WrapAngleMapsIntoHalfOpenInterval) {
+  EXPECT_DOUBLE_EQ(WrapAngle(M_PI), M_PI);
+  EXPECT_DOUBLE_EQ(WrapAngle(-M_PI), M_PI);
+  EXPECT_NEAR(WrapAngle(3 * M_PI + 0.25), -M_PI + 0.25, 1e-12);
+  EXPECT_NEAR(WrapAngle(-7.0), -7.0 + 2 * M_PI, 1e-12);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> angle(-50.0, 50.0);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const double a = angle(rng), w = WrapAngle(a);
+    EXPECT_GT(w, -M_PI);
+    EXPECT_LE(w, M_PI);
+    EXPECT_NEAR(std::remainder(a - w, 2 * M_PI), 0.0, 1e-12);
+  }
+}
+
+TEST(Rigid3, RotationAngleBetweenIsTheRelativeAngle) {
+  std::mt19937 rng(19);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Rigid3d T = RigidFromPose(RandomPose(rng));
+    for (const double angle : {0.0, 1e-4, 0.5, 3.0}) {
+      const Eigen::Matrix3d turned =
+          T.rotation * Eigen::AngleAxisd(angle, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+      EXPECT_NEAR(RotationAngleBetween(T.rotation, turned), angle, 1e-9);
+      EXPECT_NEAR(RotationAngleBetween(turned, T.rotation), angle, 1e-9);
+    }
+  }
+}
+
+// Elementary rotations and translations compose as the matrices of eqs. (3)-(5).
+TEST(Rigid3, ElementaryTransformsMatchAngleAxis) {
+  const double angle = 0.7;
+  const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                   Eigen::Vector3d::UnitZ()};
+  const Rigid3d rotations[3] = {RotationX(angle), RotationY(angle), RotationZ(angle)};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT((rotations[k].rotation - Eigen::AngleAxisd(angle, axes[k]).toRotationMatrix()).norm(),
+              1e-15);
+    EXPECT_EQ(rotations[k].translation, Eigen::Vector3d::Zero());
+  }
+  EXPECT_EQ((TranslationX(0.5) * TranslationZ(0.25)).translation, Eigen::Vector3d(0.5, 0, 0.25));
+}
+
 }  // namespace
 }  // namespace robocal

@@ -1,5 +1,23 @@
-# robocal_report: the Qt-free VTK offscreen report renderer (PNG + JSON).
-add_library(robocal_report STATIC report_placeholder.cc)
+# robocal_report: the Qt-free VTK offscreen report renderer (PNG + JSON),
+# docs/report.md. Debian's VTK 9.1 renders through GLX, so the renderer
+# starts its own Xvfb when no X display is reachable (offscreen_display.cc).
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingContextOpenGL2
+  InteractionStyle IOImage ChartsCore ViewsContext2D)
+
+add_library(robocal_report STATIC
+  report_input.cc
+  residual_statistics.cc
+  offscreen_display.cc
+  vtk_output.cc
+  scene_view.cc
+  residual_plots.cc
+  report_renderer.cc
+)
 target_include_directories(robocal_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(robocal_report PUBLIC cal)
+target_link_libraries(robocal_report
+  PUBLIC cal nlohmann_json::nlohmann_json
+  PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS robocal_report MODULES ${VTK_LIBRARIES})
 robocal_enable_warnings(robocal_report)

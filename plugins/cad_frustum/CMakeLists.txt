@@ -1,1 +1,3 @@
-robocal_add_plugin(cad_frustum SOURCES cad_frustum_plugin.cc)
+robocal_add_plugin(cad_frustum
+  SOURCES cad_frustum_plugin.cc cad_mesh.cc
+  LIBRARIES nlohmann_json::nlohmann_json)

@@ -1,11 +1,84 @@
-// Placeholder entry point of the halcon_circles plugin; its real function arrives with its issue.
+// The halcon_circles target plugin (docs/targets.md): circle-mark plates,
+// hexagonal with finder patterns or a rectangular grid with an origin dot.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "circle_target.h"
+#include "identification.h"
+#include "mark_extraction.h"
 #include "robocal/plugin_abi.h"
 
+namespace robocal::circles {
+
 namespace {
-robocal::TargetModel* Create(const std::string&, const std::string&, std::string* error) {
-  *error = "halcon_circles: not implemented yet";
-  return nullptr;
+
+class HalconCirclesTarget : public TargetModel {
+ public:
+  explicit HalconCirclesTarget(CircleTargetDefinition definition) : plate_(std::move(definition)) {}
+
+  std::string Name() const override { return "halcon_circles"; }
+  const std::vector<ControlPoint>& ControlPoints() const override { return plate_.control_points(); }
+  Eigen::Vector4d PlateExtent() const override { return plate_.definition().plate_extent; }
+  double Reflectance(double x, double y) const override { return plate_.Reflectance(x, y); }
+
+  Detection Detect(const GrayImage& image) const override {
+    Detection detection;
+    if (image.width <= 0 || image.height <= 0 ||
+        image.pixels.size() != static_cast<size_t>(image.width) * image.height) {
+      detection.message = "empty or malformed image";
+      return detection;
+    }
+    const cv::Mat gray(image.height, image.width, CV_8UC1,
+                       const_cast<std::uint8_t*>(image.pixels.data()));
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<ImageMark> marks = ExtractMarks(gray, MarkExtractionOptions());
+    const auto extracted = std::chrono::steady_clock::now();
+    const Identification id = plate_.definition().layout == CircleLayout::kHexagonal
+                                  ? IdentifyHexagonal(plate_, marks)
+                                  : IdentifyRectGrid(plate_, marks);
+    if (std::getenv("ROBOCAL_DEBUG_CIRCLES")) {
+      const auto done = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "extraction %.3f s, identification %.3f s\n",
+                   std::chrono::duration<double>(extracted - start).count(),
+                   std::chrono::duration<double>(done - extracted).count());
+    }
+    detection.message = id.message;
+    if (!id.ok) return detection;
+    detection.found = true;
+    for (const auto& [mark, cp_id] : id.marks) {
+      const Ellipse& e = marks[mark].ellipse;
+      detection.points.push_back(ImagePoint{cp_id, e.centre});
+      const int n = std::clamp(static_cast<int>(2.0 * M_PI * e.a / 3.0), 16, 96);
+      detection.outlines.push_back(e.Sample(n));
+      detection.outline_ids.push_back(cp_id);
+    }
+    return detection;
+  }
+
+ private:
+  CirclePlate plate_;
+};
+
+TargetModel* Create(const std::string& config_json, const std::string& base_dir, std::string* error) {
+  (void)base_dir;
+  StatusOr<CircleTargetDefinition> definition = ParseCircleTarget(config_json, "target");
+  if (!definition.ok()) {
+    *error = definition.message();
+    return nullptr;
+  }
+  return new HalconCirclesTarget(std::move(definition).value());
 }
+
 }  // namespace
 
-ROBOCAL_DEFINE_TARGET_PLUGIN("halcon_circles", "0.1.0", "halcon_circles (placeholder)", &Create)
+}  // namespace robocal::circles
+
+ROBOCAL_DEFINE_TARGET_PLUGIN("halcon_circles", "1.0.0",
+                             "circle-mark plates: HALCON-style hexagonal with finder patterns, "
+                             "rectangular grid with an origin dot",
+                             &robocal::circles::Create)

@@ -1,5 +1,6 @@
-// Dataset format v1 in memory (docs/dataset-format.md). All values SI; all
-// paths absolute (relative paths in the file resolve against the file's folder).
+// Dataset format v1 in memory (docs/dataset-format.md, schema
+// docs/dataset.schema.json). All values SI; all paths absolute (relative paths
+// in the file resolve against the file's folder).
 #pragma once
 
 #include <map>
@@ -57,6 +58,10 @@ struct JobOptions {
   std::vector<std::string> free;  // parameter names to free, e.g. "camera.sy"
 };
 
+// Identification of the file format: {"format": "robocal-dataset", "version": 1}.
+constexpr const char* kDatasetFormatName = "robocal-dataset";
+constexpr int kDatasetFormatVersion = 1;
+
 struct Dataset {
   std::string path;       // absolute path of the dataset file
   std::string base_dir;   // its folder
@@ -68,14 +73,27 @@ struct Dataset {
 
   bool HandEyeOnly() const;   // captures carry flange poses, not joints
   int NumCaptures() const;
+  int NumPoints() const;      // pre-extracted image points over all captures
 };
 
-// Loads and validates a dataset file. Every failure names the file, the field
-// (JSON path) and what was expected.
+// The top-level keys LoadDataset accepts, and those it requires. The schema
+// docs/dataset.schema.json lists the same (tests/test_dataset_schema.cc).
+const std::vector<std::string>& DatasetTopLevelKeys();
+const std::vector<std::string>& DatasetRequiredTopLevelKeys();
+
+// Loads and validates a dataset file. Every failure is one line naming the
+// file, the field (JSON path) and what was expected, e.g.
+//   "cell.json: stations[0].captures[3].joints_deg: expected an array of 6
+//    numbers (robot ur5e has 6 joints), got an array of 5 elements".
+// Referenced files (robot, target definition, images, clouds) must exist.
 StatusOr<Dataset> LoadDataset(const std::string& path);
 
 // Writes a dataset (observation-level: pre-extracted points) to `path`,
-// atomically (temporary file, then rename).
+// atomically (temporary file, then rename). The robot is written inline, the
+// target as its control points (plus its definition file, if any), joints in
+// SI (`joints`), file paths relative to the folder of `path` when below it.
+// An image capture whose points are known is written as `points`.
+// LoadDataset(path) gives back the same dataset.
 Status SaveDataset(const Dataset& dataset, const std::string& path);
 
 }  // namespace robocal

@@ -1,12 +1,24 @@
 // Finds, loads and checks plugins (docs/plugins.md).
 //
-// Search path, in order: the directories of ROBOCAL_PLUGIN_PATH (colon
-// separated), the build tree's plugin folder, the install prefix's plugin
-// folder. A plugin name found twice is taken from the first directory.
+// Search path, in order (duplicates removed, missing folders skipped):
+//   1. the directories of ROBOCAL_PLUGIN_PATH (colon separated),
+//   2. next to the running executable: <exe>/../plugins, <exe>/../lib/robocal/plugins
+//      and <exe>/../<install plugin dir> (the build tree or a relocated install),
+//   3. the build tree's plugin folder (ROBOCAL_BUILD_PLUGIN_DIR), only for
+//      executables inside that build tree,
+//   4. the install prefix's plugin folder.
+// A plugin file is named librobocal_<name>.so. A plugin name found twice is
+// taken from the first directory; the later file is listed as refused.
+//
+// Loading: dlopen(RTLD_NOW | RTLD_LOCAL), then robocal_plugin_entry(); the
+// ABI number is read first and a mismatch refused before any other field is
+// touched; then the build tag, the kind, the factory and the name are checked.
+// Loaded libraries stay loaded for the life of the process.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robocal/plugin_abi.h"
@@ -20,21 +32,34 @@ struct PluginRecord {
   std::string name;
   std::string version;
   std::string description;
-  const PluginInfo* info = nullptr;  // valid while the registry lives
+  const PluginInfo* info = nullptr;  // valid for the life of the process
 };
+
+// "sensor" or "target".
+const char* PluginKindName(PluginKind kind);
 
 class PluginRegistry {
  public:
-  // Scans the search path. Files that fail to load or are refused are kept
-  // in Rejected() with the reason (e.g. an ABI mismatch).
+  // Scans DefaultSearchPath() once. Files that fail to load or are refused are
+  // kept in Rejected() with the reason (e.g. an ABI mismatch).
   static PluginRegistry& Global();
 
-  std::vector<std::string> SearchPath() const;
-  const std::vector<PluginRecord>& Plugins() const;
-  const std::vector<std::pair<std::string, std::string>>& Rejected() const;
+  // Scans the given folders in order (for tests and tools).
+  explicit PluginRegistry(std::vector<std::string> search_path);
 
-  // Loads one file and checks ABI number and build tag.
+  // The search path described above, for the current environment.
+  static std::vector<std::string> DefaultSearchPath();
+
+  std::vector<std::string> SearchPath() const { return search_path_; }
+  const std::vector<PluginRecord>& Plugins() const { return plugins_; }
+  // (file, reason) of every file that was refused.
+  const std::vector<std::pair<std::string, std::string>>& Rejected() const { return rejected_; }
+
+  // Loads one file and checks ABI number, build tag, kind and name.
   static StatusOr<PluginRecord> LoadFile(const std::string& file);
+
+  // The plugin called `name`, or an error that lists the plugins found.
+  StatusOr<PluginRecord> Find(const std::string& name, PluginKind kind) const;
 
   StatusOr<std::unique_ptr<SensorModel>> CreateSensor(const std::string& name,
                                                       const std::string& config_json) const;
@@ -43,13 +68,19 @@ class PluginRegistry {
                                                       const std::string& base_dir) const;
 
  private:
-  PluginRegistry();
+  std::string DescribeFound() const;
+
+  std::vector<std::string> search_path_;
   std::vector<PluginRecord> plugins_;
   std::vector<std::pair<std::string, std::string>> rejected_;
 };
 
+// The folder of the running executable (from /proc/self/exe), or "".
+std::string ExecutableDirectory();
+
 // Finds a file under share/ (robots/, targets/, scenarios/): ROBOCAL_SHARE_DIR,
-// then the source tree's share/, then the install prefix's share/robocal.
+// then the source tree's share/, then <exe>/../share/robocal, then the
+// install prefix's share/robocal. The error lists the folders searched.
 StatusOr<std::string> FindShareFile(const std::string& relative_path);
 
 }  // namespace robocal

@@ -1,0 +1,18 @@
+// The subcommands of `robocal bench` (docs/cli.md): each file registers one
+// under the `bench` command. Benchmarks print a table and write CSV/JSON;
+// they are not tests.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace robocal::cli {
+
+// robocal bench paper-camera: the paper's camera experiments 1-5 and the
+// real-size speed case (bench_paper_camera.cc).
+void AddBenchPaperCameraCommand(CLI::App& bench);
+
+// robocal bench detect: circle detection accuracy (bench_detect.cc, owned by
+// the circle-detection part).
+void AddBenchDetectCommand(CLI::App& bench);
+
+}  // namespace robocal::cli

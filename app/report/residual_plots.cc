@@ -1,0 +1,224 @@
+#include "residual_plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <vtkActor2D.h>
+#include <vtkAxis.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkCoordinate.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlotBar.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "residual_statistics.h"
+#include "vtk_output.h"
+
+namespace robocal::report {
+namespace {
+
+constexpr int kChartWidth = 1280;
+constexpr int kChartHeight = 720;
+constexpr int kVectorWidth = 1280;
+constexpr int kVectorHeight = 1024;
+constexpr double kMargin = 60.0;  // px of the output image around the sensor outline
+
+std::string Format(double value, int digits) {
+  std::ostringstream text;
+  text.setf(std::ios::fixed);
+  text.precision(digits);
+  text << value;
+  return text.str();
+}
+
+}  // namespace
+
+Status RenderRmsPerImage(const ReportInput& input, const std::string& png_path,
+                         nlohmann::json* summary) {
+  const std::vector<ImageRms> images = PerImageRms(input.residuals);
+  if (images.empty()) return Status::Error(png_path + ": no residuals to plot");
+
+  vtkNew<vtkTable> table;
+  vtkNew<vtkDoubleArray> image_index;
+  image_index->SetName("image");
+  vtkNew<vtkDoubleArray> rms;
+  rms->SetName("RMS residual [px]");
+  table->AddColumn(image_index);
+  table->AddColumn(rms);
+  table->SetNumberOfRows(static_cast<vtkIdType>(images.size()));
+  for (size_t k = 0; k < images.size(); ++k) {
+    table->SetValue(static_cast<vtkIdType>(k), 0, images[k].capture);
+    table->SetValue(static_cast<vtkIdType>(k), 1, images[k].rms_px);
+  }
+
+  vtkNew<vtkContextView> view;
+  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
+  view->GetRenderWindow()->SetOffScreenRendering(1);
+  view->GetRenderWindow()->SetSize(kChartWidth, kChartHeight);
+  vtkNew<vtkChartXY> chart;
+  view->GetScene()->AddItem(chart);
+  vtkPlot* bars = chart->AddPlot(vtkChart::BAR);
+  bars->SetInputData(table, 0, 1);
+  bars->SetColor(31, 119, 180, 255);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("image (capture index)");
+  if (images.size() <= 40) {  // one labelled tick per image
+    vtkNew<vtkDoubleArray> ticks;
+    vtkNew<vtkStringArray> labels;
+    for (const ImageRms& image : images) {
+      ticks->InsertNextValue(image.capture);
+      labels->InsertNextValue(std::to_string(image.capture));
+    }
+    chart->GetAxis(vtkAxis::BOTTOM)->SetCustomTickPositions(ticks, labels);
+  }
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle("RMS residual [px]");
+  std::string title = "RMS residual per image";
+  if (input.rms_px) title += ", overall " + Format(*input.rms_px, 3) + " px";
+  if (input.sigma0) title += ", sigma0 = " + Format(*input.sigma0, 3);
+  chart->SetTitle(title);
+  chart->GetTitleProperties()->SetFontSize(18);
+  chart->SetShowLegend(false);
+
+  ROBOCAL_RETURN_IF_ERROR(WriteWindowPng(view->GetRenderWindow(), png_path));
+  nlohmann::json per_image = nlohmann::json::array();
+  for (const ImageRms& image : images) {
+    per_image.push_back({{"capture", image.capture},
+                         {"station", image.station},
+                         {"points", image.points},
+                         {"rms_px", image.rms_px}});
+  }
+  (*summary)["per_image"] = per_image;
+  return Status::Ok();
+}
+
+Status RenderResidualVectors(const ReportInput& input, const std::string& png_path,
+                             nlohmann::json* summary) {
+  std::vector<const ResidualRow*> placed;
+  for (const ResidualRow& row : input.residuals) {
+    if (row.p_px) placed.push_back(&row);
+  }
+  if (placed.empty()) {
+    return Status::Error(png_path + ": no residual with a known observed position to plot");
+  }
+  // Sensor outline: the image size, else the bounding box of the points.
+  double width = input.camera.width_px;
+  double height = input.camera.height_px;
+  if (width <= 0 || height <= 0) {
+    for (const ResidualRow* row : placed) {
+      width = std::max(width, row->p_px->x() + 1.0);
+      height = std::max(height, row->p_px->y() + 1.0);
+    }
+  }
+  const double scale_to_screen =
+      std::min((kVectorWidth - 2 * kMargin) / width, (kVectorHeight - 2 * kMargin) / height);
+  // Magnify so that the longest vector is 6 % of the image width.
+  const double max_norm = MaxResidualPx(input.residuals);
+  const double magnification = max_norm > 0.0 ? 0.06 * width / max_norm : 1.0;
+
+  // Image pixel (x right, y down) -> screen (x right, y up).
+  auto to_screen = [&](const Eigen::Vector2d& p_px) {
+    return Eigen::Vector2d(kMargin + scale_to_screen * p_px.x(),
+                           kVectorHeight - kMargin - scale_to_screen * p_px.y());
+  };
+
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  vtkNew<vtkCellArray> vertices;
+  vtkNew<vtkUnsignedCharArray> colours;
+  colours->SetNumberOfComponents(3);
+  auto add_point = [&](const Eigen::Vector2d& screen) {
+    return points->InsertNextPoint(screen.x(), screen.y(), 0.0);
+  };
+  auto add_line = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, unsigned char r,
+                      unsigned char g, unsigned char bl) {
+    const vtkIdType ids[2] = {add_point(a), add_point(b)};
+    lines->InsertNextCell(2, ids);
+    const unsigned char rgb[3] = {r, g, bl};
+    colours->InsertNextTypedTuple(rgb);
+  };
+  const Eigen::Vector2d corners[4] = {{-0.5, -0.5}, {width - 0.5, -0.5}, {width - 0.5, height - 0.5},
+                                      {-0.5, height - 0.5}};
+  for (int k = 0; k < 4; ++k) {
+    add_line(to_screen(corners[k]), to_screen(corners[(k + 1) % 4]), 60, 60, 60);
+  }
+  for (const ResidualRow* row : placed) {
+    const Eigen::Vector2d start = to_screen(*row->p_px);
+    const Eigen::Vector2d end = to_screen(*row->p_px + magnification * row->v_px);
+    add_line(start, end, 214, 39, 40);
+  }
+  vtkNew<vtkPolyData> line_data;
+  line_data->SetPoints(points);
+  line_data->SetLines(lines);
+  line_data->GetCellData()->SetScalars(colours);
+
+  vtkNew<vtkPoints> dot_points;
+  for (const ResidualRow* row : placed) {
+    const Eigen::Vector2d screen = to_screen(*row->p_px);
+    const vtkIdType id = dot_points->InsertNextPoint(screen.x(), screen.y(), 0.0);
+    vertices->InsertNextCell(1, &id);
+  }
+  vtkNew<vtkPolyData> dot_data;
+  dot_data->SetPoints(dot_points);
+  dot_data->SetVerts(vertices);
+
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(1.0, 1.0, 1.0);
+  vtkNew<vtkCoordinate> display_coordinates;
+  display_coordinates->SetCoordinateSystemToDisplay();
+  for (vtkPolyData* data : {line_data.GetPointer(), dot_data.GetPointer()}) {
+    vtkNew<vtkPolyDataMapper2D> mapper;
+    mapper->SetInputData(data);
+    mapper->SetTransformCoordinate(display_coordinates);
+    vtkNew<vtkActor2D> actor;
+    actor->SetMapper(mapper);
+    if (data == dot_data.GetPointer()) {
+      mapper->ScalarVisibilityOff();
+      actor->GetProperty()->SetColor(0.1, 0.1, 0.1);
+      actor->GetProperty()->SetPointSize(3.0f);
+    } else {
+      actor->GetProperty()->SetLineWidth(1.5f);
+    }
+    renderer->AddActor2D(actor);
+  }
+  std::ostringstream title;
+  title << "residual vectors f(x^) - l in the image (" << static_cast<int>(width) << " x "
+        << static_cast<int>(height) << " px), magnified x" << Format(magnification, 1)
+        << "; longest " << Format(max_norm, 3) << " px";
+  vtkNew<vtkTextActor> caption;
+  caption->SetInput(title.str().c_str());
+  caption->SetDisplayPosition(12, kVectorHeight - 34);
+  caption->GetTextProperty()->SetFontSize(18);
+  caption->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+  renderer->AddActor2D(caption);
+
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(kVectorWidth, kVectorHeight);
+  window->AddRenderer(renderer);
+  ROBOCAL_RETURN_IF_ERROR(WriteWindowPng(window, png_path));
+  (*summary)["vectors"] = placed.size();
+  (*summary)["magnification"] = magnification;
+  (*summary)["max_residual_px"] = max_norm;
+  (*summary)["image_size_px"] = {static_cast<int>(width), static_cast<int>(height)};
+  return Status::Ok();
+}
+
+}  // namespace robocal::report

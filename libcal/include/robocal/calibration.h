@@ -1,0 +1,145 @@
+// Camera-guided robot calibration in the Gauss-Markov model (paper Section 5,
+// eqs. 19-27; docs/adjustment.md).
+//
+// Functional model, one row pair per observed control point k of capture j at
+// station l (eq. 19):
+//   l_{l,j,k} = pi(T_s_t * T_t_b(q_{l,j}, Delta) * T_b_w,l * p_w,k, i)
+// Unknowns x (eq. 21): hand_eye (T_s_t), world_base[l] (T_b_w,l), the joint
+// offsets Delta (or none, in hand-eye-only mode where the captures carry
+// the flange pose T_b_t), and the interior orientation i. Which of them are
+// estimated is chosen by name; the others stay at their start values.
+// Stochastic model: P_ll = diag(w) (Q_ll = I by default).
+// Result: x^, sigma0^2 = v^T P v / r (eq. 26), r = n_l - n_x,
+// C_xx = sigma0^2 (A^T P A)^-1 (eq. 27), and Gruen's test per parameter.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robocal/rigid3.h"
+#include "robocal/sensor_model.h"
+#include "robocal/status.h"
+#include "robocal/system_state.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+// The observations of one image.
+struct CaptureObservations {
+  int station = 0;
+  // Exactly one is set: joint readings (rad or m, SI) or the flange pose
+  // T_b_t (hand-eye-only mode). All captures of a problem use the same kind.
+  std::optional<std::vector<double>> joints;
+  std::optional<Rigid3d> T_b_t;
+  std::vector<ImagePoint> points;   // observed pixels, ids of control points
+  std::vector<double> weights;      // P_ll diagonal per point (both coordinates); empty = 1
+  std::string label;                // for messages, e.g. "stations[0].captures[3]"
+};
+
+struct CalibrationProblemInput {
+  SystemState start;                       // start values x^(0) (and the fixed values)
+  std::vector<std::string> estimated;      // names of the estimated parameters
+  std::vector<CaptureObservations> captures;
+  std::vector<ControlPoint> control_points;  // p_w by id
+  const SensorModel* sensor = nullptr;     // not owned; must outlive Calibrate()
+
+  bool HandEyeOnly() const;
+};
+
+enum class LinearSolverChoice {
+  kAutomatic,             // dense normal Cholesky up to kSparseFromUnknowns unknowns, else sparse
+  kDenseNormalCholesky,
+  kDenseQr,
+  kSparseNormalCholesky,
+};
+
+struct CalibrationOptions {
+  int max_iterations = 100;
+  // Tight so that noise-free data converges to ~1e-12 relative.
+  double function_tolerance = 1e-16;
+  double gradient_tolerance = 1e-16;
+  double parameter_tolerance = 1e-17;
+  LinearSolverChoice linear_solver = LinearSolverChoice::kAutomatic;
+  int num_threads = 2;
+  // Degeneracy: smallest / largest eigenvalue of the column-normalised normal
+  // matrix below this -> error naming the undetermined combinations
+  // (docs/adjustment.md "Degeneracy").
+  double degeneracy_threshold = 1e-12;
+  // Gruen's test level for ParameterEstimate::significant.
+  double significance_alpha = 0.01;
+  bool verbose = false;  // Ceres progress to stdout
+
+  bool IsValid(std::string* error) const;
+};
+
+// Above this many unknowns kAutomatic switches to SPARSE_NORMAL_CHOLESKY.
+constexpr int kSparseFromUnknowns = 200;
+
+struct ParameterEstimate {
+  std::string name;     // e.g. "joint2.theta", "camera.c"
+  double value = 0.0;   // SI
+  double std = 0.0;     // SI; 0 when not estimated
+  std::string unit;     // SI unit
+  bool estimated = false;
+  // Gruen (1978): T = x^2 / sigma_x^2 tests H0: x = 0 against F(1 - alpha; 1, r).
+  // Meaningful for offsets and distortion; reported for every estimated
+  // parameter. Infinite when sigma_x = 0 (noise-free data). NaN when not estimated.
+  double T = 0.0;
+  double p_value = 1.0;        // P(F(1, r) > T)
+  bool significant = false;    // T > F(1 - alpha; 1, r), alpha = options.significance_alpha
+  bool highly_significant = false;  // T > F(0.999; 1, r)
+};
+
+// f(x^) - l for one observed point, unweighted, in pixels.
+struct ObservationResidual {
+  int capture = 0;   // index into CalibrationProblemInput::captures
+  int station = 0;
+  int point_id = 0;
+  double dx_px = 0.0;
+  double dy_px = 0.0;
+};
+
+struct AdjustmentTimings {
+  double jacobian_s = 0.0;    // Ceres Jacobian evaluations
+  double solve_s = 0.0;       // rest of the minimiser (linear solves, residuals)
+  double covariance_s = 0.0;  // N = A^T P A, degeneracy check, N^-1
+  double total_s = 0.0;       // the whole Calibrate() call
+};
+
+struct CalibrationResult {
+  SystemState state;                         // x^ (and the fixed values)
+  std::vector<ParameterEstimate> parameters;  // all, canonical order (FlattenState)
+  std::vector<std::string> estimated_names;  // order of covariance/correlation rows
+  Eigen::MatrixXd covariance;                // C_xx, eq. 27, SI
+  Eigen::MatrixXd correlation;
+  double sigma0 = 0.0;       // eq. 26, px (for unit weights)
+  int redundancy = 0;        // r = n_l - n_x
+  int num_observations = 0;  // n_l = 2 * points
+  int num_unknowns = 0;      // n_x
+  double F_threshold_alpha_01 = 0.0;   // F(0.99; 1, r)
+  double F_threshold_alpha_001 = 0.0;  // F(0.999; 1, r)
+  int iterations = 0;
+  bool converged = false;
+  std::string solver_message;
+  std::string linear_solver;   // e.g. "DENSE_NORMAL_CHOLESKY"
+  double rms_px = 0.0;         // sqrt(sum(dx^2 + dy^2) / points)
+  std::vector<ObservationResidual> residuals;
+  AdjustmentTimings timings;
+  std::vector<std::string> notes;  // e.g. points dropped because behind the camera
+};
+
+// Checks sizes and consistency of the input (sensor set, joints per capture,
+// stations, weights); the message names the capture.
+Status ValidateCalibrationInput(const CalibrationProblemInput& input);
+
+// Runs the adjustment from input.start. Errors: inconsistent input (names the
+// capture / parameter), too few observations (r <= 0), a degenerate pose set
+// ("degenerate pose set: undetermined parameter combinations: ..."), or a
+// failed solve.
+StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
+                                      const CalibrationOptions& options);
+
+}  // namespace robocal

@@ -1,0 +1,81 @@
+// The evaluation metrics of camera-guided robots (paper Section 7.1, eq. 41;
+// docs/evaluation.md), on a simulated cell: the TRUE system plays the real
+// robot and camera, the model under test commands it.
+//
+// Per evaluation pose j, with the model M under test (its offsets, hand-eye
+// T_s_t, camera i_M) and the truth S:
+//   4. q1 = IK_M(T_b_t1), the robot (S) moves there: T_b_t1' = FK_S(q1)
+//   5. image with the true camera (+ noise), PnP with i_M  -> T_s1_w
+//   6. T_b_w = FK_M(q1) * T_t_s,M * T_s1_w
+//   7. T_t2_b = T_t_s,M * T_s2_w * T_w_b,  q2 = IK_M(T_b_t2), the robot (S) moves there
+//   8. image with the true camera (+ noise) -> p_extr
+//   3. p_proj = pi(T_s2_w * p_w, i_M) (synthetic, no image)
+//   9. E_RMS = sqrt(1/n_w sum_k |p_extr,k - p_proj,k|^2)              (eq. 41)
+//  10. PnP of p_extr with i_M -> T_s2_w^extr; D = T_s2_w (T_s2_w^extr)^-1:
+//      E_R = angle(D), E_T = (|t(D)| + |t(T_s2_w^-1 T_s2_w^extr)|) / 2.
+// The reference pose T_s2_w looks straight at the plate centre from distance d
+// (alpha = beta = gamma = 0). Means over the poses give E_RMS, E_T, E_R bars.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "robocal/rigid3.h"
+#include "robocal/scenario_io.h"
+#include "robocal/sensor_model.h"
+#include "robocal/status.h"
+#include "robocal/system_state.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+struct EvaluationOptions {
+  int poses = 10;
+  double distance = 0.5;       // d of the reference pose, m
+  std::uint64_t seed = 1;
+  double noise_px = 0.0;       // noise of the two simulated acquisitions
+  int station = 0;             // the plate placement used
+  PoseSampling sampling;       // how the poses T_b_t1 are drawn (visible plate)
+  int max_attempts = 5000;     // per pose
+};
+
+struct PoseEvaluation {
+  std::vector<double> joints_start;      // q1, rad
+  std::vector<double> joints_reference;  // q2, rad
+  double E_RMS_px = 0.0;
+  double E_T_m = 0.0;
+  double E_R_rad = 0.0;
+  int num_points = 0;                    // n_w
+};
+
+struct ModelEvaluation {
+  std::string model;                     // "nominal", "calibrated", ...
+  std::vector<PoseEvaluation> poses;
+  double mean_E_RMS_px = 0.0;
+  double mean_E_T_m = 0.0;
+  double mean_E_R_rad = 0.0;
+  std::vector<std::string> notes;        // poses skipped and why
+};
+
+// Reference pose: T_s2_w = (I, (-c_x, -c_y, d)) for the plate centre c (eq. 1
+// pose (−c_x, −c_y, d, 0, 0, 0)).
+Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance);
+
+// Draws the evaluation flange poses T_b_t1 (plate visible for the TRUE
+// system, the same for every model so models are compared on equal poses).
+StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
+                                                   const SensorModel& sensor,
+                                                   const std::vector<ControlPoint>& points,
+                                                   const EvaluationOptions& options);
+
+// Runs steps 3-10 for `model` on the given flange poses. A pose whose inverse
+// kinematics or pose estimation fails is skipped with a note; error when all
+// are skipped or the reference pose is unreachable.
+StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemState& truth,
+                                        const SystemState& model, const SensorModel& sensor,
+                                        const std::vector<ControlPoint>& points,
+                                        const std::vector<Rigid3d>& flange_poses,
+                                        const EvaluationOptions& options);
+
+}  // namespace robocal

@@ -1,0 +1,55 @@
+// Start values of the unknowns (paper Section 5.4; docs/adjustment.md
+// "Initialisation"): nominal kinematics with zero offsets and the camera
+// start values are taken from the start state as they are; the hand-eye pose
+// T_s_t and the world-base poses T_b_w,l come from
+//   1. one pose T_s_w per image by PnP on the pixels undistorted with the
+//      start camera (SensorModel::Unproject -> normalised coordinates, then
+//      cv::solvePnP with K = I); images with < 4 points are skipped;
+//   2. per station, the linear robot-world/hand-eye method of Shah (2013)
+//      (cv::calibrateRobotWorldHandEye) on the pairs (T_s_w, T_t_b);
+//   3. T_s_t averaged over the stations (rotation: quaternion average,
+//      weighted by the number of images), then each T_b_w,l averaged over
+//      its images as T_b_t * T_s_t^-1 * T_s_w.
+//
+// OpenCV's names in our frames (p_a = T_a_b p_b):
+//   R_world2cam, t_world2cam   = T_s_w   (object -> camera)
+//   R_base2gripper             = T_t_b   (base -> flange)
+//   R_base2world  (output)     = T_w_b   = (T_b_w)^-1
+//   R_gripper2cam (output)     = T_s_t   (the hand-eye pose)
+// and their model "cTw * wTb = cTg * gTb" is T_s_w T_w_b = T_s_t T_t_b.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robocal/calibration.h"
+#include "robocal/rigid3.h"
+
+namespace robocal {
+
+struct InitializationResult {
+  SystemState state;                          // start state with hand_eye, world_base set
+  std::vector<std::optional<Rigid3d>> T_s_w;  // per capture; empty when skipped
+  std::vector<std::string> notes;             // skipped images, stations
+};
+
+// Estimates hand_eye and world_base of input.start from the observations
+// (kinematic mode: T_b_t from the start offsets; hand-eye-only mode: the
+// given flange poses). Errors: a station with fewer than 3 usable images.
+StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input);
+
+// T_s_w of one image by PnP on undistorted normalised coordinates; error when
+// fewer than 4 points or the solver fails.
+StatusOr<Rigid3d> EstimateSensorFromWorld(const SensorModel& sensor, const double* intrinsics,
+                                          const std::vector<ImagePoint>& points,
+                                          const std::vector<ControlPoint>& control_points);
+
+// Weighted rotation average: the unit quaternion maximising sum w_k (q_k . q)^2
+// (eigenvector of sum w_k q_k q_k^T with the largest eigenvalue; sign-invariant).
+Eigen::Matrix3d AverageRotation(const std::vector<Eigen::Matrix3d>& rotations,
+                                const std::vector<double>& weights);
+
+}  // namespace robocal

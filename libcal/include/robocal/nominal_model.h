@@ -1,0 +1,48 @@
+// The "uncalibrated robot" the evaluation compares against (paper Section
+// 7.4, experiment 1): the nominal kinematics (all offsets 0) with the hand-eye
+// pose, the world-base poses and the camera adjusted to the same data, i.e.
+// a hand-eye calibration with the kinematics fixed at nominal
+// (docs/evaluation.md "Models compared").
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robocal/calibration.h"
+#include "robocal/dataset.h"
+#include "robocal/sensor_model.h"
+#include "robocal/status.h"
+#include "robocal/system_state.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+// The dataset's sensor, created through the plugin registry.
+StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset);
+
+// The dataset's control points: the explicit list, else the target plugin's.
+StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset);
+
+// The captures of a points-level dataset as adjustment observations (joint
+// readings or flange poses). Captures without points are skipped.
+std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset);
+
+// Default estimated names: the default offsets (parameter_selection.h) when
+// `with_offsets`, hand_eye.*, world_base[l].* and the camera parameters not
+// fixed by default.
+std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const SensorModel& sensor,
+                                               bool with_offsets);
+
+// A SystemState laid out for `dataset` and `sensor`: its robot, zero offsets,
+// one world-base pose per station, the sensor's parameters with the dataset's
+// start values (0 where none is given).
+SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor);
+
+// Adjusts hand_eye, world_base and camera with all offsets fixed at 0, from
+// `start` (its offsets are ignored). Errors from Calibrate().
+StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const SensorModel& sensor,
+                                                  const std::vector<ControlPoint>& control_points,
+                                                  const SystemState& start);
+
+}  // namespace robocal

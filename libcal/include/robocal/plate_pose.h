@@ -1,0 +1,26 @@
+// Pose of a calibration target from one image (PnP), used by the evaluation
+// (paper Section 7.1, steps 5 and 10).
+//
+// Start: OpenCV solvePnP on the undistorted image rays (Unproject, z = 1) with
+// an identity camera matrix. Refinement: Gauss-Newton on the pixel residuals
+//   r_k = pi(T_s_w * p_w,k, i) - p_k,
+// with the left perturbation T_s_w <- exp([w]x, v) T_s_w, so that
+//   d p_s / d(v, w) = [I | -[p_s]x],   d r / d(v, w) = d pi / d p_s * [I | -[p_s]x].
+#pragma once
+
+#include <vector>
+
+#include "robocal/rigid3.h"
+#include "robocal/sensor_model.h"
+#include "robocal/status.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+// Errors: fewer than 4 points with known ids, the rays cannot be computed, or
+// PnP fails.
+StatusOr<Rigid3d> EstimatePlatePose(const SensorModel& sensor, const std::vector<double>& intrinsics,
+                                    const std::vector<ImagePoint>& observed,
+                                    const std::vector<ControlPoint>& control_points);
+
+}  // namespace robocal

@@ -1,0 +1,72 @@
+// The reprojection residuals of one capture (image), paper eq. (19), as one
+// Ceres cost function with 2K residuals for its K observed points
+// (docs/adjustment.md "Cost function").
+//
+// For point k with control point p_w,k and observed pixel l_k:
+//   T_s_w = T_s_t(e_s) * T_t_b(q, Delta) * T_b_w(e_b)     (once per capture)
+//   p_s,k = T_s_w * p_w,k
+//   r_k   = sqrt(w_k) * (pi(p_s,k, i) - l_k)               (2 rows)
+// Parameter blocks, in this order:
+//   0  hand_eye   (6)  pose of T_s_t, eq. (1)
+//   1  world_base (6)  pose of T_b_w for the capture's station
+//   2  offsets    (5 n) Delta of eqs. (9)-(13)   -- kinematic mode only
+//   2|3 intrinsics (N) interior orientation i of the sensor
+// In hand-eye-only mode T_t_b = (T_b_t)^-1 is the given flange pose.
+//
+// Derivatives: T_s_w is evaluated once with ceres::Jet over the 12 + 5 n pose
+// and offset parameters, giving d(R, t)/d(e_s, e_b, Delta); per point
+//   d p_s / d theta = dR/d theta * p_w + dt/d theta,
+// chained with the sensor's analytic d pixel / d p_s and d pixel / d i.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/cost_function.h>
+
+#include "robocal/rigid3.h"
+#include "robocal/robot_model.h"
+#include "robocal/sensor_model.h"
+
+namespace robocal {
+
+// Number of Jet derivative slots: hand_eye + world_base + offsets of the longest chain.
+constexpr int kPoseJetSize = 2 * kPoseSize + kParametersPerJoint * kMaxJoints;
+
+class CaptureReprojectionCost : public ceres::CostFunction {
+ public:
+  // Kinematic mode: T_b_t = ForwardKinematics(robot, joints, Delta).
+  // `sensor` and `robot` are not owned and must outlive the cost function.
+  CaptureReprojectionCost(const SensorModel* sensor, const RobotModel* robot,
+                          std::vector<double> joints, std::vector<Eigen::Vector3d> points_w,
+                          std::vector<Eigen::Vector2d> observed_px,
+                          std::vector<double> sqrt_weights);
+  // Hand-eye-only mode: the flange pose T_b_t is given.
+  CaptureReprojectionCost(const SensorModel* sensor, const Rigid3d& T_b_t,
+                          std::vector<Eigen::Vector3d> points_w,
+                          std::vector<Eigen::Vector2d> observed_px,
+                          std::vector<double> sqrt_weights);
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+  bool HasOffsets() const { return robot_ != nullptr; }
+  int NumPoints() const { return static_cast<int>(points_w_.size()); }
+  int IntrinsicsBlock() const { return HasOffsets() ? 3 : 2; }
+
+  // T_s_w for given parameter blocks (for initialisation checks and tests).
+  Rigid3d SensorFromWorld(double const* const* parameters) const;
+
+ private:
+  void SetBlockSizes();
+
+  const SensorModel* sensor_;
+  const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
+  std::vector<double> joints_;
+  Rigid3d T_t_b_fixed_;                 // hand-eye-only mode
+  std::vector<Eigen::Vector3d> points_w_;
+  std::vector<Eigen::Vector2d> observed_px_;
+  std::vector<double> sqrt_weights_;
+};
+
+}  // namespace robocal

@@ -1,0 +1,91 @@
+// A simulation scenario: the description of one robot cell that `robocal
+// simulate` turns into a dataset plus its ground truth (docs/simulation.md).
+// Files live in share/scenarios/; paper_camera.json is the default (the camera
+// cell of the paper, Section 7.3).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "robocal/rigid3.h"
+#include "robocal/robot_model.h"
+#include "robocal/status.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+// How random calibration poses are drawn (docs/simulation.md "Poses").
+struct PoseSampling {
+  int per_station = 15;
+  double min_visible_fraction = 0.6;  // of all control points, inside the image
+  double max_tilt = 50.0 * M_PI / 180.0;  // angle between optical axis and plate normal, rad
+  double min_distance = 0.6;          // camera centre to aim point, m
+  double max_distance = 1.0;
+  double aim_jitter = 0.08;           // aim point: plate centre + uniform +-jitter in x, y (m)
+};
+
+// Maximum amplitudes of the uniform joint errors (paper Table 1), SI.
+struct JointErrorAmplitudes {
+  double theta = 0.05 * M_PI / 180.0;
+  double d = 0.2e-3;
+  double a = 0.2e-3;
+  double alpha = 0.05 * M_PI / 180.0;
+  double beta = 0.05 * M_PI / 180.0;
+  double Of(int joint_parameter) const;  // by JointParameter
+};
+
+struct ScenarioStation {
+  std::string name;
+  Pose6d world_base = Pose6d::Zero();  // true T_b_w
+};
+
+struct Scenario {
+  std::string path;          // absolute path of the scenario file
+  std::string name;
+  std::string description;
+  std::string robot_file;    // the "robot" field when it names a model or file
+  RobotModel robot;          // nominal
+
+  std::string sensor_plugin;  // "camera"
+  std::string distortion;     // "division" | "polynomial"
+  int image_width = 0;
+  int image_height = 0;
+  std::map<std::string, double> camera_truth;  // by parameter name, SI
+  std::map<std::string, double> camera_start;
+
+  Pose6d hand_eye = Pose6d::Zero();  // true T_s_t
+  std::vector<ScenarioStation> stations;
+
+  // The target: a plugin definition file when the plugin is installed, else
+  // the generated fallback grid (target_plugin empty, control points given).
+  std::string target_plugin;
+  std::string target_definition_file;  // absolute; empty for the fallback grid
+  std::vector<ControlPoint> control_points;
+  bool target_from_plugin = false;
+
+  PoseSampling poses;
+  JointErrorAmplitudes joint_errors;
+  double noise_px = 1.0;
+  double evaluation_distance = 0.5;  // m
+  int evaluation_poses = 10;
+
+  // The "sensor" object of the dataset this scenario produces (JSON text),
+  // with the start values; also the config the sensor plugin is created from.
+  std::string SensorConfigJson(bool with_truth) const;
+};
+
+// Loads a scenario. `path` may be a file or a name under share/scenarios/
+// ("paper_camera" or "paper_camera.json"). Errors name file and field.
+StatusOr<Scenario> LoadScenario(const std::string& path);
+
+// The default scenario, share/scenarios/paper_camera.json.
+StatusOr<Scenario> LoadDefaultScenario();
+
+// Control points of a planar hexagonal lattice centred on the origin of w
+// (z = 0): rows `spacing * sqrt(3)/2` apart, every other row shifted by
+// spacing/2, all marks inside width x height. Ids row-major from 0.
+std::vector<ControlPoint> HexagonalGrid(double width, double height, double spacing,
+                                        double radius);
+
+}  // namespace robocal

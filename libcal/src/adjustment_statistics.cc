@@ -1,0 +1,69 @@
+#include "robocal/adjustment_statistics.h"
+
+#include <cmath>
+#include <limits>
+
+#include "robocal/f_distribution.h"
+
+namespace robocal {
+
+double VarianceFactorSigma0(double weighted_square_sum, int redundancy) {
+  if (redundancy <= 0) return 0.0;
+  return std::sqrt(weighted_square_sum / redundancy);
+}
+
+Eigen::MatrixXd CorrelationFromCovariance(const Eigen::MatrixXd& covariance) {
+  const Eigen::Index n = covariance.rows();
+  Eigen::MatrixXd correlation = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double denominator = std::sqrt(covariance(i, i) * covariance(j, j));
+      correlation(i, j) = denominator > 0.0 ? covariance(i, j) / denominator : (i == j ? 1.0 : 0.0);
+    }
+  }
+  return correlation;
+}
+
+std::vector<ParameterEstimate> ParameterStatistics(const SystemState& state,
+                                                   const std::vector<int>& free_index,
+                                                   const Eigen::MatrixXd& covariance,
+                                                   int redundancy, double alpha) {
+  const std::vector<NamedValue> values = FlattenState(state);
+  ROBOCAL_CHECK(values.size() == free_index.size(),
+                values.size() << " parameters, " << free_index.size() << " indices");
+  const double d2 = static_cast<double>(std::max(redundancy, 1));
+  const double threshold = FDistributionQuantile(1.0 - alpha, 1.0, d2);
+  const double threshold_001 = FDistributionQuantile(0.999, 1.0, d2);
+  std::vector<ParameterEstimate> estimates;
+  estimates.reserve(values.size());
+  for (size_t k = 0; k < values.size(); ++k) {
+    ParameterEstimate estimate;
+    estimate.name = values[k].name;
+    estimate.value = values[k].value;
+    estimate.unit = values[k].unit;
+    estimate.estimated = free_index[k] >= 0;
+    if (!estimate.estimated) {
+      estimate.T = std::numeric_limits<double>::quiet_NaN();
+      estimate.p_value = std::numeric_limits<double>::quiet_NaN();
+      estimates.push_back(estimate);
+      continue;
+    }
+    const double variance = covariance(free_index[k], free_index[k]);
+    estimate.std = std::sqrt(std::max(variance, 0.0));
+    const double square = estimate.value * estimate.value;
+    if (variance > 0.0) {
+      estimate.T = square / variance;
+      estimate.p_value = FDistributionUpperTail(estimate.T, 1.0, d2);
+    } else {
+      // Noise-free data: sigma0 = 0, every non-zero parameter is "certain".
+      estimate.T = square > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+      estimate.p_value = square > 0.0 ? 0.0 : 1.0;
+    }
+    estimate.significant = estimate.T > threshold;
+    estimate.highly_significant = estimate.T > threshold_001;
+    estimates.push_back(estimate);
+  }
+  return estimates;
+}
+
+}  // namespace robocal

@@ -1,0 +1,197 @@
+// LoadDataset: reads the file, checks format and version, and hands each
+// section to its reader (dataset_sections.cc, dataset_stations.cc,
+// dataset_robot.cc); then checks what spans sections. docs/dataset-format.md.
+#include "robocal/dataset.h"
+
+#include <filesystem>
+#include <map>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "dataset_internal.h"
+#include "json_node.h"
+#include "robocal/file_io.h"
+
+namespace robocal {
+
+using internal::JsonNode;
+
+bool Dataset::HandEyeOnly() const {
+  for (const Station& station : stations) {
+    for (const Capture& capture : station.captures) {
+      if (capture.T_b_t) return true;
+    }
+  }
+  return false;
+}
+
+int Dataset::NumCaptures() const {
+  int count = 0;
+  for (const Station& station : stations) count += static_cast<int>(station.captures.size());
+  return count;
+}
+
+int Dataset::NumPoints() const {
+  int count = 0;
+  for (const Station& station : stations) {
+    for (const Capture& capture : station.captures) {
+      count += static_cast<int>(capture.points.size());
+    }
+  }
+  return count;
+}
+
+const std::vector<std::string>& DatasetTopLevelKeys() {
+  static const std::vector<std::string> keys = {"format", "version", "description", "robot",
+                                                "sensor", "target",  "stations",    "calibration"};
+  return keys;
+}
+
+const std::vector<std::string>& DatasetRequiredTopLevelKeys() {
+  // "robot" may be left out in hand-eye-only mode (flange poses).
+  static const std::vector<std::string> keys = {"format", "version", "sensor", "target",
+                                                "stations"};
+  return keys;
+}
+
+namespace internal {
+
+std::string ResolvePath(const std::string& base_dir, const std::string& text) {
+  std::filesystem::path path(text);
+  if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
+  return path.lexically_normal().string();
+}
+
+Status ReadExistingFile(const JsonNode& node, const std::string& base_dir, std::string* path) {
+  std::string text;
+  ROBOCAL_RETURN_IF_ERROR(node.ReadString(&text));
+  const std::string resolved = ResolvePath(base_dir, text);
+  std::error_code ec;
+  const auto status = std::filesystem::status(resolved, ec);
+  if (!std::filesystem::exists(status)) {
+    return node.Error("expected an existing file, got \"" + text + "\" (" + resolved +
+                      ": No such file or directory)");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    return node.Error("expected a regular file, got \"" + text + "\" (" + resolved +
+                      " is not a regular file)");
+  }
+  *path = resolved;
+  return Status::Ok();
+}
+
+}  // namespace internal
+
+namespace {
+
+Status CheckFormatAndVersion(const JsonNode& root) {
+  const JsonNode format = root.Field("format");
+  if (!format.IsString() || format.Value().get<std::string>() != kDatasetFormatName) {
+    return format.Expected(std::string("the string \"") + kDatasetFormatName + "\"");
+  }
+  const JsonNode version = root.Field("version");
+  int number = 0;
+  if (!version.ReadInt(&number).ok() || number != kDatasetFormatVersion) {
+    return version.Expected("the number " + std::to_string(kDatasetFormatVersion) +
+                            " (this robocal reads dataset format version " +
+                            std::to_string(kDatasetFormatVersion) + ")");
+  }
+  return Status::Ok();
+}
+
+// What spans sections: pixel observations need a camera description, image
+// captures a target plugin to detect with, point ids must be control points.
+Status CheckAcrossSections(const JsonNode& root, const Dataset& dataset) {
+  bool has_pixels = false, has_images = false;
+  for (const Station& station : dataset.stations) {
+    for (const Capture& capture : station.captures) {
+      has_pixels = has_pixels || capture.source != ObservationSource::kCloud;
+      has_images = has_images || capture.source == ObservationSource::kImage;
+    }
+  }
+  const JsonNode sensor = root.Field("sensor");
+  if (has_pixels && dataset.sensor.image_width == 0) {
+    return sensor.Field("image_size_px")
+        .Expected("[width, height] in pixels (the captures hold image observations)");
+  }
+  if (has_pixels && dataset.sensor.distortion.empty()) {
+    return sensor.Field("distortion")
+        .Expected("the distortion model, e.g. \"division\" (the captures hold image observations)");
+  }
+  const JsonNode target = root.Field("target");
+  if (has_images && dataset.target.plugin.empty()) {
+    return target.Field("plugin").Expected(
+        "the target plugin that detects the control points (the captures hold images)");
+  }
+  if (dataset.target.control_points.empty()) return Status::Ok();
+  std::map<int, bool> known;
+  for (const ControlPoint& point : dataset.target.control_points) known[point.id] = true;
+  const JsonNode stations = root.Field("stations");
+  for (size_t l = 0; l < dataset.stations.size(); ++l) {
+    const std::vector<Capture>& captures = dataset.stations[l].captures;
+    for (size_t k = 0; k < captures.size(); ++k) {
+      for (size_t j = 0; j < captures[k].points.size(); ++j) {
+        if (known.count(captures[k].points[j].id)) continue;
+        const JsonNode id = stations.Element(l).Field("captures").Element(k).Field("points")
+                                .Element(j).Element(0);
+        return id.Expected("the id of a control point in target.control_points");
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<Dataset> LoadDataset(const std::string& path) {
+  StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(*text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.what() = "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
+    std::string message = e.what();
+    const size_t bracket = message.find("] ");
+    if (message.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {
+      message = message.substr(bracket + 2);
+    }
+    return Status::Error(internal::SingleLine(path + ": not valid JSON: " + message));
+  }
+
+  const JsonNode root = JsonNode::Root(document, path);
+  ROBOCAL_RETURN_IF_ERROR(root.ExpectObject(DatasetTopLevelKeys()));
+  ROBOCAL_RETURN_IF_ERROR(CheckFormatAndVersion(root));
+  for (const std::string& key : DatasetRequiredTopLevelKeys()) {
+    if (!root.Has(key)) return root.Field(key).Expected("the section \"" + key + "\"");
+  }
+
+  const JsonNode description = root.Field("description");
+  if (description.Exists() && !description.IsString()) return description.Expected("a string");
+
+  Dataset dataset;
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  dataset.path = (ec ? std::filesystem::path(path) : absolute).lexically_normal().string();
+  dataset.base_dir = std::filesystem::path(dataset.path).parent_path().string();
+
+  const bool has_robot = root.Has("robot");
+  if (has_robot) {
+    ROBOCAL_RETURN_IF_ERROR(
+        internal::ReadRobotSection(root.Field("robot"), dataset.base_dir, &dataset.robot));
+  }
+  ROBOCAL_RETURN_IF_ERROR(internal::ReadSensorSection(root.Field("sensor"), &dataset.sensor));
+  ROBOCAL_RETURN_IF_ERROR(
+      internal::ReadTargetSection(root.Field("target"), dataset.base_dir, &dataset.target));
+  ROBOCAL_RETURN_IF_ERROR(internal::ReadStationsSection(
+      root.Field("stations"), dataset.base_dir, dataset.robot, has_robot, &dataset.stations));
+  if (root.Has("calibration")) {
+    ROBOCAL_RETURN_IF_ERROR(
+        internal::ReadCalibrationSection(root.Field("calibration"), &dataset.options));
+  }
+  ROBOCAL_RETURN_IF_ERROR(CheckAcrossSections(root, dataset));
+  return dataset;
+}
+
+}  // namespace robocal

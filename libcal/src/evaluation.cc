@@ -1,0 +1,170 @@
+#include "robocal/evaluation.h"
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "robocal/model_inverse_kinematics.h"
+#include "robocal/plate_pose.h"
+#include "robocal/simulator.h"
+
+namespace robocal {
+namespace {
+
+// Reproducible per-pose random streams, equal for every model under test.
+std::mt19937_64 PoseStream(std::uint64_t seed, int pose, std::uint64_t purpose) {
+  std::seed_seq sequence{seed, static_cast<std::uint64_t>(pose), purpose};
+  return std::mt19937_64(sequence);
+}
+
+constexpr std::uint64_t kStreamDraw = 1, kStreamSeed = 2, kStreamNoise = 3;
+
+// T_s_w the true system sees after moving to joint readings q:
+//   T_s_w = T_s_t,S * FK_S(q)^-1 * T_b_w,S.
+Rigid3d TrueCameraPose(const SystemState& truth, const std::vector<double>& joints, int station) {
+  return truth.T_s_t() * truth.T_b_t(joints).Inverse() * truth.T_b_w(station);
+}
+
+// Eq. (41) over the ids present in both lists; false when none is common.
+bool RmsDifference(const std::vector<ImagePoint>& extracted, const std::vector<ImagePoint>& projected,
+                   double* rms, int* count) {
+  std::map<int, Eigen::Vector2d> by_id;
+  for (const ImagePoint& point : projected) by_id[point.id] = point.p_i;
+  double sum = 0.0;
+  int n = 0;
+  for (const ImagePoint& point : extracted) {
+    const auto it = by_id.find(point.id);
+    if (it == by_id.end()) continue;
+    sum += (point.p_i - it->second).squaredNorm();
+    ++n;
+  }
+  if (n == 0) return false;
+  *rms = std::sqrt(sum / n);
+  *count = n;
+  return true;
+}
+
+}  // namespace
+
+Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance) {
+  const Eigen::Vector3d centre = PlateCentre(points);
+  Rigid3d T_s2_w;
+  T_s2_w.translation = Eigen::Vector3d(-centre.x(), -centre.y(), distance - centre.z());
+  return T_s2_w;
+}
+
+StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
+                                                   const SensorModel& sensor,
+                                                   const std::vector<ControlPoint>& points,
+                                                   const EvaluationOptions& options) {
+  ROBOCAL_CHECK(options.station >= 0 && options.station < static_cast<int>(truth.world_base.size()),
+                "station " << options.station);
+  const Eigen::Vector3d centre_w = PlateCentre(points);
+  const size_t min_visible = static_cast<size_t>(
+      std::ceil(options.sampling.min_visible_fraction * static_cast<double>(points.size())));
+  const Rigid3d T_b_w = truth.T_b_w(options.station);
+  std::vector<Rigid3d> flange_poses;
+  for (int j = 0; j < options.poses; ++j) {
+    std::mt19937_64 rng = PoseStream(options.seed, j, kStreamDraw);
+    bool found = false;
+    for (int attempt = 0; attempt < options.max_attempts && !found; ++attempt) {
+      const Rigid3d T_s_w = SampleCameraPose(options.sampling, centre_w, &rng);
+      if (PlateTilt(T_s_w) > options.sampling.max_tilt) continue;
+      if (ProjectVisiblePoints(sensor, truth.intrinsics, T_s_w, points, 0.0, nullptr).size() <
+          min_visible) {
+        continue;
+      }
+      const Rigid3d T_b_t = T_b_w * T_s_w.Inverse() * truth.T_s_t();
+      if (!SolveModelInverseKinematics(truth.robot, truth.offsets, T_b_t,
+                                       RandomJointSeed(truth.robot, &rng))
+               .ok()) {
+        continue;
+      }
+      flange_poses.push_back(T_b_t);
+      found = true;
+    }
+    if (!found) {
+      return Status::Error("evaluation: no reachable pose with the plate in view for pose " +
+                           std::to_string(j + 1) + " in " + std::to_string(options.max_attempts) +
+                           " attempts");
+    }
+  }
+  return flange_poses;
+}
+
+StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemState& truth,
+                                        const SystemState& model, const SensorModel& sensor,
+                                        const std::vector<ControlPoint>& points,
+                                        const std::vector<Rigid3d>& flange_poses,
+                                        const EvaluationOptions& options) {
+  ModelEvaluation evaluation;
+  evaluation.model = name;
+  const int station = options.station;
+  const Rigid3d T_s2_w = ReferencePose(points, options.distance);
+  const Rigid3d T_t_s_model = model.T_s_t().Inverse();
+  // Step 3: the synthetic reference image with the model's camera.
+  const std::vector<ImagePoint> projected =
+      ProjectVisiblePoints(sensor, model.intrinsics, T_s2_w, points, 0.0, nullptr);
+  if (projected.size() < 4) {
+    return Status::Error("evaluation: the reference pose at d = " +
+                         std::to_string(options.distance) + " m shows fewer than 4 marks");
+  }
+  for (size_t j = 0; j < flange_poses.size(); ++j) {
+    const std::string label = name + " pose " + std::to_string(j + 1) + ": ";
+    std::mt19937_64 seed_rng = PoseStream(options.seed, static_cast<int>(j), kStreamSeed);
+    std::mt19937_64 noise_rng = PoseStream(options.seed, static_cast<int>(j), kStreamNoise);
+    // Step 4: command the pose with the model, the true robot moves.
+    StatusOr<std::vector<double>> q1 = SolveModelInverseKinematics(
+        model.robot, model.offsets, flange_poses[j], RandomJointSeed(model.robot, &seed_rng));
+    if (!q1.ok()) { evaluation.notes.push_back(label + q1.message()); continue; }
+    // Step 5: acquire, estimate the plate pose with the model's camera.
+    const std::vector<ImagePoint> image1 = ProjectVisiblePoints(
+        sensor, truth.intrinsics, TrueCameraPose(truth, *q1, station), points, options.noise_px,
+        &noise_rng);
+    StatusOr<Rigid3d> T_s1_w = EstimatePlatePose(sensor, model.intrinsics, image1, points);
+    if (!T_s1_w.ok()) { evaluation.notes.push_back(label + T_s1_w.message()); continue; }
+    // Steps 6-7: T_b_w = T_b_t1 T_t_s T_s1_w; T_b_t2 = T_b_w T_w_s2 T_s_t.
+    const Rigid3d T_b_w = model.T_b_t(*q1) * T_t_s_model * *T_s1_w;
+    const Rigid3d T_b_t2 = T_b_w * T_s2_w.Inverse() * model.T_s_t();
+    StatusOr<std::vector<double>> q2 =
+        SolveModelInverseKinematics(model.robot, model.offsets, T_b_t2, *q1);
+    if (!q2.ok()) { evaluation.notes.push_back(label + q2.message()); continue; }
+    // Step 8: the true robot at q2, the true camera takes the image.
+    const std::vector<ImagePoint> extracted = ProjectVisiblePoints(
+        sensor, truth.intrinsics, TrueCameraPose(truth, *q2, station), points, options.noise_px,
+        &noise_rng);
+    PoseEvaluation pose;
+    pose.joints_start = *q1;
+    pose.joints_reference = *q2;
+    // Step 9, eq. (41).
+    if (!RmsDifference(extracted, projected, &pose.E_RMS_px, &pose.num_points)) {
+      evaluation.notes.push_back(label + "no mark of the reference view was seen");
+      continue;
+    }
+    // Step 10.
+    StatusOr<Rigid3d> T_s2_w_extr = EstimatePlatePose(sensor, model.intrinsics, extracted, points);
+    if (!T_s2_w_extr.ok()) { evaluation.notes.push_back(label + T_s2_w_extr.message()); continue; }
+    const Rigid3d forward = T_s2_w * T_s2_w_extr->Inverse();
+    const Rigid3d backward = T_s2_w.Inverse() * *T_s2_w_extr;
+    pose.E_R_rad = RotationAngleBetween(Eigen::Matrix3d::Identity(), forward.rotation);
+    pose.E_T_m = 0.5 * (forward.translation.norm() + backward.translation.norm());
+    evaluation.poses.push_back(pose);
+  }
+  if (evaluation.poses.empty()) {
+    std::string message = "evaluation of the " + name + " model: every pose failed";
+    if (!evaluation.notes.empty()) message += " (first: " + evaluation.notes.front() + ")";
+    return Status::Error(message);
+  }
+  for (const PoseEvaluation& pose : evaluation.poses) {
+    evaluation.mean_E_RMS_px += pose.E_RMS_px;
+    evaluation.mean_E_T_m += pose.E_T_m;
+    evaluation.mean_E_R_rad += pose.E_R_rad;
+  }
+  const double count = static_cast<double>(evaluation.poses.size());
+  evaluation.mean_E_RMS_px /= count;
+  evaluation.mean_E_T_m /= count;
+  evaluation.mean_E_R_rad /= count;
+  return evaluation;
+}
+
+}  // namespace robocal

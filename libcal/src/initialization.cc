@@ -1,0 +1,176 @@
+#include "robocal/initialization.h"
+
+#include <map>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "robocal/kinematics.h"
+
+namespace robocal {
+namespace {
+
+constexpr int kMinPointsForPnp = 4;
+constexpr int kMinImagesPerStation = 3;
+
+cv::Mat ToCv(const Eigen::Matrix3d& m) {
+  cv::Mat out;
+  cv::eigen2cv(m, out);
+  return out;
+}
+cv::Mat ToCv(const Eigen::Vector3d& v) {
+  cv::Mat out;
+  cv::eigen2cv(v, out);
+  return out;
+}
+
+Rigid3d RigidFromCv(const cv::Mat& R, const cv::Mat& t) {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  cv::cv2eigen(R, rotation);
+  cv::cv2eigen(t, translation);
+  return Rigid3d(rotation, translation);
+}
+
+// Mean translation and averaged rotation of several estimates of one transform.
+Rigid3d AverageRigid(const std::vector<Rigid3d>& transforms, const std::vector<double>& weights) {
+  std::vector<Eigen::Matrix3d> rotations;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (size_t k = 0; k < transforms.size(); ++k) {
+    rotations.push_back(transforms[k].rotation);
+    translation += weights[k] * transforms[k].translation;
+    total += weights[k];
+  }
+  return Rigid3d(AverageRotation(rotations, weights), translation / total);
+}
+
+}  // namespace
+
+Eigen::Matrix3d AverageRotation(const std::vector<Eigen::Matrix3d>& rotations,
+                                const std::vector<double>& weights) {
+  ROBOCAL_CHECK(!rotations.empty() && rotations.size() == weights.size(),
+                rotations.size() << " rotations, " << weights.size() << " weights");
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  for (size_t k = 0; k < rotations.size(); ++k) {
+    const Eigen::Quaterniond q(rotations[k]);
+    const Eigen::Vector4d v(q.w(), q.x(), q.y(), q.z());
+    M += weights[k] * v * v.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(M);
+  const Eigen::Vector4d v = eigen.eigenvectors().col(3);
+  return Eigen::Quaterniond(v(0), v(1), v(2), v(3)).normalized().toRotationMatrix();
+}
+
+StatusOr<Rigid3d> EstimateSensorFromWorld(const SensorModel& sensor, const double* intrinsics,
+                                          const std::vector<ImagePoint>& points,
+                                          const std::vector<ControlPoint>& control_points) {
+  std::map<int, Eigen::Vector3d> p_w_of_id;
+  for (const ControlPoint& point : control_points) p_w_of_id[point.id] = point.p_w;
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> normalised;
+  for (const ImagePoint& point : points) {
+    const auto found = p_w_of_id.find(point.id);
+    Eigen::Vector3d ray;
+    if (found == p_w_of_id.end() || !sensor.Unproject(intrinsics, point.p_i, &ray)) continue;
+    object.emplace_back(found->second.x(), found->second.y(), found->second.z());
+    normalised.emplace_back(ray.x() / ray.z(), ray.y() / ray.z());
+  }
+  if (static_cast<int>(object.size()) < kMinPointsForPnp) {
+    return Status::Error(std::to_string(object.size()) + " usable points, PnP needs at least " +
+                         std::to_string(kMinPointsForPnp));
+  }
+  const cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
+  cv::Mat rvec, tvec;
+  bool ok = false;
+  try {
+    ok = cv::solvePnP(object, normalised, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
+    if (ok) cv::solvePnPRefineLM(object, normalised, K, cv::noArray(), rvec, tvec);
+  } catch (const cv::Exception& e) {
+    return Status::Error(std::string("PnP failed: ") + e.what());
+  }
+  if (!ok) return Status::Error("PnP failed");
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  return RigidFromCv(R, tvec);
+}
+
+StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input) {
+  ROBOCAL_RETURN_IF_ERROR(ValidateCalibrationInput(input));
+  InitializationResult result;
+  result.state = input.start;
+  SystemState& state = result.state;
+  const int num_joints = state.robot.NumJoints();
+  if (state.offsets.empty()) state.offsets.assign(kParametersPerJoint * num_joints, 0.0);
+  const int num_stations = static_cast<int>(state.world_base.size());
+
+  // 1. PnP per image; T_b_t per image from the kinematics or the flange pose.
+  std::vector<Rigid3d> T_b_t(input.captures.size());
+  result.T_s_w.resize(input.captures.size());
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    const CaptureObservations& capture = input.captures[j];
+    const std::string where = capture.label.empty() ? "capture " + std::to_string(j) : capture.label;
+    T_b_t[j] = capture.T_b_t ? *capture.T_b_t
+                             : ForwardKinematics<double>(state.robot, capture.joints->data(),
+                                                         state.offsets.data());
+    StatusOr<Rigid3d> pose = EstimateSensorFromWorld(*input.sensor, state.intrinsics.data(),
+                                                     capture.points, input.control_points);
+    if (!pose.ok()) {
+      result.notes.push_back(where + ": skipped for initialisation: " + pose.message());
+      continue;
+    }
+    result.T_s_w[j] = *pose;
+  }
+
+  // 2. Robot-world/hand-eye per station.
+  std::vector<Rigid3d> hand_eye_per_station;
+  std::vector<double> station_weights;
+  for (int l = 0; l < num_stations; ++l) {
+    std::vector<cv::Mat> R_world2cam, t_world2cam, R_base2gripper, t_base2gripper;
+    for (size_t j = 0; j < input.captures.size(); ++j) {
+      if (input.captures[j].station != l || !result.T_s_w[j]) continue;
+      const Rigid3d& T_s_w = *result.T_s_w[j];
+      const Rigid3d T_t_b = T_b_t[j].Inverse();
+      R_world2cam.push_back(ToCv(T_s_w.rotation));
+      t_world2cam.push_back(ToCv(T_s_w.translation));
+      R_base2gripper.push_back(ToCv(T_t_b.rotation));
+      t_base2gripper.push_back(ToCv(T_t_b.translation));
+    }
+    if (static_cast<int>(R_world2cam.size()) < kMinImagesPerStation) {
+      return Status::Error("initialisation: station " + std::to_string(l) + " has " +
+                           std::to_string(R_world2cam.size()) +
+                           " images with a pose; the hand-eye method needs at least " +
+                           std::to_string(kMinImagesPerStation));
+    }
+    cv::Mat R_base2world, t_base2world, R_gripper2cam, t_gripper2cam;
+    try {
+      cv::calibrateRobotWorldHandEye(R_world2cam, t_world2cam, R_base2gripper, t_base2gripper,
+                                     R_base2world, t_base2world, R_gripper2cam, t_gripper2cam,
+                                     cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH);
+    } catch (const cv::Exception& e) {
+      return Status::Error("initialisation: station " + std::to_string(l) +
+                           ": hand-eye method failed: " + e.what());
+    }
+    hand_eye_per_station.push_back(RigidFromCv(R_gripper2cam, t_gripper2cam));  // T_s_t
+    station_weights.push_back(static_cast<double>(R_world2cam.size()));
+  }
+
+  // 3. Average T_s_t, then T_b_w,l = mean over images of T_b_t T_t_s T_s_w.
+  const Rigid3d T_s_t = AverageRigid(hand_eye_per_station, station_weights);
+  state.hand_eye = PoseFromRigid(T_s_t);
+  const Rigid3d T_t_s = T_s_t.Inverse();
+  for (int l = 0; l < num_stations; ++l) {
+    std::vector<Rigid3d> estimates;
+    for (size_t j = 0; j < input.captures.size(); ++j) {
+      if (input.captures[j].station != l || !result.T_s_w[j]) continue;
+      estimates.push_back(T_b_t[j] * T_t_s * *result.T_s_w[j]);
+    }
+    state.world_base[l] =
+        PoseFromRigid(AverageRigid(estimates, std::vector<double>(estimates.size(), 1.0)));
+  }
+  return result;
+}
+
+}  // namespace robocal

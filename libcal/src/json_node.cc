@@ -1,0 +1,168 @@
+#include "json_node.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace robocal::internal {
+
+using nlohmann::json;
+
+JsonNode JsonNode::Root(const json& document, const std::string& file) {
+  return JsonNode(&document, "", &file);
+}
+
+const json& JsonNode::Value() const {
+  ROBOCAL_CHECK(Exists(), "JsonNode::Value() on the missing field " << Path());
+  return *value_;
+}
+
+JsonNode JsonNode::Field(const std::string& key) const {
+  const std::string path = path_.empty() ? key : path_ + "." + key;
+  if (!IsObject()) return JsonNode(nullptr, path, file_);
+  const auto it = value_->find(key);
+  return JsonNode(it == value_->end() ? nullptr : &*it, path, file_);
+}
+
+JsonNode JsonNode::Element(std::size_t index) const {
+  const std::string path = path_ + "[" + std::to_string(index) + "]";
+  if (!IsArray() || index >= value_->size()) return JsonNode(nullptr, path, file_);
+  return JsonNode(&(*value_)[index], path, file_);
+}
+
+Status JsonNode::Expected(const std::string& what) const {
+  return Error("expected " + what + ", got " + Describe());
+}
+
+Status JsonNode::Error(const std::string& message) const {
+  return Status::Error(SingleLine(*file_ + ": " + Path() + ": " + message));
+}
+
+std::string JsonNode::Describe() const {
+  if (!Exists()) return "nothing (the field is missing)";
+  const json& v = *value_;
+  switch (v.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return v.get<bool>() ? "true" : "false";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+    case json::value_t::number_float: return "the number " + v.dump();
+    case json::value_t::string: {
+      std::string text = v.dump();
+      if (text.size() > 80) text = text.substr(0, 76) + "...\"";
+      return "the string " + text;
+    }
+    case json::value_t::array:
+      return v.empty() ? "an empty array"
+                       : "an array of " + std::to_string(v.size()) +
+                             (v.size() == 1 ? " element" : " elements");
+    case json::value_t::object: return v.empty() ? "an empty object" : "an object";
+    default: return "a value of an unsupported type";
+  }
+}
+
+Status JsonNode::ExpectObject(const std::vector<std::string>& allowed) const {
+  if (!IsObject()) return Expected("an object");
+  for (const auto& item : value_->items()) {
+    bool known = false;
+    for (const std::string& key : allowed) known = known || key == item.key();
+    if (!known) {
+      return Field(item.key()).Error("expected one of the keys " + JoinNames(allowed) +
+                                     ", got an unknown key");
+    }
+  }
+  return Status::Ok();
+}
+
+Status JsonNode::ExpectArray(const std::string& what, int size) const {
+  if (size < 0) {
+    if (!IsArray()) return Expected("an array of " + what);
+    return Status::Ok();
+  }
+  if (!IsArray() || value_->size() != static_cast<std::size_t>(size)) {
+    return Expected("an array of " + std::to_string(size) + " " + what);
+  }
+  return Status::Ok();
+}
+
+Status JsonNode::ReadNumber(double* out) const {
+  if (!IsNumber()) return Expected("a number");
+  const double value = value_->get<double>();
+  if (!std::isfinite(value)) return Expected("a finite number");
+  *out = value;
+  return Status::Ok();
+}
+
+Status JsonNode::ReadPositiveNumber(double* out) const {
+  double value = 0.0;
+  if (!IsNumber() || !ReadNumber(&value).ok() || value <= 0.0) {
+    return Expected("a positive number");
+  }
+  *out = value;
+  return Status::Ok();
+}
+
+Status JsonNode::ReadInt(int* out) const {
+  if (!IsNumber()) return Expected("an integer");
+  const double value = value_->get<double>();
+  if (!std::isfinite(value) || std::floor(value) != value || std::abs(value) > 2.0e9) {
+    return Expected("an integer");
+  }
+  *out = static_cast<int>(value);
+  return Status::Ok();
+}
+
+Status JsonNode::ReadPositiveInt(int* out) const {
+  int value = 0;
+  if (!ReadInt(&value).ok() || value <= 0) return Expected("a positive integer");
+  *out = value;
+  return Status::Ok();
+}
+
+Status JsonNode::ReadString(std::string* out) const {
+  if (!IsString() || value_->get_ref<const std::string&>().empty()) {
+    return Expected("a non-empty string");
+  }
+  *out = value_->get<std::string>();
+  return Status::Ok();
+}
+
+Status JsonNode::ReadStringList(std::vector<std::string>* out) const {
+  ROBOCAL_RETURN_IF_ERROR(ExpectArray("strings"));
+  out->clear();
+  for (std::size_t i = 0; i < Size(); ++i) {
+    std::string name;
+    ROBOCAL_RETURN_IF_ERROR(Element(i).ReadString(&name));
+    out->push_back(name);
+  }
+  return Status::Ok();
+}
+
+Status JsonNode::ReadNumberArray(int size, std::vector<double>* out) const {
+  ROBOCAL_RETURN_IF_ERROR(ExpectArray("numbers", size));
+  out->assign(Size(), 0.0);
+  for (std::size_t i = 0; i < Size(); ++i) {
+    ROBOCAL_RETURN_IF_ERROR(Element(i).ReadNumber(&(*out)[i]));
+  }
+  return Status::Ok();
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string joined;
+  for (const std::string& name : names) joined += (joined.empty() ? "" : ", ") + name;
+  return joined;
+}
+
+std::string SingleLine(const std::string& message) {
+  std::string line;
+  line.reserve(message.size());
+  for (const char c : message) {
+    if (c == '\n') {
+      line += "; ";
+    } else if (c != '\r') {
+      line += c;
+    }
+  }
+  return line;
+}
+
+}  // namespace robocal::internal

@@ -1,0 +1,81 @@
+// Internal (not installed): a JSON value together with its path in the
+// document, so that every validation error reads
+//   "<file>: <json.path>: expected <what>, got <what>"
+// (docs/dataset-format.md "Errors"). nlohmann-json stays out of the public
+// headers; this header is private to libcal.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "robocal/status.h"
+
+namespace robocal::internal {
+
+class JsonNode {
+ public:
+  // The document root; its path prints as "top level".
+  static JsonNode Root(const nlohmann::json& document, const std::string& file);
+
+  bool Exists() const { return value_ != nullptr; }
+  const nlohmann::json& Value() const;  // ROBOCAL_CHECKs Exists()
+  std::string Path() const { return path_.empty() ? "top level" : path_; }
+  const std::string& File() const { return *file_; }
+
+  // The member `key` ("a.b"), absent when this is not an object or lacks it.
+  JsonNode Field(const std::string& key) const;
+  // The array element `index` ("a[3]"), absent when out of range.
+  JsonNode Element(std::size_t index) const;
+  bool Has(const std::string& key) const { return Field(key).Exists(); }
+
+  bool IsObject() const { return Exists() && value_->is_object(); }
+  bool IsArray() const { return Exists() && value_->is_array(); }
+  bool IsString() const { return Exists() && value_->is_string(); }
+  bool IsNumber() const { return Exists() && value_->is_number(); }
+  std::size_t Size() const { return Exists() ? value_->size() : 0; }
+
+  // "<file>: <path>: expected <what>, got <Describe()>".
+  Status Expected(const std::string& what) const;
+  // "<file>: <path>: <message>".
+  Status Error(const std::string& message) const;
+  // What this value is, for the "got ..." part: "nothing (the field is
+  // missing)", "null", "true", "the number 2.5", "the string \"ur5\"",
+  // "an array of 3 elements", "an object".
+  std::string Describe() const;
+
+  // An object whose keys are all in `allowed`; an unknown key is reported at
+  // its own path ("stations[0].captures[2].joint_deg").
+  Status ExpectObject(const std::vector<std::string>& allowed) const;
+  // An array; with `size` >= 0, of exactly that many elements. `what` names
+  // the elements, e.g. "numbers" -> "expected an array of 6 numbers".
+  Status ExpectArray(const std::string& what, int size = -1) const;
+
+  // Scalars. Numbers must be finite; integers must have an integral value.
+  Status ReadNumber(double* out) const;
+  Status ReadPositiveNumber(double* out) const;
+  Status ReadInt(int* out) const;
+  Status ReadPositiveInt(int* out) const;
+  Status ReadString(std::string* out) const;  // non-empty
+  Status ReadStringList(std::vector<std::string>* out) const;  // array of non-empty strings
+  Status ReadNumberArray(int size, std::vector<double>* out) const;  // size < 0: any length
+
+ private:
+  JsonNode(const nlohmann::json* value, std::string path, const std::string* file)
+      : value_(value), path_(std::move(path)), file_(file) {}
+
+  const nlohmann::json* value_ = nullptr;
+  std::string path_;
+  const std::string* file_ = nullptr;  // owned by the caller, outlives the node
+};
+
+// Joins the strings with ", " (for "expected one of a, b, c").
+std::string JoinNames(const std::vector<std::string>& names);
+
+// Collapses a message to a single line (newlines become "; ").
+std::string SingleLine(const std::string& message);
+
+}  // namespace robocal::internal

@@ -1,0 +1,103 @@
+#include "robocal/nominal_model.h"
+
+#include "robocal/file_io.h"
+#include "robocal/parameter_selection.h"
+#include "robocal/plugin_registry.h"
+
+namespace robocal {
+
+StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset) {
+  StatusOr<std::unique_ptr<SensorModel>> sensor =
+      PluginRegistry::Global().CreateSensor(dataset.sensor.plugin, dataset.sensor.config_json);
+  if (!sensor.ok()) return sensor.status().WithPrefix(dataset.path + ": sensor: ");
+  return sensor;
+}
+
+StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset) {
+  if (!dataset.target.control_points.empty()) return dataset.target.control_points;
+  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
+    return Status::Error(dataset.path + ": target: no control points and no target definition");
+  }
+  StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
+  ROBOCAL_RETURN_IF_ERROR(text.status());
+  const std::string& file = dataset.target.definition_file;
+  StatusOr<std::unique_ptr<TargetModel>> target = PluginRegistry::Global().CreateTarget(
+      dataset.target.plugin, *text, file.substr(0, file.find_last_of('/')));
+  if (!target.ok()) return target.status().WithPrefix(dataset.path + ": target: ");
+  return (*target)->ControlPoints();
+}
+
+std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset) {
+  std::vector<CaptureObservations> captures;
+  for (size_t l = 0; l < dataset.stations.size(); ++l) {
+    const Station& station = dataset.stations[l];
+    for (size_t k = 0; k < station.captures.size(); ++k) {
+      const Capture& capture = station.captures[k];
+      if (capture.points.empty()) continue;
+      CaptureObservations observations;
+      observations.station = static_cast<int>(l);
+      observations.joints = capture.joints;
+      observations.T_b_t = capture.T_b_t;
+      observations.points = capture.points;
+      observations.weights = capture.point_weights;
+      observations.label =
+          "stations[" + std::to_string(l) + "].captures[" + std::to_string(k) + "]";
+      captures.push_back(std::move(observations));
+    }
+  }
+  return captures;
+}
+
+std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const SensorModel& sensor,
+                                               bool with_offsets) {
+  std::vector<std::string> names;
+  if (with_offsets) {
+    const std::vector<bool> estimated = DefaultEstimatedOffsets(state.robot);
+    for (size_t k = 0; k < estimated.size(); ++k) {
+      if (estimated[k]) names.push_back(OffsetName(static_cast<int>(k)));
+    }
+  }
+  static const char* const kPose[] = {"tx", "ty", "tz", "alpha", "beta", "gamma"};
+  for (const char* component : kPose) names.push_back(std::string("hand_eye.") + component);
+  for (size_t l = 0; l < state.world_base.size(); ++l) {
+    for (const char* component : kPose) {
+      names.push_back("world_base[" + std::to_string(l) + "]." + component);
+    }
+  }
+  for (const ParameterInfo& info : sensor.Parameters()) {
+    if (!info.fixed_by_default) names.push_back("camera." + info.name);
+  }
+  return names;
+}
+
+SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor) {
+  SystemState state;
+  state.robot = dataset.robot;
+  state.offsets.assign(static_cast<size_t>(kParametersPerJoint * dataset.robot.NumJoints()), 0.0);
+  state.world_base.assign(dataset.stations.size(), Pose6d::Zero());
+  SetIntrinsicLayout(sensor, &state);
+  for (size_t k = 0; k < state.intrinsic_names.size(); ++k) {
+    const auto it = dataset.sensor.start.find(state.intrinsic_names[k]);
+    state.intrinsics[k] = it == dataset.sensor.start.end() ? 0.0 : it->second;
+  }
+  return state;
+}
+
+StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const SensorModel& sensor,
+                                                  const std::vector<ControlPoint>& control_points,
+                                                  const SystemState& start) {
+  CalibrationProblemInput input;
+  input.start = start;
+  input.start.offsets.assign(static_cast<size_t>(kParametersPerJoint * start.robot.NumJoints()),
+                             0.0);
+  input.estimated = DefaultEstimatedNames(input.start, sensor, /*with_offsets=*/false);
+  input.captures = CapturesFromDataset(dataset);
+  input.control_points = control_points;
+  input.sensor = &sensor;
+  CalibrationOptions options;
+  StatusOr<CalibrationResult> result = Calibrate(input, options);
+  if (!result.ok()) return result.status().WithPrefix("nominal model (hand-eye calibration): ");
+  return result;
+}
+
+}  // namespace robocal

@@ -1,0 +1,271 @@
+#include "robocal/scenario_io.h"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "dataset_internal.h"
+#include "json_node.h"
+#include "robocal/file_io.h"
+#include "robocal/plugin_registry.h"
+
+namespace robocal {
+namespace {
+
+using internal::JsonNode;
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string FolderOf(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+// Resolves a path given in the scenario: absolute, relative to the scenario's
+// folder, or relative to share/ (e.g. "robots/ur5e.json").
+StatusOr<std::string> ResolvePath(const std::string& value, const std::string& base_dir) {
+  if (!value.empty() && value[0] == '/') return value;
+  const std::string local = base_dir + "/" + value;
+  if (ReadTextFile(local).ok()) return local;
+  return FindShareFile(value);
+}
+
+// {"translation_mm": [x, y, z], "rotation_deg": [a, b, g]} -> pose (m, rad).
+Status ReadPoseMmDeg(const JsonNode& node, Pose6d* pose) {
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject({"translation_mm", "rotation_deg"}));
+  std::vector<double> t, r;
+  ROBOCAL_RETURN_IF_ERROR(node.Field("translation_mm").ReadNumberArray(3, &t));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("rotation_deg").ReadNumberArray(3, &r));
+  for (int k = 0; k < 3; ++k) {
+    (*pose)(k) = t[k] * 1e-3;
+    (*pose)(3 + k) = r[k] * kDeg;
+  }
+  return Status::Ok();
+}
+
+Status ReadNumberMap(const JsonNode& node, std::map<std::string, double>* values) {
+  if (!node.IsObject()) return node.Expected("an object of parameter values");
+  for (auto it = node.Value().begin(); it != node.Value().end(); ++it) {
+    double value = 0.0;
+    ROBOCAL_RETURN_IF_ERROR(node.Field(it.key()).ReadNumber(&value));
+    (*values)[it.key()] = value;
+  }
+  return Status::Ok();
+}
+
+Status ReadSensor(const JsonNode& node, Scenario* scenario) {
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject(
+      {"plugin", "distortion", "image_width", "image_height", "truth", "start"}));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("plugin").ReadString(&scenario->sensor_plugin));
+  if (node.Has("distortion")) {
+    ROBOCAL_RETURN_IF_ERROR(node.Field("distortion").ReadString(&scenario->distortion));
+  }
+  ROBOCAL_RETURN_IF_ERROR(node.Field("image_width").ReadPositiveInt(&scenario->image_width));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("image_height").ReadPositiveInt(&scenario->image_height));
+  ROBOCAL_RETURN_IF_ERROR(ReadNumberMap(node.Field("truth"), &scenario->camera_truth));
+  ROBOCAL_RETURN_IF_ERROR(ReadNumberMap(node.Field("start"), &scenario->camera_start));
+  return Status::Ok();
+}
+
+Status ReadTarget(const JsonNode& node, Scenario* scenario) {
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject({"plugin", "definition", "fallback_grid"}));
+  const std::string base_dir = FolderOf(scenario->path);
+  if (node.Has("plugin") && node.Has("definition")) {
+    std::string plugin, definition;
+    ROBOCAL_RETURN_IF_ERROR(node.Field("plugin").ReadString(&plugin));
+    ROBOCAL_RETURN_IF_ERROR(node.Field("definition").ReadString(&definition));
+    StatusOr<std::string> file = ResolvePath(definition, base_dir);
+    StatusOr<PluginRecord> record = PluginRegistry::Global().Find(plugin, PluginKind::kTarget);
+    if (file.ok() && record.ok()) {
+      StatusOr<std::string> text = ReadTextFile(*file);
+      ROBOCAL_RETURN_IF_ERROR(text.status());
+      auto target = PluginRegistry::Global().CreateTarget(plugin, *text, FolderOf(*file));
+      if (target.ok()) {
+        scenario->target_plugin = plugin;
+        scenario->target_definition_file = *file;
+        scenario->control_points = (*target)->ControlPoints();
+        scenario->target_from_plugin = true;
+        return Status::Ok();
+      }
+      if (!node.Has("fallback_grid")) return target.status().WithPrefix(scenario->path + ": ");
+    } else if (!node.Has("fallback_grid")) {
+      return (file.ok() ? record.status() : file.status()).WithPrefix(scenario->path + ": target: ");
+    }
+  }
+  const JsonNode grid = node.Field("fallback_grid");
+  if (!grid.Exists()) return node.Error("expected \"plugin\" and \"definition\", or \"fallback_grid\"");
+  ROBOCAL_RETURN_IF_ERROR(
+      grid.ExpectObject({"layout", "width_mm", "height_mm", "spacing_mm", "radius_mm"}));
+  std::string layout;
+  ROBOCAL_RETURN_IF_ERROR(grid.Field("layout").ReadString(&layout));
+  if (layout != "hexagonal") return grid.Field("layout").Expected("\"hexagonal\"");
+  double width = 0, height = 0, spacing = 0, radius = 0;
+  ROBOCAL_RETURN_IF_ERROR(grid.Field("width_mm").ReadPositiveNumber(&width));
+  ROBOCAL_RETURN_IF_ERROR(grid.Field("height_mm").ReadPositiveNumber(&height));
+  ROBOCAL_RETURN_IF_ERROR(grid.Field("spacing_mm").ReadPositiveNumber(&spacing));
+  ROBOCAL_RETURN_IF_ERROR(grid.Field("radius_mm").ReadPositiveNumber(&radius));
+  scenario->control_points = HexagonalGrid(width * 1e-3, height * 1e-3, spacing * 1e-3,
+                                           radius * 1e-3);
+  scenario->target_from_plugin = false;
+  if (scenario->control_points.size() < 4) return grid.Error("fewer than 4 marks fit the plate");
+  return Status::Ok();
+}
+
+Status ReadPoses(const JsonNode& node, PoseSampling* poses) {
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject(
+      {"per_station", "min_visible_fraction", "max_tilt_deg", "distance_m", "aim_jitter_m"}));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("per_station").ReadPositiveInt(&poses->per_station));
+  ROBOCAL_RETURN_IF_ERROR(
+      node.Field("min_visible_fraction").ReadNumber(&poses->min_visible_fraction));
+  if (poses->min_visible_fraction < 0.0 || poses->min_visible_fraction > 1.0) {
+    return node.Field("min_visible_fraction").Expected("a number in [0, 1]");
+  }
+  double tilt_deg = 0.0;
+  ROBOCAL_RETURN_IF_ERROR(node.Field("max_tilt_deg").ReadPositiveNumber(&tilt_deg));
+  poses->max_tilt = tilt_deg * kDeg;
+  std::vector<double> distance;
+  ROBOCAL_RETURN_IF_ERROR(node.Field("distance_m").ReadNumberArray(2, &distance));
+  if (!(distance[0] > 0.0 && distance[1] >= distance[0])) {
+    return node.Field("distance_m").Expected("[min, max] with 0 < min <= max");
+  }
+  poses->min_distance = distance[0];
+  poses->max_distance = distance[1];
+  if (node.Has("aim_jitter_m")) {
+    ROBOCAL_RETURN_IF_ERROR(node.Field("aim_jitter_m").ReadNumber(&poses->aim_jitter));
+  }
+  return Status::Ok();
+}
+
+Status ReadJointErrors(const JsonNode& node, JointErrorAmplitudes* errors) {
+  ROBOCAL_RETURN_IF_ERROR(
+      node.ExpectObject({"theta_deg", "d_mm", "a_mm", "alpha_deg", "beta_deg"}));
+  double theta = 0, d = 0, a = 0, alpha = 0, beta = 0;
+  ROBOCAL_RETURN_IF_ERROR(node.Field("theta_deg").ReadNumber(&theta));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("d_mm").ReadNumber(&d));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("a_mm").ReadNumber(&a));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("alpha_deg").ReadNumber(&alpha));
+  ROBOCAL_RETURN_IF_ERROR(node.Field("beta_deg").ReadNumber(&beta));
+  errors->theta = theta * kDeg;
+  errors->d = d * 1e-3;
+  errors->a = a * 1e-3;
+  errors->alpha = alpha * kDeg;
+  errors->beta = beta * kDeg;
+  return Status::Ok();
+}
+
+Status ReadScenario(const JsonNode& root, Scenario* scenario) {
+  ROBOCAL_RETURN_IF_ERROR(root.ExpectObject({"name", "description", "robot", "sensor", "hand_eye",
+                                             "stations", "target", "poses", "joint_errors",
+                                             "noise_px", "evaluation"}));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("name").ReadString(&scenario->name));
+  if (root.Has("description")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("description").ReadString(&scenario->description));
+  }
+  // The same forms as a dataset's "robot": a name under share/robots/, a file
+  // or an inline object (docs/dataset-format.md).
+  ROBOCAL_RETURN_IF_ERROR(
+      internal::ReadRobotSection(root.Field("robot"), FolderOf(scenario->path), &scenario->robot));
+  if (root.Field("robot").IsString()) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("robot").ReadString(&scenario->robot_file));
+  }
+
+  ROBOCAL_RETURN_IF_ERROR(ReadSensor(root.Field("sensor"), scenario));
+  ROBOCAL_RETURN_IF_ERROR(ReadPoseMmDeg(root.Field("hand_eye"), &scenario->hand_eye));
+  const JsonNode stations = root.Field("stations");
+  ROBOCAL_RETURN_IF_ERROR(stations.ExpectArray("stations"));
+  if (stations.Size() == 0) return stations.Expected("at least one station");
+  for (size_t l = 0; l < stations.Size(); ++l) {
+    const JsonNode station = stations.Element(l);
+    ROBOCAL_RETURN_IF_ERROR(station.ExpectObject({"name", "world_base"}));
+    ScenarioStation value;
+    value.name = "station" + std::to_string(l);
+    if (station.Has("name")) ROBOCAL_RETURN_IF_ERROR(station.Field("name").ReadString(&value.name));
+    ROBOCAL_RETURN_IF_ERROR(ReadPoseMmDeg(station.Field("world_base"), &value.world_base));
+    scenario->stations.push_back(value);
+  }
+  ROBOCAL_RETURN_IF_ERROR(ReadTarget(root.Field("target"), scenario));
+  ROBOCAL_RETURN_IF_ERROR(ReadPoses(root.Field("poses"), &scenario->poses));
+  ROBOCAL_RETURN_IF_ERROR(ReadJointErrors(root.Field("joint_errors"), &scenario->joint_errors));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("noise_px").ReadNumber(&scenario->noise_px));
+  if (scenario->noise_px < 0.0) return root.Field("noise_px").Expected("a number >= 0");
+  const JsonNode evaluation = root.Field("evaluation");
+  if (evaluation.Exists()) {
+    ROBOCAL_RETURN_IF_ERROR(evaluation.ExpectObject({"distance_m", "poses"}));
+    ROBOCAL_RETURN_IF_ERROR(
+        evaluation.Field("distance_m").ReadPositiveNumber(&scenario->evaluation_distance));
+    ROBOCAL_RETURN_IF_ERROR(evaluation.Field("poses").ReadPositiveInt(&scenario->evaluation_poses));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+double JointErrorAmplitudes::Of(int joint_parameter) const {
+  switch (joint_parameter) {
+    case kJointTheta: return theta;
+    case kJointD: return d;
+    case kJointA: return a;
+    case kJointAlpha: return alpha;
+    case kJointBeta: return beta;
+  }
+  ROBOCAL_CHECK(false, "joint parameter " << joint_parameter);
+  return 0.0;
+}
+
+std::string Scenario::SensorConfigJson(bool with_truth) const {
+  nlohmann::json sensor;
+  sensor["plugin"] = sensor_plugin;
+  if (!distortion.empty()) sensor["distortion"] = distortion;
+  sensor["image_size_px"] = {image_width, image_height};
+  nlohmann::json start = nlohmann::json::object();
+  for (const auto& [name, value] : with_truth ? camera_truth : camera_start) start[name] = value;
+  sensor["start"] = start;
+  return sensor.dump();
+}
+
+StatusOr<Scenario> LoadScenario(const std::string& path) {
+  std::string file = path;
+  if (!ReadTextFile(file).ok() && path.find('/') == std::string::npos) {
+    const std::string name =
+        path.size() > 5 && path.substr(path.size() - 5) == ".json" ? path : path + ".json";
+    StatusOr<std::string> shared = FindShareFile("scenarios/" + name);
+    if (shared.ok()) file = *shared;
+  }
+  StatusOr<std::string> text = ReadTextFile(file);
+  ROBOCAL_RETURN_IF_ERROR(text.status());
+  nlohmann::json document = nlohmann::json::parse(*text, nullptr, false);
+  if (document.is_discarded()) return Status::Error(file + ": not valid JSON");
+  Scenario scenario;
+  scenario.path = file;
+  ROBOCAL_RETURN_IF_ERROR(ReadScenario(JsonNode::Root(document, file), &scenario));
+  return scenario;
+}
+
+StatusOr<Scenario> LoadDefaultScenario() { return LoadScenario("paper_camera"); }
+
+std::vector<ControlPoint> HexagonalGrid(double width, double height, double spacing,
+                                        double radius) {
+  ROBOCAL_CHECK(spacing > 0.0 && width > 0.0 && height > 0.0, "bad grid size");
+  std::vector<ControlPoint> points;
+  const double row_step = spacing * std::sqrt(3.0) / 2.0;
+  const double half_w = width / 2.0 - radius, half_h = height / 2.0 - radius;
+  const int rows = static_cast<int>(std::floor(2.0 * half_h / row_step)) + 1;
+  const double y0 = -(rows - 1) * row_step / 2.0;
+  const int even_columns = static_cast<int>(std::floor(2.0 * half_w / spacing)) + 1;
+  const double even_x0 = -(even_columns - 1) * spacing / 2.0;
+  for (int r = 0; r < rows; ++r) {
+    // Odd rows are shifted by half a spacing: six equidistant neighbours.
+    const double x0 = (r % 2 == 0) ? even_x0 : even_x0 + spacing / 2.0;
+    const int columns = static_cast<int>(std::floor((half_w - x0) / spacing + 1e-9)) + 1;
+    for (int c = 0; c < columns; ++c) {
+      ControlPoint point;
+      point.id = static_cast<int>(points.size());
+      point.p_w = Eigen::Vector3d(x0 + c * spacing, y0 + r * row_step, 0.0);
+      point.radius = radius;
+      points.push_back(point);
+    }
+  }
+  return points;
+}
+
+}  // namespace robocal

@@ -1,0 +1,124 @@
+#include "robocal/truth_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include "json_node.h"
+#include "robocal/file_io.h"
+
+namespace robocal {
+namespace {
+
+using internal::JsonNode;
+
+StatusOr<nlohmann::json> ParseFile(const std::string& path) {
+  StatusOr<std::string> text = ReadTextFile(path);
+  ROBOCAL_RETURN_IF_ERROR(text.status());
+  nlohmann::json document = nlohmann::json::parse(*text, nullptr, false);
+  if (document.is_discarded()) return Status::Error(path + ": not valid JSON");
+  return document;
+}
+
+Status ReadParameters(const JsonNode& root, std::vector<NamedValue>* values) {
+  const JsonNode parameters = root.Field("parameters");
+  ROBOCAL_RETURN_IF_ERROR(parameters.ExpectArray("parameter objects {name, value, unit}"));
+  for (size_t k = 0; k < parameters.Size(); ++k) {
+    const JsonNode item = parameters.Element(k);
+    if (!item.IsObject()) return item.Expected("an object {name, value, unit}");
+    NamedValue value;
+    ROBOCAL_RETURN_IF_ERROR(item.Field("name").ReadString(&value.name));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("value").ReadNumber(&value.value));
+    if (item.Has("unit") && item.Field("unit").IsString()) {
+      value.unit = item.Field("unit").Value().get<std::string>();
+    }
+    values->push_back(value);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::string TruthJson(const Simulation& simulation, const Scenario& scenario) {
+  nlohmann::json root;
+  root["format"] = "robocal-truth";
+  root["version"] = 1;
+  root["scenario"] = simulation.scenario_name;
+  root["seed"] = simulation.seed;
+  root["noise_px"] = simulation.noise_px;
+  root["error_factor"] = simulation.error_factor;
+  root["fixed_at"] = FixedAtName(simulation.fixed_at);
+  root["fixed_parameters"] = simulation.fixed_parameters;
+  root["folded_into_dataset_robot"] = simulation.folded_parameters;
+  root["evaluation"] = {{"distance_m", scenario.evaluation_distance},
+                        {"poses", scenario.evaluation_poses}};
+  nlohmann::json parameters = nlohmann::json::array();
+  for (const NamedValue& value : FlattenState(simulation.truth)) {
+    parameters.push_back({{"name", value.name}, {"value", value.value}, {"unit", value.unit}});
+  }
+  root["parameters"] = parameters;
+  nlohmann::json captures = nlohmann::json::array();
+  for (const SimulatedCapture& capture : simulation.captures) {
+    std::vector<double> joints_deg;
+    for (double q : capture.joints) joints_deg.push_back(q * 180.0 / M_PI);
+    captures.push_back({{"station", capture.station},
+                        {"joints_deg", joints_deg},
+                        {"tilt_deg", capture.tilt * 180.0 / M_PI},
+                        {"visible_fraction", capture.visible_fraction}});
+  }
+  root["captures"] = captures;
+  return root.dump(2) + "\n";
+}
+
+Status SaveTruth(const Simulation& simulation, const Scenario& scenario, const std::string& path) {
+  return WriteFileAtomically(path, TruthJson(simulation, scenario));
+}
+
+StatusOr<TruthInfo> LoadTruth(const std::string& path) {
+  StatusOr<nlohmann::json> document = ParseFile(path);
+  ROBOCAL_RETURN_IF_ERROR(document.status());
+  const JsonNode root = JsonNode::Root(*document, path);
+  if (!root.IsObject()) return root.Expected("a truth.json object");
+  TruthInfo truth;
+  ROBOCAL_RETURN_IF_ERROR(ReadParameters(root, &truth.parameters));
+  if (root.Has("noise_px")) ROBOCAL_RETURN_IF_ERROR(root.Field("noise_px").ReadNumber(&truth.noise_px));
+  if (root.Has("error_factor")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("error_factor").ReadNumber(&truth.error_factor));
+  }
+  if (root.Has("seed")) {
+    double seed = 0.0;
+    ROBOCAL_RETURN_IF_ERROR(root.Field("seed").ReadNumber(&seed));
+    truth.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (root.Has("fixed_at")) ROBOCAL_RETURN_IF_ERROR(root.Field("fixed_at").ReadString(&truth.fixed_at));
+  if (root.Has("fixed_parameters")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("fixed_parameters").ReadStringList(&truth.fixed_parameters));
+  }
+  const JsonNode evaluation = root.Field("evaluation");
+  if (evaluation.Exists()) {
+    ROBOCAL_RETURN_IF_ERROR(
+        evaluation.Field("distance_m").ReadPositiveNumber(&truth.evaluation_distance));
+    ROBOCAL_RETURN_IF_ERROR(evaluation.Field("poses").ReadPositiveInt(&truth.evaluation_poses));
+  }
+  return truth;
+}
+
+StatusOr<std::vector<NamedValue>> LoadParameterValues(const std::string& path) {
+  StatusOr<nlohmann::json> document = ParseFile(path);
+  ROBOCAL_RETURN_IF_ERROR(document.status());
+  std::vector<NamedValue> values;
+  ROBOCAL_RETURN_IF_ERROR(ReadParameters(JsonNode::Root(*document, path), &values));
+  return values;
+}
+
+Status ApplyNamedValues(const std::vector<NamedValue>& values, const std::string& file,
+                        SystemState* state) {
+  for (size_t k = 0; k < values.size(); ++k) {
+    const Status status = SetNamedValue(values[k].name, values[k].value, state);
+    if (!status.ok()) {
+      return Status::Error(file + ": parameters[" + std::to_string(k) + "].name: " +
+                           status.message());
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace robocal

@@ -1,0 +1,49 @@
+// The apriltag_board target: an AprilGrid of tag36h11 tags, detected with
+// libapriltag and refined by edge fits (docs/targets-apriltag.md).
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "aprilgrid_layout.h"
+#include "robocal/target_model.h"
+
+struct apriltag_detector;
+struct apriltag_family;
+
+namespace robocal::apriltag_board {
+
+class AprilTagBoardTarget : public TargetModel {
+ public:
+  explicit AprilTagBoardTarget(const AprilGridDefinition& definition);
+  ~AprilTagBoardTarget() override;
+
+  std::string Name() const override { return "apriltag_board"; }
+  const std::vector<ControlPoint>& ControlPoints() const override { return layout_.ControlPoints(); }
+  Eigen::Vector4d PlateExtent() const override { return layout_.PlateExtent(); }
+  double Reflectance(double x, double y) const override { return layout_.Reflectance(x, y); }
+
+  // Thread-safe: concurrent calls use separate libapriltag detectors.
+  Detection Detect(const GrayImage& image) const override;
+
+  const AprilGridLayout& Layout() const { return layout_; }
+
+ private:
+  // A libapriltag detector with its own tag36h11 family (the family's decode
+  // table belongs to one detector).
+  struct Detector {
+    apriltag_detector* detector = nullptr;
+    apriltag_family* family = nullptr;
+  };
+  Detector* AcquireDetector() const;
+  void ReleaseDetector(Detector* detector) const;
+
+  AprilGridLayout layout_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<Detector>> all_detectors_;
+  mutable std::vector<Detector*> idle_detectors_;
+};
+
+}  // namespace robocal::apriltag_board

@@ -1,0 +1,30 @@
+// A triangulated CAD model of a 3D calibration object, as stored in a target
+// definition file (format "robocal.target.cad_mesh/1", docs/plugins.md):
+//   "vertices_mm": [[x, y, z], ...]   points in w, millimetres
+//   "triangles":   [[i, j, k], ...]   vertex indices, counter-clockwise seen
+//                                     from outside (normal = (p_j - p_i) x (p_k - p_i))
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+namespace robocal {
+
+struct CadMesh {
+  std::string name;
+  std::vector<Eigen::Vector3d> vertices_w;  // metres
+  std::vector<Eigen::Vector3i> triangles;
+
+  // [x0, x1, y0, y1] of the vertices in w.
+  Eigen::Vector4d FootprintXY() const;
+};
+
+// Parses and validates a definition; on failure returns nullopt and sets
+// *error to the JSON path and what was expected.
+std::optional<CadMesh> ParseCadMesh(const nlohmann::json& definition, std::string* error);
+
+}  // namespace robocal

@@ -1,0 +1,53 @@
+#include "camera_sensor.h"
+
+#include "camera_model.h"
+#include "division_distortion.h"
+#include "polynomial_distortion.h"
+#include "robocal/status.h"
+
+namespace robocal::camera {
+
+const std::vector<ParameterInfo>& CameraParameters(DistortionKind kind) {
+  static const std::vector<ParameterInfo> kDivision = {
+      {"c", "m", false},     {"kappa", "m^-2", false}, {"sx", "m/px", false},
+      {"sy", "m/px", true},  {"cx", "px", false},      {"cy", "px", false}};
+  static const std::vector<ParameterInfo> kPolynomial = {
+      {"c", "m", false},     {"K1", "m^-2", false}, {"K2", "m^-4", false},
+      {"K3", "m^-6", false}, {"P1", "m^-1", false}, {"P2", "m^-1", false},
+      {"sx", "m/px", false}, {"sy", "m/px", true},  {"cx", "px", false},
+      {"cy", "px", false}};
+  return kind == DistortionKind::kDivision ? kDivision : kPolynomial;
+}
+
+bool CameraSensor::Project(const double* intrinsics, const Eigen::Vector3d& p_s,
+                           Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 3>* d_pixel_d_point,
+                           Eigen::Matrix<double, 2, Eigen::Dynamic>* d_pixel_d_intrinsics) const {
+  ROBOCAL_CHECK(intrinsics != nullptr && pixel != nullptr, "camera: null argument to Project");
+  switch (config_.distortion) {
+    case DistortionKind::kDivision:
+      return ProjectToPixel<DivisionDistortion>(intrinsics, p_s, pixel, d_pixel_d_point,
+                                                d_pixel_d_intrinsics);
+    case DistortionKind::kPolynomial:
+      return ProjectToPixel<PolynomialDistortion>(intrinsics, p_s, pixel, d_pixel_d_point,
+                                                  d_pixel_d_intrinsics);
+  }
+  return false;
+}
+
+bool CameraSensor::Unproject(const double* intrinsics, const Eigen::Vector2d& pixel,
+                             Eigen::Vector3d* ray_s) const {
+  ROBOCAL_CHECK(intrinsics != nullptr && ray_s != nullptr, "camera: null argument to Unproject");
+  switch (config_.distortion) {
+    case DistortionKind::kDivision:
+      return RayFromPixel<DivisionDistortion>(intrinsics, pixel, ray_s);
+    case DistortionKind::kPolynomial:
+      return RayFromPixel<PolynomialDistortion>(intrinsics, pixel, ray_s);
+  }
+  return false;
+}
+
+// The layouts in camera_model.h and the parameter lists above must agree.
+static_assert(IntrinsicsLayout<DivisionDistortion>::kNumParameters == 6);
+static_assert(IntrinsicsLayout<PolynomialDistortion>::kNumParameters == 10);
+
+}  // namespace robocal::camera

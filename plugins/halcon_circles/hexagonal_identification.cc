@@ -1,0 +1,202 @@
+// Identification of the hexagonal plate through its finder patterns
+// (identification.h, docs/targets.md "Identification").
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "identification.h"
+#include "mark_index.h"
+
+namespace robocal::circles {
+
+namespace {
+
+// A finder seen in the image: its centre mark and the six ring marks in
+// increasing image angle atan2(dy, dx) (clockwise on screen, y down).
+struct SeenFinder {
+  int centre = -1;
+  std::array<int, 6> ring{};
+};
+
+double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
+
+// Tries to complete the hexagonal ring of `centre` from two hole vectors d1,
+// d2 (60 or 120 degrees apart on the plate); the ring needs six marks at the
+// predicted places and >= 4 holes among them.
+std::optional<SeenFinder> RingFrom(const std::vector<ImageMark>& marks, const MarkIndex& index,
+                                   int centre, const Eigen::Vector2d& d1, const Eigen::Vector2d& d2,
+                                   bool d2_at_60) {
+  std::array<Eigen::Vector2d, 6> ring_vectors;
+  if (d2_at_60) {
+    ring_vectors = {d1, d2, d2 - d1, -d1, -d2, d1 - d2};
+  } else {
+    ring_vectors = {d1, d1 + d2, d2, -d1, -d1 - d2, -d2};
+  }
+  double min_length = 1e300;
+  for (const auto& v : ring_vectors) min_length = std::min(min_length, v.norm());
+  const Eigen::Vector2d c = marks[centre].ellipse.centre;
+  std::array<std::pair<double, int>, 6> by_angle;
+  int holes = 0;
+  std::set<int> distinct;
+  for (int k = 0; k < 6; ++k) {
+    const int m = index.Nearest(c + ring_vectors[k], 0.25 * min_length, centre);
+    if (m < 0) return std::nullopt;
+    holes += marks[m].has_hole ? 1 : 0;
+    distinct.insert(m);
+    by_angle[k] = {std::atan2(ring_vectors[k].y(), ring_vectors[k].x()), m};
+  }
+  if (holes < 4 || distinct.size() != 6) return std::nullopt;
+  std::sort(by_angle.begin(), by_angle.end());
+  SeenFinder seen;
+  seen.centre = centre;
+  for (int k = 0; k < 6; ++k) seen.ring[k] = by_angle[k].second;
+  return seen;
+}
+
+std::vector<SeenFinder> FindFinders(const CirclePlate& plate, const std::vector<ImageMark>& marks,
+                                    const MarkIndex& index) {
+  const double spacing_over_radius = plate.definition().spacing / plate.definition().mark_radius;
+  std::vector<SeenFinder> found;
+  for (int c = 0; c < static_cast<int>(marks.size()); ++c) {
+    // Hole marks around c, within the unforeshortened neighbour distance.
+    const double reach = 1.35 * spacing_over_radius * marks[c].ellipse.a;
+    std::vector<int> holes;
+    for (int m : index.Within(marks[c].ellipse.centre, reach)) {
+      if (m != c && marks[m].has_hole) holes.push_back(m);
+    }
+    if (holes.size() < 4) continue;
+    std::optional<SeenFinder> seen;
+    for (size_t i = 0; i < holes.size() && !seen; ++i) {
+      for (size_t j = i + 1; j < holes.size() && !seen; ++j) {
+        const Eigen::Vector2d d1 = marks[holes[i]].ellipse.centre - marks[c].ellipse.centre;
+        const Eigen::Vector2d d2 = marks[holes[j]].ellipse.centre - marks[c].ellipse.centre;
+        if (std::abs(Cross(d1, d2)) < 0.2 * d1.norm() * d2.norm()) continue;  // (anti)parallel
+        seen = RingFrom(marks, index, c, d1, d2, true);
+        if (!seen) seen = RingFrom(marks, index, c, d1, d2, false);
+      }
+    }
+    if (seen) found.push_back(*seen);
+  }
+  return found;
+}
+
+struct Hypothesis {
+  int finder = 0;
+  int rotation = 0;
+  int centre_mark = -1;
+  Seeds seeds;
+  Growth growth;
+  int Score() const {
+    return static_cast<int>(growth.assigned.size()) - 5 * (growth.conflicts + growth.hole_mismatches);
+  }
+  bool Consistent() const {
+    const int bad = growth.conflicts + growth.hole_mismatches;
+    return growth.assigned.size() >= 7 && bad <= std::max<int>(1, growth.assigned.size() / 50);
+  }
+  int IdOf(int mark, const CirclePlate& plate) const {
+    for (const auto& [m, ab] : growth.assigned) {
+      if (m == mark) return plate.IdAt(ab);
+    }
+    return -1;
+  }
+};
+
+}  // namespace
+
+Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<ImageMark>& marks) {
+  Identification result;
+  if (marks.size() < 7) {
+    result.message = "only " + std::to_string(marks.size()) + " marks found";
+    return result;
+  }
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> sizes;
+  for (const ImageMark& m : marks) {
+    centres.push_back(m.ellipse.centre);
+    sizes.push_back(m.ellipse.a);
+  }
+  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+  const MarkIndex index(centres, 4.0 * std::max(1.0, sizes[sizes.size() / 2]));
+  const std::vector<SeenFinder> seen = FindFinders(plate, marks, index);
+  if (std::getenv("ROBOCAL_DEBUG_CIRCLES")) {
+    int holes = 0;
+    for (const ImageMark& m : marks) {
+      if (m.has_hole) {
+        ++holes;
+        std::fprintf(stderr, "hole mark at %.1f %.1f a %.1f b %.1f\n", m.ellipse.centre.x(), m.ellipse.centre.y(), m.ellipse.a, m.ellipse.b);
+      }
+    }
+    std::fprintf(stderr, "%zu marks, %d with holes, %zu finders\n", marks.size(), holes, seen.size());
+  }
+  if (seen.empty()) {
+    result.message = std::to_string(marks.size()) + " marks but no finder pattern (a mark whose "
+                     "six neighbours include 4 or 6 with holes)";
+    return result;
+  }
+
+  const CircleTargetDefinition& def = plate.definition();
+  std::vector<Hypothesis> hypotheses;
+  for (const SeenFinder& s : seen) {
+    for (size_t f = 0; f < def.finders.size(); ++f) {
+      const Finder& finder = def.finders[f];
+      if (marks[s.centre].has_hole != finder.centre_hole) continue;
+      for (int rotation = 0; rotation < 6; ++rotation) {
+        // Plate direction k (counter-clockwise seen from the front) is ring
+        // index (rotation - k) mod 6 when the front faces the camera
+        // unmirrored (+z front), (rotation + k) mod 6 otherwise.
+        auto ring_index = [&](int k) {
+          return def.front_is_positive_z ? ((rotation - k) % 6 + 6) % 6 : (rotation + k) % 6;
+        };
+        bool match = true;
+        for (int k = 0; k < 6 && match; ++k) {
+          match = marks[s.ring[ring_index(k)]].has_hole == finder.hole_at[k];
+        }
+        if (!match) continue;
+        const Eigen::Vector2i centre_ab(2 * finder.col + (finder.row & 1), finder.row);
+        Seeds seeds{{s.centre, centre_ab}};
+        for (int k = 0; k < 6; ++k) {
+          seeds.emplace_back(s.ring[ring_index(k)], centre_ab + plate.NeighbourOffsets()[k]);
+        }
+        Hypothesis h;
+        h.finder = static_cast<int>(f);
+        h.rotation = rotation;
+        h.centre_mark = s.centre;
+        h.seeds = seeds;
+        h.growth = GrowLattice(plate, marks, seeds, /*check=*/false);
+        hypotheses.push_back(std::move(h));
+      }
+    }
+  }
+  const Hypothesis* best = nullptr;
+  for (const Hypothesis& h : hypotheses) {
+    if (h.Consistent() && (!best || h.Score() > best->Score())) best = &h;
+  }
+  if (!best) {
+    result.message = std::to_string(seen.size()) + " finder pattern(s) seen, but no identification "
+                     "is consistent with the plate (holes or marks where the plate has none)";
+    return result;
+  }
+  for (const Hypothesis& h : hypotheses) {
+    if (&h == best || !h.Consistent()) continue;
+    const int other = h.IdOf(best->centre_mark, plate);
+    if (other >= 0 && other != best->IdOf(best->centre_mark, plate)) {
+      result.message = "ambiguous identification: finder " + std::to_string(best->finder) +
+                       " and finder " + std::to_string(h.finder) +
+                       " (or one finder in two rotations) both fit";
+      return result;
+    }
+  }
+  // The chosen hypothesis again, now with every mark checked.
+  const Growth checked = GrowLattice(plate, marks, best->seeds, /*check=*/true);
+  for (const auto& [mark, ab] : checked.assigned) result.marks.emplace_back(mark, plate.IdAt(ab));
+  result.ok = true;
+  result.message = std::to_string(result.marks.size()) + " of " + std::to_string(marks.size()) +
+                   " marks identified through " + std::to_string(seen.size()) +
+                   " finder(s); homography RMS " + std::to_string(checked.homography_rms_px) + " px";
+  return result;
+}
+
+}  // namespace robocal::circles

@@ -1,0 +1,44 @@
+// Identification of image marks with plate marks (docs/targets.md
+// "Identification"): seeds from a finder pattern (hexagonal plate) or from the
+// origin dot (rect grid), then growth over the lattice with local affine
+// predictions, then a local-homography check of every assigned mark.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "circle_target.h"
+#include "mark_extraction.h"
+
+namespace robocal::circles {
+
+struct Identification {
+  bool ok = false;
+  std::string message;                    // why not, or a summary
+  std::vector<std::pair<int, int>> marks; // (index into the image marks, control-point id)
+};
+
+// Seeds: image mark index -> lattice coordinates (a, b).
+using Seeds = std::vector<std::pair<int, Eigen::Vector2i>>;
+
+struct Growth {
+  std::vector<std::pair<int, Eigen::Vector2i>> assigned;  // mark index, (a, b)
+  int conflicts = 0;  // marks found where the plate has none, or claimed twice
+  int hole_mismatches = 0;
+  int rejected_by_check = 0;
+  double homography_rms_px = 0.0;  // global plane-to-image homography, for the message
+};
+
+// Grows the assignment from the seeds over the plate's lattice; with `check`,
+// also tests every assigned mark against a local homography (slower: done
+// only for the chosen hypothesis).
+Growth GrowLattice(const CirclePlate& plate, const std::vector<ImageMark>& marks, const Seeds& seeds,
+                   bool check);
+
+Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<ImageMark>& marks);
+Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<ImageMark>& marks);
+
+}  // namespace robocal::circles

@@ -1,0 +1,41 @@
+// Dark elliptical marks in a grey image, located to subpixel accuracy
+// (docs/targets.md "Detection"):
+//  1. local threshold (dark = below the box mean over ~1/6 of the image minus
+//     an offset), contours of the dark regions and of their light holes;
+//  2. shape check (a coarse ellipse fit to the boundary pixels);
+//  3. subpixel edge points: along the normals of the current ellipse, the
+//     grey profile (image smoothed with a Gaussian, sigma 1 px, bilinear) is
+//     searched for the crossing of the mean of its inner and outer levels;
+//  4. an ellipse fitted to the edge points (Fitzgibbon); steps 3-4 twice.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "robocal/ellipse_fit.h"
+
+namespace robocal::circles {
+
+struct ImageMark {
+  Ellipse ellipse;                          // from the subpixel edge points
+  double area_px = 0.0;                     // of the dark region
+  bool has_hole = false;                    // a light concentric hole inside
+  std::vector<Eigen::Vector2d> edge_points; // subpixel, on the outer boundary
+};
+
+struct MarkExtractionOptions {
+  double min_diameter_px = 5.0;
+  // Marks larger than this fraction of the smaller image side are ignored.
+  double max_diameter_fraction = 0.3;
+  // Dark means below (local mean - max(offset, relative * local mean)).
+  double threshold_offset = 8.0;
+  double threshold_relative = 0.08;
+  double min_contrast = 15.0;  // grey levels between mark and plate
+};
+
+// Finds the marks in an 8-bit single-channel image.
+std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOptions& options);
+
+}  // namespace robocal::circles

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The CLI's help and failure contract (docs/cli.md): `robocal --help` lists
+# every subcommand with an example, each subcommand answers --help, and
+# every failure is one line "robocal: ..." with the documented exit code.
+# Usage: bash help_and_failures.sh PATH/TO/robocal
+set -u
+robocal="$1"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+subcommands="simulate detect calibrate evaluate report discover bench plugins validate"
+
+"$robocal" --help > "$work/help.txt" 2>&1 || fail "robocal --help exits $?"
+for name in $subcommands; do
+  # Listed with its purpose under "Subcommands:" and with an example line.
+  grep -qE "^  $name +[^ ]" "$work/help.txt" || fail "--help does not list $name with a purpose"
+  grep -qE "^  $name +(robocal $name|\(not implemented)" "$work/help.txt" ||
+    fail "--help gives no example for $name"
+  if ! "$robocal" "$name" --help > "$work/$name.txt" 2>&1; then
+    fail "robocal $name --help exits non-zero"
+  fi
+  grep -q "Usage: robocal $name" "$work/$name.txt" || fail "robocal $name --help prints no usage"
+done
+
+# expected exit code | arguments ; each must print exactly one line on stderr.
+expect_one_line() {
+  local expected="$1"; shift
+  "$@" > /dev/null 2> "$work/stderr"
+  local code=$?
+  local lines; lines=$(wc -l < "$work/stderr")
+  [ "$code" -eq "$expected" ] || fail "$*: exit code $code, expected $expected"
+  [ "$lines" -eq 1 ] || fail "$*: $lines lines on stderr: $(cat "$work/stderr")"
+  grep -q '^robocal: ' "$work/stderr" || fail "$*: stderr not 'robocal: ...': $(cat "$work/stderr")"
+  echo "ok ($code): $*: $(cat "$work/stderr")"
+}
+
+expect_one_line 2 "$robocal"
+expect_one_line 2 "$robocal" no-such-command
+expect_one_line 2 "$robocal" --no-such-option
+expect_one_line 2 "$robocal" validate
+expect_one_line 2 "$robocal" validate "$work/absent.json"
+expect_one_line 2 "$robocal" validate a.json b.json
+expect_one_line 3 "$robocal" discover
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "help and failure contract holds"

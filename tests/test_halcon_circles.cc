@@ -1,0 +1,369 @@
+// Tests of the halcon_circles target plugin and of the circle-centre bias
+// correction (docs/targets.md), on images rendered with exact truth by
+// robocal/homography_renderer.h and on the real ROS-Industrial image.
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <Eigen/Dense>
+
+#include "plugin_test_util.h"
+#include "robocal/circle_bias.h"
+#include "robocal/ellipse_fit.h"
+#include "robocal/file_io.h"
+#include "robocal/homography_renderer.h"
+#include "robocal/rigid3.h"
+
+namespace robocal {
+namespace {
+
+// A distortion-free pinhole camera, intrinsics (f [px], cx, cy).
+class PinholeSensor : public SensorModel {
+ public:
+  std::string Name() const override { return "test_pinhole"; }
+  bool IsProjective() const override { return true; }
+  const std::vector<ParameterInfo>& Parameters() const override { return params_; }
+  bool Project(const double* k, const Eigen::Vector3d& p_s, Eigen::Vector2d* pixel,
+               Eigen::Matrix<double, 2, 3>*, Eigen::Matrix<double, 2, Eigen::Dynamic>*) const override {
+    if (p_s.z() <= 0.0) return false;
+    *pixel = Eigen::Vector2d(k[0] * p_s.x() / p_s.z() + k[1], k[0] * p_s.y() / p_s.z() + k[2]);
+    return true;
+  }
+  bool Unproject(const double* k, const Eigen::Vector2d& pixel, Eigen::Vector3d* ray) const override {
+    *ray = Eigen::Vector3d((pixel.x() - k[1]) / k[0], (pixel.y() - k[2]) / k[0], 1.0);
+    return true;
+  }
+
+ private:
+  std::vector<ParameterInfo> params_{{"f", "px", false}, {"cx", "px", false}, {"cy", "px", false}};
+};
+
+// T_s_w of a camera on the +z side of the plate looking at `target_w` from
+// `distance`, tilted by `tilt` about the plate's x axis and rolled by `roll`
+// about its optical axis.
+Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll) {
+  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -std::cos(tilt));
+  const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
+  const Eigen::Vector3d y_s = z_s.cross(x_s);
+  Eigen::Matrix3d r_w_s;
+  r_w_s << x_s, y_s, z_s;
+  r_w_s = r_w_s * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Rigid3d T_w_s(r_w_s, target_w - distance * z_s);
+  return T_w_s.Inverse();
+}
+
+std::unique_ptr<TargetModel> LoadTarget(const std::string& file) {
+  std::string error;
+  const PluginInfo* info = testing::LoadBuiltPlugin("halcon_circles", &error);
+  if (info == nullptr) ADD_FAILURE() << error;
+  if (info == nullptr) return nullptr;
+  StatusOr<std::string> text = ReadTextFile(std::string(ROBOCAL_TEST_DATA_DIR) + "/../../share/targets/" + file);
+  if (!text.ok()) ADD_FAILURE() << text.message();
+  if (!text.ok()) return nullptr;
+  std::unique_ptr<TargetModel> target(info->create_target(*text, "", &error));
+  if (!target) ADD_FAILURE() << error;
+  return target;
+}
+
+struct Scene {
+  double focal_px = 1600.0;
+  int width = 640;
+  int height = 512;
+  Rigid3d T_s_w;
+  std::vector<double> Intrinsics() const { return {focal_px, (width - 1) / 2.0, (height - 1) / 2.0}; }
+};
+
+GrayImage Render(const TargetModel& target, const Scene& scene, int supersampling = 8) {
+  HomographyRenderOptions options;
+  options.width = scene.width;
+  options.height = scene.height;
+  options.supersampling = supersampling;
+  const std::vector<double> k = scene.Intrinsics();
+  return RenderThroughHomography(target, PinholeHomography(k[0], k[1], k[2], scene.T_s_w), options);
+}
+
+struct Errors {
+  int matched = 0;
+  double rms_raw = 0.0;         // ellipse centre vs the true ellipse centre (extraction accuracy)
+  Eigen::Vector2d mean_corrected = Eigen::Vector2d::Zero();  // corrected vs projected centre
+  double rms_corrected = 0.0;
+  double max_corrected = 0.0;
+};
+
+Errors Compare(const TargetModel& target, const Scene& scene, const Detection& detection) {
+  const PinholeSensor sensor;
+  const std::vector<double> k = scene.Intrinsics();
+  Errors e;
+  std::map<int, ControlPoint> by_id;
+  for (const ControlPoint& cp : target.ControlPoints()) by_id[cp.id] = cp;
+  const StatusOr<std::vector<ImagePoint>> corrected =
+      CorrectCircleCentres(sensor, k.data(), scene.T_s_w, target.ControlPoints(), detection.points);
+  EXPECT_TRUE(corrected.ok()) << corrected.message();
+  if (!corrected.ok()) return e;
+  double sum_raw = 0.0, sum_corrected = 0.0;
+  for (size_t i = 0; i < detection.points.size(); ++i) {
+    const ControlPoint& cp = by_id.at(detection.points[i].id);
+    Eigen::Vector2d truth;
+    sensor.Project(k.data(), scene.T_s_w * cp.p_w, &truth, nullptr, nullptr);
+    const Eigen::Vector2d bias = *CircleCentreBias(sensor, k.data(), scene.T_s_w, cp);
+    sum_raw += (detection.points[i].p_i - (truth + bias)).squaredNorm();
+    const Eigen::Vector2d d = (*corrected)[i].p_i - truth;
+    e.mean_corrected += d;
+    sum_corrected += d.squaredNorm();
+    e.max_corrected = std::max(e.max_corrected, d.norm());
+    ++e.matched;
+  }
+  if (e.matched > 0) {
+    e.rms_raw = std::sqrt(sum_raw / e.matched);
+    e.rms_corrected = std::sqrt(sum_corrected / e.matched);
+    e.mean_corrected /= e.matched;
+  }
+  return e;
+}
+
+TEST(HalconCirclesTarget, DefinitionsInShareParse) {
+  for (const char* file : {"halcon_640x500.json", "halcon_160x120.json", "ros_circle_grid_10x10.json"}) {
+    SCOPED_TRACE(file);
+    const auto target = LoadTarget(file);
+    ASSERT_TRUE(target);
+    EXPECT_EQ(target->Name(), "halcon_circles");
+    const auto& cps = target->ControlPoints();
+    ASSERT_FALSE(cps.empty());
+    std::set<int> ids;
+    for (const ControlPoint& cp : cps) {
+      ids.insert(cp.id);
+      EXPECT_GT(cp.radius, 0.0);
+      EXPECT_EQ(cp.p_w.z(), 0.0);
+      // Mark centres are dark, or light when they carry a hole.
+      const double r = target->Reflectance(cp.p_w.x(), cp.p_w.y());
+      EXPECT_TRUE(r == 0.1 || r == 0.9) << r;
+      EXPECT_EQ(target->Reflectance(cp.p_w.x() + 0.8 * cp.radius, cp.p_w.y()), 0.1);
+    }
+    EXPECT_EQ(ids.size(), cps.size());
+    const Eigen::Vector4d e = target->PlateExtent();
+    EXPECT_LT(target->Reflectance(e(1) + 1e-3, 0.5 * (e(2) + e(3))), 0.0);
+  }
+  const auto hex = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(hex);
+  EXPECT_EQ(hex->ControlPoints().size(), 31u * 27u);
+  EXPECT_NEAR(hex->PlateExtent()(1) - hex->PlateExtent()(0), 0.640, 1e-12);
+  // Hexagonal lattice: neighbours in a row and across rows are 20 mm apart.
+  const auto& cps = hex->ControlPoints();
+  EXPECT_NEAR((cps[1].p_w - cps[0].p_w).norm(), 0.020, 1e-12);
+  EXPECT_NEAR((cps[31].p_w - cps[0].p_w).norm(), 0.020, 1e-12);
+  EXPECT_NEAR((cps[31].p_w - cps[1].p_w).norm(), 0.020, 1e-12);
+}
+
+TEST(HalconCirclesTarget, BadDefinitionNamesTheField) {
+  std::string error;
+  const PluginInfo* info = testing::LoadBuiltPlugin("halcon_circles", &error);
+  ASSERT_NE(info, nullptr) << error;
+  const std::string bad =
+      R"({"layout": "hexagonal", "marks_per_row": 31, "rows": 27, "spacing_mm": 20,
+          "mark_diameter_mm": 10, "hole_diameter_mm": 5, "plate_width_mm": 640, "plate_height_mm": 500,
+          "finders": [{"col": 5, "row": 4, "holes_at_deg": [0, 60, 90]}]})";
+  EXPECT_EQ(info->create_target(bad, "", &error), nullptr);
+  EXPECT_NE(error.find("finders[0].holes_at_deg"), std::string::npos) << error;
+  const std::string twins =
+      R"({"layout": "hexagonal", "marks_per_row": 31, "rows": 27, "spacing_mm": 20,
+          "mark_diameter_mm": 10, "hole_diameter_mm": 5, "plate_width_mm": 640, "plate_height_mm": 500,
+          "finders": [{"col": 5, "row": 4, "holes_at_deg": [0, 60, 120, 180]},
+                      {"col": 20, "row": 4, "holes_at_deg": [60, 120, 180, 240]}]})";
+  EXPECT_EQ(info->create_target(twins, "", &error), nullptr);
+  EXPECT_NE(error.find("differs from every rotation"), std::string::npos) << error;
+}
+
+// The bias of the circle-centre correction against the analytic centre of
+// the conic image of the circle, C_i = H^-T C_w H^-1 (pinhole camera).
+TEST(CircleBias, MatchesAnalyticConicCentre) {
+  const PinholeSensor sensor;
+  const std::vector<double> k = {1600.0, 640.0, 512.0};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, 1.1), pos(-0.1, 0.1);
+  std::printf("CircleBias seed 7\n");
+  for (int trial = 0; trial < 20; ++trial) {
+    const Rigid3d T_s_w = LookAt(Eigen::Vector3d(pos(rng), pos(rng), 0.0), 0.6, angle(rng), angle(rng));
+    ControlPoint cp;
+    cp.p_w = Eigen::Vector3d(pos(rng), pos(rng), 0.0);
+    cp.radius = 0.01;
+    const Eigen::Matrix3d h = PinholeHomography(k[0], k[1], k[2], T_s_w);
+    Eigen::Matrix3d c_w = Eigen::Matrix3d::Identity();  // (x - x0)^2 + (y - y0)^2 - r^2
+    c_w(0, 2) = c_w(2, 0) = -cp.p_w.x();
+    c_w(1, 2) = c_w(2, 1) = -cp.p_w.y();
+    c_w(2, 2) = cp.p_w.head<2>().squaredNorm() - cp.radius * cp.radius;
+    const Eigen::Matrix3d h_inv = h.inverse();
+    const Eigen::Matrix3d c_i = h_inv.transpose() * c_w * h_inv;
+    // Centre of the conic: the pole of the line at infinity, C^-1 (0, 0, 1).
+    const Eigen::Vector3d pole = c_i.inverse() * Eigen::Vector3d(0, 0, 1);
+    const Eigen::Vector2d ellipse_centre = pole.head<2>() / pole.z();
+    Eigen::Vector2d projected;
+    sensor.Project(k.data(), T_s_w * cp.p_w, &projected, nullptr, nullptr);
+    const StatusOr<Eigen::Vector2d> bias = CircleCentreBias(sensor, k.data(), T_s_w, cp);
+    ASSERT_TRUE(bias.ok()) << bias.message();
+    EXPECT_NEAR((*bias - (ellipse_centre - projected)).norm(), 0.0, 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(HalconCirclesDetect, NoiseFreeCentresAndBiasCorrection) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  // Marks of 10 mm at 0.8 m with f = 1600 px: 20 px. The view centres on
+  // finder 0 (col 5, row 4).
+  const Eigen::Vector3d finder_w = target->ControlPoints()[4 * 31 + 5].p_w;
+  for (const double tilt_deg : {0.0, 30.0, 45.0}) {
+    SCOPED_TRACE("tilt " + std::to_string(tilt_deg));
+    Scene scene;
+    // Along the tilt the minor axis shrinks by cos(tilt); the major axis stays >= 20 px.
+    scene.T_s_w = LookAt(finder_w, 0.8, tilt_deg * M_PI / 180.0, 0.3);
+    const Detection d = target->Detect(Render(*target, scene));
+    ASSERT_TRUE(d.found) << d.message;
+    EXPECT_GT(d.points.size(), 150u) << d.message;
+    const Errors e = Compare(*target, scene, d);
+    std::printf("tilt %4.0f deg: %d marks, extraction RMS %.4f px, after bias correction mean (%.4f, %.4f) "
+                "RMS %.4f max %.4f px\n",
+                tilt_deg, e.matched, e.rms_raw, e.mean_corrected.x(), e.mean_corrected.y(),
+                e.rms_corrected, e.max_corrected);
+    EXPECT_LE(e.rms_raw, 0.03);
+    EXPECT_LE(e.rms_corrected, 0.03);
+    if (tilt_deg == 45.0) {
+      EXPECT_LE(e.mean_corrected.norm(), 0.005);
+    }
+    EXPECT_LT(e.max_corrected, 0.15);  // every id is right (a wrong id is off by a spacing)
+  }
+}
+
+TEST(HalconCirclesDetect, HalfThePlateOutsideTheImage) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  // Camera aimed at the plate's right edge: the left part of the image shows
+  // the plate's right columns with finder 1 (col 25, row 4), the rest is off
+  // the plate or outside the image.
+  const auto& cps = target->ControlPoints();
+  Scene scene;
+  scene.focal_px = 700.0;  // marks ~ 9 px, the upper right quarter of the plate in view
+  const Eigen::Vector3d aim = cps[4 * 31 + 30].p_w + Eigen::Vector3d(0.0, -0.12, 0.0);
+  scene.T_s_w = LookAt(aim, 0.8, 0.35, -0.2);
+  const Detection d = target->Detect(Render(*target, scene));
+  ASSERT_TRUE(d.found) << d.message;
+  // Count the marks that are fully in the image.
+  const PinholeSensor sensor;
+  const std::vector<double> k = scene.Intrinsics();
+  int visible = 0;
+  for (const ControlPoint& cp : cps) {
+    Eigen::Vector2d p = Eigen::Vector2d::Constant(-1.0);
+    if (!sensor.Project(k.data(), scene.T_s_w * cp.p_w, &p, nullptr, nullptr)) continue;
+    if (p.x() > 10 && p.y() > 10 && p.x() < scene.width - 10 && p.y() < scene.height - 10) ++visible;
+  }
+  std::printf("partial view: %d of %zu marks in the image, %zu identified\n", visible, cps.size(),
+              d.points.size());
+  EXPECT_LT(visible, static_cast<int>(cps.size()) / 2);
+  EXPECT_GE(static_cast<int>(d.points.size()), visible * 9 / 10);
+  const Errors e = Compare(*target, scene, d);
+  EXPECT_LT(e.max_corrected, 0.2);
+}
+
+TEST(HalconCirclesDetect, NoTargetIsReportedNotThrown) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  GrayImage image;
+  image.width = 320;
+  image.height = 240;
+  image.pixels.assign(320 * 240, 200);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> grey(0, 255);
+  for (int i = 0; i < 40; ++i) {  // a few dark blobs without finders
+    const int cx = 20 + grey(rng) % 280, cy = 20 + grey(rng) % 200;
+    for (int y = -5; y <= 5; ++y)
+      for (int x = -5; x <= 5; ++x)
+        if (x * x + y * y <= 25) image.pixels[(cy + y) * 320 + cx + x] = 20;
+  }
+  const Detection d = target->Detect(image);
+  EXPECT_FALSE(d.found);
+  EXPECT_FALSE(d.message.empty());
+  EXPECT_TRUE(d.points.empty());
+  GrayImage empty;
+  EXPECT_FALSE(target->Detect(empty).found);
+}
+
+TEST(HalconCirclesDetect, RealRosIndustrialImage) {
+  const auto target = LoadTarget("ros_circle_grid_10x10.json");
+  ASSERT_TRUE(target);
+  const std::string file =
+      std::string(ROBOCAL_SHARED_DIR) + "/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png";
+  const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(gray.empty()) << file;
+  GrayImage image;
+  image.width = gray.cols;
+  image.height = gray.rows;
+  image.pixels.assign(gray.data, gray.data + gray.total());
+  const Detection d = target->Detect(image);
+  ASSERT_TRUE(d.found) << d.message;
+  ASSERT_EQ(d.points.size(), 100u) << d.message;
+  std::map<int, Eigen::Vector2d> by_id;
+  for (const ImagePoint& p : d.points) by_id[p.id] = p.p_i;
+  ASSERT_EQ(by_id.size(), 100u);
+  EXPECT_EQ(by_id.begin()->first, 0);
+  EXPECT_EQ(by_id.rbegin()->first, 99);
+  // The origin dot is at the lower left of the image; +x runs right, +y up.
+  EXPECT_GT(by_id[9].x(), by_id[0].x() + 100.0);
+  EXPECT_LT(by_id[90].y(), by_id[0].y() - 100.0);
+  // A homography through all 100 dots (the peer project's own check).
+  cv::Mat h;
+  std::vector<cv::Point2d> plane, pixels;
+  for (const ControlPoint& cp : target->ControlPoints()) {
+    plane.emplace_back(cp.p_w.x(), cp.p_w.y());
+    pixels.emplace_back(by_id[cp.id].x(), by_id[cp.id].y());
+  }
+  Eigen::Matrix3d hm;
+  {
+    std::vector<Eigen::Vector2d> from, to;
+    for (size_t i = 0; i < plane.size(); ++i) {
+      from.emplace_back(plane[i].x, plane[i].y);
+      to.emplace_back(pixels[i].x, pixels[i].y);
+    }
+    // Least squares DLT through OpenCV-free Eigen: solve with all points.
+    Eigen::MatrixXd a(2 * from.size(), 9);
+    for (size_t i = 0; i < from.size(); ++i) {
+      const Eigen::Vector3d x(from[i].x(), from[i].y(), 1.0);
+      a.row(2 * i) << x.transpose(), 0, 0, 0, -to[i].x() * x.transpose();
+      a.row(2 * i + 1) << 0, 0, 0, x.transpose(), -to[i].y() * x.transpose();
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+    const Eigen::VectorXd v = svd.matrixV().col(8);
+    hm << v(0), v(1), v(2), v(3), v(4), v(5), v(6), v(7), v(8);
+  }
+  double sum = 0.0;
+  for (size_t i = 0; i < plane.size(); ++i) {
+    const Eigen::Vector3d q = hm * Eigen::Vector3d(plane[i].x, plane[i].y, 1.0);
+    sum += (q.head<2>() / q.z() - Eigen::Vector2d(pixels[i].x, pixels[i].y)).norm();
+  }
+  const double mean = sum / plane.size();
+  std::printf("ROS image: 100 dots, homography mean error %.3f px\n", mean);
+  EXPECT_LT(mean, 1.0);
+}
+
+TEST(HalconCirclesDetect, LargeImageSpeedSanity) {
+  const auto target = LoadTarget("halcon_160x120.json");
+  ASSERT_TRUE(target);
+  Scene scene;
+  scene.width = 2448;
+  scene.height = 2440;
+  scene.focal_px = 3500.0;  // 12 mm / 3.45 um
+  scene.T_s_w = LookAt(Eigen::Vector3d::Zero(), 0.27, 0.3, 0.2);
+  const GrayImage image = Render(*target, scene, 3);
+  const auto start = std::chrono::steady_clock::now();
+  const Detection d = target->Detect(image);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(d.found) << d.message;
+  std::printf("2448 x 2440: %zu marks in %.3f s (bench: robocal bench detect)\n", d.points.size(), seconds);
+  EXPECT_GT(d.points.size(), 700u);
+  EXPECT_LT(seconds, 2.0);  // generous sanity bound; the 0.2 s target is measured in the bench
+}
+
+}  // namespace
+}  // namespace robocal

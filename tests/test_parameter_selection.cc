@@ -1,0 +1,162 @@
+#include "robocal/parameter_selection.h"
+
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "kinematics_test_util.h"
+
+namespace robocal {
+namespace {
+
+using kinematics_test::AllRobotNames;
+using kinematics_test::LoadTestRobot;
+
+std::set<std::string> EstimatedNames(const std::vector<bool>& estimated) {
+  std::set<std::string> names;
+  for (size_t i = 0; i < estimated.size(); ++i) {
+    if (estimated[i]) names.insert(OffsetName(static_cast<int>(i)));
+  }
+  return names;
+}
+
+// The 18 offsets of the paper's real UR3e calibration (NOTES.md, Tables 3-6).
+TEST(ParameterSelectionTest, Ur5eEstimatesThePapersEighteenOffsets) {
+  const RobotModel robot = LoadTestRobot("ur5e");
+  const std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
+  ASSERT_EQ(estimated.size(), 30u);
+  // 30 offsets - 6 (one of d/beta per joint) - 2 (theta1, d1) - 4 (joint 6) = 18.
+  EXPECT_EQ(CountEstimated(estimated), 18);
+  const std::set<std::string> expected = {
+      "joint1.a", "joint1.alpha", "joint2.theta", "joint2.a", "joint2.alpha", "joint2.beta",
+      "joint3.theta", "joint3.a", "joint3.alpha", "joint3.beta", "joint4.theta", "joint4.d",
+      "joint4.a", "joint4.alpha", "joint5.theta", "joint5.d", "joint5.a", "joint5.alpha"};
+  EXPECT_EQ(EstimatedNames(estimated), expected);
+}
+
+// 12 pose parameters + estimated offsets = 4r + 2p + 6, and that set has full
+// rank (minimal) while all 5n offsets add no rank (complete).
+TEST(ParameterSelectionTest, DefaultSelectionIsMinimalAndCompleteForEveryShippedRobot) {
+  for (const std::string& name : AllRobotNames()) {
+    const RobotModel robot = LoadTestRobot(name);
+    const std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
+    const int count = CountEstimated(estimated);
+    EXPECT_EQ(12 + count, MinimalParameterCount(robot)) << name;
+    EXPECT_EQ(PoseJacobianRank(robot, estimated), 12 + count) << name;
+    const std::vector<bool> all(estimated.size(), true);
+    EXPECT_EQ(PoseJacobianRank(robot, all), MinimalParameterCount(robot)) << name;
+  }
+}
+
+TEST(ParameterSelectionTest, LinearTrackDropsTheUnobservableTrackPosition) {
+  const RobotModel robot = LoadTestRobot("ur5e_on_linear_track");
+  ASSERT_EQ(robot.NumPrismatic(), 1);
+  ASSERT_EQ(robot.NumRevolute(), 6);
+  const std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
+  // 4 * 6 + 2 * 1 + 6 - 12 = 20.
+  EXPECT_EQ(CountEstimated(estimated), 20);
+  const std::set<std::string> names = EstimatedNames(estimated);
+  // The track's direction (alpha1) and the arm's base angle (theta2) are
+  // identifiable; the track's lateral position (a1) and the arm's height (d2)
+  // are not: translations commute with the slide and go into the world-base pose.
+  EXPECT_EQ(names.count("joint1.alpha"), 1u);
+  EXPECT_EQ(names.count("joint2.theta"), 1u);
+  EXPECT_EQ(names.count("joint1.a"), 0u);
+  EXPECT_EQ(names.count("joint2.d"), 0u);
+  EXPECT_EQ(names.count("joint7.theta"), 0u);
+}
+
+TEST(ParameterSelectionTest, FreeingADegenerateOffsetLosesRank) {
+  const RobotModel robot = LoadTestRobot("ur5e");
+  std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
+  ASSERT_TRUE(ApplyFixFree(robot, {}, {"joint1.theta", "joint6.a"}, &estimated).ok());
+  EXPECT_EQ(CountEstimated(estimated), 20);
+  EXPECT_EQ(PoseJacobianRank(robot, estimated), 12 + 18);
+}
+
+TEST(ParameterSelectionTest, DecisionComesFromTheNominalAlphaNotTheName) {
+  RobotModel robot = LoadTestRobot("ur5e");
+  robot.name = "something_else";
+  robot.joints[1].alpha = 0.01;  // still nominally parallel
+  EXPECT_TRUE(NominallyParallelAxes(robot.joints[1]));
+  robot.joints[1].alpha = 0.2;
+  EXPECT_FALSE(NominallyParallelAxes(robot.joints[1]));
+  const std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
+  EXPECT_TRUE(estimated[kParametersPerJoint * 1 + kJointD]);
+  EXPECT_FALSE(estimated[kParametersPerJoint * 1 + kJointBeta]);
+}
+
+// Datasets written with --fixed-at truth carry small true deviations in the
+// nominal model; the selection must not change because of them.
+TEST(ParameterSelectionTest, SmallNominalDeviationsKeepTheSelection) {
+  for (const std::string& name : AllRobotNames()) {
+    const RobotModel nominal = LoadTestRobot(name);
+    const std::vector<bool> expected = DefaultEstimatedOffsets(nominal);
+    const unsigned seed = 31;
+    std::mt19937 rng(seed);
+    for (int trial = 0; trial < 5; ++trial) {
+      RobotModel perturbed = nominal;
+      const std::vector<double> deviation = kinematics_test::RandomOffsets(nominal, rng, 4.0);
+      for (int i = 0; i < nominal.NumJoints(); ++i) {
+        NominalJoint& joint = perturbed.joints[static_cast<size_t>(i)];
+        joint.theta += deviation[static_cast<size_t>(5 * i + kJointTheta)];
+        joint.d += deviation[static_cast<size_t>(5 * i + kJointD)];
+        joint.a += deviation[static_cast<size_t>(5 * i + kJointA)];
+        joint.alpha += deviation[static_cast<size_t>(5 * i + kJointAlpha)];
+        joint.beta += deviation[static_cast<size_t>(5 * i + kJointBeta)];
+      }
+      EXPECT_EQ(DefaultEstimatedOffsets(perturbed), expected)
+          << name << " seed " << seed << " trial " << trial;
+    }
+  }
+}
+
+TEST(ParameterSelectionTest, FixAndFreeByName) {
+  const RobotModel robot = LoadTestRobot("ur5e");
+  std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
+  std::vector<std::string> others;
+  ASSERT_TRUE(ApplyFixFree(robot, {"joint2.beta", "camera.sy"}, {"joint6.theta", "hand_eye.tx"},
+                           &estimated, &others)
+                  .ok());
+  EXPECT_FALSE(estimated[kParametersPerJoint * 1 + kJointBeta]);
+  EXPECT_TRUE(estimated[kParametersPerJoint * 5 + kJointTheta]);
+  EXPECT_EQ(CountEstimated(estimated), 18);
+  EXPECT_EQ(others, (std::vector<std::string>{"camera.sy", "hand_eye.tx"}));
+}
+
+TEST(ParameterSelectionTest, UnknownJointNamesAreErrorsNamingThem) {
+  const RobotModel robot = LoadTestRobot("ur5e");
+  const std::vector<bool> before = DefaultEstimatedOffsets(robot);
+  for (const std::string bad : {"joint7.theta", "joint0.a", "joint2.length", "joint2", "jointx.a",
+                                 "joint2.theta.x"}) {
+    std::vector<bool> estimated = before;
+    const Status status = ApplyFixFree(robot, {"joint3.a", bad}, {}, &estimated);
+    if (bad == std::string("jointx.a")) {
+      EXPECT_TRUE(status.ok()) << "not a joint name: passed on to the caller";
+      continue;
+    }
+    ASSERT_FALSE(status.ok()) << bad;
+    EXPECT_NE(status.message().find("\"" + std::string(bad) + "\""), std::string::npos)
+        << status.message();
+    EXPECT_EQ(estimated, before) << "a failed call leaves the mask unchanged";
+  }
+  std::vector<bool> estimated = before;
+  const Status both = ApplyFixFree(robot, {"joint2.a"}, {"joint2.a"}, &estimated);
+  ASSERT_FALSE(both.ok());
+  EXPECT_NE(both.message().find("joint2.a"), std::string::npos);
+}
+
+TEST(ParameterSelectionTest, OffsetNamesRoundTrip) {
+  const RobotModel robot = LoadTestRobot("ur5e_on_linear_track");
+  for (int index = 0; index < kParametersPerJoint * robot.NumJoints(); ++index) {
+    const StatusOr<int> back = OffsetIndexFromName(robot, OffsetName(index));
+    ASSERT_TRUE(back.ok()) << back.message();
+    EXPECT_EQ(*back, index);
+  }
+  EXPECT_EQ(OffsetName(0), "joint1.theta");
+  EXPECT_EQ(OffsetName(34), "joint7.beta");
+}
+
+}  // namespace
+}  // namespace robocal

@@ -1,0 +1,131 @@
+#include "robocal/reprojection_cost.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "adjustment_fixtures.h"
+
+namespace robocal {
+namespace {
+
+// Checks every block of a capture cost against central differences:
+// per column, |J_analytic - J_numeric| <= 1e-6 |J_analytic| (+ 1e-9 absolute).
+void ExpectJacobianMatchesCentralDifferences(const CaptureReprojectionCost& cost,
+                                             std::vector<std::vector<double>> blocks) {
+  const int rows = cost.num_residuals();
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  std::vector<const double*> pointers(blocks.size());
+  for (size_t b = 0; b < blocks.size(); ++b) pointers[b] = blocks[b].data();
+  std::vector<std::vector<double>> jacobians(blocks.size());
+  std::vector<double*> jacobian_pointers(blocks.size());
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    jacobians[b].assign(static_cast<size_t>(rows) * sizes[b], 0.0);
+    jacobian_pointers[b] = jacobians[b].data();
+  }
+  std::vector<double> residuals(rows);
+  ASSERT_TRUE(cost.Evaluate(pointers.data(), residuals.data(), jacobian_pointers.data()));
+
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    for (int c = 0; c < sizes[b]; ++c) {
+      const double x = blocks[b][c];
+      const double h = 1e-6 * std::max(std::abs(x), 1e-3);
+      std::vector<double> plus(rows), minus(rows);
+      blocks[b][c] = x + h;
+      ASSERT_TRUE(cost.Evaluate(pointers.data(), plus.data(), nullptr));
+      blocks[b][c] = x - h;
+      ASSERT_TRUE(cost.Evaluate(pointers.data(), minus.data(), nullptr));
+      blocks[b][c] = x;
+      double error = 0.0, norm = 0.0;
+      for (int r = 0; r < rows; ++r) {
+        const double numeric = (plus[r] - minus[r]) / (2.0 * h);
+        const double analytic = jacobians[b][static_cast<size_t>(r) * sizes[b] + c];
+        error += (numeric - analytic) * (numeric - analytic);
+        norm += analytic * analytic;
+      }
+      EXPECT_LE(std::sqrt(error), 1e-6 * std::sqrt(norm) + 1e-9)
+          << "block " << b << " column " << c << " |J| " << std::sqrt(norm);
+    }
+  }
+}
+
+std::vector<Eigen::Vector3d> PointsOf(const testing::SyntheticScene& scene,
+                                      const CaptureObservations& capture) {
+  std::vector<Eigen::Vector3d> points;
+  for (const ImagePoint& p : capture.points) points.push_back(scene.control_points[p.id].p_w);
+  return points;
+}
+std::vector<Eigen::Vector2d> PixelsOf(const CaptureObservations& capture) {
+  std::vector<Eigen::Vector2d> pixels;
+  for (const ImagePoint& p : capture.points) pixels.push_back(p.p_i);
+  return pixels;
+}
+
+TEST(ReprojectionCost, KinematicJacobianMatchesCentralDifferences) {
+  testing::SceneOptions options;
+  options.seed = 11;
+  options.poses_per_station = 4;
+  options.offset_factor = 3.0;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  ASSERT_EQ(scene.captures.size(), 4u);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> weight(0.5, 2.0);
+  for (const CaptureObservations& capture : scene.captures) {
+    std::vector<double> sqrt_weights;
+    for (size_t k = 0; k < capture.points.size(); ++k) sqrt_weights.push_back(weight(rng));
+    const CaptureReprojectionCost cost(&scene.camera, &scene.truth.robot, *capture.joints,
+                                       PointsOf(scene, capture), PixelsOf(capture), sqrt_weights);
+    ASSERT_EQ(cost.parameter_block_sizes().size(), 4u);
+    const SystemState& s = scene.truth;
+    ExpectJacobianMatchesCentralDifferences(
+        cost, {std::vector<double>(s.hand_eye.data(), s.hand_eye.data() + 6),
+               std::vector<double>(s.world_base[0].data(), s.world_base[0].data() + 6), s.offsets,
+               s.intrinsics});
+  }
+}
+
+TEST(ReprojectionCost, HandEyeOnlyJacobianMatchesCentralDifferences) {
+  testing::SceneOptions options;
+  options.seed = 12;
+  options.poses_per_station = 3;
+  options.hand_eye_only = true;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  for (const CaptureObservations& capture : scene.captures) {
+    const CaptureReprojectionCost cost(&scene.camera, *capture.T_b_t, PointsOf(scene, capture),
+                                       PixelsOf(capture),
+                                       std::vector<double>(capture.points.size(), 1.0));
+    ASSERT_EQ(cost.parameter_block_sizes().size(), 3u);
+    const SystemState& s = scene.truth;
+    ExpectJacobianMatchesCentralDifferences(
+        cost, {std::vector<double>(s.hand_eye.data(), s.hand_eye.data() + 6),
+               std::vector<double>(s.world_base[0].data(), s.world_base[0].data() + 6),
+               s.intrinsics});
+  }
+}
+
+TEST(ReprojectionCost, ResidualIsWeightedReprojectionError) {
+  testing::SceneOptions options;
+  options.seed = 13;
+  options.poses_per_station = 1;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  const CaptureObservations& capture = scene.captures.at(0);
+  std::vector<Eigen::Vector2d> shifted = PixelsOf(capture);
+  for (Eigen::Vector2d& p : shifted) p += Eigen::Vector2d(0.5, -0.25);
+  const CaptureReprojectionCost cost(&scene.camera, &scene.truth.robot, *capture.joints,
+                                     PointsOf(scene, capture), shifted,
+                                     std::vector<double>(shifted.size(), 2.0));
+  const SystemState& s = scene.truth;
+  const double* blocks[4] = {s.hand_eye.data(), s.world_base[0].data(), s.offsets.data(),
+                             s.intrinsics.data()};
+  std::vector<double> residuals(cost.num_residuals());
+  ASSERT_TRUE(cost.Evaluate(blocks, residuals.data(), nullptr));
+  // True data, observations shifted by (0.5, -0.25) px, sqrt(w) = 2: r = 2 (f - l).
+  for (int k = 0; k < cost.NumPoints(); ++k) {
+    EXPECT_NEAR(residuals[2 * k], -1.0, 1e-9);
+    EXPECT_NEAR(residuals[2 * k + 1], 0.5, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace robocal
