@@ -9,7 +9,9 @@
 //   corrected: raw - CircleCentreBias(...)                (robocal/circle_bias.h)
 //   opencv:    cv::findCirclesGrid (rect grid only; it needs the whole grid in view)
 // and the images per second at 1280 x 1024 and 2448 x 2440 on one thread.
-#include <chrono>
+#include <time.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
 
 #include "bench_commands.h"
 #include "cli_common.h"
@@ -52,10 +55,10 @@ class PinholeSensor : public SensorModel {
   std::vector<ParameterInfo> params_{{"f", "px", false}, {"cx", "px", false}, {"cy", "px", false}};
 };
 
-// T_s_w of a camera on the +z side looking at target_w from `distance`,
-// tilted by `tilt` about the plate's x axis, rolled by `roll`.
-Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll) {
-  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -std::cos(tilt));
+// T_s_w of a camera on the side z_w * side > 0 looking at target_w from
+// `distance`, tilted by `tilt` about the plate's x axis, rolled by `roll`.
+Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll, double side) {
+  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -side * std::cos(tilt));
   const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
   Eigen::Matrix3d r_w_s;
   r_w_s << x_s, z_s.cross(x_s), z_s;
@@ -116,13 +119,19 @@ void AddOpenCv(const GrayImage& image, const TargetModel& target, const std::vec
                int cols, int rows, double spacing_px, Row* row) {
   const cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
   std::vector<cv::Point2f> centres;
-  if (!cv::findCirclesGrid(gray, cv::Size(cols, rows), centres, cv::CALIB_CB_SYMMETRIC_GRID)) return;
+  // The default blob detector drops blobs above 5000 px^2 (the origin dot of
+  // large marks): allow any size, keep the rest of OpenCV's defaults.
+  cv::SimpleBlobDetector::Params params;
+  params.minArea = 10.0f;
+  params.maxArea = 1e6f;
+  const cv::Ptr<cv::FeatureDetector> blobs = cv::SimpleBlobDetector::create(params);
+  if (!cv::findCirclesGrid(gray, cv::Size(cols, rows), centres, cv::CALIB_CB_SYMMETRIC_GRID, blobs)) return;
   ++row->opencv_found;
   (void)target;
   for (const cv::Point2f& c : centres) {
     const Eigen::Vector2d p(c.x, c.y);
     double best = 1e300;
-    Eigen::Vector2d best_error;
+    Eigen::Vector2d best_error = Eigen::Vector2d::Zero();
     for (const Eigen::Vector2d& t : truth) {
       if ((p - t).norm() < best) best = (p - t).norm(), best_error = p - t;
     }
@@ -149,6 +158,7 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
     const Eigen::Vector3d aim = rect ? 0.5 * (cps.front().p_w + cps.back().p_w) : cps[4 * 31 + 5].p_w;
     const double diameter = 2.0 * cps[rect ? 1 : 0].radius;
     const double spacing = (cps[1].p_w - cps[0].p_w).norm();
+    const double side = rect ? 1.0 : -1.0;  // the printed side: "front" of the definitions
     for (const double tilt_deg : tilts) {
       for (const double mark_px : sizes) {
         Row row;
@@ -156,9 +166,10 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
         row.tilt_deg = tilt_deg;
         row.mark_px = mark_px;
         Camera camera;
+        if (rect) camera.width = camera.height = 1600;  // the whole grid in view, for OpenCV
         const double distance = camera.focal_px * diameter / mark_px;
         for (const double roll : rolls) {
-          const Rigid3d T_s_w = LookAt(aim, distance, tilt_deg * M_PI / 180.0, roll);
+          const Rigid3d T_s_w = LookAt(aim, distance, tilt_deg * M_PI / 180.0, roll, side);
           const GrayImage image = Render(*target, camera, T_s_w);
           ++row.images;
           const std::vector<double> k = camera.Intrinsics();
@@ -197,6 +208,13 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
   return rows;
 }
 
+// CPU time of this thread (the machine may be busy with other work).
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
 struct SpeedRow {
   int width, height;
   int marks;
@@ -209,15 +227,18 @@ SpeedRow Speed(const std::string& target_name, int width, int height, double foc
   camera.width = width;
   camera.height = height;
   camera.focal_px = focal_px;
-  const GrayImage image = Render(*target, camera, LookAt(Eigen::Vector3d::Zero(), distance, 0.4, 0.2));
+  const GrayImage image = Render(*target, camera, LookAt(Eigen::Vector3d::Zero(), distance, 0.4, 0.2, -1.0));  // hexagonal: front -z
   std::vector<double> times;
   int marks = 0;
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);  // one core
   for (int r = 0; r < runs; ++r) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = ThreadCpuSeconds();
     const Detection d = target->Detect(image);
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    times.push_back(ThreadCpuSeconds() - start);
     marks = static_cast<int>(d.points.size());
   }
+  cv::setNumThreads(opencv_threads);
   std::sort(times.begin(), times.end());
   return {width, height, marks, times[times.size() / 2]};
 }
@@ -228,12 +249,13 @@ void RunBench(const BenchOptions& options) {
   std::printf("%-21s %5s %7s %9s %9s %9s %9s %9s   %s\n", "target", "tilt", "mark_px", "found", "raw_rms",
               "raw_bias", "corr_rms", "corr_bias", "opencv found / rms / bias");
   const std::vector<Row> rows = AccuracySweep(options);
-  std::printf("\nSpeed (one thread, median of runs):\n");
+  std::printf("\nSpeed (CPU time of one thread, OpenCV on one thread, median of %d runs):\n",
+              options.quick ? 3 : 7);
   const int runs = options.quick ? 3 : 7;
   std::vector<SpeedRow> speeds = {Speed("halcon_640x500.json", 1280, 1024, 1600.0, 0.9, runs),
                                   Speed("halcon_160x120.json", 2448, 2440, 3500.0, 0.27, runs)};
   for (const SpeedRow& s : speeds) {
-    std::printf("  %4d x %4d: %4d marks, %.3f s per image, %.1f images/s\n", s.width, s.height, s.marks,
+    std::printf("  %4d x %4d: %4d marks, %.3f s CPU per image, %.1f images/s\n", s.width, s.height, s.marks,
                 s.seconds_per_image, 1.0 / s.seconds_per_image);
   }
 

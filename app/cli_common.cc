@@ -12,6 +12,8 @@ void ThrowIfError(const Status& status, int exit_code) {
 }
 
 Status WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty()) ROBOCAL_RETURN_IF_ERROR(EnsureDirectory(folder.string()));
   return robocal::WriteFileAtomically(path, text);
 }
 

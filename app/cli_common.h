@@ -40,7 +40,9 @@ T ValueOrThrow(StatusOr<T> result, int exit_code = kExitBadInput) {
 
 // Writes `text` to `path` atomically (temporary file in the same folder,
 // fsync, then rename), so a failed run never leaves a half-written file.
-// Same as robocal::WriteFileAtomically (robocal/file_io.h).
+// Creates the folder of `path` first if needed (`-o out/result.json` works
+// on a fresh folder; commands call this only once the output is computed, so
+// a failed run creates nothing). Otherwise robocal::WriteFileAtomically.
 Status WriteFileAtomically(const std::string& path, const std::string& text);
 
 // Creates a directory (and parents); error names the path.

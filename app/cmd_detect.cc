@@ -14,6 +14,7 @@
 #include <atomic>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -157,8 +158,7 @@ void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs) {
       for (size_t i = next++; i < all->size(); i = next++) {
         Job& job = (*all)[i];
         const cv::Mat gray = cv::imread(job.image_file, cv::IMREAD_GRAYSCALE);
-        if (gray.empty()) {
-          progress.Line(job.image_file + ": cannot read the image (missing, not an image or corrupt)");
+        if (gray.empty()) {  // reported once, at the end (exit code 2)
           progress.Step();
           continue;
         }
@@ -187,15 +187,23 @@ void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs) {
   if (!first_error.empty()) throw CommandError(kExitFailure, first_error);
 }
 
-nlohmann::json PointsJson(const Job& job, const TargetSource& source) {
-  nlohmann::json points = nlohmann::json::array();
-  for (const ImagePoint& p : job.detection.points) points.push_back({p.id, p.p_i.x(), p.p_i.y()});
-  return {{"image", fs::absolute(job.image_file).string()},
-          {"target", source.description},
-          {"found", job.detection.found},
-          {"message", job.detection.message},
-          {"points_format", "[id, x_px, y_px]"},
-          {"points", points}};
+// The points file of a plain image: one [id, x_px, y_px] per line.
+std::string PointsJson(const Job& job, const TargetSource& source) {
+  const nlohmann::json header = {{"image", fs::absolute(job.image_file).string()},
+                                 {"target", source.description},
+                                 {"found", job.detection.found},
+                                 {"message", job.detection.message},
+                                 {"points_format", "[id, x_px, y_px]"}};
+  std::string text = header.dump(1);
+  text.pop_back();  // the closing brace
+  text.back() = ',';
+  text += "\n \"points\": [";
+  for (size_t i = 0; i < job.detection.points.size(); ++i) {
+    const ImagePoint& p = job.detection.points[i];
+    text += (i ? ",\n  " : "\n  ") + nlohmann::json({p.id, p.p_i.x(), p.p_i.y()}).dump();
+  }
+  text += job.detection.points.empty() ? "]\n}\n" : "\n ]\n}\n";
+  return text;
 }
 
 void ThrowIfUnreadable(const std::vector<Job>& jobs) {
@@ -237,6 +245,11 @@ void RunDetect(const DetectOptions& options) {
       throw CommandError(kExitBadInput, input + ": a dataset must be the only input of robocal detect");
     }
   }
+  if (!is_dataset) {
+    for (const std::string& input : options.inputs) {
+      if (!fs::is_regular_file(input)) throw CommandError(kExitBadInput, input + ": no such image file");
+    }
+  }
   ThrowIfError(EnsureDirectory(options.out_dir));
   std::map<std::string, int> used_stems;
 
@@ -258,7 +271,7 @@ void RunDetect(const DetectOptions& options) {
     for (const Job& job : all) {
       if (!job.readable) continue;
       found += job.detection.found ? 1 : 0;
-      ThrowIfError(WriteFileAtomically(job.output_stem + ".points.json", PointsJson(job, source).dump(1) + "\n"),
+      ThrowIfError(WriteFileAtomically(job.output_stem + ".points.json", PointsJson(job, source)),
                    kExitFailure);
     }
     ThrowIfUnreadable(all);

@@ -33,7 +33,7 @@ struct EvaluateArguments {
   int poses = 0;            // 0: truth.json's, else 10
   double distance_m = 0.0;  // 0: truth.json's, else 0.5
   std::uint64_t seed = 1;
-  double noise_px = -1.0;   // < 0: truth.json's
+  double noise_px = 0.0;    // on the simulated evaluation images (docs/evaluation.md "Noise")
 };
 
 std::vector<double> Degrees(const std::vector<double>& radians) {
@@ -102,7 +102,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
   options.poses = arguments.poses > 0 ? arguments.poses : truth_info.evaluation_poses;
   options.distance = arguments.distance_m > 0.0 ? arguments.distance_m : truth_info.evaluation_distance;
   options.seed = arguments.seed;
-  options.noise_px = arguments.noise_px >= 0.0 ? arguments.noise_px : truth_info.noise_px;
+  options.noise_px = arguments.noise_px;
   const std::vector<Rigid3d> flange_poses =
       ValueOrThrow(DrawEvaluationPoses(truth, *sensor, points, options), kExitFailure);
   const ModelEvaluation nominal_eval = ValueOrThrow(
@@ -209,7 +209,8 @@ void AddEvaluateCommand(CLI::App& app) {
   command->add_option("--seed", arguments->seed, "seed of the evaluation poses")
       ->capture_default_str();
   command->add_option("--noise-px", arguments->noise_px,
-                      "pixel noise of the simulated acquisitions (default: truth.json's)")
+                      "pixel noise on the two simulated evaluation images (default 0: the "
+                      "metrics then measure the models, not the noise of the evaluation images)")
       ->check(CLI::NonNegativeNumber);
 
   auto plan_arguments = std::make_shared<EvaluateArguments>();

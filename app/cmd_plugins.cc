@@ -60,8 +60,8 @@ std::string PluginsAsTable(const PluginRegistry& registry) {
 void AddPluginsCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "plugins",
-      "List the plugins found on the search path (ROBOCAL_PLUGIN_PATH, the build tree, next to "
-      "the executable, the install prefix) with kind, name, version and file, and every refused "
+      "List the plugins found on the search path (ROBOCAL_PLUGIN_PATH, next to the executable, "
+      "the build tree, the install prefix) with kind, name, version and file, and every refused "
       "file with the reason (e.g. an ABI mismatch).");
   auto json = std::make_shared<bool>(false);
   command->add_flag("--json", *json, "Print the list as JSON");

@@ -38,7 +38,9 @@ void AddReportCommand(CLI::App& app) {
     const report::ReportInput input = ValueOrThrow(
         report::LoadReportInput(options->result_file, options->dataset_file), kExitBadInput);
     ThrowIfError(report::RenderReport(input, options->out_dir), kExitFailure);
-    for (const std::string& note : input.notes) std::cerr << "robocal report: note: " << note << "\n";
+    for (const std::string& note : input.notes) {
+      std::cerr << "robocal report: note: " << note << "\n";
+    }
     std::cout << "report written to " << options->out_dir << "\n";
   });
 }

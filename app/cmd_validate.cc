@@ -6,6 +6,7 @@
 
 #include "cli_common.h"
 #include "robocal/dataset.h"
+#include "robocal/plugin_registry.h"
 
 namespace robocal::cli {
 namespace {
@@ -49,19 +50,49 @@ std::string Summary(const Dataset& dataset) {
   return text.str();
 }
 
+// The plugins the dataset names must be on the plugin search path:
+// "<file>: sensor.plugin: expected an installed sensor plugin (camera,
+// structured_light), got \"kamera\"".
+void CheckPluginInstalled(const Dataset& dataset, PluginKind kind, const std::string& name,
+                          const std::string& field) {
+  if (name.empty()) return;
+  std::string installed;
+  for (const PluginRecord& record : PluginRegistry::Global().Plugins()) {
+    if (record.kind != kind) continue;
+    if (record.name == name) return;
+    installed += (installed.empty() ? "" : ", ") + record.name;
+  }
+  throw CommandError(kExitBadInput,
+                     dataset.path + ": " + field + ": expected an installed " +
+                         PluginKindName(kind) + " plugin (" +
+                         (installed.empty() ? "none found" : installed) + "), got \"" + name +
+                         "\" (see robocal plugins)");
+}
+
 }  // namespace
 
 void AddValidateCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "validate",
-      "Check a dataset file (fields, types, referenced files, joint counts) and summarise it");
-  command->footer("Example: robocal validate cell/dataset.json\n"
-                  "Exit code 0 when valid, 2 with one line naming file, field and expectation.");
+      "Check a dataset file against the format and summarise what it holds (fields, types, files, "
+      "joint counts)");
+  command->footer(
+      "Example: robocal validate cell/dataset.json\n"
+      "Runs every check of the loader (docs/dataset-format.md) and checks that the sensor and\n"
+      "target plugins are installed. Exit code 0 when valid, 2 with one line naming the file,\n"
+      "the field and what was expected.");
   auto dataset_path = std::make_shared<std::string>();
+  auto skip_plugins = std::make_shared<bool>(false);
   command->add_option("DATASET", *dataset_path, "dataset file (docs/dataset-format.md)")
       ->required();
-  command->callback([dataset_path] {
+  command->add_flag("--no-plugin-check", *skip_plugins,
+                    "do not check that the sensor and target plugins are installed");
+  command->callback([dataset_path, skip_plugins] {
     const Dataset dataset = ValueOrThrow(LoadDataset(*dataset_path));
+    if (!*skip_plugins) {
+      CheckPluginInstalled(dataset, PluginKind::kSensor, dataset.sensor.plugin, "sensor.plugin");
+      CheckPluginInstalled(dataset, PluginKind::kTarget, dataset.target.plugin, "target.plugin");
+    }
     std::cout << Summary(dataset);
   });
 }

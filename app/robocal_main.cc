@@ -3,9 +3,12 @@
 // Every failure ends here as exactly one line "robocal: <message>" on stderr
 // and a non-zero exit code (cli_common.h: 1 computation failed, 2 bad input,
 // 3 not implemented); nothing aborts and no stack trace is printed.
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <new>
 #include <string>
 
@@ -60,21 +63,47 @@ std::string HelpHint(const CLI::App& app) {
   return "robocal --help";
 }
 
+// Lists subcommands with a one-line purpose: the first sentence of each
+// description, cut to fit a terminal line (the full text is in `<cmd> --help`).
+class OneLineListingFormatter : public CLI::Formatter {
+ public:
+  std::string make_subcommand(const CLI::App* sub) const override {
+    constexpr size_t kNameWidth = 13;
+    constexpr size_t kPurposeWidth = 78 - kNameWidth;
+    std::string purpose = sub->get_description();
+    for (const char* end : {". ", "; ", " (", "\n"}) {
+      const size_t at = purpose.find(end);
+      if (at != std::string::npos) purpose.resize(at);
+    }
+    const size_t colon = purpose.find(": ");
+    if (colon != std::string::npos && colon >= 24) purpose.resize(colon);
+    if (purpose.size() > kPurposeWidth) {
+      const size_t space = purpose.rfind(' ', kPurposeWidth - 3);
+      purpose = purpose.substr(0, space == std::string::npos ? kPurposeWidth - 3 : space) + "...";
+    }
+    if (!purpose.empty()) purpose[0] = static_cast<char>(std::toupper(purpose[0]));
+    std::string name = "  " + sub->get_name();
+    name.resize(std::max(name.size() + 1, kNameWidth), ' ');
+    return name + purpose + "\n";
+  }
+};
+
+// One example per subcommand, in workflow order (`robocal <cmd> --help` has the details).
 constexpr const char* kExamples =
-    "Subcommands, each with --help:\n"
-    "  simulate   robocal simulate --out sim            simulated cell -> sim/dataset.json + truth.json\n"
-    "  detect     robocal detect sim/dataset.json       image points from the images of a dataset\n"
+    "Examples (each subcommand also answers --help):\n"
+    "  simulate   robocal simulate --out sim\n"
+    "  validate   robocal validate sim/dataset.json\n"
+    "  detect     robocal detect cell/dataset.json --out cell/detected\n"
     "  calibrate  robocal calibrate sim/dataset.json -o out/result.json\n"
-    "  evaluate   robocal evaluate sim/dataset.json out/result.json   E_RMS, E_T, E_R\n"
-    "  report     robocal report out/result.json        rendered report of a calibration\n"
-    "  discover   (not implemented yet, exit code 3)\n"
-    "  bench      robocal bench paper-camera            the paper's experiments as tables/CSV\n"
-    "  plugins    robocal plugins                       sensor and target plugins found\n"
-    "  validate   robocal validate sim/dataset.json     check a dataset and summarise it\n"
+    "  evaluate   robocal evaluate sim/dataset.json --result out/result.json --truth sim/truth.json\n"
+    "  report     robocal report out/result.json -o out/report\n"
+    "  discover   robocal discover            (not implemented yet: exit code 3)\n"
+    "  bench      robocal bench paper-camera\n"
+    "  plugins    robocal plugins\n"
     "\n"
     "Exit codes: 0 ok, 1 computation failed, 2 bad input (file, field, option), 3 not implemented.\n"
     "Every failure prints one line \"robocal: <message>\" naming the file, the field and what was\n"
-    "expected. Formats: docs/dataset-format.md, docs/cli.md.";
+    "expected. Formats: docs/dataset-format.md; commands: docs/cli.md.";
 
 }  // namespace
 
@@ -89,7 +118,7 @@ int main(int argc, char** argv) {
         "robocal"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "robocal 0.1.0");
-    app.footer(kExamples);
+    app.formatter(std::make_shared<OneLineListingFormatter>());  // before the subcommands copy it
     AddSimulateCommand(app);
     AddDetectCommand(app);
     AddCalibrateCommand(app);
@@ -99,6 +128,7 @@ int main(int argc, char** argv) {
     AddBenchCommand(app);
     AddPluginsCommand(app);
     AddValidateCommand(app);
+    app.footer(kExamples);  // after the subcommands, which would inherit it
     if (argc > 1 && argv[1][0] == '-') {
       const std::string option = argv[1];
       if (option != "-h" && option != "--help" && option != "--help-all" &&

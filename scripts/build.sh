@@ -5,6 +5,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${ROBOCAL_BUILD_DIR:-$root/build}
 bash "$root/scripts/install-deps.sh"
+# Lets ccache (when installed) reuse objects across clones of the tree.
+export CCACHE_BASEDIR="$root"
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 if [ ! -f "$build/CMakeCache.txt" ]; then

@@ -18,6 +18,7 @@ set(TEST_CAMERA_SOURCES
 set(TEST_PLUGIN_SOURCES
   test_plugin_registry.cc
   test_cad_frustum_plugin.cc
+  test_report_render.cc
 )
 set(TEST_DATASET_SOURCES
   test_dataset.cc
@@ -75,6 +76,11 @@ gtest_discover_tests(robocal_tests DISCOVERY_TIMEOUT 60
 set(CLI_TESTS
   dataset_errors.sh
   help_and_failures.sh
+  plugins_list.sh
+  plugin_template.sh
+  report_render.sh
+  detect_images.sh
+  calibrate_run.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
@@ -92,3 +98,5 @@ foreach(test_plugin bad_abi bad_build_tag misnamed)
   add_dependencies(robocal_tests robocal_plugin_${test_plugin})
 endforeach()
 target_compile_definitions(robocal_tests PRIVATE ROBOCAL_TEST_PLUGIN_DIR="${ROBOCAL_TEST_PLUGIN_DIR}")
+# tests/test_report_render.cc renders through app/report.
+target_link_libraries(robocal_tests PRIVATE robocal_report)

@@ -211,7 +211,12 @@ SyntheticScene MakeSyntheticScene(const SceneOptions& options) {
       } else {
         capture.joints = q;
       }
-      const Rigid3d T_s_w = T_w_s.Inverse();
+      // The pose the robot really reached (IK residual ~1e-13), so that the
+      // observations agree with the model to rounding.
+      const Rigid3d T_b_t_reached =
+          ForwardKinematics<double>(truth.robot, q.data(), truth.offsets.data());
+      if (options.hand_eye_only) capture.T_b_t = T_b_t_reached;
+      const Rigid3d T_s_w = truth.T_s_t() * T_b_t_reached.Inverse() * T_b_w;
       for (const ControlPoint& point : scene.control_points) {
         Eigen::Vector2d pixel;
         if (!scene.camera.Project(truth.intrinsics.data(), T_s_w * point.p_w, &pixel, nullptr,

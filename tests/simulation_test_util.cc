@@ -1,5 +1,6 @@
 #include "simulation_test_util.h"
 
+#include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
 
 namespace robocal::testing {
@@ -12,12 +13,16 @@ std::unique_ptr<SimulatedCalibration> SimulateAndCalibrate(const SimulationOptio
   const Dataset& dataset = run->simulation.dataset;
   CalibrationProblemInput& input = run->input;
   input.start = StateLayoutFor(dataset, *run->sensor);
-  input.start.hand_eye = run->simulation.truth.hand_eye;
-  input.start.world_base = run->simulation.truth.world_base;
   input.estimated = DefaultEstimatedNames(input.start, *run->sensor, /*with_offsets=*/true);
   input.captures = CapturesFromDataset(dataset);
   input.control_points = run->scenario.control_points;
   input.sensor = run->sensor.get();
+  StatusOr<InitializationResult> initial = InitializePoses(input);
+  if (!initial.ok()) {
+    run->result = initial.status();
+    return run;
+  }
+  input.start = initial->state;
   run->result = Calibrate(input, CalibrationOptions());
   return run;
 }

@@ -1,12 +1,9 @@
 // Simulate-then-calibrate for the simulation tests: the default scenario, the
 // default estimated set, Calibrate() (calibration.h).
 //
-// Start values: offsets 0 (nominal), the scenario's camera start values
-// (c = 8 mm, kappa = 0, ...), and the hand-eye and world-base poses at their
-// true values. The paper starts the poses from a linear hand-eye method
-// (Section 5.4); that initialisation is tested with the adjustment. Here the
-// claim under test is the statistics of the adjusted result, which does not
-// depend on where the iteration starts as long as it reaches the minimum.
+// Start values as in the paper (Section 5.4): offsets 0 (nominal), the
+// scenario's camera start values (c = 8 mm, kappa = 0, ...), hand-eye and
+// world-base poses from InitializePoses (initialization.h).
 #pragma once
 
 #include <cstdint>

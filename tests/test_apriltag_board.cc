@@ -87,10 +87,11 @@ CornerErrors CompareWithTruth(const TargetModel& board, const SensorModel& camer
   double sq = 0.0;
   for (const ImagePoint& p : detection.points) {
     const auto it = truth.find(p.id);
-    if (it == truth.end() || it->second.x() < -0.5 || it->second.y() < -0.5 ||
-        it->second.x() > camera.ImageWidth() - 0.5 || it->second.y() > camera.ImageHeight() - 0.5) {
+    // A corner may lie a few pixels outside the image (extrapolated from its
+    // edges); a wrong id shows as a large error.
+    if (it == truth.end() || (p.p_i - it->second).norm() > 2.0) {
       ++e.wrong_ids;
-      std::printf("  point %d detected at (%.2f, %.2f) has no truth in the image\n", p.id, p.p_i.x(), p.p_i.y());
+      std::printf("  point %d detected at (%.2f, %.2f) does not match its truth\n", p.id, p.p_i.x(), p.p_i.y());
       continue;
     }
     const double d = (p.p_i - it->second).norm();
@@ -139,7 +140,8 @@ TEST(AprilTagBoard, YamlAndJsonDefinitionsAgree) {
   auto yaml = CreateBoard(ReadShareTarget("aprilgrid_6x6.yaml"), &error);
   ASSERT_TRUE(yaml) << error;
   auto json = CreateBoard(
-      R"({"target_type": "aprilgrid", "tagCols": 6, "tagRows": 6, "tagSize": 0.088, "tagSpacing": 0.3})", &error);
+      R"({"plugin": "apriltag_board", "name": "6 x 6", "target_type": "aprilgrid", "tagCols": 6, "tagRows": 6,
+          "tagSize": 0.088, "tagSpacing": 0.3})", &error);
   ASSERT_TRUE(json) << error;
   auto by_file = CreateBoard(R"({"definition_file": "aprilgrid_6x6.yaml"})", &error);
   ASSERT_TRUE(by_file) << error;
@@ -172,6 +174,7 @@ TEST(AprilTagBoard, MalformedDefinitionsNameTheKey) {
       {R"({"target_type": "aprilgrid", "tagCols": [6], "tagRows": 6})", "tagCols: expected a number or a string"},
       {R"({"target_type": "aprilgrid",)", "invalid JSON"},
       {R"({"definition_file": "no_such_grid.yaml"})", "no_such_grid.yaml: cannot open"},
+      {R"({"plugin": "halcon_circles", "target_type": "aprilgrid"})", "plugin: expected 'apriltag_board'"},
   };
   for (const Case& c : cases) {
     std::string error;
@@ -301,9 +304,15 @@ TEST(AprilTagBoard, NoBoardAndForeignTagsAreReported) {
   detection = board->Detect(*image);
   EXPECT_FALSE(detection.found);
   EXPECT_TRUE(detection.points.empty());
-  EXPECT_NE(detection.message.find(std::to_string(e.detected_tags) + " tag(s) with ids not on this board ignored"),
-            std::string::npos)
+  // Every tag it detected was seen and named as foreign (some more may be
+  // decoded but not refined, e.g. at the image border).
+  const auto at = detection.message.find("; ");
+  ASSERT_NE(at, std::string::npos) << detection.message;
+  int foreign = 0;
+  ASSERT_EQ(std::sscanf(detection.message.c_str() + at, "; %d tag(s) with ids not on this board ignored", &foreign), 1)
       << detection.message;
+  EXPECT_GE(foreign, e.detected_tags) << detection.message;
+  EXPECT_LE(foreign, 36) << detection.message;
 
   GrayImage tiny;
   detection = board->Detect(tiny);

@@ -51,7 +51,9 @@ TEST(CadFrustumPluginTest, LoadsTheFrustumWedgeAsANonPlanarTarget) {
   EXPECT_LT(target->Reflectance(0.2, 0.0), 0.0);
   // Not all control points lie in one plane.
   double max_abs_z = 0.0;
-  for (const ControlPoint& point : target->ControlPoints()) max_abs_z = std::max(max_abs_z, std::abs(point.p_w.z()));
+  for (const ControlPoint& point : target->ControlPoints()) {
+    max_abs_z = std::max(max_abs_z, std::abs(point.p_w.z()));
+  }
   EXPECT_NEAR(max_abs_z, 0.036, 1e-9);
 }
 

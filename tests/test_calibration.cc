@@ -49,10 +49,12 @@ TEST(Calibration, NoiseFreeRecoversTruth) {
     ASSERT_TRUE(result.ok()) << result.message();
     std::string worst;
     const double error = MaxParameterError(*result, scene.truth, &worst);
-    std::printf("seed %llu: n_x %d, r %d, iterations %d, rms %.3g px, max error %.3g (%s), %s; %s\n",
+    std::printf("seed %llu: n_x %d, r %d, iterations %d, rms %.3g px, max error %.3g (%s), "
+                "lambda_min/lambda_max %.2g, %s; %s\n",
                 static_cast<unsigned long long>(seed), result->num_unknowns, result->redundancy,
                 result->iterations, result->rms_px, error, worst.c_str(),
-                result->linear_solver.c_str(), result->solver_message.c_str());
+                result->smallest_relative_eigenvalue, result->linear_solver.c_str(),
+                result->solver_message.c_str());
     EXPECT_EQ(result->num_unknowns, 18 + 6 + 12 + 5);
     EXPECT_LT(error, 1e-9) << worst;
     EXPECT_LT(result->rms_px, 1e-6);

@@ -51,7 +51,8 @@ std::vector<CameraCase> DivisionCases() {
   return {
       {"paper_division", "division", 1280, 1024, {8.43e-3, 2000.0, 5.21e-6, 5.2e-6, 645.0, 502.0}},
       {"strong_barrel", "division", 1280, 1024, {6.0e-3, -15000.0, 5.2e-6, 5.2e-6, 630.5, 520.25}},
-      {"strong_pincushion", "division", 1280, 1024, {12.0e-3, 20000.0, 5.2e-6, 5.3e-6, 640.0, 512.0}},
+      {"strong_pincushion", "division", 1280, 1024,
+       {12.0e-3, 20000.0, 5.2e-6, 5.3e-6, 640.0, 512.0}},
       {"no_distortion", "division", 2448, 2440, {12.0e-3, 0.0, 3.45e-6, 3.45e-6, 1224.0, 1220.0}},
   };
 }
@@ -132,8 +133,8 @@ double IntrinsicStep(const std::string& name, double value, double r_max) {
 // pixel roundoff (~1e-11 px, pixel values up to a few thousand) over 2 h.
 // Returns the relative error |a - n| / |n| for columns whose step response
 // |n| h exceeds 1e-6 px (well above roundoff), else 0.
-double ExpectColumnNear(const Eigen::Vector2d& analytic, const Eigen::Vector2d& numeric, double step,
-                        const std::string& what) {
+double ExpectColumnNear(const Eigen::Vector2d& analytic, const Eigen::Vector2d& numeric,
+                        double step, const std::string& what) {
   const double error = (analytic - numeric).norm();
   const double floor = 1e-11 / step;
   EXPECT_LE(error, 1e-6 * numeric.norm() + floor)
@@ -179,7 +180,8 @@ TEST(CameraPluginTest, ParametersHaveTheHalconNamesUnitsAndOrder) {
       {"P1", "m^-1", false}, {"P2", "m^-1", false}, {"sx", "m/px", false}, {"sy", "m/px", true},
       {"cx", "px", false},   {"cy", "px", false}};
   for (const auto& [camera, expected] :
-       {std::make_pair(DivisionCases()[0], division), std::make_pair(PolynomialCases()[0], polynomial)}) {
+       {std::make_pair(DivisionCases()[0], division),
+        std::make_pair(PolynomialCases()[0], polynomial)}) {
     const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const std::vector<ParameterInfo>& parameters = sensor->Parameters();
@@ -204,6 +206,19 @@ TEST(CameraPluginTest, RejectsABadDistortionNameNamingTheField) {
   EXPECT_NE(error.find("brown"), std::string::npos) << error;
 }
 
+TEST(CameraPluginTest, AcceptsStartValuesNamingItsParameters) {
+  std::string error;
+  EXPECT_NE(CreateBuiltSensor("camera", R"({"plugin": "camera", "distortion": "polynomial",
+      "image_size_px": [2448, 2440], "start": {"c": 0.012, "K1": 0.0, "K2": 0.0, "K3": 0.0,
+      "P1": 0.0, "P2": 0.0, "sx": 3.45e-6, "sy": 3.45e-6, "cx": 1224, "cy": 1220}})", &error),
+            nullptr)
+      << error;
+  EXPECT_NE(CreateBuiltSensor("camera", R"({"distortion": "division", "image_size_px": [8, 8],
+      "start": {"kappa": -100.0}, "note": "host keys are ignored"})", &error),
+            nullptr)
+      << error;
+}
+
 TEST(CameraPluginTest, RejectsOtherBadConfigsNamingTheField) {
   const std::vector<std::pair<std::string, std::string>> bad = {
       {R"({"plugin": "camera", "image_size_px": [1280, 1024]})", "sensor.distortion"},
@@ -214,6 +229,11 @@ TEST(CameraPluginTest, RejectsOtherBadConfigsNamingTheField) {
       {R"({"distortion": "division", "image_size_px": [1280.5, 1024]})", "sensor.image_size_px"},
       {R"({"plugin": "structured_light", "distortion": "division", "image_size_px": [8, 8]})",
        "sensor.plugin"},
+      {R"({"distortion": "division", "image_size_px": [8, 8], "start": {"K1": 0.0}})",
+       "sensor.start.K1"},
+      {R"({"distortion": "polynomial", "image_size_px": [8, 8], "start": {"kappa": 0.0}})",
+       "sensor.start.kappa"},
+      {R"({"distortion": "division", "image_size_px": [8, 8], "start": [0.008]})", "sensor.start"},
       {R"(not json)", "sensor"},
       {R"([1, 2])", "sensor"},
   };
@@ -484,7 +504,8 @@ TEST(CameraModelTest, RejectsANonPhysicalInteriorOrientation) {
     SCOPED_TRACE(camera.name);
     const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
-    for (const size_t index : {size_t{0}, camera.intrinsics.size() - 4, camera.intrinsics.size() - 3}) {
+    const size_t n = camera.intrinsics.size();
+    for (const size_t index : {size_t{0}, n - 4, n - 3}) {
       std::vector<double> intrinsics = camera.intrinsics;
       intrinsics[index] = 0.0;  // c, sx or sy
       Eigen::Vector2d pixel;

@@ -20,7 +20,8 @@ using dataset_test::WriteText;
 
 // A dataset that uses every field SaveDataset writes: a prismatic joint,
 // control points with and without radius, weights, time stamps, station
-// names, an image capture with detected points, and job options.
+// names, an image capture (with detected points, which are not written),
+// and job options.
 Dataset EveryFieldDataset(const std::filesystem::path& folder) {
   Dataset dataset;
   const StatusOr<RobotModel> robot = LoadRobotModelByName("ur5e_on_linear_track");
@@ -117,8 +118,13 @@ TEST(DatasetSave, RoundTripKeepsEveryField) {
       const Capture& b = back->stations[l].captures[k];
       EXPECT_EQ(*a.joints, *b.joints);  // SI, bit-exact
       EXPECT_EQ(a.time_s, b.time_s);
-      // Observation-level form: the image capture comes back as its points.
-      EXPECT_EQ(b.source, ObservationSource::kPoints);
+      EXPECT_EQ(a.source, b.source);
+      if (a.source == ObservationSource::kImage) {
+        // Written as "image": the detected points are not written.
+        EXPECT_EQ(a.image_file, b.image_file);
+        EXPECT_TRUE(b.points.empty());
+        continue;
+      }
       ASSERT_EQ(a.points.size(), b.points.size());
       for (size_t j = 0; j < a.points.size(); ++j) {
         EXPECT_EQ(a.points[j].id, b.points[j].id);
@@ -133,6 +139,7 @@ TEST(DatasetSave, RoundTripKeepsEveryField) {
   // Files below the dataset's folder are written relative to it.
   const nlohmann::json text = nlohmann::json::parse(*ReadTextFile(path));
   EXPECT_EQ(text.at("target").at("definition"), "targets/plate.json");
+  EXPECT_EQ(text.at("stations").at(0).at("captures").at(2).at("image"), "images/0001.pgm");
 }
 
 TEST(DatasetSave, RoundTripOfTheExamplesIsAFixedPoint) {

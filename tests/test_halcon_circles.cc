@@ -1,6 +1,8 @@
 // Tests of the halcon_circles target plugin and of the circle-centre bias
 // correction (docs/targets.md), on images rendered with exact truth by
 // robocal/homography_renderer.h and on the real ROS-Industrial image.
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -9,6 +11,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <Eigen/Dense>
 
@@ -17,6 +20,7 @@
 #include "robocal/ellipse_fit.h"
 #include "robocal/file_io.h"
 #include "robocal/homography_renderer.h"
+#include "robocal/image_renderer.h"
 #include "robocal/rigid3.h"
 
 namespace robocal {
@@ -43,11 +47,14 @@ class PinholeSensor : public SensorModel {
   std::vector<ParameterInfo> params_{{"f", "px", false}, {"cx", "px", false}, {"cy", "px", false}};
 };
 
-// T_s_w of a camera on the +z side of the plate looking at `target_w` from
-// `distance`, tilted by `tilt` about the plate's x axis and rolled by `roll`
-// about its optical axis.
-Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll) {
-  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -std::cos(tilt));
+// T_s_w of a camera on the side z_w * side > 0 of the plate looking at
+// `target_w` from `distance`, tilted by `tilt` about the plate's x axis and
+// rolled by `roll` about its optical axis. The hexagonal plates are printed
+// on their -z side (HALCON convention), the ROS grid on its +z side.
+constexpr double kHexSide = -1.0;
+constexpr double kRosSide = 1.0;
+Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll, double side) {
+  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -side * std::cos(tilt));
   const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
   const Eigen::Vector3d y_s = z_s.cross(x_s);
   Eigen::Matrix3d r_w_s;
@@ -68,6 +75,13 @@ std::unique_ptr<TargetModel> LoadTarget(const std::string& file) {
   std::unique_ptr<TargetModel> target(info->create_target(*text, "", &error));
   if (!target) ADD_FAILURE() << error;
   return target;
+}
+
+// CPU time of this thread: "one core", whatever else runs on the machine.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
 struct Scene {
@@ -159,6 +173,30 @@ TEST(HalconCirclesTarget, DefinitionsInShareParse) {
   EXPECT_NEAR((cps[31].p_w - cps[1].p_w).norm(), 0.020, 1e-12);
 }
 
+TEST(EllipseFit, RecoversEllipsesExactly) {
+  std::mt19937 rng(11);
+  std::printf("EllipseFit seed 11\n");
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    Ellipse truth;
+    truth.centre = Eigen::Vector2d(1000.0 * u(rng), 1000.0 * u(rng));
+    truth.a = 3.0 + 50.0 * u(rng);
+    truth.b = truth.a * (0.2 + 0.8 * u(rng));
+    truth.phi = M_PI * (u(rng) - 0.5);
+    const std::optional<Ellipse> fit = FitEllipse(truth.Sample(7 + trial));
+    ASSERT_TRUE(fit);
+    EXPECT_NEAR((fit->centre - truth.centre).norm(), 0.0, 1e-7);
+    EXPECT_NEAR(fit->a, truth.a, 1e-7);
+    EXPECT_NEAR(fit->b, truth.b, 1e-7);
+    EXPECT_GE(fit->a, fit->b);
+    if (truth.a > 1.01 * truth.b) {
+      EXPECT_NEAR(std::remainder(fit->phi - truth.phi, M_PI), 0.0, 1e-6);
+    }
+    EXPECT_NEAR(EllipseFitRms(*fit, truth.Sample(40)), 0.0, 1e-7);
+  }
+  EXPECT_FALSE(FitEllipse({{0, 0}, {1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}}));  // collinear
+}
+
 TEST(HalconCirclesTarget, BadDefinitionNamesTheField) {
   std::string error;
   const PluginInfo* info = testing::LoadBuiltPlugin("halcon_circles", &error);
@@ -187,7 +225,7 @@ TEST(CircleBias, MatchesAnalyticConicCentre) {
   std::uniform_real_distribution<double> angle(0.0, 1.1), pos(-0.1, 0.1);
   std::printf("CircleBias seed 7\n");
   for (int trial = 0; trial < 20; ++trial) {
-    const Rigid3d T_s_w = LookAt(Eigen::Vector3d(pos(rng), pos(rng), 0.0), 0.6, angle(rng), angle(rng));
+    const Rigid3d T_s_w = LookAt(Eigen::Vector3d(pos(rng), pos(rng), 0.0), 0.6, angle(rng), angle(rng), kHexSide);
     ControlPoint cp;
     cp.p_w = Eigen::Vector3d(pos(rng), pos(rng), 0.0);
     cp.radius = 0.01;
@@ -219,7 +257,7 @@ TEST(HalconCirclesDetect, NoiseFreeCentresAndBiasCorrection) {
     SCOPED_TRACE("tilt " + std::to_string(tilt_deg));
     Scene scene;
     // Along the tilt the minor axis shrinks by cos(tilt); the major axis stays >= 20 px.
-    scene.T_s_w = LookAt(finder_w, 0.8, tilt_deg * M_PI / 180.0, 0.3);
+    scene.T_s_w = LookAt(finder_w, 0.8, tilt_deg * M_PI / 180.0, 0.3, kHexSide);
     const Detection d = target->Detect(Render(*target, scene));
     ASSERT_TRUE(d.found) << d.message;
     EXPECT_GT(d.points.size(), 150u) << d.message;
@@ -240,14 +278,13 @@ TEST(HalconCirclesDetect, NoiseFreeCentresAndBiasCorrection) {
 TEST(HalconCirclesDetect, HalfThePlateOutsideTheImage) {
   const auto target = LoadTarget("halcon_640x500.json");
   ASSERT_TRUE(target);
-  // Camera aimed at the plate's right edge: the left part of the image shows
-  // the plate's right columns with finder 1 (col 25, row 4), the rest is off
-  // the plate or outside the image.
+  // Camera aimed near the plate corner (+x_w, -y_w): the image shows that
+  // part with finder 1 (col 25, row 4); the rest of the image is off the
+  // plate, the rest of the plate outside the image.
   const auto& cps = target->ControlPoints();
   Scene scene;
-  scene.focal_px = 700.0;  // marks ~ 9 px, the upper right quarter of the plate in view
-  const Eigen::Vector3d aim = cps[4 * 31 + 30].p_w + Eigen::Vector3d(0.0, -0.12, 0.0);
-  scene.T_s_w = LookAt(aim, 0.8, 0.35, -0.2);
+  scene.focal_px = 1000.0;  // marks ~ 12 px; the view covers about 0.5 x 0.4 m of the plate plane
+  scene.T_s_w = LookAt(Eigen::Vector3d(0.2, -0.15, 0.0), 0.8, 0.35, -0.2, kHexSide);
   const Detection d = target->Detect(Render(*target, scene));
   ASSERT_TRUE(d.found) << d.message;
   // Count the marks that are fully in the image.
@@ -265,6 +302,19 @@ TEST(HalconCirclesDetect, HalfThePlateOutsideTheImage) {
   EXPECT_GE(static_cast<int>(d.points.size()), visible * 9 / 10);
   const Errors e = Compare(*target, scene, d);
   EXPECT_LT(e.max_corrected, 0.2);
+}
+
+// Only the 6-fold symmetric centre finder (col 15, row 13) in view, far from
+// the other finders and the plate border: six rotations fit equally, so the
+// detection must refuse rather than guess.
+TEST(HalconCirclesDetect, SymmetricFinderAloneIsAmbiguous) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  Scene scene;
+  scene.T_s_w = LookAt(target->ControlPoints()[13 * 31 + 15].p_w, 0.8, 0.2, 0.7, kHexSide);
+  const Detection d = target->Detect(Render(*target, scene, 4));
+  EXPECT_FALSE(d.found);
+  EXPECT_NE(d.message.find("ambiguous"), std::string::npos) << d.message;
 }
 
 TEST(HalconCirclesDetect, NoTargetIsReportedNotThrown) {
@@ -347,6 +397,73 @@ TEST(HalconCirclesDetect, RealRosIndustrialImage) {
   EXPECT_LT(mean, 1.0);
 }
 
+TEST(HalconCirclesDetect, RenderedRectGridInEveryRoll) {
+  const auto target = LoadTarget("ros_circle_grid_10x10.json");
+  ASSERT_TRUE(target);
+  const Eigen::Vector3d centre_w = 0.5 * (target->ControlPoints().front().p_w + target->ControlPoints().back().p_w);
+  for (const double roll_deg : {0.0, 100.0, 200.0, 300.0}) {
+    SCOPED_TRACE("roll " + std::to_string(roll_deg));
+    Scene scene;
+    scene.focal_px = 900.0;
+    scene.T_s_w = LookAt(centre_w, 0.6, 0.5, roll_deg * M_PI / 180.0, kRosSide);
+    const Detection d = target->Detect(Render(*target, scene, 4));
+    ASSERT_TRUE(d.found) << d.message;
+    EXPECT_EQ(d.points.size(), 100u) << d.message;
+    const Errors e = Compare(*target, scene, d);
+    EXPECT_LT(e.max_corrected, 0.1);
+  }
+}
+
+// Through the paper's camera with division distortion (kappa = 2000 m^-2),
+// rendered by the generic ray-casting renderer, with sensor noise: the marks
+// are identified despite the distortion and the corrected centres are unbiased.
+TEST(HalconCirclesDetect, DistortedNoisyImageThroughCameraPlugin) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  std::string error;
+  // The paper's camera (NOTES.md) at half resolution: 640 x 512 px of 10.42 um.
+  const std::unique_ptr<SensorModel> camera = testing::CreateBuiltSensor(
+      "camera", R"({"plugin": "camera", "distortion": "division", "image_size_px": [640, 512]})", &error);
+  ASSERT_NE(camera, nullptr) << error;
+  std::map<std::string, double> values = {{"c", 0.00843}, {"kappa", 2000.0}, {"sx", 10.42e-6},
+                                          {"sy", 10.4e-6},  {"cx", 322.5},    {"cy", 251.0}};
+  std::vector<double> intrinsics;
+  for (const ParameterInfo& p : camera->Parameters()) intrinsics.push_back(values.at(p.name));
+  const Rigid3d T_s_w = LookAt(target->ControlPoints()[4 * 31 + 5].p_w + Eigen::Vector3d(0.1, 0.05, 0.0), 0.42,
+                               0.5, 0.4, kHexSide);
+  RenderOptions options;
+  options.supersampling = 5;
+  options.noise_sigma_grey = 2.0;
+  options.noise_seed = 5;
+  options.blur_sigma_px = 0.5;
+  std::printf("distorted view: noise seed 5\n");
+  const StatusOr<GrayImage> image = RenderTargetImage(*target, *camera, intrinsics, T_s_w, options);
+  ASSERT_TRUE(image.ok()) << image.message();
+  const Detection d = target->Detect(*image);
+  ASSERT_TRUE(d.found) << d.message;
+  const StatusOr<std::vector<ImagePoint>> corrected =
+      CorrectCircleCentres(*camera, intrinsics.data(), T_s_w, target->ControlPoints(), d.points);
+  ASSERT_TRUE(corrected.ok()) << corrected.message();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double sum = 0.0, worst = 0.0;
+  for (const ImagePoint& p : *corrected) {
+    Eigen::Vector2d truth;
+    ASSERT_TRUE(camera->Project(intrinsics.data(), T_s_w * target->ControlPoints()[p.id].p_w, &truth, nullptr,
+                                nullptr));
+    mean += p.p_i - truth;
+    sum += (p.p_i - truth).squaredNorm();
+    worst = std::max(worst, (p.p_i - truth).norm());
+  }
+  const double n = static_cast<double>(corrected->size());
+  mean /= n;
+  std::printf("distorted view: %zu marks, corrected RMS %.4f px, mean (%.4f, %.4f), max %.3f px\n",
+              corrected->size(), std::sqrt(sum / n), mean.x(), mean.y(), worst);
+  EXPECT_GT(corrected->size(), 200u);
+  EXPECT_LT(std::sqrt(sum / n), 0.08);
+  EXPECT_LT(mean.norm(), 0.02);
+  EXPECT_LT(worst, 0.4);  // no wrong ids
+}
+
 TEST(HalconCirclesDetect, LargeImageSpeedSanity) {
   const auto target = LoadTarget("halcon_160x120.json");
   ASSERT_TRUE(target);
@@ -354,13 +471,15 @@ TEST(HalconCirclesDetect, LargeImageSpeedSanity) {
   scene.width = 2448;
   scene.height = 2440;
   scene.focal_px = 3500.0;  // 12 mm / 3.45 um
-  scene.T_s_w = LookAt(Eigen::Vector3d::Zero(), 0.27, 0.3, 0.2);
+  scene.T_s_w = LookAt(Eigen::Vector3d::Zero(), 0.27, 0.3, 0.2, kHexSide);
   const GrayImage image = Render(*target, scene, 3);
-  const auto start = std::chrono::steady_clock::now();
+  cv::setNumThreads(1);
+  const double start = ThreadCpuSeconds();
   const Detection d = target->Detect(image);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = ThreadCpuSeconds() - start;
+  cv::setNumThreads(-1);
   ASSERT_TRUE(d.found) << d.message;
-  std::printf("2448 x 2440: %zu marks in %.3f s (bench: robocal bench detect)\n", d.points.size(), seconds);
+  std::printf("2448 x 2440: %zu marks in %.3f s CPU (bench: robocal bench detect)\n", d.points.size(), seconds);
   EXPECT_GT(d.points.size(), 700u);
   EXPECT_LT(seconds, 2.0);  // generous sanity bound; the 0.2 s target is measured in the bench
 }

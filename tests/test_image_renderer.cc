@@ -2,6 +2,7 @@
 #include "robocal/image_renderer.h"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -141,6 +142,29 @@ TEST(ImageRenderer, SupersampledEdgeMatchesTheProjectedTruth) {
   EXPECT_LT(n5.row_rms, n3.row_rms);
 }
 
+// An image-axis edge: the plain n x n grid quantises its position (bias up
+// to 1/(2n) px in every row alike), the jittered samples do not.
+TEST(ImageRenderer, JitterRemovesTheLatticeBiasOfAxisParallelEdges) {
+  const PinholeTestCamera camera(80, 200);
+  const std::vector<double> k = {100.0, 39.5, 99.5};
+  // Edge at x_w = 0.0025 m -> image x = 39.75 px; 3 x 3 grid samples see 2/3 light -> 39.833 px.
+  const HalfPlaneTestTarget target(1.0, 10.0, Eigen::Vector3d(1.0, 0.0, 0.0025));
+  RenderOptions options;
+  double mean_error[2];
+  for (int jitter = 0; jitter < 2; ++jitter) {
+    options.jitter = jitter == 1;
+    auto image = RenderTargetImage(target, camera, k, FrontalAt(1.0), options);
+    ASSERT_TRUE(image.ok());
+    double sum = 0.0;
+    for (int y = 0; y < image->height; ++y) sum += RowEdge(*image, y, 25, 55, 30.0, 220.0) - 39.75;
+    mean_error[jitter] = sum / image->height;
+  }
+  std::printf("axis-parallel edge, 3 x 3 samples: mean error %.4f px grid, %.4f px jittered\n", mean_error[0],
+              mean_error[1]);
+  EXPECT_NEAR(mean_error[0], 1.0 / 12.0, 0.01);
+  EXPECT_LT(std::abs(mean_error[1]), 0.01);
+}
+
 TEST(ImageRenderer, VignettingFollowsCos4) {
   const PinholeTestCamera camera(101, 81);
   const std::vector<double> k = {60.0, 50.0, 40.0};
@@ -186,6 +210,7 @@ TEST(ImageRenderer, BlurSpreadsTheEdgeButKeepsItsPosition) {
   const HalfPlaneTestTarget target(1.0, 10.0, Eigen::Vector3d(1.0, 0.0, 0.0025));
   RenderOptions sharp_options;
   sharp_options.supersampling = 8;
+  sharp_options.jitter = false;
   RenderOptions blur_options = sharp_options;
   blur_options.blur_sigma_px = 2.0;
   auto sharp = RenderTargetImage(target, camera, k, FrontalAt(1.0), sharp_options);
@@ -301,12 +326,16 @@ TEST(ImageRenderer, DISABLED_Speed1280x1024) {
   const std::vector<double> k = {1600.0, 639.5, 511.5};
   const HalfPlaneTestTarget target(1.0, 1.0, Eigen::Vector3d(1.0, 0.3, 0.01));
   PixelRayCache cache;
+  RenderOptions options;
+  options.num_threads = 1;
   for (int i = 0; i < 3; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    auto image = RenderTargetImage(target, camera, k, FrontalAt(1.0), RenderOptions(), &cache);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    // CPU time of one thread: wall time is meaningless on a shared machine.
+    const std::clock_t start = std::clock();
+    auto image = RenderTargetImage(target, camera, k, FrontalAt(1.0), options, &cache);
+    const double ms = 1000.0 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
     ASSERT_TRUE(image.ok());
-    std::printf("render 1280x1024, 3x3 samples: %.1f ms%s\n", ms, i == 0 ? " (rays computed)" : " (rays cached)");
+    std::printf("render 1280x1024, 3x3 samples, 1 thread: %.1f ms CPU%s\n", ms,
+                i == 0 ? " (rays computed)" : " (rays cached)");
   }
 }
 

@@ -122,8 +122,10 @@ TEST(InverseKinematicsTest, RecoversPosesOfTheLinearTrackRobot) {
         trial % 2 == 0 ? std::vector<double>() : RandomOffsets(robot, rng, 4.0);
     const std::vector<double> q = RandomReadings(robot, rng);
     const Rigid3d target = ForwardKinematics(robot, q, offsets);
+    // Trials 0, 1 mod 4: a seed near the truth; 2, 3 mod 4: a random seed.
     std::vector<double> start = q;
     for (double& value : start) value += noise(rng);
+    if (trial % 4 >= 2) start = RandomReadings(robot, rng);
     const StatusOr<std::vector<double>> solved = SolveInverseKinematics(robot, offsets, target, start);
     ASSERT_TRUE(solved.ok()) << "seed " << seed << " trial " << trial << ": " << solved.message();
     const Rigid3d T = ForwardKinematics(robot, *solved, offsets);

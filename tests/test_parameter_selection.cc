@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "kinematics_test_util.h"
+#include "robocal/kinematics.h"
 
 namespace robocal {
 namespace {
@@ -65,6 +66,47 @@ TEST(ParameterSelectionTest, LinearTrackDropsTheUnobservableTrackPosition) {
   EXPECT_EQ(names.count("joint1.a"), 0u);
   EXPECT_EQ(names.count("joint2.d"), 0u);
   EXPECT_EQ(names.count("joint7.theta"), 0u);
+}
+
+// The body-frame error e(xi_b, xi_t, Delta) of PoseOffsetJacobian, in double.
+Eigen::Matrix<double, 6, 1> BodyError(const RobotModel& robot, const std::vector<double>& q,
+                                      const std::vector<double>& parameters) {
+  const int n = robot.NumJoints();
+  const std::vector<double> offsets(parameters.begin() + 12, parameters.end());
+  const Rigid3d E = ForwardKinematics(robot, q).Inverse() * RigidFromPose(parameters.data()) *
+                    ForwardKinematics(robot, q, offsets) * RigidFromPose(parameters.data() + 6);
+  Eigen::Matrix<double, 6, 1> e;
+  const Eigen::Matrix3d& r = E.rotation;
+  e << E.translation, (r(2, 1) - r(1, 2)) / 2, (r(0, 2) - r(2, 0)) / 2, (r(1, 0) - r(0, 1)) / 2;
+  EXPECT_EQ(static_cast<int>(offsets.size()), 5 * n);
+  return e;
+}
+
+TEST(ParameterSelectionTest, PoseOffsetJacobianMatchesCentralDifferences) {
+  for (const std::string& name : {std::string("ur5e"), std::string("ur5e_on_linear_track")}) {
+    const RobotModel robot = LoadTestRobot(name);
+    std::mt19937 rng(41);
+    const std::vector<std::vector<double>> configurations = {
+        kinematics_test::RandomReadings(robot, rng), kinematics_test::RandomReadings(robot, rng)};
+    const Eigen::MatrixXd J = PoseOffsetJacobian(robot, configurations);
+    const int columns = 12 + 5 * robot.NumJoints();
+    ASSERT_EQ(J.rows(), 12);
+    ASSERT_EQ(J.cols(), columns);
+    const double h = 1e-6;
+    for (size_t k = 0; k < configurations.size(); ++k) {
+      for (int c = 0; c < columns; ++c) {
+        std::vector<double> plus(static_cast<size_t>(columns), 0.0), minus = plus;
+        plus[static_cast<size_t>(c)] = h;
+        minus[static_cast<size_t>(c)] = -h;
+        const Eigen::Matrix<double, 6, 1> numeric =
+            (BodyError(robot, configurations[k], plus) - BodyError(robot, configurations[k], minus)) /
+            (2 * h);
+        const Eigen::Matrix<double, 6, 1> analytic = J.block<6, 1>(static_cast<Eigen::Index>(6 * k), c);
+        EXPECT_LT((analytic - numeric).norm(), 1e-6 * std::max(1.0, numeric.norm()))
+            << name << " configuration " << k << " column " << c;
+      }
+    }
+  }
 }
 
 TEST(ParameterSelectionTest, FreeingADegenerateOffsetLosesRank) {

@@ -53,7 +53,8 @@ TEST(PluginRegistryTest, GlobalRegistryFindsBuiltInPluginsNextToTheExecutable) {
 }
 
 TEST(PluginRegistryTest, SearchPathStartsWithTheEnvironmentFolders) {
-  const std::string previous = std::getenv("ROBOCAL_PLUGIN_PATH") ? std::getenv("ROBOCAL_PLUGIN_PATH") : "";
+  const char* environment = std::getenv("ROBOCAL_PLUGIN_PATH");
+  const std::string previous = environment != nullptr ? environment : "";
   ::setenv("ROBOCAL_PLUGIN_PATH", (kTestPluginDir + ":/nonexistent/folder").c_str(), 1);
   const std::vector<std::string> path = PluginRegistry::DefaultSearchPath();
   ::setenv("ROBOCAL_PLUGIN_PATH", previous.c_str(), 1);
@@ -135,7 +136,9 @@ TEST(PluginRegistryTest, WrongKindIsNamed) {
 
 TEST(PluginRegistryTest, FindShareFileHonoursTheEnvironmentFirst) {
   const std::string root =
-      (std::filesystem::path(testing::TempDir()) / "robocal_share_test").lexically_normal().string();
+      (std::filesystem::path(testing::TempDir()) / "robocal_share_test")
+          .lexically_normal()
+          .string();
   std::filesystem::create_directories(root + "/targets");
   std::ofstream(root + "/targets/only_here.json") << "{}";
   ::setenv("ROBOCAL_SHARE_DIR", root.c_str(), 1);

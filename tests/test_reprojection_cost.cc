@@ -1,17 +1,21 @@
 #include "robocal/reprojection_cost.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "adjustment_fixtures.h"
+#include "robocal/kinematics.h"
+#include "robocal/plugin_registry.h"
 
 namespace robocal {
 namespace {
 
 // Checks every block of a capture cost against central differences:
-// per column, |J_analytic - J_numeric| <= 1e-6 |J_analytic| (+ 1e-9 absolute).
+// per column, |J_analytic - J_numeric| <= 1e-6 |J_analytic| (+ 1e-9 absolute),
+// norms over all residual rows.
 void ExpectJacobianMatchesCentralDifferences(const CaptureReprojectionCost& cost,
                                              std::vector<std::vector<double>> blocks) {
   const int rows = cost.num_residuals();
@@ -27,10 +31,18 @@ void ExpectJacobianMatchesCentralDifferences(const CaptureReprojectionCost& cost
   std::vector<double> residuals(rows);
   ASSERT_TRUE(cost.Evaluate(pointers.data(), residuals.data(), jacobian_pointers.data()));
 
+  double worst_relative = 0.0;
   for (size_t b = 0; b < blocks.size(); ++b) {
     for (int c = 0; c < sizes[b]; ++c) {
+      // Step chosen so that the largest residual changes by about 1e-3 px:
+      // small against the curvature, large against rounding (~1e-13 px).
+      double largest_slope = 0.0;
+      for (int r = 0; r < rows; ++r) {
+        largest_slope = std::max(largest_slope,
+                                 std::abs(jacobians[b][static_cast<size_t>(r) * sizes[b] + c]));
+      }
       const double x = blocks[b][c];
-      const double h = 1e-6 * std::max(std::abs(x), 1e-3);
+      const double h = largest_slope > 0.0 ? 1e-3 / largest_slope : 1e-6;
       std::vector<double> plus(rows), minus(rows);
       blocks[b][c] = x + h;
       ASSERT_TRUE(cost.Evaluate(pointers.data(), plus.data(), nullptr));
@@ -46,8 +58,10 @@ void ExpectJacobianMatchesCentralDifferences(const CaptureReprojectionCost& cost
       }
       EXPECT_LE(std::sqrt(error), 1e-6 * std::sqrt(norm) + 1e-9)
           << "block " << b << " column " << c << " |J| " << std::sqrt(norm);
+      if (norm > 0.0) worst_relative = std::max(worst_relative, std::sqrt(error / norm));
     }
   }
+  std::printf("largest relative Jacobian error over %d rows: %.2e\n", rows, worst_relative);
 }
 
 std::vector<Eigen::Vector3d> PointsOf(const testing::SyntheticScene& scene,
@@ -124,6 +138,33 @@ TEST(ReprojectionCost, ResidualIsWeightedReprojectionError) {
   for (int k = 0; k < cost.NumPoints(); ++k) {
     EXPECT_NEAR(residuals[2 * k], -1.0, 1e-9);
     EXPECT_NEAR(residuals[2 * k + 1], 0.5, 1e-9);
+  }
+}
+
+// The same check through the real camera plugin (polynomial model, 10
+// intrinsics): the plugin's analytic d pixel / d p_s and d pixel / d i chained
+// in the cost agree with central differences of the whole eq. (19).
+TEST(ReprojectionCost, PolynomialCameraPluginJacobianMatchesCentralDifferences) {
+  StatusOr<std::unique_ptr<SensorModel>> sensor = PluginRegistry::Global().CreateSensor(
+      "camera", R"({"plugin": "camera", "distortion": "polynomial", "image_size_px": [1280, 1024]})");
+  ASSERT_TRUE(sensor.ok()) << sensor.message();
+  ASSERT_EQ((*sensor)->NumParameters(), 10);
+  // c, K1, K2, K3, P1, P2, sx, sy, cx, cy (HALCON units).
+  const std::vector<double> intrinsics = {8.4e-3, 800.0, -4e6, 1e11, 0.01, -0.02,
+                                          5.21e-6, 5.2e-6, 645.0, 502.0};
+  testing::SceneOptions options;
+  options.seed = 14;
+  options.poses_per_station = 2;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  const SystemState& s = scene.truth;
+  for (const CaptureObservations& capture : scene.captures) {
+    const CaptureReprojectionCost cost(sensor->get(), &s.robot, *capture.joints,
+                                       PointsOf(scene, capture), PixelsOf(capture),
+                                       std::vector<double>(capture.points.size(), 1.0));
+    ExpectJacobianMatchesCentralDifferences(
+        cost, {std::vector<double>(s.hand_eye.data(), s.hand_eye.data() + 6),
+               std::vector<double>(s.world_base[0].data(), s.world_base[0].data() + 6), s.offsets,
+               intrinsics});
   }
 }
 

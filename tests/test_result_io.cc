@@ -44,6 +44,7 @@ TEST(ResultIo, WriteReadRoundTrip) {
   EXPECT_EQ(back->iterations, result.iterations);
   EXPECT_EQ(back->converged, result.converged);
   EXPECT_EQ(back->rms_px, result.rms_px);
+  EXPECT_EQ(back->smallest_relative_eigenvalue, result.smallest_relative_eigenvalue);
   ASSERT_EQ(back->parameters.size(), result.parameters.size());
   for (size_t k = 0; k < result.parameters.size(); ++k) {
     const ParameterEstimate& a = result.parameters[k];

@@ -88,7 +88,9 @@ void ReadParameters(const json& root, ReportInput* input) {
     row.value = *value;
     row.std = NumberField(entry, {"std", "sigma"});
     if (entry.contains("unit") && entry["unit"].is_string()) row.unit = entry["unit"];
-    if (entry.contains("estimated") && entry["estimated"].is_boolean()) row.estimated = entry["estimated"];
+    if (entry.contains("estimated") && entry["estimated"].is_boolean()) {
+      row.estimated = entry["estimated"].get<bool>();
+    }
     row.T = NumberField(entry, {"T"});
     input->parameters.push_back(row);
   }
@@ -309,7 +311,9 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   input.sigma0 = NumberField(root, {"sigma0", "sigma0_px"});
   input.redundancy = IntField(root, {"redundancy"});
   input.iterations = IntField(root, {"iterations"});
-  if (root.contains("converged") && root["converged"].is_boolean()) input.converged = root["converged"];
+  if (root.contains("converged") && root["converged"].is_boolean()) {
+    input.converged = root["converged"].get<bool>();
+  }
   input.rms_px = NumberField(root, {"rms_px"});
   input.num_observations = IntField(root, {"num_observations"});
   ReadResiduals(root, &input);
@@ -325,7 +329,8 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   if (!dataset_path.empty()) {
     AddDataset(dataset_path, &input);
   } else if (input.captures.empty()) {
-    input.notes.push_back("no dataset and no capture poses in result.json: camera frusta not drawn");
+    input.notes.push_back(
+        "no dataset and no capture poses in result.json: camera frusta not drawn");
   }
   SetFieldOfView(&input);
   return input;

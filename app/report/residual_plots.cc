@@ -154,8 +154,8 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
     const unsigned char rgb[3] = {r, g, bl};
     colours->InsertNextTypedTuple(rgb);
   };
-  const Eigen::Vector2d corners[4] = {{-0.5, -0.5}, {width - 0.5, -0.5}, {width - 0.5, height - 0.5},
-                                      {-0.5, height - 0.5}};
+  const Eigen::Vector2d corners[4] = {
+      {-0.5, -0.5}, {width - 0.5, -0.5}, {width - 0.5, height - 0.5}, {-0.5, height - 0.5}};
   for (int k = 0; k < 4; ++k) {
     add_line(to_screen(corners[k]), to_screen(corners[(k + 1) % 4]), 60, 60, 60);
   }

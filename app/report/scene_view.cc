@@ -163,7 +163,8 @@ Status RenderScene(const ReportInput& input, const std::string& png_path, nlohma
     const double sx[4] = {-1, 1, 1, -1};
     const double sy[4] = {-1, -1, 1, 1};
     for (int k = 0; k < 4; ++k) {
-      corners_b[k] = capture.T_b_s * Eigen::Vector3d(sx[k] * tan_x * depth, sy[k] * tan_y * depth, depth);
+      const Eigen::Vector3d corner_s(sx[k] * tan_x * depth, sy[k] * tan_y * depth, depth);
+      corners_b[k] = capture.T_b_s * corner_s;
     }
     for (int k = 0; k < 4; ++k) {
       frusta.Add(apex, corners_b[k], colour);

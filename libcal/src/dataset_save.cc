@@ -1,5 +1,6 @@
-// SaveDataset: writes the observation-level form of a dataset (pre-extracted
-// points, robot inline, joints in SI), atomically (docs/dataset-format.md).
+// SaveDataset: writes a dataset (robot inline, joints in SI, each capture's
+// observation as its `source` says), atomically (docs/dataset-format.md
+// "Writing").
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -10,7 +11,8 @@
 namespace robocal {
 namespace {
 
-using nlohmann::json;
+// Keys in the order written (format and version first), not sorted.
+using json = nlohmann::ordered_json;
 
 constexpr double kDegree = M_PI / 180.0;
 
@@ -41,7 +43,11 @@ void AppendReadable(const json& value, int indent, std::string* out) {
     bool scalars = true;
     for (const json& element : value) scalars = scalars && !element.is_structured();
     if (scalars) {
-      *out += value.dump(-1, ' ', false, json::error_handler_t::replace);
+      *out += "[";
+      for (size_t i = 0; i < value.size(); ++i) {
+        *out += (i == 0 ? "" : ", ") + value[i].dump(-1, ' ', false, json::error_handler_t::replace);
+      }
+      *out += "]";
       return;
     }
     *out += "[\n";
@@ -54,6 +60,30 @@ void AppendReadable(const json& value, int indent, std::string* out) {
   } else {
     *out += value.dump(-1, ' ', false, json::error_handler_t::replace);
   }
+}
+
+// The robot in the robot file format, keys in reading order (name, joints;
+// per joint type, theta, d, a, alpha, beta).
+json RobotToOrderedJson(const RobotModel& robot) {
+  const nlohmann::json sorted = RobotToJson(robot);
+  const auto ordered = [](const nlohmann::json& object, const std::vector<std::string>& first) {
+    json result = json::object();
+    for (const std::string& key : first) {
+      if (object.contains(key)) result[key] = json(object[key]);
+    }
+    for (const auto& item : object.items()) {
+      if (!result.contains(item.key())) result[item.key()] = json(item.value());
+    }
+    return result;
+  };
+  json result = ordered(sorted, {"name", "description"});
+  json joints = json::array();
+  for (const nlohmann::json& joint : sorted.at("joints")) {
+    joints.push_back(ordered(joint, {"type", "theta_deg", "theta", "d", "a", "alpha_deg", "alpha",
+                                     "beta_deg", "beta"}));
+  }
+  result["joints"] = joints;
+  return result;
 }
 
 json SensorToJson(const SensorConfig& sensor) {
@@ -114,10 +144,9 @@ StatusOr<json> CaptureToJson(const Capture& capture, const std::filesystem::path
   if (capture.T_b_t) object["flange_pose"] = FlangePoseToJson(*capture.T_b_t);
   if (capture.time_s) object["time_s"] = *capture.time_s;
 
-  const bool has_points = !capture.points.empty() || capture.source == ObservationSource::kPoints;
   if (capture.source == ObservationSource::kCloud) {
     object["cloud"] = PathForFile(capture.cloud_file, folder);
-  } else if (has_points) {
+  } else if (capture.source == ObservationSource::kPoints) {
     json points = json::array();
     for (const ImagePoint& p : capture.points) points.push_back({p.id, p.p_i.x(), p.p_i.y()});
     object["points"] = points;
@@ -144,7 +173,7 @@ Status SaveDataset(const Dataset& dataset, const std::string& path) {
   json document = json::object();
   document["format"] = kDatasetFormatName;
   document["version"] = kDatasetFormatVersion;
-  if (dataset.robot.NumJoints() > 0) document["robot"] = RobotToJson(dataset.robot);
+  if (dataset.robot.NumJoints() > 0) document["robot"] = RobotToOrderedJson(dataset.robot);
   document["sensor"] = SensorToJson(dataset.sensor);
   document["target"] = TargetToJson(dataset.target, folder);
   json stations = json::array();

@@ -413,6 +413,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   if (!analysis.undetermined.empty()) {
     return DegeneracyError(analysis, options.degeneracy_threshold);
   }
+  result.smallest_relative_eigenvalue = analysis.relative_min_eigenvalue;
   result.covariance = result.sigma0 * result.sigma0 * analysis.inverse;
   result.correlation = CorrelationFromCovariance(result.covariance);
   result.parameters = ParameterStatistics(state, free_index, result.covariance, result.redundancy,

@@ -25,6 +25,15 @@ int ResolveThreads(int requested) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
+// Deterministic 64-bit hash (splitmix64 finaliser): the per-sample jitter
+// depends on the pixel only, so images are reproducible and thread-safe.
+std::uint64_t SplitMix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 // Runs body(row) for row in [0, rows) on `threads` threads, interleaved.
 template <typename Body>
 void ParallelRows(int rows, int threads, const Body& body) {
@@ -166,30 +175,47 @@ StatusOr<GrayImage> RenderTargetImage(const TargetModel& target, const SensorMod
     Eigen::Vector3d ray;
     for (int x = 0; x < width; ++x) {
       // The pixel's cell of the corner grid; sample (i, j) at the cell
-      // fractions of the sheared lattice (image_renderer.h), interpolated as
-      // in PixelRayGrid::RayAt.
+      // fractions of image_renderer.h, rays interpolated as in
+      // PixelRayGrid::RayAt.
       const size_t k = static_cast<size_t>(y) * stride + static_cast<size_t>(x);
       const Eigen::Vector2d& r00 = grid.rays[k];
       const Eigen::Vector2d& r10 = grid.rays[k + 1];
       const Eigen::Vector2d& r01 = grid.rays[k + stride];
       const Eigen::Vector2d& r11 = grid.rays[k + stride + 1];
       const bool valid = r00.allFinite() && r10.allFinite() && r01.allFinite() && r11.allFinite();
+      // (R_w_s r, n_s . r) is linear in r, so it is interpolated directly
+      // from its values at the four corners: one 4-vector per corner.
+      Eigen::Vector4d c00, c10, c01, c11;
+      if (valid) {
+        auto corner = [&](const Eigen::Vector2d& r) {
+          const Eigen::Vector3d ray3(r.x(), r.y(), 1.0);
+          Eigen::Vector4d c;
+          c << R_w_s * ray3, n_s.dot(ray3);
+          return c;
+        };
+        c00 = corner(r00);
+        c10 = corner(r10);
+        c01 = corner(r01);
+        c11 = corner(r11);
+      }
       double sum = 0.0;
       for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
-          const double fu = (i + (j + 0.5) / n) / n;
-          const double fv = (j + (i + 0.5) / n) / n;
+          double fu = (i + 0.5) / n, fv = (j + 0.5) / n;
+          if (options.jitter) {
+            const std::uint64_t h = SplitMix64((static_cast<std::uint64_t>(y) << 40) ^
+                                               (static_cast<std::uint64_t>(x) << 16) ^
+                                               static_cast<std::uint64_t>(j * n + i));
+            fu = (i + static_cast<double>(h >> 40) * 0x1p-24) / n;
+            fv = (j + static_cast<double>((h >> 16) & 0xFFFFFF) * 0x1p-24) / n;
+          }
           double grey = options.background_grey;
           if (valid) {
-            const Eigen::Vector2d r = (1.0 - fv) * ((1.0 - fu) * r00 + fu * r10) +
-                                      fv * ((1.0 - fu) * r01 + fu * r11);
-            ray << r.x(), r.y(), 1.0;
-            const double denom = n_s.dot(ray);
-            const double lambda = denom != 0.0 ? d_s / denom : -1.0;
+            const Eigen::Vector4d q = (1.0 - fv) * ((1.0 - fu) * c00 + fu * c10) +
+                                      fv * ((1.0 - fu) * c01 + fu * c11);
+            const double lambda = q[3] != 0.0 ? d_s / q[3] : -1.0;
             if (lambda > 0.0) {
-              const Eigen::Vector3d q = R_w_s * ray;
-              const double rho =
-                  target.Reflectance(lambda * q.x() - t_w.x(), lambda * q.y() - t_w.y());
+              const double rho = target.Reflectance(lambda * q[0] - t_w.x(), lambda * q[1] - t_w.y());
               if (rho >= 0.0)
                 grey = options.dark_grey +
                        (options.light_grey - options.dark_grey) * std::min(rho, 1.0);

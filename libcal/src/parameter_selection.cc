@@ -34,38 +34,10 @@ std::vector<std::vector<double>> RandomConfigurations(const RobotModel& robot, i
   return configurations;
 }
 
-// Pose Jacobian at the nominal model (all offsets and pose perturbations 0):
-// for each configuration q the body-frame error of
-//   T(xi_b, Delta, xi_t) = RigidFromPose(xi_b) * T_b_t(q, Delta) * RigidFromPose(xi_t)
-// against T_b_t(q, 0): rows (translation, rotation vector) of T_nominal^-1 * T.
-// Columns: xi_b (6), xi_t (6), then the 5n offsets; each normalised to length 1.
 Eigen::MatrixXd NormalisedPoseJacobian(const RobotModel& robot, int num_configurations) {
-  const int n = robot.NumJoints();
-  ROBOCAL_CHECK(n >= 1 && n <= kMaxJoints, "robot with " << n << " joints");
-  const int columns = kPoseColumns + kParametersPerJoint * n;
-  Eigen::MatrixXd jacobian(6 * num_configurations, columns);
-  std::vector<Jet> parameters(static_cast<size_t>(columns));
-  for (int c = 0; c < columns; ++c) parameters[static_cast<size_t>(c)] = Jet(0.0, c);
-  const std::vector<double> zero(static_cast<size_t>(kParametersPerJoint * n), 0.0);
-
-  const std::vector<std::vector<double>> configurations =
-      RandomConfigurations(robot, num_configurations);
-  for (int k = 0; k < num_configurations; ++k) {
-    const std::vector<double>& q = configurations[static_cast<size_t>(k)];
-    const Rigid3<Jet> T = RigidFromPose(parameters.data()) *
-                          ForwardKinematics<Jet>(robot, q.data(), parameters.data() + kPoseColumns) *
-                          RigidFromPose(parameters.data() + 6);
-    const Rigid3<Jet> error =
-        ForwardKinematics<double>(robot, q.data(), zero.data()).Inverse().Cast<Jet>() * T;
-    const Eigen::Matrix<Jet, 3, 3>& r = error.rotation;
-    const Jet rows[6] = {error.translation(0), error.translation(1), error.translation(2),
-                         (r(2, 1) - r(1, 2)) * 0.5, (r(0, 2) - r(2, 0)) * 0.5,
-                         (r(1, 0) - r(0, 1)) * 0.5};
-    for (int row = 0; row < 6; ++row) {
-      jacobian.row(6 * k + row) = rows[row].v.head(columns).transpose();
-    }
-  }
-  for (int c = 0; c < columns; ++c) {
+  Eigen::MatrixXd jacobian =
+      PoseOffsetJacobian(robot, RandomConfigurations(robot, num_configurations));
+  for (Eigen::Index c = 0; c < jacobian.cols(); ++c) {
     const double norm = jacobian.col(c).norm();
     if (norm > 0.0) jacobian.col(c) /= norm;
   }
@@ -102,6 +74,36 @@ bool StructuralCandidate(const RobotModel& robot, int joint, int parameter) {
 }
 
 }  // namespace
+
+Eigen::MatrixXd PoseOffsetJacobian(const RobotModel& robot,
+                                   const std::vector<std::vector<double>>& configurations) {
+  const int n = robot.NumJoints();
+  ROBOCAL_CHECK(n >= 1 && n <= kMaxJoints, "robot with " << n << " joints");
+  const int columns = kPoseColumns + kParametersPerJoint * n;
+  Eigen::MatrixXd jacobian(6 * static_cast<Eigen::Index>(configurations.size()), columns);
+  std::vector<Jet> parameters(static_cast<size_t>(columns));
+  for (int c = 0; c < columns; ++c) parameters[static_cast<size_t>(c)] = Jet(0.0, c);
+  const std::vector<double> zero(static_cast<size_t>(kParametersPerJoint * n), 0.0);
+  for (size_t k = 0; k < configurations.size(); ++k) {
+    const std::vector<double>& q = configurations[k];
+    ROBOCAL_CHECK(static_cast<int>(q.size()) == n, "configuration " << k << " has " << q.size()
+                                                                    << " readings for " << n
+                                                                    << " joints");
+    const Rigid3<Jet> T = RigidFromPose(parameters.data()) *
+                          ForwardKinematics<Jet>(robot, q.data(), parameters.data() + kPoseColumns) *
+                          RigidFromPose(parameters.data() + 6);
+    const Rigid3<Jet> error =
+        ForwardKinematics<double>(robot, q.data(), zero.data()).Inverse().Cast<Jet>() * T;
+    const Eigen::Matrix<Jet, 3, 3>& r = error.rotation;
+    const Jet rows[6] = {error.translation(0), error.translation(1), error.translation(2),
+                         (r(2, 1) - r(1, 2)) * 0.5, (r(0, 2) - r(2, 0)) * 0.5,
+                         (r(1, 0) - r(0, 1)) * 0.5};
+    for (int row = 0; row < 6; ++row) {
+      jacobian.row(static_cast<Eigen::Index>(6 * k) + row) = rows[row].v.head(columns).transpose();
+    }
+  }
+  return jacobian;
+}
 
 int MinimalParameterCount(const RobotModel& robot) {
   return 4 * robot.NumRevolute() + 2 * robot.NumPrismatic() + 6;

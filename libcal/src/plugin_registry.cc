@@ -173,9 +173,10 @@ std::vector<std::string> PluginRegistry::DefaultSearchPath() {
   if (exe_canonical.compare(0, build_root.size(), build_root) == 0) {
     candidates.push_back(ROBOCAL_BUILD_PLUGIN_DIR);
   }
-  candidates.push_back(install_plugin_dir.is_absolute()
-                           ? install_plugin_dir.string()
-                           : std::string(ROBOCAL_INSTALL_PREFIX) + "/" + install_plugin_dir.string());
+  candidates.push_back(
+      install_plugin_dir.is_absolute()
+          ? install_plugin_dir.string()
+          : std::string(ROBOCAL_INSTALL_PREFIX) + "/" + install_plugin_dir.string());
 
   std::vector<std::string> path;
   for (const std::string& candidate : candidates) {
@@ -222,7 +223,9 @@ std::string PluginRegistry::DescribeFound() const {
     text << (i == 0 ? " " : ", ") << plugins_[i].name << " (" << PluginKindName(plugins_[i].kind)
          << ")";
   }
-  if (!rejected_.empty()) text << "; refused: " << rejected_.size() << " file(s), see `robocal plugins`";
+  if (!rejected_.empty()) {
+    text << "; refused: " << rejected_.size() << " file(s), see `robocal plugins`";
+  }
   text << "; search path:";
   if (search_path_.empty()) text << " empty";
   for (const std::string& directory : search_path_) text << " " << directory;

@@ -11,22 +11,24 @@ namespace robocal {
 namespace {
 
 using nlohmann::json;
+// Written with the keys in the documented order (name first).
+using ojson = nlohmann::ordered_json;
 
 // null for NaN / infinity (JSON has neither).
-json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+ojson NumberOrNull(double value) { return std::isfinite(value) ? ojson(value) : ojson(nullptr); }
 
-json MatrixJson(const Eigen::MatrixXd& m) {
-  json rows = json::array();
+ojson MatrixJson(const Eigen::MatrixXd& m) {
+  ojson rows = ojson::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    json row = json::array();
+    ojson row = ojson::array();
     for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
     rows.push_back(row);
   }
   return rows;
 }
 
-json StateJson(const SystemState& state) {
-  json joints = json::array();
+ojson StateJson(const SystemState& state) {
+  ojson joints = ojson::array();
   for (const NominalJoint& joint : state.robot.joints) {
     joints.push_back({{"type", joint.type == JointType::kRevolute ? "revolute" : "prismatic"},
                       {"theta", joint.theta},
@@ -35,7 +37,7 @@ json StateJson(const SystemState& state) {
                       {"alpha", joint.alpha},
                       {"beta", joint.beta}});
   }
-  json world_base = json::array();
+  ojson world_base = ojson::array();
   for (const Pose6d& pose : state.world_base) {
     world_base.push_back(std::vector<double>(pose.data(), pose.data() + kPoseSize));
   }
@@ -215,7 +217,7 @@ StatusOr<json> ParseResultFile(const std::string& path) {
 }  // namespace
 
 std::string CalibrationResultJson(const CalibrationResult& result, const std::string& dataset_path) {
-  json parameters = json::array();
+  ojson parameters = ojson::array();
   for (const ParameterEstimate& p : result.parameters) {
     parameters.push_back({{"name", p.name},
                           {"value", p.value},
@@ -227,7 +229,7 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
                           {"significant", p.significant},
                           {"highly_significant", p.highly_significant}});
   }
-  json residuals = json::array();
+  ojson residuals = ojson::array();
   for (const ObservationResidual& r : result.residuals) {
     residuals.push_back({{"capture", r.capture},
                          {"station", r.station},
@@ -235,7 +237,7 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
                          {"dx_px", r.dx_px},
                          {"dy_px", r.dy_px}});
   }
-  json root = {
+  ojson root = {
       {"format", kResultFormatName},
       {"version", kResultFormatVersion},
       {"dataset", dataset_path},
@@ -246,6 +248,7 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"num_observations", result.num_observations},
       {"num_unknowns", result.num_unknowns},
       {"rms_px", result.rms_px},
+      {"smallest_relative_eigenvalue", result.smallest_relative_eigenvalue},
       {"linear_solver", result.linear_solver},
       {"solver_message", result.solver_message},
       {"F_threshold",
@@ -305,6 +308,8 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   ROBOCAL_RETURN_IF_ERROR(reader.Number(root, "num_unknowns", "", &number));
   result.num_unknowns = static_cast<int>(number);
   ROBOCAL_RETURN_IF_ERROR(reader.Number(root, "rms_px", "", &result.rms_px));
+  ROBOCAL_RETURN_IF_ERROR(reader.Number(root, "smallest_relative_eigenvalue", "",
+                                        &result.smallest_relative_eigenvalue));
   ROBOCAL_RETURN_IF_ERROR(reader.String(root, "linear_solver", "", &result.linear_solver));
   ROBOCAL_RETURN_IF_ERROR(reader.String(root, "solver_message", "", &result.solver_message));
   const json* thresholds = reader.Find(root, "F_threshold");

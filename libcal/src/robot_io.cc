@@ -1,10 +1,10 @@
 #include "robocal/robot_io.h"
 
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 
+#include "robocal/file_io.h"
 #include "robocal/plugin_registry.h"
 #include "robot_io_json.h"
 
@@ -166,12 +166,9 @@ StatusOr<RobotModel> RobotModelFromJsonText(const std::string& text,
 }
 
 StatusOr<RobotModel> LoadRobotModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open the robot model file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Status::Error(path + ": read failed");
-  return RobotModelFromJsonText(text.str(), path);
+  const StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  return RobotModelFromJsonText(*text, path);
 }
 
 StatusOr<RobotModel> LoadRobotModelByName(const std::string& name) {
@@ -192,10 +189,14 @@ StatusOr<RobotModel> LoadRobotModelByName(const std::string& name) {
   return LoadRobotModel(*path);
 }
 
-nlohmann::json RobotModelToJsonValue(const RobotModel& robot) {
-  nlohmann::json joints = nlohmann::json::array();
+namespace {
+
+// The file format; Json = nlohmann::ordered_json keeps the documented key order.
+template <typename Json>
+Json RobotJson(const RobotModel& robot) {
+  Json joints = Json::array();
   for (const NominalJoint& joint : robot.joints) {
-    nlohmann::json j = nlohmann::json::object();
+    Json j = Json::object();
     j["type"] = joint.type == JointType::kRevolute ? "revolute" : "prismatic";
     j["theta_deg"] = joint.theta / kDegree;
     j["d"] = joint.d;
@@ -204,14 +205,20 @@ nlohmann::json RobotModelToJsonValue(const RobotModel& robot) {
     j["beta_deg"] = joint.beta / kDegree;
     joints.push_back(j);
   }
-  nlohmann::json value = nlohmann::json::object();
+  Json value = Json::object();
   value["name"] = robot.name;
   value["joints"] = joints;
   return value;
 }
 
+}  // namespace
+
+nlohmann::json RobotModelToJsonValue(const RobotModel& robot) {
+  return RobotJson<nlohmann::json>(robot);
+}
+
 std::string RobotModelToJson(const RobotModel& robot) {
-  return RobotModelToJsonValue(robot).dump(2) + "\n";
+  return RobotJson<nlohmann::ordered_json>(robot).dump(2) + "\n";
 }
 
 }  // namespace robocal

@@ -157,7 +157,11 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions&
   simulation.error_factor = options.error_factor;
   simulation.fixed_at = options.fixed_at;
   simulation.scenario_name = scenario.name;
+  // Two streams: model and poses, and pixel noise, so that runs that differ
+  // only in the noise level share the robot and the poses.
   std::mt19937_64 rng(options.seed);
+  std::seed_seq noise_sequence{options.seed, std::uint64_t{0x6e6f697365}};
+  std::mt19937_64 noise_rng(noise_sequence);
 
   // True offsets: uniform in +-(Table 1 amplitude x error factor), all joints
   // and all five parameters (the paper perturbs d and beta alike).
@@ -250,7 +254,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions&
         capture.joints = *joints;
         capture.source = ObservationSource::kPoints;
         capture.points = ProjectVisiblePoints(sensor, truth.intrinsics, T_s_w_reached, points,
-                                              noise_px, &rng);
+                                              noise_px, &noise_rng);
         SimulatedCapture simulated;
         simulated.station = static_cast<int>(l);
         simulated.joints = *joints;

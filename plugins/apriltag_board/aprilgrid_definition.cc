@@ -11,8 +11,9 @@
 namespace robocal::apriltag_board {
 namespace {
 
-const char* const kKnownKeys[] = {"target_type", "tagCols",     "tagRows",      "tagSize",
-                                  "tagSpacing",  "codeOffset",  "plateMargin",  "quadDecimate"};
+const char* const kKnownKeys[] = {"target_type", "tagCols",    "tagRows",     "tagSize",
+                                  "tagSpacing",  "codeOffset", "plateMargin", "quadDecimate",
+                                  "plugin",      "name",       "description"};
 constexpr int kTag36h11Codes = 587;
 
 std::string Trim(const std::string& s) {
@@ -108,7 +109,10 @@ StatusOr<AprilGridDefinition> Validate(const std::map<std::string, std::string>&
   auto missing = [&](const char* key) {
     return Status::Error(source + ": " + key + ": missing (required key of an aprilgrid)");
   };
-  auto it = values.find("target_type");
+  auto it = values.find("plugin");
+  if (it != values.end() && it->second != "apriltag_board")
+    return Status::Error(source + ": plugin: expected 'apriltag_board', got '" + it->second + "'");
+  it = values.find("target_type");
   if (it == values.end()) return missing("target_type");
   if (it->second != "aprilgrid")
     return Status::Error(source + ": target_type: expected 'aprilgrid', got '" + it->second + "'");

@@ -9,6 +9,8 @@
 //   codeOffset: 0              # optional: id of tag 0 (several boards in one scene)
 //   plateMargin: 0.044         # optional: white border around the grid [m], default tagSize / 2
 //   quadDecimate: 1.0          # optional: libapriltag quad_decimate (speed vs. recall)
+//   plugin: apriltag_board     # optional (JSON definitions for `robocal detect` carry it)
+//   name, description          # optional free text
 #pragma once
 
 #include <string>

@@ -115,8 +115,6 @@ Detection AprilTagBoardTarget::Detect(const GrayImage& image) const {
   CornerRefinementOptions refinement;
   refinement.cells_across = layout_.CellsAcross();
   refinement.gap_cells = layout_.Definition().tag_spacing * layout_.CellsAcross();
-  if (getenv("RC_LINE")) refinement.quadratic_edges = false;  // EXPERIMENT
-  if (getenv("RC_PASSES")) refinement.passes = atoi(getenv("RC_PASSES"));  // EXPERIMENT
   int ambiguous = 0, unrefined = 0;
   for (const auto& [k, corners] : tags) {
     if (seen[k] > 1) {

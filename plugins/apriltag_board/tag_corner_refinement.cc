@@ -95,8 +95,8 @@ bool FitEdge(const std::vector<Eigen::Vector2d>& st, bool quadratic, Eigen::Vect
 bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, EdgeCurve* edge) {
   const double cell = edge->length / options.cells_across;
   const double inner = 0.5 * cell;
-  const double outer = std::min(1.0 * cell, 0.5 * options.gap_cells * cell);
   const double half_window = std::clamp(0.6 * cell, 1.5, 5.0);
+  const double outer = std::max(half_window + 1.0, std::min(1.0 * cell, 0.5 * options.gap_cells * cell));
   const double margin = std::max(0.1 * edge->length, 2.0);
   if (edge->length - 2.0 * margin < 4.0 || cell < 2.5) return false;
   const double step_s = std::max(1.0, (edge->length - 2.0 * margin) / 200.0);
@@ -109,7 +109,9 @@ bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, 
   for (double s = margin; s <= edge->length - margin; s += step_s) {
     const Eigen::Vector2d base = edge->At(s);
     const double dark = Sample(image, base - inner * edge->n);
-    const double light = Sample(image, base + outer * edge->n);
+    double light = Sample(image, base + outer * edge->n);
+    // Next to the image border: just beyond the integration window instead.
+    if (std::isnan(light)) light = Sample(image, base + (half_window + 1.0) * edge->n);
     if (std::isnan(dark) || std::isnan(light)) continue;
     along.push_back(s);
     darks.push_back(dark);
@@ -190,12 +192,13 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
     }
     current = refined;
   }
-  // A refinement that wandered off (e.g. locked onto a neighbouring edge) is
-  // not trusted.
+  // A corner that moved more than max(3 px, half a cell) from libapriltag's
+  // (found on the dilated image, up to ~3 px off on steep views) has locked
+  // onto a wrong edge: the tag is dropped.
   for (int k = 0; k < 4; ++k) {
     const double side = std::min((corners[k] - corners[(k + 1) % 4]).norm(),
                                  (corners[k] - corners[(k + 3) % 4]).norm());
-    if ((current[k] - corners[k]).norm() > std::max(3.0, 0.25 * side / options.cells_across))
+    if ((current[k] - corners[k]).norm() > std::max(3.0, 0.5 * side / options.cells_across))
       return std::nullopt;
   }
   return current;

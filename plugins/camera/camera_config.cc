@@ -1,6 +1,11 @@
 #include "camera_config.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <nlohmann/json.hpp>
+
+#include "camera_parameters.h"
 
 namespace robocal::camera {
 namespace {
@@ -11,12 +16,9 @@ constexpr const char* kImageSizeExpectation =
 
 }  // namespace
 
-const char* DistortionName(DistortionKind kind) {
-  return kind == DistortionKind::kDivision ? "division" : "polynomial";
-}
-
 StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json) {
-  const nlohmann::json sensor = nlohmann::json::parse(sensor_json, nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json sensor =
+      nlohmann::json::parse(sensor_json, nullptr, /*allow_exceptions=*/false);
   if (sensor.is_discarded() || !sensor.is_object()) {
     return Status::Error("sensor: expected a JSON object");
   }
@@ -30,7 +32,8 @@ StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json) {
 
   const auto distortion = sensor.find("distortion");
   if (distortion == sensor.end()) {
-    return Status::Error(std::string("sensor.distortion: missing; expected ") + kAllowedDistortions);
+    return Status::Error(std::string("sensor.distortion: missing; expected ") +
+                         kAllowedDistortions);
   }
   if (distortion->is_string() && distortion->get<std::string>() == "division") {
     config.distortion = DistortionKind::kDivision;
@@ -56,6 +59,31 @@ StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json) {
   }
   config.image_width = (*size)[0].get<int>();
   config.image_height = (*size)[1].get<int>();
+
+  // Start values are the host's to read; the plugin checks that each names a
+  // parameter of the chosen model (a K1 start value for a division camera is
+  // a mistake, not a setting to ignore).
+  if (const auto start = sensor.find("start"); start != sensor.end()) {
+    if (!start->is_object()) {
+      return Status::Error(
+          "sensor.start: expected an object of start values by parameter name, got " +
+          start->dump());
+    }
+    const std::vector<ParameterInfo>& parameters = CameraParameters(config.distortion);
+    for (const auto& item : start->items()) {
+      const bool known = std::any_of(parameters.begin(), parameters.end(),
+                                     [&](const ParameterInfo& p) { return p.name == item.key(); });
+      if (!known) {
+        std::string names;
+        for (const ParameterInfo& parameter : parameters) {
+          names += (names.empty() ? "" : ", ") + parameter.name;
+        }
+        return Status::Error("sensor.start." + item.key() + ": not a parameter of the " +
+                             DistortionName(config.distortion) + " model; expected one of " +
+                             names);
+      }
+    }
+  }
   return config;
 }
 

@@ -3,19 +3,17 @@
 //
 //   {"plugin": "camera", "distortion": "division", "image_size_px": [1280, 1024], ...}
 //
-// Keys this plugin does not use (start values, notes) are left to the host.
+// The start values ("start": {"c": 0.008, ...}) are read by the host; the
+// plugin only checks that each names one of its parameters. Other keys are
+// left to the host.
 #pragma once
 
 #include <string>
 
+#include "camera_parameters.h"
 #include "robocal/status.h"
 
 namespace robocal::camera {
-
-enum class DistortionKind { kDivision, kPolynomial };
-
-// "division" | "polynomial"
-const char* DistortionName(DistortionKind kind);
 
 struct CameraConfig {
   DistortionKind distortion = DistortionKind::kDivision;
@@ -23,7 +21,9 @@ struct CameraConfig {
   int image_height = 0;  // px
 };
 
-// Parses and validates the "sensor" JSON text. Errors name the field, e.g.
+// Parses and validates the "sensor" JSON text ("distortion" and
+// "image_size_px" required, "plugin" if present must be "camera"). Errors
+// name the field, e.g.
 // `sensor.distortion: expected one of "division", "polynomial", got "brown"`.
 StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json);
 

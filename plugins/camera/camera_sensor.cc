@@ -7,18 +7,6 @@
 
 namespace robocal::camera {
 
-const std::vector<ParameterInfo>& CameraParameters(DistortionKind kind) {
-  static const std::vector<ParameterInfo> kDivision = {
-      {"c", "m", false},     {"kappa", "m^-2", false}, {"sx", "m/px", false},
-      {"sy", "m/px", true},  {"cx", "px", false},      {"cy", "px", false}};
-  static const std::vector<ParameterInfo> kPolynomial = {
-      {"c", "m", false},     {"K1", "m^-2", false}, {"K2", "m^-4", false},
-      {"K3", "m^-6", false}, {"P1", "m^-1", false}, {"P2", "m^-1", false},
-      {"sx", "m/px", false}, {"sy", "m/px", true},  {"cx", "px", false},
-      {"cy", "px", false}};
-  return kind == DistortionKind::kDivision ? kDivision : kPolynomial;
-}
-
 bool CameraSensor::Project(const double* intrinsics, const Eigen::Vector3d& p_s,
                            Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 3>* d_pixel_d_point,
                            Eigen::Matrix<double, 2, Eigen::Dynamic>* d_pixel_d_intrinsics) const {
@@ -45,9 +33,5 @@ bool CameraSensor::Unproject(const double* intrinsics, const Eigen::Vector2d& pi
   }
   return false;
 }
-
-// The layouts in camera_model.h and the parameter lists above must agree.
-static_assert(IntrinsicsLayout<DivisionDistortion>::kNumParameters == 6);
-static_assert(IntrinsicsLayout<PolynomialDistortion>::kNumParameters == 10);
 
 }  // namespace robocal::camera

@@ -7,16 +7,10 @@
 #include <vector>
 
 #include "camera_config.h"
+#include "camera_parameters.h"
 #include "robocal/sensor_model.h"
 
 namespace robocal::camera {
-
-// Interior orientation parameters of a distortion model, in order:
-//   division:   c, kappa, sx, sy, cx, cy
-//   polynomial: c, K1, K2, K3, P1, P2, sx, sy, cx, cy
-// Units m, m^-2, m^-4, m^-6, m^-1, m/px, px; sy is fixed by default (c, sx
-// and sy are not jointly determinable, only c/sx and c/sy are).
-const std::vector<ParameterInfo>& CameraParameters(DistortionKind kind);
 
 class CameraSensor final : public SensorModel {
  public:

@@ -192,13 +192,14 @@ StatusOr<CircleTargetDefinition> ParseCircleTarget(const std::string& json_text,
 CirclePlate::CirclePlate(CircleTargetDefinition definition) : definition_(std::move(definition)) {
   const CircleTargetDefinition& d = definition_;
   if (d.layout == CircleLayout::kHexagonal) {
-    // Rows sqrt(3)/2 spacing apart, odd rows shifted by half a spacing; the
-    // field centred on the origin; row 0 at the top (largest y_w).
+    // Rows sqrt(3)/2 spacing apart along +y_w, odd rows shifted by half a
+    // spacing along +x_w; the field centred on the origin. Offsets in the
+    // directions atan2(y_w, x_w) = 0, 60, ..., 300 degrees.
     const double row_step = d.spacing * std::sqrt(3.0) / 2.0;
     e_a_ = Eigen::Vector2d(d.spacing / 2.0, 0.0);
-    e_b_ = Eigen::Vector2d(0.0, -row_step);
-    origin_ = Eigen::Vector2d(-(2.0 * d.cols - 1.0) * d.spacing / 4.0, (d.rows - 1) * row_step / 2.0);
-    neighbour_offsets_ = {{2, 0}, {1, -1}, {-1, -1}, {-2, 0}, {-1, 1}, {1, 1}};
+    e_b_ = Eigen::Vector2d(0.0, row_step);
+    origin_ = Eigen::Vector2d(-(2.0 * d.cols - 1.0) * d.spacing / 4.0, -(d.rows - 1) * row_step / 2.0);
+    neighbour_offsets_ = {{2, 0}, {1, 1}, {-1, 1}, {-2, 0}, {-1, -1}, {1, -1}};
   } else {
     e_a_ = Eigen::Vector2d(d.spacing, 0.0);
     e_b_ = Eigen::Vector2d(0.0, d.spacing);

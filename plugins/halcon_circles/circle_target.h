@@ -4,8 +4,8 @@
 //
 // Marks are addressed by integer lattice coordinates (a, b) whose plate
 // position is linear:  p_w = origin + a e_a + b e_b  (z_w = 0, metres).
-//   hexagonal:            a = 2 col + (row mod 2), b = row  (row 0 at the top, y_w down the rows)
-//   rect_grid_origin_dot: a = col, b = row                  (row 0 at the bottom, origin dot at (0, 0))
+//   hexagonal:            a = 2 col + (row mod 2), b = row  (origin at the field centre, y_w along the rows)
+//   rect_grid_origin_dot: a = col, b = row                  (origin dot at (0, 0))
 #pragma once
 
 #include <array>
@@ -22,8 +22,8 @@ namespace robocal::circles {
 enum class CircleLayout { kHexagonal, kRectGridOriginDot };
 
 // A finder pattern of the hexagonal plate: a mark and its six neighbours.
-// hole_at[k] tells whether the neighbour in direction 60 k degrees (counter-
-// clockwise from +x_w, seen from the front) carries a light hole.
+// hole_at[k] tells whether the neighbour in direction atan2(y_w, x_w) =
+// 60 k degrees carries a light hole.
 struct Finder {
   int col = 0;
   int row = 0;
@@ -41,8 +41,9 @@ struct CircleTargetDefinition {
   double hole_radius = 0.0;        // hexagonal: radius of the light finder holes [m]
   double origin_dot_radius = 0.0;  // rect grid: radius of the origin dot [m]
   Eigen::Vector4d plate_extent = Eigen::Vector4d::Zero();  // x0, x1, y0, y1 [m]
-  // The printed face looks towards +z_w (true) or -z_w: cameras on that side
-  // see the plate unmirrored, which fixes the handedness of identification.
+  // The printed face looks towards +z_w (true) or -z_w (HALCON: z_w points
+  // into the plate, cameras look along +z_w). Cameras on that side see the
+  // plate unmirrored, which fixes the handedness of identification.
   bool front_is_positive_z = true;
   std::vector<Finder> finders;
 };

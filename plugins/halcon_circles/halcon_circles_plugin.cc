@@ -1,8 +1,7 @@
 // The halcon_circles target plugin (docs/targets.md): circle-mark plates,
 // hexagonal with finder patterns or a rectangular grid with an origin dot.
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -35,22 +34,16 @@ class HalconCirclesTarget : public TargetModel {
     }
     const cv::Mat gray(image.height, image.width, CV_8UC1,
                        const_cast<std::uint8_t*>(image.pixels.data()));
-    const auto start = std::chrono::steady_clock::now();
     const std::vector<ImageMark> marks = ExtractMarks(gray, MarkExtractionOptions());
-    const auto extracted = std::chrono::steady_clock::now();
     const Identification id = plate_.definition().layout == CircleLayout::kHexagonal
                                   ? IdentifyHexagonal(plate_, marks)
                                   : IdentifyRectGrid(plate_, marks);
-    if (std::getenv("ROBOCAL_DEBUG_CIRCLES")) {
-      const auto done = std::chrono::steady_clock::now();
-      std::fprintf(stderr, "extraction %.3f s, identification %.3f s\n",
-                   std::chrono::duration<double>(extracted - start).count(),
-                   std::chrono::duration<double>(done - extracted).count());
-    }
     detection.message = id.message;
     if (!id.ok) return detection;
     detection.found = true;
-    for (const auto& [mark, cp_id] : id.marks) {
+    std::vector<std::pair<int, int>> by_id = id.marks;
+    std::sort(by_id.begin(), by_id.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+    for (const auto& [mark, cp_id] : by_id) {
       const Ellipse& e = marks[mark].ellipse;
       detection.points.push_back(ImagePoint{cp_id, e.centre});
       const int n = std::clamp(static_cast<int>(2.0 * M_PI * e.a / 3.0), 16, 96);

@@ -1,11 +1,12 @@
 // Identification of the hexagonal plate through its finder patterns
 // (identification.h, docs/targets.md "Identification").
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
+#include <array>
+#include <optional>
 #include <cmath>
 #include <set>
 #include <string>
+#include <unordered_map>
 
 #include "identification.h"
 #include "mark_index.h"
@@ -96,12 +97,6 @@ struct Hypothesis {
     const int bad = growth.conflicts + growth.hole_mismatches;
     return growth.assigned.size() >= 7 && bad <= std::max<int>(1, growth.assigned.size() / 50);
   }
-  int IdOf(int mark, const CirclePlate& plate) const {
-    for (const auto& [m, ab] : growth.assigned) {
-      if (m == mark) return plate.IdAt(ab);
-    }
-    return -1;
-  }
 };
 
 }  // namespace
@@ -121,16 +116,6 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
   std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
   const MarkIndex index(centres, 4.0 * std::max(1.0, sizes[sizes.size() / 2]));
   const std::vector<SeenFinder> seen = FindFinders(plate, marks, index);
-  if (std::getenv("ROBOCAL_DEBUG_CIRCLES")) {
-    int holes = 0;
-    for (const ImageMark& m : marks) {
-      if (m.has_hole) {
-        ++holes;
-        std::fprintf(stderr, "hole mark at %.1f %.1f a %.1f b %.1f\n", m.ellipse.centre.x(), m.ellipse.centre.y(), m.ellipse.a, m.ellipse.b);
-      }
-    }
-    std::fprintf(stderr, "%zu marks, %d with holes, %zu finders\n", marks.size(), holes, seen.size());
-  }
   if (seen.empty()) {
     result.message = std::to_string(marks.size()) + " marks but no finder pattern (a mark whose "
                      "six neighbours include 4 or 6 with holes)";
@@ -144,9 +129,10 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
       const Finder& finder = def.finders[f];
       if (marks[s.centre].has_hole != finder.centre_hole) continue;
       for (int rotation = 0; rotation < 6; ++rotation) {
-        // Plate direction k (counter-clockwise seen from the front) is ring
-        // index (rotation - k) mod 6 when the front faces the camera
-        // unmirrored (+z front), (rotation + k) mod 6 otherwise.
+        // Plate direction k (atan2(y_w, x_w) = 60 k deg) is ring index
+        // (rotation - k) mod 6 when the camera looks from +z_w (the x-y
+        // plane appears counter-clockwise on screen, i.e. with decreasing
+        // image angle, y down), (rotation + k) mod 6 when it looks from -z_w.
         auto ring_index = [&](int k) {
           return def.front_is_positive_z ? ((rotation - k) % 6 + 6) % 6 : (rotation + k) % 6;
         };
@@ -179,13 +165,18 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
                      "is consistent with the plate (holes or marks where the plate has none)";
     return result;
   }
+  // Another consistent hypothesis that gives any shared mark another id (a
+  // second finder, or the same finder in another rotation) makes it ambiguous.
+  std::unordered_map<int, int> best_ids;
+  for (const auto& [mark, ab] : best->growth.assigned) best_ids[mark] = plate.IdAt(ab);
   for (const Hypothesis& h : hypotheses) {
     if (&h == best || !h.Consistent()) continue;
-    const int other = h.IdOf(best->centre_mark, plate);
-    if (other >= 0 && other != best->IdOf(best->centre_mark, plate)) {
-      result.message = "ambiguous identification: finder " + std::to_string(best->finder) +
-                       " and finder " + std::to_string(h.finder) +
-                       " (or one finder in two rotations) both fit";
+    for (const auto& [mark, ab] : h.growth.assigned) {
+      const auto it = best_ids.find(mark);
+      if (it == best_ids.end() || it->second == plate.IdAt(ab)) continue;
+      result.message = "ambiguous identification: finder " + std::to_string(best->finder) + " (rotation " +
+                       std::to_string(best->rotation) + ") and finder " + std::to_string(h.finder) +
+                       " (rotation " + std::to_string(h.rotation) + ") both fit";
       return result;
     }
   }

@@ -1,6 +1,7 @@
 #include "mark_extraction.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -17,15 +18,17 @@ cv::Mat ThresholdDark(const cv::Mat& gray, const MarkExtractionOptions& options)
   cv::Mat mean;
   cv::boxFilter(gray, mean, CV_16U, cv::Size(block, block), cv::Point(-1, -1), true,
                 cv::BORDER_REPLICATE);
+  // Threshold per local mean m (0..255): m - max(offset, relative * m).
+  std::array<int, 256> threshold;
+  for (int m = 0; m < 256; ++m) {
+    threshold[m] = static_cast<int>(std::ceil(m - std::max(options.threshold_offset, options.threshold_relative * m)));
+  }
   cv::Mat dark(gray.size(), CV_8U);
   for (int y = 0; y < gray.rows; ++y) {
     const std::uint8_t* g = gray.ptr<std::uint8_t>(y);
     const std::uint16_t* m = mean.ptr<std::uint16_t>(y);
     std::uint8_t* out = dark.ptr<std::uint8_t>(y);
-    for (int x = 0; x < gray.cols; ++x) {
-      const double offset = std::max(options.threshold_offset, options.threshold_relative * m[x]);
-      out[x] = g[x] < m[x] - offset ? 255 : 0;
-    }
+    for (int x = 0; x < gray.cols; ++x) out[x] = g[x] < threshold[std::min<int>(m[x], 255)] ? 255 : 0;
   }
   return dark;
 }
@@ -149,7 +152,9 @@ std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOpt
                          cv::Rect(0, 0, gray.cols, gray.rows);
     cv::Mat smooth;
     gray(roi).convertTo(smooth, CV_32F);
-    cv::GaussianBlur(smooth, smooth, cv::Size(7, 7), 1.0, 1.0, cv::BORDER_REPLICATE);
+    // Smoothing: sigma 1 px, less for marks whose minor axis is small.
+    const double sigma = std::clamp(0.12 * coarse->b, 0.6, 1.0);
+    cv::GaussianBlur(smooth, smooth, cv::Size(7, 7), sigma, sigma, cv::BORDER_REPLICATE);
     const Eigen::Vector2d offset(roi.x, roi.y);
     // Reach of the profiles: inside up to the hole, outside up to half the gap.
     const double ring = mark.has_hole ? (1.0 - hole_extent) : 1.0;

@@ -4,7 +4,7 @@
 //     an offset), contours of the dark regions and of their light holes;
 //  2. shape check (a coarse ellipse fit to the boundary pixels);
 //  3. subpixel edge points: along the normals of the current ellipse, the
-//     grey profile (image smoothed with a Gaussian, sigma 1 px, bilinear) is
+//     grey profile (image smoothed with a Gaussian, sigma 0.6-1 px, bilinear) is
 //     searched for the crossing of the mean of its inner and outer levels;
 //  4. an ellipse fitted to the edge points (Fitzgibbon); steps 3-4 twice.
 #pragma once

@@ -27,5 +27,5 @@ robocal::SensorModel* CreateStructuredLight(const std::string& config_json, std:
 }  // namespace
 
 ROBOCAL_DEFINE_SENSOR_PLUGIN("structured_light", "1.0.0",
-                             "3D sensor observing points in its own frame (no interior orientation)",
+                             "3D sensor observing points in its own frame, no interior orientation",
                              &CreateStructuredLight)

@@ -71,10 +71,6 @@ check() {
   "$@" > /dev/null 2> "$err"
   local code=$?
   local lines; lines=$(wc -l < "$err")
-  if [ "$code" -eq 3 ] && grep -q "not implemented" "$err"; then
-    echo "SKIP: $label: $(head -c 200 "$err")"
-    return
-  fi
   [ "$code" -eq 2 ] || fail "$label: exit code $code, expected 2 (stderr: $(head -c 300 "$err"))"
   [ "$lines" -eq 1 ] || fail "$label: $lines lines on stderr, expected 1: $(head -c 300 "$err")"
   grep -qF "$(basename "$file")" "$err" || fail "$label: stderr does not name $(basename "$file"): $(cat "$err")"
@@ -99,6 +95,11 @@ for name in "${!field[@]}"; do
   check "calibrate.$name" "$file" "${field[$name]}" \
     "$robocal" calibrate "$file" -o "$work/out_calibrate.$name/result.json"
 done
+
+# validate also checks that the named plugins are installed.
+unknown_plugin="$work/unknown_plugin.json"
+write_dataset "$unknown_plugin" "$good_pose" "$good_points" "" '"plugin": "kamera",'
+check "validate.unknown_plugin" "$unknown_plugin" "sensor.plugin" "$robocal" validate "$unknown_plugin"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"

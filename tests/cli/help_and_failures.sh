@@ -16,7 +16,7 @@ subcommands="simulate detect calibrate evaluate report discover bench plugins va
 for name in $subcommands; do
   # Listed with its purpose under "Subcommands:" and with an example line.
   grep -qE "^  $name +[^ ]" "$work/help.txt" || fail "--help does not list $name with a purpose"
-  grep -qE "^  $name +(robocal $name|\(not implemented)" "$work/help.txt" ||
+  grep -qE "^  $name +robocal $name" "$work/help.txt" ||
     fail "--help gives no example for $name"
   if ! "$robocal" "$name" --help > "$work/$name.txt" 2>&1; then
     fail "robocal $name --help exits non-zero"

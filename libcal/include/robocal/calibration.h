@@ -59,9 +59,9 @@ enum class LinearSolverChoice {
 struct CalibrationOptions {
   int max_iterations = 100;
   // Tight so that noise-free data converges to ~1e-12 relative.
-  double function_tolerance = 1e-16;
+  double function_tolerance = 1e-12;
   double gradient_tolerance = 1e-16;
-  double parameter_tolerance = 1e-17;
+  double parameter_tolerance = 1e-14;
   LinearSolverChoice linear_solver = LinearSolverChoice::kAutomatic;
   int num_threads = 2;
   // Degeneracy: smallest / largest eigenvalue of the column-normalised normal
@@ -126,6 +126,8 @@ struct CalibrationResult {
   std::string solver_message;
   std::string linear_solver;   // e.g. "DENSE_NORMAL_CHOLESKY"
   double rms_px = 0.0;         // sqrt(sum(dx^2 + dy^2) / points)
+  // lambda_min / lambda_max of the column-normalised normal matrix (degeneracy.h).
+  double smallest_relative_eigenvalue = 0.0;
   std::vector<ObservationResidual> residuals;
   AdjustmentTimings timings;
   std::vector<std::string> notes;  // e.g. points dropped because behind the camera

@@ -88,11 +88,13 @@ const std::vector<std::string>& DatasetRequiredTopLevelKeys();
 // Referenced files (robot, target definition, images, clouds) must exist.
 StatusOr<Dataset> LoadDataset(const std::string& path);
 
-// Writes a dataset (observation-level: pre-extracted points) to `path`,
-// atomically (temporary file, then rename). The robot is written inline, the
-// target as its control points (plus its definition file, if any), joints in
-// SI (`joints`), file paths relative to the folder of `path` when below it.
-// An image capture whose points are known is written as `points`.
+// Writes a dataset to `path`, atomically (temporary file, fsync, rename). The
+// robot is written inline, the target as its control points (plus its
+// definition file, if any), joints in SI (`joints`, bit-exact), file paths
+// relative to the folder of `path` when below it. Each capture is written as
+// its `source` says: kPoints -> "points" (with "weights"), kImage -> "image"
+// (its points are not written), kCloud -> "cloud". A dataset whose captures
+// hold points (simulate, detect) is so written in the observation-level form.
 // LoadDataset(path) gives back the same dataset.
 Status SaveDataset(const Dataset& dataset, const std::string& path);
 

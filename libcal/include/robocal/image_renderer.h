@@ -1,12 +1,15 @@
 // Renders grey images of a planar calibration target seen through any
 // projective sensor model (docs/rendering.md). No VTK: a ray caster.
 //
-// For each pixel, n x n sub-pixel samples on a sheared lattice
-//   (x - 1/2 + (i + (j + 1/2)/n)/n,  y - 1/2 + (j + (i + 1/2)/n)/n),  i, j = 0..n-1
+// For each pixel, n x n stratified sub-pixel samples
+//   (x - 1/2 + (i + u_ij)/n,  y - 1/2 + (j + v_ij)/n),   i, j = 0..n-1
 // (pixel (x, y) covers [x - 1/2, x + 1/2] x [y - 1/2, y + 1/2]; (0, 0) is the
-// centre of the top-left pixel): n^2 distinct columns and rows ("n-rooks"), so
-// an edge parallel to an image axis is resolved to 1/n^2 px, not 1/n as with
-// the plain n x n grid. The samples are unprojected to rays r_s (z = 1),
+// centre of the top-left pixel), with jitter u_ij, v_ij uniform in [0, 1)
+// from a hash of (x, y, i, j) (or 1/2 without jitter). Any regular lattice
+// quantises edges along its own directions (the plain grid: an image-axis
+// edge to 1/n px, a bias of up to 1/(2n) px that never averages out along
+// the edge); jitter turns that into zero-mean noise. The samples are
+// unprojected to rays r_s (z = 1),
 // intersected with the plate plane z_w = 0,
 //   p_s = lambda r_s,  lambda = (n_s . t_s_w) / (n_s . r_s),  n_s = R_s_w e_z,
 //   p_w = T_s_w^-1 p_s,
@@ -37,8 +40,10 @@ struct RenderOptions {
   // Image size; 0 takes the sensor's ImageWidth() / ImageHeight().
   int width = 0;
   int height = 0;
-  // n: n x n samples per pixel (anti-aliasing).
+  // n: n x n samples per pixel (anti-aliasing), jittered within their
+  // strata unless `jitter` is false.
   int supersampling = 3;
+  bool jitter = true;
   // Grey levels of reflectance 0 and 1, and of rays that miss the plate.
   double dark_grey = 30.0;
   double light_grey = 220.0;

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "robocal/robot_model.h"
 #include "robocal/status.h"
 
@@ -65,6 +67,16 @@ bool IsJointParameterName(const std::string& name);
 Status ApplyFixFree(const RobotModel& robot, const std::vector<std::string>& fix,
                     const std::vector<std::string>& free, std::vector<bool>* estimated,
                     std::vector<std::string>* not_joint_names = nullptr);
+
+// The pose Jacobian behind rule 3, at the nominal model (all parameters 0):
+// for each configuration q_k six rows d e_k / d(xi_b, xi_t, Delta) of the
+// body-frame error
+//   E_k = T_b_t(q_k, 0)^-1 * RigidFromPose(xi_b) * T_b_t(q_k, Delta) * RigidFromPose(xi_t),
+//   e_k = (translation of E_k, (R32 - R23, R13 - R31, R21 - R12) / 2 of E_k),
+// i.e. a world-base-side pose xi_b (6), a hand-eye-side pose xi_t (6), then
+// the 5n offsets (eqs. 1, 6, 9-13). By ceres::Jet.
+Eigen::MatrixXd PoseOffsetJacobian(const RobotModel& robot,
+                                   const std::vector<std::vector<double>>& configurations);
 
 // Rank of [12 pose columns | columns of the estimated offsets] of the pose
 // Jacobian at the nominal model over `num_configurations` configurations

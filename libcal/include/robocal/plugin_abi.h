@@ -14,7 +14,9 @@
 // (below) and the CMake helper robocal_add_plugin().
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <string>
 
 #include <Eigen/Core>
@@ -61,6 +63,10 @@ struct PluginInfo {
   CreateSensorFn create_sensor;  // set for kSensor
   CreateTargetFn create_target;  // set for kTarget
 };
+
+// The host reads abi_version before trusting anything else in the struct.
+static_assert(std::is_standard_layout_v<PluginInfo>, "PluginInfo must stay standard-layout");
+static_assert(offsetof(PluginInfo, abi_version) == 0, "abi_version is frozen at offset 0");
 
 }  // namespace robocal
 
