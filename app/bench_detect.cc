@@ -23,6 +23,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "bench_commands.h"
 #include "cli_common.h"
@@ -142,7 +143,20 @@ void AddOpenCv(const GrayImage& image, const TargetModel& target, const std::vec
 struct BenchOptions {
   std::string out_dir = "bench_detect";
   bool quick = false;
+  bool save_images = false;
 };
+
+// <out>/images/<target>_tilt<deg>_mark<px>.png, the first view of a row.
+void SaveImage(const GrayImage& image, const std::string& out_dir, const Row& row) {
+  const std::filesystem::path folder = std::filesystem::path(out_dir) / "images";
+  ThrowIfError(EnsureDirectory(folder.string()), kExitFailure);
+  const cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
+  std::vector<std::uint8_t> png;
+  cv::imencode(".png", gray, png);
+  const std::string name = row.target + "_tilt" + std::to_string(static_cast<int>(row.tilt_deg)) + "_mark" +
+                           std::to_string(static_cast<int>(row.mark_px)) + ".png";
+  ThrowIfError(WriteFileAtomically((folder / name).string(), std::string(png.begin(), png.end())), kExitFailure);
+}
 
 std::vector<Row> AccuracySweep(const BenchOptions& options) {
   const PinholeSensor sensor;
@@ -169,8 +183,11 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
         if (rect) camera.width = camera.height = 1600;  // the whole grid in view, for OpenCV
         const double distance = camera.focal_px * diameter / mark_px;
         for (const double roll : rolls) {
-          const Rigid3d T_s_w = LookAt(aim, distance, tilt_deg * M_PI / 180.0, roll, side);
+          // Hexagonal: tilted towards the plate centre, so that the far side of the
+          // view is off the plate and the marks in view stay near mark_px.
+          const Rigid3d T_s_w = LookAt(aim, distance, side * tilt_deg * M_PI / 180.0, roll, side);
           const GrayImage image = Render(*target, camera, T_s_w);
+          if (options.save_images && row.images == 0) SaveImage(image, options.out_dir, row);
           ++row.images;
           const std::vector<double> k = camera.Intrinsics();
           std::vector<Eigen::Vector2d> truth;
@@ -296,6 +313,8 @@ void AddBenchDetectCommand(CLI::App& bench) {
       "detect", "circle detection accuracy (tilt 0-60 deg, mark sizes, vs OpenCV) and speed");
   command->add_option("--out", options->out_dir, "folder for bench_detect.csv / .json (default: bench_detect)");
   command->add_flag("--quick", options->quick, "a small sweep (2 tilts, 1 size, 1 view)");
+  command->add_flag("--save-images", options->save_images,
+                    "also write the first rendered view of each row to <out>/images/");
   command->callback([options] { RunBench(*options); });
 }
 

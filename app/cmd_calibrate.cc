@@ -3,13 +3,15 @@
 //
 //   1. load and validate the dataset (exit 2 on any error in it);
 //   2. create the sensor and, for image captures, the target through the
-//      plugin registry and detect the control points (an image without the
-//      target is reported in one line and skipped);
+//      plugin registry and detect the control points (image_observations.h;
+//      an image without the target is reported in one line and skipped);
 //   3. start values (Section 5.4): nominal kinematics with zero offsets, the
 //      dataset's camera start values, hand-eye and world-base poses from PnP
 //      + the linear hand-eye method (initialization.h);
 //   4. the Gauss-Markov adjustment (calibration.h) with the default estimated
 //      set, changed by the dataset's calibration.fix/free and --fix/--free;
+//      then, for circular marks, the circle-centre bias correction rounds
+//      (Section 5.6; off with --no-bias-correction);
 //   5. a summary table and result.json (written atomically).
 // A degenerate pose set or a failed adjustment exits with 1 and the message.
 #include <cmath>
@@ -18,15 +20,12 @@
 #include <memory>
 #include <set>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "cli_common.h"
 #include "robocal/calibration.h"
 #include "robocal/dataset.h"
-#include "robocal/file_io.h"
+#include "robocal/image_observations.h"
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
-#include "robocal/plugin_registry.h"
 #include "robocal/result_io.h"
 
 namespace robocal::cli {
@@ -38,55 +37,29 @@ struct CalibrateArguments {
   std::vector<std::string> fix;
   std::vector<std::string> free;
   int max_iterations = 100;
+  bool no_bias_correction = false;
   bool quiet = false;
 };
 
-std::unique_ptr<TargetModel> CreateDatasetTarget(const Dataset& dataset) {
-  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
-    throw CommandError(kExitBadInput, dataset.path +
-                                          ": target: image captures need a target plugin and "
-                                          "definition file to detect the control points");
-  }
-  const std::string& file = dataset.target.definition_file;
-  const std::string text = ValueOrThrow(ReadTextFile(file));
-  StatusOr<std::unique_ptr<TargetModel>> target = PluginRegistry::Global().CreateTarget(
-      dataset.target.plugin, text, file.substr(0, file.find_last_of('/')));
-  if (!target.ok()) throw CommandError(kExitBadInput, dataset.path + ": target: " + target.message());
-  return std::move(target).value();
-}
-
-// Detects the control points of every image capture in place; captures whose
-// image shows no target keep no points (and are skipped later).
+// Detects the control points of every image capture in place
+// (image_observations.h); an image without the target is one line, and its
+// capture is skipped. An unreadable image file exits with 2.
 void DetectImagePoints(Dataset* dataset, bool quiet) {
-  std::unique_ptr<TargetModel> target;
-  for (size_t l = 0; l < dataset->stations.size(); ++l) {
-    for (size_t k = 0; k < dataset->stations[l].captures.size(); ++k) {
-      Capture& capture = dataset->stations[l].captures[k];
-      if (capture.source != ObservationSource::kImage || !capture.points.empty()) continue;
-      if (!target) target = CreateDatasetTarget(*dataset);
-      const cv::Mat image = cv::imread(capture.image_file, cv::IMREAD_GRAYSCALE);
-      if (image.empty()) {
-        throw CommandError(kExitBadInput, capture.image_file + ": cannot read the image");
-      }
-      GrayImage gray;
-      gray.width = image.cols;
-      gray.height = image.rows;
-      gray.pixels.resize(static_cast<size_t>(image.cols) * image.rows);
-      for (int y = 0; y < image.rows; ++y) {
-        const std::uint8_t* row = image.ptr<std::uint8_t>(y);
-        std::copy(row, row + image.cols, gray.pixels.begin() + static_cast<long>(y) * image.cols);
-      }
-      const Detection detection = target->Detect(gray);
-      if (!detection.found) {
-        if (!quiet) {
-          std::cout << "stations[" << l << "].captures[" << k << "] (" << capture.image_file
-                    << "): target not found, skipped: " << detection.message << "\n";
-        }
-        continue;
-      }
-      capture.points = detection.points;
+  bool has_images = false;
+  for (const Station& station : dataset->stations) {
+    for (const Capture& capture : station.captures) {
+      has_images |= capture.source == ObservationSource::kImage && capture.points.empty();
     }
   }
+  if (!has_images) return;
+  const std::unique_ptr<TargetModel> target =
+      ValueOrThrow(CreateDatasetTarget(*dataset), kExitBadInput);
+  const ImageDetectionSummary summary =
+      ValueOrThrow(DetectImageCaptures(*target, dataset), kExitBadInput);
+  if (quiet) return;
+  for (const std::string& line : summary.skipped) std::cout << line << ", skipped\n";
+  std::cout << "detection: target found in " << summary.detected << " of " << summary.images
+            << " images, " << summary.points << " points\n";
 }
 
 // Start values of the camera that the dataset must give (a zero focal length
@@ -217,7 +190,25 @@ void RunCalibrate(const CalibrateArguments& args) {
 
   CalibrationOptions options;
   options.max_iterations = args.max_iterations;
-  const CalibrationResult result = ValueOrThrow(Calibrate(input, options), kExitFailure);
+  // Circle-centre bias (Section 5.6): corrected unless switched off or no
+  // control point is a circular mark.
+  CalibrationResult result;
+  if (!args.no_bias_correction && HasCircularMarks(input.control_points)) {
+    const BiasCorrectedCalibration corrected = ValueOrThrow(
+        CalibrateWithCircleBiasCorrection(input, options, BiasCorrectionOptions()), kExitFailure);
+    result = corrected.result;
+    if (!args.quiet) {
+      const BiasCorrectionSummary& bias = corrected.bias;
+      std::printf(
+          "circle-centre bias correction: %d points corrected, mean %.4f px, max %.4f px; "
+          "%d round(s), last change %.2g px%s; sigma0 %.4f -> %.4f px\n",
+          bias.corrected_points, bias.mean_correction_px, bias.max_correction_px, bias.rounds,
+          bias.last_change_px, bias.converged ? "" : " (NOT converged)",
+          bias.sigma0_uncorrected, result.sigma0);
+    }
+  } else {
+    result = ValueOrThrow(Calibrate(input, options), kExitFailure);
+  }
   if (!args.quiet) {
     for (const std::string& note : result.notes) std::cout << note << "\n";
     PrintSummary(result, static_cast<int>(input.captures.size()));
@@ -245,6 +236,9 @@ void AddCalibrateCommand(CLI::App& app) {
   command->add_option("--max-iterations", args->max_iterations,
                       "iteration limit of the adjustment")
       ->check(CLI::PositiveNumber);
+  command->add_flag("--no-bias-correction", args->no_bias_correction,
+                    "do not remove the perspective bias of circle centres (paper Section 5.6); "
+                    "it is removed by default when the target has circular marks");
   command->add_flag("--quiet", args->quiet, "print nothing but errors");
   command->callback([args] { RunCalibrate(*args); });
 }

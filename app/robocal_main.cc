@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
         "robocal"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "robocal 0.1.0");
+    app.set_help_all_flag("--help-all", "Print the help of every subcommand and exit");
     app.formatter(std::make_shared<OneLineListingFormatter>());  // before the subcommands copy it
     AddSimulateCommand(app);
     AddDetectCommand(app);

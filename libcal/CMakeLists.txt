@@ -48,6 +48,7 @@ set(CAL_DETECTION_SOURCES
   src/ellipse_fit.cc
   src/circle_bias.cc
   src/homography_renderer.cc
+  src/image_observations.cc
 )
 set(CAL_RENDERING_SOURCES
   src/image_renderer.cc

@@ -38,10 +38,12 @@ set(TEST_SIMULATION_SOURCES
   simulation_test_util.cc
   test_system_state.cc
   test_simulator.cc
+  test_evaluation.cc
   test_calibration_statistics.cc
 )
 set(TEST_DETECTION_SOURCES
   test_halcon_circles.cc
+  test_image_pipeline.cc
 )
 set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
@@ -74,6 +76,7 @@ gtest_discover_tests(robocal_tests DISCOVERY_TIMEOUT 60
 
 # Command-line tests: tests/cli/<name>.sh, each run as `bash script ROBOCAL_EXE`.
 set(CLI_TESTS
+  simulate_evaluate.sh
   dataset_errors.sh
   help_and_failures.sh
   plugins_list.sh

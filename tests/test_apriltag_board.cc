@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -318,6 +319,38 @@ TEST(AprilTagBoard, NoBoardAndForeignTagsAreReported) {
   detection = board->Detect(tiny);
   EXPECT_FALSE(detection.found);
   EXPECT_FALSE(detection.message.empty());
+}
+
+// The small board at close range through a distortion-free pinhole, detected
+// from two threads at once (robocal detect runs images in parallel).
+TEST(AprilTagBoard, SmallBoardDetectsConcurrently) {
+  std::string error;
+  auto board = CreateBoard(ReadShareTarget("aprilgrid_4x3_small.yaml"), &error);
+  ASSERT_TRUE(board) << error;
+  const testing::PinholeTestCamera camera(800, 600);
+  const std::vector<double> k = {1200.0, 399.5, 299.5};
+  const Rigid3d T_s_w = LookAt(BoardCentre(*board), 0.25, 0.3, -0.2, 0.4);
+  auto image = RenderTargetImage(*board, camera, k, T_s_w, RenderOptions());
+  ASSERT_TRUE(image.ok());
+  Detection results[2];
+  std::thread first([&] { results[0] = board->Detect(*image); });
+  std::thread second([&] { results[1] = board->Detect(*image); });
+  first.join();
+  second.join();
+  for (const Detection& detection : results) {
+    ASSERT_TRUE(detection.found) << detection.message;
+    const CornerErrors e = CompareWithTruth(*board, camera, k, T_s_w, detection);
+    EXPECT_EQ(e.detected_tags, 12) << detection.message;
+    EXPECT_EQ(e.wrong_ids, 0);
+    EXPECT_LE(e.rms, 0.1);
+  }
+  ASSERT_EQ(results[0].points.size(), results[1].points.size());
+  for (size_t i = 0; i < results[0].points.size(); ++i) {
+    EXPECT_EQ(results[0].points[i].id, results[1].points[i].id);
+    EXPECT_EQ(results[0].points[i].p_i, results[1].points[i].p_i);
+  }
+  std::printf("small board: %zu corners, RMS %.4f px\n", results[0].points.size(),
+              CompareWithTruth(*board, camera, k, T_s_w, results[0]).rms);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -154,6 +155,33 @@ TEST(Calibration, NoisyDataSigma0AndReportedStd) {
   EXPECT_NEAR(mean_sigma0 / noise_px, 1.0, 0.05);
   EXPECT_GT(rms_z, 0.75);
   EXPECT_LT(rms_z, 1.3);
+}
+
+// P_ll = diag(1 / sigma_k^2) with sigma_k = 0.3 px in even and 0.9 px in odd
+// captures: the weighted variance factor is then ~1 (unit weight), and the
+// unweighted RMS of the residuals reflects the mixture.
+TEST(Calibration, PointWeightsEnterTheVarianceFactor) {
+  testing::SceneOptions options;
+  options.seed = 51;
+  options.num_stations = 1;
+  options.poses_per_station = 15;
+  testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  std::mt19937_64 rng(52);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (size_t j = 0; j < scene.captures.size(); ++j) {
+    const double sigma = j % 2 == 0 ? 0.3 : 0.9;
+    for (ImagePoint& point : scene.captures[j].points) {
+      point.p_i += sigma * Eigen::Vector2d(gauss(rng), gauss(rng));
+      scene.captures[j].weights.push_back(1.0 / (sigma * sigma));
+    }
+  }
+  const StatusOr<CalibrationResult> result = Calibrate(
+      InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 53)), CalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  std::printf("weighted: sigma0 %.4f (expected 1), rms %.3f px\n", result->sigma0, result->rms_px);
+  EXPECT_NEAR(result->sigma0, 1.0, 0.05);
+  // Unweighted: sqrt(2 * mean(sigma^2)) = sqrt(2 * 0.45) = 0.95 px.
+  EXPECT_NEAR(result->rms_px, std::sqrt(2.0 * 0.45), 0.1);
 }
 
 }  // namespace

@@ -170,9 +170,8 @@ TEST(CalibrationStatistics, NoiseFreeWithFixedAtNominalStillEvaluatesToZero) {
 }
 
 // Mean over seeds 1..10 of the per-run mean E_RMS (10 evaluation poses each).
-// Single runs vary with the drawn joint errors and evaluation poses (the
-// demo's `simulate --seed 1` + `evaluate --seed 1` gives 84 %;
-// docs/evaluation.md "Measured").
+// Single runs vary with the drawn joint errors and evaluation poses (single
+// seeds were seen between 84 % and 97 %; docs/evaluation.md "Measured").
 // The evaluation images are noise-free (docs/evaluation.md "Noise"): the
 // metric then measures the models, not the noise of the evaluation images.
 // The same comparison with 1 px noise on them is printed for reference.

@@ -257,7 +257,7 @@ TEST(HalconCirclesDetect, NoiseFreeCentresAndBiasCorrection) {
     SCOPED_TRACE("tilt " + std::to_string(tilt_deg));
     Scene scene;
     // Along the tilt the minor axis shrinks by cos(tilt); the major axis stays >= 20 px.
-    scene.T_s_w = LookAt(finder_w, 0.8, tilt_deg * M_PI / 180.0, 0.3, kHexSide);
+    scene.T_s_w = LookAt(finder_w, 0.8, -tilt_deg * M_PI / 180.0, 0.3, kHexSide);
     const Detection d = target->Detect(Render(*target, scene));
     ASSERT_TRUE(d.found) << d.message;
     EXPECT_GT(d.points.size(), 150u) << d.message;
@@ -484,5 +484,23 @@ TEST(HalconCirclesDetect, LargeImageSpeedSanity) {
   EXPECT_LT(seconds, 2.0);  // generous sanity bound; the 0.2 s target is measured in the bench
 }
 
+// Small dots (12 px, minor axis 6 px) at 60 deg tilt: a regression test for
+// a wrong identification that once stalled after a few dots. Every dot must
+// get its right id (a wrong id is off by a spacing, >= 20 px).
+TEST(HalconCirclesDetect, SteepSmallRectGridHasRightIds) {
+  const auto target = LoadTarget("ros_circle_grid_10x10.json");
+  ASSERT_TRUE(target);
+  const Eigen::Vector3d centre_w = 0.5 * (target->ControlPoints().front().p_w + target->ControlPoints().back().p_w);
+  for (const double roll : {0.1, 0.6, 1.3}) {
+    SCOPED_TRACE("roll " + std::to_string(roll));
+    Scene scene;
+    scene.width = scene.height = 1600;
+    scene.T_s_w = LookAt(centre_w, 1600.0 * 0.0125 / 12.0, -60.0 * M_PI / 180.0, roll, kRosSide);
+    const Detection d = target->Detect(Render(*target, scene, 4));
+    ASSERT_TRUE(d.found) << d.message;
+    EXPECT_EQ(d.points.size(), 100u) << d.message;
+    EXPECT_LT(Compare(*target, scene, d).max_corrected, 0.3);
+  }
+}
 }  // namespace
 }  // namespace robocal

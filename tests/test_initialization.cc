@@ -86,6 +86,19 @@ TEST(Initialization, RoughHandEyeFromNoisyDataThenCalibrationConverges) {
   EXPECT_LT(RotationError(result->state.hand_eye, scene.truth.hand_eye), 1e-3);
 }
 
+TEST(Initialization, HandEyeOnlyUsesTheGivenFlangePoses) {
+  testing::SceneOptions options;
+  options.seed = 34;
+  options.poses_per_station = 6;
+  options.hand_eye_only = true;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  const StatusOr<InitializationResult> init =
+      InitializePoses(InputFor(scene, WithoutPoses(scene.truth)));
+  ASSERT_TRUE(init.ok()) << init.message();
+  EXPECT_LT(TranslationError(init->state.hand_eye, scene.truth.hand_eye), 1e-6);
+  EXPECT_LT(RotationError(init->state.world_base[0], scene.truth.world_base[0]), 1e-6);
+}
+
 TEST(Initialization, ImageWithTooFewPointsIsSkippedWithNote) {
   testing::SceneOptions options;
   options.seed = 33;

@@ -75,6 +75,31 @@ TEST(ReportResidualStatisticsTest, PerImageRmsAndMaximum) {
   EXPECT_DOUBLE_EQ(MaxResidualPx(rows), 5.0);
 }
 
+TEST(ReportResidualStatisticsTest, BinsResidualsIntoSquareCells) {
+  // 100 x 50 px image, 2 columns -> 50 px cells, 1 row.
+  std::vector<ResidualRow> rows;
+  for (int k = 0; k < 4; ++k) {  // left cell: mean (1, 2)
+    ResidualRow row;
+    row.p_px = Eigen::Vector2d(10.0 + k, 20.0);
+    row.v_px = Eigen::Vector2d(k < 2 ? 0.0 : 2.0, 2.0);
+    rows.push_back(row);
+  }
+  for (int k = 0; k < 2; ++k) {  // right cell: too few points
+    ResidualRow row;
+    row.p_px = Eigen::Vector2d(80.0, 10.0);
+    rows.push_back(row);
+  }
+  ResidualRow unplaced;  // no position: ignored
+  unplaced.v_px = Eigen::Vector2d(100.0, 100.0);
+  rows.push_back(unplaced);
+  const std::vector<ResidualCell> cells = BinResiduals(rows, 100.0, 50.0, 2);
+  ASSERT_EQ(cells.size(), 1u);
+  EXPECT_EQ(cells[0].points, 4);
+  EXPECT_DOUBLE_EQ(cells[0].mean_v_px.x(), 1.0);
+  EXPECT_DOUBLE_EQ(cells[0].mean_v_px.y(), 2.0);
+  EXPECT_DOUBLE_EQ(cells[0].centre_px.x(), 24.5);
+}
+
 TEST(ReportInputTest, MissingFieldsBecomeNotesNotErrors) {
   const std::string folder = TempFolder("report_input_empty");
   const StatusOr<ReportInput> input = LoadReportInput(WriteJson(folder, nlohmann::json::object()));
@@ -145,7 +170,7 @@ TEST(ReportRenderTest, RendersNonTrivialImagesWithoutADisplay) {
                                    {"point_id", k},
                                    {"dx_px", 0.1 * (j + 1) * std::cos(k)},
                                    {"dy_px", 0.1 * (j + 1) * std::sin(k)},
-                                   {"x_px", 20.0 + 20.0 * k},
+                                   {"x_px", 20.0 + 10.0 * k},
                                    {"y_px", 40.0 + 100.0 * j}});
     }
   }
@@ -161,6 +186,9 @@ TEST(ReportRenderTest, RendersNonTrivialImagesWithoutADisplay) {
   const cv::Mat scene = cv::imread(folder + "/out/scene.png", cv::IMREAD_COLOR);
   const cv::Mat bars = cv::imread(folder + "/out/residuals_per_image.png", cv::IMREAD_COLOR);
   const cv::Mat vectors = cv::imread(folder + "/out/residual_vectors.png", cv::IMREAD_COLOR);
+  const cv::Mat field = cv::imread(folder + "/out/residual_field.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(field.empty());
+  EXPECT_GT(CountColour(field, 214, 39, 40), 100);
   ASSERT_FALSE(scene.empty());
   ASSERT_FALSE(bars.empty());
   ASSERT_FALSE(vectors.empty());

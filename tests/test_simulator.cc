@@ -203,6 +203,36 @@ TEST(Simulator, SnappedSkeletonKeepsTheKinematics) {
   }
 }
 
+TEST(Simulator, FallbackGridWhenNoTargetPluginIsNamed) {
+  const std::string dir = TempDir("simulator_fallback_grid");
+  std::string text;
+  {
+    std::FILE* in = std::fopen(LoadDefaultScenario().value().path.c_str(), "r");
+    ASSERT_NE(in, nullptr);
+    char buffer[4096];
+    size_t n;
+    while ((n = std::fread(buffer, 1, sizeof(buffer), in)) > 0) text.append(buffer, n);
+    std::fclose(in);
+  }
+  const std::string plugin_line = "\"plugin\": \"halcon_circles\",";
+  const size_t at = text.find(plugin_line);
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, plugin_line.size());  // no plugin: the definition alone is not used
+  const std::string path = dir + "/grid.json";
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  std::fputs(text.c_str(), out);
+  std::fclose(out);
+  const Scenario scenario = LoadScenario(path).value();
+  EXPECT_FALSE(scenario.target_from_plugin);
+  EXPECT_EQ(scenario.control_points.size(), HexagonalGrid(0.64, 0.5, 0.025, 0.006).size());
+  SimulationOptions options;
+  options.poses = 2;
+  const Simulation simulation = Simulate(scenario, options).value();
+  EXPECT_EQ(simulation.dataset.target.control_points.size(), scenario.control_points.size());
+  EXPECT_TRUE(simulation.dataset.target.plugin.empty());
+}
+
 TEST(Simulator, BadScenarioFieldsAreNamed) {
   const std::string dir = TempDir("simulator_bad_scenario");
   const std::string path = dir + "/bad.json";

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <thread>
 
 namespace robocal::report {
@@ -40,6 +41,14 @@ bool SocketAnswers(int number) {
   const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
   ::close(fd);
   return ok;
+}
+
+// The pid written by the X server into its lock file, or -1.
+pid_t LockOwner(int number) {
+  std::ifstream lock(LockPath(number));
+  long pid = -1;
+  if (!(lock >> pid)) return -1;
+  return static_cast<pid_t>(pid);
 }
 
 // The display number of a local DISPLAY (":N" or ":N.S" or "unix:N"), or -1.
@@ -97,7 +106,9 @@ Status OffscreenDisplay::Acquire() {
         exited = true;
         break;
       }
-      if (SocketAnswers(number)) {
+      // Ours only when the lock file names our child: another robocal may
+      // have started a server on the same number at the same moment.
+      if (SocketAnswers(number) && LockOwner(number) == pid) {
         xvfb_pid_ = pid;
         display_ = display;
         ::setenv("DISPLAY", display_.c_str(), 1);

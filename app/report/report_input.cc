@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
@@ -322,8 +323,11 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   std::string dataset_path = dataset_file;
   if (dataset_path.empty() && root.contains("dataset") && root["dataset"].is_string()) {
     dataset_path = root["dataset"].get<std::string>();
-    if (fs::path(dataset_path).is_relative()) {
-      dataset_path = (fs::path(result_file).parent_path() / dataset_path).string();
+    // Relative to result.json first, else as given (relative to the working folder).
+    const fs::path beside_result = fs::path(result_file).parent_path() / dataset_path;
+    std::error_code ec;
+    if (fs::path(dataset_path).is_relative() && fs::exists(beside_result, ec)) {
+      dataset_path = beside_result.string();
     }
   }
   if (!dataset_path.empty()) {

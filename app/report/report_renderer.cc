@@ -75,7 +75,8 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
   };
   const Image kImages[] = {{"scene.png", &RenderScene},
                            {"residuals_per_image.png", &RenderRmsPerImage},
-                           {"residual_vectors.png", &RenderResidualVectors}};
+                           {"residual_vectors.png", &RenderResidualVectors},
+                           {"residual_field.png", &RenderResidualField}};
   for (const Image& image : kImages) {
     const std::string path = (std::filesystem::path(out_dir) / image.file).string();
     nlohmann::json details = nlohmann::json::object();

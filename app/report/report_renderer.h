@@ -5,6 +5,7 @@
 //   scene.png              robot base frame, object placements, camera frusta
 //   residuals_per_image.png  RMS residual of every image (bar chart)
 //   residual_vectors.png   residual vectors at their observed image positions
+//   residual_field.png     mean residual vector per image cell
 //   report.json
 //
 // An image whose data is missing (e.g. no residuals) is skipped and the

@@ -41,6 +41,7 @@ constexpr int kChartHeight = 720;
 constexpr int kVectorWidth = 1280;
 constexpr int kVectorHeight = 1024;
 constexpr double kMargin = 60.0;  // px of the output image around the sensor outline
+constexpr int kFieldColumns = 16;  // cells across the image for the mean residual field
 
 std::string Format(double value, int digits) {
   std::ostringstream text;
@@ -109,30 +110,21 @@ Status RenderRmsPerImage(const ReportInput& input, const std::string& png_path,
   return Status::Ok();
 }
 
-Status RenderResidualVectors(const ReportInput& input, const std::string& png_path,
-                             nlohmann::json* summary) {
-  std::vector<const ResidualRow*> placed;
-  for (const ResidualRow& row : input.residuals) {
-    if (row.p_px) placed.push_back(&row);
-  }
-  if (placed.empty()) {
-    return Status::Error(png_path + ": no residual with a known observed position to plot");
-  }
-  // Sensor outline: the image size, else the bounding box of the points.
-  double width = input.camera.width_px;
-  double height = input.camera.height_px;
-  if (width <= 0 || height <= 0) {
-    for (const ResidualRow* row : placed) {
-      width = std::max(width, row->p_px->x() + 1.0);
-      height = std::max(height, row->p_px->y() + 1.0);
-    }
-  }
+namespace {
+
+// An arrow from `p_px` along `v_px` (image pixels, x right, y down).
+struct Arrow {
+  Eigen::Vector2d p_px;
+  Eigen::Vector2d v_px;
+};
+
+// Draws the sensor outline (width x height px) and every arrow, magnified by
+// `magnification`, with a dot at its start, and writes the PNG.
+Status DrawArrowImage(const std::vector<Arrow>& arrows, double width, double height,
+                      double magnification, const std::string& title, double line_width,
+                      const std::string& png_path) {
   const double scale_to_screen =
       std::min((kVectorWidth - 2 * kMargin) / width, (kVectorHeight - 2 * kMargin) / height);
-  // Magnify so that the longest vector is 6 % of the image width.
-  const double max_norm = MaxResidualPx(input.residuals);
-  const double magnification = max_norm > 0.0 ? 0.06 * width / max_norm : 1.0;
-
   // Image pixel (x right, y down) -> screen (x right, y up).
   auto to_screen = [&](const Eigen::Vector2d& p_px) {
     return Eigen::Vector2d(kMargin + scale_to_screen * p_px.x(),
@@ -141,15 +133,12 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
 
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> lines;
-  vtkNew<vtkCellArray> vertices;
   vtkNew<vtkUnsignedCharArray> colours;
   colours->SetNumberOfComponents(3);
-  auto add_point = [&](const Eigen::Vector2d& screen) {
-    return points->InsertNextPoint(screen.x(), screen.y(), 0.0);
-  };
   auto add_line = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, unsigned char r,
                       unsigned char g, unsigned char bl) {
-    const vtkIdType ids[2] = {add_point(a), add_point(b)};
+    const vtkIdType ids[2] = {points->InsertNextPoint(a.x(), a.y(), 0.0),
+                              points->InsertNextPoint(b.x(), b.y(), 0.0)};
     lines->InsertNextCell(2, ids);
     const unsigned char rgb[3] = {r, g, bl};
     colours->InsertNextTypedTuple(rgb);
@@ -159,10 +148,9 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
   for (int k = 0; k < 4; ++k) {
     add_line(to_screen(corners[k]), to_screen(corners[(k + 1) % 4]), 60, 60, 60);
   }
-  for (const ResidualRow* row : placed) {
-    const Eigen::Vector2d start = to_screen(*row->p_px);
-    const Eigen::Vector2d end = to_screen(*row->p_px + magnification * row->v_px);
-    add_line(start, end, 214, 39, 40);
+  for (const Arrow& arrow : arrows) {
+    add_line(to_screen(arrow.p_px), to_screen(arrow.p_px + magnification * arrow.v_px), 214, 39,
+             40);
   }
   vtkNew<vtkPolyData> line_data;
   line_data->SetPoints(points);
@@ -170,8 +158,9 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
   line_data->GetCellData()->SetScalars(colours);
 
   vtkNew<vtkPoints> dot_points;
-  for (const ResidualRow* row : placed) {
-    const Eigen::Vector2d screen = to_screen(*row->p_px);
+  vtkNew<vtkCellArray> vertices;
+  for (const Arrow& arrow : arrows) {
+    const Eigen::Vector2d screen = to_screen(arrow.p_px);
     const vtkIdType id = dot_points->InsertNextPoint(screen.x(), screen.y(), 0.0);
     vertices->InsertNextCell(1, &id);
   }
@@ -194,16 +183,12 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
       actor->GetProperty()->SetColor(0.1, 0.1, 0.1);
       actor->GetProperty()->SetPointSize(3.0f);
     } else {
-      actor->GetProperty()->SetLineWidth(1.5f);
+      actor->GetProperty()->SetLineWidth(static_cast<float>(line_width));
     }
     renderer->AddActor2D(actor);
   }
-  std::ostringstream title;
-  title << "residual vectors f(x^) - l in the image (" << static_cast<int>(width) << " x "
-        << static_cast<int>(height) << " px), magnified x" << Format(magnification, 1)
-        << "; longest " << Format(max_norm, 3) << " px";
   vtkNew<vtkTextActor> caption;
-  caption->SetInput(title.str().c_str());
+  caption->SetInput(title.c_str());
   caption->SetDisplayPosition(12, kVectorHeight - 34);
   caption->GetTextProperty()->SetFontSize(18);
   caption->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
@@ -213,11 +198,93 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
   window->SetOffScreenRendering(1);
   window->SetSize(kVectorWidth, kVectorHeight);
   window->AddRenderer(renderer);
-  ROBOCAL_RETURN_IF_ERROR(WriteWindowPng(window, png_path));
-  (*summary)["vectors"] = placed.size();
+  return WriteWindowPng(window, png_path);
+}
+
+// The residuals with a known observed position, and the sensor outline: the
+// image size, else the bounding box of the points.
+std::vector<Arrow> PlacedResiduals(const ReportInput& input, double* width, double* height) {
+  std::vector<Arrow> arrows;
+  for (const ResidualRow& row : input.residuals) {
+    if (row.p_px) arrows.push_back({*row.p_px, row.v_px});
+  }
+  *width = input.camera.width_px;
+  *height = input.camera.height_px;
+  if (*width <= 0 || *height <= 0) {
+    *width = 1.0;
+    *height = 1.0;
+    for (const Arrow& arrow : arrows) {
+      *width = std::max(*width, arrow.p_px.x() + 1.0);
+      *height = std::max(*height, arrow.p_px.y() + 1.0);
+    }
+  }
+  return arrows;
+}
+
+}  // namespace
+
+Status RenderResidualVectors(const ReportInput& input, const std::string& png_path,
+                             nlohmann::json* summary) {
+  double width = 0.0;
+  double height = 0.0;
+  const std::vector<Arrow> arrows = PlacedResiduals(input, &width, &height);
+  if (arrows.empty()) {
+    return Status::Error(png_path + ": no residual with a known observed position to plot");
+  }
+  // Magnify so that an RMS-long vector is 2 % of the image width, but at most
+  // half the mean spacing of the points (sqrt(W H / N)), so arrows stay apart.
+  double square_sum = 0.0;
+  for (const Arrow& arrow : arrows) square_sum += arrow.v_px.squaredNorm();
+  const double rms_norm = std::sqrt(square_sum / arrows.size());
+  const double spacing = std::sqrt(width * height / arrows.size());
+  const double typical_length = std::min(0.02 * width, 0.5 * spacing);
+  const double magnification = rms_norm > 0.0 ? typical_length / rms_norm : 1.0;
+  const double max_norm = MaxResidualPx(input.residuals);
+  std::ostringstream title;
+  title << "residual vectors f(x^) - l at the observed points (" << static_cast<int>(width)
+        << " x " << static_cast<int>(height) << " px), magnified x" << Format(magnification, 1)
+        << "; RMS " << Format(rms_norm, 3) << " px, longest " << Format(max_norm, 3) << " px";
+  ROBOCAL_RETURN_IF_ERROR(
+      DrawArrowImage(arrows, width, height, magnification, title.str(), 1.0, png_path));
+  (*summary)["vectors"] = arrows.size();
   (*summary)["magnification"] = magnification;
   (*summary)["max_residual_px"] = max_norm;
   (*summary)["image_size_px"] = {static_cast<int>(width), static_cast<int>(height)};
+  return Status::Ok();
+}
+
+Status RenderResidualField(const ReportInput& input, const std::string& png_path,
+                           nlohmann::json* summary) {
+  double width = 0.0;
+  double height = 0.0;
+  const std::vector<Arrow> arrows = PlacedResiduals(input, &width, &height);
+  if (arrows.empty()) {
+    return Status::Error(png_path + ": no residual with a known observed position to plot");
+  }
+  const std::vector<ResidualCell> cells =
+      BinResiduals(input.residuals, width, height, kFieldColumns);
+  if (cells.empty()) {
+    return Status::Error(png_path + ": no cell with " + std::to_string(kMinPointsPerCell) +
+                         " or more residuals");
+  }
+  std::vector<Arrow> means;
+  double max_mean = 0.0;
+  const double cell_size = width / kFieldColumns;
+  for (const ResidualCell& cell : cells) {
+    means.push_back({cell.centre_px, cell.mean_v_px});
+    max_mean = std::max(max_mean, cell.mean_v_px.norm());
+  }
+  // The longest mean vector spans 0.8 cells.
+  const double magnification = max_mean > 0.0 ? 0.8 * cell_size / max_mean : 1.0;
+  std::ostringstream title;
+  title << "mean residual per cell (" << kFieldColumns << " columns, >= " << kMinPointsPerCell
+        << " points each), magnified x" << Format(magnification, 1) << "; largest mean "
+        << Format(max_mean, 3) << " px";
+  ROBOCAL_RETURN_IF_ERROR(
+      DrawArrowImage(means, width, height, magnification, title.str(), 2.0, png_path));
+  (*summary)["cells"] = cells.size();
+  (*summary)["magnification"] = magnification;
+  (*summary)["max_mean_residual_px"] = max_mean;
   return Status::Ok();
 }
 

@@ -1,6 +1,7 @@
 // Residual plots of a calibration: the RMS residual of every image as a bar
-// chart, and the residual vectors v = f(x^) - l drawn at their observed
-// positions in image coordinates (x right, y down), magnified.
+// chart, the residual vectors v = f(x^) - l drawn at their observed
+// positions in image coordinates (x right, y down), magnified, and their
+// mean per image cell.
 #pragma once
 
 #include <string>
@@ -17,5 +18,10 @@ Status RenderRmsPerImage(const ReportInput& input, const std::string& png_path,
 
 Status RenderResidualVectors(const ReportInput& input, const std::string& png_path,
                              nlohmann::json* summary);
+
+// The mean residual per image cell (BinResiduals), magnified: shows
+// systematic patterns that the noise of single residuals hides.
+Status RenderResidualField(const ReportInput& input, const std::string& png_path,
+                           nlohmann::json* summary);
 
 }  // namespace robocal::report

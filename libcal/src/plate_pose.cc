@@ -15,6 +15,22 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return m;
 }
 
+}  // namespace
+
+bool ProjectWithPoseJacobian(const SensorModel& sensor, const std::vector<double>& intrinsics,
+                             const Rigid3d& T_s_w, const Eigen::Vector3d& p_w,
+                             Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_pixel_d_delta) {
+  const Eigen::Vector3d p_s = T_s_w * p_w;
+  Eigen::Matrix<double, 2, 3> d_pixel_d_point;
+  if (!sensor.Project(intrinsics.data(), p_s, pixel, &d_pixel_d_point, nullptr)) return false;
+  Eigen::Matrix<double, 3, 6> d_point_d_delta;
+  d_point_d_delta << Eigen::Matrix3d::Identity(), -Skew(p_s);
+  *d_pixel_d_delta = d_pixel_d_point * d_point_d_delta;
+  return true;
+}
+
+namespace {
+
 // The matched pairs (p_w, p_i).
 struct Correspondences {
   std::vector<Eigen::Vector3d> p_w;
@@ -29,13 +45,11 @@ bool RefineInPixels(const SensorModel& sensor, const std::vector<double>& intrin
     Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> gradient = Eigen::Matrix<double, 6, 1>::Zero();
     for (size_t k = 0; k < pairs.p_w.size(); ++k) {
-      const Eigen::Vector3d p_s = *T_s_w * pairs.p_w[k];
       Eigen::Vector2d pixel;
-      Eigen::Matrix<double, 2, 3> d_pixel_d_point;
-      if (!sensor.Project(intrinsics.data(), p_s, &pixel, &d_pixel_d_point, nullptr)) return false;
-      Eigen::Matrix<double, 3, 6> d_point_d_delta;
-      d_point_d_delta << Eigen::Matrix3d::Identity(), -Skew(p_s);
-      const Eigen::Matrix<double, 2, 6> jacobian = d_pixel_d_point * d_point_d_delta;
+      Eigen::Matrix<double, 2, 6> jacobian;
+      if (!ProjectWithPoseJacobian(sensor, intrinsics, *T_s_w, pairs.p_w[k], &pixel, &jacobian)) {
+        return false;
+      }
       const Eigen::Vector2d residual = pixel - pairs.p_i[k];
       normal += jacobian.transpose() * jacobian;
       gradient += jacobian.transpose() * residual;

@@ -212,13 +212,13 @@ double JointErrorAmplitudes::Of(int joint_parameter) const {
   return 0.0;
 }
 
-std::string Scenario::SensorConfigJson(bool with_truth) const {
+std::string Scenario::SensorConfigJson() const {
   nlohmann::json sensor;
   sensor["plugin"] = sensor_plugin;
   if (!distortion.empty()) sensor["distortion"] = distortion;
   sensor["image_size_px"] = {image_width, image_height};
   nlohmann::json start = nlohmann::json::object();
-  for (const auto& [name, value] : with_truth ? camera_truth : camera_start) start[name] = value;
+  for (const auto& [name, value] : camera_start) start[name] = value;
   sensor["start"] = start;
   return sensor.dump();
 }

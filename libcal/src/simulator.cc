@@ -39,7 +39,7 @@ const char* FixedAtName(FixedAt fixed_at) {
 
 StatusOr<std::unique_ptr<SensorModel>> CreateScenarioSensor(const Scenario& scenario) {
   return PluginRegistry::Global().CreateSensor(scenario.sensor_plugin,
-                                               scenario.SensorConfigJson(false));
+                                               scenario.SensorConfigJson());
 }
 
 StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
@@ -215,7 +215,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions&
   dataset.sensor.image_width = scenario.image_width;
   dataset.sensor.image_height = scenario.image_height;
   dataset.sensor.start = scenario.camera_start;
-  dataset.sensor.config_json = scenario.SensorConfigJson(false);
+  dataset.sensor.config_json = scenario.SensorConfigJson();
   if (scenario.target_from_plugin) {
     dataset.target.plugin = scenario.target_plugin;
     dataset.target.definition_file = scenario.target_definition_file;

@@ -180,6 +180,18 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
       return result;
     }
   }
+  // Most marks of the finder's size must belong to the plate; otherwise the
+  // finder was a false one.
+  int mark_like = 0;
+  for (const ImageMark& m : marks) {
+    const double ratio = m.area_px / marks[best->centre_mark].area_px;
+    mark_like += (ratio > 0.4 && ratio < 2.5) ? 1 : 0;
+  }
+  if (2 * static_cast<int>(best->growth.assigned.size()) < mark_like) {
+    result.message = "only " + std::to_string(best->growth.assigned.size()) + " of " + std::to_string(mark_like) +
+                     " marks fit the plate around the finder";
+    return result;
+  }
   // The chosen hypothesis again, now with every mark checked.
   const Growth checked = GrowLattice(plate, marks, best->seeds, /*check=*/true);
   for (const auto& [mark, ab] : checked.assigned) result.marks.emplace_back(mark, plate.IdAt(ab));

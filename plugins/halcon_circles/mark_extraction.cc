@@ -127,10 +127,10 @@ std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOpt
     if (!coarse || coarse->b < 0.5 * options.min_diameter_px / 2.0 || coarse->a > 6.0 * coarse->b) {
       continue;
     }
-    // Shape: the region must fill its ellipse (boundary pixel centres lie
-    // about half a pixel inside the edge, hence the +0.5).
-    const double ellipse_area = M_PI * (coarse->a + 0.5) * (coarse->b + 0.5);
-    if (area / ellipse_area < 0.75 || area / ellipse_area > 1.15) continue;
+    // Shape: the polygon through the boundary pixels must fill the ellipse
+    // fitted to the same pixels.
+    const double ellipse_area = M_PI * coarse->a * coarse->b;
+    if (area / ellipse_area < 0.8 || area / ellipse_area > 1.2) continue;
     if (EllipseFitRms(*coarse, ToPoints(contour)) > 0.6 + 0.03 * coarse->b) continue;
 
     ImageMark mark;

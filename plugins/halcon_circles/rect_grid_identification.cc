@@ -116,8 +116,16 @@ Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<Imag
                      " dots outside the grid next to it)";
     return result;
   }
-  if (growth.assigned.size() < 6) {
-    result.message = "only " + std::to_string(growth.assigned.size()) + " dots identified";
+  // Most dots of the origin dot's size must belong to the grid; a growth that
+  // stalls after a few dots started from a wrong origin or wrong axes.
+  int dot_like = 0;
+  for (const ImageMark& m : marks) {
+    const double ratio = m.area_px / marks[seeds[1].first].area_px;
+    dot_like += (ratio > 0.4 && ratio < 2.5) ? 1 : 0;
+  }
+  if (growth.assigned.size() < 6 || 2 * static_cast<int>(growth.assigned.size()) < dot_like) {
+    result.message = "only " + std::to_string(growth.assigned.size()) + " of " + std::to_string(dot_like) +
+                     " dots identified (origin dot or axes not recognised)";
     return result;
   }
   for (const auto& [mark, ab] : growth.assigned) result.marks.emplace_back(mark, plate.IdAt(ab));

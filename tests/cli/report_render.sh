@@ -54,7 +54,7 @@ awk -v seed=7 'BEGIN {
 
 "$robocal" report "$work/result.json" --out "$work/report"
 
-for png in scene.png residuals_per_image.png residual_vectors.png; do
+for png in scene.png residuals_per_image.png residual_vectors.png residual_field.png; do
   file="$work/report/$png"
   [[ -f "$file" ]] || { echo "FAIL: $png missing" >&2; exit 1; }
   size=$(stat -c %s "$file")

@@ -17,6 +17,13 @@
 
 namespace robocal {
 
+// The pixel of p_w seen from T_s_w and d pixel / d(v, w) of the left
+// perturbation above (2 x 6, translation part first). False when p_w leaves
+// the sensor's domain.
+bool ProjectWithPoseJacobian(const SensorModel& sensor, const std::vector<double>& intrinsics,
+                             const Rigid3d& T_s_w, const Eigen::Vector3d& p_w,
+                             Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_pixel_d_delta);
+
 // Errors: fewer than 4 points with known ids, the rays cannot be computed, or
 // PnP fails.
 StatusOr<Rigid3d> EstimatePlatePose(const SensorModel& sensor, const std::vector<double>& intrinsics,

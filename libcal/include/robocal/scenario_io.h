@@ -70,9 +70,9 @@ struct Scenario {
   double evaluation_distance = 0.5;  // m
   int evaluation_poses = 10;
 
-  // The "sensor" object of the dataset this scenario produces (JSON text),
-  // with the start values; also the config the sensor plugin is created from.
-  std::string SensorConfigJson(bool with_truth) const;
+  // The "sensor" object of the dataset this scenario produces (JSON text,
+  // with the start values); also the config the sensor plugin is created from.
+  std::string SensorConfigJson() const;
 };
 
 // Loads a scenario. `path` may be a file or a name under share/scenarios/

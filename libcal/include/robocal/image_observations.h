@@ -1,0 +1,87 @@
+// Image captures -> observations (docs/adjustment.md "Image datasets and
+// circle-centre bias"):
+//
+//   1. detection: the dataset's target plugin finds and identifies the
+//      control points in every image capture; an image without the target is
+//      one line in the summary and the capture is skipped;
+//   2. the perspective bias of circle centres (paper Section 5.6): the
+//      detector measures ellipse centres, the adjustment models projected
+//      circle centres pi(T_s_w p_w). After a first adjustment on the raw
+//      ellipse centres, each circular mark's bias b (circle_bias.h) is
+//      computed with the estimated camera i^ and pose
+//        T_s_w = T_s_t * T_t_b(q, Delta^) * T_b_w,l        (eq. 19)
+//      of its capture, the observation is corrected to l - b, and the
+//      adjustment is re-run from the previous solution, until the biases
+//      change by less than a tolerance (usually 1-2 rounds).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robocal/calibration.h"
+#include "robocal/dataset.h"
+#include "robocal/status.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+// The dataset's target, created through PluginRegistry::Global() from its
+// plugin name and definition file. Errors name the dataset and the field.
+StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset);
+
+struct ImageDetectionSummary {
+  int images = 0;            // image captures looked at
+  int detected = 0;          // ... in which the target was found
+  int points = 0;            // control points identified in all images
+  // One line per image without the target:
+  // "stations[0].captures[3] (img/0003.png): target not found: <reason>".
+  std::vector<std::string> skipped;
+};
+
+// Fills the points of every image capture (source kImage, no points yet) of
+// `dataset` in place with `target`'s detection. Captures whose image shows no
+// target keep no points (CapturesFromDataset skips them). Error: an image file
+// that cannot be read (the message names it and the capture).
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset);
+
+// True when some control point is a circular mark (radius > 0).
+bool HasCircularMarks(const std::vector<ControlPoint>& control_points);
+
+// T_s_w of one capture in `state` (eq. 19): T_s_t * T_b_t^-1 * T_b_w,l, with
+// T_b_t from the forward kinematics of the joints or the given flange pose.
+Rigid3d CaptureSensorFromWorld(const SystemState& state, const CaptureObservations& capture);
+
+struct BiasCorrectionOptions {
+  // Stop when no bias changed by more than this between two rounds, px.
+  double tolerance_px = 1e-4;
+  // Upper bound on correction rounds (each one is an adjustment).
+  int max_rounds = 5;
+  int boundary_points = 64;  // circle points projected per bias (circle_bias.h)
+
+  bool IsValid(std::string* error) const;
+};
+
+struct BiasCorrectionSummary {
+  int rounds = 0;             // adjustments after the first (uncorrected) one
+  bool converged = false;     // last change < tolerance_px
+  int corrected_points = 0;   // observations of circular marks
+  double mean_correction_px = 0.0;  // mean |b| of the final correction
+  double max_correction_px = 0.0;   // max |b|
+  double last_change_px = 0.0;      // max |b_k - b_{k-1}| of the last round
+  double sigma0_uncorrected = 0.0;  // sigma0 of the first adjustment, px
+};
+
+struct BiasCorrectedCalibration {
+  CalibrationResult result;    // the final adjustment (on corrected points)
+  BiasCorrectionSummary bias;  // rounds = 0 when no point is circular
+};
+
+// Calibrate(input) on the raw points, then the bias-correction rounds above.
+// Only control points with radius > 0 are corrected. Errors: those of
+// Calibrate(), or a bias that cannot be computed (mark behind the camera).
+StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
+    const CalibrationProblemInput& input, const CalibrationOptions& options,
+    const BiasCorrectionOptions& bias_options);
+
+}  // namespace robocal

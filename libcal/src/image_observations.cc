@@ -1,0 +1,192 @@
+// Detection of image captures and the circle-centre bias correction loop
+// (robocal/image_observations.h; paper Section 5.6).
+#include "robocal/image_observations.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "robocal/circle_bias.h"
+#include "robocal/file_io.h"
+#include "robocal/image_renderer.h"
+#include "robocal/plugin_registry.h"
+
+namespace robocal {
+
+StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset) {
+  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
+    return Status::Error(dataset.path +
+                         ": target: image captures need a target plugin and definition file "
+                         "to detect the control points");
+  }
+  const std::string& file = dataset.target.definition_file;
+  StatusOr<std::string> text = ReadTextFile(file);
+  if (!text.ok()) return Status::Error(dataset.path + ": target.definition: " + text.message());
+  const size_t slash = file.find_last_of('/');
+  const std::string base_dir = slash == std::string::npos ? std::string(".") : file.substr(0, slash);
+  StatusOr<std::unique_ptr<TargetModel>> target =
+      PluginRegistry::Global().CreateTarget(dataset.target.plugin, *text, base_dir);
+  if (!target.ok()) return Status::Error(dataset.path + ": target: " + target.message());
+  return target;
+}
+
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset) {
+  ROBOCAL_CHECK(dataset != nullptr, "dataset is null");
+  ImageDetectionSummary summary;
+  for (size_t l = 0; l < dataset->stations.size(); ++l) {
+    for (size_t k = 0; k < dataset->stations[l].captures.size(); ++k) {
+      Capture& capture = dataset->stations[l].captures[k];
+      if (capture.source != ObservationSource::kImage || !capture.points.empty()) continue;
+      const std::string label = "stations[" + std::to_string(l) + "].captures[" +
+                                std::to_string(k) + "]";
+      ++summary.images;
+      StatusOr<GrayImage> image = ReadGrayImage(capture.image_file);
+      if (!image.ok()) return Status::Error(dataset->path + ": " + label + ".image: " + image.message());
+      const Detection detection = target.Detect(*image);
+      if (!detection.found || detection.points.empty()) {
+        summary.skipped.push_back(label + " (" + capture.image_file + "): target not found" +
+                                  (detection.message.empty() ? "" : ": " + detection.message));
+        continue;
+      }
+      capture.points = detection.points;
+      // Weights given for an image capture cannot refer to detected points.
+      if (capture.point_weights.size() != capture.points.size()) capture.point_weights.clear();
+      ++summary.detected;
+      summary.points += static_cast<int>(capture.points.size());
+    }
+  }
+  return summary;
+}
+
+bool HasCircularMarks(const std::vector<ControlPoint>& control_points) {
+  return std::any_of(control_points.begin(), control_points.end(),
+                     [](const ControlPoint& point) { return point.radius > 0.0; });
+}
+
+// T_s_w = T_s_t * T_t_b * T_b_w,l   (eq. 19), T_t_b = (T_b_t)^-1.
+Rigid3d CaptureSensorFromWorld(const SystemState& state, const CaptureObservations& capture) {
+  const Rigid3d T_b_t = capture.T_b_t ? *capture.T_b_t : state.T_b_t(*capture.joints);
+  return state.T_s_t() * T_b_t.Inverse() * state.T_b_w(capture.station);
+}
+
+bool BiasCorrectionOptions::IsValid(std::string* error) const {
+  if (!(tolerance_px > 0.0)) {
+    *error = "tolerance_px: expected > 0";
+    return false;
+  }
+  if (max_rounds < 1) {
+    *error = "max_rounds: expected >= 1";
+    return false;
+  }
+  if (boundary_points < 8) {
+    *error = "boundary_points: expected >= 8";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// b per observed point of every capture (zero for points without a radius),
+// from the estimated `state`: b = centre(ellipse of the projected circle)
+// - pi(T_s_w p_w)  (circle_bias.h).
+StatusOr<std::vector<std::vector<Eigen::Vector2d>>> ComputeBiases(
+    const CalibrationProblemInput& input, const SystemState& state,
+    const std::unordered_map<int, const ControlPoint*>& by_id, int boundary_points) {
+  std::vector<std::vector<Eigen::Vector2d>> biases(input.captures.size());
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    const CaptureObservations& capture = input.captures[j];
+    const Rigid3d T_s_w = CaptureSensorFromWorld(state, capture);
+    biases[j].assign(capture.points.size(), Eigen::Vector2d::Zero());
+    for (size_t k = 0; k < capture.points.size(); ++k) {
+      const auto it = by_id.find(capture.points[k].id);
+      if (it == by_id.end() || it->second->radius <= 0.0) continue;
+      StatusOr<Eigen::Vector2d> bias = CircleCentreBias(*input.sensor, state.intrinsics.data(),
+                                                        T_s_w, *it->second, boundary_points);
+      if (!bias.ok()) {
+        return Status::Error(capture.label + ": point " + std::to_string(capture.points[k].id) +
+                             ": circle-centre bias: " + bias.message());
+      }
+      biases[j][k] = *bias;
+    }
+  }
+  return biases;
+}
+
+}  // namespace
+
+StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
+    const CalibrationProblemInput& input, const CalibrationOptions& options,
+    const BiasCorrectionOptions& bias_options) {
+  std::string error;
+  ROBOCAL_CHECK(bias_options.IsValid(&error), error);
+  ROBOCAL_CHECK(input.sensor != nullptr, "input.sensor is null");
+
+  BiasCorrectedCalibration out;
+  StatusOr<CalibrationResult> first = Calibrate(input, options);
+  if (!first.ok()) return first.status();
+  out.result = std::move(first).value();
+  out.bias.sigma0_uncorrected = out.result.sigma0;
+
+  std::unordered_map<int, const ControlPoint*> by_id;
+  for (const ControlPoint& point : input.control_points) by_id[point.id] = &point;
+  for (const CaptureObservations& capture : input.captures) {
+    for (const ImagePoint& point : capture.points) {
+      const auto it = by_id.find(point.id);
+      if (it != by_id.end() && it->second->radius > 0.0) ++out.bias.corrected_points;
+    }
+  }
+  if (out.bias.corrected_points == 0) {
+    out.bias.converged = true;
+    return out;
+  }
+
+  // Each round corrects the RAW observations with the biases of the current
+  // solution (never cumulatively): l_corrected = l_raw - b(x^).
+  std::vector<std::vector<Eigen::Vector2d>> previous(input.captures.size());
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    previous[j].assign(input.captures[j].points.size(), Eigen::Vector2d::Zero());
+  }
+  CalibrationProblemInput corrected = input;
+  for (int round = 1; round <= bias_options.max_rounds; ++round) {
+    StatusOr<std::vector<std::vector<Eigen::Vector2d>>> biases =
+        ComputeBiases(input, out.result.state, by_id, bias_options.boundary_points);
+    if (!biases.ok()) return biases.status();
+    double change = 0.0;
+    for (size_t j = 0; j < input.captures.size(); ++j) {
+      for (size_t k = 0; k < input.captures[j].points.size(); ++k) {
+        change = std::max(change, ((*biases)[j][k] - previous[j][k]).norm());
+        corrected.captures[j].points[k].p_i = input.captures[j].points[k].p_i - (*biases)[j][k];
+      }
+    }
+    previous = std::move(biases).value();
+    out.bias.last_change_px = change;
+    if (change < bias_options.tolerance_px) {
+      // The current solution was computed on points corrected with biases
+      // that differ from these by < tolerance: done without another solve.
+      out.bias.converged = true;
+      break;
+    }
+    corrected.start = out.result.state;
+    StatusOr<CalibrationResult> next = Calibrate(corrected, options);
+    if (!next.ok()) return next.status().WithPrefix("bias-correction round " + std::to_string(round) + ": ");
+    out.result = std::move(next).value();
+    out.bias.rounds = round;
+  }
+
+  double sum = 0.0, max = 0.0;
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    for (size_t k = 0; k < input.captures[j].points.size(); ++k) {
+      const auto it = by_id.find(input.captures[j].points[k].id);
+      if (it == by_id.end() || it->second->radius <= 0.0) continue;
+      const double norm = previous[j][k].norm();
+      sum += norm;
+      max = std::max(max, norm);
+    }
+  }
+  out.bias.mean_correction_px = sum / out.bias.corrected_points;
+  out.bias.max_correction_px = max;
+  return out;
+}
+
+}  // namespace robocal

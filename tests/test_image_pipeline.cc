@@ -1,0 +1,229 @@
+// The image-level pipeline against the observation-level one (issue 4,
+// acceptance "simulate images -> calibrate reaches parameter errors within
+// 1.5x those of the observation-level run on the same poses and noise";
+// docs/adjustment.md "Image datasets and circle-centre bias").
+//
+// Per seed: the paper's camera cell (share/scenarios/paper_camera.json: real
+// camera plugin, halcon_640x500 plate through the halcon_circles plugin), 12
+// poses at 0.55-0.75 m (mark diameters ~20-30 px). Each capture is rendered
+// with the TRUE camera and pose plus Gaussian grey-level noise, detected, and
+// calibrated with the circle-centre bias correction. In parallel the same
+// captures are calibrated from the exact projected circle centres plus
+// Gaussian pixel noise. Parameter errors against the truth are compared per
+// group (RMS over parameters and seeds).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "robocal/calibration.h"
+#include "robocal/file_io.h"
+#include "robocal/image_observations.h"
+#include "robocal/image_renderer.h"
+#include "robocal/initialization.h"
+#include "robocal/nominal_model.h"
+#include "robocal/plugin_registry.h"
+#include "robocal/scenario_io.h"
+#include "robocal/simulator.h"
+
+namespace robocal {
+namespace {
+
+// Parameter groups of the comparison.
+enum Group { kJointLengths, kJointAngles, kHandEyeTranslation, kHandEyeRotation, kCameraC, kNumGroups };
+const char* const kGroupNames[kNumGroups] = {"joint lengths [mm]", "joint angles [deg]",
+                                             "hand-eye t [mm]", "hand-eye R [deg]",
+                                             "camera c [um]"};
+constexpr int kNoiseDraws = 8;
+const double kGroupScale[kNumGroups] = {1e3, 180.0 / M_PI, 1e3, 180.0 / M_PI, 1e6};
+
+int GroupOf(const std::string& name) {
+  const std::string suffix = name.substr(name.find('.') + 1);
+  if (name.rfind("joint", 0) == 0) return (suffix == "d" || suffix == "a") ? kJointLengths : kJointAngles;
+  if (name.rfind("hand_eye.", 0) == 0) {
+    return (suffix == "tx" || suffix == "ty" || suffix == "tz") ? kHandEyeTranslation : kHandEyeRotation;
+  }
+  if (name == "camera.c") return kCameraC;
+  return -1;
+}
+
+// Sums of squared errors and counts per group.
+struct GroupErrors {
+  double sum_squares[kNumGroups] = {};
+  double weight_sum[kNumGroups] = {};
+  int count[kNumGroups] = {};
+  // Adds the squared errors of `result` with `weight` (1 / draws for averages).
+  void Add(const CalibrationResult& result, const SystemState& truth, double weight = 1.0) {
+    for (const std::string& name : result.estimated_names) {
+      const int group = GroupOf(name);
+      if (group < 0) continue;
+      const double error = GetNamedValue(name, result.state).value() - GetNamedValue(name, truth).value();
+      sum_squares[group] += weight * error * error;
+      count[group] += 1;
+      weight_sum[group] += weight;
+    }
+  }
+  double Rms(int group) const {
+    return weight_sum[group] > 0.0 ? std::sqrt(sum_squares[group] / weight_sum[group]) : 0.0;
+  }
+};
+
+CalibrationProblemInput ProblemFor(const Simulation& simulation, const Scenario& scenario,
+                                   const SensorModel& sensor,
+                                   const std::vector<std::vector<ImagePoint>>& points) {
+  CalibrationProblemInput input;
+  input.sensor = &sensor;
+  input.start = StateLayoutFor(simulation.dataset, sensor);
+  input.estimated = DefaultEstimatedNames(input.start, sensor, /*with_offsets=*/true);
+  input.control_points = scenario.control_points;
+  std::vector<CaptureObservations> all = CapturesFromDataset(simulation.dataset);
+  EXPECT_EQ(all.size(), points.size());
+  for (size_t k = 0; k < all.size() && k < points.size(); ++k) {
+    if (points[k].empty()) continue;  // target not found in that image
+    all[k].points = points[k];
+    input.captures.push_back(all[k]);
+  }
+  const StatusOr<InitializationResult> initial = InitializePoses(input);
+  EXPECT_TRUE(initial.ok()) << initial.message();
+  if (initial.ok()) input.start = initial->state;
+  return input;
+}
+
+TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
+  StatusOr<Scenario> loaded = LoadScenario("paper_camera");
+  ASSERT_TRUE(loaded.ok()) << loaded.message();
+  Scenario scenario = std::move(loaded).value();
+  ASSERT_TRUE(scenario.target_from_plugin) << "halcon_circles plugin not found by the registry";
+  scenario.poses.per_station = 12;
+  scenario.poses.min_distance = 0.55;
+  scenario.poses.max_distance = 0.75;
+  scenario.poses.min_visible_fraction = 0.4;
+  scenario.poses.max_tilt = 45.0 * M_PI / 180.0;
+  const std::unique_ptr<SensorModel> sensor = CreateScenarioSensor(scenario).value();
+  StatusOr<std::string> definition = ReadTextFile(scenario.target_definition_file);
+  ASSERT_TRUE(definition.ok()) << definition.message();
+  const std::string folder =
+      scenario.target_definition_file.substr(0, scenario.target_definition_file.find_last_of('/'));
+  StatusOr<std::unique_ptr<TargetModel>> created =
+      PluginRegistry::Global().CreateTarget(scenario.target_plugin, *definition, folder);
+  ASSERT_TRUE(created.ok()) << created.message();
+  const std::unique_ptr<TargetModel> target = std::move(created).value();
+
+  RenderOptions render;
+  render.noise_sigma_grey = 3.0;
+  render.num_threads = 2;
+  render.supersampling = 2;
+  PixelRayCache cache;
+
+  GroupErrors image_errors, observation_errors, uncorrected_errors;
+  const std::vector<std::uint64_t> seeds = {11, 12, 13, 14, 15};
+  for (const std::uint64_t seed : seeds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    SimulationOptions simulation_options;
+    simulation_options.seed = seed;
+    simulation_options.noise_px = 0.0;  // exact projected centres in the dataset
+    StatusOr<Simulation> simulated = Simulate(scenario, simulation_options);
+    ASSERT_TRUE(simulated.ok()) << simulated.message();
+    const Simulation& simulation = *simulated;
+    const std::vector<CaptureObservations> exact = CapturesFromDataset(simulation.dataset);
+    ASSERT_EQ(exact.size(), simulation.captures.size());
+
+    // Image level: render with the truth, detect.
+    std::vector<std::vector<ImagePoint>> detected(exact.size());
+    int found = 0;
+    for (size_t k = 0; k < simulation.captures.size(); ++k) {
+      render.noise_seed = seed * 1000 + k;
+      StatusOr<GrayImage> image = RenderTargetImage(*target, *sensor, simulation.truth.intrinsics,
+                                                    simulation.captures[k].T_s_w, render, &cache);
+      ASSERT_TRUE(image.ok()) << image.message();
+      const Detection detection = target->Detect(*image);
+      if (detection.found) {
+        detected[k] = detection.points;
+        ++found;
+      } else {
+        std::printf("seed %llu capture %zu (tilt %.1f deg, %.0f %% visible): %s\n",
+                    static_cast<unsigned long long>(seed), k,
+                    simulation.captures[k].tilt * 180.0 / M_PI,
+                    100.0 * simulation.captures[k].visible_fraction, detection.message.c_str());
+      }
+    }
+    ASSERT_GE(found, 6) << "seed " << seed << ": target found in only " << found << " images";
+    const CalibrationProblemInput image_input = ProblemFor(simulation, scenario, *sensor, detected);
+    StatusOr<BiasCorrectedCalibration> image_result =
+        CalibrateWithCircleBiasCorrection(image_input, CalibrationOptions(), BiasCorrectionOptions());
+    ASSERT_TRUE(image_result.ok()) << image_result.message();
+    EXPECT_TRUE(image_result->bias.converged);
+    EXPECT_GT(image_result->bias.corrected_points, 0);
+
+    // Observation level on the same captures and control points: the exact
+    // projected centre of each detected mark plus N(0, sigma^2) per
+    // coordinate. sigma is the detector's effective point noise on these
+    // images, measured as the image-level sigma0 after bias correction (the
+    // RMS of the residuals corrected for the degrees of freedom, i.e. noise
+    // plus whatever detection error the model cannot absorb): both runs then
+    // see the same amount of point noise, and the comparison tests that the
+    // image path adds no error beyond that (no leftover bias, no wrong ids).
+    // The observation-level error is averaged over kNoiseDraws draws on these
+    // poses (it is cheap), so that the reference is the expected error of
+    // the poses rather than one more random number.
+    const double sigma = image_result->result.sigma0;
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, sigma);
+    double observation_sigma0 = 0.0;
+    for (int draw = 0; draw < kNoiseDraws; ++draw) {
+      std::vector<std::vector<ImagePoint>> noisy(exact.size());
+      for (size_t k = 0; k < exact.size(); ++k) {
+        std::map<int, Eigen::Vector2d> by_id;
+        for (const ImagePoint& point : exact[k].points) by_id[point.id] = point.p_i;
+        for (const ImagePoint& point : detected[k]) {
+          const auto it = by_id.find(point.id);
+          if (it == by_id.end()) continue;  // detected but projected outside the image
+          noisy[k].push_back({point.id, it->second + Eigen::Vector2d(noise(rng), noise(rng))});
+        }
+      }
+      const CalibrationProblemInput observation_input =
+          ProblemFor(simulation, scenario, *sensor, noisy);
+      StatusOr<CalibrationResult> observation_result =
+          Calibrate(observation_input, CalibrationOptions());
+      ASSERT_TRUE(observation_result.ok()) << observation_result.message();
+      observation_errors.Add(*observation_result, simulation.truth, 1.0 / kNoiseDraws);
+      observation_sigma0 += observation_result->sigma0 / kNoiseDraws;
+    }
+    // For the record: the same images without the bias correction.
+    StatusOr<CalibrationResult> uncorrected = Calibrate(image_input, CalibrationOptions());
+    ASSERT_TRUE(uncorrected.ok()) << uncorrected.message();
+    uncorrected_errors.Add(*uncorrected, simulation.truth);
+
+    image_errors.Add(image_result->result, simulation.truth);
+        const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf(
+        "seed %llu: %d/%zu images, sigma0 image %.4f px (uncorrected %.4f), observation %.4f px; "
+        "bias: %d points, mean %.4f max %.4f px, %d round(s); %.1f s\n",
+        static_cast<unsigned long long>(seed), found, exact.size(), sigma,
+        image_result->bias.sigma0_uncorrected, observation_sigma0,
+        image_result->bias.corrected_points, image_result->bias.mean_correction_px,
+        image_result->bias.max_correction_px, image_result->bias.rounds, seconds);
+  }
+
+  for (int group = 0; group < kNumGroups; ++group) {
+    const double image_rms = image_errors.Rms(group) * kGroupScale[group];
+    const double observation_rms = observation_errors.Rms(group) * kGroupScale[group];
+    const double uncorrected_rms = uncorrected_errors.Rms(group) * kGroupScale[group];
+    std::printf(
+        "%-20s RMS error image-level %.5f (without bias correction %.5f), observation-level "
+        "%.5f, ratio %.2f\n",
+        kGroupNames[group], image_rms, uncorrected_rms, observation_rms, image_rms / observation_rms);
+    ASSERT_GT(image_errors.count[group], 0) << kGroupNames[group];
+    EXPECT_LE(image_rms, 1.5 * observation_rms) << kGroupNames[group];
+  }
+}
+
+}  // namespace
+}  // namespace robocal
