@@ -10,8 +10,8 @@
 //      + the linear hand-eye method (initialization.h);
 //   4. the Gauss-Markov adjustment (calibration.h) with the default estimated
 //      set, changed by the dataset's calibration.fix/free and --fix/--free;
-//      then, for circular marks, the circle-centre bias correction rounds
-//      (Section 5.6; off with --no-bias-correction);
+//      then, for circular marks detected in images, the circle-centre bias
+//      correction rounds (Section 5.6; off with --no-bias-correction);
 //   5. a summary table and result.json (written atomically).
 // A degenerate pose set or a failed adjustment exits with 1 and the message.
 #include <cmath>
@@ -38,28 +38,32 @@ struct CalibrateArguments {
   std::vector<std::string> free;
   int max_iterations = 100;
   bool no_bias_correction = false;
+  bool correct_pre_extracted = false;
   bool quiet = false;
 };
 
 // Detects the control points of every image capture in place
 // (image_observations.h); an image without the target is one line, and its
-// capture is skipped. An unreadable image file exits with 2.
-void DetectImagePoints(Dataset* dataset, bool quiet) {
+// capture is skipped. An unreadable image file exits with 2. Returns the
+// labels of the captures whose points were detected.
+std::set<std::string> DetectImagePoints(Dataset* dataset, bool quiet) {
   bool has_images = false;
   for (const Station& station : dataset->stations) {
     for (const Capture& capture : station.captures) {
       has_images |= capture.source == ObservationSource::kImage && capture.points.empty();
     }
   }
-  if (!has_images) return;
+  if (!has_images) return {};
   const std::unique_ptr<TargetModel> target =
       ValueOrThrow(CreateDatasetTarget(*dataset), kExitBadInput);
   const ImageDetectionSummary summary =
       ValueOrThrow(DetectImageCaptures(*target, dataset), kExitBadInput);
-  if (quiet) return;
-  for (const std::string& line : summary.skipped) std::cout << line << ", skipped\n";
-  std::cout << "detection: target found in " << summary.detected << " of " << summary.images
-            << " images, " << summary.points << " points\n";
+  if (!quiet) {
+    for (const std::string& line : summary.skipped) std::cout << line << ", skipped\n";
+    std::cout << "detection: target found in " << summary.detected << " of " << summary.images
+              << " images, " << summary.points << " points\n";
+  }
+  return {summary.detected_captures.begin(), summary.detected_captures.end()};
 }
 
 // Start values of the camera that the dataset must give (a zero focal length
@@ -168,7 +172,7 @@ void RunCalibrate(const CalibrateArguments& args) {
       }
     }
   }
-  DetectImagePoints(&dataset, args.quiet);
+  const std::set<std::string> detected = DetectImagePoints(&dataset, args.quiet);
 
   CalibrationProblemInput input;
   input.sensor = sensor.get();
@@ -190,12 +194,21 @@ void RunCalibrate(const CalibrateArguments& args) {
 
   CalibrationOptions options;
   options.max_iterations = args.max_iterations;
-  // Circle-centre bias (Section 5.6): corrected unless switched off or no
-  // control point is a circular mark.
+  // Circle-centre bias (Section 5.6): the points detected here are raw
+  // ellipse centres and are corrected unless switched off; pre-extracted
+  // points only with --correct-pre-extracted (a simulated dataset holds
+  // projected circle centres already).
+  BiasCorrectionOptions bias_options;
+  bool any_corrected = false;
+  for (const CaptureObservations& capture : input.captures) {
+    const bool correct = detected.count(capture.label) != 0 || args.correct_pre_extracted;
+    bias_options.correct_capture.push_back(correct);
+    any_corrected |= correct;
+  }
   CalibrationResult result;
-  if (!args.no_bias_correction && HasCircularMarks(input.control_points)) {
+  if (!args.no_bias_correction && any_corrected && HasCircularMarks(input.control_points)) {
     const BiasCorrectedCalibration corrected = ValueOrThrow(
-        CalibrateWithCircleBiasCorrection(input, options, BiasCorrectionOptions()), kExitFailure);
+        CalibrateWithCircleBiasCorrection(input, options, bias_options), kExitFailure);
     result = corrected.result;
     if (!args.quiet) {
       const BiasCorrectionSummary& bias = corrected.bias;
@@ -238,7 +251,11 @@ void AddCalibrateCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   command->add_flag("--no-bias-correction", args->no_bias_correction,
                     "do not remove the perspective bias of circle centres (paper Section 5.6); "
-                    "it is removed by default when the target has circular marks");
+                    "it is removed by default from the circular marks detected in images");
+  command->add_flag("--correct-pre-extracted", args->correct_pre_extracted,
+                    "also remove the circle-centre bias from the dataset's pre-extracted points "
+                    "(raw ellipse centres, e.g. from another detector); simulated points are "
+                    "projected centres already and must not be corrected");
   command->add_flag("--quiet", args->quiet, "print nothing but errors");
   command->callback([args] { RunCalibrate(*args); });
 }

@@ -103,6 +103,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
   options.distance = arguments.distance_m > 0.0 ? arguments.distance_m : truth_info.evaluation_distance;
   options.seed = arguments.seed;
   options.noise_px = arguments.noise_px;
+  options.sampling.printed_side = ValueOrThrow(DatasetPrintedSide(dataset), kExitBadInput);
   const std::vector<Rigid3d> flange_poses =
       ValueOrThrow(DrawEvaluationPoses(truth, *sensor, points, options), kExitFailure);
   const ModelEvaluation nominal_eval = ValueOrThrow(
@@ -157,6 +158,7 @@ void RunEvaluatePlan(const EvaluateArguments& arguments) {
   options.poses = arguments.poses > 0 ? arguments.poses : 10;
   options.distance = arguments.distance_m > 0.0 ? arguments.distance_m : 0.5;
   options.seed = arguments.seed;
+  options.sampling.printed_side = ValueOrThrow(DatasetPrintedSide(dataset), kExitBadInput);
   // The calibrated model stands in for the unknown truth when drawing poses.
   const std::vector<Rigid3d> flange_poses =
       ValueOrThrow(DrawEvaluationPoses(calibrated, *sensor, points, options), kExitFailure);
@@ -169,7 +171,7 @@ void RunEvaluatePlan(const EvaluateArguments& arguments) {
         kExitFailure);
     targets.push_back({{"joints_deg", Degrees(q1)}});
   }
-  const Pose6d reference = PoseFromRigid(ReferencePose(points, options.distance));
+  const Pose6d reference = PoseFromRigid(ReferencePose(points, options.distance, options.sampling.printed_side));
   nlohmann::json root;
   root["format"] = "robocal-evaluation-plan";
   root["version"] = 1;

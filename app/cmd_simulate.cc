@@ -1,6 +1,8 @@
 // robocal simulate (docs/cli.md, docs/simulation.md): a scenario -> DIR/dataset.json
-// (observation-level) + DIR/truth.json (+ DIR/images/*.png with --images).
+// (observation-level) + DIR/truth.json; with --images also DIR/images/*.png and
+// DIR/dataset_images.json, the image-level dataset of the same captures.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -25,10 +27,17 @@ struct SimulateArguments {
   std::optional<int> poses;
   std::string fixed_at = "truth";
   bool images = false;
+  double image_noise_grey = 2.0;
+  double blur_px = 0.0;
+  int supersampling = 3;
 };
 
-// Renders one PNG per capture from the true camera pose (image_renderer.h).
-void RenderImages(const Scenario& scenario, const Simulation& simulation, const std::string& dir) {
+// Renders one PNG per capture from the true camera pose (image_renderer.h)
+// and returns the image-level dataset: the same captures with `image`
+// instead of `points`, so that calibrate runs the detection itself.
+Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
+                     const SimulateArguments& arguments) {
+  const std::string& dir = arguments.out;
   if (!scenario.target_from_plugin) {
     throw CommandError(kExitNotImplemented,
                        "simulate --images: the scenario's target plugin \"" +
@@ -46,7 +55,19 @@ void RenderImages(const Scenario& scenario, const Simulation& simulation, const 
   ThrowIfError(EnsureDirectory(dir + "/images"));
   PixelRayCache cache;
   RenderOptions options;
+  options.supersampling = arguments.supersampling;
+  options.blur_sigma_px = arguments.blur_px;
+  options.noise_sigma_grey = arguments.image_noise_grey;
+  Dataset image_dataset = simulation.dataset;
+  for (Station& station : image_dataset.stations) {
+    for (Capture& capture : station.captures) {
+      capture.points.clear();
+      capture.point_weights.clear();
+    }
+  }
+  std::vector<size_t> next_in_station(image_dataset.stations.size(), 0);
   for (size_t k = 0; k < simulation.captures.size(); ++k) {
+    options.noise_seed = simulation.seed * 1000003ULL + k;
     const SimulatedCapture& capture = simulation.captures[k];
     GrayImage image =
         ValueOrThrow(RenderTargetImage(*target, *sensor, simulation.truth.intrinsics,
@@ -55,7 +76,12 @@ void RenderImages(const Scenario& scenario, const Simulation& simulation, const 
     char name[64];
     std::snprintf(name, sizeof(name), "/images/station%d_capture%03zu.png", capture.station, k);
     ThrowIfError(WritePng(image, dir + name), kExitFailure);
+    Capture& image_capture =
+        image_dataset.stations.at(capture.station).captures.at(next_in_station[capture.station]++);
+    image_capture.source = ObservationSource::kImage;
+    image_capture.image_file = std::filesystem::absolute(dir + name).lexically_normal().string();
   }
+  return image_dataset;
 }
 
 void RunSimulate(const SimulateArguments& arguments) {
@@ -69,8 +95,11 @@ void RunSimulate(const SimulateArguments& arguments) {
   const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
 
   ThrowIfError(EnsureDirectory(arguments.out));
-  if (arguments.images) RenderImages(scenario, simulation, arguments.out);
   ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
+  if (arguments.images) {
+    const Dataset image_dataset = RenderImages(scenario, simulation, arguments);
+    ThrowIfError(SaveDataset(image_dataset, arguments.out + "/dataset_images.json"), kExitFailure);
+  }
   ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json"), kExitFailure);
 
   size_t points = 0;
@@ -87,7 +116,10 @@ void RunSimulate(const SimulateArguments& arguments) {
                                             : std::string("generated grid"))
             << ")\n"
             << "  wrote " << arguments.out << "/dataset.json, " << arguments.out << "/truth.json"
-            << (arguments.images ? ", " + arguments.out + "/images/" : std::string()) << "\n";
+            << (arguments.images ? ", " + arguments.out + "/dataset_images.json, " +
+                                       arguments.out + "/images/"
+                                 : std::string())
+            << "\n";
 }
 
 }  // namespace
@@ -119,7 +151,20 @@ void AddSimulateCommand(CLI::App& app) {
       ->check(CLI::IsMember({"truth", "nominal"}))
       ->capture_default_str();
   command->add_flag("--images", arguments->images,
-                    "also render one PNG per capture (needs the target plugin)");
+                    "also render one PNG per capture and write dataset_images.json, the "
+                    "image-level dataset that calibrate detects itself (needs the target plugin)");
+  command->add_option("--image-noise-grey", arguments->image_noise_grey,
+                      "with --images: sigma of the Gaussian grey-level noise")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command->add_option("--blur-px", arguments->blur_px,
+                      "with --images: sigma of the Gaussian defocus blur [px]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command->add_option("--supersampling", arguments->supersampling,
+                      "with --images: n x n samples per pixel")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
   command->callback([arguments] { RunSimulate(*arguments); });
 }
 

@@ -84,6 +84,7 @@ set(CLI_TESTS
   report_render.sh
   detect_images.sh
   calibrate_run.sh
+  image_pipeline.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

@@ -11,6 +11,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <Eigen/Dense>
@@ -315,6 +316,52 @@ TEST(HalconCirclesDetect, SymmetricFinderAloneIsAmbiguous) {
   const Detection d = target->Detect(Render(*target, scene, 4));
   EXPECT_FALSE(d.found);
   EXPECT_NE(d.message.find("ambiguous"), std::string::npos) << d.message;
+}
+
+// The symmetric finder together with an orientable one: the orientable one
+// decides, the wrong rotations of the symmetric one are refused by their
+// hole mismatches.
+TEST(HalconCirclesDetect, SymmetricFinderWithAnotherIsIdentified) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  const auto& cps = target->ControlPoints();
+  Scene scene;
+  scene.focal_px = 1000.0;
+  scene.T_s_w = LookAt(0.5 * (cps[13 * 31 + 15].p_w + cps[4 * 31 + 5].p_w), 0.8, 0.4, 2.0, kHexSide);
+  const Detection d = target->Detect(Render(*target, scene, 4));
+  ASSERT_TRUE(d.found) << d.message;
+  EXPECT_GT(d.points.size(), 300u);
+  EXPECT_LT(Compare(*target, scene, d).max_corrected, 0.2);
+}
+
+// Regression: an image of `robocal simulate --images` (tests/data/circles)
+// with the symmetric finder and finder 3 in view was once refused as
+// ambiguous (wrong rotations of the symmetric finder passed with 4 hole
+// mismatches). The ids must agree with the simulator's points (1 px noise).
+TEST(HalconCirclesDetect, SimulatorImageWithTwoFinders) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  const std::string folder = std::string(ROBOCAL_TEST_DATA_DIR) + "/circles/";
+  const cv::Mat gray = cv::imread(folder + "sim_two_finders.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(gray.empty());
+  GrayImage image;
+  image.width = gray.cols;
+  image.height = gray.rows;
+  image.pixels.assign(gray.data, gray.data + gray.total());
+  const Detection d = target->Detect(image);
+  ASSERT_TRUE(d.found) << d.message;
+  const StatusOr<std::string> text = ReadTextFile(folder + "sim_two_finders.points.json");
+  ASSERT_TRUE(text.ok()) << text.message();
+  const nlohmann::json expected = nlohmann::json::parse(*text);
+  std::map<int, Eigen::Vector2d> truth;
+  for (const auto& p : expected["points"]) truth[p[0].get<int>()] = Eigen::Vector2d(p[1].get<double>(), p[2].get<double>());
+  double worst = 0.0;
+  for (const ImagePoint& p : d.points) {
+    ASSERT_TRUE(truth.count(p.id)) << "id " << p.id << " is not in view";
+    worst = std::max(worst, (p.p_i - truth[p.id]).norm());
+  }
+  EXPECT_GT(d.points.size(), truth.size() * 9 / 10);
+  EXPECT_LT(worst, 6.0);  // 6 sigma of the points' noise; a wrong id is >= 20 px off
 }
 
 TEST(HalconCirclesDetect, NoTargetIsReportedNotThrown) {

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <random>
@@ -23,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include "robocal/calibration.h"
+#include "robocal/circle_bias.h"
 #include "robocal/file_io.h"
 #include "robocal/image_observations.h"
 #include "robocal/image_renderer.h"
@@ -95,17 +97,28 @@ CalibrationProblemInput ProblemFor(const Simulation& simulation, const Scenario&
   return input;
 }
 
-TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
+// The paper's camera cell with closer poses (marks >= ~20 px), its true
+// sensor and the halcon_circles target, all through the plugin registry.
+struct Cell {
+  Scenario scenario;
+  std::unique_ptr<SensorModel> sensor;
+  std::unique_ptr<TargetModel> target;
+};
+
+void MakeCell(int poses, Cell* cell) {
   StatusOr<Scenario> loaded = LoadScenario("paper_camera");
   ASSERT_TRUE(loaded.ok()) << loaded.message();
-  Scenario scenario = std::move(loaded).value();
+  cell->scenario = std::move(loaded).value();
+  Scenario& scenario = cell->scenario;
   ASSERT_TRUE(scenario.target_from_plugin) << "halcon_circles plugin not found by the registry";
-  scenario.poses.per_station = 12;
+  scenario.poses.per_station = poses;
   scenario.poses.min_distance = 0.55;
   scenario.poses.max_distance = 0.75;
   scenario.poses.min_visible_fraction = 0.4;
   scenario.poses.max_tilt = 45.0 * M_PI / 180.0;
-  const std::unique_ptr<SensorModel> sensor = CreateScenarioSensor(scenario).value();
+  StatusOr<std::unique_ptr<SensorModel>> sensor = CreateScenarioSensor(scenario);
+  ASSERT_TRUE(sensor.ok()) << sensor.message();
+  cell->sensor = std::move(sensor).value();
   StatusOr<std::string> definition = ReadTextFile(scenario.target_definition_file);
   ASSERT_TRUE(definition.ok()) << definition.message();
   const std::string folder =
@@ -113,7 +126,145 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
   StatusOr<std::unique_ptr<TargetModel>> created =
       PluginRegistry::Global().CreateTarget(scenario.target_plugin, *definition, folder);
   ASSERT_TRUE(created.ok()) << created.message();
-  const std::unique_ptr<TargetModel> target = std::move(created).value();
+  cell->target = std::move(created).value();
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = std::string(ROBOCAL_BINARY_DIR) + "/test_tmp/" + name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// T_s_w of a capture in the true state equals the simulator's true camera pose.
+TEST(ImagePipeline, CaptureSensorFromWorldIsTheSimulatedPose) {
+  Cell cell;
+  ASSERT_NO_FATAL_FAILURE(MakeCell(3, &cell));
+  SimulationOptions options;
+  options.seed = 5;
+  options.noise_px = 0.0;
+  const Simulation simulation = Simulate(cell.scenario, options).value();
+  const std::vector<CaptureObservations> captures = CapturesFromDataset(simulation.dataset);
+  ASSERT_EQ(captures.size(), simulation.captures.size());
+  for (size_t k = 0; k < captures.size(); ++k) {
+    const Rigid3d T_s_w = CaptureSensorFromWorld(simulation.truth, captures[k]);
+    const Rigid3d& expected = simulation.captures[k].T_s_w;
+    EXPECT_LT((T_s_w.rotation - expected.rotation).norm(), 1e-9) << k;
+    EXPECT_LT((T_s_w.translation - expected.translation).norm(), 1e-9) << k;
+  }
+}
+
+// Observations that are exactly the ellipse centres of the true circles
+// (projected centre + the true bias): plain adjustment is pulled off the
+// truth, the bias-corrected one converges back to it.
+TEST(ImagePipeline, BiasCorrectionRecoversTruthFromExactEllipseCentres) {
+  Cell cell;
+  ASSERT_NO_FATAL_FAILURE(MakeCell(10, &cell));
+  SimulationOptions options;
+  options.seed = 21;
+  options.noise_px = 0.0;
+  const Simulation simulation = Simulate(cell.scenario, options).value();
+  std::map<int, ControlPoint> by_id;
+  for (const ControlPoint& point : cell.scenario.control_points) by_id[point.id] = point;
+  std::vector<std::vector<ImagePoint>> ellipse_centres;
+  for (const CaptureObservations& capture : CapturesFromDataset(simulation.dataset)) {
+    const Rigid3d T_s_w = CaptureSensorFromWorld(simulation.truth, capture);
+    std::vector<ImagePoint> points = capture.points;
+    for (ImagePoint& point : points) {
+      ASSERT_EQ(by_id.count(point.id), 1u) << point.id;
+      ASSERT_GT(by_id[point.id].radius, 0.0);
+      StatusOr<Eigen::Vector2d> bias = CircleCentreBias(
+          *cell.sensor, simulation.truth.intrinsics.data(), T_s_w, by_id[point.id]);
+      ASSERT_TRUE(bias.ok()) << bias.message();
+      point.p_i += *bias;
+    }
+    ellipse_centres.push_back(points);
+  }
+  const CalibrationProblemInput input =
+      ProblemFor(simulation, cell.scenario, *cell.sensor, ellipse_centres);
+  const CalibrationResult plain = Calibrate(input, CalibrationOptions()).value();
+  const BiasCorrectedCalibration corrected =
+      CalibrateWithCircleBiasCorrection(input, CalibrationOptions(), BiasCorrectionOptions()).value();
+  const double c_truth = GetNamedValue("camera.c", simulation.truth).value();
+  const double plain_error = std::abs(GetNamedValue("camera.c", plain.state).value() - c_truth);
+  const double corrected_error =
+      std::abs(GetNamedValue("camera.c", corrected.result.state).value() - c_truth);
+  std::printf("camera.c error: plain %.3g m, bias-corrected %.3g m; sigma0 %.3g -> %.3g px; "
+              "%d points, mean %.4f px, max %.4f px, %d round(s), last change %.2g px\n",
+              plain_error, corrected_error, plain.sigma0, corrected.result.sigma0,
+              corrected.bias.corrected_points, corrected.bias.mean_correction_px,
+              corrected.bias.max_correction_px, corrected.bias.rounds, corrected.bias.last_change_px);
+  EXPECT_TRUE(corrected.bias.converged);
+  EXPECT_LE(corrected.bias.rounds, 3);
+  EXPECT_GT(plain.sigma0, 1e-3);            // the bias is not a pure parameter change
+  EXPECT_LT(corrected.result.sigma0, 1e-4);  // corrected points fit the model
+  EXPECT_GT(plain_error, 1e-8);
+  EXPECT_LT(corrected_error, 0.02 * plain_error);
+  EXPECT_GT(corrected.bias.mean_correction_px, 0.0);
+  EXPECT_GE(corrected.bias.max_correction_px, corrected.bias.mean_correction_px);
+}
+
+// Detection of image captures: found -> points; an image without the target
+// -> one skipped line, no points; an unreadable file -> an error naming it.
+TEST(ImagePipeline, DetectImageCapturesSkipsImagesWithoutTarget) {
+  Cell cell;
+  ASSERT_NO_FATAL_FAILURE(MakeCell(1, &cell));
+  SimulationOptions options;
+  options.seed = 11;
+  options.noise_px = 0.0;
+  const Simulation simulation = Simulate(cell.scenario, options).value();
+  const std::string dir = TempDir("image_pipeline_detect");
+  RenderOptions render;
+  render.num_threads = 2;
+  const GrayImage plate = RenderTargetImage(*cell.target, *cell.sensor, simulation.truth.intrinsics,
+                                            simulation.captures[0].T_s_w, render)
+                              .value();
+  ASSERT_TRUE(WritePng(plate, dir + "/plate.png").ok());
+  GrayImage blank = plate;
+  std::fill(blank.pixels.begin(), blank.pixels.end(), std::uint8_t{128});
+  ASSERT_TRUE(WritePng(blank, dir + "/blank.png").ok());
+
+  Dataset dataset = simulation.dataset;
+  dataset.path = dir + "/dataset.json";
+  dataset.target.plugin = cell.scenario.target_plugin;
+  dataset.target.definition_file = cell.scenario.target_definition_file;
+  Capture image_capture = dataset.stations[0].captures[0];
+  image_capture.source = ObservationSource::kImage;
+  image_capture.points.clear();
+  dataset.stations[0].captures.assign(2, image_capture);
+  dataset.stations[0].captures[0].image_file = dir + "/plate.png";
+  dataset.stations[0].captures[1].image_file = dir + "/blank.png";
+  const std::unique_ptr<TargetModel> target = CreateDatasetTarget(dataset).value();
+  const ImageDetectionSummary summary = DetectImageCaptures(*target, &dataset).value();
+  EXPECT_EQ(summary.images, 2);
+  EXPECT_EQ(summary.detected, 1);
+  EXPECT_GT(dataset.stations[0].captures[0].points.size(), 100u);
+  EXPECT_EQ(summary.points, static_cast<int>(dataset.stations[0].captures[0].points.size()));
+  EXPECT_TRUE(dataset.stations[0].captures[1].points.empty());
+  ASSERT_EQ(summary.skipped.size(), 1u);
+  EXPECT_NE(summary.skipped[0].find("stations[0].captures[1]"), std::string::npos) << summary.skipped[0];
+  EXPECT_NE(summary.skipped[0].find("target not found"), std::string::npos) << summary.skipped[0];
+  EXPECT_EQ(CapturesFromDataset(dataset).size(), 1u);
+
+  Dataset missing = dataset;
+  missing.stations[0].captures.resize(1);
+  missing.stations[0].captures[0].points.clear();
+  missing.stations[0].captures[0].image_file = dir + "/no_such_image.png";
+  const StatusOr<ImageDetectionSummary> failed = DetectImageCaptures(*target, &missing);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_NE(failed.message().find("no_such_image.png"), std::string::npos) << failed.message();
+  EXPECT_NE(failed.message().find("stations[0].captures[0]"), std::string::npos) << failed.message();
+
+  Dataset no_target = dataset;
+  no_target.target.definition_file.clear();
+  EXPECT_FALSE(CreateDatasetTarget(no_target).ok());
+}
+
+TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
+  Cell cell;
+  ASSERT_NO_FATAL_FAILURE(MakeCell(12, &cell));
+  const Scenario& scenario = cell.scenario;
+  const SensorModel* sensor = cell.sensor.get();
+  const TargetModel* target = cell.target.get();
 
   RenderOptions render;
   render.noise_sigma_grey = 3.0;
@@ -122,7 +273,7 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
   PixelRayCache cache;
 
   GroupErrors image_errors, observation_errors, uncorrected_errors;
-  const std::vector<std::uint64_t> seeds = {11, 12, 13, 14, 15};
+  const std::vector<std::uint64_t> seeds = {11, 12, 13, 14, 15, 16, 17, 18};
   for (const std::uint64_t seed : seeds) {
     const auto t0 = std::chrono::steady_clock::now();
     SimulationOptions simulation_options;
@@ -212,6 +363,9 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
         image_result->bias.max_correction_px, image_result->bias.rounds, seconds);
   }
 
+  // The bias correction matters: without it the focal length is off by far
+  // more than the noise explains (measured ~9x on these seeds).
+  EXPECT_GT(uncorrected_errors.Rms(kCameraC), 2.0 * image_errors.Rms(kCameraC));
   for (int group = 0; group < kNumGroups; ++group) {
     const double image_rms = image_errors.Rms(group) * kGroupScale[group];
     const double observation_rms = observation_errors.Rms(group) * kGroupScale[group];

@@ -46,10 +46,12 @@ bool RmsDifference(const std::vector<ImagePoint>& extracted, const std::vector<I
 
 }  // namespace
 
-Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance) {
+Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
+                      int printed_side) {
   const Eigen::Vector3d centre = PlateCentre(points);
-  Rigid3d T_s2_w;
-  T_s2_w.translation = Eigen::Vector3d(-centre.x(), -centre.y(), distance - centre.z());
+  Rigid3d T_s2_w = printed_side > 0 ? RotationX(M_PI) : Rigid3d::Identity();
+  // The plate centre lands on the optical axis at depth d: T_s2_w * centre = (0, 0, d).
+  T_s2_w.translation = Eigen::Vector3d(0.0, 0.0, distance) - T_s2_w.rotation * centre;
   return T_s2_w;
 }
 
@@ -100,7 +102,7 @@ StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemSta
   ModelEvaluation evaluation;
   evaluation.model = name;
   const int station = options.station;
-  const Rigid3d T_s2_w = ReferencePose(points, options.distance);
+  const Rigid3d T_s2_w = ReferencePose(points, options.distance, options.sampling.printed_side);
   const Rigid3d T_t_s_model = model.T_s_t().Inverse();
   // Step 3: the synthetic reference image with the model's camera.
   const std::vector<ImagePoint> projected =

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <set>
@@ -382,6 +384,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   solver_options.gradient_tolerance = options.gradient_tolerance;
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.num_threads = options.num_threads;
+  if (const char* r = std::getenv("ROBOCAL_TR")) solver_options.initial_trust_region_radius = std::atof(r);
+  if (std::getenv("ROBOCAL_NOJACOBI")) solver_options.jacobi_scaling = false;
   solver_options.minimizer_progress_to_stdout = options.verbose;
   solver_options.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   std::string ceres_error;
@@ -390,6 +394,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   }
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
+  if (std::getenv("ROBOCAL_CERES_REPORT") != nullptr) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.solver_message = summary.message;

@@ -49,6 +49,7 @@ StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, D
         continue;
       }
       capture.points = detection.points;
+      summary.detected_captures.push_back(label);
       // Weights given for an image capture cannot refer to detected points.
       if (capture.point_weights.size() != capture.points.size()) capture.point_weights.clear();
       ++summary.detected;
@@ -87,17 +88,25 @@ bool BiasCorrectionOptions::IsValid(std::string* error) const {
 
 namespace {
 
+bool IsSelected(const BiasCorrectionOptions& options, size_t capture) {
+  return options.correct_capture.empty() || options.correct_capture[capture];
+}
+
 // b per observed point of every capture (zero for points without a radius),
 // from the estimated `state`: b = centre(ellipse of the projected circle)
 // - pi(T_s_w p_w)  (circle_bias.h).
+// Captures not selected (BiasCorrectionOptions::correct_capture) get zeros.
 StatusOr<std::vector<std::vector<Eigen::Vector2d>>> ComputeBiases(
     const CalibrationProblemInput& input, const SystemState& state,
-    const std::unordered_map<int, const ControlPoint*>& by_id, int boundary_points) {
+    const std::unordered_map<int, const ControlPoint*>& by_id,
+    const BiasCorrectionOptions& options) {
+  const int boundary_points = options.boundary_points;
   std::vector<std::vector<Eigen::Vector2d>> biases(input.captures.size());
   for (size_t j = 0; j < input.captures.size(); ++j) {
     const CaptureObservations& capture = input.captures[j];
-    const Rigid3d T_s_w = CaptureSensorFromWorld(state, capture);
     biases[j].assign(capture.points.size(), Eigen::Vector2d::Zero());
+    if (!IsSelected(options, j)) continue;
+    const Rigid3d T_s_w = CaptureSensorFromWorld(state, capture);
     for (size_t k = 0; k < capture.points.size(); ++k) {
       const auto it = by_id.find(capture.points[k].id);
       if (it == by_id.end() || it->second->radius <= 0.0) continue;
@@ -121,6 +130,10 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
   std::string error;
   ROBOCAL_CHECK(bias_options.IsValid(&error), error);
   ROBOCAL_CHECK(input.sensor != nullptr, "input.sensor is null");
+  ROBOCAL_CHECK(bias_options.correct_capture.empty() ||
+                    bias_options.correct_capture.size() == input.captures.size(),
+                "correct_capture has " << bias_options.correct_capture.size() << " flags for "
+                                       << input.captures.size() << " captures");
 
   BiasCorrectedCalibration out;
   StatusOr<CalibrationResult> first = Calibrate(input, options);
@@ -130,8 +143,9 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
 
   std::unordered_map<int, const ControlPoint*> by_id;
   for (const ControlPoint& point : input.control_points) by_id[point.id] = &point;
-  for (const CaptureObservations& capture : input.captures) {
-    for (const ImagePoint& point : capture.points) {
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    if (!IsSelected(bias_options, j)) continue;
+    for (const ImagePoint& point : input.captures[j].points) {
       const auto it = by_id.find(point.id);
       if (it != by_id.end() && it->second->radius > 0.0) ++out.bias.corrected_points;
     }
@@ -150,7 +164,7 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
   CalibrationProblemInput corrected = input;
   for (int round = 1; round <= bias_options.max_rounds; ++round) {
     StatusOr<std::vector<std::vector<Eigen::Vector2d>>> biases =
-        ComputeBiases(input, out.result.state, by_id, bias_options.boundary_points);
+        ComputeBiases(input, out.result.state, by_id, bias_options);
     if (!biases.ok()) return biases.status();
     double change = 0.0;
     for (size_t j = 0; j < input.captures.size(); ++j) {
@@ -176,6 +190,7 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
 
   double sum = 0.0, max = 0.0;
   for (size_t j = 0; j < input.captures.size(); ++j) {
+    if (!IsSelected(bias_options, j)) continue;
     for (size_t k = 0; k < input.captures[j].points.size(); ++k) {
       const auto it = by_id.find(input.captures[j].points[k].id);
       if (it == by_id.end() || it->second->radius <= 0.0) continue;

@@ -13,8 +13,9 @@ StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset) {
   return sensor;
 }
 
-StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset) {
-  if (!dataset.target.control_points.empty()) return dataset.target.control_points;
+namespace {
+
+StatusOr<std::unique_ptr<TargetModel>> DatasetTarget(const Dataset& dataset) {
   if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
     return Status::Error(dataset.path + ": target: no control points and no target definition");
   }
@@ -24,7 +25,23 @@ StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset)
   StatusOr<std::unique_ptr<TargetModel>> target = PluginRegistry::Global().CreateTarget(
       dataset.target.plugin, *text, file.substr(0, file.find_last_of('/')));
   if (!target.ok()) return target.status().WithPrefix(dataset.path + ": target: ");
+  return target;
+}
+
+}  // namespace
+
+StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset) {
+  if (!dataset.target.control_points.empty()) return dataset.target.control_points;
+  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
+  ROBOCAL_RETURN_IF_ERROR(target.status());
   return (*target)->ControlPoints();
+}
+
+StatusOr<int> DatasetPrintedSide(const Dataset& dataset) {
+  if (!dataset.target.control_points.empty() && dataset.target.definition_file.empty()) return -1;
+  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
+  ROBOCAL_RETURN_IF_ERROR(target.status());
+  return (*target)->PrintedSide();
 }
 
 std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset) {

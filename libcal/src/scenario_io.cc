@@ -84,6 +84,7 @@ Status ReadTarget(const JsonNode& node, Scenario* scenario) {
         scenario->target_plugin = plugin;
         scenario->target_definition_file = *file;
         scenario->control_points = (*target)->ControlPoints();
+        scenario->poses.printed_side = (*target)->PrintedSide();
         scenario->target_from_plugin = true;
         return Status::Ok();
       }

@@ -74,7 +74,8 @@ Eigen::Vector3d PlateCentre(const std::vector<ControlPoint>& points) {
   return sum / static_cast<double>(points.size());
 }
 
-// The optical axis v_w = (sin t cos f, sin t sin f, cos t) with cos t uniform
+// The optical axis v_w = (sin t cos f, sin t sin f, -side cos t), side =
+// sampling.printed_side (the camera on the printed side), with cos t uniform
 // in [cos max_tilt, 1] (uniform over the cone's solid angle), f uniform; the
 // camera centre C_w = a_w - D v_w; x axis rotated by a uniform roll about v_w.
 // R_w_s = [x_w y_w v_w], T_s_w = (R_w_s, C_w)^-1.
@@ -91,7 +92,7 @@ Rigid3d SampleCameraPose(const PoseSampling& sampling, const Eigen::Vector3d& pl
       plate_centre_w + Eigen::Vector3d(sampling.aim_jitter * (2.0 * unit(*rng) - 1.0),
                                        sampling.aim_jitter * (2.0 * unit(*rng) - 1.0), 0.0);
   const Eigen::Vector3d axis_w(sin_tilt * std::cos(azimuth), sin_tilt * std::sin(azimuth),
-                               cos_tilt);
+                               -sampling.printed_side * cos_tilt);
   // Any unit vector perpendicular to the axis, then the roll about it.
   Eigen::Vector3d x0 = axis_w.cross(Eigen::Vector3d::UnitY());
   if (x0.norm() < 1e-6) x0 = axis_w.cross(Eigen::Vector3d::UnitX());

@@ -24,6 +24,8 @@ class AprilTagBoardTarget : public TargetModel {
   const std::vector<ControlPoint>& ControlPoints() const override { return layout_.ControlPoints(); }
   Eigen::Vector4d PlateExtent() const override { return layout_.PlateExtent(); }
   double Reflectance(double x, double y) const override { return layout_.Reflectance(x, y); }
+  // Kalibr's frame: z_w points out of the printed side.
+  int PrintedSide() const override { return +1; }
 
   // Thread-safe: concurrent calls use separate libapriltag detectors.
   Detection Detect(const GrayImage& image) const override;

@@ -24,6 +24,7 @@ class HalconCirclesTarget : public TargetModel {
   const std::vector<ControlPoint>& ControlPoints() const override { return plate_.control_points(); }
   Eigen::Vector4d PlateExtent() const override { return plate_.definition().plate_extent; }
   double Reflectance(double x, double y) const override { return plate_.Reflectance(x, y); }
+  int PrintedSide() const override { return plate_.definition().front_is_positive_z ? +1 : -1; }
 
   Detection Detect(const GrayImage& image) const override {
     Detection detection;

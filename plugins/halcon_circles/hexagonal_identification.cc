@@ -93,9 +93,11 @@ struct Hypothesis {
   int Score() const {
     return static_cast<int>(growth.assigned.size()) - 5 * (growth.conflicts + growth.hole_mismatches);
   }
+  // Holes are rare and decisive: at most one missed or spurious hole; marks
+  // where the plate has none: at most max(2, 2 %).
   bool Consistent() const {
-    const int bad = growth.conflicts + growth.hole_mismatches;
-    return growth.assigned.size() >= 7 && bad <= std::max<int>(1, growth.assigned.size() / 50);
+    return growth.assigned.size() >= 7 && growth.hole_mismatches <= 1 &&
+           growth.conflicts <= std::max<int>(2, growth.assigned.size() / 50);
   }
 };
 
@@ -156,13 +158,26 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
       }
     }
   }
+  // Credible: consistent, and holding at least half of the detected marks of
+  // its finder's size (a wrong hypothesis may stall after a few marks with
+  // too few conflicts to be caught otherwise).
+  auto credible = [&](const Hypothesis& h) {
+    if (!h.Consistent()) return false;
+    int mark_like = 0;
+    for (const ImageMark& m : marks) {
+      const double ratio = m.area_px / marks[h.centre_mark].area_px;
+      mark_like += (ratio > 0.4 && ratio < 2.5) ? 1 : 0;
+    }
+    return 2 * static_cast<int>(h.growth.assigned.size()) >= mark_like;
+  };
   const Hypothesis* best = nullptr;
   for (const Hypothesis& h : hypotheses) {
-    if (h.Consistent() && (!best || h.Score() > best->Score())) best = &h;
+    if (credible(h) && (!best || h.Score() > best->Score())) best = &h;
   }
   if (!best) {
     result.message = std::to_string(seen.size()) + " finder pattern(s) seen, but no identification "
-                     "is consistent with the plate (holes or marks where the plate has none)";
+                     "is consistent with the plate (holes or marks where the plate has none, or "
+                     "most marks left out)";
     return result;
   }
   // Another consistent hypothesis that gives any shared mark another id (a
@@ -170,7 +185,7 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
   std::unordered_map<int, int> best_ids;
   for (const auto& [mark, ab] : best->growth.assigned) best_ids[mark] = plate.IdAt(ab);
   for (const Hypothesis& h : hypotheses) {
-    if (&h == best || !h.Consistent()) continue;
+    if (&h == best || !credible(h)) continue;
     for (const auto& [mark, ab] : h.growth.assigned) {
       const auto it = best_ids.find(mark);
       if (it == best_ids.end() || it->second == plate.IdAt(ab)) continue;
@@ -179,18 +194,6 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
                        " (rotation " + std::to_string(h.rotation) + ") both fit";
       return result;
     }
-  }
-  // Most marks of the finder's size must belong to the plate; otherwise the
-  // finder was a false one.
-  int mark_like = 0;
-  for (const ImageMark& m : marks) {
-    const double ratio = m.area_px / marks[best->centre_mark].area_px;
-    mark_like += (ratio > 0.4 && ratio < 2.5) ? 1 : 0;
-  }
-  if (2 * static_cast<int>(best->growth.assigned.size()) < mark_like) {
-    result.message = "only " + std::to_string(best->growth.assigned.size()) + " of " + std::to_string(mark_like) +
-                     " marks fit the plate around the finder";
-    return result;
   }
   // The chosen hypothesis again, now with every mark checked.
   const Growth checked = GrowLattice(plate, marks, best->seeds, /*check=*/true);

@@ -58,9 +58,13 @@ struct ModelEvaluation {
   std::vector<std::string> notes;        // poses skipped and why
 };
 
-// Reference pose: T_s2_w = (I, (-c_x, -c_y, d)) for the plate centre c (eq. 1
-// pose (−c_x, −c_y, d, 0, 0, 0)).
-Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance);
+// Reference pose of Section 7.1 step 2: the camera parallel to the plate at
+// distance d from the plate centre c, e.g. T_s2_w = (I, (-c_x, -c_y, d - c_z)).
+// `printed_side` is TargetModel::PrintedSide(): the camera sits on that side
+// of the plate, its optical axis along the plate normal (alpha = beta = gamma
+// = 0 for -1; a half turn about x for +1).
+Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
+                      int printed_side = -1);
 
 // Draws the evaluation flange poses T_b_t1 (plate visible for the TRUE
 // system, the same for every model so models are compared on equal poses).

@@ -34,6 +34,10 @@ struct ImageDetectionSummary {
   int images = 0;            // image captures looked at
   int detected = 0;          // ... in which the target was found
   int points = 0;            // control points identified in all images
+  // Labels "stations[l].captures[k]" of the captures whose points were
+  // detected here (CaptureObservations::label of CapturesFromDataset): their
+  // points are raw ellipse centres.
+  std::vector<std::string> detected_captures;
   // One line per image without the target:
   // "stations[0].captures[3] (img/0003.png): target not found: <reason>".
   std::vector<std::string> skipped;
@@ -58,6 +62,10 @@ struct BiasCorrectionOptions {
   // Upper bound on correction rounds (each one is an adjustment).
   int max_rounds = 5;
   int boundary_points = 64;  // circle points projected per bias (circle_bias.h)
+  // Which captures hold ellipse centres, one flag per input capture; empty =
+  // all. Points that are already projected circle centres (a simulated
+  // observation-level dataset) must not be corrected.
+  std::vector<bool> correct_capture;
 
   bool IsValid(std::string* error) const;
 };
@@ -78,7 +86,7 @@ struct BiasCorrectedCalibration {
 };
 
 // Calibrate(input) on the raw points, then the bias-correction rounds above.
-// Only control points with radius > 0 are corrected. Errors: those of
+// Only control points with radius > 0 of the selected captures are corrected. Errors: those of
 // Calibrate(), or a bias that cannot be computed (mark behind the camera).
 StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     const CalibrationProblemInput& input, const CalibrationOptions& options,

@@ -72,8 +72,8 @@ StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
                                                const std::string& what);
 
 // Draws a camera pose looking at the plate (docs/simulation.md "Poses"): the
-// optical axis within max_tilt of the plate normal (+z of w, the camera on
-// the -z side), distance uniform in [min, max] to an aim point near the plate
+// optical axis within max_tilt of the plate normal, the camera on the
+// printed side of the plate (sampling.printed_side), distance uniform in [min, max] to an aim point near the plate
 // centre, roll uniform. Returns T_s_w.
 Rigid3d SampleCameraPose(const PoseSampling& sampling, const Eigen::Vector3d& plate_centre_w,
                          std::mt19937_64* rng);

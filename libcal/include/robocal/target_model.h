@@ -55,6 +55,13 @@ class TargetModel {
   // Planar targets lie in the plane z = 0 of w.
   virtual bool IsPlanar() const { return true; }
 
+  // The side of the plane z_w = 0 that carries the print, i.e. where a camera
+  // must be to see the target unmirrored: -1 for z_w < 0 (HALCON's plates:
+  // z_w points into the plate and the camera looks along +z_w), +1 for
+  // z_w > 0 (Kalibr's AprilGrid). The simulator and the evaluation place
+  // their cameras on this side.
+  virtual int PrintedSide() const { return -1; }
+
   // Extent of the plate in w (for rendering and plotting): [x0, x1] x [y0, y1].
   virtual Eigen::Vector4d PlateExtent() const = 0;
 

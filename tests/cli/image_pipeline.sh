@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# The image-level pipeline from the command line (docs/adjustment.md "Image
+# datasets and circle-centre bias"): `robocal simulate --images`, then
+# `robocal calibrate` on the images (detection runs inside). An image without
+# the target is one line and skipped; the circle-centre bias correction is
+# reported, and off with --no-bias-correction; pre-extracted points are
+# corrected only with --correct-pre-extracted; an unreadable image exits 2
+# and names the file, leaving no result.
+# Usage: bash image_pipeline.sh PATH/TO/robocal
+set -u
+robocal="$1"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+"$robocal" simulate --out "$work/sim" --seed 3 --poses 8 --images > /dev/null ||
+  { echo "FAIL: simulate --images failed"; exit 1; }
+ls "$work/sim/images/"*.png > /dev/null 2>&1 || { echo "FAIL: simulate --images wrote no PNG"; exit 1; }
+cp "$here/../data/circles/blank_320x240.png" "$work/sim/images/blank.png"
+printf 'not a png' > "$work/sim/images/broken.png"
+
+# The image-level dataset: every capture refers to its rendered image (if
+# simulate already wrote the captures as images, they are kept), plus one
+# capture whose image shows no target. $1 = extra image of that capture.
+make_dataset() {
+  python3 - "$work/sim/dataset.json" "$1" <<'PY'
+import json, sys
+dataset = json.load(open(sys.argv[1]))
+k = 0
+for l, station in enumerate(dataset["stations"]):
+    for capture in station["captures"]:
+        if "image" not in capture:
+            capture.pop("points", None)
+            capture.pop("weights", None)
+            capture["image"] = "images/station%d_capture%03d.png" % (l, k)
+        k += 1
+extra = dict(dataset["stations"][0]["captures"][0])
+extra["image"] = sys.argv[2]
+dataset["stations"][0]["captures"].append(extra)
+print(json.dumps(dataset, indent=1))
+PY
+}
+make_dataset images/blank.png > "$work/sim/images.json" || fail "cannot write the image dataset"
+make_dataset images/broken.png > "$work/sim/broken.json" || fail "cannot write the broken dataset"
+
+"$robocal" calibrate "$work/sim/images.json" -o "$work/result.json" > "$work/stdout.txt" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] || fail "calibrate on images: exit $rc: $(cat "$work/stdout.txt")"
+grep -q 'stations\[0\].captures\[8\] (.*blank.png): target not found.*skipped' "$work/stdout.txt" ||
+  fail "image without target not reported in one line: $(cat "$work/stdout.txt")"
+grep -q 'detection: target found in 8 of 9 images' "$work/stdout.txt" ||
+  fail "detection summary missing: $(grep detection "$work/stdout.txt")"
+grep -q 'circle-centre bias correction: [0-9]* points corrected, mean 0\.0[0-9]* px' "$work/stdout.txt" ||
+  fail "bias correction not reported: $(cat "$work/stdout.txt")"
+grep -q '"converged": true' "$work/result.json" || fail "result.json: not converged"
+# The detected points carry ~0.02 px noise (the rendered images are noise-free).
+sigma0=$(sed -n 's/.*sigma0 = \([0-9.]*\) px.*/\1/p' "$work/stdout.txt")
+python3 -c "import sys; sys.exit(0 if 0 < float('$sigma0') < 0.1 else 1)" ||
+  fail "sigma0 on rendered images $sigma0 px, expected below 0.1"
+
+"$robocal" calibrate "$work/sim/images.json" -o "$work/plain.json" --no-bias-correction \
+  > "$work/plain.txt" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] || fail "--no-bias-correction: exit $rc"
+grep -q 'circle-centre bias' "$work/plain.txt" && fail "--no-bias-correction still corrects"
+
+# Pre-extracted points of a simulated dataset are projected circle centres:
+# not corrected unless asked for.
+"$robocal" calibrate "$work/sim/dataset.json" -o "$work/points.json" > "$work/points.txt" 2>&1 ||
+  fail "calibrate on the observation-level dataset failed: $(cat "$work/points.txt")"
+grep -q 'circle-centre bias' "$work/points.txt" && fail "pre-extracted points corrected by default"
+"$robocal" calibrate "$work/sim/dataset.json" -o "$work/points.json" --correct-pre-extracted \
+  > "$work/points.txt" 2>&1 || fail "--correct-pre-extracted failed"
+grep -q 'circle-centre bias correction: [0-9]* points corrected' "$work/points.txt" ||
+  fail "--correct-pre-extracted did not correct"
+
+"$robocal" calibrate "$work/sim/broken.json" -o "$work/broken_result.json" \
+  > /dev/null 2> "$work/stderr.txt"
+rc=$?
+[ "$rc" -eq 2 ] || fail "unreadable image: exit $rc, expected 2"
+grep -q 'broken.png' "$work/stderr.txt" || fail "unreadable image not named: $(cat "$work/stderr.txt")"
+[ "$(wc -l < "$work/stderr.txt")" -eq 1 ] || fail "unreadable image: more than one line on stderr"
+[ -e "$work/broken_result.json" ] && fail "unreadable image left a result file"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "image_pipeline: all checks passed"
