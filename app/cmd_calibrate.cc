@@ -209,16 +209,7 @@ void RunCalibrate(const CalibrateArguments& args) {
   if (!args.no_bias_correction && any_corrected && HasCircularMarks(input.control_points)) {
     const BiasCorrectedCalibration corrected = ValueOrThrow(
         CalibrateWithCircleBiasCorrection(input, options, bias_options), kExitFailure);
-    result = corrected.result;
-    if (!args.quiet) {
-      const BiasCorrectionSummary& bias = corrected.bias;
-      std::printf(
-          "circle-centre bias correction: %d points corrected, mean %.4f px, max %.4f px; "
-          "%d round(s), last change %.2g px%s; sigma0 %.4f -> %.4f px\n",
-          bias.corrected_points, bias.mean_correction_px, bias.max_correction_px, bias.rounds,
-          bias.last_change_px, bias.converged ? "" : " (NOT converged)",
-          bias.sigma0_uncorrected, result.sigma0);
-    }
+    result = corrected.result;  // its notes end with the correction summary
   } else {
     result = ValueOrThrow(Calibrate(input, options), kExitFailure);
   }

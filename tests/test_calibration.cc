@@ -117,6 +117,17 @@ TEST(Calibration, UnknownParameterNameIsAnError) {
 // reported standard deviations describe the actual errors. Averaged over
 // seeds 20..27 (printed) to keep the test fast; the 50-seed figure belongs in
 // `robocal bench`.
+TEST(Calibration, TrustRegionRadiiAreValidated) {
+  CalibrationOptions options;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  options.initial_trust_region_radius = 1e9;  // above the default cap 1e8
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("trust region"), std::string::npos) << error;
+  options.initial_trust_region_radius = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+}
+
 TEST(Calibration, NoisyDataSigma0AndReportedStd) {
   const double noise_px = 0.5;
   double sum_sigma0 = 0.0, sum_square_z = 0.0;

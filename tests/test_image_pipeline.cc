@@ -4,7 +4,7 @@
 // docs/adjustment.md "Image datasets and circle-centre bias").
 //
 // Per seed: the paper's camera cell (share/scenarios/paper_camera.json: real
-// camera plugin, halcon_640x500 plate through the halcon_circles plugin), 12
+// camera plugin, halcon_640x500 plate through the halcon_circles plugin), 10
 // poses at 0.55-0.75 m (mark diameters ~20-30 px). Each capture is rendered
 // with the TRUE camera and pose plus Gaussian grey-level noise, detected, and
 // calibrated with the circle-centre bias correction. In parallel the same
@@ -38,7 +38,14 @@ namespace robocal {
 namespace {
 
 // Parameter groups of the comparison.
-enum Group { kJointLengths, kJointAngles, kHandEyeTranslation, kHandEyeRotation, kCameraC, kNumGroups };
+enum Group {
+  kJointLengths,
+  kJointAngles,
+  kHandEyeTranslation,
+  kHandEyeRotation,
+  kCameraC,
+  kNumGroups
+};
 const char* const kGroupNames[kNumGroups] = {"joint lengths [mm]", "joint angles [deg]",
                                              "hand-eye t [mm]", "hand-eye R [deg]",
                                              "camera c [um]"};
@@ -47,9 +54,12 @@ const double kGroupScale[kNumGroups] = {1e3, 180.0 / M_PI, 1e3, 180.0 / M_PI, 1e
 
 int GroupOf(const std::string& name) {
   const std::string suffix = name.substr(name.find('.') + 1);
-  if (name.rfind("joint", 0) == 0) return (suffix == "d" || suffix == "a") ? kJointLengths : kJointAngles;
+  if (name.rfind("joint", 0) == 0) {
+    return (suffix == "d" || suffix == "a") ? kJointLengths : kJointAngles;
+  }
   if (name.rfind("hand_eye.", 0) == 0) {
-    return (suffix == "tx" || suffix == "ty" || suffix == "tz") ? kHandEyeTranslation : kHandEyeRotation;
+    const bool translation = suffix == "tx" || suffix == "ty" || suffix == "tz";
+    return translation ? kHandEyeTranslation : kHandEyeRotation;
   }
   if (name == "camera.c") return kCameraC;
   return -1;
@@ -65,7 +75,8 @@ struct GroupErrors {
     for (const std::string& name : result.estimated_names) {
       const int group = GroupOf(name);
       if (group < 0) continue;
-      const double error = GetNamedValue(name, result.state).value() - GetNamedValue(name, truth).value();
+      const double error =
+          GetNamedValue(name, result.state).value() - GetNamedValue(name, truth).value();
       sum_squares[group] += weight * error * error;
       count[group] += 1;
       weight_sum[group] += weight;
@@ -182,8 +193,8 @@ TEST(ImagePipeline, BiasCorrectionRecoversTruthFromExactEllipseCentres) {
   const CalibrationProblemInput input =
       ProblemFor(simulation, cell.scenario, *cell.sensor, ellipse_centres);
   const CalibrationResult plain = Calibrate(input, CalibrationOptions()).value();
-  const BiasCorrectedCalibration corrected =
-      CalibrateWithCircleBiasCorrection(input, CalibrationOptions(), BiasCorrectionOptions()).value();
+  const BiasCorrectedCalibration corrected = CalibrateWithCircleBiasCorrection(
+      input, CalibrationOptions(), BiasCorrectionOptions()).value();
   const double c_truth = GetNamedValue("camera.c", simulation.truth).value();
   const double plain_error = std::abs(GetNamedValue("camera.c", plain.state).value() - c_truth);
   const double corrected_error =
@@ -192,7 +203,8 @@ TEST(ImagePipeline, BiasCorrectionRecoversTruthFromExactEllipseCentres) {
               "%d points, mean %.4f px, max %.4f px, %d round(s), last change %.2g px\n",
               plain_error, corrected_error, plain.sigma0, corrected.result.sigma0,
               corrected.bias.corrected_points, corrected.bias.mean_correction_px,
-              corrected.bias.max_correction_px, corrected.bias.rounds, corrected.bias.last_change_px);
+              corrected.bias.max_correction_px, corrected.bias.rounds,
+              corrected.bias.last_change_px);
   EXPECT_TRUE(corrected.bias.converged);
   EXPECT_LE(corrected.bias.rounds, 3);
   EXPECT_GT(plain.sigma0, 1e-3);            // the bias is not a pure parameter change
@@ -201,6 +213,19 @@ TEST(ImagePipeline, BiasCorrectionRecoversTruthFromExactEllipseCentres) {
   EXPECT_LT(corrected_error, 0.02 * plain_error);
   EXPECT_GT(corrected.bias.mean_correction_px, 0.0);
   EXPECT_GE(corrected.bias.max_correction_px, corrected.bias.mean_correction_px);
+  ASSERT_FALSE(corrected.result.notes.empty());
+  EXPECT_EQ(corrected.result.notes.back().rfind("circle-centre bias correction: ", 0), 0u)
+      << corrected.result.notes.back();
+
+  // No capture selected: nothing corrected, the plain solution.
+  BiasCorrectionOptions none;
+  none.correct_capture.assign(input.captures.size(), false);
+  const BiasCorrectedCalibration untouched =
+      CalibrateWithCircleBiasCorrection(input, CalibrationOptions(), none).value();
+  EXPECT_EQ(untouched.bias.corrected_points, 0);
+  EXPECT_EQ(untouched.bias.rounds, 0);
+  EXPECT_DOUBLE_EQ(GetNamedValue("camera.c", untouched.result.state).value(),
+                   GetNamedValue("camera.c", plain.state).value());
 }
 
 // Detection of image captures: found -> points; an image without the target
@@ -241,7 +266,8 @@ TEST(ImagePipeline, DetectImageCapturesSkipsImagesWithoutTarget) {
   EXPECT_EQ(summary.points, static_cast<int>(dataset.stations[0].captures[0].points.size()));
   EXPECT_TRUE(dataset.stations[0].captures[1].points.empty());
   ASSERT_EQ(summary.skipped.size(), 1u);
-  EXPECT_NE(summary.skipped[0].find("stations[0].captures[1]"), std::string::npos) << summary.skipped[0];
+  EXPECT_NE(summary.skipped[0].find("stations[0].captures[1]"), std::string::npos)
+      << summary.skipped[0];
   EXPECT_NE(summary.skipped[0].find("target not found"), std::string::npos) << summary.skipped[0];
   EXPECT_EQ(CapturesFromDataset(dataset).size(), 1u);
 
@@ -252,7 +278,8 @@ TEST(ImagePipeline, DetectImageCapturesSkipsImagesWithoutTarget) {
   const StatusOr<ImageDetectionSummary> failed = DetectImageCaptures(*target, &missing);
   ASSERT_FALSE(failed.ok());
   EXPECT_NE(failed.message().find("no_such_image.png"), std::string::npos) << failed.message();
-  EXPECT_NE(failed.message().find("stations[0].captures[0]"), std::string::npos) << failed.message();
+  EXPECT_NE(failed.message().find("stations[0].captures[0]"), std::string::npos)
+      << failed.message();
 
   Dataset no_target = dataset;
   no_target.target.definition_file.clear();
@@ -261,7 +288,7 @@ TEST(ImagePipeline, DetectImageCapturesSkipsImagesWithoutTarget) {
 
 TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
   Cell cell;
-  ASSERT_NO_FATAL_FAILURE(MakeCell(12, &cell));
+  ASSERT_NO_FATAL_FAILURE(MakeCell(10, &cell));
   const Scenario& scenario = cell.scenario;
   const SensorModel* sensor = cell.sensor.get();
   const TargetModel* target = cell.target.get();
@@ -306,8 +333,8 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
     }
     ASSERT_GE(found, 6) << "seed " << seed << ": target found in only " << found << " images";
     const CalibrationProblemInput image_input = ProblemFor(simulation, scenario, *sensor, detected);
-    StatusOr<BiasCorrectedCalibration> image_result =
-        CalibrateWithCircleBiasCorrection(image_input, CalibrationOptions(), BiasCorrectionOptions());
+    StatusOr<BiasCorrectedCalibration> image_result = CalibrateWithCircleBiasCorrection(
+        image_input, CalibrationOptions(), BiasCorrectionOptions());
     ASSERT_TRUE(image_result.ok()) << image_result.message();
     EXPECT_TRUE(image_result->bias.converged);
     EXPECT_GT(image_result->bias.corrected_points, 0);
@@ -364,7 +391,7 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
   }
 
   // The bias correction matters: without it the focal length is off by far
-  // more than the noise explains (measured ~9x on these seeds).
+  // more than the noise explains (measured 13x on these seeds).
   EXPECT_GT(uncorrected_errors.Rms(kCameraC), 2.0 * image_errors.Rms(kCameraC));
   for (int group = 0; group < kNumGroups; ++group) {
     const double image_rms = image_errors.Rms(group) * kGroupScale[group];
@@ -373,7 +400,8 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
     std::printf(
         "%-20s RMS error image-level %.5f (without bias correction %.5f), observation-level "
         "%.5f, ratio %.2f\n",
-        kGroupNames[group], image_rms, uncorrected_rms, observation_rms, image_rms / observation_rms);
+        kGroupNames[group], image_rms, uncorrected_rms, observation_rms,
+        image_rms / observation_rms);
     ASSERT_GT(image_errors.count[group], 0) << kGroupNames[group];
     EXPECT_LE(image_rms, 1.5 * observation_rms) << kGroupNames[group];
   }

@@ -1,5 +1,6 @@
 #include "robocal/reprojection_cost.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -144,6 +145,42 @@ TEST(ReprojectionCost, ResidualIsWeightedReprojectionError) {
 // The same check through the real camera plugin (polynomial model, 10
 // intrinsics): the plugin's analytic d pixel / d p_s and d pixel / d i chained
 // in the cost agree with central differences of the whole eq. (19).
+// Evaluate() without Jacobians takes a double-only path (no Jets); it must give
+// the same residuals as the Jet path, away from the truth too.
+TEST(ReprojectionCost, ResidualOnlyPathMatchesJacobianPath) {
+  testing::SceneOptions options;
+  options.seed = 17;
+  options.poses_per_station = 1;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  const CaptureObservations& capture = scene.captures.at(0);
+  const CaptureReprojectionCost cost(&scene.camera, &scene.truth.robot, *capture.joints,
+                                     PointsOf(scene, capture), PixelsOf(capture),
+                                     std::vector<double>(capture.points.size(), 1.0));
+  SystemState s = scene.truth;
+  s.hand_eye(3) += 0.01;
+  s.world_base[0](0) -= 0.002;
+  for (size_t k = 0; k < s.offsets.size(); ++k) s.offsets[k] += 1e-4 * static_cast<double>(k % 3);
+  const double* blocks[4] = {s.hand_eye.data(), s.world_base[0].data(), s.offsets.data(),
+                             s.intrinsics.data()};
+  const int rows = cost.num_residuals();
+  std::vector<double> plain(rows), with_jacobians(rows);
+  std::vector<std::vector<double>> jacobians;
+  std::vector<double*> jacobian_pointers;
+  for (int32_t size : cost.parameter_block_sizes()) jacobians.emplace_back(rows * size);
+  for (std::vector<double>& jacobian : jacobians) jacobian_pointers.push_back(jacobian.data());
+  ASSERT_TRUE(cost.Evaluate(blocks, plain.data(), nullptr));
+  ASSERT_TRUE(cost.Evaluate(blocks, with_jacobians.data(), jacobian_pointers.data()));
+  double largest = 0.0, largest_difference = 0.0;
+  for (int r = 0; r < rows; ++r) {
+    largest = std::max(largest, std::abs(plain[r]));
+    largest_difference = std::max(largest_difference, std::abs(plain[r] - with_jacobians[r]));
+  }
+  std::printf("residual-only vs Jet path: max |r| %.3g px, max difference %.3g px\n", largest,
+              largest_difference);
+  EXPECT_GT(largest, 1.0);  // the perturbation moved the points
+  EXPECT_LT(largest_difference, 1e-9);
+}
+
 TEST(ReprojectionCost, PolynomialCameraPluginJacobianMatchesCentralDifferences) {
   StatusOr<std::unique_ptr<SensorModel>> sensor = PluginRegistry::Global().CreateSensor(
       "camera", R"({"plugin": "camera", "distortion": "polynomial", "image_size_px": [1280, 1024]})");

@@ -12,10 +12,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <exception>
 #include <map>
 #include <memory>
 #include <set>
+#include <thread>
 
 #include "robocal/adjustment_statistics.h"
 #include "robocal/calibration.h"
@@ -150,13 +151,15 @@ struct Linearization {
   std::vector<ObservationResidual> residuals;
 };
 
-Linearization Linearize(const std::vector<CaptureTerm>& terms,
-                        const std::map<const double*, int>& block_start,
-                        const std::vector<int>& free_index, int num_unknowns,
-                        const std::vector<CaptureObservations>& captures) {
+// Terms [begin, end); N only in its lower triangle.
+Linearization LinearizeTerms(const std::vector<CaptureTerm>& terms, size_t begin, size_t end,
+                             const std::map<const double*, int>& block_start,
+                             const std::vector<int>& free_index, int num_unknowns,
+                             const std::vector<CaptureObservations>& captures) {
   Linearization result;
   result.N = Eigen::MatrixXd::Zero(num_unknowns, num_unknowns);
-  for (const CaptureTerm& term : terms) {
+  for (size_t t = begin; t < end; ++t) {
+    const CaptureTerm& term = terms[t];
     const int rows = term.cost->num_residuals();
     const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
     std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(
@@ -191,6 +194,47 @@ Linearization Linearize(const std::vector<CaptureTerm>& terms,
       result.residuals.push_back(r);
     }
   }
+  return result;
+}
+
+// The captures split into num_threads contiguous chunks, one thread each;
+// partial sums added in chunk order, residuals kept in capture order.
+Linearization Linearize(const std::vector<CaptureTerm>& terms,
+                        const std::map<const double*, int>& block_start,
+                        const std::vector<int>& free_index, int num_unknowns,
+                        const std::vector<CaptureObservations>& captures, int num_threads) {
+  const size_t chunks = std::max<size_t>(1, std::min<size_t>(num_threads, terms.size()));
+  std::vector<Linearization> parts(chunks);
+  std::vector<std::exception_ptr> errors(chunks);  // a ROBOCAL_CHECK must not escape a thread
+  std::vector<std::thread> threads;
+  for (size_t c = 0; c < chunks; ++c) {
+    const size_t begin = terms.size() * c / chunks, end = terms.size() * (c + 1) / chunks;
+    auto work = [&, c, begin, end] {
+      try {
+        parts[c] =
+            LinearizeTerms(terms, begin, end, block_start, free_index, num_unknowns, captures);
+      } catch (...) {
+        errors[c] = std::current_exception();
+      }
+    };
+    if (c + 1 == chunks) {
+      work();  // the last chunk on the calling thread
+    } else {
+      threads.emplace_back(work);
+    }
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  Linearization result = std::move(parts[0]);
+  for (size_t c = 1; c < chunks; ++c) {
+    result.N += parts[c].N;
+    result.weighted_square_sum += parts[c].weighted_square_sum;
+    result.square_sum_px += parts[c].square_sum_px;
+    result.residuals.insert(result.residuals.end(), parts[c].residuals.begin(),
+                            parts[c].residuals.end());
+  }
   result.N = result.N.selfadjointView<Eigen::Lower>();
   return result;
 }
@@ -212,6 +256,10 @@ bool CalibrationOptions::IsValid(std::string* error) const {
     return fail("tolerances must be >= 0");
   }
   if (num_threads < 1) return fail("num_threads must be >= 1");
+  if (!(initial_trust_region_radius > 0.0) ||
+      !(max_trust_region_radius >= initial_trust_region_radius)) {
+    return fail("trust region radii must satisfy 0 < initial <= max");
+  }
   if (!(degeneracy_threshold > 0.0 && degeneracy_threshold < 1.0)) {
     return fail("degeneracy_threshold must be in (0, 1)");
   }
@@ -384,8 +432,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   solver_options.gradient_tolerance = options.gradient_tolerance;
   solver_options.parameter_tolerance = options.parameter_tolerance;
   solver_options.num_threads = options.num_threads;
-  if (const char* r = std::getenv("ROBOCAL_TR")) solver_options.initial_trust_region_radius = std::atof(r);
-  if (std::getenv("ROBOCAL_NOJACOBI")) solver_options.jacobi_scaling = false;
+  solver_options.initial_trust_region_radius = options.initial_trust_region_radius;
+  solver_options.max_trust_region_radius = options.max_trust_region_radius;
   solver_options.minimizer_progress_to_stdout = options.verbose;
   solver_options.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
   std::string ceres_error;
@@ -394,7 +442,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   }
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
-  if (std::getenv("ROBOCAL_CERES_REPORT") != nullptr) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());
+  if (options.verbose) std::printf("%s\n", summary.FullReport().c_str());
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.solver_message = summary.message;
@@ -409,7 +457,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   // Statistics at x^: N = A^T P A, sigma0 (eq. 26), C_xx (eq. 27).
   const Clock::time_point covariance_start = Clock::now();
   Linearization linearization =
-      Linearize(terms, block_start, free_index, num_unknowns, input.captures);
+      Linearize(terms, block_start, free_index, num_unknowns, input.captures, options.num_threads);
   result.residuals = std::move(linearization.residuals);
   result.rms_px = std::sqrt(linearization.square_sum_px / num_points);
   result.sigma0 = VarianceFactorSigma0(linearization.weighted_square_sum, result.redundancy);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <unordered_map>
 
 #include "robocal/circle_bias.h"
@@ -23,7 +24,8 @@ StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& datase
   StatusOr<std::string> text = ReadTextFile(file);
   if (!text.ok()) return Status::Error(dataset.path + ": target.definition: " + text.message());
   const size_t slash = file.find_last_of('/');
-  const std::string base_dir = slash == std::string::npos ? std::string(".") : file.substr(0, slash);
+  const std::string base_dir =
+      slash == std::string::npos ? std::string(".") : file.substr(0, slash);
   StatusOr<std::unique_ptr<TargetModel>> target =
       PluginRegistry::Global().CreateTarget(dataset.target.plugin, *text, base_dir);
   if (!target.ok()) return Status::Error(dataset.path + ": target: " + target.message());
@@ -41,7 +43,9 @@ StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, D
                                 std::to_string(k) + "]";
       ++summary.images;
       StatusOr<GrayImage> image = ReadGrayImage(capture.image_file);
-      if (!image.ok()) return Status::Error(dataset->path + ": " + label + ".image: " + image.message());
+      if (!image.ok()) {
+        return Status::Error(dataset->path + ": " + label + ".image: " + image.message());
+      }
       const Detection detection = target.Detect(*image);
       if (!detection.found || detection.points.empty()) {
         summary.skipped.push_back(label + " (" + capture.image_file + "): target not found" +
@@ -124,6 +128,17 @@ StatusOr<std::vector<std::vector<Eigen::Vector2d>>> ComputeBiases(
 
 }  // namespace
 
+std::string DescribeBiasCorrection(const BiasCorrectionSummary& bias, double sigma0) {
+  char text[320];
+  std::snprintf(text, sizeof(text),
+                "circle-centre bias correction: %d points corrected, mean %.4f px, max %.4f px; "
+                "%d round(s), last change %.2g px%s; sigma0 %.4f -> %.4f px",
+                bias.corrected_points, bias.mean_correction_px, bias.max_correction_px,
+                bias.rounds, bias.last_change_px, bias.converged ? "" : " (NOT converged)",
+                bias.sigma0_uncorrected, sigma0);
+  return text;
+}
+
 StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     const CalibrationProblemInput& input, const CalibrationOptions& options,
     const BiasCorrectionOptions& bias_options) {
@@ -183,7 +198,9 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     }
     corrected.start = out.result.state;
     StatusOr<CalibrationResult> next = Calibrate(corrected, options);
-    if (!next.ok()) return next.status().WithPrefix("bias-correction round " + std::to_string(round) + ": ");
+    if (!next.ok()) {
+      return next.status().WithPrefix("bias-correction round " + std::to_string(round) + ": ");
+    }
     out.result = std::move(next).value();
     out.bias.rounds = round;
   }
@@ -201,6 +218,7 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
   }
   out.bias.mean_correction_px = sum / out.bias.corrected_points;
   out.bias.max_correction_px = max;
+  out.result.notes.push_back(DescribeBiasCorrection(out.bias, out.result.sigma0));
   return out;
 }
 

@@ -77,11 +77,29 @@ Rigid3d CaptureReprojectionCost::SensorFromWorld(double const* const* parameters
   return T_s_t * T_t_b * T_b_w;
 }
 
+bool CaptureReprojectionCost::EvaluateResiduals(double const* const* parameters,
+                                                double* residuals) const {
+  // Residuals only (Ceres' step acceptance): T_s_w in doubles, no Jets.
+  const Rigid3d T_s_w = SensorFromWorld(parameters);
+  const double* intrinsics = parameters[IntrinsicsBlock()];
+  Eigen::Vector2d pixel;
+  for (int k = 0; k < NumPoints(); ++k) {
+    if (!sensor_->Project(intrinsics, T_s_w * points_w_[k], &pixel, nullptr, nullptr)) {
+      return false;
+    }
+    const double w = sqrt_weights_[k];
+    residuals[2 * k] = w * (pixel.x() - observed_px_[k].x());
+    residuals[2 * k + 1] = w * (pixel.y() - observed_px_[k].y());
+  }
+  return true;
+}
+
 bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
                                        double** jacobians) const {
   const int num_offsets = HasOffsets() ? kParametersPerJoint * robot_->NumJoints() : 0;
   const int num_intrinsics = sensor_->NumParameters();
   const double* intrinsics = parameters[IntrinsicsBlock()];
+  if (jacobians == nullptr) return EvaluateResiduals(parameters, residuals);
 
   // T_s_w = T_s_t * T_t_b * T_b_w with derivatives w.r.t. (e_s, e_b, Delta).
   PoseJet hand_eye[kPoseSize], world_base[kPoseSize];

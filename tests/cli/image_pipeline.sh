@@ -21,26 +21,33 @@ ls "$work/sim/images/"*.png > /dev/null 2>&1 || { echo "FAIL: simulate --images 
 cp "$here/../data/circles/blank_320x240.png" "$work/sim/images/blank.png"
 printf 'not a png' > "$work/sim/images/broken.png"
 
-# The image-level dataset: every capture refers to its rendered image (if
-# simulate already wrote the captures as images, they are kept), plus one
-# capture whose image shows no target. $1 = extra image of that capture.
+# The image-level dataset: every capture refers to its rendered image
+# instead of its points (captures that simulate already wrote as images are
+# kept), plus one capture (the joints of the first) whose image is $1.
+# awk on SaveDataset's layout (one "joints" line, a "points" array closed by
+# a line with only "]", one station), to need no JSON tool.
 make_dataset() {
-  python3 - "$work/sim/dataset.json" "$1" <<'PY'
-import json, sys
-dataset = json.load(open(sys.argv[1]))
-k = 0
-for l, station in enumerate(dataset["stations"]):
-    for capture in station["captures"]:
-        if "image" not in capture:
-            capture.pop("points", None)
-            capture.pop("weights", None)
-            capture["image"] = "images/station%d_capture%03d.png" % (l, k)
-        k += 1
-extra = dict(dataset["stations"][0]["captures"][0])
-extra["image"] = sys.argv[2]
-dataset["stations"][0]["captures"].append(extra)
-print(json.dumps(dataset, indent=1))
-PY
+  awk -v extra="$1" '
+    /"captures": \[/ { in_captures = 1 }
+    in_captures && /"joints": \[/ && first_joints == "" { first_joints = $0 }
+    skipping { if ($0 ~ /^ *\] *$/) skipping = 0; next }
+    in_captures && /"points": \[/ {
+      indent = $0; sub(/".*/, "", indent)
+      print previous
+      previous = sprintf("%s\"image\": \"images/station0_capture%03d.png\"", indent, k++)
+      skipping = 1; next
+    }
+    in_captures && /^      \]/ {
+      print previous ","
+      print "        {"
+      print first_joints  # ends with "," (a "points" line followed it)
+      print "          \"image\": \"" extra "\""
+      print "        }"
+      in_captures = 0; previous = $0; next
+    }
+    { if (NR > 1) print previous; previous = $0 }
+    END { print previous }
+  ' "$work/sim/dataset.json"
 }
 make_dataset images/blank.png > "$work/sim/images.json" || fail "cannot write the image dataset"
 make_dataset images/broken.png > "$work/sim/broken.json" || fail "cannot write the broken dataset"
@@ -57,8 +64,8 @@ grep -q 'circle-centre bias correction: [0-9]* points corrected, mean 0\.0[0-9]*
 grep -q '"converged": true' "$work/result.json" || fail "result.json: not converged"
 # The detected points carry ~0.02 px noise (the rendered images are noise-free).
 sigma0=$(sed -n 's/.*sigma0 = \([0-9.]*\) px.*/\1/p' "$work/stdout.txt")
-python3 -c "import sys; sys.exit(0 if 0 < float('$sigma0') < 0.1 else 1)" ||
-  fail "sigma0 on rendered images $sigma0 px, expected below 0.1"
+awk -v s="$sigma0" 'BEGIN { exit !(s > 0 && s < 0.1) }' ||
+  fail "sigma0 on rendered images \"$sigma0\" px, expected in (0, 0.1)"
 
 "$robocal" calibrate "$work/sim/images.json" -o "$work/plain.json" --no-bias-correction \
   > "$work/plain.txt" 2>&1

@@ -62,6 +62,15 @@ struct CalibrationOptions {
   double function_tolerance = 1e-12;
   double gradient_tolerance = 1e-16;
   double parameter_tolerance = 1e-14;
+  // Levenberg-Marquardt damping: Ceres' trust region radius mu, damping
+  // D^T D / mu on the Jacobi-scaled normal matrix. Starting at 1e7 makes the
+  // first steps nearly Gauss-Newton (3-4 iterations instead of 9 on the
+  // real-size case); capping at 1e8 keeps a 1e-8 damping on directions the
+  // data hardly determine (e.g. K3 of the polynomial model), which otherwise
+  // creep for tens of iterations. Damping does not move the solution
+  // (J^T P v = 0 at convergence). docs/adjustment.md "Performance".
+  double initial_trust_region_radius = 1e7;
+  double max_trust_region_radius = 1e8;
   LinearSolverChoice linear_solver = LinearSolverChoice::kAutomatic;
   int num_threads = 2;
   // Degeneracy: smallest / largest eigenvalue of the column-normalised normal

@@ -85,8 +85,14 @@ struct BiasCorrectedCalibration {
   BiasCorrectionSummary bias;  // rounds = 0 when no point is circular
 };
 
+// One line for the summary and result.json notes, e.g. "circle-centre bias
+// correction: 5617 points corrected, mean 0.0255 px, max 0.1351 px; 1
+// round(s), last change 4.7e-05 px; sigma0 0.0155 -> 0.0154 px".
+std::string DescribeBiasCorrection(const BiasCorrectionSummary& bias, double sigma0);
+
 // Calibrate(input) on the raw points, then the bias-correction rounds above.
-// Only control points with radius > 0 of the selected captures are corrected. Errors: those of
+// Only control points with radius > 0 of the selected captures are corrected.
+// When points were corrected, result.notes ends with DescribeBiasCorrection(). Errors: those of
 // Calibrate(), or a bias that cannot be computed (mark behind the camera).
 StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     const CalibrationProblemInput& input, const CalibrationOptions& options,

@@ -59,6 +59,8 @@ class CaptureReprojectionCost : public ceres::CostFunction {
 
  private:
   void SetBlockSizes();
+  // Evaluate() without Jacobians: T_s_w in doubles.
+  bool EvaluateResiduals(double const* const* parameters, double* residuals) const;
 
   const SensorModel* sensor_;
   const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
