@@ -9,11 +9,15 @@ add_executable(robocal
   cmd_detect.cc
   cmd_calibrate.cc
   cmd_evaluate.cc
+  cmd_evaluate_real.cc
+  evaluation_plan.cc
+  cmd_simulate_capture.cc
   cmd_report.cc
   cmd_discover.cc
   cmd_bench.cc
   bench_paper_camera.cc
   bench_detect.cc
+  bench_detect_apriltag.cc
   cmd_plugins.cc
   cmd_validate.cc
 )

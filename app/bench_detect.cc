@@ -9,8 +9,7 @@
 //   corrected: raw - CircleCentreBias(...)                (robocal/circle_bias.h)
 //   opencv:    cv::findCirclesGrid (rect grid only; it needs the whole grid in view)
 // and the images per second at 1280 x 1024 and 2448 x 2440 on one thread.
-#include <time.h>
-
+// The AprilTag board part is in bench_detect_apriltag.cc.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +25,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "bench_commands.h"
+#include "bench_detect_apriltag.h"
+#include "bench_detect_common.h"
 #include "cli_common.h"
 #include "robocal/circle_bias.h"
 #include "robocal/file_io.h"
@@ -56,17 +57,6 @@ class PinholeSensor : public SensorModel {
   std::vector<ParameterInfo> params_{{"f", "px", false}, {"cx", "px", false}, {"cy", "px", false}};
 };
 
-// T_s_w of a camera on the side z_w * side > 0 looking at target_w from
-// `distance`, tilted by `tilt` about the plate's x axis, rolled by `roll`.
-Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll, double side) {
-  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -side * std::cos(tilt));
-  const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
-  Eigen::Matrix3d r_w_s;
-  r_w_s << x_s, z_s.cross(x_s), z_s;
-  r_w_s = r_w_s * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return Rigid3d(r_w_s, target_w - distance * z_s).Inverse();
-}
-
 std::unique_ptr<TargetModel> LoadTarget(const std::string& name) {
   const std::string path = ValueOrThrow(FindShareFile("targets/" + name));
   const std::string text = ValueOrThrow(ReadTextFile(path));
@@ -76,26 +66,12 @@ std::unique_ptr<TargetModel> LoadTarget(const std::string& name) {
   return std::move(target).value();
 }
 
-// Running sums of 2D errors.
-struct ErrorStats {
-  int n = 0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  double sum_sq = 0.0;
-  void Add(const Eigen::Vector2d& e) {
-    ++n;
-    sum += e;
-    sum_sq += e.squaredNorm();
-  }
-  double Rms() const { return n ? std::sqrt(sum_sq / n) : NAN; }
-  double MeanNorm() const { return n ? (sum / n).norm() : NAN; }
-};
-
 struct Row {
   std::string target;
   double tilt_deg = 0.0;
   double mark_px = 0.0;
   int images = 0, found = 0;
-  ErrorStats raw, corrected, opencv;
+  PointErrors raw, corrected, opencv;
   int opencv_found = 0;
 };
 
@@ -144,6 +120,7 @@ struct BenchOptions {
   std::string out_dir = "bench_detect";
   bool quick = false;
   bool save_images = false;
+  std::string part = "all";  // all | circles | apriltag
 };
 
 // <out>/images/<target>_tilt<deg>_mark<px>.png, the first view of a row.
@@ -185,7 +162,7 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
         for (const double roll : rolls) {
           // Hexagonal: tilted towards the plate centre, so that the far side of the
           // view is off the plate and the marks in view stay near mark_px.
-          const Rigid3d T_s_w = LookAt(aim, distance, side * tilt_deg * M_PI / 180.0, roll, side);
+          const Rigid3d T_s_w = BenchLookAt(aim, distance, side * tilt_deg * M_PI / 180.0, roll, side);
           const GrayImage image = Render(*target, camera, T_s_w);
           if (options.save_images && row.images == 0) SaveImage(image, options.out_dir, row);
           ++row.images;
@@ -210,11 +187,11 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
           }
         }
         std::printf("%-21s %5.0f %7.0f %4d/%-4d %9.4f %9.4f %9.4f %9.4f   %s\n", row.target.c_str(), row.tilt_deg,
-                    row.mark_px, row.found, row.images, row.raw.Rms(), row.raw.MeanNorm(), row.corrected.Rms(),
-                    row.corrected.MeanNorm(),
+                    row.mark_px, row.found, row.images, row.raw.Rms(), row.raw.Bias(), row.corrected.Rms(),
+                    row.corrected.Bias(),
                     rect ? (std::to_string(row.opencv_found) + "/" + std::to_string(row.images) + "  " +
                             std::to_string(row.opencv.Rms()).substr(0, 6) + "  " +
-                            std::to_string(row.opencv.MeanNorm()).substr(0, 6))
+                            std::to_string(row.opencv.Bias()).substr(0, 6))
                                .c_str()
                          : "n/a (no hexagonal grid in OpenCV)");
         std::fflush(stdout);
@@ -223,13 +200,6 @@ std::vector<Row> AccuracySweep(const BenchOptions& options) {
     }
   }
   return rows;
-}
-
-// CPU time of this thread (the machine may be busy with other work).
-double ThreadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
 struct SpeedRow {
@@ -244,7 +214,7 @@ SpeedRow Speed(const std::string& target_name, int width, int height, double foc
   camera.width = width;
   camera.height = height;
   camera.focal_px = focal_px;
-  const GrayImage image = Render(*target, camera, LookAt(Eigen::Vector3d::Zero(), distance, 0.4, 0.2, -1.0));  // hexagonal: front -z
+  const GrayImage image = Render(*target, camera, BenchLookAt(Eigen::Vector3d::Zero(), distance, 0.4, 0.2, -1.0));  // hexagonal: front -z
   std::vector<double> times;
   int marks = 0;
   const int opencv_threads = cv::getNumThreads();
@@ -260,8 +230,7 @@ SpeedRow Speed(const std::string& target_name, int width, int height, double foc
   return {width, height, marks, times[times.size() / 2]};
 }
 
-void RunBench(const BenchOptions& options) {
-  ThrowIfError(EnsureDirectory(options.out_dir));
+void RunCircleBench(const BenchOptions& options) {
   std::printf("Circle detection on noise-free rendered images (pinhole, 8x8 supersampling); errors in px.\n");
   std::printf("%-21s %5s %7s %9s %9s %9s %9s %9s   %s\n", "target", "tilt", "mark_px", "found", "raw_rms",
               "raw_bias", "corr_rms", "corr_bias", "opencv found / rms / bias");
@@ -282,15 +251,15 @@ void RunBench(const BenchOptions& options) {
   nlohmann::json json_rows = nlohmann::json::array();
   for (const Row& r : rows) {
     csv << r.target << "," << r.tilt_deg << "," << r.mark_px << "," << r.images << "," << r.found << ","
-        << r.raw.Rms() << "," << r.raw.MeanNorm() << "," << r.corrected.Rms() << "," << r.corrected.MeanNorm()
-        << "," << r.opencv_found << "," << r.opencv.Rms() << "," << r.opencv.MeanNorm() << "\n";
+        << r.raw.Rms() << "," << r.raw.Bias() << "," << r.corrected.Rms() << "," << r.corrected.Bias()
+        << "," << r.opencv_found << "," << r.opencv.Rms() << "," << r.opencv.Bias() << "\n";
     auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
     json_rows.push_back({{"target", r.target}, {"tilt_deg", r.tilt_deg}, {"mark_px", r.mark_px},
                          {"images", r.images}, {"found", r.found}, {"raw_rms_px", number(r.raw.Rms())},
-                         {"raw_bias_px", number(r.raw.MeanNorm())}, {"corrected_rms_px", number(r.corrected.Rms())},
-                         {"corrected_bias_px", number(r.corrected.MeanNorm())},
+                         {"raw_bias_px", number(r.raw.Bias())}, {"corrected_rms_px", number(r.corrected.Rms())},
+                         {"corrected_bias_px", number(r.corrected.Bias())},
                          {"opencv_found", r.opencv_found}, {"opencv_rms_px", number(r.opencv.Rms())},
-                         {"opencv_bias_px", number(r.opencv.MeanNorm())}});
+                         {"opencv_bias_px", number(r.opencv.Bias())}});
   }
   nlohmann::json json_speed = nlohmann::json::array();
   for (const SpeedRow& s : speeds) {
@@ -305,14 +274,23 @@ void RunBench(const BenchOptions& options) {
   std::printf("\nwrote %s and %s\n", csv_file.c_str(), json_file.c_str());
 }
 
+void RunBench(const BenchOptions& options) {
+  ThrowIfError(EnsureDirectory(options.out_dir));
+  if (options.part == "all" || options.part == "circles") RunCircleBench(options);
+  if (options.part == "all") std::printf("\n");
+  if (options.part == "all" || options.part == "apriltag") RunAprilTagBench(options.out_dir, options.quick);
+}
+
 }  // namespace
 
 void AddBenchDetectCommand(CLI::App& bench) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = bench.add_subcommand(
-      "detect", "circle detection accuracy (tilt 0-60 deg, mark sizes, vs OpenCV) and speed");
-  command->add_option("--out", options->out_dir, "folder for bench_detect.csv / .json (default: bench_detect)");
+      "detect", "circle and AprilTag detection accuracy (tilt 0-60 deg, mark/tag sizes, vs OpenCV) and speed");
+  command->add_option("--out", options->out_dir, "folder for bench_detect[_apriltag].csv / .json (default: bench_detect)");
   command->add_flag("--quick", options->quick, "a small sweep (2 tilts, 1 size, 1 view)");
+  command->add_option("--part", options->part, "which targets: all (default), circles, apriltag")
+      ->check(CLI::IsMember({"all", "circles", "apriltag"}));
   command->add_flag("--save-images", options->save_images,
                     "also write the first rendered view of each row to <out>/images/");
   command->callback([options] { RunBench(*options); });

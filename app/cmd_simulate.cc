@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "cli_common.h"
+#include "cmd_simulate_capture.h"
 #include "robocal/dataset.h"
 #include "robocal/image_renderer.h"
 #include "robocal/plugin_registry.h"
@@ -130,7 +131,7 @@ void AddSimulateCommand(CLI::App& app) {
       "simulate",
       "Simulates a robot cell (default: the paper's UR5e camera cell) and writes an "
       "observation-level dataset.json plus the ground truth truth.json (docs/simulation.md)");
-  command->add_option("--out", arguments->out, "output folder")->required();
+  command->add_option("--out", arguments->out, "output folder (required)");
   command->add_option("--scenario", arguments->scenario,
                       "scenario file, or a name under share/scenarios/")
       ->capture_default_str();
@@ -165,7 +166,12 @@ void AddSimulateCommand(CLI::App& app) {
                       "with --images: n x n samples per pixel")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
-  command->callback([arguments] { RunSimulate(*arguments); });
+  AddSimulateCaptureCommand(command);
+  command->callback([arguments, command] {
+    if (!command->get_subcommands().empty()) return;  // simulate capture
+    if (arguments->out.empty()) throw CommandError(kExitBadInput, "simulate: --out is required");
+    RunSimulate(*arguments);
+  });
 }
 
 }  // namespace robocal::cli

@@ -85,6 +85,8 @@ set(CLI_TESTS
   detect_images.sh
   calibrate_run.sh
   image_pipeline.sh
+  bench_detect_apriltag.sh
+  evaluate_real_flow.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

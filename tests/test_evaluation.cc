@@ -149,5 +149,80 @@ TEST(Evaluation, HandEyeErrorsShowInTheMetrics) {
   }
 }
 
+// The per-step functions of the real-robot flow (StartJoints,
+// ReferenceJoints, ScoreReferenceImage, AverageEvaluation), chained by hand
+// with the truth taking the images, give EvaluateModel's numbers exactly:
+// the simulated and the real path share the same maths.
+TEST(Evaluation, StepFunctionsReproduceEvaluateModel) {
+  const Cell cell = MakeCell();
+  const SystemState& truth = cell.simulation.truth;
+  const std::vector<ControlPoint>& points = cell.scenario.control_points;
+  const EvaluationOptions options = Options(cell.scenario, 3);
+  const std::vector<Rigid3d> poses =
+      DrawEvaluationPoses(truth, *cell.sensor, points, options).value();
+  SystemState model = truth;
+  model.hand_eye(kPoseTy) += 2e-3;
+  model.offsets[1] += 1e-3;  // joint1.d
+  const ModelEvaluation reference =
+      EvaluateModel("model", truth, model, *cell.sensor, points, poses, options).value();
+  ASSERT_EQ(reference.poses.size(), 3u);
+
+  const Rigid3d T_s2_w = ReferencePose(points, options.distance, options.sampling.printed_side);
+  const std::vector<ImagePoint> projected = ReferenceProjection(*cell.sensor, model, points, T_s2_w);
+  const auto true_image = [&](const std::vector<double>& q) {
+    const Rigid3d T_s_w = truth.T_s_t() * truth.T_b_t(q).Inverse() * truth.T_b_w(0);
+    return ProjectVisiblePoints(*cell.sensor, truth.intrinsics, T_s_w, points, 0.0, nullptr);
+  };
+  ModelEvaluation chained;
+  chained.model = "model";
+  for (int j = 0; j < 3; ++j) {
+    const std::vector<double> q1 = StartJoints(model, poses[j], options.seed, j).value();
+    const std::vector<double> q2 =
+        ReferenceJoints(model, *cell.sensor, points, q1, true_image(q1), T_s2_w).value();
+    PoseEvaluation pose =
+        ScoreReferenceImage(model, *cell.sensor, points, projected, T_s2_w, true_image(q2)).value();
+    EXPECT_EQ(q1, reference.poses[j].joints_start);
+    EXPECT_EQ(q2, reference.poses[j].joints_reference);
+    EXPECT_EQ(pose.E_RMS_px, reference.poses[j].E_RMS_px) << "pose " << j;
+    EXPECT_EQ(pose.E_T_m, reference.poses[j].E_T_m);
+    EXPECT_EQ(pose.E_R_rad, reference.poses[j].E_R_rad);
+    EXPECT_EQ(pose.num_points, reference.poses[j].num_points);
+    chained.poses.push_back(pose);
+  }
+  ASSERT_TRUE(AverageEvaluation(&chained).ok());
+  std::printf("[ result   ] chained E_RMS %.6f px, EvaluateModel %.6f px\n", chained.mean_E_RMS_px,
+              reference.mean_E_RMS_px);
+  EXPECT_GT(chained.mean_E_RMS_px, 0.1);  // the model is wrong, the metric sees it
+  EXPECT_EQ(chained.mean_E_RMS_px, reference.mean_E_RMS_px);
+
+  ModelEvaluation empty;
+  empty.model = "none";
+  empty.notes.push_back("pose 1: IK failed");
+  const Status failed = AverageEvaluation(&empty);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_NE(failed.message().find("pose 1: IK failed"), std::string::npos) << failed.message();
+}
+
+// Eq. (41) over the ids common to both lists; none in common is an error.
+TEST(Evaluation, ScoreReferenceImageUsesCommonIdsOnly) {
+  const Cell cell = MakeCell();
+  const SystemState& truth = cell.simulation.truth;
+  const std::vector<ControlPoint>& points = cell.scenario.control_points;
+  const Rigid3d T_s2_w = ReferencePose(points, 0.5);
+  const std::vector<ImagePoint> projected = ReferenceProjection(*cell.sensor, truth, points, T_s2_w);
+  ASSERT_GT(projected.size(), 10u);
+  std::vector<ImagePoint> extracted;  // 10 marks spread over the view, shifted by 0.5 px
+  for (size_t k = 0; k < 10; ++k) extracted.push_back(projected[k * (projected.size() / 10)]);
+  for (ImagePoint& point : extracted) point.p_i.x() += 0.5;
+  extracted.push_back({999999, Eigen::Vector2d(0.0, 0.0)});  // not in the reference view
+  const PoseEvaluation pose =
+      ScoreReferenceImage(truth, *cell.sensor, points, projected, T_s2_w, extracted).value();
+  EXPECT_EQ(pose.num_points, 10);
+  EXPECT_NEAR(pose.E_RMS_px, 0.5, 1e-12);
+  const std::vector<ImagePoint> unrelated = {{999999, Eigen::Vector2d(1.0, 1.0)}};
+  EXPECT_FALSE(
+      ScoreReferenceImage(truth, *cell.sensor, points, projected, T_s2_w, unrelated).ok());
+}
+
 }  // namespace
 }  // namespace robocal

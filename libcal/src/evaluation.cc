@@ -94,6 +94,72 @@ StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
   return flange_poses;
 }
 
+StatusOr<std::vector<double>> StartJoints(const SystemState& model, const Rigid3d& T_b_t1,
+                                          std::uint64_t seed, int pose) {
+  std::mt19937_64 seed_rng = PoseStream(seed, pose, kStreamSeed);
+  return SolveModelInverseKinematics(model.robot, model.offsets, T_b_t1,
+                                     RandomJointSeed(model.robot, &seed_rng));
+}
+
+std::vector<ImagePoint> ReferenceProjection(const SensorModel& sensor, const SystemState& model,
+                                            const std::vector<ControlPoint>& points,
+                                            const Rigid3d& T_s2_w) {
+  return ProjectVisiblePoints(sensor, model.intrinsics, T_s2_w, points, 0.0, nullptr);
+}
+
+StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const SensorModel& sensor,
+                                              const std::vector<ControlPoint>& points,
+                                              const std::vector<double>& q1,
+                                              const std::vector<ImagePoint>& image1,
+                                              const Rigid3d& T_s2_w) {
+  // Step 5: the plate pose with the model's camera.
+  StatusOr<Rigid3d> T_s1_w = EstimatePlatePose(sensor, model.intrinsics, image1, points);
+  if (!T_s1_w.ok()) return T_s1_w.status();
+  // Steps 6-7: T_b_w = T_b_t1 T_t_s T_s1_w; T_b_t2 = T_b_w T_w_s2 T_s_t.
+  const Rigid3d T_b_w = model.T_b_t(q1) * model.T_s_t().Inverse() * *T_s1_w;
+  const Rigid3d T_b_t2 = T_b_w * T_s2_w.Inverse() * model.T_s_t();
+  return SolveModelInverseKinematics(model.robot, model.offsets, T_b_t2, q1);
+}
+
+StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const SensorModel& sensor,
+                                             const std::vector<ControlPoint>& points,
+                                             const std::vector<ImagePoint>& projected,
+                                             const Rigid3d& T_s2_w,
+                                             const std::vector<ImagePoint>& extracted) {
+  PoseEvaluation pose;
+  // Step 9, eq. (41).
+  if (!RmsDifference(extracted, projected, &pose.E_RMS_px, &pose.num_points)) {
+    return Status::Error("no mark of the reference view was seen");
+  }
+  // Step 10.
+  StatusOr<Rigid3d> T_s2_w_extr = EstimatePlatePose(sensor, model.intrinsics, extracted, points);
+  if (!T_s2_w_extr.ok()) return T_s2_w_extr.status();
+  const Rigid3d forward = T_s2_w * T_s2_w_extr->Inverse();
+  const Rigid3d backward = T_s2_w.Inverse() * *T_s2_w_extr;
+  pose.E_R_rad = RotationAngleBetween(Eigen::Matrix3d::Identity(), forward.rotation);
+  pose.E_T_m = 0.5 * (forward.translation.norm() + backward.translation.norm());
+  return pose;
+}
+
+Status AverageEvaluation(ModelEvaluation* evaluation) {
+  if (evaluation->poses.empty()) {
+    std::string message = "evaluation of the " + evaluation->model + " model: every pose failed";
+    if (!evaluation->notes.empty()) message += " (first: " + evaluation->notes.front() + ")";
+    return Status::Error(message);
+  }
+  evaluation->mean_E_RMS_px = evaluation->mean_E_T_m = evaluation->mean_E_R_rad = 0.0;
+  for (const PoseEvaluation& pose : evaluation->poses) {
+    evaluation->mean_E_RMS_px += pose.E_RMS_px;
+    evaluation->mean_E_T_m += pose.E_T_m;
+    evaluation->mean_E_R_rad += pose.E_R_rad;
+  }
+  const double count = static_cast<double>(evaluation->poses.size());
+  evaluation->mean_E_RMS_px /= count;
+  evaluation->mean_E_T_m /= count;
+  evaluation->mean_E_R_rad /= count;
+  return Status::Ok();
+}
+
 StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemState& truth,
                                         const SystemState& model, const SensorModel& sensor,
                                         const std::vector<ControlPoint>& points,
@@ -103,69 +169,38 @@ StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemSta
   evaluation.model = name;
   const int station = options.station;
   const Rigid3d T_s2_w = ReferencePose(points, options.distance, options.sampling.printed_side);
-  const Rigid3d T_t_s_model = model.T_s_t().Inverse();
-  // Step 3: the synthetic reference image with the model's camera.
-  const std::vector<ImagePoint> projected =
-      ProjectVisiblePoints(sensor, model.intrinsics, T_s2_w, points, 0.0, nullptr);
+  const std::vector<ImagePoint> projected = ReferenceProjection(sensor, model, points, T_s2_w);
   if (projected.size() < 4) {
     return Status::Error("evaluation: the reference pose at d = " +
                          std::to_string(options.distance) + " m shows fewer than 4 marks");
   }
   for (size_t j = 0; j < flange_poses.size(); ++j) {
+    const int index = static_cast<int>(j);
     const std::string label = name + " pose " + std::to_string(j + 1) + ": ";
-    std::mt19937_64 seed_rng = PoseStream(options.seed, static_cast<int>(j), kStreamSeed);
-    std::mt19937_64 noise_rng = PoseStream(options.seed, static_cast<int>(j), kStreamNoise);
+    std::mt19937_64 noise_rng = PoseStream(options.seed, index, kStreamNoise);
     // Step 4: command the pose with the model, the true robot moves.
-    StatusOr<std::vector<double>> q1 = SolveModelInverseKinematics(
-        model.robot, model.offsets, flange_poses[j], RandomJointSeed(model.robot, &seed_rng));
+    StatusOr<std::vector<double>> q1 = StartJoints(model, flange_poses[j], options.seed, index);
     if (!q1.ok()) { evaluation.notes.push_back(label + q1.message()); continue; }
-    // Step 5: acquire, estimate the plate pose with the model's camera.
+    // Step 5: the true camera takes the image at q1; steps 5-7 with the model.
     const std::vector<ImagePoint> image1 = ProjectVisiblePoints(
         sensor, truth.intrinsics, TrueCameraPose(truth, *q1, station), points, options.noise_px,
         &noise_rng);
-    StatusOr<Rigid3d> T_s1_w = EstimatePlatePose(sensor, model.intrinsics, image1, points);
-    if (!T_s1_w.ok()) { evaluation.notes.push_back(label + T_s1_w.message()); continue; }
-    // Steps 6-7: T_b_w = T_b_t1 T_t_s T_s1_w; T_b_t2 = T_b_w T_w_s2 T_s_t.
-    const Rigid3d T_b_w = model.T_b_t(*q1) * T_t_s_model * *T_s1_w;
-    const Rigid3d T_b_t2 = T_b_w * T_s2_w.Inverse() * model.T_s_t();
-    StatusOr<std::vector<double>> q2 =
-        SolveModelInverseKinematics(model.robot, model.offsets, T_b_t2, *q1);
+    StatusOr<std::vector<double>> q2 = ReferenceJoints(model, sensor, points, *q1, image1, T_s2_w);
     if (!q2.ok()) { evaluation.notes.push_back(label + q2.message()); continue; }
     // Step 8: the true robot at q2, the true camera takes the image.
     const std::vector<ImagePoint> extracted = ProjectVisiblePoints(
         sensor, truth.intrinsics, TrueCameraPose(truth, *q2, station), points, options.noise_px,
         &noise_rng);
-    PoseEvaluation pose;
-    pose.joints_start = *q1;
-    pose.joints_reference = *q2;
-    // Step 9, eq. (41).
-    if (!RmsDifference(extracted, projected, &pose.E_RMS_px, &pose.num_points)) {
-      evaluation.notes.push_back(label + "no mark of the reference view was seen");
-      continue;
-    }
-    // Step 10.
-    StatusOr<Rigid3d> T_s2_w_extr = EstimatePlatePose(sensor, model.intrinsics, extracted, points);
-    if (!T_s2_w_extr.ok()) { evaluation.notes.push_back(label + T_s2_w_extr.message()); continue; }
-    const Rigid3d forward = T_s2_w * T_s2_w_extr->Inverse();
-    const Rigid3d backward = T_s2_w.Inverse() * *T_s2_w_extr;
-    pose.E_R_rad = RotationAngleBetween(Eigen::Matrix3d::Identity(), forward.rotation);
-    pose.E_T_m = 0.5 * (forward.translation.norm() + backward.translation.norm());
-    evaluation.poses.push_back(pose);
+    // Steps 9-10.
+    StatusOr<PoseEvaluation> pose =
+        ScoreReferenceImage(model, sensor, points, projected, T_s2_w, extracted);
+    if (!pose.ok()) { evaluation.notes.push_back(label + pose.message()); continue; }
+    pose->joints_start = *q1;
+    pose->joints_reference = *q2;
+    evaluation.poses.push_back(*pose);
   }
-  if (evaluation.poses.empty()) {
-    std::string message = "evaluation of the " + name + " model: every pose failed";
-    if (!evaluation.notes.empty()) message += " (first: " + evaluation.notes.front() + ")";
-    return Status::Error(message);
-  }
-  for (const PoseEvaluation& pose : evaluation.poses) {
-    evaluation.mean_E_RMS_px += pose.E_RMS_px;
-    evaluation.mean_E_T_m += pose.E_T_m;
-    evaluation.mean_E_R_rad += pose.E_R_rad;
-  }
-  const double count = static_cast<double>(evaluation.poses.size());
-  evaluation.mean_E_RMS_px /= count;
-  evaluation.mean_E_T_m /= count;
-  evaluation.mean_E_R_rad /= count;
+  const Status averaged = AverageEvaluation(&evaluation);
+  if (!averaged.ok()) return averaged;
   return evaluation;
 }
 

@@ -41,7 +41,7 @@ done
   -o "$work/plan.json" --poses 3 > /dev/null
 rc=$?
 [ "$rc" -eq 0 ] || fail "evaluate plan exit $rc"
-grep -q '"step4_targets"' "$work/plan.json" || fail "plan.json lacks step4_targets"
+grep -q '"stage": "step4"' "$work/plan.json" || fail "plan.json lacks stage step4"
 
 # Bad input: exit 2, no output written.
 "$robocal" simulate --out "$work/bad" --fixed-at sometimes > /dev/null 2> "$work/err.txt"

@@ -73,6 +73,47 @@ StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
                                                    const std::vector<ControlPoint>& points,
                                                    const EvaluationOptions& options);
 
+// The per-step functions below are shared by the simulated path
+// (EvaluateModel) and the real-robot flow of `robocal evaluate plan |
+// retarget | score` (docs/evaluation.md "Real robot").
+
+// Step 4: q1 = IK_M(T_b_t1), seeded from the reproducible stream of pose
+// `pose` (0-based) of `seed`, so every path draws the same q1.
+StatusOr<std::vector<double>> StartJoints(const SystemState& model, const Rigid3d& T_b_t1,
+                                          std::uint64_t seed, int pose);
+
+// Step 3: p_proj = pi(T_s2_w * p_w, i_M), the synthetic reference image with
+// the model's camera (visible marks only, no noise).
+std::vector<ImagePoint> ReferenceProjection(const SensorModel& sensor, const SystemState& model,
+                                            const std::vector<ControlPoint>& points,
+                                            const Rigid3d& T_s2_w);
+
+// Steps 5-7 from the image recorded at q1: T_s1_w = PnP(image1, i_M),
+//   T_b_w = FK_M(q1) * T_t_s,M * T_s1_w,  T_b_t2 = T_b_w * T_w_s2 * T_s_t,M,
+//   q2 = IK_M(T_b_t2) seeded with q1.
+// Errors: the pose estimation or the inverse kinematics failed.
+StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const SensorModel& sensor,
+                                              const std::vector<ControlPoint>& points,
+                                              const std::vector<double>& q1,
+                                              const std::vector<ImagePoint>& image1,
+                                              const Rigid3d& T_s2_w);
+
+// Steps 9-10 from the points p_extr extracted at q2: E_RMS (eq. 41) over the
+// ids common to p_extr and p_proj; T_s2_w^extr = PnP(p_extr, i_M),
+// D = T_s2_w (T_s2_w^extr)^-1, E_R = angle(D),
+// E_T = (|t(D)| + |t(T_s2_w^-1 T_s2_w^extr)|) / 2. Fills the metrics and
+// num_points of a PoseEvaluation (not its joints). Errors: no common id, PnP
+// failed.
+StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const SensorModel& sensor,
+                                             const std::vector<ControlPoint>& points,
+                                             const std::vector<ImagePoint>& projected,
+                                             const Rigid3d& T_s2_w,
+                                             const std::vector<ImagePoint>& extracted);
+
+// Sets the means of `evaluation` over its poses. Error when it has none (the
+// message carries the first note).
+Status AverageEvaluation(ModelEvaluation* evaluation);
+
 // Runs steps 3-10 for `model` on the given flange poses. A pose whose inverse
 // kinematics or pose estimation fails is skipped with a note; error when all
 // are skipped or the reference pose is unreachable.

@@ -1,0 +1,55 @@
+// Helpers shared by the parts of `robocal bench detect` (docs/targets.md
+// "Bench"): error statistics, camera poses of the sweep, thread CPU clock.
+#pragma once
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "robocal/rigid3.h"
+
+namespace robocal::cli {
+
+// Running sums of 2D point errors (detected - true): RMS, mean vector and its
+// length (the bias), largest error; NaN while empty.
+struct PointErrors {
+  int n = 0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double sum_sq = 0.0;
+  double max = 0.0;
+  void Add(const Eigen::Vector2d& e) {
+    ++n;
+    sum += e;
+    sum_sq += e.squaredNorm();
+    max = std::max(max, e.norm());
+  }
+  double Rms() const { return n ? std::sqrt(sum_sq / n) : NAN; }
+  Eigen::Vector2d Mean() const { return n ? Eigen::Vector2d(sum / n) : Eigen::Vector2d(NAN, NAN); }
+  double Bias() const { return Mean().norm(); }
+  double Max() const { return n ? max : NAN; }
+};
+
+// T_s_w of a camera on the side z_w * side > 0 looking at target_w from
+// `distance`, tilted by `tilt` about the plate's x axis, rolled by `roll`
+// [rad] about its optical axis.
+inline Rigid3d BenchLookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll,
+                           double side) {
+  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -side * std::cos(tilt));
+  const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
+  Eigen::Matrix3d r_w_s;
+  r_w_s << x_s, z_s.cross(x_s), z_s;
+  r_w_s = r_w_s * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return Rigid3d(r_w_s, target_w - distance * z_s).Inverse();
+}
+
+// CPU time of this thread [s] (the machine may be busy with other work).
+inline double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+}  // namespace robocal::cli
