@@ -47,13 +47,7 @@ struct CalibrateArguments {
 // capture is skipped. An unreadable image file exits with 2. Returns the
 // labels of the captures whose points were detected.
 std::set<std::string> DetectImagePoints(Dataset* dataset, bool quiet) {
-  bool has_images = false;
-  for (const Station& station : dataset->stations) {
-    for (const Capture& capture : station.captures) {
-      has_images |= capture.source == ObservationSource::kImage && capture.points.empty();
-    }
-  }
-  if (!has_images) return {};
+  if (!dataset->HasUndetectedImages()) return {};
   const std::unique_ptr<TargetModel> target =
       ValueOrThrow(CreateDatasetTarget(*dataset), kExitBadInput);
   const ImageDetectionSummary summary =

@@ -15,6 +15,7 @@
 #include "evaluation_plan.h"
 #include "robocal/dataset.h"
 #include "robocal/evaluation.h"
+#include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
@@ -49,7 +50,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
                        "`retarget`, `score` "
                        "(docs/evaluation.md \"Real robot\")");
   }
-  const Dataset dataset = ValueOrThrow(LoadDataset(arguments.dataset), kExitBadInput);
+  Dataset dataset = ValueOrThrow(LoadDataset(arguments.dataset), kExitBadInput);
   if (dataset.HandEyeOnly()) {
     throw CommandError(kExitBadInput, arguments.dataset +
                                           ": the evaluation moves the robot by joints; this "
@@ -68,6 +69,13 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
     nominal = StateFromFile(layout, arguments.nominal_result);
     std::fill(nominal.offsets.begin(), nominal.offsets.end(), 0.0);
   } else {
+    // The nominal model is fitted to the captures' points: an image-level
+    // dataset is detected first, as `robocal calibrate` does.
+    if (dataset.HasUndetectedImages()) {
+      const std::unique_ptr<TargetModel> target =
+          ValueOrThrow(CreateDatasetTarget(dataset), kExitBadInput);
+      ValueOrThrow(DetectImageCaptures(*target, &dataset), kExitBadInput);
+    }
     const CalibrationResult fit = ValueOrThrow(
         CalibrateNominalModel(dataset, *sensor, points, calibrated), kExitFailure);
     nominal = fit.state;

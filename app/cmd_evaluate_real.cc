@@ -48,6 +48,13 @@ std::string TargetField(const std::string& plan_file, size_t m, size_t j) {
   return plan_file + " models[" + std::to_string(m) + "].targets[" + std::to_string(j) + "]";
 }
 
+bool HasNominal(const EvaluationPlan& plan) {
+  for (const PlanModel& model : plan.models) {
+    if (model.name == "nominal") return true;
+  }
+  return false;
+}
+
 void RequireDirectory(const std::string& dir) {
   if (!fs::is_directory(dir)) {
     throw CommandError(kExitBadInput, dir + ": --images: expected a directory of recorded images");
@@ -57,7 +64,8 @@ void RequireDirectory(const std::string& dir) {
 // Step 4 for each model, on flange poses drawn with the calibrated model (the
 // truth is unknown) and shared by the models.
 void RunPlan(const PlanArguments& arguments) {
-  const EvaluationCell cell = LoadEvaluationCell(arguments.dataset, arguments.result);
+  const EvaluationCell cell =
+      LoadEvaluationCell(arguments.dataset, arguments.result, arguments.model != "calibrated");
   EvaluationOptions options;
   options.poses = arguments.poses;
   options.distance = arguments.distance_m;
@@ -105,7 +113,7 @@ void RunRetarget(const StageArguments& arguments) {
                                       "`robocal evaluate plan`), found \"" + plan.stage + "\"");
   }
   RequireDirectory(arguments.images);
-  const EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result);
+  const EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result, HasNominal(plan));
   const Rigid3d T_s2_w = ReferencePose(cell.points, plan.distance_m, cell.printed_side);
   int retargeted = 0, skipped = 0;
   for (size_t m = 0; m < plan.models.size(); ++m) {
@@ -149,7 +157,7 @@ void RunScore(const StageArguments& arguments) {
                                       "`robocal evaluate retarget`), found \"" + plan.stage + "\"");
   }
   RequireDirectory(arguments.images);
-  const EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result);
+  const EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result, HasNominal(plan));
   const Rigid3d T_s2_w = ReferencePose(cell.points, plan.distance_m, cell.printed_side);
   std::vector<ModelEvaluation> evaluations;
   for (size_t m = 0; m < plan.models.size(); ++m) {

@@ -28,7 +28,9 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 
 const nlohmann::json& Field(const nlohmann::json& object, const std::string& key,
                             const std::string& file, const std::string& path) {
-  if (!object.is_object() || !object.contains(key)) BadField(file, path + key, "a value (missing)");
+  if (!object.is_object() || !object.contains(key)) {
+    throw CommandError(kExitBadInput, file + ": " + path + key + ": missing");
+  }
   return object.at(key);
 }
 
@@ -142,7 +144,8 @@ std::string EvaluationPlanJson(const EvaluationPlan& plan, const std::string& ne
   return root.dump(2) + "\n";
 }
 
-EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::string& result_file) {
+EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::string& result_file,
+                                  bool fit_nominal) {
   EvaluationCell cell;
   cell.dataset = ValueOrThrow(LoadDataset(dataset_file), kExitBadInput);
   if (cell.dataset.HandEyeOnly()) {
@@ -154,6 +157,14 @@ EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::st
   cell.points = ValueOrThrow(DatasetControlPoints(cell.dataset), kExitBadInput);
   cell.printed_side = ValueOrThrow(DatasetPrintedSide(cell.dataset), kExitBadInput);
   cell.calibrated = StateLayoutFor(cell.dataset, *cell.sensor);
+  // The nominal model is fitted to the captures' points: an image-level
+  // dataset is detected first, like `robocal calibrate` does (the circle-centre
+  // bias is not corrected for this fit).
+  if (fit_nominal && cell.dataset.HasUndetectedImages()) {
+    const std::unique_ptr<TargetModel> target =
+        ValueOrThrow(CreateDatasetTarget(cell.dataset), kExitBadInput);
+    ValueOrThrow(DetectImageCaptures(*target, &cell.dataset), kExitBadInput);
+  }
   const std::vector<NamedValue> values = ValueOrThrow(LoadParameterValues(result_file), kExitBadInput);
   ThrowIfError(ApplyNamedValues(values, result_file, &cell.calibrated), kExitBadInput);
   return cell;

@@ -59,8 +59,11 @@ struct EvaluationCell {
   SystemState calibrated;
 };
 
-// Loads dataset + result (CommandError(2) on bad input).
-EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::string& result_file);
+// Loads dataset + result (CommandError(2) on bad input). With `fit_nominal`
+// the image captures of an image-level dataset are detected (the nominal
+// model is fitted to their points).
+EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::string& result_file,
+                                  bool fit_nominal);
 
 // "calibrated": the result's state; "nominal": nominal kinematics with
 // hand-eye, world-base and camera fitted to the dataset (CalibrateNominalModel,

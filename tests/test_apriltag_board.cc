@@ -222,6 +222,45 @@ TEST(AprilTagBoard, NoiseFreeCornersWithinATenthOfAPixel) {
   std::printf("all poses: %d corners, RMS %.4f px\n", total, std::sqrt(sq / total));
 }
 
+// Steep views (50-60 deg about the board's x axis, as in `robocal bench
+// detect --part apriltag`), noise-free, tags >= 60 px at the board centre:
+// the far side is foreshortened by ~2x, and the Kalibr corner squares touch
+// each tag corner. A corner is either accurate or not reported.
+TEST(AprilTagBoard, SteepViewCornersWithinATenthOfAPixel) {
+  std::string error;
+  auto board = CreateBoard(ReadShareTarget("aprilgrid_6x6.yaml"), &error);
+  ASSERT_TRUE(board) << error;
+  auto camera = PaperCamera();
+  ASSERT_TRUE(camera);
+  PixelRayCache cache;
+  const Eigen::Vector3d centre = BoardCentre(*board);
+  const double focal_px = kPaperCamera[0] / kPaperCamera[3];
+  const double tag_size = (board->ControlPoints()[1].p_w - board->ControlPoints()[0].p_w).norm();
+  struct Pose { double tag_px, tilt_deg, roll_rad; };
+  double sq = 0.0, max = 0.0;
+  int total = 0;
+  for (const Pose& pose : {Pose{60, 50, 0.3}, Pose{60, 60, 1.3}, Pose{90, 55, 0.6}, Pose{120, 60, 0.1}}) {
+    const Rigid3d T_s_w =
+        LookAt(centre, focal_px * tag_size / pose.tag_px, pose.tilt_deg * M_PI / 180, 0.0, pose.roll_rad);
+    auto image = RenderTargetImage(*board, *camera, kPaperCamera, T_s_w, RenderOptions(), &cache);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Detection detection = board->Detect(*image);
+    ASSERT_TRUE(detection.found) << detection.message;
+    const CornerErrors e = CompareWithTruth(*board, *camera, kPaperCamera, T_s_w, detection);
+    std::printf("tag %g px, tilt %g deg, roll %g rad: %d tags, %d corners, RMS %.4f px, max %.4f px (%s)\n",
+                pose.tag_px, pose.tilt_deg, pose.roll_rad, e.detected_tags, e.matched, e.rms, e.max,
+                detection.message.c_str());
+    EXPECT_EQ(e.wrong_ids, 0);
+    EXPECT_GE(e.detected_tags, 12);  // at least a third of the board survives the gates
+    EXPECT_LE(e.rms, 0.1);
+    EXPECT_LE(e.max, 0.5);
+    sq += e.rms * e.rms * e.matched;
+    max = std::max(max, e.max);
+    total += e.matched;
+  }
+  std::printf("all steep poses: %d corners, RMS %.4f px, max %.4f px\n", total, std::sqrt(sq / total), max);
+}
+
 TEST(AprilTagBoard, NoisyBlurredCornersStayAccurate) {
   std::string error;
   auto board = CreateBoard(ReadShareTarget("aprilgrid_6x6.yaml"), &error);

@@ -19,6 +19,7 @@
 #include "plugin_test_util.h"
 #include "robocal/circle_bias.h"
 #include "robocal/ellipse_fit.h"
+#include "robocal/evaluation.h"
 #include "robocal/file_io.h"
 #include "robocal/homography_renderer.h"
 #include "robocal/image_renderer.h"
@@ -547,6 +548,64 @@ TEST(HalconCirclesDetect, SteepSmallRectGridHasRightIds) {
     ASSERT_TRUE(d.found) << d.message;
     EXPECT_EQ(d.points.size(), 100u) << d.message;
     EXPECT_LT(Compare(*target, scene, d).max_corrected, 0.3);
+  }
+}
+
+// The evaluation's reference pose (evaluation.h ReferencePose): the paper's
+// camera (division model, 1280 x 1024 px) parallel to the default plate at d
+// from its centre, rolled about the optical axis. Each view must be
+// identified with the true ids: every detected mark lies on the projection of
+// the control point of its id, and (nearly) every mark fully inside the
+// image is detected. Regression: at d = 0.4 and 0.5 m the view was refused as
+// "ambiguous identification: finder 4 (rotation 0) and finder 4 (rotation 1)".
+TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentified) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  std::string error;
+  const std::unique_ptr<SensorModel> camera = testing::CreateBuiltSensor(
+      "camera", R"({"plugin": "camera", "distortion": "division", "image_size_px": [1280, 1024]})", &error);
+  ASSERT_NE(camera, nullptr) << error;
+  std::map<std::string, double> values = {{"c", 0.00843}, {"kappa", 2000.0}, {"sx", 5.21e-6},
+                                          {"sy", 5.2e-6},   {"cx", 645.0},    {"cy", 502.0}};
+  std::vector<double> intrinsics;
+  for (const ParameterInfo& p : camera->Parameters()) intrinsics.push_back(values.at(p.name));
+  const std::vector<ControlPoint>& cps = target->ControlPoints();
+  for (const double distance : {0.4, 0.5, 0.6}) {
+    for (const double roll_deg : {0.0, 60.0, 90.0}) {
+      const Rigid3d T_s_w = Rigid3d(Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
+                                        .toRotationMatrix(),
+                                    Eigen::Vector3d::Zero()) *
+                            ReferencePose(cps, distance, target->PrintedSide());
+      RenderOptions options;
+      options.supersampling = 2;
+      const StatusOr<GrayImage> image = RenderTargetImage(*target, *camera, intrinsics, T_s_w, options);
+      ASSERT_TRUE(image.ok()) << image.message();
+      const Detection d = target->Detect(*image);
+      // Marks whose centre projects at least 2 mark radii inside the image.
+      int inside = 0;
+      std::map<int, Eigen::Vector2d> projected;
+      for (const ControlPoint& cp : cps) {
+        Eigen::Vector2d pixel;
+        if (!camera->Project(intrinsics.data(), T_s_w * cp.p_w, &pixel, nullptr, nullptr)) continue;
+        projected[cp.id] = pixel;
+        const double margin = 2.0 * 0.005 * 0.00843 / (distance * 5.2e-6);
+        inside += (pixel.x() > margin && pixel.y() > margin && pixel.x() < 1280 - margin &&
+                   pixel.y() < 1024 - margin)
+                      ? 1
+                      : 0;
+      }
+      std::printf("reference pose d = %.1f m, roll %.0f deg: %s; %zu identified, %d inside\n", distance,
+                  roll_deg, d.found ? "found" : d.message.c_str(), d.points.size(), inside);
+      EXPECT_TRUE(d.found) << "d = " << distance << " roll " << roll_deg << ": " << d.message;
+      if (!d.found) continue;
+      int wrong = 0;
+      for (const ImagePoint& p : d.points) {
+        const auto it = projected.find(p.id);
+        wrong += (it == projected.end() || (it->second - p.p_i).norm() > 1.0) ? 1 : 0;
+      }
+      EXPECT_EQ(wrong, 0) << "d = " << distance << " roll " << roll_deg;
+      EXPECT_GE(static_cast<int>(d.points.size()), inside) << "d = " << distance << " roll " << roll_deg;
+    }
   }
 }
 }  // namespace

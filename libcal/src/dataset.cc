@@ -17,6 +17,15 @@ namespace robocal {
 
 using internal::JsonNode;
 
+bool Dataset::HasUndetectedImages() const {
+  for (const Station& station : stations) {
+    for (const Capture& capture : station.captures) {
+      if (capture.source == ObservationSource::kImage && capture.points.empty()) return true;
+    }
+  }
+  return false;
+}
+
 bool Dataset::HandEyeOnly() const {
   for (const Station& station : stations) {
     for (const Capture& capture : station.captures) {

@@ -12,6 +12,8 @@ namespace robocal::apriltag_board {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Shortest sampled edge span fitted with a quadratic curve [px].
+constexpr double kMinCurvedSpanPx = 0.0;
 
 // Bilinear interpolation; NaN outside the pixel centres' hull.
 double Sample(const GrayImage& image, const Eigen::Vector2d& p) {
@@ -35,6 +37,8 @@ double Median(std::vector<double> v) {
 struct EdgeCurve {
   Eigen::Vector2d o, d, n;
   double length = 0.0;
+  // cot of the tag's image angle at the start / end corner (0 for 90 deg).
+  double cot_start = 0.0, cot_end = 0.0;
   Eigen::Vector3d coeffs = Eigen::Vector3d::Zero();  // a, b, c
 
   Eigen::Vector2d At(double s) const {
@@ -59,7 +63,11 @@ EdgeCurve StraightEdge(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
 bool FitEdge(const std::vector<Eigen::Vector2d>& st, bool quadratic, Eigen::Vector3d* coeffs) {
   std::vector<Eigen::Vector2d> points = st;
   for (int round = 0; round < 2; ++round) {
-    const int terms = (quadratic && points.size() >= 12) ? 3 : 2;
+    // A curve only on long edges: the sag of a straight edge's image grows
+    // with its length squared (~0.1 px at 100 px), while extrapolating a
+    // short edge's curvature to the corners amplifies the sampling error.
+    const double span = points.empty() ? 0.0 : points.back().x() - points.front().x();
+    const int terms = (quadratic && points.size() >= 12 && span >= kMinCurvedSpanPx) ? 3 : 2;
     if (points.size() < 6) return false;
     Eigen::MatrixXd A(points.size(), terms);
     Eigen::VectorXd b(points.size());
@@ -92,21 +100,39 @@ bool FitEdge(const std::vector<Eigen::Vector2d>& st, bool quadratic, Eigen::Vect
 // exact for a step blurred by any kernel narrower than the window (for
 // pixel-area sampling the sum of the samples equals the integral, which the
 // mid-level crossing of interpolated pixels is not: up to 0.08 px off).
-bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, EdgeCurve* edge) {
-  const double cell = edge->length / options.cells_across;
+// `cell_across` = a cell's extent across the edge [px]: on a foreshortened
+// tag it differs from the cell along the edge (length / cells), and the
+// across-edge samples (dark level, window, light level) must stay inside the
+// one-cell black border and the white gap.
+bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, double cell_across,
+                EdgeCurve* edge) {
+  const double cell_along = edge->length / options.cells_across;
+  const double cell = cell_across;
   const double inner = 0.5 * cell;
   const double half_window = std::clamp(0.6 * cell, 1.5, 5.0);
   const double outer = std::max(half_window + 1.0, std::min(1.0 * cell, 0.5 * options.gap_cells * cell));
-  const double margin = std::max(0.1 * edge->length, 2.0);
-  if (edge->length - 2.0 * margin < 4.0 || cell < 2.5) return false;
-  const double step_s = std::max(1.0, (edge->length - 2.0 * margin) / 200.0);
+  // Samples stop a margin before each corner. On a sheared (steep) view the
+  // normal through a sample at s from a corner of angle theta crosses the
+  // adjacent edge's line (obtuse: into the diagonal Kalibr corner square
+  // outside; acute: out of the black border inside) at t = s |cot theta|:
+  // the margin keeps the reach of the samples, outward `outer` and inward
+  // max(inner, w), short of that line by 1 px.
+  const double reach_in = std::max(inner, half_window);
+  auto corner_margin = [&](double cot) {
+    return std::max({0.8 * cell_along, 2.0, (std::max(outer * -cot, reach_in * cot) + 1.0)});
+  };
+  const double margin_start = corner_margin(edge->cot_start);
+  const double margin_end = corner_margin(edge->cot_end);
+  const double span = edge->length - margin_start - margin_end;
+  if (span < 4.0 || cell < 2.5 || cell_along < 2.5) return false;
+  const double step_s = std::max(1.0, span / 200.0);
   constexpr double kStepT = 0.25;
   const int steps = static_cast<int>(std::ceil(2.0 * half_window / kStepT));
   const double h = 2.0 * half_window / steps;
 
   // Local dark and light levels, smoothed along the edge (uneven lighting).
   std::vector<double> along, darks, lights;
-  for (double s = margin; s <= edge->length - margin; s += step_s) {
+  for (double s = margin_start; s <= edge->length - margin_end; s += step_s) {
     const Eigen::Vector2d base = edge->At(s);
     const double dark = Sample(image, base - inner * edge->n);
     double light = Sample(image, base + outer * edge->n);
@@ -184,7 +210,17 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
     std::array<EdgeCurve, 4> edges;
     for (int k = 0; k < 4; ++k) {
       edges[k] = StraightEdge(current[k], current[(k + 1) % 4], centre);
-      if (!(edges[k].length > 0.0) || !RefineEdge(image, options, &edges[k])) return std::nullopt;
+      if (!(edges[k].length > 0.0)) return std::nullopt;
+      auto cot = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+        const double sine = std::abs(a.x() * b.y() - a.y() * b.x());
+        return sine > 1e-9 ? a.dot(b) / sine : 0.0;
+      };
+      edges[k].cot_start = cot(edges[k].d, (current[(k + 3) % 4] - current[k]).normalized());
+      edges[k].cot_end = cot(-edges[k].d, (current[(k + 2) % 4] - current[(k + 1) % 4]).normalized());
+      // Extent across edge k: the adjacent edges projected on its normal.
+      const double across = std::min(std::abs((current[(k + 3) % 4] - current[k]).dot(edges[k].n)),
+                                     std::abs((current[(k + 2) % 4] - current[(k + 1) % 4]).dot(edges[k].n)));
+      if (!RefineEdge(image, options, across / options.cells_across, &edges[k])) return std::nullopt;
     }
     std::array<Eigen::Vector2d, 4> refined;
     for (int k = 0; k < 4; ++k) {

@@ -1,6 +1,8 @@
 // Identification of the hexagonal plate through its finder patterns
 // (identification.h, docs/targets.md "Identification").
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <array>
 #include <optional>
 #include <cmath>
@@ -171,6 +173,7 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
     return 2 * static_cast<int>(h.growth.assigned.size()) >= mark_like;
   };
   const Hypothesis* best = nullptr;
+  for (const Hypothesis& h : hypotheses) if (getenv("CFDBG")) fprintf(stderr, "DBG f%d r%d assigned %zu conflicts %d holemis %d credible %d\n", h.finder, h.rotation, h.growth.assigned.size(), h.growth.conflicts, h.growth.hole_mismatches, (int)credible(h));
   for (const Hypothesis& h : hypotheses) {
     if (credible(h) && (!best || h.Score() > best->Score())) best = &h;
   }

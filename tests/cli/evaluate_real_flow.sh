@@ -7,7 +7,8 @@
 # poses and seed (noise-free evaluation images): on a noise-free cell both
 # give the same E_RMS, E_T, E_R for both models (|difference| < 1e-6 px,
 # 1e-9 m, 1e-9 rad); on a 1 px cell they agree to 0.02 px; the calibrated
-# E_RMS is far below the nominal one. Then the bad inputs:
+# E_RMS is far below the nominal one; the same through rendered images and
+# the plugin's detection. Then the bad inputs:
 # exit 2, one line naming the file and field, no output written.
 # Usage: bash evaluate_real_flow.sh PATH/TO/robocal
 set -u
@@ -85,6 +86,26 @@ done
 grep -q '"stage": "step7"' "$work/plan2.json" || fail "plan2.json lacks stage step7"
 grep -q '"joints_reference_deg"' "$work/plan2.json" || fail "plan2.json lacks joints_reference_deg"
 [ -f "$work/q1/nominal_pose02.points.json" ] || fail "capture wrote no nominal_pose02.points.json"
+
+# Through rendered images and the target plugin's detection (one pose, the
+# calibrated model only, d = 0.6 m): the detected ellipse centres carry the
+# detector error and the circle-centre bias, so E_RMS is small, not 0.
+img=(--truth "$work/exact/sim/truth.json" --dataset "$work/exact/sim/dataset.json")
+run "$robocal" evaluate plan "$work/exact/sim/dataset.json" --result "$work/exact/result.json" \
+  -o "$work/img_plan.json" --poses 1 --distance-m 0.6 --seed 7 --model calibrated
+run "$robocal" simulate capture "${img[@]}" --joints "$work/img_plan.json" --out "$work/img1" --images
+[ -f "$work/img1/calibrated_pose01.png" ] || fail "capture --images wrote no calibrated_pose01.png"
+run "$robocal" evaluate retarget "$work/img_plan.json" --images "$work/img1" -o "$work/img_plan2.json"
+run "$robocal" simulate capture "${img[@]}" --joints "$work/img_plan2.json" --out "$work/img2" --images
+run "$robocal" evaluate score "$work/img_plan2.json" --images "$work/img2" -o "$work/img_evaluation.json"
+python3 - "$work/img_evaluation.json" <<'PY' || fail "image flow: calibrated E_RMS not below 0.5 px"
+import json, sys
+models = json.load(open(sys.argv[1]))["models"]
+assert list(models) == ["calibrated"], list(models)
+rms = models["calibrated"]["E_RMS_px"]
+print(f"images: calibrated E_RMS {rms:.4f} px, E_T {models['calibrated']['E_T_m'] * 1e3:.4f} mm")
+sys.exit(0 if rms < 0.5 else 1)
+PY
 
 # --- Bad input: exit 2, one line naming the file and field, no output. ---
 expect_bad() {  # expect_bad OUTPUT NEEDLE CMD...

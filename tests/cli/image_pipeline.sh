@@ -15,39 +15,38 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-"$robocal" simulate --out "$work/sim" --seed 3 --poses 8 --images > /dev/null ||
-  { echo "FAIL: simulate --images failed"; exit 1; }
-ls "$work/sim/images/"*.png > /dev/null 2>&1 || { echo "FAIL: simulate --images wrote no PNG"; exit 1; }
+"$robocal" simulate --out "$work/sim" --seed 3 --poses 8 --images --image-noise-grey 2 \
+  > /dev/null || { echo "FAIL: simulate --images failed"; exit 1; }
+[ -f "$work/sim/dataset_images.json" ] ||
+  { echo "FAIL: simulate --images wrote no dataset_images.json"; exit 1; }
 cp "$here/../data/circles/blank_320x240.png" "$work/sim/images/blank.png"
 printf 'not a png' > "$work/sim/images/broken.png"
 
-# The image-level dataset: every capture refers to its rendered image
-# instead of its points (captures that simulate already wrote as images are
-# kept), plus one capture (the joints of the first) whose image is $1.
-# awk on SaveDataset's layout (one "joints" line, a "points" array closed by
-# a line with only "]", one station), to need no JSON tool.
+# simulate's image-level dataset as it is.
+"$robocal" calibrate "$work/sim/dataset_images.json" -o "$work/direct.json" > "$work/direct.txt" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] || fail "calibrate on dataset_images.json: exit $rc: $(cat "$work/direct.txt")"
+grep -q 'detection: target found in 8 of 8 images' "$work/direct.txt" ||
+  fail "dataset_images.json: detection summary: $(grep detection "$work/direct.txt")"
+
+# The same plus one capture (the joints of the first) whose image is $1.
+# awk on SaveDataset's layout (one "joints" line per capture, one station),
+# to need no JSON tool.
 make_dataset() {
   awk -v extra="$1" '
     /"captures": \[/ { in_captures = 1 }
     in_captures && /"joints": \[/ && first_joints == "" { first_joints = $0 }
-    skipping { if ($0 ~ /^ *\] *$/) skipping = 0; next }
-    in_captures && /"points": \[/ {
-      indent = $0; sub(/".*/, "", indent)
-      print previous
-      previous = sprintf("%s\"image\": \"images/station0_capture%03d.png\"", indent, k++)
-      skipping = 1; next
-    }
     in_captures && /^      \]/ {
       print previous ","
       print "        {"
-      print first_joints  # ends with "," (a "points" line followed it)
+      print first_joints  # ends with "," (an "image" line followed it)
       print "          \"image\": \"" extra "\""
       print "        }"
       in_captures = 0; previous = $0; next
     }
     { if (NR > 1) print previous; previous = $0 }
     END { print previous }
-  ' "$work/sim/dataset.json"
+  ' "$work/sim/dataset_images.json"
 }
 make_dataset images/blank.png > "$work/sim/images.json" || fail "cannot write the image dataset"
 make_dataset images/broken.png > "$work/sim/broken.json" || fail "cannot write the broken dataset"
@@ -62,7 +61,7 @@ grep -q 'detection: target found in 8 of 9 images' "$work/stdout.txt" ||
 grep -q 'circle-centre bias correction: [0-9]* points corrected, mean 0\.0[0-9]* px' "$work/stdout.txt" ||
   fail "bias correction not reported: $(cat "$work/stdout.txt")"
 grep -q '"converged": true' "$work/result.json" || fail "result.json: not converged"
-# The detected points carry ~0.02 px noise (the rendered images are noise-free).
+# The detected points carry ~0.02 px noise (2 grey levels of image noise).
 sigma0=$(sed -n 's/.*sigma0 = \([0-9.]*\) px.*/\1/p' "$work/stdout.txt")
 awk -v s="$sigma0" 'BEGIN { exit !(s > 0 && s < 0.1) }' ||
   fail "sigma0 on rendered images \"$sigma0\" px, expected in (0, 0.1)"

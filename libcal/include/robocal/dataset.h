@@ -73,6 +73,8 @@ struct Dataset {
 
   bool HandEyeOnly() const;   // captures carry flange poses, not joints
   int NumCaptures() const;
+  // True when some capture names an image whose points are not yet detected.
+  bool HasUndetectedImages() const;
   int NumPoints() const;      // pre-extracted image points over all captures
 };
 

@@ -1,6 +1,9 @@
 // The evaluation metrics of camera-guided robots (paper Section 7.1, eq. 41;
-// docs/evaluation.md), on a simulated cell: the TRUE system plays the real
-// robot and camera, the model under test commands it.
+// docs/evaluation.md). EvaluateModel runs them on a simulated cell: the TRUE
+// system plays the real robot and camera, the model under test commands it.
+// Its steps are the functions StartJoints (4), ReferenceJoints (5-7) and
+// ScoreReferenceImage (9-10), which the real-robot stages `robocal evaluate
+// plan | retarget | score` call with recorded images instead.
 //
 // Per evaluation pose j, with the model M under test (its offsets, hand-eye
 // T_s_t, camera i_M) and the truth S:

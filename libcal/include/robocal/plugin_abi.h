@@ -28,7 +28,7 @@
 namespace robocal {
 
 // Bump when anything in PluginInfo, SensorModel or TargetModel changes.
-constexpr std::uint32_t kPluginAbiVersion = 1;
+constexpr std::uint32_t kPluginAbiVersion = 2;
 
 #define ROBOCAL_STRINGIFY_INNER(x) #x
 #define ROBOCAL_STRINGIFY(x) ROBOCAL_STRINGIFY_INNER(x)
