@@ -222,6 +222,42 @@ TEST(AprilTagBoard, NoiseFreeCornersWithinATenthOfAPixel) {
   std::printf("all poses: %d corners, RMS %.4f px\n", total, std::sqrt(sq / total));
 }
 
+// Tags cut by the image border (120 px tags, the board larger than the
+// image): their corners outside the image would be extrapolated from short
+// pieces of edge, so those tags are dropped and the rest stay accurate.
+TEST(AprilTagBoard, BoardCutByTheImageBorderKeepsCornersAccurate) {
+  std::string error;
+  auto board = CreateBoard(ReadShareTarget("aprilgrid_6x6.yaml"), &error);
+  ASSERT_TRUE(board) << error;
+  auto camera = PaperCamera();
+  ASSERT_TRUE(camera);
+  PixelRayCache cache;
+  const double focal_px = kPaperCamera[0] / kPaperCamera[3];
+  const double tag_size = (board->ControlPoints()[1].p_w - board->ControlPoints()[0].p_w).norm();
+  struct Pose { double tilt_deg, roll_rad; };
+  for (const Pose& pose : {Pose{0, 1.3}, Pose{15, 0.1}}) {
+    const Rigid3d T_s_w =
+        LookAt(BoardCentre(*board), focal_px * tag_size / 120.0, pose.tilt_deg * M_PI / 180, 0.0, pose.roll_rad);
+    auto image = RenderTargetImage(*board, *camera, kPaperCamera, T_s_w, RenderOptions(), &cache);
+    ASSERT_TRUE(image.ok()) << image.message();
+    const Detection detection = board->Detect(*image);
+    ASSERT_TRUE(detection.found) << detection.message;
+    const CornerErrors e = CompareWithTruth(*board, *camera, kPaperCamera, T_s_w, detection);
+    std::printf("tilt %g deg, roll %g rad: %d tags (%d fully visible), RMS %.4f px, max %.4f px (%s)\n",
+                pose.tilt_deg, pose.roll_rad, e.detected_tags, e.fully_visible_tags, e.rms, e.max,
+                detection.message.c_str());
+    EXPECT_EQ(e.wrong_ids, 0);
+    EXPECT_GE(e.detected_tags, e.fully_visible_tags);
+    for (const ImagePoint& p : detection.points) {
+      EXPECT_GE(p.p_i.minCoeff(), 0.0) << p.id;
+      EXPECT_LE(p.p_i.x(), camera->ImageWidth() - 1.0) << p.id;
+      EXPECT_LE(p.p_i.y(), camera->ImageHeight() - 1.0) << p.id;
+    }
+    EXPECT_LE(e.rms, 0.1);
+    EXPECT_LE(e.max, 0.2);
+  }
+}
+
 // Steep views (50-60 deg about the board's x axis, as in `robocal bench
 // detect --part apriltag`), noise-free, tags >= 60 px at the board centre:
 // the far side is foreshortened by ~2x, and the Kalibr corner squares touch
@@ -394,3 +430,27 @@ TEST(AprilTagBoard, SmallBoardDetectsConcurrently) {
 
 }  // namespace
 }  // namespace robocal
+namespace robocal { namespace {
+TEST(AprilTagBoardTmp, BenchCase) {
+  std::string error;
+  auto board = CreateBoard(ReadShareTarget("aprilgrid_6x6.yaml"), &error);
+  auto camera = PaperCamera();
+  const Eigen::Vector3d centre = BoardCentre(*board);
+  const double focal_px = kPaperCamera[0] / kPaperCamera[3];
+  const double tag_size = 0.088;
+  for (double tilt_deg : {60.0}) for (double roll : {0.1, 0.6, 1.3}) {
+    const double tilt = tilt_deg * M_PI / 180, distance = focal_px * tag_size / 120;
+    const Eigen::Vector3d z_s(0.0, std::sin(tilt), -std::cos(tilt));
+    const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
+    Eigen::Matrix3d r_w_s;
+    r_w_s << x_s, z_s.cross(x_s), z_s;
+    r_w_s = r_w_s * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Rigid3d T_s_w = Rigid3d(r_w_s, centre - distance * z_s).Inverse();
+    RenderOptions o; o.supersampling = 5;
+    auto image = RenderTargetImage(*board, *camera, kPaperCamera, T_s_w, o);
+    const Detection detection = board->Detect(*image);
+    const CornerErrors e = CompareWithTruth(*board, *camera, kPaperCamera, T_s_w, detection);
+    std::printf("tilt %g roll %g: rms %.3f max %.3f\n", tilt_deg, roll, e.rms, e.max);
+  }
+}
+}}

@@ -553,12 +553,18 @@ TEST(HalconCirclesDetect, SteepSmallRectGridHasRightIds) {
 
 // The evaluation's reference pose (evaluation.h ReferencePose): the paper's
 // camera (division model, 1280 x 1024 px) parallel to the default plate at d
-// from its centre, rolled about the optical axis. Each view must be
-// identified with the true ids: every detected mark lies on the projection of
-// the control point of its id, and (nearly) every mark fully inside the
-// image is detected. Regression: at d = 0.4 and 0.5 m the view was refused as
-// "ambiguous identification: finder 4 (rotation 0) and finder 4 (rotation 1)".
-TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentified) {
+// from its centre, rolled about the optical axis. At d = 0.6 m orientable
+// finders are in view and every view must be identified: every detected mark
+// lies on the projection of the control point of its id, and every mark well
+// inside the image is detected. At d = 0.4 and 0.5 m only the 6-fold
+// symmetric centre finder is in view, no other hole and no plate border:
+// a 60 deg rotation about it maps the visible lattice onto itself, so the
+// detection must refuse as ambiguous (or, if it identifies, be right).
+// Regression: the centre finder's ring was read in a wrong lattice basis (two
+// holes 120 deg apart taken as 60 deg apart, which still gives four holes) and
+// the view refused as "no identification is consistent" (here: d = 0.4 m roll
+// 0 and 90 deg, 0.5 m roll 90 deg, 0.6 m roll 60 deg).
+TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentifiedOrAmbiguous) {
   const auto target = LoadTarget("halcon_640x500.json");
   ASSERT_TRUE(target);
   std::string error;
@@ -577,7 +583,7 @@ TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentified) {
                                     Eigen::Vector3d::Zero()) *
                             ReferencePose(cps, distance, target->PrintedSide());
       RenderOptions options;
-      options.supersampling = 2;
+      options.supersampling = 1;  // keeps the test fast; marks of 20+ px need no anti-aliasing here
       const StatusOr<GrayImage> image = RenderTargetImage(*target, *camera, intrinsics, T_s_w, options);
       ASSERT_TRUE(image.ok()) << image.message();
       const Detection d = target->Detect(*image);
@@ -596,6 +602,11 @@ TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentified) {
       }
       std::printf("reference pose d = %.1f m, roll %.0f deg: %s; %zu identified, %d inside\n", distance,
                   roll_deg, d.found ? "found" : d.message.c_str(), d.points.size(), inside);
+      if (distance < 0.55 && !d.found) {
+        EXPECT_NE(d.message.find("ambiguous identification: finder 4"), std::string::npos)
+            << "d = " << distance << " roll " << roll_deg << ": " << d.message;
+        continue;
+      }
       EXPECT_TRUE(d.found) << "d = " << distance << " roll " << roll_deg << ": " << d.message;
       if (!d.found) continue;
       int wrong = 0;
@@ -607,6 +618,34 @@ TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentified) {
       EXPECT_GE(static_cast<int>(d.points.size()), inside) << "d = " << distance << " roll " << roll_deg;
     }
   }
+}
+
+// The symmetric centre finder plus a single hole of finder 1 (col 24, row 4,
+// its hole at 180 deg) at the right image border, the rest of finder 1 cut
+// off: each wrong rotation of the centre finder disagrees with the plate at
+// that one hole and is refuted by it; only the true one agrees everywhere.
+TEST(HalconCirclesDetect, OneForeignHoleDecidesTheSymmetricFinder) {
+  const auto target = LoadTarget("halcon_640x500.json");
+  ASSERT_TRUE(target);
+  const auto& cps = target->ControlPoints();
+  const Eigen::Vector3d centre_finder = cps[13 * 31 + 15].p_w;
+  const Eigen::Vector3d foreign_hole = cps[4 * 31 + 24].p_w;
+  Scene scene;
+  const double distance = 0.7;
+  const double half_width = 0.5 * scene.width / scene.focal_px * distance;
+  // The image's right edge 6 mm beyond the foreign hole's centre (its mark
+  // radius is 5 mm), vertically centred between it and the centre finder.
+  const Eigen::Vector3d look_at(foreign_hole.x() + 0.006 - half_width,
+                                0.5 * (foreign_hole.y() + centre_finder.y()), 0.0);
+  scene.T_s_w = LookAt(look_at, distance, 0.0, 0.0, kHexSide);
+  const Detection d = target->Detect(Render(*target, scene, 4));
+  std::printf("one foreign hole: %s\n", d.message.c_str());
+  ASSERT_TRUE(d.found) << d.message;
+  bool foreign_hole_identified = false;
+  for (const ImagePoint& p : d.points) foreign_hole_identified |= p.id == 4 * 31 + 24;
+  EXPECT_TRUE(foreign_hole_identified);
+  EXPECT_GT(d.points.size(), 150u);
+  EXPECT_LT(Compare(*target, scene, d).max_corrected, 0.2);  // no wrong ids
 }
 }  // namespace
 }  // namespace robocal

@@ -13,7 +13,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Shortest sampled edge span fitted with a quadratic curve [px].
-constexpr double kMinCurvedSpanPx = 0.0;
+constexpr double kMinCurvedSpanPx = 40.0;
+constexpr double kMinUsableFraction = 0.3;
 
 // Bilinear interpolation; NaN outside the pixel centres' hull.
 double Sample(const GrayImage& image, const Eigen::Vector2d& p) {
@@ -132,13 +133,18 @@ bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, 
 
   // Local dark and light levels, smoothed along the edge (uneven lighting).
   std::vector<double> along, darks, lights;
+  int planned = 0, off_image = 0;
   for (double s = margin_start; s <= edge->length - margin_end; s += step_s) {
     const Eigen::Vector2d base = edge->At(s);
     const double dark = Sample(image, base - inner * edge->n);
     double light = Sample(image, base + outer * edge->n);
     // Next to the image border: just beyond the integration window instead.
     if (std::isnan(light)) light = Sample(image, base + (half_window + 1.0) * edge->n);
-    if (std::isnan(dark) || std::isnan(light)) continue;
+    ++planned;
+    if (std::isnan(dark) || std::isnan(light)) {
+      ++off_image;
+      continue;
+    }
     along.push_back(s);
     darks.push_back(dark);
     lights.push_back(light);
@@ -170,13 +176,21 @@ bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, 
       if (j == 0) u_first = u;
       u_last = u;
     }
+    if (!inside) {
+      ++off_image;
+      continue;
+    }
     // The whole transition must lie inside the window.
-    if (!inside || std::abs(u_first) > 0.2 || std::abs(u_last - 1.0) > 0.2) continue;
+    if ( std::abs(u_first) > 0.2 || std::abs(u_last - 1.0) > 0.2) continue;
     const double t_edge = half_window - area;
     if (std::abs(t_edge) > half_window - 0.5) continue;
     const Eigen::Vector2d p = base + t_edge * edge->n - edge->o;
     st.emplace_back(p.dot(edge->d), p.dot(edge->n));
   }
+  // An edge running out of the image would extrapolate its corners from a
+  // short piece: at most a tenth of the samples may be lost there.
+  if (10 * off_image > planned) return false;
+  if (static_cast<double>(st.size()) < kMinUsableFraction * planned) return false;
   return FitEdge(st, options.quadratic_edges, &edge->coeffs);
 }
 
@@ -231,7 +245,11 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
   // A corner that moved more than max(3 px, half a cell) from libapriltag's
   // (found on the dilated image, up to ~3 px off on steep views) has locked
   // onto a wrong edge: the tag is dropped.
+  // A corner outside the image is extrapolated, not measured: dropped too.
   for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d& p = current[k];
+    if (!(p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= image.width - 1 && p.y() <= image.height - 1))
+      return std::nullopt;
     const double side = std::min((corners[k] - corners[(k + 1) % 4]).norm(),
                                  (corners[k] - corners[(k + 3) % 4]).norm());
     if ((current[k] - corners[k]).norm() > std::max(3.0, 0.5 * side / options.cells_across))

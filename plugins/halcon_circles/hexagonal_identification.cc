@@ -1,8 +1,6 @@
 // Identification of the hexagonal plate through its finder patterns
 // (identification.h, docs/targets.md "Identification").
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <array>
 #include <optional>
 #include <cmath>
@@ -22,6 +20,7 @@ namespace {
 struct SeenFinder {
   int centre = -1;
   std::array<int, 6> ring{};
+  double perimeter_px = 0.0;  // sum of the six ring vector lengths
 };
 
 double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
@@ -55,7 +54,10 @@ std::optional<SeenFinder> RingFrom(const std::vector<ImageMark>& marks, const Ma
   std::sort(by_angle.begin(), by_angle.end());
   SeenFinder seen;
   seen.centre = centre;
-  for (int k = 0; k < 6; ++k) seen.ring[k] = by_angle[k].second;
+  for (int k = 0; k < 6; ++k) {
+    seen.ring[k] = by_angle[k].second;
+    seen.perimeter_px += (marks[seen.ring[k]].ellipse.centre - c).norm();
+  }
   return seen;
 }
 
@@ -71,14 +73,21 @@ std::vector<SeenFinder> FindFinders(const CirclePlate& plate, const std::vector<
       if (m != c && marks[m].has_hole) holes.push_back(m);
     }
     if (holes.size() < 4) continue;
+    // Every pair of hole vectors in both readings; the true first ring is the
+    // most compact one. (A wrong reading, e.g. two holes 120 deg apart taken
+    // as 60 deg apart, brings two second-ring marks at sqrt(3) x the spacing
+    // and, around a finder with six holes, still four holes.)
     std::optional<SeenFinder> seen;
-    for (size_t i = 0; i < holes.size() && !seen; ++i) {
-      for (size_t j = i + 1; j < holes.size() && !seen; ++j) {
+    auto keep_compact = [&](const std::optional<SeenFinder>& candidate) {
+      if (candidate && (!seen || candidate->perimeter_px < seen->perimeter_px)) seen = candidate;
+    };
+    for (size_t i = 0; i < holes.size(); ++i) {
+      for (size_t j = i + 1; j < holes.size(); ++j) {
         const Eigen::Vector2d d1 = marks[holes[i]].ellipse.centre - marks[c].ellipse.centre;
         const Eigen::Vector2d d2 = marks[holes[j]].ellipse.centre - marks[c].ellipse.centre;
         if (std::abs(Cross(d1, d2)) < 0.2 * d1.norm() * d2.norm()) continue;  // (anti)parallel
-        seen = RingFrom(marks, index, c, d1, d2, true);
-        if (!seen) seen = RingFrom(marks, index, c, d1, d2, false);
+        keep_compact(RingFrom(marks, index, c, d1, d2, true));
+        keep_compact(RingFrom(marks, index, c, d1, d2, false));
       }
     }
     if (seen) found.push_back(*seen);
@@ -92,8 +101,13 @@ struct Hypothesis {
   int centre_mark = -1;
   Seeds seeds;
   Growth growth;
-  int Score() const {
-    return static_cast<int>(growth.assigned.size()) - 5 * (growth.conflicts + growth.hole_mismatches);
+  // Disagreements with the plate over all identified marks: a hole where the
+  // plate has none (or none where it has one), a mark where it has none.
+  int Disagreements() const { return growth.hole_mismatches + growth.conflicts; }
+  // Fewer disagreements first, then more marks.
+  bool BetterThan(const Hypothesis& other) const {
+    if (Disagreements() != other.Disagreements()) return Disagreements() < other.Disagreements();
+    return growth.assigned.size() > other.growth.assigned.size();
   }
   // Holes are rare and decisive: at most one missed or spurious hole; marks
   // where the plate has none: at most max(2, 2 %).
@@ -173,9 +187,8 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
     return 2 * static_cast<int>(h.growth.assigned.size()) >= mark_like;
   };
   const Hypothesis* best = nullptr;
-  for (const Hypothesis& h : hypotheses) if (getenv("CFDBG")) fprintf(stderr, "DBG f%d r%d assigned %zu conflicts %d holemis %d credible %d\n", h.finder, h.rotation, h.growth.assigned.size(), h.growth.conflicts, h.growth.hole_mismatches, (int)credible(h));
   for (const Hypothesis& h : hypotheses) {
-    if (credible(h) && (!best || h.Score() > best->Score())) best = &h;
+    if (credible(h) && (!best || h.BetterThan(*best))) best = &h;
   }
   if (!best) {
     result.message = std::to_string(seen.size()) + " finder pattern(s) seen, but no identification "
@@ -183,18 +196,21 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
                      "most marks left out)";
     return result;
   }
-  // Another consistent hypothesis that gives any shared mark another id (a
-  // second finder, or the same finder in another rotation) makes it ambiguous.
+  // Another credible hypothesis that gives any shared mark another id (a
+  // second finder, or the same finder in another rotation) and agrees with
+  // the plate's holes and extent as well as the best one makes it ambiguous;
+  // one with more disagreements is refuted by them.
   std::unordered_map<int, int> best_ids;
   for (const auto& [mark, ab] : best->growth.assigned) best_ids[mark] = plate.IdAt(ab);
   for (const Hypothesis& h : hypotheses) {
-    if (&h == best || !credible(h)) continue;
+    if (&h == best || !credible(h) || h.Disagreements() > best->Disagreements()) continue;
     for (const auto& [mark, ab] : h.growth.assigned) {
       const auto it = best_ids.find(mark);
       if (it == best_ids.end() || it->second == plate.IdAt(ab)) continue;
       result.message = "ambiguous identification: finder " + std::to_string(best->finder) + " (rotation " +
                        std::to_string(best->rotation) + ") and finder " + std::to_string(h.finder) +
-                       " (rotation " + std::to_string(h.rotation) + ") both fit";
+                       " (rotation " + std::to_string(h.rotation) + ") both fit (" +
+                       std::to_string(best->Disagreements()) + " hole/extent disagreements each)";
       return result;
     }
   }
