@@ -430,27 +430,3 @@ TEST(AprilTagBoard, SmallBoardDetectsConcurrently) {
 
 }  // namespace
 }  // namespace robocal
-namespace robocal { namespace {
-TEST(AprilTagBoardTmp, BenchCase) {
-  std::string error;
-  auto board = CreateBoard(ReadShareTarget("aprilgrid_6x6.yaml"), &error);
-  auto camera = PaperCamera();
-  const Eigen::Vector3d centre = BoardCentre(*board);
-  const double focal_px = kPaperCamera[0] / kPaperCamera[3];
-  const double tag_size = 0.088;
-  for (double tilt_deg : {60.0}) for (double roll : {0.1, 0.6, 1.3}) {
-    const double tilt = tilt_deg * M_PI / 180, distance = focal_px * tag_size / 120;
-    const Eigen::Vector3d z_s(0.0, std::sin(tilt), -std::cos(tilt));
-    const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
-    Eigen::Matrix3d r_w_s;
-    r_w_s << x_s, z_s.cross(x_s), z_s;
-    r_w_s = r_w_s * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Rigid3d T_s_w = Rigid3d(r_w_s, centre - distance * z_s).Inverse();
-    RenderOptions o; o.supersampling = 5;
-    auto image = RenderTargetImage(*board, *camera, kPaperCamera, T_s_w, o);
-    const Detection detection = board->Detect(*image);
-    const CornerErrors e = CompareWithTruth(*board, *camera, kPaperCamera, T_s_w, detection);
-    std::printf("tilt %g roll %g: rms %.3f max %.3f\n", tilt_deg, roll, e.rms, e.max);
-  }
-}
-}}

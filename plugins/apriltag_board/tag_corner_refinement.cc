@@ -14,7 +14,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Shortest sampled edge span fitted with a quadratic curve [px].
 constexpr double kMinCurvedSpanPx = 40.0;
-constexpr double kMinUsableFraction = 0.3;
 
 // Bilinear interpolation; NaN outside the pixel centres' hull.
 double Sample(const GrayImage& image, const Eigen::Vector2d& p) {
@@ -115,12 +114,12 @@ bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, 
   // Samples stop a margin before each corner. On a sheared (steep) view the
   // normal through a sample at s from a corner of angle theta crosses the
   // adjacent edge's line (obtuse: into the diagonal Kalibr corner square
-  // outside; acute: out of the black border inside) at t = s |cot theta|:
-  // the margin keeps the reach of the samples, outward `outer` and inward
-  // max(inner, w), short of that line by 1 px.
+  // outside; acute: out of the black border inside) at |t| = s / |cot theta|:
+  // s > reach |cot theta| + 1 px keeps the reach of the samples (outward
+  // `outer`, inward max(inner, w)) short of that line.
   const double reach_in = std::max(inner, half_window);
   auto corner_margin = [&](double cot) {
-    return std::max({0.8 * cell_along, 2.0, (std::max(outer * -cot, reach_in * cot) + 1.0)});
+    return std::max({0.8 * cell_along, 2.0, std::max(outer * -cot, reach_in * cot) + 1.0});
   };
   const double margin_start = corner_margin(edge->cot_start);
   const double margin_end = corner_margin(edge->cot_end);
@@ -190,7 +189,6 @@ bool RefineEdge(const GrayImage& image, const CornerRefinementOptions& options, 
   // An edge running out of the image would extrapolate its corners from a
   // short piece: at most a tenth of the samples may be lost there.
   if (10 * off_image > planned) return false;
-  if (static_cast<double>(st.size()) < kMinUsableFraction * planned) return false;
   return FitEdge(st, options.quadratic_edges, &edge->coeffs);
 }
 
