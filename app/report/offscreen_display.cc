@@ -94,8 +94,11 @@ Status OffscreenDisplay::Acquire() {
         ::dup2(null_fd, STDOUT_FILENO);
         ::dup2(null_fd, STDERR_FILENO);
       }
+      // -noreset: without it the server resets whenever its last client
+      // disconnects, and a window opened during the reset gets no display
+      // (VTK then crashes in XSync) - which happens between two renders.
       ::execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1280x1024x24", "-nolisten",
-               "tcp", static_cast<char*>(nullptr));
+               "tcp", "-noreset", static_cast<char*>(nullptr));
       ::_exit(127);
     }
     const auto deadline = std::chrono::steady_clock::now() + kStartTimeout;
