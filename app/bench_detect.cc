@@ -31,31 +31,11 @@
 #include "robocal/circle_bias.h"
 #include "robocal/file_io.h"
 #include "robocal/homography_renderer.h"
+#include "robocal/pinhole_sensor.h"
 #include "robocal/plugin_registry.h"
 
 namespace robocal::cli {
 namespace {
-
-// Distortion-free pinhole camera, intrinsics (f [px], cx, cy): the renderer's camera.
-class PinholeSensor : public SensorModel {
- public:
-  std::string Name() const override { return "bench_pinhole"; }
-  bool IsProjective() const override { return true; }
-  const std::vector<ParameterInfo>& Parameters() const override { return params_; }
-  bool Project(const double* k, const Eigen::Vector3d& p_s, Eigen::Vector2d* pixel,
-               Eigen::Matrix<double, 2, 3>*, Eigen::Matrix<double, 2, Eigen::Dynamic>*) const override {
-    if (p_s.z() <= 0.0) return false;
-    *pixel = Eigen::Vector2d(k[0] * p_s.x() / p_s.z() + k[1], k[0] * p_s.y() / p_s.z() + k[2]);
-    return true;
-  }
-  bool Unproject(const double* k, const Eigen::Vector2d& pixel, Eigen::Vector3d* ray) const override {
-    *ray = Eigen::Vector3d((pixel.x() - k[1]) / k[0], (pixel.y() - k[2]) / k[0], 1.0);
-    return true;
-  }
-
- private:
-  std::vector<ParameterInfo> params_{{"f", "px", false}, {"cx", "px", false}, {"cy", "px", false}};
-};
 
 std::unique_ptr<TargetModel> LoadTarget(const std::string& name) {
   const std::string path = ValueOrThrow(FindShareFile("targets/" + name));

@@ -23,31 +23,11 @@
 #include "robocal/file_io.h"
 #include "robocal/homography_renderer.h"
 #include "robocal/image_renderer.h"
+#include "robocal/pinhole_sensor.h"
 #include "robocal/rigid3.h"
 
 namespace robocal {
 namespace {
-
-// A distortion-free pinhole camera, intrinsics (f [px], cx, cy).
-class PinholeSensor : public SensorModel {
- public:
-  std::string Name() const override { return "test_pinhole"; }
-  bool IsProjective() const override { return true; }
-  const std::vector<ParameterInfo>& Parameters() const override { return params_; }
-  bool Project(const double* k, const Eigen::Vector3d& p_s, Eigen::Vector2d* pixel,
-               Eigen::Matrix<double, 2, 3>*, Eigen::Matrix<double, 2, Eigen::Dynamic>*) const override {
-    if (p_s.z() <= 0.0) return false;
-    *pixel = Eigen::Vector2d(k[0] * p_s.x() / p_s.z() + k[1], k[0] * p_s.y() / p_s.z() + k[2]);
-    return true;
-  }
-  bool Unproject(const double* k, const Eigen::Vector2d& pixel, Eigen::Vector3d* ray) const override {
-    *ray = Eigen::Vector3d((pixel.x() - k[1]) / k[0], (pixel.y() - k[2]) / k[0], 1.0);
-    return true;
-  }
-
- private:
-  std::vector<ParameterInfo> params_{{"f", "px", false}, {"cx", "px", false}, {"cy", "px", false}};
-};
 
 // T_s_w of a camera on the side z_w * side > 0 of the plate looking at
 // `target_w` from `distance`, tilted by `tilt` about the plate's x axis and
