@@ -32,7 +32,8 @@
 #include "robocal/file_io.h"
 #include "robocal/homography_renderer.h"
 #include "robocal/pinhole_sensor.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
+#include "robocal/share_files.h"
 
 namespace robocal::cli {
 namespace {
@@ -41,7 +42,7 @@ std::unique_ptr<TargetModel> LoadTarget(const std::string& name) {
   const std::string path = ValueOrThrow(FindShareFile("targets/" + name));
   const std::string text = ValueOrThrow(ReadTextFile(path));
   StatusOr<std::unique_ptr<TargetModel>> target =
-      PluginRegistry::Global().CreateTarget("halcon_circles", text, std::filesystem::path(path).parent_path());
+      GlobalPluginRegistry().CreateTarget("halcon_circles", text, std::filesystem::path(path).parent_path());
   if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
   return std::move(target).value();
 }

@@ -33,7 +33,8 @@
 #include "cli_common.h"
 #include "robocal/file_io.h"
 #include "robocal/image_renderer.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
+#include "robocal/share_files.h"
 
 namespace robocal::cli {
 namespace {
@@ -56,7 +57,7 @@ struct BenchCamera {
 std::unique_ptr<SensorModel> CreateCamera(const BenchCamera& camera) {
   const std::string config = R"({"plugin": "camera", "distortion": "division", "image_size_px": [)" +
                              std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}";
-  StatusOr<std::unique_ptr<SensorModel>> sensor = PluginRegistry::Global().CreateSensor("camera", config);
+  StatusOr<std::unique_ptr<SensorModel>> sensor = GlobalPluginRegistry().CreateSensor("camera", config);
   if (!sensor.ok()) throw CommandError(kExitFailure, "camera plugin: " + sensor.message());
   return std::move(sensor).value();
 }
@@ -65,7 +66,7 @@ std::unique_ptr<TargetModel> LoadAprilGrid() {
   const std::string path = ValueOrThrow(FindShareFile("targets/aprilgrid_6x6.yaml"));
   const std::string text = ValueOrThrow(ReadTextFile(path));
   StatusOr<std::unique_ptr<TargetModel>> target =
-      PluginRegistry::Global().CreateTarget("apriltag_board", text, std::filesystem::path(path).parent_path());
+      GlobalPluginRegistry().CreateTarget("apriltag_board", text, std::filesystem::path(path).parent_path());
   if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
   return std::move(target).value();
 }

@@ -14,6 +14,7 @@
 #include "robocal/evaluation.h"
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
+#include "robocal/plugin_context.h"
 #include "robocal/simulator.h"
 
 namespace robocal::cli {

@@ -26,6 +26,7 @@
 #include "robocal/image_observations.h"
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
+#include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
 
 namespace robocal::cli {

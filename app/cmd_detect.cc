@@ -26,7 +26,8 @@
 #include "cli_common.h"
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
+#include "robocal/share_files.h"
 
 namespace robocal::cli {
 namespace {
@@ -72,7 +73,7 @@ TargetSource TargetFromFile(const std::string& file) {
 
 std::unique_ptr<TargetModel> CreateTarget(const TargetSource& source) {
   StatusOr<std::unique_ptr<TargetModel>> target =
-      PluginRegistry::Global().CreateTarget(source.plugin, source.config_json, source.base_dir);
+      GlobalPluginRegistry().CreateTarget(source.plugin, source.config_json, source.base_dir);
   if (!target.ok()) throw CommandError(kExitBadInput, source.description + ": " + target.message());
   return std::move(target).value();
 }

@@ -17,6 +17,7 @@
 #include "robocal/evaluation.h"
 #include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
+#include "robocal/plugin_context.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
 

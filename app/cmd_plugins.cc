@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
 
 namespace robocal::cli {
@@ -66,7 +67,7 @@ void AddPluginsCommand(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   command->add_flag("--json", *json, "Print the list as JSON");
   command->callback([json] {
-    const PluginRegistry& registry = PluginRegistry::Global();
+    const PluginRegistry& registry = GlobalPluginRegistry();
     if (*json) {
       std::cout << PluginsAsJson(registry).dump(2) << "\n";
     } else {

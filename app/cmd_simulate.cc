@@ -10,7 +10,7 @@
 #include "cmd_simulate_capture.h"
 #include "robocal/dataset.h"
 #include "robocal/image_renderer.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
 #include "robocal/file_io.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
@@ -51,7 +51,7 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
   const std::string folder =
       scenario.target_definition_file.substr(0, scenario.target_definition_file.find_last_of('/'));
   std::unique_ptr<TargetModel> target = ValueOrThrow(
-      PluginRegistry::Global().CreateTarget(scenario.target_plugin, text, folder), kExitBadInput);
+      GlobalPluginRegistry().CreateTarget(scenario.target_plugin, text, folder), kExitBadInput);
   std::unique_ptr<SensorModel> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
   ThrowIfError(EnsureDirectory(dir + "/images"));
   PixelRayCache cache;

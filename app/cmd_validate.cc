@@ -6,6 +6,7 @@
 
 #include "cli_common.h"
 #include "robocal/dataset.h"
+#include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
 
 namespace robocal::cli {
@@ -57,7 +58,7 @@ void CheckPluginInstalled(const Dataset& dataset, PluginKind kind, const std::st
                           const std::string& field) {
   if (name.empty()) return;
   std::string installed;
-  for (const PluginRecord& record : PluginRegistry::Global().Plugins()) {
+  for (const PluginRecord& record : GlobalPluginRegistry().Plugins()) {
     if (record.kind != kind) continue;
     if (record.name == name) return;
     installed += (installed.empty() ? "" : ", ") + record.name;

@@ -14,7 +14,9 @@ set(CAL_KINEMATICS_SOURCES
   src/inverse_kinematics.cc
 )
 set(CAL_PLUGIN_SOURCES
+  src/share_files.cc
   src/plugin_registry.cc
+  src/plugin_context.cc
 )
 set(CAL_DATASET_SOURCES
   src/file_io.cc

@@ -2,6 +2,7 @@
 
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
+#include "robocal/plugin_context.h"
 
 namespace robocal::testing {
 

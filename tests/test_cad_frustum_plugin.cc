@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "robocal/plugin_registry.h"
+#include "robocal/share_files.h"
 
 namespace robocal {
 namespace {

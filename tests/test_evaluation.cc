@@ -6,6 +6,7 @@
 
 #include "robocal/evaluation.h"
 #include "robocal/plate_pose.h"
+#include "robocal/plugin_context.h"
 #include "robocal/simulator.h"
 
 namespace robocal {

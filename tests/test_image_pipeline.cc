@@ -30,7 +30,7 @@
 #include "robocal/image_renderer.h"
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
 
@@ -135,7 +135,7 @@ void MakeCell(int poses, Cell* cell) {
   const std::string folder =
       scenario.target_definition_file.substr(0, scenario.target_definition_file.find_last_of('/'));
   StatusOr<std::unique_ptr<TargetModel>> created =
-      PluginRegistry::Global().CreateTarget(scenario.target_plugin, *definition, folder);
+      GlobalPluginRegistry().CreateTarget(scenario.target_plugin, *definition, folder);
   ASSERT_TRUE(created.ok()) << created.message();
   cell->target = std::move(created).value();
 }

@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
+#include "robocal/share_files.h"
 
 namespace robocal {
 namespace {
@@ -49,7 +51,7 @@ TEST(PluginRegistryTest, GlobalRegistryFindsBuiltInPluginsNextToTheExecutable) {
   const std::vector<std::string> path = PluginRegistry::DefaultSearchPath();
   const std::string build_dir = std::filesystem::canonical(kBuildPluginDir).string();
   EXPECT_NE(std::find(path.begin(), path.end(), build_dir), path.end());
-  EXPECT_TRUE(PluginRegistry::Global().Find("camera", PluginKind::kSensor).ok());
+  EXPECT_TRUE(GlobalPluginRegistry().Find("camera", PluginKind::kSensor).ok());
 }
 
 TEST(PluginRegistryTest, SearchPathStartsWithTheEnvironmentFolders) {

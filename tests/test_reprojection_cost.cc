@@ -9,7 +9,7 @@
 
 #include "adjustment_fixtures.h"
 #include "robocal/kinematics.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
 
 namespace robocal {
 namespace {
@@ -182,7 +182,7 @@ TEST(ReprojectionCost, ResidualOnlyPathMatchesJacobianPath) {
 }
 
 TEST(ReprojectionCost, PolynomialCameraPluginJacobianMatchesCentralDifferences) {
-  StatusOr<std::unique_ptr<SensorModel>> sensor = PluginRegistry::Global().CreateSensor(
+  StatusOr<std::unique_ptr<SensorModel>> sensor = GlobalPluginRegistry().CreateSensor(
       "camera", R"({"plugin": "camera", "distortion": "polynomial", "image_size_px": [1280, 1024]})");
   ASSERT_TRUE(sensor.ok()) << sensor.message();
   ASSERT_EQ((*sensor)->NumParameters(), 10);

@@ -9,6 +9,7 @@
 #include "robocal/kinematics.h"
 #include "robocal/model_inverse_kinematics.h"
 #include "robocal/nominal_model.h"
+#include "robocal/plugin_context.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"

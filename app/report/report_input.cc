@@ -9,7 +9,7 @@
 
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/plugin_context.h"
 #include "robocal/system_state.h"
 
 namespace robocal::report {
@@ -201,7 +201,7 @@ void AddTargetGeometry(const Dataset& dataset, ReportInput* input) {
   if (!dataset.target.plugin.empty() && !dataset.target.definition_file.empty()) {
     StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
     if (text.ok()) {
-      auto target = PluginRegistry::Global().CreateTarget(
+      auto target = GlobalPluginRegistry().CreateTarget(
           dataset.target.plugin, *text, fs::path(dataset.target.definition_file).parent_path());
       if (target.ok()) {
         extent = (*target)->PlateExtent();

@@ -8,29 +8,9 @@
 #include <unordered_map>
 
 #include "robocal/circle_bias.h"
-#include "robocal/file_io.h"
 #include "robocal/image_renderer.h"
-#include "robocal/plugin_registry.h"
 
 namespace robocal {
-
-StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset) {
-  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
-    return Status::Error(dataset.path +
-                         ": target: image captures need a target plugin and definition file "
-                         "to detect the control points");
-  }
-  const std::string& file = dataset.target.definition_file;
-  StatusOr<std::string> text = ReadTextFile(file);
-  if (!text.ok()) return Status::Error(dataset.path + ": target.definition: " + text.message());
-  const size_t slash = file.find_last_of('/');
-  const std::string base_dir =
-      slash == std::string::npos ? std::string(".") : file.substr(0, slash);
-  StatusOr<std::unique_ptr<TargetModel>> target =
-      PluginRegistry::Global().CreateTarget(dataset.target.plugin, *text, base_dir);
-  if (!target.ok()) return Status::Error(dataset.path + ": target: " + target.message());
-  return target;
-}
 
 StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset) {
   ROBOCAL_CHECK(dataset != nullptr, "dataset is null");

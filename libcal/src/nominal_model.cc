@@ -1,48 +1,8 @@
 #include "robocal/nominal_model.h"
 
-#include "robocal/file_io.h"
 #include "robocal/parameter_selection.h"
-#include "robocal/plugin_registry.h"
 
 namespace robocal {
-
-StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset) {
-  StatusOr<std::unique_ptr<SensorModel>> sensor =
-      PluginRegistry::Global().CreateSensor(dataset.sensor.plugin, dataset.sensor.config_json);
-  if (!sensor.ok()) return sensor.status().WithPrefix(dataset.path + ": sensor: ");
-  return sensor;
-}
-
-namespace {
-
-StatusOr<std::unique_ptr<TargetModel>> DatasetTarget(const Dataset& dataset) {
-  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
-    return Status::Error(dataset.path + ": target: no control points and no target definition");
-  }
-  StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
-  ROBOCAL_RETURN_IF_ERROR(text.status());
-  const std::string& file = dataset.target.definition_file;
-  StatusOr<std::unique_ptr<TargetModel>> target = PluginRegistry::Global().CreateTarget(
-      dataset.target.plugin, *text, file.substr(0, file.find_last_of('/')));
-  if (!target.ok()) return target.status().WithPrefix(dataset.path + ": target: ");
-  return target;
-}
-
-}  // namespace
-
-StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset) {
-  if (!dataset.target.control_points.empty()) return dataset.target.control_points;
-  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
-  ROBOCAL_RETURN_IF_ERROR(target.status());
-  return (*target)->ControlPoints();
-}
-
-StatusOr<int> DatasetPrintedSide(const Dataset& dataset) {
-  if (!dataset.target.control_points.empty() && dataset.target.definition_file.empty()) return -1;
-  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
-  ROBOCAL_RETURN_IF_ERROR(target.status());
-  return (*target)->PrintedSide();
-}
 
 std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset) {
   std::vector<CaptureObservations> captures;

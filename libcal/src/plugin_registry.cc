@@ -10,6 +10,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "robocal/share_files.h"
+
 namespace robocal {
 namespace {
 
@@ -116,13 +118,6 @@ const char* PluginKindName(PluginKind kind) {
   return "unknown";
 }
 
-std::string ExecutableDirectory() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return "";
-  return exe.parent_path().string();
-}
-
 StatusOr<PluginRecord> PluginRegistry::LoadFile(const std::string& file_in) {
   const std::string file = CanonicalOrAbsolute(file_in);
   dlerror();
@@ -185,11 +180,6 @@ std::vector<std::string> PluginRegistry::DefaultSearchPath() {
     if (std::find(path.begin(), path.end(), directory) == path.end()) path.push_back(directory);
   }
   return path;
-}
-
-PluginRegistry& PluginRegistry::Global() {
-  static PluginRegistry registry(DefaultSearchPath());
-  return registry;
 }
 
 PluginRegistry::PluginRegistry(std::vector<std::string> search_path)
@@ -280,30 +270,6 @@ StatusOr<std::unique_ptr<TargetModel>> PluginRegistry::CreateTarget(
                          (error.empty() ? std::string("factory returned null") : error));
   }
   return target;
-}
-
-StatusOr<std::string> FindShareFile(const std::string& relative_path) {
-  std::vector<std::string> roots;
-  if (const char* env = std::getenv("ROBOCAL_SHARE_DIR"); env != nullptr && *env != '\0') {
-    roots.push_back(env);
-  }
-  roots.push_back(ROBOCAL_SOURCE_SHARE_DIR);
-  const std::string exe_dir = ExecutableDirectory();
-  if (!exe_dir.empty()) roots.push_back(exe_dir + "/../share/robocal");
-  const fs::path install_share_dir = ROBOCAL_INSTALL_SHARE_DIR;
-  roots.push_back(install_share_dir.is_absolute()
-                      ? install_share_dir.string()
-                      : std::string(ROBOCAL_INSTALL_PREFIX) + "/" + install_share_dir.string());
-
-  std::string searched;
-  for (const std::string& root : roots) {
-    const fs::path candidate = fs::path(root) / relative_path;
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return CanonicalOrAbsolute(candidate.string());
-    searched += (searched.empty() ? "" : ", ") + fs::path(root).lexically_normal().string();
-  }
-  return Status::Error(relative_path + ": not found in the share folders (" + searched +
-                       "; set ROBOCAL_SHARE_DIR to add one)");
 }
 
 }  // namespace robocal

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "robocal/file_io.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/share_files.h"
 #include "robot_io_json.h"
 
 namespace robocal {

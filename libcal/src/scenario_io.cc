@@ -7,7 +7,7 @@
 #include "dataset_internal.h"
 #include "json_node.h"
 #include "robocal/file_io.h"
-#include "robocal/plugin_registry.h"
+#include "robocal/share_files.h"
 
 namespace robocal {
 namespace {
@@ -67,7 +67,7 @@ Status ReadSensor(const JsonNode& node, Scenario* scenario) {
   return Status::Ok();
 }
 
-Status ReadTarget(const JsonNode& node, Scenario* scenario) {
+Status ReadTarget(const JsonNode& node, const PluginRegistry& plugins, Scenario* scenario) {
   ROBOCAL_RETURN_IF_ERROR(node.ExpectObject({"plugin", "definition", "fallback_grid"}));
   const std::string base_dir = FolderOf(scenario->path);
   if (node.Has("plugin") && node.Has("definition")) {
@@ -75,11 +75,11 @@ Status ReadTarget(const JsonNode& node, Scenario* scenario) {
     ROBOCAL_RETURN_IF_ERROR(node.Field("plugin").ReadString(&plugin));
     ROBOCAL_RETURN_IF_ERROR(node.Field("definition").ReadString(&definition));
     StatusOr<std::string> file = ResolvePath(definition, base_dir);
-    StatusOr<PluginRecord> record = PluginRegistry::Global().Find(plugin, PluginKind::kTarget);
+    StatusOr<PluginRecord> record = plugins.Find(plugin, PluginKind::kTarget);
     if (file.ok() && record.ok()) {
       StatusOr<std::string> text = ReadTextFile(*file);
       ROBOCAL_RETURN_IF_ERROR(text.status());
-      auto target = PluginRegistry::Global().CreateTarget(plugin, *text, FolderOf(*file));
+      auto target = plugins.CreateTarget(plugin, *text, FolderOf(*file));
       if (target.ok()) {
         scenario->target_plugin = plugin;
         scenario->target_definition_file = *file;
@@ -154,7 +154,7 @@ Status ReadJointErrors(const JsonNode& node, JointErrorAmplitudes* errors) {
   return Status::Ok();
 }
 
-Status ReadScenario(const JsonNode& root, Scenario* scenario) {
+Status ReadScenario(const JsonNode& root, const PluginRegistry& plugins, Scenario* scenario) {
   ROBOCAL_RETURN_IF_ERROR(root.ExpectObject({"name", "description", "robot", "sensor", "hand_eye",
                                              "stations", "target", "poses", "joint_errors",
                                              "noise_px", "evaluation"}));
@@ -184,7 +184,7 @@ Status ReadScenario(const JsonNode& root, Scenario* scenario) {
     ROBOCAL_RETURN_IF_ERROR(ReadPoseMmDeg(station.Field("world_base"), &value.world_base));
     scenario->stations.push_back(value);
   }
-  ROBOCAL_RETURN_IF_ERROR(ReadTarget(root.Field("target"), scenario));
+  ROBOCAL_RETURN_IF_ERROR(ReadTarget(root.Field("target"), plugins, scenario));
   ROBOCAL_RETURN_IF_ERROR(ReadPoses(root.Field("poses"), &scenario->poses));
   ROBOCAL_RETURN_IF_ERROR(ReadJointErrors(root.Field("joint_errors"), &scenario->joint_errors));
   ROBOCAL_RETURN_IF_ERROR(root.Field("noise_px").ReadNumber(&scenario->noise_px));
@@ -224,7 +224,7 @@ std::string Scenario::SensorConfigJson() const {
   return sensor.dump();
 }
 
-StatusOr<Scenario> LoadScenario(const std::string& path) {
+StatusOr<Scenario> LoadScenario(const std::string& path, const PluginRegistry& plugins) {
   std::string file = path;
   if (!ReadTextFile(file).ok() && path.find('/') == std::string::npos) {
     const std::string name =
@@ -238,11 +238,13 @@ StatusOr<Scenario> LoadScenario(const std::string& path) {
   if (document.is_discarded()) return Status::Error(file + ": not valid JSON");
   Scenario scenario;
   scenario.path = file;
-  ROBOCAL_RETURN_IF_ERROR(ReadScenario(JsonNode::Root(document, file), &scenario));
+  ROBOCAL_RETURN_IF_ERROR(ReadScenario(JsonNode::Root(document, file), plugins, &scenario));
   return scenario;
 }
 
-StatusOr<Scenario> LoadDefaultScenario() { return LoadScenario("paper_camera"); }
+StatusOr<Scenario> LoadDefaultScenario(const PluginRegistry& plugins) {
+  return LoadScenario("paper_camera", plugins);
+}
 
 std::vector<ControlPoint> HexagonalGrid(double width, double height, double spacing,
                                         double radius) {

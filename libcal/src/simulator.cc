@@ -6,7 +6,6 @@
 #include "robocal/model_inverse_kinematics.h"
 #include "robocal/kinematics.h"
 #include "robocal/parameter_selection.h"
-#include "robocal/plugin_registry.h"
 
 namespace robocal {
 namespace {
@@ -35,11 +34,6 @@ struct RefusalCounts {
 
 const char* FixedAtName(FixedAt fixed_at) {
   return fixed_at == FixedAt::kTruth ? "truth" : "nominal";
-}
-
-StatusOr<std::unique_ptr<SensorModel>> CreateScenarioSensor(const Scenario& scenario) {
-  return PluginRegistry::Global().CreateSensor(scenario.sensor_plugin,
-                                               scenario.SensorConfigJson());
 }
 
 StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
@@ -136,16 +130,14 @@ std::vector<ImagePoint> ProjectVisiblePoints(const SensorModel& sensor,
   return visible;
 }
 
-StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options) {
+StatusOr<Simulation> Simulate(const Scenario& scenario, const SensorModel& sensor,
+                              const SimulationOptions& options) {
   if (!(options.error_factor >= 0.0)) return Status::Error("error factor must be >= 0");
   const double noise_px = options.noise_px.value_or(scenario.noise_px);
   if (!(noise_px >= 0.0)) return Status::Error("noise must be >= 0 px");
   const int poses = options.poses.value_or(scenario.poses.per_station);
   if (poses < 1) return Status::Error("poses must be >= 1");
 
-  StatusOr<std::unique_ptr<SensorModel>> sensor_or = CreateScenarioSensor(scenario);
-  if (!sensor_or.ok()) return sensor_or.status().WithPrefix(scenario.path + ": sensor: ");
-  const SensorModel& sensor = **sensor_or;
   StatusOr<std::vector<double>> true_intrinsics =
       IntrinsicsByName(sensor, scenario.camera_truth, scenario.path + ": sensor.truth");
   ROBOCAL_RETURN_IF_ERROR(true_intrinsics.status());

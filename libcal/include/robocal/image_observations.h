@@ -26,10 +26,6 @@
 
 namespace robocal {
 
-// The dataset's target, created through PluginRegistry::Global() from its
-// plugin name and definition file. Errors name the dataset and the field.
-StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset);
-
 struct ImageDetectionSummary {
   int images = 0;            // image captures looked at
   int detected = 0;          // ... in which the target was found

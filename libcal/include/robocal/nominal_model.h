@@ -18,16 +18,6 @@
 
 namespace robocal {
 
-// The dataset's sensor, created through the plugin registry.
-StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset);
-
-// The dataset's control points: the explicit list, else the target plugin's.
-StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset);
-
-// TargetModel::PrintedSide() of the dataset's target plugin; -1 (the HALCON
-// convention) for explicit control points.
-StatusOr<int> DatasetPrintedSide(const Dataset& dataset);
-
 // The captures of a points-level dataset as adjustment observations (joint
 // readings or flange poses). Captures without points are skipped.
 std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset);

@@ -38,13 +38,14 @@ struct PluginRecord {
 // "sensor" or "target".
 const char* PluginKindName(PluginKind kind);
 
+// A set of loaded plugins. Code below the pipeline module takes a
+// `const PluginRegistry&` (or the sensor/target it made); the process-wide
+// instance over DefaultSearchPath() is GlobalPluginRegistry() in
+// robocal/plugin_context.h, which only the pipeline module and app/ can name.
 class PluginRegistry {
  public:
-  // Scans DefaultSearchPath() once. Files that fail to load or are refused are
-  // kept in Rejected() with the reason (e.g. an ABI mismatch).
-  static PluginRegistry& Global();
-
-  // Scans the given folders in order (for tests and tools).
+  // Scans the given folders in order; files that fail to load or are refused
+  // are kept in Rejected() with the reason (e.g. an ABI mismatch).
   explicit PluginRegistry(std::vector<std::string> search_path);
 
   // The search path described above, for the current environment.
@@ -74,13 +75,5 @@ class PluginRegistry {
   std::vector<PluginRecord> plugins_;
   std::vector<std::pair<std::string, std::string>> rejected_;
 };
-
-// The folder of the running executable (from /proc/self/exe), or "".
-std::string ExecutableDirectory();
-
-// Finds a file under share/ (robots/, targets/, scenarios/): ROBOCAL_SHARE_DIR,
-// then the source tree's share/, then <exe>/../share/robocal, then the
-// install prefix's share/robocal. The error lists the folders searched.
-StatusOr<std::string> FindShareFile(const std::string& relative_path);
 
 }  // namespace robocal

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "robocal/plugin_registry.h"
 #include "robocal/rigid3.h"
 #include "robocal/robot_model.h"
 #include "robocal/status.h"
@@ -77,11 +78,14 @@ struct Scenario {
 };
 
 // Loads a scenario. `path` may be a file or a name under share/scenarios/
-// ("paper_camera" or "paper_camera.json"). Errors name file and field.
-StatusOr<Scenario> LoadScenario(const std::string& path);
+// ("paper_camera" or "paper_camera.json"). The target comes from `plugins`
+// when it holds the scenario's target plugin, else from the fallback grid.
+// Errors name file and field. LoadScenario(path) in robocal/plugin_context.h
+// uses the process-wide registry.
+StatusOr<Scenario> LoadScenario(const std::string& path, const PluginRegistry& plugins);
 
 // The default scenario, share/scenarios/paper_camera.json.
-StatusOr<Scenario> LoadDefaultScenario();
+StatusOr<Scenario> LoadDefaultScenario(const PluginRegistry& plugins);
 
 // Control points of a planar hexagonal lattice centred on the origin of w
 // (z = 0): rows `spacing * sqrt(3)/2` apart, every other row shifted by

@@ -59,12 +59,14 @@ struct Simulation {
   std::string scenario_name;
 };
 
-// Errors: the sensor plugin is missing, or no valid pose was found within
-// max_attempts_per_pose (the message names the constraint that failed most).
-StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options);
-
-// Creates the scenario's true sensor model (through the plugin registry).
-StatusOr<std::unique_ptr<SensorModel>> CreateScenarioSensor(const Scenario& scenario);
+// `sensor` is the scenario's true sensor model, made from
+// scenario.SensorConfigJson() (CreateScenarioSensor() and the two-argument
+// Simulate() of robocal/plugin_context.h do that through the plugin registry).
+// Errors: bad options, camera values that do not fit `sensor`, or no valid
+// pose within max_attempts_per_pose (the message names the constraint that
+// failed most).
+StatusOr<Simulation> Simulate(const Scenario& scenario, const SensorModel& sensor,
+                              const SimulationOptions& options);
 
 // Intrinsics vector of `sensor` from values by name; error names a missing one.
 StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,

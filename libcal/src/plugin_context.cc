@@ -1,0 +1,86 @@
+// The process-wide plugin registry and its conveniences (robocal/plugin_context.h).
+#include "robocal/plugin_context.h"
+
+#include "robocal/file_io.h"
+
+namespace robocal {
+namespace {
+
+// The target of the dataset's "target" section, for the control points and
+// the printed side; errors read "<dataset>: target: ...".
+StatusOr<std::unique_ptr<TargetModel>> DatasetTarget(const Dataset& dataset) {
+  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
+    return Status::Error(dataset.path + ": target: no control points and no target definition");
+  }
+  StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
+  ROBOCAL_RETURN_IF_ERROR(text.status());
+  const std::string& file = dataset.target.definition_file;
+  StatusOr<std::unique_ptr<TargetModel>> target = GlobalPluginRegistry().CreateTarget(
+      dataset.target.plugin, *text, file.substr(0, file.find_last_of('/')));
+  if (!target.ok()) return target.status().WithPrefix(dataset.path + ": target: ");
+  return target;
+}
+
+}  // namespace
+
+const PluginRegistry& GlobalPluginRegistry() {
+  static const PluginRegistry registry(PluginRegistry::DefaultSearchPath());
+  return registry;
+}
+
+StatusOr<Scenario> LoadScenario(const std::string& path) {
+  return LoadScenario(path, GlobalPluginRegistry());
+}
+
+StatusOr<Scenario> LoadDefaultScenario() { return LoadDefaultScenario(GlobalPluginRegistry()); }
+
+StatusOr<std::unique_ptr<SensorModel>> CreateScenarioSensor(const Scenario& scenario) {
+  return GlobalPluginRegistry().CreateSensor(scenario.sensor_plugin, scenario.SensorConfigJson());
+}
+
+StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options) {
+  StatusOr<std::unique_ptr<SensorModel>> sensor = CreateScenarioSensor(scenario);
+  if (!sensor.ok()) return sensor.status().WithPrefix(scenario.path + ": sensor: ");
+  return Simulate(scenario, **sensor, options);
+}
+
+StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset) {
+  StatusOr<std::unique_ptr<SensorModel>> sensor =
+      GlobalPluginRegistry().CreateSensor(dataset.sensor.plugin, dataset.sensor.config_json);
+  if (!sensor.ok()) return sensor.status().WithPrefix(dataset.path + ": sensor: ");
+  return sensor;
+}
+
+StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset) {
+  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
+    return Status::Error(dataset.path +
+                         ": target: image captures need a target plugin and definition file "
+                         "to detect the control points");
+  }
+  const std::string& file = dataset.target.definition_file;
+  StatusOr<std::string> text = ReadTextFile(file);
+  if (!text.ok()) return Status::Error(dataset.path + ": target.definition: " + text.message());
+  const size_t slash = file.find_last_of('/');
+  const std::string base_dir =
+      slash == std::string::npos ? std::string(".") : file.substr(0, slash);
+  StatusOr<std::unique_ptr<TargetModel>> target =
+      GlobalPluginRegistry().CreateTarget(dataset.target.plugin, *text, base_dir);
+  if (!target.ok()) return Status::Error(dataset.path + ": target: " + target.message());
+  return target;
+}
+
+StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset) {
+  if (!dataset.target.control_points.empty()) return dataset.target.control_points;
+  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
+  ROBOCAL_RETURN_IF_ERROR(target.status());
+  return (*target)->ControlPoints();
+}
+
+StatusOr<int> DatasetPrintedSide(const Dataset& dataset) {
+  if (!dataset.target.control_points.empty() && dataset.target.definition_file.empty()) return -1;
+  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
+  ROBOCAL_RETURN_IF_ERROR(target.status());
+  return (*target)->PrintedSide();
+}
+
+}  // namespace robocal
