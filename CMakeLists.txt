@@ -32,6 +32,7 @@ find_package(CLI11 CONFIG QUIET)
 
 include(cmake/RobocalWarnings.cmake)
 include(cmake/RobocalPlugin.cmake)
+include(cmake/RobocalModules.cmake)
 
 add_subdirectory(libcal)
 add_subdirectory(plugins)

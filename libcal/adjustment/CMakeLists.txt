@@ -1,0 +1,12 @@
+# adjustment: the calibration problem and its Gauss-Markov solution (eq. 19,
+# Sections 5.3-5.4, eqs. 26-27), start values, result files.
+robocal_add_module(NAME adjustment
+  SOURCES
+    src/reprojection_cost.cc
+    src/adjustment_statistics.cc
+    src/gauss_markov.cc
+    src/initialization.cc
+    src/result_io.cc
+  DEPENDS util geometry kinematics sensor scene estimation
+  PUBLIC_LIBRARIES Ceres::ceres
+  PRIVATE_LIBRARIES ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

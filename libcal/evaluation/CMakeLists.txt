@@ -1,0 +1,7 @@
+# evaluation: a model against the truth (Section 7.1, eq. 41) and the
+# nominal-model baseline (docs/evaluation.md).
+robocal_add_module(NAME evaluation
+  SOURCES
+    src/evaluation.cc
+    src/nominal_model.cc
+  DEPENDS util geometry kinematics sensor scene estimation adjustment simulation)

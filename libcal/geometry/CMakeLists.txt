@@ -1,0 +1,6 @@
+# geometry: rigid transformations (eq. 1) and ellipse fitting.
+robocal_add_module(NAME geometry
+  SOURCES
+    src/rigid3.cc
+    src/ellipse_fit.cc
+  PUBLIC_LIBRARIES Eigen3::Eigen)

@@ -1,0 +1,14 @@
+# kinematics: the robot model (DHHM), forward kinematics and its Jacobian
+# (eqs. 5-13), robot files, parameter selection, inverse kinematics;
+# internal/robot_io_json.h lets the dataset reader parse an inline robot.
+robocal_add_module(NAME kinematics
+  SOURCES
+    src/robot_model.cc
+    src/kinematics.cc
+    src/kinematics_jacobian.cc
+    src/robot_io.cc
+    src/parameter_selection.cc
+    src/inverse_kinematics.cc
+    src/model_inverse_kinematics.cc
+  DEPENDS util geometry
+  PRIVATE_LIBRARIES Ceres::ceres nlohmann_json::nlohmann_json)
