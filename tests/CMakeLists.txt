@@ -95,6 +95,22 @@ foreach(script ${CLI_TESTS})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+# The libcal module layering (docs/architecture.md): robocal_add_module()
+# refuses a dependency on a module at or above the own level, and a module's
+# include path holds only the headers of the modules it links. The script
+# compiles probes with the include path and definitions of these modules.
+set(ROBOCAL_LAYERING_FLAGS_DIR ${CMAKE_CURRENT_BINARY_DIR}/module_layering)
+foreach(module util kinematics plugin scene adjustment simulation evaluation pipeline)
+  set(includes "$<TARGET_PROPERTY:robocal_cal_${module},INCLUDE_DIRECTORIES>")
+  set(definitions "$<TARGET_PROPERTY:robocal_cal_${module},COMPILE_DEFINITIONS>")
+  file(GENERATE OUTPUT ${ROBOCAL_LAYERING_FLAGS_DIR}/${module}.flags
+       CONTENT "$<$<BOOL:${includes}>:-I$<JOIN:${includes},\n-I>\n>$<$<BOOL:${definitions}>:-D$<JOIN:${definitions},\n-D>\n>")
+endforeach()
+add_test(NAME cli.module_layering
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/module_layering.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CXX_COMPILER} ${ROBOCAL_LAYERING_FLAGS_DIR}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # Test-only plugins that the host must refuse (tests/test_plugin_registry.cc);
 # kept out of the plugin folder so that `robocal plugins` never sees them.
 set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
