@@ -26,6 +26,10 @@ set(CAL_DATASET_SOURCES
   src/dataset_save.cc
 )
 set(CAL_ADJUSTMENT_SOURCES
+  src/parameter_name.cc
+  src/parameter_blocks.cc
+  src/builtin_parameter_blocks.cc
+  src/adjustment_problem.cc
   src/f_distribution.cc
   src/reprojection_cost.cc
   src/adjustment_statistics.cc

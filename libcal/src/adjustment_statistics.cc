@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "robocal/degeneracy.h"
 #include "robocal/f_distribution.h"
 
 namespace robocal {
@@ -64,6 +65,23 @@ std::vector<ParameterEstimate> ParameterStatistics(const SystemState& state,
     estimates.push_back(estimate);
   }
   return estimates;
+}
+
+StatusOr<EstimationStatistics> EstimateStatistics(const Eigen::MatrixXd& N,
+                                                  double weighted_square_sum, int redundancy,
+                                                  const std::vector<std::string>& names,
+                                                  double degeneracy_threshold) {
+  EstimationStatistics statistics;
+  statistics.sigma0 = VarianceFactorSigma0(weighted_square_sum, redundancy);
+  const NormalMatrixAnalysis analysis = AnalyseNormalMatrix(N, names, degeneracy_threshold);
+  if (!analysis.undetermined.empty()) return DegeneracyError(analysis, degeneracy_threshold);
+  statistics.relative_min_eigenvalue = analysis.relative_min_eigenvalue;
+  statistics.covariance = statistics.sigma0 * statistics.sigma0 * analysis.inverse;
+  statistics.correlation = CorrelationFromCovariance(statistics.covariance);
+  const double d2 = static_cast<double>(redundancy);
+  statistics.F_threshold_alpha_01 = FDistributionQuantile(0.99, 1.0, d2);
+  statistics.F_threshold_alpha_001 = FDistributionQuantile(0.999, 1.0, d2);
+  return statistics;
 }
 
 }  // namespace robocal

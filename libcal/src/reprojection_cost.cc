@@ -65,15 +65,116 @@ void CaptureReprojectionCost::SetBlockSizes() {
     mutable_parameter_block_sizes()->push_back(kParametersPerJoint * robot_->NumJoints());
   }
   mutable_parameter_block_sizes()->push_back(sensor_->NumParameters());
+  for (const Effect& effect : effects_) mutable_parameter_block_sizes()->push_back(effect.size);
   set_num_residuals(2 * NumPoints());
+}
+
+void CaptureReprojectionCost::AddEffect(const Effect& effect) {
+  const int hooks = (effect.joint != nullptr) + (effect.target != nullptr) + (effect.pixel != nullptr);
+  ROBOCAL_CHECK(hooks == 1, "an effect has exactly one hook, got " << hooks);
+  ROBOCAL_CHECK(effect.size > 0, "effect block of size " << effect.size);
+  ROBOCAL_CHECK(effect.joint == nullptr || HasOffsets(),
+                "joint-space effects need joint readings (kinematic mode)");
+  effects_.push_back(effect);
+  has_joint_effect_ |= effect.joint != nullptr;
+  has_target_effect_ |= effect.target != nullptr;
+  has_pixel_effect_ |= effect.pixel != nullptr;
+  SetBlockSizes();
+}
+
+void CaptureReprojectionCost::SetContext(int station, int capture) {
+  station_ = station;
+  capture_ = capture;
+}
+
+EffectContext CaptureReprojectionCost::Context() const {
+  EffectContext context;
+  context.joints = HasOffsets() ? joints_.data() : nullptr;
+  context.num_joints = HasOffsets() ? robot_->NumJoints() : 0;
+  context.station = station_;
+  context.capture = capture_;
+  return context;
+}
+
+std::vector<double> CaptureReprojectionCost::EffectiveJoints(
+    double const* const* parameters, std::vector<std::vector<double>>* d_joints) const {
+  std::vector<double> joints = joints_;
+  if (!has_joint_effect_) return joints;
+  const int n = robot_->NumJoints();
+  const EffectContext context = Context();
+  std::vector<double> delta(static_cast<size_t>(n));
+  if (d_joints != nullptr) d_joints->assign(effects_.size(), {});
+  for (size_t e = 0; e < effects_.size(); ++e) {
+    if (effects_[e].joint == nullptr) continue;
+    double* jacobian = nullptr;
+    if (d_joints != nullptr) {
+      (*d_joints)[e].assign(static_cast<size_t>(n * effects_[e].size), 0.0);
+      jacobian = (*d_joints)[e].data();
+    }
+    effects_[e].joint->Evaluate(parameters[FirstEffectBlock() + static_cast<int>(e)], context,
+                                delta.data(), jacobian);
+    for (int i = 0; i < n; ++i) joints[static_cast<size_t>(i)] += delta[static_cast<size_t>(i)];
+  }
+  return joints;
+}
+
+Eigen::Vector3d CaptureReprojectionCost::EffectivePoint(
+    double const* const* parameters, int k,
+    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>* d_point) const {
+  Eigen::Vector3d p_w = points_w_[static_cast<size_t>(k)];
+  if (!has_target_effect_) return p_w;
+  const EffectContext context = Context();
+  Eigen::Vector3d delta;
+  for (size_t e = 0; e < effects_.size(); ++e) {
+    if (effects_[e].target == nullptr) continue;
+    Eigen::Matrix<double, 3, Eigen::Dynamic>* jacobian = nullptr;
+    if (d_point != nullptr) {
+      (*d_point)[e].resize(3, effects_[e].size);
+      jacobian = &(*d_point)[e];
+    }
+    effects_[e].target->Evaluate(parameters[FirstEffectBlock() + static_cast<int>(e)],
+                                 points_w_[static_cast<size_t>(k)], context, &delta, jacobian);
+    p_w += delta;
+  }
+  return p_w;
+}
+
+Eigen::Vector2d CaptureReprojectionCost::CorrectedPixel(
+    double const* const* parameters, const Eigen::Vector2d& pixel, Eigen::Matrix2d* d_d_pixel,
+    std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>>* d_p) const {
+  if (d_d_pixel != nullptr) d_d_pixel->setIdentity();
+  if (!has_pixel_effect_) return pixel;
+  const EffectContext context = Context();
+  Eigen::Vector2d corrected = pixel, delta;
+  Eigen::Matrix2d d_delta_d_pixel;
+  for (size_t e = 0; e < effects_.size(); ++e) {
+    if (effects_[e].pixel == nullptr) continue;
+    Eigen::Matrix<double, 2, Eigen::Dynamic>* jacobian = nullptr;
+    if (d_p != nullptr) {
+      (*d_p)[e].resize(2, effects_[e].size);
+      jacobian = &(*d_p)[e];
+    }
+    // Every sensor-space effect is evaluated at the projected pixel pi(p_s).
+    effects_[e].pixel->Evaluate(parameters[FirstEffectBlock() + static_cast<int>(e)], pixel,
+                                context, &delta, jacobian,
+                                d_d_pixel != nullptr ? &d_delta_d_pixel : nullptr);
+    corrected += delta;
+    if (d_d_pixel != nullptr) *d_d_pixel += d_delta_d_pixel;
+  }
+  return corrected;
 }
 
 Rigid3d CaptureReprojectionCost::SensorFromWorld(double const* const* parameters) const {
   const Rigid3d T_s_t = RigidFromPose(parameters[0]);
   const Rigid3d T_b_w = RigidFromPose(parameters[1]);
   const Rigid3d T_t_b =
-      HasOffsets() ? ForwardKinematics<double>(*robot_, joints_.data(), parameters[2]).Inverse()
-                   : T_t_b_fixed_;
+      HasOffsets()
+          ? ForwardKinematics<double>(
+                *robot_,
+                has_joint_effect_ ? EffectiveJoints(parameters, nullptr).data() : joints_.data(),
+                parameters[2])
+                .Inverse()
+          : T_t_b_fixed_;
   return T_s_t * T_t_b * T_b_w;
 }
 
@@ -84,9 +185,11 @@ bool CaptureReprojectionCost::EvaluateResiduals(double const* const* parameters,
   const double* intrinsics = parameters[IntrinsicsBlock()];
   Eigen::Vector2d pixel;
   for (int k = 0; k < NumPoints(); ++k) {
-    if (!sensor_->Project(intrinsics, T_s_w * points_w_[k], &pixel, nullptr, nullptr)) {
+    if (!sensor_->Project(intrinsics, T_s_w * EffectivePoint(parameters, k, nullptr), &pixel,
+                          nullptr, nullptr)) {
       return false;
     }
+    if (has_pixel_effect_) pixel = CorrectedPixel(parameters, pixel, nullptr, nullptr);
     const double w = sqrt_weights_[k];
     residuals[2 * k] = w * (pixel.x() - observed_px_[k].x());
     residuals[2 * k + 1] = w * (pixel.y() - observed_px_[k].y());
@@ -107,9 +210,15 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
   SeedJets(parameters[0], kPoseSize, kHandEyeSlot, hand_eye);
   SeedJets(parameters[1], kPoseSize, kWorldBaseSlot, world_base);
   Rigid3<PoseJet> T_t_b;
+  std::vector<std::vector<double>> d_joints_d_effect;  // per effect: n x size
   if (HasOffsets()) {
     SeedJets(parameters[2], num_offsets, kOffsetSlot, offsets);
-    T_t_b = ForwardKinematics<PoseJet>(*robot_, joints_.data(), offsets).Inverse();
+    if (has_joint_effect_) {
+      const std::vector<double> joints = EffectiveJoints(parameters, &d_joints_d_effect);
+      T_t_b = ForwardKinematics<PoseJet>(*robot_, joints.data(), offsets).Inverse();
+    } else {
+      T_t_b = ForwardKinematics<PoseJet>(*robot_, joints_.data(), offsets).Inverse();
+    }
   } else {
     T_t_b = T_t_b_fixed_.Cast<PoseJet>();
   }
@@ -134,24 +243,57 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
                                (HasOffsets() && jacobians[2] != nullptr));
   double* d_intrinsics_out = jacobians != nullptr ? jacobians[IntrinsicsBlock()] : nullptr;
 
+  const bool want_effect_jacobian = [&] {
+    for (size_t e = 0; e < effects_.size(); ++e) {
+      if (jacobians[FirstEffectBlock() + static_cast<int>(e)] != nullptr) return true;
+    }
+    return false;
+  }();
+  // Joint-space effects act through d r / d q' = the theta (revolute) or d
+  // (prismatic) offset slot of each joint.
+  std::vector<int> joint_slot;
+  if (has_joint_effect_) {
+    for (int i = 0; i < robot_->NumJoints(); ++i) {
+      const bool revolute = robot_->joints[static_cast<size_t>(i)].type == JointType::kRevolute;
+      joint_slot.push_back(kOffsetSlot + kParametersPerJoint * i +
+                           (revolute ? kJointTheta : kJointD));
+    }
+  }
+  const bool need_d_point = want_pose_jacobian || want_effect_jacobian;
+
   Eigen::Matrix<double, 2, 3> d_pixel_d_point;
   Eigen::Matrix<double, 2, Eigen::Dynamic> d_pixel_d_intrinsics(2, num_intrinsics);
+  Eigen::Matrix2d d_corrected_d_pixel = Eigen::Matrix2d::Identity();
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> d_target(effects_.size());
+  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> d_pixel_effect(effects_.size());
   Eigen::Vector2d pixel;
   for (int k = 0; k < NumPoints(); ++k) {
-    const Eigen::Vector3d& p_w = points_w_[k];
+    const Eigen::Vector3d p_w =
+        EffectivePoint(parameters, k, want_effect_jacobian ? &d_target : nullptr);
     const Eigen::Vector3d p_s = R * p_w + t;
-    if (!sensor_->Project(intrinsics, p_s, &pixel, want_pose_jacobian ? &d_pixel_d_point : nullptr,
+    if (!sensor_->Project(intrinsics, p_s, &pixel, need_d_point ? &d_pixel_d_point : nullptr,
                           d_intrinsics_out != nullptr ? &d_pixel_d_intrinsics : nullptr)) {
       return false;
+    }
+    if (has_pixel_effect_) {
+      pixel = CorrectedPixel(parameters, pixel, &d_corrected_d_pixel,
+                             want_effect_jacobian ? &d_pixel_effect : nullptr);
+      if (need_d_point) d_pixel_d_point = d_corrected_d_pixel * d_pixel_d_point;
+      if (d_intrinsics_out != nullptr) {
+        d_pixel_d_intrinsics = d_corrected_d_pixel * d_pixel_d_intrinsics;
+      }
     }
     const double w = sqrt_weights_[k];
     residuals[2 * k] = w * (pixel.x() - observed_px_[k].x());
     residuals[2 * k + 1] = w * (pixel.y() - observed_px_[k].y());
 
-    if (want_pose_jacobian) {
+    Eigen::Matrix<double, 2, kPoseJetSize> d_pixel;
+    if (want_pose_jacobian || (has_joint_effect_ && want_effect_jacobian)) {
       const Eigen::Matrix<double, 3, kPoseJetSize> d_point =
           d_column[0] * p_w.x() + d_column[1] * p_w.y() + d_column[2] * p_w.z() + d_t;
-      const Eigen::Matrix<double, 2, kPoseJetSize> d_pixel = w * (d_pixel_d_point * d_point);
+      d_pixel = w * (d_pixel_d_point * d_point);
+    }
+    if (want_pose_jacobian) {
       const int slots[3] = {kHandEyeSlot, kWorldBaseSlot, kOffsetSlot};
       const int sizes[3] = {kPoseSize, kPoseSize, num_offsets};
       for (int block = 0; block < (HasOffsets() ? 3 : 2); ++block) {
@@ -169,6 +311,27 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
         for (int c = 0; c < num_intrinsics; ++c) {
           d_intrinsics_out[(2 * k + row) * num_intrinsics + c] = w * d_pixel_d_intrinsics(row, c);
         }
+      }
+    }
+    for (size_t e = 0; e < effects_.size() && want_effect_jacobian; ++e) {
+      double* out = jacobians[FirstEffectBlock() + static_cast<int>(e)];
+      if (out == nullptr) continue;
+      const int size = effects_[e].size;
+      Eigen::Map<Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>> d_effect(
+          out + 2 * k * size, 2, size);
+      if (effects_[e].joint != nullptr) {
+        // d r / d p = sum_i d r / d q'_i * d q'_i / d p.
+        const std::vector<double>& d_q = d_joints_d_effect[e];
+        d_effect.setZero();
+        for (size_t i = 0; i < joint_slot.size(); ++i) {
+          for (int c = 0; c < size; ++c) {
+            d_effect.col(c) += d_pixel.col(joint_slot[i]) * d_q[i * size + c];
+          }
+        }
+      } else if (effects_[e].target != nullptr) {
+        d_effect = w * (d_pixel_d_point * R * d_target[e]);
+      } else {
+        d_effect = w * d_pixel_effect[e];
       }
     }
   }

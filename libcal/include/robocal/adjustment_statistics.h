@@ -6,10 +6,44 @@
 
 #include <Eigen/Core>
 
-#include "robocal/calibration.h"
+#include "robocal/status.h"
 #include "robocal/system_state.h"
 
 namespace robocal {
+
+struct ParameterEstimate {
+  std::string name;     // e.g. "joint2.theta", "camera.c"
+  double value = 0.0;   // SI
+  double std = 0.0;     // SI; 0 when not estimated
+  std::string unit;     // SI unit
+  bool estimated = false;
+  // Gruen (1978): T = x^2 / sigma_x^2 tests H0: x = 0 against F(1 - alpha; 1, r).
+  // Meaningful for offsets and distortion; reported for every estimated
+  // parameter. Infinite when sigma_x = 0 (noise-free data). NaN when not estimated.
+  double T = 0.0;
+  double p_value = 1.0;        // P(F(1, r) > T)
+  bool significant = false;    // T > F(1 - alpha; 1, r), alpha = options.significance_alpha
+  bool highly_significant = false;  // T > F(0.999; 1, r)
+};
+
+// The statistics of an adjustment at its solution x^, for any functional
+// model whose residuals are whitened (adjustment_problem.h).
+struct EstimationStatistics {
+  double sigma0 = 0.0;                 // eq. (26)
+  Eigen::MatrixXd covariance;          // C_xx = sigma0^2 N^-1, eq. (27)
+  Eigen::MatrixXd correlation;
+  double relative_min_eigenvalue = 0.0;  // lambda_min / lambda_max of the normalised N
+  double F_threshold_alpha_01 = 0.0;   // F(0.99; 1, r)
+  double F_threshold_alpha_001 = 0.0;  // F(0.999; 1, r)
+};
+
+// sigma0^2 = v^T P v / r (eq. 26), the degeneracy check of N (degeneracy.h;
+// the error names the undetermined combinations of `names`), C_xx =
+// sigma0^2 N^-1 (eq. 27), correlations and the F thresholds of Gruen's test.
+StatusOr<EstimationStatistics> EstimateStatistics(const Eigen::MatrixXd& N,
+                                                  double weighted_square_sum, int redundancy,
+                                                  const std::vector<std::string>& names,
+                                                  double degeneracy_threshold);
 
 // Eq. (26): sigma0^2 = v^T P v / r. Returns sigma0 (0 when r <= 0).
 double VarianceFactorSigma0(double weighted_square_sum, int redundancy);

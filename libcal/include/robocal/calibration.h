@@ -8,6 +8,8 @@
 // offsets Delta (or none, in hand-eye-only mode where the captures carry
 // the flange pose T_b_t), and the interior orientation i. Which of them are
 // estimated is chosen by name; the others stay at their start values.
+// Model extensions enabled in input.start (parameter_blocks.h) enter the
+// chain at their hooks (reprojection_cost.h) and are estimated when named.
 // Stochastic model: P_ll = diag(w) (Q_ll = I by default).
 // Result: x^, sigma0^2 = v^T P v / r (eq. 26), r = n_l - n_x,
 // C_xx = sigma0^2 (A^T P A)^-1 (eq. 27), and Gruen's test per parameter.
@@ -19,6 +21,8 @@
 
 #include <Eigen/Core>
 
+#include "robocal/adjustment_problem.h"
+#include "robocal/adjustment_statistics.h"
 #include "robocal/rigid3.h"
 #include "robocal/sensor_model.h"
 #include "robocal/status.h"
@@ -49,58 +53,8 @@ struct CalibrationProblemInput {
   bool HandEyeOnly() const;
 };
 
-enum class LinearSolverChoice {
-  kAutomatic,             // dense normal Cholesky up to kSparseFromUnknowns unknowns, else sparse
-  kDenseNormalCholesky,
-  kDenseQr,
-  kSparseNormalCholesky,
-};
-
-struct CalibrationOptions {
-  int max_iterations = 100;
-  // Tight so that noise-free data converges to ~1e-12 relative.
-  double function_tolerance = 1e-12;
-  double gradient_tolerance = 1e-16;
-  double parameter_tolerance = 1e-14;
-  // Levenberg-Marquardt damping: Ceres' trust region radius mu, damping
-  // D^T D / mu on the Jacobi-scaled normal matrix. Starting at 1e7 makes the
-  // first steps nearly Gauss-Newton (3-4 iterations instead of 9 on the
-  // real-size case); capping at 1e8 keeps a 1e-8 damping on directions the
-  // data hardly determine (e.g. K3 of the polynomial model), which otherwise
-  // creep for tens of iterations. Damping does not move the solution
-  // (J^T P v = 0 at convergence). docs/adjustment.md "Performance".
-  double initial_trust_region_radius = 1e7;
-  double max_trust_region_radius = 1e8;
-  LinearSolverChoice linear_solver = LinearSolverChoice::kAutomatic;
-  int num_threads = 2;
-  // Degeneracy: smallest / largest eigenvalue of the column-normalised normal
-  // matrix below this -> error naming the undetermined combinations
-  // (docs/adjustment.md "Degeneracy").
-  double degeneracy_threshold = 1e-12;
-  // Gruen's test level for ParameterEstimate::significant.
-  double significance_alpha = 0.01;
-  bool verbose = false;  // Ceres progress to stdout
-
-  bool IsValid(std::string* error) const;
-};
-
-// Above this many unknowns kAutomatic switches to SPARSE_NORMAL_CHOLESKY.
-constexpr int kSparseFromUnknowns = 200;
-
-struct ParameterEstimate {
-  std::string name;     // e.g. "joint2.theta", "camera.c"
-  double value = 0.0;   // SI
-  double std = 0.0;     // SI; 0 when not estimated
-  std::string unit;     // SI unit
-  bool estimated = false;
-  // Gruen (1978): T = x^2 / sigma_x^2 tests H0: x = 0 against F(1 - alpha; 1, r).
-  // Meaningful for offsets and distortion; reported for every estimated
-  // parameter. Infinite when sigma_x = 0 (noise-free data). NaN when not estimated.
-  double T = 0.0;
-  double p_value = 1.0;        // P(F(1, r) > T)
-  bool significant = false;    // T > F(1 - alpha; 1, r), alpha = options.significance_alpha
-  bool highly_significant = false;  // T > F(0.999; 1, r)
-};
+// The options of the adjustment (adjustment_problem.h).
+using CalibrationOptions = AdjustmentOptions;
 
 // f(x^) - l for one observed point, unweighted, in pixels.
 struct ObservationResidual {

@@ -11,7 +11,17 @@
 //   1  world_base (6)  pose of T_b_w for the capture's station
 //   2  offsets    (5 n) Delta of eqs. (9)-(13)   -- kinematic mode only
 //   2|3 intrinsics (N) interior orientation i of the sensor
+//   then one block per model extension added with AddEffect(), in that order
 // In hand-eye-only mode T_t_b = (T_b_t)^-1 is the given flange pose.
+//
+// Model extensions (parameter_blocks.h hooks) change the chain to
+//   q'    = q + sum_e delta_e(q; p_e)                        joint space
+//   p_w'  = p_w + sum_e delta_e(p_w; p_e)                    target space
+//   l^    = pi(p_s) + sum_e delta_e(pi(p_s); p_e)            sensor space
+// with T_s_w evaluated at q'. Since theta_i = q_i + ... + Delta_theta_i
+// (revolute; d_i for prismatic, eqs. 9-10), d r / d q_i = d r / d Delta_theta_i,
+// so joint-space effects reuse the offset derivatives: d r / d p_e =
+// d r / d q' * d delta_e / d p_e.
 //
 // Derivatives: T_s_w is evaluated once with ceres::Jet over the 12 + 5 n pose
 // and offset parameters, giving d(R, t)/d(e_s, e_b, Delta); per point
@@ -24,6 +34,7 @@
 #include <Eigen/Core>
 #include <ceres/cost_function.h>
 
+#include "robocal/parameter_blocks.h"
 #include "robocal/rigid3.h"
 #include "robocal/robot_model.h"
 #include "robocal/sensor_model.h"
@@ -47,12 +58,25 @@ class CaptureReprojectionCost : public ceres::CostFunction {
                           std::vector<Eigen::Vector2d> observed_px,
                           std::vector<double> sqrt_weights);
 
+  // One model extension; exactly one hook is set. Appends a parameter block
+  // of `size` values. Joint-space effects need kinematic mode.
+  struct Effect {
+    const JointSpaceEffect* joint = nullptr;
+    const TargetSpaceEffect* target = nullptr;
+    const PixelSpaceEffect* pixel = nullptr;
+    int size = 0;
+  };
+  void AddEffect(const Effect& effect);
+  // Passed to the effects.
+  void SetContext(int station, int capture);
+
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
   bool HasOffsets() const { return robot_ != nullptr; }
   int NumPoints() const { return static_cast<int>(points_w_.size()); }
   int IntrinsicsBlock() const { return HasOffsets() ? 3 : 2; }
+  int FirstEffectBlock() const { return IntrinsicsBlock() + 1; }
 
   // T_s_w for given parameter blocks (for initialisation checks and tests).
   Rigid3d SensorFromWorld(double const* const* parameters) const;
@@ -61,6 +85,17 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   void SetBlockSizes();
   // Evaluate() without Jacobians: T_s_w in doubles.
   bool EvaluateResiduals(double const* const* parameters, double* residuals) const;
+  EffectContext Context() const;
+  // q' = q + joint-space deltas; d q' / d p_e (num_joints x size, row-major) per effect.
+  std::vector<double> EffectiveJoints(double const* const* parameters,
+                                      std::vector<std::vector<double>>* d_joints) const;
+  // p_w + target-space deltas, and their d / d p_e when `d_point` is given.
+  Eigen::Vector3d EffectivePoint(double const* const* parameters, int k,
+                                 std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>* d_point) const;
+  // pixel + sensor-space deltas; with Jacobians: d/d pixel (2 x 2) and d/d p_e.
+  Eigen::Vector2d CorrectedPixel(double const* const* parameters, const Eigen::Vector2d& pixel,
+                                 Eigen::Matrix2d* d_d_pixel,
+                                 std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>>* d_p) const;
 
   const SensorModel* sensor_;
   const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
@@ -69,6 +104,9 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   std::vector<Eigen::Vector3d> points_w_;
   std::vector<Eigen::Vector2d> observed_px_;
   std::vector<double> sqrt_weights_;
+  std::vector<Effect> effects_;
+  bool has_joint_effect_ = false, has_target_effect_ = false, has_pixel_effect_ = false;
+  int station_ = 0, capture_ = 0;
 };
 
 }  // namespace robocal

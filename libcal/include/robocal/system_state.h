@@ -6,10 +6,14 @@
 //   hand_eye.tx|ty|tz|alpha|beta|gamma       pose of T_s_t (tool -> sensor)
 //   world_base[<l>].tx|ty|tz|alpha|beta|gamma pose of T_b_w for station l, from 0
 //   camera.<name>                    interior orientation, names from the sensor plugin
+//   <extension>.<component>          model extensions (parameter_blocks.h), when enabled
 //
-// Values are SI (m, rad, m^-2 ...).
+// Values are SI (m, rad, m^-2 ...). The names, units and order come from the
+// parameter-block registry (parameter_blocks.h); the grammar is
+// parameter_name.h.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,6 +34,11 @@ struct SystemState {
   std::vector<std::string> intrinsic_names;  // from SensorModel::Parameters()
   std::vector<std::string> intrinsic_units;  // same order; "" when unknown
   std::vector<double> intrinsics;
+  // Same order; true where the sensor keeps the parameter fixed by default.
+  // Empty: every parameter is free by default.
+  std::vector<bool> intrinsic_fixed_by_default;
+  // Values of enabled model-extension blocks, by kind name (parameter_blocks.h).
+  std::map<std::string, std::vector<double>> extensions;
 
   Rigid3d T_s_t() const { return RigidFromPose(hand_eye); }
   Rigid3d T_b_w(int station) const { return RigidFromPose(world_base.at(station)); }
@@ -45,7 +54,8 @@ struct NamedValue {
 };
 
 // Flattens a state into named values in the canonical order: joints (1..n,
-// theta d a alpha beta), hand_eye, world_base[0..], camera.
+// theta d a alpha beta), hand_eye, world_base[0..], camera, then the enabled
+// extensions in registry order.
 std::vector<NamedValue> FlattenState(const SystemState& state);
 
 // Sets the value of `name` in `state`; error names the unknown parameter.
@@ -59,10 +69,10 @@ double* FindNamedValue(const std::string& name, SystemState* state);
 StatusOr<double> GetNamedValue(const std::string& name, const SystemState& state);
 
 // SI unit of a parameter name: "m" or "rad" for joints and poses, the sensor's
-// unit (intrinsic_units) for camera.<name>; "" when unknown.
+// unit (intrinsic_units) for camera.<name>, the extension's unit; "" when unknown.
 std::string UnitOfParameter(const std::string& name, const SystemState& state);
 
-// Fills intrinsic_names / intrinsic_units from a sensor's parameter list and
+// Fills intrinsic_names / intrinsic_units / intrinsic_fixed_by_default from a sensor's parameter list and
 // resizes intrinsics (keeping values already there).
 void SetIntrinsicLayout(const SensorModel& sensor, SystemState* state);
 

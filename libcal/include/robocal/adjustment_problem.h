@@ -1,0 +1,173 @@
+// One least-squares adjustment over named parameter blocks, shared by every
+// functional model (docs/adjustment.md "Adjustment core"): the Gauss-Markov
+// model of the camera path (eq. 19), and models whose condition equations are
+// whitened into the same form (Gauss-Helmert, Section 6).
+//
+// The problem holds
+//   - the parameter blocks of a SystemState (parameter_blocks.h), in
+//     canonical order: parameter k of the flat list has a name, a unit, a
+//     range and is estimated or not;
+//   - residual terms: a ceres::CostFunction over some of the blocks, whose
+//     rows are already whitened, r = sqrt(P) (f(x) - l), with a fixed number
+//     of rows per observation (2 for a pixel, 1 for a point-to-plane
+//     condition) and one weight per observation.
+// Solve() minimises v^T P v over the estimated parameters (Levenberg-
+// Marquardt, eqs. 22-24 with damping); the others stay at their values
+// (ceres::SubsetManifold or constant blocks). Linearize() evaluates A at the
+// current values: N = A_x^T P A_x over the estimated columns (eq. 27), and on
+// request the columns A_o of every other parameter (fixed ones, and blocks
+// held at their null value that are not part of the model), as
+// N_xo = A_x^T P A_o, N_oo = A_o^T P A_o and g_o = A_o^T P v — what a score
+// test for a candidate parameter needs.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robocal/parameter_blocks.h"
+#include "robocal/status.h"
+#include "robocal/system_state.h"
+
+namespace ceres {
+class CostFunction;
+class Problem;
+}  // namespace ceres
+
+namespace robocal {
+
+enum class LinearSolverChoice {
+  kAutomatic,             // dense normal Cholesky up to kSparseFromUnknowns unknowns, else sparse
+  kDenseNormalCholesky,
+  kDenseQr,
+  kSparseNormalCholesky,
+};
+
+// Above this many unknowns kAutomatic switches to SPARSE_NORMAL_CHOLESKY.
+constexpr int kSparseFromUnknowns = 200;
+
+struct AdjustmentOptions {
+  int max_iterations = 100;
+  // Tight so that noise-free data converges to ~1e-12 relative.
+  double function_tolerance = 1e-12;
+  double gradient_tolerance = 1e-16;
+  double parameter_tolerance = 1e-14;
+  // Levenberg-Marquardt damping: Ceres' trust region radius mu, damping
+  // D^T D / mu on the Jacobi-scaled normal matrix. Starting at 1e7 makes the
+  // first steps nearly Gauss-Newton (3-4 iterations instead of 9 on the
+  // real-size case); capping at 1e8 keeps a 1e-8 damping on directions the
+  // data hardly determine (e.g. K3 of the polynomial model), which otherwise
+  // creep for tens of iterations. Damping does not move the solution
+  // (J^T P v = 0 at convergence). docs/adjustment.md "Performance".
+  double initial_trust_region_radius = 1e7;
+  double max_trust_region_radius = 1e8;
+  LinearSolverChoice linear_solver = LinearSolverChoice::kAutomatic;
+  int num_threads = 2;
+  // Degeneracy: smallest / largest eigenvalue of the column-normalised normal
+  // matrix below this -> error naming the undetermined combinations
+  // (docs/adjustment.md "Degeneracy").
+  double degeneracy_threshold = 1e-12;
+  // Gruen's test level for ParameterEstimate::significant.
+  double significance_alpha = 0.01;
+  bool verbose = false;  // Ceres progress to stdout
+
+  bool IsValid(std::string* error) const;
+};
+
+// One residual term: a cost function over blocks of the problem.
+struct ResidualTerm {
+  ceres::CostFunction* cost = nullptr;  // owned by the problem once added
+  std::vector<int> blocks;              // indices into AdjustmentProblem::Blocks(), cost's order
+  int rows_per_observation = 0;         // 2 for a pixel, 1 for a point-to-plane condition
+  std::vector<double> sqrt_weights;     // sqrt(P) per observation (rows of one share it)
+  std::vector<int> observation_ids;     // e.g. control point ids, one per observation
+  int capture = -1;                     // for messages and residual tables
+
+  int NumObservations() const { return static_cast<int>(sqrt_weights.size()); }
+  int NumRows() const { return rows_per_observation * NumObservations(); }
+};
+
+struct AdjustmentSolveSummary {
+  int iterations = 0;
+  bool converged = false;
+  bool usable = false;          // false: the solve failed, the values are not a solution
+  std::string message;
+  std::string linear_solver;    // e.g. "DENSE_NORMAL_CHOLESKY"
+  double jacobian_s = 0.0;      // Ceres Jacobian evaluations
+  double solve_s = 0.0;         // rest of the minimiser
+};
+
+struct Linearization {
+  Eigen::MatrixXd N;                       // A_x^T P A_x, estimated columns (eq. 27)
+  Eigen::VectorXd g;                       // A_x^T P v (0 at the minimum)
+  double weighted_square_sum = 0.0;        // v^T P v
+  std::vector<Eigen::VectorXd> residuals;  // whitened residuals, one vector per term
+  // With `other_columns`: every parameter that is not estimated, canonical order.
+  std::vector<int> other;                  // canonical indices of the columns of A_o
+  Eigen::MatrixXd N_xo, N_oo;
+  Eigen::VectorXd g_o;                     // A_o^T P v
+};
+
+class AdjustmentProblem {
+ public:
+  // The blocks of `state` (not owned; must outlive the problem), none estimated.
+  explicit AdjustmentProblem(SystemState* state);
+  ~AdjustmentProblem();
+  AdjustmentProblem(const AdjustmentProblem&) = delete;
+  AdjustmentProblem& operator=(const AdjustmentProblem&) = delete;
+
+  const std::vector<ParameterBlock>& Blocks() const { return blocks_; }
+  // Index of the block labelled `label` ("hand_eye", "world_base[2]"), or -1.
+  int FindBlock(const std::string& label) const;
+  int NumParameters() const { return static_cast<int>(names_.size()); }
+  const std::vector<std::string>& ParameterNames() const { return names_; }
+  // Canonical index of a parameter name, or -1.
+  int ParameterIndex(const std::string& name) const;
+  // Canonical index of the first parameter of block b.
+  int BlockStart(int b) const { return block_start_[static_cast<size_t>(b)]; }
+
+  // Estimated parameters by name; errors name an unknown parameter and say
+  // what names this system has.
+  Status SetEstimated(const std::vector<std::string>& names);
+
+  // Adds a term (the problem takes the cost function). Checks that the cost's
+  // block sizes match the blocks and its rows the observations.
+  void AddTerm(ResidualTerm term);
+  const std::vector<ResidualTerm>& Terms() const { return terms_; }
+  int NumObservationRows() const { return num_rows_; }
+
+  // Fixes the column layout: each estimated parameter must be reached by a
+  // term; the redundancy r = n_l - n_x must be positive. Called by Solve().
+  Status Finalize();
+  // After Finalize(): column of canonical parameter k, or -1 when not estimated.
+  const std::vector<int>& FreeIndex() const { return free_index_; }
+  const std::vector<std::string>& EstimatedNames() const { return estimated_names_; }
+  int NumUnknowns() const { return static_cast<int>(estimated_names_.size()); }
+  int Redundancy() const { return num_rows_ - NumUnknowns(); }
+
+  StatusOr<AdjustmentSolveSummary> Solve(const AdjustmentOptions& options);
+
+  // A, v at the current values, terms split into num_threads chunks.
+  Linearization Linearize(int num_threads, bool other_columns) const;
+
+ private:
+  Linearization LinearizeTerms(size_t begin, size_t end, bool other_columns,
+                               const std::vector<int>& other_index) const;
+
+  SystemState* state_;
+  std::vector<ParameterBlock> blocks_;
+  std::vector<int> block_start_;
+  std::vector<std::string> names_;
+  std::vector<bool> estimated_;
+  std::vector<ResidualTerm> terms_;
+  std::vector<bool> block_used_;
+  int num_rows_ = 0;
+  bool finalized_ = false;
+  std::vector<int> free_index_;
+  std::vector<std::string> estimated_names_;
+  std::unique_ptr<ceres::Problem> problem_;
+};
+
+}  // namespace robocal

@@ -1,0 +1,313 @@
+#include "robocal/adjustment_problem.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <thread>
+
+namespace robocal {
+namespace {
+
+ceres::LinearSolverType ChooseLinearSolver(LinearSolverChoice choice, int num_unknowns) {
+  switch (choice) {
+    case LinearSolverChoice::kDenseNormalCholesky: return ceres::DENSE_NORMAL_CHOLESKY;
+    case LinearSolverChoice::kDenseQr: return ceres::DENSE_QR;
+    case LinearSolverChoice::kSparseNormalCholesky: return ceres::SPARSE_NORMAL_CHOLESKY;
+    case LinearSolverChoice::kAutomatic: break;
+  }
+  return num_unknowns > kSparseFromUnknowns ? ceres::SPARSE_NORMAL_CHOLESKY
+                                            : ceres::DENSE_NORMAL_CHOLESKY;
+}
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+}  // namespace
+
+bool AdjustmentOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& message) {
+    if (error != nullptr) *error = message;
+    return false;
+  };
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) ||
+      !(parameter_tolerance >= 0.0)) {
+    return fail("tolerances must be >= 0");
+  }
+  if (num_threads < 1) return fail("num_threads must be >= 1");
+  if (!(initial_trust_region_radius > 0.0) ||
+      !(max_trust_region_radius >= initial_trust_region_radius)) {
+    return fail("trust region radii must satisfy 0 < initial <= max");
+  }
+  if (!(degeneracy_threshold > 0.0 && degeneracy_threshold < 1.0)) {
+    return fail("degeneracy_threshold must be in (0, 1)");
+  }
+  if (!(significance_alpha > 0.0 && significance_alpha < 1.0)) {
+    return fail("significance_alpha must be in (0, 1)");
+  }
+  return true;
+}
+
+AdjustmentProblem::AdjustmentProblem(SystemState* state)
+    : state_(state), blocks_(ParameterBlocksOf(state)) {
+  ROBOCAL_CHECK(state_ != nullptr, "null state");
+  for (const ParameterBlock& block : blocks_) {
+    block_start_.push_back(static_cast<int>(names_.size()));
+    names_.insert(names_.end(), block.names.begin(), block.names.end());
+  }
+  estimated_.assign(names_.size(), false);
+  block_used_.assign(blocks_.size(), false);
+  ceres::Problem::Options problem_options;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+}
+
+AdjustmentProblem::~AdjustmentProblem() = default;
+
+int AdjustmentProblem::FindBlock(const std::string& label) const {
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    if (blocks_[b].label == label) return static_cast<int>(b);
+  }
+  return -1;
+}
+
+int AdjustmentProblem::ParameterIndex(const std::string& name) const {
+  const auto found = std::find(names_.begin(), names_.end(), name);
+  return found == names_.end() ? -1 : static_cast<int>(found - names_.begin());
+}
+
+Status AdjustmentProblem::SetEstimated(const std::vector<std::string>& names) {
+  ROBOCAL_CHECK(!finalized_, "SetEstimated after Finalize");
+  std::vector<bool> estimated(names_.size(), false);
+  for (const std::string& name : names) {
+    const int k = ParameterIndex(name);
+    if (k < 0) {
+      return Status::Error("unknown parameter \"" + name + "\" in the estimated set (expected " +
+                           DescribeParameterNames() + " of this system)");
+    }
+    estimated[static_cast<size_t>(k)] = true;
+  }
+  estimated_ = std::move(estimated);
+  return Status::Ok();
+}
+
+void AdjustmentProblem::AddTerm(ResidualTerm term) {
+  ROBOCAL_CHECK(!finalized_, "AddTerm after Finalize");
+  ROBOCAL_CHECK(term.cost != nullptr, "term without a cost function");
+  const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
+  ROBOCAL_CHECK(sizes.size() == term.blocks.size(),
+                "cost has " << sizes.size() << " blocks, term names " << term.blocks.size());
+  ROBOCAL_CHECK(term.rows_per_observation > 0 &&
+                    term.cost->num_residuals() == term.NumRows(),
+                "cost has " << term.cost->num_residuals() << " rows, term "
+                            << term.NumObservations() << " observations of "
+                            << term.rows_per_observation);
+  ROBOCAL_CHECK(term.observation_ids.empty() ||
+                    static_cast<int>(term.observation_ids.size()) == term.NumObservations(),
+                term.observation_ids.size() << " ids for " << term.NumObservations()
+                                            << " observations");
+  std::vector<double*> pointers;
+  for (size_t b = 0; b < term.blocks.size(); ++b) {
+    const int block = term.blocks[b];
+    ROBOCAL_CHECK(block >= 0 && block < static_cast<int>(blocks_.size()), "block " << block);
+    ROBOCAL_CHECK(sizes[b] == blocks_[static_cast<size_t>(block)].Size(),
+                  "block " << blocks_[static_cast<size_t>(block)].label << " has "
+                           << blocks_[static_cast<size_t>(block)].Size() << " values, the cost "
+                           << sizes[b]);
+    pointers.push_back(blocks_[static_cast<size_t>(block)].values);
+    block_used_[static_cast<size_t>(block)] = true;
+  }
+  problem_->AddResidualBlock(term.cost, nullptr, pointers);
+  num_rows_ += term.NumRows();
+  terms_.push_back(std::move(term));
+}
+
+Status AdjustmentProblem::Finalize() {
+  if (finalized_) return Status::Ok();
+  if (terms_.empty()) return Status::Error("no observations in any term");
+  free_index_.assign(names_.size(), -1);
+  estimated_names_.clear();
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    for (int c = 0; c < blocks_[b].Size(); ++c) {
+      const size_t k = static_cast<size_t>(block_start_[b] + c);
+      if (!estimated_[k]) continue;
+      if (!block_used_[b]) {
+        return Status::Error(names_[k] +
+                             " is estimated but no observation depends on it (a station "
+                             "without points, or a model extension without a hook?)");
+      }
+      free_index_[k] = static_cast<int>(estimated_names_.size());
+      estimated_names_.push_back(names_[k]);
+    }
+  }
+  if (Redundancy() <= 0) {
+    return Status::Error(std::to_string(num_rows_) + " observations for " +
+                         std::to_string(NumUnknowns()) +
+                         " unknowns; the redundancy r = n_l - n_x must be positive");
+  }
+  // Hold the parameters that are not estimated.
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    if (!block_used_[b]) continue;
+    const int size = blocks_[b].Size();
+    std::vector<int> fixed;
+    for (int c = 0; c < size; ++c) {
+      if (free_index_[static_cast<size_t>(block_start_[b] + c)] < 0) fixed.push_back(c);
+    }
+    if (static_cast<int>(fixed.size()) == size) {
+      problem_->SetParameterBlockConstant(blocks_[b].values);
+    } else if (!fixed.empty()) {
+      problem_->SetManifold(blocks_[b].values, new ceres::SubsetManifold(size, fixed));
+    }
+  }
+  finalized_ = true;
+  return Status::Ok();
+}
+
+StatusOr<AdjustmentSolveSummary> AdjustmentProblem::Solve(const AdjustmentOptions& options) {
+  std::string option_error;
+  if (!options.IsValid(&option_error)) return Status::Error("options: " + option_error);
+  ROBOCAL_RETURN_IF_ERROR(Finalize());
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = ChooseLinearSolver(options.linear_solver, NumUnknowns());
+  if (solver_options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) {
+    solver_options.sparse_linear_algebra_library_type =
+        ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ? ceres::SUITE_SPARSE
+                                                                             : ceres::EIGEN_SPARSE;
+  }
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.num_threads = options.num_threads;
+  solver_options.initial_trust_region_radius = options.initial_trust_region_radius;
+  solver_options.max_trust_region_radius = options.max_trust_region_radius;
+  solver_options.minimizer_progress_to_stdout = options.verbose;
+  solver_options.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  std::string ceres_error;
+  if (!solver_options.IsValid(&ceres_error)) return Status::Error("solver options: " + ceres_error);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, problem_.get(), &summary);
+  if (options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+  AdjustmentSolveSummary result;
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.usable = summary.termination_type != ceres::FAILURE && summary.IsSolutionUsable();
+  result.message = summary.message;
+  result.linear_solver = ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
+  result.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
+  result.solve_s =
+      std::max(0.0, summary.minimizer_time_in_seconds - summary.jacobian_evaluation_time_in_seconds);
+  return result;
+}
+
+Linearization AdjustmentProblem::LinearizeTerms(size_t begin, size_t end, bool other_columns,
+                                                const std::vector<int>& other_index) const {
+  const int num_unknowns = NumUnknowns();
+  const int num_other = other_columns ? static_cast<int>(other_index.size()) : 0;
+  std::vector<int> other_column(names_.size(), -1);
+  for (int o = 0; o < num_other; ++o) other_column[static_cast<size_t>(other_index[o])] = o;
+  Linearization result;
+  result.N = Eigen::MatrixXd::Zero(num_unknowns, num_unknowns);
+  result.g = Eigen::VectorXd::Zero(num_unknowns);
+  if (other_columns) {
+    result.N_xo = Eigen::MatrixXd::Zero(num_unknowns, num_other);
+    result.N_oo = Eigen::MatrixXd::Zero(num_other, num_other);
+    result.g_o = Eigen::VectorXd::Zero(num_other);
+  }
+  for (size_t t = begin; t < end; ++t) {
+    const ResidualTerm& term = terms_[t];
+    const int rows = term.NumRows();
+    const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
+    std::vector<RowMajorMatrix> jacobian(sizes.size());
+    std::vector<double*> jacobian_pointers(sizes.size());
+    std::vector<const double*> values(sizes.size());
+    for (size_t b = 0; b < sizes.size(); ++b) {
+      jacobian[b].resize(rows, sizes[b]);
+      jacobian_pointers[b] = jacobian[b].data();
+      values[b] = blocks_[static_cast<size_t>(term.blocks[b])].values;
+    }
+    Eigen::VectorXd residual(rows);
+    const bool ok = term.cost->Evaluate(values.data(), residual.data(), jacobian_pointers.data());
+    ROBOCAL_CHECK(ok, "evaluation failed at the solution for capture " << term.capture);
+
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, num_unknowns);
+    Eigen::MatrixXd A_other = Eigen::MatrixXd::Zero(rows, num_other);
+    for (size_t b = 0; b < sizes.size(); ++b) {
+      const int start = block_start_[static_cast<size_t>(term.blocks[b])];
+      for (int c = 0; c < sizes[b]; ++c) {
+        const size_t k = static_cast<size_t>(start + c);
+        const int column = free_index_[k];
+        if (column >= 0) {
+          A.col(column) = jacobian[b].col(c);
+        } else if (other_columns && other_column[k] >= 0) {
+          A_other.col(other_column[k]) = jacobian[b].col(c);
+        }
+      }
+    }
+    result.N.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+    result.g += A.transpose() * residual;
+    if (other_columns) {
+      result.N_xo += A.transpose() * A_other;
+      result.N_oo += A_other.transpose() * A_other;
+      result.g_o += A_other.transpose() * residual;
+    }
+    result.weighted_square_sum += residual.squaredNorm();
+    result.residuals.push_back(std::move(residual));
+  }
+  return result;
+}
+
+Linearization AdjustmentProblem::Linearize(int num_threads, bool other_columns) const {
+  ROBOCAL_CHECK(finalized_, "Linearize before Finalize");
+  std::vector<int> other_index;
+  for (size_t k = 0; k < names_.size(); ++k) {
+    if (free_index_[k] < 0) other_index.push_back(static_cast<int>(k));
+  }
+  // The terms split into contiguous chunks, one thread each; partial sums
+  // added in chunk order, residuals kept in term order.
+  const size_t chunks =
+      std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(num_threads), terms_.size()));
+  std::vector<Linearization> parts(chunks);
+  std::vector<std::exception_ptr> errors(chunks);  // a ROBOCAL_CHECK must not escape a thread
+  std::vector<std::thread> threads;
+  for (size_t c = 0; c < chunks; ++c) {
+    const size_t begin = terms_.size() * c / chunks, end = terms_.size() * (c + 1) / chunks;
+    auto work = [&, c, begin, end] {
+      try {
+        parts[c] = LinearizeTerms(begin, end, other_columns, other_index);
+      } catch (...) {
+        errors[c] = std::current_exception();
+      }
+    };
+    if (c + 1 == chunks) {
+      work();  // the last chunk on the calling thread
+    } else {
+      threads.emplace_back(work);
+    }
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  Linearization result = std::move(parts[0]);
+  for (size_t c = 1; c < chunks; ++c) {
+    result.N += parts[c].N;
+    result.g += parts[c].g;
+    result.weighted_square_sum += parts[c].weighted_square_sum;
+    for (Eigen::VectorXd& residual : parts[c].residuals) {
+      result.residuals.push_back(std::move(residual));
+    }
+    if (other_columns) {
+      result.N_xo += parts[c].N_xo;
+      result.N_oo += parts[c].N_oo;
+      result.g_o += parts[c].g_o;
+    }
+  }
+  result.N = result.N.selfadjointView<Eigen::Lower>();
+  if (other_columns) result.other = std::move(other_index);
+  return result;
+}
+
+}  // namespace robocal
