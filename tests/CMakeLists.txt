@@ -30,6 +30,8 @@ set(TEST_ADJUSTMENT_SOURCES
   test_f_distribution.cc
   test_reprojection_cost.cc
   test_calibration.cc
+  test_parameter_blocks.cc
+  test_extension_block.cc
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc

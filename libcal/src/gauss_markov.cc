@@ -72,9 +72,9 @@ StatusOr<CameraBlocks> FindCameraBlocks(const AdjustmentProblem& problem, int nu
 
 // One reprojection term per capture (eq. 19); points that do not project at
 // the start values (behind the camera) are dropped with a note.
-Status AddReprojectionTerms(const CalibrationProblemInput& input, const CameraBlocks& blocks,
-                            const SystemState& state, AdjustmentProblem* problem,
-                            std::vector<std::string>* notes) {
+Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks& blocks,
+                       const SystemState& state, AdjustmentProblem* problem,
+                       std::vector<std::string>* notes) {
   const bool hand_eye_only = input.HandEyeOnly();
   std::map<int, Eigen::Vector3d> p_w_of_id;
   for (const ControlPoint& point : input.control_points) p_w_of_id[point.id] = point.p_w;
@@ -155,6 +155,16 @@ void NoteOutOfRange(const AdjustmentProblem& problem, std::vector<std::string>* 
 }
 
 }  // namespace
+
+Status AddReprojectionTerms(const CalibrationProblemInput& input, AdjustmentProblem* problem,
+                            std::vector<std::string>* notes) {
+  ROBOCAL_CHECK(problem != nullptr && notes != nullptr, "null problem or notes");
+  const SystemState& state = problem->State();
+  const StatusOr<CameraBlocks> blocks =
+      FindCameraBlocks(*problem, static_cast<int>(state.world_base.size()), input.HandEyeOnly());
+  if (!blocks.ok()) return blocks.status();
+  return AddCaptureTerms(input, *blocks, state, problem, notes);
+}
 
 Status ValidateCalibrationInput(const CalibrationProblemInput& input) {
   if (input.sensor == nullptr) return Status::Error("calibration: no sensor model");
@@ -252,10 +262,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
       }
     }
   }
-  const StatusOr<CameraBlocks> blocks =
-      FindCameraBlocks(problem, static_cast<int>(state.world_base.size()), hand_eye_only);
-  if (!blocks.ok()) return blocks.status();
-  ROBOCAL_RETURN_IF_ERROR(AddReprojectionTerms(input, *blocks, state, &problem, &result.notes));
+  ROBOCAL_RETURN_IF_ERROR(AddReprojectionTerms(input, &problem, &result.notes));
   if (problem.Terms().empty()) return Status::Error("calibration: no observed points in any capture");
   ROBOCAL_RETURN_IF_ERROR(problem.Finalize().WithPrefix("calibration: "));
   result.estimated_names = problem.EstimatedNames();

@@ -118,6 +118,7 @@ class AdjustmentProblem {
   AdjustmentProblem(const AdjustmentProblem&) = delete;
   AdjustmentProblem& operator=(const AdjustmentProblem&) = delete;
 
+  const SystemState& State() const { return *state_; }
   const std::vector<ParameterBlock>& Blocks() const { return blocks_; }
   // Index of the block labelled `label` ("hand_eye", "world_base[2]"), or -1.
   int FindBlock(const std::string& label) const;

@@ -100,6 +100,16 @@ struct CalibrationResult {
 // stations, weights); the message names the capture.
 Status ValidateCalibrationInput(const CalibrationProblemInput& input);
 
+// The functional model of eq. (19) for `input`: one reprojection term per
+// capture in `problem`, whose state must have input.start's layout (e.g. a
+// copy of it), with every model extension enabled there at its hook. Points
+// that do not project at the current values are left out with a note.
+// Calibrate() uses it; so can tools that linearise the camera model
+// elsewhere (score tests, residual diagnostics). Input as validated by
+// ValidateCalibrationInput().
+Status AddReprojectionTerms(const CalibrationProblemInput& input, AdjustmentProblem* problem,
+                            std::vector<std::string>* notes);
+
 // Runs the adjustment from input.start. Errors: inconsistent input (names the
 // capture / parameter), too few observations (r <= 0), a degenerate pose set
 // ("degenerate pose set: undetermined parameter combinations: ..."), or a
