@@ -15,6 +15,7 @@
 #include "robocal/calibration.h"
 #include "robocal/parameter_blocks.h"
 #include "robocal/reprojection_cost.h"
+#include "robocal/result_io.h"
 
 namespace robocal {
 namespace {
@@ -182,6 +183,19 @@ TEST(ExtensionBlock, TestOnlyJointScaleIsEstimatedWithSigmaAndT) {
   EXPECT_FALSE(s1.estimated);
   EXPECT_EQ(s1.value, 0.0);
   EXPECT_EQ(with->state.extensions.at("test_joint_scale").size(), 6u);
+}
+
+TEST(ExtensionBlock, ResultFileKeepsExtensionValues) {
+  const testing::SyntheticScene scene = ScaledJointScene(6, 0.1);
+  const StatusOr<CalibrationResult> result = Calibrate(ScaleInput(scene, 6, true), {});
+  ASSERT_TRUE(result.ok()) << result.message();
+  const std::string path = ::testing::TempDir() + "/extension_result.json";
+  ASSERT_TRUE(WriteCalibrationResult(*result, "dataset.json", path).ok());
+  const StatusOr<SystemState> state = ReadResultState(path);
+  ASSERT_TRUE(state.ok()) << state.message();
+  EXPECT_EQ(state->extensions, result->state.extensions);
+  EXPECT_EQ(GetNamedValue("test_joint_scale.s2", *state).value(),
+            Estimate(*result, "test_joint_scale.s2").value);
 }
 
 TEST(ExtensionBlock, JointScaleSigmaMatchesActualErrorsOverSeeds) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "robocal/file_io.h"
+#include "robocal/parameter_blocks.h"
 
 namespace robocal {
 namespace {
@@ -41,6 +42,8 @@ ojson StateJson(const SystemState& state) {
   for (const Pose6d& pose : state.world_base) {
     world_base.push_back(std::vector<double>(pose.data(), pose.data() + kPoseSize));
   }
+  ojson extensions = ojson::object();
+  for (const auto& [kind, values] : state.extensions) extensions[kind] = values;
   return {{"robot", {{"name", state.robot.name}, {"joints", joints}}},
           {"offsets", state.offsets},
           {"hand_eye", std::vector<double>(state.hand_eye.data(), state.hand_eye.data() + kPoseSize)},
@@ -49,7 +52,8 @@ ojson StateJson(const SystemState& state) {
           {"distortion", state.distortion},
           {"intrinsic_names", state.intrinsic_names},
           {"intrinsic_units", state.intrinsic_units},
-          {"intrinsics", state.intrinsics}};
+          {"intrinsics", state.intrinsics},
+          {"extensions", extensions}};
 }
 
 // Field access with messages "<file>: <path>: expected ...".
@@ -196,6 +200,23 @@ Status ParseState(const Reader& reader, const json& node, SystemState* state) {
   if (state->intrinsic_units.size() != state->intrinsic_names.size()) {
     return reader.Error("state.intrinsic_units",
                         std::to_string(state->intrinsic_names.size()) + " units");
+  }
+  // Model extensions (parameter_blocks.h); optional, absent in older files.
+  state->extensions.clear();
+  if (const json* extensions = reader.Find(node, "extensions")) {
+    if (!extensions->is_object()) {
+      return reader.Error("state.extensions", "an object of number arrays by extension name");
+    }
+    for (const auto& [kind, values] : extensions->items()) {
+      const auto* extension =
+          dynamic_cast<const ExtensionBlockKind*>(ParameterBlockRegistry::Global().Find(kind));
+      if (extension == nullptr) {
+        return reader.Error("state.extensions." + kind, "a known model extension");
+      }
+      const int size = static_cast<int>(extension->Layout(*state).size());
+      ROBOCAL_RETURN_IF_ERROR(reader.Numbers(*extensions, kind, "state.extensions.", size,
+                                             &state->extensions[kind]));
+    }
   }
   return Status::Ok();
 }
