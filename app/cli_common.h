@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "robocal/file_io.h"
 #include "robocal/status.h"
 
 namespace robocal::cli {
@@ -38,12 +39,13 @@ T ValueOrThrow(StatusOr<T> result, int exit_code = kExitBadInput) {
   return std::move(result).value();
 }
 
-// Writes `text` to `path` atomically (temporary file in the same folder,
-// fsync, then rename), so a failed run never leaves a half-written file.
-// Creates the folder of `path` first if needed (`-o out/result.json` works
-// on a fresh folder; commands call this only once the output is computed, so
-// a failed run creates nothing). Otherwise robocal::WriteFileAtomically.
-Status WriteFileAtomically(const std::string& path, const std::string& text);
+// Writes `text` to `path` with robocal::WriteFileAtomically, creating the
+// folder of `path` first if needed (`-o out/result.json` works on a fresh
+// folder; commands call this only once the output is computed, so a failed
+// run creates nothing).
+inline Status WriteFileAtomically(const std::string& path, const std::string& text) {
+  return robocal::WriteFileAtomically(path, text, MissingFolder::kCreate);
+}
 
 // Creates a directory (and parents); error names the path.
 Status EnsureDirectory(const std::string& path);

@@ -1,14 +1,13 @@
 #include "vtk_output.h"
 
-#include <filesystem>
-#include <system_error>
-
-#include <unistd.h>
-
+#include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkRenderWindow.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
+
+#include "robocal/file_io.h"
 
 namespace robocal::report {
 
@@ -20,22 +19,20 @@ Status WriteWindowPng(vtkRenderWindow* window, const std::string& path) {
   capture->ReadFrontBufferOff();
   capture->Update();
 
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid()) + ".png";
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(temporary.c_str());
-  writer->SetInputConnection(capture->GetOutputPort());
-  writer->Write();
-  std::error_code ec;
-  if (writer->GetErrorCode() != 0 || !std::filesystem::is_regular_file(temporary, ec)) {
-    std::filesystem::remove(temporary, ec);
-    return Status::Error(path + ": cannot write PNG");
-  }
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary, ec);
-    return Status::Error(path + ": cannot write: " + ec.message());
-  }
-  return Status::Ok();
+  return WriteFileAtomically(path, [&capture](std::string* bytes) {
+    vtkNew<vtkPNGWriter> writer;
+    writer->WriteToMemoryOn();
+    writer->SetInputConnection(capture->GetOutputPort());
+    writer->Write();
+    vtkUnsignedCharArray* png = writer->GetResult();
+    if (writer->GetErrorCode() != 0 || png == nullptr || png->GetNumberOfValues() == 0) {
+      return Status::Error("cannot write PNG");
+    }
+    const auto* data = png->GetPointer(0);
+    bytes->assign(reinterpret_cast<const char*>(data),
+                  static_cast<size_t>(png->GetNumberOfValues()));
+    return Status::Ok();
+  });
 }
 
 }  // namespace robocal::report

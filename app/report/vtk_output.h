@@ -1,5 +1,6 @@
-// Writing a VTK render window to a PNG file atomically (temporary file in the
-// same folder, then rename), so a failed report leaves no half-written image.
+// Writing a VTK render window to a PNG file: encoded in memory, then written
+// with robocal::WriteFileAtomically, so a failed report leaves no half-written
+// image.
 #pragma once
 
 #include <string>

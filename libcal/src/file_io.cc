@@ -48,8 +48,17 @@ StatusOr<std::string> ReadTextFile(const std::string& path) {
   return text.str();
 }
 
-Status WriteFileAtomically(const std::string& path, const std::string& text) {
+Status WriteFileAtomically(const std::string& path, const std::string& bytes,
+                           MissingFolder missing_folder) {
   const std::filesystem::path target(path);
+  if (missing_folder == MissingFolder::kCreate && target.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(target.parent_path(), ec);
+    if (ec) {
+      return Status::Error(target.parent_path().string() + ": cannot create directory: " +
+                           ec.message());
+    }
+  }
   const std::filesystem::path folder =
       target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   std::string temporary = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
@@ -59,7 +68,7 @@ Status WriteFileAtomically(const std::string& path, const std::string& text) {
   const mode_t mask = ::umask(0);
   ::umask(mask);
   ::fchmod(fd, 0666 & ~mask);
-  const bool written = WriteAll(fd, text) && ::fsync(fd) == 0;
+  const bool written = WriteAll(fd, bytes) && ::fsync(fd) == 0;
   const int write_errno = errno;
   if (::close(fd) != 0 || !written) {
     std::remove(temporary.c_str());
@@ -71,6 +80,15 @@ Status WriteFileAtomically(const std::string& path, const std::string& text) {
     return Status::Error(path + ": cannot write: " + ErrnoText(rename_errno));
   }
   return Status::Ok();
+}
+
+Status WriteFileAtomically(const std::string& path,
+                           const std::function<Status(std::string* bytes)>& encode,
+                           MissingFolder missing_folder) {
+  std::string bytes;
+  const Status encoded = encode(&bytes);
+  if (!encoded.ok()) return Status::Error(path + ": " + encoded.message());
+  return WriteFileAtomically(path, bytes, missing_folder);
 }
 
 }  // namespace robocal
