@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "robocal/image_renderer.h"
+
 namespace robocal {
 
 Eigen::Matrix3d PinholeHomography(double focal_px, double cx, double cy, const Rigid3d& T_s_w) {
@@ -22,22 +24,23 @@ namespace {
 
 class PlaneSampler {
  public:
-  PlaneSampler(const TargetModel& target, const Eigen::Matrix3d& H_i_w, double background)
-      : target_(target), H_w_i_(H_i_w.inverse()), background_(background) {}
+  PlaneSampler(const TargetModel& target, const Eigen::Matrix3d& H_i_w,
+               const HomographyRenderOptions& options)
+      : target_(target), H_w_i_(H_i_w.inverse()), options_(options) {}
 
-  // Reflectance seen at image point (u, v); the background off the plate or
-  // where the ray misses the plate's front half-space.
+  // Grey (GreyOfSample) seen at image point (u, v); the background off the
+  // plate or where the ray misses the plate's front half-space.
   double At(double u, double v) const {
     const Eigen::Vector3d q = H_w_i_ * Eigen::Vector3d(u, v, 1.0);
-    if (std::abs(q.z()) < 1e-300) return background_;
-    const double r = target_.Reflectance(q.x() / q.z(), q.y() / q.z());
-    return r < 0.0 ? background_ : r;
+    const double rho =
+        std::abs(q.z()) < 1e-300 ? -1.0 : target_.Reflectance(q.x() / q.z(), q.y() / q.z());
+    return GreyOfSample(rho, options_.dark_grey, options_.light_grey, options_.background_grey);
   }
 
  private:
   const TargetModel& target_;
   Eigen::Matrix3d H_w_i_;
-  double background_;
+  const HomographyRenderOptions& options_;
 };
 
 }  // namespace
@@ -45,8 +48,8 @@ class PlaneSampler {
 GrayImage RenderThroughHomography(const TargetModel& target, const Eigen::Matrix3d& H_i_w,
                                   const HomographyRenderOptions& options) {
   const int w = options.width, h = options.height, n = std::max(1, options.supersampling);
-  PlaneSampler sampler(target, H_i_w, options.background);
-  // Reflectance at pixel corners (u - 1/2, v - 1/2), one row ahead.
+  PlaneSampler sampler(target, H_i_w, options);
+  // Grey at pixel corners (u - 1/2, v - 1/2), one row ahead.
   std::vector<double> upper(w + 1), lower(w + 1);
   for (int x = 0; x <= w; ++x) upper[x] = sampler.At(x - 0.5, -0.5);
   GrayImage image;
@@ -69,8 +72,7 @@ GrayImage RenderThroughHomography(const TargetModel& target, const Eigen::Matrix
         }
         value = sum / (n * n);
       }
-      const double grey = std::clamp(value * options.white_level, 0.0, 255.0);
-      image.pixels[static_cast<size_t>(y) * w + x] = static_cast<std::uint8_t>(std::lround(grey));
+      image.pixels[static_cast<size_t>(y) * w + x] = QuantiseGrey(value);
     }
     std::swap(upper, lower);
   }

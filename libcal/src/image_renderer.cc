@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -13,6 +12,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "robocal/file_io.h"
 
 namespace robocal {
 namespace {
@@ -209,19 +210,16 @@ StatusOr<GrayImage> RenderTargetImage(const TargetModel& target, const SensorMod
             fu = (i + static_cast<double>(h >> 40) * 0x1p-24) / n;
             fv = (j + static_cast<double>((h >> 16) & 0xFFFFFF) * 0x1p-24) / n;
           }
-          double grey = options.background_grey;
+          double rho = -1.0;  // off the plate unless the ray hits it
           if (valid) {
             const Eigen::Vector4d q = (1.0 - fv) * ((1.0 - fu) * c00 + fu * c10) +
                                       fv * ((1.0 - fu) * c01 + fu * c11);
             const double lambda = q[3] != 0.0 ? d_s / q[3] : -1.0;
             if (lambda > 0.0) {
-              const double rho = target.Reflectance(lambda * q[0] - t_w.x(), lambda * q[1] - t_w.y());
-              if (rho >= 0.0)
-                grey = options.dark_grey +
-                       (options.light_grey - options.dark_grey) * std::min(rho, 1.0);
+              rho = target.Reflectance(lambda * q[0] - t_w.x(), lambda * q[1] - t_w.y());
             }
           }
-          sum += grey;
+          sum += GreyOfSample(rho, options.dark_grey, options.light_grey, options.background_grey);
         }
       }
       double factor = 1.0 + options.lighting_gradient.x() * (x - x_c) / width +
@@ -249,8 +247,7 @@ StatusOr<GrayImage> RenderTargetImage(const TargetModel& target, const SensorMod
     for (int x = 0; x < width; ++x) {
       double g = row[x];
       if (options.noise_sigma_grey > 0.0) g += noise(rng);
-      image.pixels[static_cast<size_t>(y) * width + x] =
-          static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0, 255.0)));
+      image.pixels[static_cast<size_t>(y) * width + x] = QuantiseGrey(g);
     }
   }
   return image;
@@ -262,22 +259,16 @@ Status WritePng(const GrayImage& image, const std::string& path) {
     return Status::Error(path + ": cannot write PNG: image is empty or inconsistent");
   const cv::Mat mat(image.height, image.width, CV_8U,
                     const_cast<std::uint8_t*>(image.pixels.data()));
-  std::vector<std::uint8_t> bytes;
-  try {
-    if (!cv::imencode(".png", mat, bytes)) return Status::Error(path + ": PNG encoding failed");
-  } catch (const cv::Exception& e) {
-    return Status::Error(path + ": PNG encoding failed: " + e.what());
-  }
-  const std::string temp = path + ".tmp-" + std::to_string(std::random_device{}());
-  std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (!file) return Status::Error(path + ": cannot write: cannot create " + temp);
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    return Status::Error(path + ": cannot write PNG");
-  }
-  return Status::Ok();
+  return WriteFileAtomically(path, [&mat](std::string* bytes) {
+    std::vector<std::uint8_t> png;
+    try {
+      if (!cv::imencode(".png", mat, png)) return Status::Error("PNG encoding failed");
+    } catch (const cv::Exception& e) {
+      return Status::Error(std::string("PNG encoding failed: ") + e.what());
+    }
+    bytes->assign(png.begin(), png.end());
+    return Status::Ok();
+  });
 }
 
 StatusOr<GrayImage> ReadGrayImage(const std::string& path) {

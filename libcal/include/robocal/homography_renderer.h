@@ -17,8 +17,12 @@ struct HomographyRenderOptions {
   // n x n samples per pixel where the reflectance is not constant over the
   // pixel (its four corners and its centre differ); 1 disables it.
   int supersampling = 8;
-  double background = 0.25;   // reflectance off the plate
-  double white_level = 250.0; // grey value of reflectance 1
+  // Grey levels of reflectance 0 and 1 and off the plate, with the meaning
+  // of RenderOptions (image_renderer.h, GreyOfSample). The defaults give the
+  // full-contrast images the detector tests and benchmarks were tuned on.
+  double dark_grey = 0.0;
+  double light_grey = 250.0;
+  double background_grey = 62.5;
 };
 
 // H_i_w for a pinhole camera: p_i ~ K [r1 r2 t] (x_w, y_w, 1)^T with
@@ -26,7 +30,8 @@ struct HomographyRenderOptions {
 Eigen::Matrix3d PinholeHomography(double focal_px, double cx, double cy, const Rigid3d& T_s_w);
 
 // Renders the target's Reflectance(x_w, y_w) seen through H_i_w. Each pixel
-// integrates the reflectance over its square [u - 1/2, u + 1/2] x [v - 1/2, v + 1/2].
+// integrates the grey of GreyOfSample over its square [u - 1/2, u + 1/2] x
+// [v - 1/2, v + 1/2], then QuantiseGrey (image_renderer.h).
 GrayImage RenderThroughHomography(const TargetModel& target, const Eigen::Matrix3d& H_i_w,
                                   const HomographyRenderOptions& options);
 

@@ -21,6 +21,8 @@
 //   grey  = Gaussian blur (defocus), + Gaussian noise, rounded and clamped to 0..255.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -36,6 +38,21 @@
 
 namespace robocal {
 
+// The one grey-level convention of both renderers (this one and
+// homography_renderer.h, whose options carry the same three levels): a
+// sample on the plate with reflectance rho in [0, 1] has
+//   grey = dark + (light - dark) * min(rho, 1),
+// a sample off the plate (Reflectance < 0) or whose ray misses it has
+// `background`. A pixel is the mean grey of its samples, then QuantiseGrey.
+inline double GreyOfSample(double reflectance, double dark, double light, double background) {
+  return reflectance < 0.0 ? background : dark + (light - dark) * std::min(reflectance, 1.0);
+}
+
+// 8-bit grey value: clamped to [0, 255], rounded to the nearest integer.
+inline std::uint8_t QuantiseGrey(double grey) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(grey, 0.0, 255.0)));
+}
+
 struct RenderOptions {
   // Image size; 0 takes the sensor's ImageWidth() / ImageHeight().
   int width = 0;
@@ -44,7 +61,8 @@ struct RenderOptions {
   // strata unless `jitter` is false.
   int supersampling = 3;
   bool jitter = true;
-  // Grey levels of reflectance 0 and 1, and of rays that miss the plate.
+  // Grey levels of reflectance 0 and 1, and of rays that miss the plate
+  // (GreyOfSample).
   double dark_grey = 30.0;
   double light_grey = 220.0;
   double background_grey = 100.0;
@@ -116,8 +134,8 @@ StatusOr<GrayImage> RenderTargetImage(const TargetModel& target, const SensorMod
                                       const RenderOptions& options,
                                       PixelRayCache* cache = nullptr);
 
-// Writes an 8-bit PNG atomically (temporary file in the same folder, then
-// rename). Errors name the path.
+// Writes an 8-bit PNG: encodes in memory, then WriteFileAtomically
+// (robocal/file_io.h). Errors name the path.
 Status WritePng(const GrayImage& image, const std::string& path);
 
 // Reads a PNG/any image OpenCV reads as 8-bit grey. Errors name the path.
