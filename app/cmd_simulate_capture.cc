@@ -61,7 +61,7 @@ void RunCapture(const CaptureArguments& arguments) {
                                               "].targets[" + std::to_string(j) + "]: expected " +
                                               std::to_string(truth.robot.NumJoints()) + " joints");
       }
-      const Rigid3d T_s_w = truth.T_s_t() * truth.T_b_t(q).Inverse() * truth.T_b_w(0);
+      const Rigid3d T_s_w = SensorFromWorld(truth.T_s_t(), truth.T_b_t(q), truth.T_b_w(0));
       const std::string stem = (fs::path(arguments.out) / entry.image).string();
       if (arguments.images) {
         RenderOptions options;

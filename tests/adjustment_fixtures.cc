@@ -172,7 +172,6 @@ SyntheticScene MakeSyntheticScene(const SceneOptions& options) {
   }
   const Eigen::Vector3d centre_w(0.12, 0.09, 0.0);
 
-  const Rigid3d T_t_s = truth.T_s_t().Inverse();
   for (int station = 0; station < options.num_stations; ++station) {
     // Home configuration of this station; the plate is put 0.5 m in front of
     // the camera there, slightly rotated.
@@ -182,7 +181,7 @@ SyntheticScene MakeSyntheticScene(const SceneOptions& options) {
     const Rigid3d T_s_w_home = LookAt(centre_w + Eigen::Vector3d(0.0, 0.0, -0.5), centre_w,
                                       0.3 + 0.5 * station)
                                    .Inverse();
-    const Rigid3d T_b_w = T_b_t_home * T_t_s * T_s_w_home;
+    const Rigid3d T_b_w = BaseFromWorld(T_b_t_home, truth.T_s_t(), T_s_w_home);
     truth.world_base.push_back(PoseFromRigid(T_b_w));
 
     int accepted = 0;
@@ -216,7 +215,7 @@ SyntheticScene MakeSyntheticScene(const SceneOptions& options) {
       const Rigid3d T_b_t_reached =
           ForwardKinematics<double>(truth.robot, q.data(), truth.offsets.data());
       if (options.hand_eye_only) capture.T_b_t = T_b_t_reached;
-      const Rigid3d T_s_w = truth.T_s_t() * T_b_t_reached.Inverse() * T_b_w;
+      const Rigid3d T_s_w = SensorFromWorld(truth.T_s_t(), T_b_t_reached, T_b_w);
       for (const ControlPoint& point : scene.control_points) {
         Eigen::Vector2d pixel;
         if (!scene.camera.Project(truth.intrinsics.data(), T_s_w * point.p_w, &pixel, nullptr,

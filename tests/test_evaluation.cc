@@ -170,7 +170,7 @@ TEST(Evaluation, StepFunctionsReproduceEvaluateModel) {
   const Rigid3d T_s2_w = ReferencePose(points, options.distance, options.sampling.printed_side);
   const std::vector<ImagePoint> projected = ReferenceProjection(*cell.sensor, model, points, T_s2_w);
   const auto true_image = [&](const std::vector<double>& q) {
-    const Rigid3d T_s_w = truth.T_s_t() * truth.T_b_t(q).Inverse() * truth.T_b_w(0);
+    const Rigid3d T_s_w = SensorFromWorld(truth.T_s_t(), truth.T_b_t(q), truth.T_b_w(0));
     return ProjectVisiblePoints(*cell.sensor, truth.intrinsics, T_s_w, points, 0.0, nullptr);
   };
   ModelEvaluation chained;

@@ -62,8 +62,8 @@ TEST(Simulator, PosesSatisfyTiltVisibilityAndKinematics) {
     EXPECT_LE(capture.tilt, 50.0 * kDeg + 1e-12) << k;
     EXPECT_GE(station.captures[k].points.size(), std::ceil(0.6 * num_points)) << k;
     // The stored joints reproduce the camera pose through the TRUE model.
-    const Rigid3d T_s_w = simulation.truth.T_s_t() * simulation.truth.T_b_t(capture.joints).Inverse() *
-                          simulation.truth.T_b_w(0);
+    const Rigid3d T_s_w = SensorFromWorld(simulation.truth.T_s_t(), simulation.truth.T_b_t(capture.joints),
+                                            simulation.truth.T_b_w(0));
     EXPECT_LT((T_s_w.translation - capture.T_s_w.translation).norm(), 1e-12);
     // Noise-free points are the true projections, all inside the image.
     for (const ImagePoint& point : station.captures[k].points) {

@@ -22,7 +22,7 @@ constexpr std::uint64_t kStreamDraw = 1, kStreamSeed = 2, kStreamNoise = 3;
 // T_s_w the true system sees after moving to joint readings q:
 //   T_s_w = T_s_t,S * FK_S(q)^-1 * T_b_w,S.
 Rigid3d TrueCameraPose(const SystemState& truth, const std::vector<double>& joints, int station) {
-  return truth.T_s_t() * truth.T_b_t(joints).Inverse() * truth.T_b_w(station);
+  return SensorFromWorld(truth.T_s_t(), truth.T_b_t(joints), truth.T_b_w(station));
 }
 
 // Eq. (41) over the ids present in both lists; false when none is common.
@@ -76,7 +76,7 @@ StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
           min_visible) {
         continue;
       }
-      const Rigid3d T_b_t = T_b_w * T_s_w.Inverse() * truth.T_s_t();
+      const Rigid3d T_b_t = BaseFromTool(T_b_w, T_s_w, truth.T_s_t());
       if (!SolveModelInverseKinematics(truth.robot, truth.offsets, T_b_t,
                                        RandomJointSeed(truth.robot, &rng))
                .ok()) {
@@ -116,8 +116,8 @@ StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const Se
   StatusOr<Rigid3d> T_s1_w = EstimatePlatePose(sensor, model.intrinsics, image1, points);
   if (!T_s1_w.ok()) return T_s1_w.status();
   // Steps 6-7: T_b_w = T_b_t1 T_t_s T_s1_w; T_b_t2 = T_b_w T_w_s2 T_s_t.
-  const Rigid3d T_b_w = model.T_b_t(q1) * model.T_s_t().Inverse() * *T_s1_w;
-  const Rigid3d T_b_t2 = T_b_w * T_s2_w.Inverse() * model.T_s_t();
+  const Rigid3d T_b_w = BaseFromWorld(model.T_b_t(q1), model.T_s_t(), *T_s1_w);
+  const Rigid3d T_b_t2 = BaseFromTool(T_b_w, T_s2_w, model.T_s_t());
   return SolveModelInverseKinematics(model.robot, model.offsets, T_b_t2, q1);
 }
 

@@ -240,7 +240,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions&
           continue;
         }
         // T_b_t = T_b_w * T_w_s * T_s_t, reached with the TRUE model.
-        const Rigid3d T_b_t = T_b_w * T_s_w.Inverse() * T_s_t;
+        const Rigid3d T_b_t = BaseFromTool(T_b_w, T_s_w, T_s_t);
         // A random seed picks one of the arm's solution branches at random.
         StatusOr<std::vector<double>> joints = SolveModelInverseKinematics(
             truth.robot, truth.offsets, T_b_t, RandomJointSeed(truth.robot, &rng));
@@ -250,7 +250,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions&
           if (truth.robot.joints[i].type == JointType::kRevolute) (*joints)[i] = WrapAngle((*joints)[i]);
         }
         // The camera pose the true robot actually reaches (equal up to the IK tolerance).
-        const Rigid3d T_s_w_reached = T_s_t * truth.T_b_t(*joints).Inverse() * T_b_w;
+        const Rigid3d T_s_w_reached = SensorFromWorld(T_s_t, truth.T_b_t(*joints), T_b_w);
         Capture capture;
         capture.joints = *joints;
         capture.source = ObservationSource::kPoints;

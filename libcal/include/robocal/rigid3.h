@@ -92,6 +92,27 @@ Rigid3<T> TranslationZ(const T& distance) {
   return r;
 }
 
+// The camera chain of the paper (eq. 19), composed in this one place:
+//   T_s_w = T_s_t * T_t_b * T_b_w,   T_t_b = (T_b_t)^-1,
+// i.e. p_s = T_s_t * T_b_t^-1 * T_b_w * p_w. Evaluated left to right.
+template <typename T>
+Rigid3<T> SensorFromWorld(const Rigid3<T>& T_s_t, const Rigid3<T>& T_b_t, const Rigid3<T>& T_b_w) {
+  return T_s_t * T_b_t.Inverse() * T_b_w;
+}
+
+// The same chain solved for the flange pose: T_b_t = T_b_w * T_s_w^-1 * T_s_t
+// (the pose the robot must reach so that the sensor sees the world at T_s_w).
+template <typename T>
+Rigid3<T> BaseFromTool(const Rigid3<T>& T_b_w, const Rigid3<T>& T_s_w, const Rigid3<T>& T_s_t) {
+  return T_b_w * T_s_w.Inverse() * T_s_t;
+}
+
+// The same chain solved for the world-base pose: T_b_w = T_b_t * T_s_t^-1 * T_s_w.
+template <typename T>
+Rigid3<T> BaseFromWorld(const Rigid3<T>& T_b_t, const Rigid3<T>& T_s_t, const Rigid3<T>& T_s_w) {
+  return T_b_t * T_s_t.Inverse() * T_s_w;
+}
+
 // Layout of a pose vector, fixed in docs/conventions.md ("Poses").
 enum PoseIndex { kPoseTx = 0, kPoseTy, kPoseTz, kPoseAlpha, kPoseBeta, kPoseGamma };
 constexpr int kPoseSize = 6;
