@@ -8,11 +8,11 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "robocal/kinematics.h"
+#include "robocal/plate_pose.h"
 
 namespace robocal {
 namespace {
 
-constexpr int kMinPointsForPnp = 4;
 constexpr int kMinImagesPerStation = 3;
 
 cv::Mat ToCv(const Eigen::Matrix3d& m) {
@@ -64,39 +64,6 @@ Eigen::Matrix3d AverageRotation(const std::vector<Eigen::Matrix3d>& rotations,
   return Eigen::Quaterniond(v(0), v(1), v(2), v(3)).normalized().toRotationMatrix();
 }
 
-StatusOr<Rigid3d> EstimateSensorFromWorld(const SensorModel& sensor, const double* intrinsics,
-                                          const std::vector<ImagePoint>& points,
-                                          const std::vector<ControlPoint>& control_points) {
-  std::map<int, Eigen::Vector3d> p_w_of_id;
-  for (const ControlPoint& point : control_points) p_w_of_id[point.id] = point.p_w;
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> normalised;
-  for (const ImagePoint& point : points) {
-    const auto found = p_w_of_id.find(point.id);
-    Eigen::Vector3d ray;
-    if (found == p_w_of_id.end() || !sensor.Unproject(intrinsics, point.p_i, &ray)) continue;
-    object.emplace_back(found->second.x(), found->second.y(), found->second.z());
-    normalised.emplace_back(ray.x() / ray.z(), ray.y() / ray.z());
-  }
-  if (static_cast<int>(object.size()) < kMinPointsForPnp) {
-    return Status::Error(std::to_string(object.size()) + " usable points, PnP needs at least " +
-                         std::to_string(kMinPointsForPnp));
-  }
-  const cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
-  cv::Mat rvec, tvec;
-  bool ok = false;
-  try {
-    ok = cv::solvePnP(object, normalised, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
-    if (ok) cv::solvePnPRefineLM(object, normalised, K, cv::noArray(), rvec, tvec);
-  } catch (const cv::Exception& e) {
-    return Status::Error(std::string("PnP failed: ") + e.what());
-  }
-  if (!ok) return Status::Error("PnP failed");
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  return RigidFromCv(R, tvec);
-}
-
 StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input) {
   ROBOCAL_RETURN_IF_ERROR(ValidateCalibrationInput(input));
   InitializationResult result;
@@ -115,8 +82,8 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
     T_b_t[j] = capture.T_b_t ? *capture.T_b_t
                              : ForwardKinematics<double>(state.robot, capture.joints->data(),
                                                          state.offsets.data());
-    StatusOr<Rigid3d> pose = EstimateSensorFromWorld(*input.sensor, state.intrinsics.data(),
-                                                     capture.points, input.control_points);
+    StatusOr<Rigid3d> pose =
+        EstimatePlatePose(*input.sensor, state.intrinsics, capture.points, input.control_points);
     if (!pose.ok()) {
       result.notes.push_back(where + ": skipped for initialisation: " + pose.message());
       continue;
@@ -157,15 +124,14 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
     station_weights.push_back(static_cast<double>(R_world2cam.size()));
   }
 
-  // 3. Average T_s_t, then T_b_w,l = mean over images of T_b_t T_t_s T_s_w.
+  // 3. Average T_s_t, then T_b_w,l = mean over images of BaseFromWorld.
   const Rigid3d T_s_t = AverageRigid(hand_eye_per_station, station_weights);
   state.hand_eye = PoseFromRigid(T_s_t);
-  const Rigid3d T_t_s = T_s_t.Inverse();
   for (int l = 0; l < num_stations; ++l) {
     std::vector<Rigid3d> estimates;
     for (size_t j = 0; j < input.captures.size(); ++j) {
       if (input.captures[j].station != l || !result.T_s_w[j]) continue;
-      estimates.push_back(T_b_t[j] * T_t_s * *result.T_s_w[j]);
+      estimates.push_back(BaseFromWorld(T_b_t[j], T_s_t, *result.T_s_w[j]));
     }
     state.world_base[l] =
         PoseFromRigid(AverageRigid(estimates, std::vector<double>(estimates.size(), 1.0)));

@@ -92,9 +92,17 @@ StatusOr<Rigid3d> EstimatePlatePose(const SensorModel& sensor, const std::vector
     return Status::Error("pose estimation: " + std::to_string(pairs.p_w.size()) +
                          " usable points, need at least 4");
   }
+  // SQPnP (globally optimal, planar and non-planar targets alike, n >= 4)
+  // then LM on the normalised coordinates; OpenCV errors become a Status.
+  const cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
   cv::Mat rvec, tvec;
-  const bool solved = cv::solvePnP(object, rays, cv::Mat::eye(3, 3, CV_64F), cv::Mat(), rvec, tvec,
-                                   false, cv::SOLVEPNP_ITERATIVE);
+  bool solved = false;
+  try {
+    solved = cv::solvePnP(object, rays, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
+    if (solved) cv::solvePnPRefineLM(object, rays, K, cv::noArray(), rvec, tvec);
+  } catch (const cv::Exception& e) {
+    return Status::Error(std::string("pose estimation: solvePnP failed: ") + e.what());
+  }
   if (!solved) return Status::Error("pose estimation: solvePnP failed");
   cv::Mat rotation;
   cv::Rodrigues(rvec, rotation);

@@ -2,9 +2,9 @@
 // "Initialisation"): nominal kinematics with zero offsets and the camera
 // start values are taken from the start state as they are; the hand-eye pose
 // T_s_t and the world-base poses T_b_w,l come from
-//   1. one pose T_s_w per image by PnP on the pixels undistorted with the
-//      start camera (SensorModel::Unproject -> normalised coordinates, then
-//      cv::solvePnP with K = I); images with < 4 points are skipped;
+//   1. one pose T_s_w per image by EstimatePlatePose (robocal/plate_pose.h:
+//      PnP on the pixels undistorted with the start camera, refined on the
+//      pixel residuals); images with < 4 points are skipped;
 //   2. per station, the linear robot-world/hand-eye method of Shah (2013)
 //      (cv::calibrateRobotWorldHandEye) on the pairs (T_s_w, T_t_b);
 //   3. T_s_t averaged over the stations (rotation: quaternion average,
@@ -40,12 +40,6 @@ struct InitializationResult {
 // (kinematic mode: T_b_t from the start offsets; hand-eye-only mode: the
 // given flange poses). Errors: a station with fewer than 3 usable images.
 StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input);
-
-// T_s_w of one image by PnP on undistorted normalised coordinates; error when
-// fewer than 4 points or the solver fails.
-StatusOr<Rigid3d> EstimateSensorFromWorld(const SensorModel& sensor, const double* intrinsics,
-                                          const std::vector<ImagePoint>& points,
-                                          const std::vector<ControlPoint>& control_points);
 
 // Weighted rotation average: the unit quaternion maximising sum w_k (q_k . q)^2
 // (eigenvector of sum w_k q_k q_k^T with the largest eigenvalue; sign-invariant).
