@@ -26,6 +26,7 @@
 #include "cli_common.h"
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
+#include "robocal/image_observations.h"
 #include "robocal/plugin_registry.h"
 
 namespace robocal::cli {
@@ -145,46 +146,40 @@ class ProgressBar {
   std::mutex mutex_;
 };
 
-// Runs the jobs on `jobs` threads, one target object per thread (plugins
-// need not make Detect thread-safe).
+// Detects all jobs with robocal::DetectImages on `jobs` threads, one target
+// object per thread (plugins need not make Detect thread-safe); each worker
+// writes the overlay of its image right after detecting it.
 void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs) {
+  std::vector<std::unique_ptr<TargetModel>> targets;
+  std::vector<const TargetModel*> target_pointers;
+  for (int t = 0; t < jobs; ++t) {
+    targets.push_back(CreateTarget(source));
+    target_pointers.push_back(targets.back().get());
+  }
+  std::vector<std::string> files;
+  for (const Job& job : *all) files.push_back(job.image_file);
   ProgressBar progress(static_cast<int>(all->size()));
-  std::atomic<size_t> next{0};
-  std::mutex error_mutex;
-  std::string first_error;
-  auto worker = [&]() {
-    try {
-      const std::unique_ptr<TargetModel> target = CreateTarget(source);
-      for (size_t i = next++; i < all->size(); i = next++) {
-        Job& job = (*all)[i];
-        const cv::Mat gray = cv::imread(job.image_file, cv::IMREAD_GRAYSCALE);
-        if (gray.empty()) {  // reported once, at the end (exit code 2)
-          progress.Step();
-          continue;
-        }
-        job.readable = true;
-        GrayImage image;
-        image.width = gray.cols;
-        image.height = gray.rows;
-        image.pixels.assign(gray.data, gray.data + gray.total());
-        job.detection = target->Detect(image);
-        if (!job.detection.found) {
-          progress.Line(job.image_file + ": no target found (" + job.detection.message + ")");
-        }
-        ThrowIfError(WriteFileAtomically(job.output_stem + ".overlay.png", OverlayPng(gray, job.detection)),
-                     kExitFailure);
-        progress.Step();
-      }
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (first_error.empty()) first_error = e.what();
-      next = all->size();
+  const auto on_detected = [&](size_t i, const GrayImage& image,
+                               const ImageDetectionResult& result) -> Status {
+    const Job& job = (*all)[i];
+    if (!result.read.ok()) {  // reported once, at the end (exit code 2)
+      progress.Step();
+      return Status::Ok();
     }
+    if (!result.detection.found) {
+      progress.Line(job.image_file + ": no target found (" + result.detection.message + ")");
+    }
+    const cv::Mat gray(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels.data()));
+    ROBOCAL_RETURN_IF_ERROR(WriteFileAtomically(job.output_stem + ".overlay.png", OverlayPng(gray, result.detection)));
+    progress.Step();
+    return Status::Ok();
   };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
-  if (!first_error.empty()) throw CommandError(kExitFailure, first_error);
+  std::vector<ImageDetectionResult> results =
+      ValueOrThrow(DetectImages(target_pointers, files, on_detected), kExitFailure);
+  for (size_t i = 0; i < all->size(); ++i) {
+    (*all)[i].readable = results[i].read.ok();
+    (*all)[i].detection = std::move(results[i].detection);
+  }
 }
 
 // The points file of a plain image: one [id, x_px, y_px] per line.

@@ -3,8 +3,13 @@
 #include "robocal/image_observations.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <unordered_map>
 
 #include "robocal/circle_bias.h"
@@ -32,35 +37,91 @@ StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& datase
   return target;
 }
 
-StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset) {
+StatusOr<std::vector<ImageDetectionResult>> DetectImages(
+    const std::vector<const TargetModel*>& targets, const std::vector<std::string>& image_files,
+    const DetectedImageCallback& on_detected) {
+  ROBOCAL_CHECK(!targets.empty(), "no target to detect with");
+  std::vector<ImageDetectionResult> results(image_files.size());
+  std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  std::optional<Status> first_error;
+  auto worker = [&](const TargetModel& target) {
+    for (size_t i = next++; i < image_files.size(); i = next++) {
+      ImageDetectionResult& result = results[i];
+      Status status = Status::Ok();
+      try {
+        StatusOr<GrayImage> image = ReadGrayImage(image_files[i]);
+        if (image.ok()) {
+          result.detection = target.Detect(*image);
+        } else {
+          result.read = image.status();
+        }
+        if (on_detected) status = on_detected(i, image.ok() ? *image : GrayImage(), result);
+      } catch (const std::exception& e) {
+        status = Status::Error(image_files[i] + ": detection failed: " + e.what());
+      }
+      if (!status.ok()) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = status;
+        next = image_files.size();
+      }
+    }
+  };
+  if (targets.size() == 1) {
+    worker(*targets[0]);
+  } else {
+    std::vector<std::thread> threads;
+    for (const TargetModel* target : targets) threads.emplace_back(worker, std::cref(*target));
+    for (std::thread& thread : threads) thread.join();
+  }
+  if (first_error) return *first_error;
+  return results;
+}
+
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const TargetModel*>& targets,
+                                                    Dataset* dataset) {
   ROBOCAL_CHECK(dataset != nullptr, "dataset is null");
-  ImageDetectionSummary summary;
+  std::vector<Capture*> captures;
+  std::vector<std::string> labels, files;
   for (size_t l = 0; l < dataset->stations.size(); ++l) {
     for (size_t k = 0; k < dataset->stations[l].captures.size(); ++k) {
       Capture& capture = dataset->stations[l].captures[k];
       if (capture.source != ObservationSource::kImage || !capture.points.empty()) continue;
-      const std::string label = "stations[" + std::to_string(l) + "].captures[" +
-                                std::to_string(k) + "]";
-      ++summary.images;
-      StatusOr<GrayImage> image = ReadGrayImage(capture.image_file);
-      if (!image.ok()) {
-        return Status::Error(dataset->path + ": " + label + ".image: " + image.message());
-      }
-      const Detection detection = target.Detect(*image);
-      if (!detection.found || detection.points.empty()) {
-        summary.skipped.push_back(label + " (" + capture.image_file + "): target not found" +
-                                  (detection.message.empty() ? "" : ": " + detection.message));
-        continue;
-      }
-      capture.points = detection.points;
-      summary.detected_captures.push_back(label);
-      // Weights given for an image capture cannot refer to detected points.
-      if (capture.point_weights.size() != capture.points.size()) capture.point_weights.clear();
-      ++summary.detected;
-      summary.points += static_cast<int>(capture.points.size());
+      captures.push_back(&capture);
+      labels.push_back("stations[" + std::to_string(l) + "].captures[" + std::to_string(k) + "]");
+      files.push_back(capture.image_file);
     }
   }
+  StatusOr<std::vector<ImageDetectionResult>> results = DetectImages(targets, files);
+  if (!results.ok()) return Status::Error(dataset->path + ": " + results.message());
+  ImageDetectionSummary summary;
+  for (size_t j = 0; j < captures.size(); ++j) {
+    const ImageDetectionResult& result = (*results)[j];
+    if (!result.read.ok()) {
+      return Status::Error(dataset->path + ": " + labels[j] + ".image: " + result.read.message());
+    }
+  }
+  for (size_t j = 0; j < captures.size(); ++j) {
+    Capture& capture = *captures[j];
+    const Detection& detection = (*results)[j].detection;
+    ++summary.images;
+    if (!detection.found || detection.points.empty()) {
+      summary.skipped.push_back(labels[j] + " (" + capture.image_file + "): target not found" +
+                                (detection.message.empty() ? "" : ": " + detection.message));
+      continue;
+    }
+    capture.points = detection.points;
+    summary.detected_captures.push_back(labels[j]);
+    // Weights given for an image capture cannot refer to detected points.
+    if (capture.point_weights.size() != capture.points.size()) capture.point_weights.clear();
+    ++summary.detected;
+    summary.points += static_cast<int>(capture.points.size());
+  }
   return summary;
+}
+
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset) {
+  return DetectImageCaptures(std::vector<const TargetModel*>{&target}, dataset);
 }
 
 bool HasCircularMarks(const std::vector<ControlPoint>& control_points) {
@@ -71,7 +132,7 @@ bool HasCircularMarks(const std::vector<ControlPoint>& control_points) {
 // T_s_w = T_s_t * T_t_b * T_b_w,l   (eq. 19), T_t_b = (T_b_t)^-1.
 Rigid3d CaptureSensorFromWorld(const SystemState& state, const CaptureObservations& capture) {
   const Rigid3d T_b_t = capture.T_b_t ? *capture.T_b_t : state.T_b_t(*capture.joints);
-  return state.T_s_t() * T_b_t.Inverse() * state.T_b_w(capture.station);
+  return SensorFromWorld(state.T_s_t(), T_b_t, state.T_b_w(capture.station));
 }
 
 bool BiasCorrectionOptions::IsValid(std::string* error) const {

@@ -15,6 +15,8 @@
 //      change by less than a tolerance (usually 1-2 rounds).
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,10 +45,40 @@ struct ImageDetectionSummary {
   std::vector<std::string> skipped;
 };
 
+// One image of DetectImages.
+struct ImageDetectionResult {
+  Status read;          // "<file>: cannot read image ..." when unreadable
+  Detection detection;  // default (found = false) when unreadable
+};
+
+// Called once per image (also an unreadable one) right after its detection,
+// on the worker thread that detected it: calls run concurrently and must be
+// thread-safe. A non-OK status stops the run (images not yet started are not
+// detected) and is what DetectImages returns.
+using DetectedImageCallback = std::function<Status(
+    std::size_t index, const GrayImage& image, const ImageDetectionResult& result)>;
+
+// The project's one detection loop. Detects the target in each of
+// `image_files` on targets.size() threads (std::thread; none when there is
+// one target): thread t calls only targets[t]->Detect, so plugins need not
+// make Detect thread-safe; threads take the next image index from a shared
+// counter. result[i] belongs to image_files[i] (input order); each detection
+// depends only on its image, so the results do not depend on the number of
+// threads or their timing. An unreadable image is a result with a read
+// error, not a failure. Errors: the first error of `on_detected`, or an
+// exception thrown by a plugin ("<file>: detection failed: <what>").
+StatusOr<std::vector<ImageDetectionResult>> DetectImages(
+    const std::vector<const TargetModel*>& targets, const std::vector<std::string>& image_files,
+    const DetectedImageCallback& on_detected = nullptr);
+
 // Fills the points of every image capture (source kImage, no points yet) of
 // `dataset` in place with `target`'s detection. Captures whose image shows no
-// target keep no points (CapturesFromDataset skips them). Error: an image file
-// that cannot be read (the message names it and the capture).
+// target keep no points (CapturesFromDataset skips them). Detection runs
+// through DetectImages, on one thread per element of `targets` (the one-target
+// overload: serial). Error: an image file that cannot be read (the message
+// names it and the first such capture).
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const TargetModel*>& targets,
+                                                    Dataset* dataset);
 StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset);
 
 // True when some control point is a circular mark (radius > 0).
