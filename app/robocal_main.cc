@@ -20,22 +20,9 @@ namespace {
 
 using namespace robocal::cli;
 
-// One line per failure: embedded newlines would split the message.
-std::string OneLine(const std::string& message) {
-  std::string line;
-  for (const char c : message) {
-    if (c == '\n') {
-      line += "; ";
-    } else if (c != '\r') {
-      line += c;
-    }
-  }
-  return line;
-}
-
 int Fail(const std::string& message, int exit_code) {
   std::cout.flush();
-  std::cerr << "robocal: " << OneLine(message) << std::endl;
+  std::cerr << "robocal: " << robocal::SingleLine(message) << std::endl;
   return exit_code;
 }
 
@@ -51,7 +38,7 @@ int Fail(const std::string& message, int exit_code) {
     } catch (...) {
     }
   }
-  std::cerr << "robocal: internal error: " << OneLine(what) << std::endl;
+  std::cerr << "robocal: internal error: " << robocal::SingleLine(what) << std::endl;
   std::_Exit(kExitFailure);
 }
 

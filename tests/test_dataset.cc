@@ -253,7 +253,7 @@ TEST_F(DatasetErrorTest, UnknownRobotName) {
 
 TEST_F(DatasetErrorTest, BadInlineRobot) {
   minimal_["robot"] = {{"name", "r"}, {"joints", json::array()}};
-  ExpectError(minimal_, "robot.joints", "got an array of 0 elements");
+  ExpectError(minimal_, "robot.joints", "got an empty array");
 }
 
 TEST_F(DatasetErrorTest, NonJsonFile) {

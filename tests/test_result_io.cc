@@ -90,7 +90,8 @@ TEST(ResultIo, MissingFieldIsNamed) {
                   .ok());
   const StatusOr<SystemState> state = ReadResultState(path);
   ASSERT_FALSE(state.ok());
-  EXPECT_EQ(state.message(), path + ": state.hand_eye: expected an array of 6 numbers");
+  EXPECT_EQ(state.message(),
+            path + ": state.hand_eye: expected an array of 6 numbers, got an array of 3 elements");
   std::remove(path.c_str());
 }
 

@@ -103,7 +103,7 @@ TEST(RobotIoTest, MalformedFilesNameFileFieldAndExpectation) {
       {"array.json", "[1, 2]", "top level", "expected a robot object"},
       {"no_name.json", "{\"joints\": [" + good_joint + "]}", "name", "expected a non-empty string"},
       {"no_joints.json", R"({"name": "r"})", "joints", "expected an array of 1 to 8 joint objects"},
-      {"empty_joints.json", R"({"name": "r", "joints": []})", "joints", "got an array of 0 elements"},
+      {"empty_joints.json", R"({"name": "r", "joints": []})", "joints", "got an empty array"},
       {"string_alpha.json",
        "{\"name\": \"r\", \"joints\": [" + good_joint + ", " + good_joint + "," +
            R"({"type": "revolute", "theta_deg": 0, "d": 0, "a": 0, "alpha_deg": "90"}]})",

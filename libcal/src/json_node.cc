@@ -11,6 +11,10 @@ JsonNode JsonNode::Root(const json& document, const std::string& file) {
   return JsonNode(&document, "", &file);
 }
 
+JsonNode JsonNode::At(const json& value, const std::string& path, const std::string& file) {
+  return JsonNode(&value, path, &file);
+}
+
 const json& JsonNode::Value() const {
   ROBOCAL_CHECK(Exists(), "JsonNode::Value() on the missing field " << Path());
   return *value_;
@@ -126,6 +130,43 @@ Status JsonNode::ReadString(std::string* out) const {
   return Status::Ok();
 }
 
+Status JsonNode::ReadText(std::string* out) const {
+  if (!IsString()) return Expected("a string");
+  *out = value_->get<std::string>();
+  return Status::Ok();
+}
+
+Status JsonNode::ReadBool(bool* out) const {
+  if (!Exists() || !value_->is_boolean()) return Expected("true or false");
+  *out = value_->get<bool>();
+  return Status::Ok();
+}
+
+Status JsonNode::ReadNumberOrNull(double if_null, double* out) const {
+  if (Exists() && value_->is_null()) {
+    *out = if_null;
+    return Status::Ok();
+  }
+  return ReadNumber(out);
+}
+
+Status JsonNode::ReadTextList(std::vector<std::string>* out) const {
+  ROBOCAL_RETURN_IF_ERROR(ExpectArray("strings"));
+  out->assign(Size(), std::string());
+  for (std::size_t i = 0; i < Size(); ++i) ROBOCAL_RETURN_IF_ERROR(Element(i).ReadText(&(*out)[i]));
+  return Status::Ok();
+}
+
+Status JsonNode::ReadSquareMatrix(int size, std::vector<std::vector<double>>* rows) const {
+  const std::string what = std::to_string(size) + " x " + std::to_string(size) + " numbers";
+  if (!IsArray() || Size() != static_cast<std::size_t>(size)) return Expected(what);
+  rows->assign(size, std::vector<double>());
+  for (int i = 0; i < size; ++i) {
+    ROBOCAL_RETURN_IF_ERROR(Element(i).ReadNumberArray(size, &(*rows)[i]));
+  }
+  return Status::Ok();
+}
+
 Status JsonNode::ReadStringList(std::vector<std::string>* out) const {
   ROBOCAL_RETURN_IF_ERROR(ExpectArray("strings"));
   out->clear();
@@ -150,19 +191,6 @@ std::string JoinNames(const std::vector<std::string>& names) {
   std::string joined;
   for (const std::string& name : names) joined += (joined.empty() ? "" : ", ") + name;
   return joined;
-}
-
-std::string SingleLine(const std::string& message) {
-  std::string line;
-  line.reserve(message.size());
-  for (const char c : message) {
-    if (c == '\n') {
-      line += "; ";
-    } else if (c != '\r') {
-      line += c;
-    }
-  }
-  return line;
 }
 
 }  // namespace robocal::internal

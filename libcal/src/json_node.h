@@ -20,6 +20,9 @@ class JsonNode {
  public:
   // The document root; its path prints as "top level".
   static JsonNode Root(const nlohmann::json& document, const std::string& file);
+  // A value at `path` inside its document ("" = top level), e.g. an inline
+  // "robot" object handed to a reader of its own.
+  static JsonNode At(const nlohmann::json& value, const std::string& path, const std::string& file);
 
   bool Exists() const { return value_ != nullptr; }
   const nlohmann::json& Value() const;  // ROBOCAL_CHECKs Exists()
@@ -60,8 +63,15 @@ class JsonNode {
   Status ReadInt(int* out) const;
   Status ReadPositiveInt(int* out) const;
   Status ReadString(std::string* out) const;  // non-empty
+  Status ReadText(std::string* out) const;    // any string, also empty
+  Status ReadBool(bool* out) const;           // true or false
+  // A number, or null -> `if_null` (files write NaN and infinity as null).
+  Status ReadNumberOrNull(double if_null, double* out) const;
   Status ReadStringList(std::vector<std::string>* out) const;  // array of non-empty strings
   Status ReadNumberArray(int size, std::vector<double>* out) const;  // size < 0: any length
+  Status ReadTextList(std::vector<std::string>* out) const;  // array of strings, empty allowed
+  // A size x size array of arrays of numbers (row major).
+  Status ReadSquareMatrix(int size, std::vector<std::vector<double>>* rows) const;
 
  private:
   JsonNode(const nlohmann::json* value, std::string path, const std::string* file)
@@ -75,7 +85,6 @@ class JsonNode {
 // Joins the strings with ", " (for "expected one of a, b, c").
 std::string JoinNames(const std::vector<std::string>& names);
 
-// Collapses a message to a single line (newlines become "; ").
-std::string SingleLine(const std::string& message);
+using robocal::SingleLine;  // robocal/status.h
 
 }  // namespace robocal::internal

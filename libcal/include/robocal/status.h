@@ -15,6 +15,21 @@
 
 namespace robocal {
 
+// A message collapsed to one line: "\n" becomes "; ", "\r" is dropped (the
+// CLI prints every failure as one line).
+inline std::string SingleLine(const std::string& message) {
+  std::string line;
+  line.reserve(message.size());
+  for (const char c : message) {
+    if (c == '\n') {
+      line += "; ";
+    } else if (c != '\r') {
+      line += c;
+    }
+  }
+  return line;
+}
+
 class Status {
  public:
   Status() = default;  // OK.
