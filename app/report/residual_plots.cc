@@ -221,16 +221,27 @@ std::vector<Arrow> PlacedResiduals(const ReportInput& input, double* width, doub
   return arrows;
 }
 
+// PlacedResiduals, or the error "<png_path>: no residual with a known
+// observed position to plot" when there is none.
+StatusOr<std::vector<Arrow>> PlacedResidualsToPlot(const ReportInput& input,
+                                                   const std::string& png_path, double* width,
+                                                   double* height) {
+  std::vector<Arrow> arrows = PlacedResiduals(input, width, height);
+  if (arrows.empty()) {
+    return Status::Error(png_path + ": no residual with a known observed position to plot");
+  }
+  return arrows;
+}
+
 }  // namespace
 
 Status RenderResidualVectors(const ReportInput& input, const std::string& png_path,
                              nlohmann::json* summary) {
   double width = 0.0;
   double height = 0.0;
-  const std::vector<Arrow> arrows = PlacedResiduals(input, &width, &height);
-  if (arrows.empty()) {
-    return Status::Error(png_path + ": no residual with a known observed position to plot");
-  }
+  StatusOr<std::vector<Arrow>> placed = PlacedResidualsToPlot(input, png_path, &width, &height);
+  if (!placed.ok()) return placed.status();
+  const std::vector<Arrow> arrows = std::move(placed).value();
   // Magnify so that an RMS-long vector is 2 % of the image width, but at most
   // half the mean spacing of the points (sqrt(W H / N)), so arrows stay apart.
   double square_sum = 0.0;
@@ -257,10 +268,9 @@ Status RenderResidualField(const ReportInput& input, const std::string& png_path
                            nlohmann::json* summary) {
   double width = 0.0;
   double height = 0.0;
-  const std::vector<Arrow> arrows = PlacedResiduals(input, &width, &height);
-  if (arrows.empty()) {
-    return Status::Error(png_path + ": no residual with a known observed position to plot");
-  }
+  StatusOr<std::vector<Arrow>> placed = PlacedResidualsToPlot(input, png_path, &width, &height);
+  if (!placed.ok()) return placed.status();
+  const std::vector<Arrow> arrows = std::move(placed).value();
   const std::vector<ResidualCell> cells =
       BinResiduals(input.residuals, width, height, kFieldColumns);
   if (cells.empty()) {

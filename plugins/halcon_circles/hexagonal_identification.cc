@@ -125,14 +125,8 @@ Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<Ima
     result.message = "only " + std::to_string(marks.size()) + " marks found";
     return result;
   }
-  std::vector<Eigen::Vector2d> centres;
-  std::vector<double> sizes;
-  for (const ImageMark& m : marks) {
-    centres.push_back(m.ellipse.centre);
-    sizes.push_back(m.ellipse.a);
-  }
-  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
-  const MarkIndex index(centres, 4.0 * std::max(1.0, sizes[sizes.size() / 2]));
+  const std::vector<Eigen::Vector2d> centres = MarkCentres(marks);
+  const MarkIndex index(centres, MarkIndexCellSize(marks));
   const std::vector<SeenFinder> seen = FindFinders(plate, marks, index);
   if (seen.empty()) {
     result.message = std::to_string(marks.size()) + " marks but no finder pattern (a mark whose "

@@ -32,6 +32,16 @@ struct Growth {
   double homography_rms_px = 0.0;  // global plane-to-image homography, for the message
 };
 
+// Element n/2 of the sorted values (the upper median for even n); 0 when
+// empty.
+double Median(std::vector<double> values);
+
+// The image centres of the marks, in order, and the cell size of the
+// MarkIndex over them that every identification uses:
+//   cell = 4 * max(1, median of the ellipses' semi-major axes a) px.
+std::vector<Eigen::Vector2d> MarkCentres(const std::vector<ImageMark>& marks);
+double MarkIndexCellSize(const std::vector<ImageMark>& marks);
+
 // Grows the assignment from the seeds over the plate's lattice; with `check`,
 // also tests every assigned mark against a local homography (slower: done
 // only for the chosen hypothesis).

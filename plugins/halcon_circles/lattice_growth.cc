@@ -18,23 +18,12 @@ long long LatticeKey(const Eigen::Vector2i& ab) {
   return (static_cast<long long>(ab.x()) << 32) ^ (ab.y() & 0xffffffffLL);
 }
 
-double MedianOf(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 class Grower {
  public:
   Grower(const CirclePlate& plate, const std::vector<ImageMark>& marks)
       : plate_(plate), marks_(marks) {
-    centres_.reserve(marks.size());
-    std::vector<double> sizes;
-    for (const ImageMark& m : marks) {
-      centres_.push_back(m.ellipse.centre);
-      sizes.push_back(m.ellipse.a);
-    }
-    index_ = std::make_unique<MarkIndex>(centres_, 4.0 * std::max(1.0, MedianOf(sizes)));
+    centres_ = MarkCentres(marks);
+    index_ = std::make_unique<MarkIndex>(centres_, MarkIndexCellSize(marks));
   }
 
   void Assign(int mark, const Eigen::Vector2i& ab) {
@@ -42,21 +31,31 @@ class Grower {
     lattice_of_[mark] = ab;
   }
 
-  // Local affine (a, b) -> image from the assigned marks in the window around
-  // ab (ab itself excluded).
-  std::optional<Eigen::Matrix<double, 2, 3>> LocalAffine(const Eigen::Vector2i& ab,
-                                                         std::vector<int>* used = nullptr) const {
-    std::vector<Eigen::Vector2d> from, to;
+  // The assigned marks (lattice position q, mark index) in the window
+  // |a - a0| <= WindowA, |b - b0| <= WindowB around ab = (a0, b0), ab itself
+  // excluded; row by row (b, then a ascending).
+  std::vector<std::pair<Eigen::Vector2i, int>> WindowNeighbours(const Eigen::Vector2i& ab) const {
+    std::vector<std::pair<Eigen::Vector2i, int>> neighbours;
     for (int db = -plate_.WindowB(); db <= plate_.WindowB(); ++db) {
       for (int da = -plate_.WindowA(); da <= plate_.WindowA(); ++da) {
         if (da == 0 && db == 0) continue;
         const Eigen::Vector2i q = ab + Eigen::Vector2i(da, db);
         const auto it = mark_at_.find(LatticeKey(q));
-        if (it == mark_at_.end()) continue;
-        from.emplace_back(q.x(), q.y());
-        to.push_back(centres_[it->second]);
-        if (used) used->push_back(it->second);
+        if (it != mark_at_.end()) neighbours.emplace_back(q, it->second);
       }
+    }
+    return neighbours;
+  }
+
+  // Local affine (a, b) -> image from the assigned marks in the window around
+  // ab (ab itself excluded).
+  std::optional<Eigen::Matrix<double, 2, 3>> LocalAffine(const Eigen::Vector2i& ab,
+                                                         std::vector<int>* used = nullptr) const {
+    std::vector<Eigen::Vector2d> from, to;
+    for (const auto& [q, mark] : WindowNeighbours(ab)) {
+      from.emplace_back(q.x(), q.y());
+      to.push_back(centres_[mark]);
+      if (used) used->push_back(mark);
     }
     return FitAffine(from, to);
   }
@@ -78,7 +77,7 @@ class Grower {
       queue.push_back(ab);
       seed_areas.push_back(marks_[mark].area_px);
     }
-    const double typical_area = MedianOf(seed_areas);
+    const double typical_area = Median(seed_areas);
     std::unordered_set<long long> conflict_positions;
     while (!queue.empty()) {
       const Eigen::Vector2i ab = queue.front();
@@ -113,15 +112,9 @@ class Grower {
     std::vector<int> rejected;
     for (const auto& [mark, ab] : lattice_of_) {
       std::vector<Eigen::Vector2d> from, to;
-      for (int db = -plate_.WindowB(); db <= plate_.WindowB(); ++db) {
-        for (int da = -plate_.WindowA(); da <= plate_.WindowA(); ++da) {
-          if (da == 0 && db == 0) continue;
-          const Eigen::Vector2i q = ab + Eigen::Vector2i(da, db);
-          const auto it = mark_at_.find(LatticeKey(q));
-          if (it == mark_at_.end()) continue;
-          from.push_back(plate_.PlanePosition(q));
-          to.push_back(centres_[it->second]);
-        }
+      for (const auto& [q, neighbour] : WindowNeighbours(ab)) {
+        from.push_back(plate_.PlanePosition(q));
+        to.push_back(centres_[neighbour]);
       }
       if (from.size() < 5) continue;  // too few neighbours to judge (corners of partial views)
       const auto h = FitHomography(from, to);
@@ -165,6 +158,26 @@ class Grower {
 };
 
 }  // namespace
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+std::vector<Eigen::Vector2d> MarkCentres(const std::vector<ImageMark>& marks) {
+  std::vector<Eigen::Vector2d> centres;
+  centres.reserve(marks.size());
+  for (const ImageMark& m : marks) centres.push_back(m.ellipse.centre);
+  return centres;
+}
+
+double MarkIndexCellSize(const std::vector<ImageMark>& marks) {
+  std::vector<double> sizes;
+  sizes.reserve(marks.size());
+  for (const ImageMark& m : marks) sizes.push_back(m.ellipse.a);
+  return 4.0 * std::max(1.0, Median(sizes));
+}
 
 Growth GrowLattice(const CirclePlate& plate, const std::vector<ImageMark>& marks, const Seeds& seeds,
                    bool check) {

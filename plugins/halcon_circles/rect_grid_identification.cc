@@ -13,11 +13,6 @@ namespace {
 
 double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
 
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<ImageMark>& marks) {
@@ -26,13 +21,8 @@ Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<Imag
     result.message = "only " + std::to_string(marks.size()) + " dots found";
     return result;
   }
-  std::vector<Eigen::Vector2d> centres;
-  std::vector<double> sizes;
-  for (const ImageMark& m : marks) {
-    centres.push_back(m.ellipse.centre);
-    sizes.push_back(m.ellipse.a);
-  }
-  const MarkIndex index(centres, 4.0 * std::max(1.0, Median(sizes)));
+  const std::vector<Eigen::Vector2d> centres = MarkCentres(marks);
+  const MarkIndex index(centres, MarkIndexCellSize(marks));
   const CircleTargetDefinition& def = plate.definition();
   const double expected_ratio = std::pow(def.origin_dot_radius / def.mark_radius, 2);
   const double reach_factor = 2.0 * def.spacing / def.mark_radius;

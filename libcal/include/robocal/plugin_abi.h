@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <type_traits>
 #include <string>
 
@@ -67,6 +68,27 @@ struct PluginInfo {
 // The host reads abi_version before trusting anything else in the struct.
 static_assert(std::is_standard_layout_v<PluginInfo>, "PluginInfo must stay standard-layout");
 static_assert(offsetof(PluginInfo, abi_version) == 0, "abi_version is frozen at offset 0");
+
+// The body of a sensor plugin's factory (CreateSensorFn) for a sensor built
+// from its parsed config:
+//   config = parse(config_json);  return new Sensor(*config);
+// On a parse error: null with *error = its message. No exception crosses the
+// dlopen boundary: one becomes null with *error = "<plugin_name>: <what>".
+template <typename Sensor, typename Parse>
+SensorModel* CreateSensorFromConfig(const char* plugin_name, Parse parse,
+                                    const std::string& config_json, std::string* error) {
+  try {
+    auto config = parse(config_json);
+    if (!config.ok()) {
+      if (error != nullptr) *error = config.message();
+      return nullptr;
+    }
+    return new Sensor(*config);
+  } catch (const std::exception& e) {
+    if (error != nullptr) *error = std::string(plugin_name) + ": " + e.what();
+    return nullptr;
+  }
+}
 
 }  // namespace robocal
 
