@@ -109,6 +109,23 @@ Status ParseState(const JsonNode& node, SystemState* state) {
     return node.Field("intrinsic_units")
         .Expected(std::to_string(state->intrinsic_names.size()) + " units");
   }
+  // Model extensions (parameter_blocks.h); optional, absent in older files.
+  state->extensions.clear();
+  const JsonNode extensions = node.Field("extensions");
+  if (extensions.Exists()) {
+    if (!extensions.IsObject()) {
+      return extensions.Expected("an object of number arrays by extension name");
+    }
+    for (const auto& item : extensions.Value().items()) {
+      const std::string& kind = item.key();
+      const auto* extension =
+          dynamic_cast<const ExtensionBlockKind*>(ParameterBlockRegistry::Global().Find(kind));
+      if (extension == nullptr) return extensions.Field(kind).Expected("a known model extension");
+      const int size = static_cast<int>(extension->Layout(*state).size());
+      ROBOCAL_RETURN_IF_ERROR(
+          extensions.Field(kind).ReadNumberArray(size, &state->extensions[kind]));
+    }
+  }
   return Status::Ok();
 }
 
@@ -126,23 +143,6 @@ Status ReadMatrix(const JsonNode& node, int size, Eigen::MatrixXd* m) {
   m->resize(size, size);
   for (int i = 0; i < size; ++i) {
     for (int j = 0; j < size; ++j) (*m)(i, j) = rows[i][j];
-  }
-  // Model extensions (parameter_blocks.h); optional, absent in older files.
-  state->extensions.clear();
-  if (const json* extensions = reader.Find(node, "extensions")) {
-    if (!extensions->is_object()) {
-      return reader.Error("state.extensions", "an object of number arrays by extension name");
-    }
-    for (const auto& [kind, values] : extensions->items()) {
-      const auto* extension =
-          dynamic_cast<const ExtensionBlockKind*>(ParameterBlockRegistry::Global().Find(kind));
-      if (extension == nullptr) {
-        return reader.Error("state.extensions." + kind, "a known model extension");
-      }
-      const int size = static_cast<int>(extension->Layout(*state).size());
-      ROBOCAL_RETURN_IF_ERROR(reader.Numbers(*extensions, kind, "state.extensions.", size,
-                                             &state->extensions[kind]));
-    }
   }
   return Status::Ok();
 }
