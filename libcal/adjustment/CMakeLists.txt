@@ -3,7 +3,6 @@
 robocal_add_module(NAME adjustment
   SOURCES
     src/reprojection_cost.cc
-    src/adjustment_statistics.cc
     src/gauss_markov.cc
     src/initialization.cc
     src/result_io.cc
