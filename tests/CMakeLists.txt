@@ -3,6 +3,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Shared helpers (tests/support/): gradient checks; cli_preamble.sh for tests/cli.
+set(TEST_SUPPORT_SOURCES
+  support/gradient_check.cc
+)
 set(TEST_CORE_SOURCES
   test_rigid3.cc
 )
@@ -51,6 +55,7 @@ set(TEST_RENDERING_SOURCES
 )
 
 add_executable(robocal_tests
+  ${TEST_SUPPORT_SOURCES}
   ${TEST_CORE_SOURCES}
   ${TEST_KINEMATICS_SOURCES}
   ${TEST_CAMERA_SOURCES}

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "plugin_test_util.h"
+#include "support/gradient_check.h"
 
 namespace robocal {
 namespace {
@@ -128,19 +129,15 @@ double IntrinsicStep(const std::string& name, double value, double r_max) {
   return 1e-2;  // cx, cy [px]; the projection is linear in them.
 }
 
-// Column-wise check of an analytic Jacobian column against its central
-// difference: |a - n| <= 1e-6 |n| + roundoff floor, where the floor is the
-// pixel roundoff (~1e-11 px, pixel values up to a few thousand) over 2 h.
-// Returns the relative error |a - n| / |n| for columns whose step response
-// |n| h exceeds 1e-6 px (well above roundoff), else 0.
-double ExpectColumnNear(const Eigen::Vector2d& analytic, const Eigen::Vector2d& numeric,
-                        double step, const std::string& what) {
-  const double error = (analytic - numeric).norm();
-  const double floor = 1e-11 / step;
-  EXPECT_LE(error, 1e-6 * numeric.norm() + floor)
-      << what << ": analytic " << analytic.transpose() << " numeric " << numeric.transpose();
-  return numeric.norm() * step > 1e-6 ? error / numeric.norm() : 0.0;
-}
+// Jacobian columns against central differences (support/gradient_check.h):
+// |a - n| <= 1e-6 |n| + roundoff floor, where the floor is the pixel roundoff
+// (~1e-11 px, pixel values up to a few thousand) over 2 h.
+const testing::GradientTolerance kCameraJacobianTolerance = [] {
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 1e-6;
+  tolerance.roundoff = 1e-11;
+  return tolerance;
+}();
 
 TEST(CameraPluginTest, AnswersItsInterface) {
   std::string error;
@@ -390,33 +387,30 @@ TEST(CameraModelTest, JacobiansMatchCentralDifferences) {
                                   nullptr, nullptr));
       EXPECT_EQ(pixel, pixel_without_jacobians);
 
+      // Two blocks: the point p_s and the interior orientation i.
+      const testing::BlockFunction project = [&sensor](const testing::ParameterBlocks& x,
+                                                       Eigen::VectorXd* value) {
+        Eigen::Vector2d out;
+        if (!sensor->Project(x[1].data(), Eigen::Vector3d(x[0][0], x[0][1], x[0][2]), &out,
+                             nullptr, nullptr)) {
+          return false;
+        }
+        *value = out;
+        return true;
+      };
       const double point_step = 1e-5 * p_s.norm();
-      for (int axis = 0; axis < 3; ++axis) {
-        Eigen::Vector3d plus = p_s, minus = p_s;
-        plus[axis] += point_step;
-        minus[axis] -= point_step;
-        Eigen::Vector2d pixel_plus, pixel_minus;
-        ASSERT_TRUE(sensor->Project(camera.intrinsics.data(), plus, &pixel_plus, nullptr, nullptr));
-        ASSERT_TRUE(
-            sensor->Project(camera.intrinsics.data(), minus, &pixel_minus, nullptr, nullptr));
-        const Eigen::Vector2d numeric = (pixel_plus - pixel_minus) / (2.0 * point_step);
-        max_relative_point = std::max(
-            max_relative_point, ExpectColumnNear(d_pi_d_ps.col(axis), numeric, point_step,
-                                                 "d p_i / d p_s axis " + std::to_string(axis)));
-      }
-      for (int j = 0; j < sensor->NumParameters(); ++j) {
-        const double step = IntrinsicStep(parameters[j].name, camera.intrinsics[j], r_max);
-        std::vector<double> plus = camera.intrinsics, minus = camera.intrinsics;
-        plus[j] += step;
-        minus[j] -= step;
-        Eigen::Vector2d pixel_plus, pixel_minus;
-        ASSERT_TRUE(sensor->Project(plus.data(), p_s, &pixel_plus, nullptr, nullptr));
-        ASSERT_TRUE(sensor->Project(minus.data(), p_s, &pixel_minus, nullptr, nullptr));
-        const Eigen::Vector2d numeric = (pixel_plus - pixel_minus) / (2.0 * step);
-        max_relative_intrinsics =
-            std::max(max_relative_intrinsics,
-                     ExpectColumnNear(d_pi_d_intrinsics.col(j), numeric, step,
-                                      "d p_i / d " + parameters[j].name));
+      const testing::StepRule steps = [&](int block, int column, double value, double) {
+        return block == 0 ? point_step : IntrinsicStep(parameters[column].name, value, r_max);
+      };
+      const testing::GradientCheckResult check = testing::CheckJacobians(
+          project, {{p_s.x(), p_s.y(), p_s.z()}, camera.intrinsics},
+          {Eigen::MatrixXd(d_pi_d_ps), Eigen::MatrixXd(d_pi_d_intrinsics)}, steps);
+      EXPECT_TRUE(check.Within(kCameraJacobianTolerance)) << "trial " << trial;
+      for (const testing::ColumnError& column : check.columns) {
+        // Relative errors only where the step response is well above roundoff.
+        if (column.numeric_norm * column.step <= 1e-6) continue;
+        double& largest = column.block == 0 ? max_relative_point : max_relative_intrinsics;
+        largest = std::max(largest, column.Relative());
       }
     }
     std::cout << "[ camera ] " << camera.name << ": Jacobian max relative error vs central "

@@ -10,59 +10,26 @@
 #include "adjustment_fixtures.h"
 #include "robocal/kinematics.h"
 #include "robocal/plugin_registry.h"
+#include "support/gradient_check.h"
 
 namespace robocal {
 namespace {
 
-// Checks every block of a capture cost against central differences:
-// per column, |J_analytic - J_numeric| <= 1e-6 |J_analytic| (+ 1e-9 absolute),
-// norms over all residual rows.
+// Checks every block of a capture cost against central differences
+// (support/gradient_check.h): per column, |J_analytic - J_numeric| <=
+// 1e-6 |J_numeric| + 1e-9, norms over all residual rows. Steps change the
+// largest residual by about 1e-3 px: small against the curvature, large
+// against rounding (~1e-13 px).
 void ExpectJacobianMatchesCentralDifferences(const CaptureReprojectionCost& cost,
-                                             std::vector<std::vector<double>> blocks) {
-  const int rows = cost.num_residuals();
-  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
-  std::vector<const double*> pointers(blocks.size());
-  for (size_t b = 0; b < blocks.size(); ++b) pointers[b] = blocks[b].data();
-  std::vector<std::vector<double>> jacobians(blocks.size());
-  std::vector<double*> jacobian_pointers(blocks.size());
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    jacobians[b].assign(static_cast<size_t>(rows) * sizes[b], 0.0);
-    jacobian_pointers[b] = jacobians[b].data();
-  }
-  std::vector<double> residuals(rows);
-  ASSERT_TRUE(cost.Evaluate(pointers.data(), residuals.data(), jacobian_pointers.data()));
-
-  double worst_relative = 0.0;
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    for (int c = 0; c < sizes[b]; ++c) {
-      // Step chosen so that the largest residual changes by about 1e-3 px:
-      // small against the curvature, large against rounding (~1e-13 px).
-      double largest_slope = 0.0;
-      for (int r = 0; r < rows; ++r) {
-        largest_slope = std::max(largest_slope,
-                                 std::abs(jacobians[b][static_cast<size_t>(r) * sizes[b] + c]));
-      }
-      const double x = blocks[b][c];
-      const double h = largest_slope > 0.0 ? 1e-3 / largest_slope : 1e-6;
-      std::vector<double> plus(rows), minus(rows);
-      blocks[b][c] = x + h;
-      ASSERT_TRUE(cost.Evaluate(pointers.data(), plus.data(), nullptr));
-      blocks[b][c] = x - h;
-      ASSERT_TRUE(cost.Evaluate(pointers.data(), minus.data(), nullptr));
-      blocks[b][c] = x;
-      double error = 0.0, norm = 0.0;
-      for (int r = 0; r < rows; ++r) {
-        const double numeric = (plus[r] - minus[r]) / (2.0 * h);
-        const double analytic = jacobians[b][static_cast<size_t>(r) * sizes[b] + c];
-        error += (numeric - analytic) * (numeric - analytic);
-        norm += analytic * analytic;
-      }
-      EXPECT_LE(std::sqrt(error), 1e-6 * std::sqrt(norm) + 1e-9)
-          << "block " << b << " column " << c << " |J| " << std::sqrt(norm);
-      if (norm > 0.0) worst_relative = std::max(worst_relative, std::sqrt(error / norm));
-    }
-  }
-  std::printf("largest relative Jacobian error over %d rows: %.2e\n", rows, worst_relative);
+                                             const std::vector<std::vector<double>>& blocks) {
+  const testing::GradientCheckResult check =
+      testing::CheckCostFunctionJacobians(cost, blocks, testing::SlopeStep(1e-3, 1e-6));
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 1e-6;
+  tolerance.absolute = 1e-9;
+  EXPECT_TRUE(check.Within(tolerance));
+  std::printf("largest relative Jacobian error over %d rows: %.2e\n", cost.num_residuals(),
+              check.max_rel_error);
 }
 
 std::vector<Eigen::Vector3d> PointsOf(const testing::SyntheticScene& scene,
