@@ -12,6 +12,7 @@ set(TEST_CORE_SOURCES
 )
 set(TEST_KINEMATICS_SOURCES
   test_kinematics.cc
+  test_kinematics_by_hand.cc
   test_parameter_selection.cc
   test_inverse_kinematics.cc
   test_robot_io.cc
