@@ -27,6 +27,7 @@ set(TEST_PLUGIN_SOURCES
 )
 set(TEST_DATASET_SOURCES
   test_dataset.cc
+  test_dataset_errors.cc
   test_dataset_save.cc
   test_dataset_schema.cc
 )
