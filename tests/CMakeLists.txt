@@ -36,6 +36,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_f_distribution.cc
   test_reprojection_cost.cc
   test_calibration.cc
+  test_adjustment_pinning.cc
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc
