@@ -4,44 +4,33 @@
 # --fix takes a parameter out of the estimation; an unknown --fix name and a
 # missing dataset exit with 2 and leave no result file.
 # Usage: bash calibrate_run.sh PATH/TO/robocal
-set -u
-robocal="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 
-"$robocal" simulate --out "$work/sim" --seed 3 --poses 10 > /dev/null || fail "simulate failed"
+expect_ok simulate "$robocal" simulate --out "$work/sim" --seed 3 --poses 10
 
-"$robocal" calibrate "$work/sim/dataset.json" -o "$work/result.json" > "$work/stdout.txt"
-rc=$?
-[ "$rc" -eq 0 ] || fail "calibrate exit $rc: $(cat "$work/stdout.txt")"
-grep -q "^joint2.theta " "$work/stdout.txt" || fail "summary table lacks joint2.theta"
-grep -q "sigma0 = " "$work/stdout.txt" || fail "summary lacks sigma0"
+expect_ok calibrate "$robocal" calibrate "$work/sim/dataset.json" -o "$work/result.json"
+stdout="$work/calibrate.out"
+expect_grep "^joint2.theta " "$stdout" "summary table lacks joint2.theta"
+expect_grep "sigma0 = " "$stdout" "summary lacks sigma0"
 for key in '"parameters"' '"sigma0"' '"redundancy"' '"iterations"' '"converged": true' \
            '"rms_px"' '"timings"' '"jacobian_s"' '"residuals"' '"dx_px"' '"state"' \
            '"name": "hand_eye.gamma"' '"name": "world_base\[0\].tx"' '"name": "camera.kappa"' \
            '"name": "joint5.alpha"' '"std"' '"unit"' '"estimated"' '"T"'; do
-  grep -q "$key" "$work/result.json" || fail "result.json lacks $key"
+  grep -q "$key" "$work/result.json" 2> /dev/null || fail "result.json lacks $key"
 done
 
 # --fix: camera.kappa is then not estimated.
-"$robocal" calibrate "$work/sim/dataset.json" -o "$work/fixed.json" --fix camera.kappa --quiet
-rc=$?
-[ "$rc" -eq 0 ] || fail "calibrate --fix exit $rc"
-grep -A5 '"name": "camera.kappa"' "$work/fixed.json" | grep -q '"estimated": false' ||
+expect_ok fix "$robocal" calibrate "$work/sim/dataset.json" -o "$work/fixed.json" \
+  --fix camera.kappa --quiet
+grep -A5 '"name": "camera.kappa"' "$work/fixed.json" 2> /dev/null | grep -q '"estimated": false' ||
   fail "--fix camera.kappa still estimated"
 
 # Unknown name: exit 2, one line naming it, no output.
-"$robocal" calibrate "$work/sim/dataset.json" -o "$work/bad.json" --fix camera.focus \
-  > /dev/null 2> "$work/stderr.txt"
-rc=$?
-[ "$rc" -eq 2 ] || fail "unknown --fix name: exit $rc, expected 2"
-grep -q 'camera.focus' "$work/stderr.txt" || fail "unknown --fix name not named: $(cat "$work/stderr.txt")"
+expect_fail 2 unknown_fix "$robocal" calibrate "$work/sim/dataset.json" -o "$work/bad.json" \
+  --fix camera.focus
+expect_grep 'camera\.focus' "$work/unknown_fix.err" "unknown --fix name not named"
 [ ! -e "$work/bad.json" ] || fail "result written despite the error"
 
-"$robocal" calibrate "$work/missing.json" -o "$work/bad.json" > /dev/null 2>&1
-rc=$?
-[ "$rc" -eq 2 ] || fail "missing dataset: exit $rc, expected 2"
+expect_fail 2 missing_dataset "$robocal" calibrate "$work/missing.json" -o "$work/bad.json"
 
-if [ "$failures" -eq 0 ]; then echo "1 passed, 0 failed"; else echo "0 passed, 1 failed"; exit 1; fi
+finish calibrate_run

@@ -11,12 +11,7 @@
 # the plugin's detection. Then the bad inputs:
 # exit 2, one line naming the file and field, no output written.
 # Usage: bash evaluate_real_flow.sh PATH/TO/robocal
-set -u
-robocal="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 run() {  # run CMD...: must exit 0
   "$@" > "$work/out.txt" 2>&1 || fail "$* -> exit $?: $(cat "$work/out.txt")"
 }
@@ -111,8 +106,8 @@ PY
 expect_bad() {  # expect_bad OUTPUT NEEDLE CMD...
   local output="$1" needle="$2"
   shift 2
-  "$@" > /dev/null 2> "$work/err.txt"
-  local rc=$?
+  local rc=0
+  "$@" > /dev/null 2> "$work/err.txt" || rc=$?
   [ "$rc" -eq 2 ] || fail "$* -> exit $rc, expected 2: $(cat "$work/err.txt")"
   grep -q -- "$needle" "$work/err.txt" || fail "$*: message lacks '$needle': $(cat "$work/err.txt")"
   [ "$(wc -l < "$work/err.txt")" -eq 1 ] || fail "$*: not one line: $(cat "$work/err.txt")"
@@ -159,8 +154,4 @@ expect_bad "$work/bad_plan2.json" "nowhere: --images" \
 expect_bad "$work/bad_capture/calibrated_pose01.points.json" "plan_missing.json" \
   "$robocal" simulate capture "${cell[@]}" --joints "$work/plan_missing.json" --out "$work/bad_capture"
 
-if [ "$failures" -ne 0 ]; then
-  echo "$failures failure(s)"
-  exit 1
-fi
-echo "evaluate_real_flow: OK"
+finish evaluate_real_flow
