@@ -3,11 +3,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Shared helpers (tests/support/): gradient checks; cli_preamble.sh for tests/cli.
+set(TEST_SUPPORT_SOURCES
+  support/gradient_check.cc
+)
 set(TEST_CORE_SOURCES
   test_rigid3.cc
 )
 set(TEST_KINEMATICS_SOURCES
   test_kinematics.cc
+  test_kinematics_by_hand.cc
   test_parameter_selection.cc
   test_inverse_kinematics.cc
   test_robot_io.cc
@@ -22,6 +27,7 @@ set(TEST_PLUGIN_SOURCES
 )
 set(TEST_DATASET_SOURCES
   test_dataset.cc
+  test_dataset_errors.cc
   test_dataset_save.cc
   test_dataset_schema.cc
 )
@@ -32,6 +38,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_calibration.cc
   test_parameter_blocks.cc
   test_extension_block.cc
+  test_adjustment_pinning.cc
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc
@@ -53,6 +60,7 @@ set(TEST_RENDERING_SOURCES
 )
 
 add_executable(robocal_tests
+  ${TEST_SUPPORT_SOURCES}
   ${TEST_CORE_SOURCES}
   ${TEST_KINEMATICS_SOURCES}
   ${TEST_CAMERA_SOURCES}
