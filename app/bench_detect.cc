@@ -38,11 +38,11 @@
 namespace robocal::cli {
 namespace {
 
-std::unique_ptr<TargetModel> LoadTarget(const std::string& name) {
+std::unique_ptr<PointTarget> LoadTarget(const std::string& name) {
   const std::string path = ValueOrThrow(FindShareFile("targets/" + name));
   const std::string text = ValueOrThrow(ReadTextFile(path));
-  StatusOr<std::unique_ptr<TargetModel>> target =
-      GlobalPluginRegistry().CreateTarget("halcon_circles", text, std::filesystem::path(path).parent_path());
+  StatusOr<std::unique_ptr<PointTarget>> target =
+      GlobalPluginRegistry().CreatePointTarget("halcon_circles", text, std::filesystem::path(path).parent_path());
   if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
   return std::move(target).value();
 }
@@ -62,7 +62,7 @@ struct Camera {
   std::vector<double> Intrinsics() const { return {focal_px, (width - 1) / 2.0, (height - 1) / 2.0}; }
 };
 
-GrayImage Render(const TargetModel& target, const Camera& camera, const Rigid3d& T_s_w) {
+GrayImage Render(const PointTarget& target, const Camera& camera, const Rigid3d& T_s_w) {
   HomographyRenderOptions options;
   options.width = camera.width;
   options.height = camera.height;
@@ -73,7 +73,7 @@ GrayImage Render(const TargetModel& target, const Camera& camera, const Rigid3d&
 
 // OpenCV's symmetric-grid detector on the same image; its centres are
 // matched to the nearest projected truth.
-void AddOpenCv(const GrayImage& image, const TargetModel& target, const std::vector<Eigen::Vector2d>& truth,
+void AddOpenCv(const GrayImage& image, const PointTarget& target, const std::vector<Eigen::Vector2d>& truth,
                int cols, int rows, double spacing_px, Row* row) {
   const cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
   std::vector<cv::Point2f> centres;

@@ -54,24 +54,24 @@ struct BenchCamera {
   double FocalPx() const { return k[0] / k[2]; }
 };
 
-std::unique_ptr<SensorModel> CreateCamera(const BenchCamera& camera) {
+std::unique_ptr<ProjectiveSensor> CreateCamera(const BenchCamera& camera) {
   const std::string config = R"({"plugin": "camera", "distortion": "division", "image_size_px": [)" +
                              std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}";
-  StatusOr<std::unique_ptr<SensorModel>> sensor = GlobalPluginRegistry().CreateSensor("camera", config);
+  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = GlobalPluginRegistry().CreateCamera("camera", config);
   if (!sensor.ok()) throw CommandError(kExitFailure, "camera plugin: " + sensor.message());
   return std::move(sensor).value();
 }
 
-std::unique_ptr<TargetModel> LoadAprilGrid() {
+std::unique_ptr<PointTarget> LoadAprilGrid() {
   const std::string path = ValueOrThrow(FindShareFile("targets/aprilgrid_6x6.yaml"));
   const std::string text = ValueOrThrow(ReadTextFile(path));
-  StatusOr<std::unique_ptr<TargetModel>> target =
-      GlobalPluginRegistry().CreateTarget("apriltag_board", text, std::filesystem::path(path).parent_path());
+  StatusOr<std::unique_ptr<PointTarget>> target =
+      GlobalPluginRegistry().CreatePointTarget("apriltag_board", text, std::filesystem::path(path).parent_path());
   if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
   return std::move(target).value();
 }
 
-GrayImage Render(const TargetModel& board, const SensorModel& sensor, const BenchCamera& camera,
+GrayImage Render(const PointTarget& board, const ProjectiveSensor& sensor, const BenchCamera& camera,
                  const Rigid3d& T_s_w, int supersampling, PixelRayCache* cache) {
   RenderOptions options;
   options.width = camera.width;
@@ -83,7 +83,7 @@ GrayImage Render(const TargetModel& board, const SensorModel& sensor, const Benc
 }
 
 // Projected true corners by control-point id (4 tag id + corner).
-std::map<int, Eigen::Vector2d> ProjectCorners(const TargetModel& board, const SensorModel& sensor,
+std::map<int, Eigen::Vector2d> ProjectCorners(const PointTarget& board, const ProjectiveSensor& sensor,
                                               const BenchCamera& camera, const Rigid3d& T_s_w) {
   std::map<int, Eigen::Vector2d> truth;
   for (const ControlPoint& cp : board.ControlPoints()) {

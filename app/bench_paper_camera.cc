@@ -86,7 +86,7 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   options.fixed_at = level.fixed_at;
   StatusOr<Simulation> simulation = Simulate(scenario, options);
   if (!simulation.ok()) { *message = simulation.message(); return false; }
-  std::unique_ptr<SensorModel> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
+  std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
   CalibrationProblemInput input;
   input.start = StateLayoutFor(simulation->dataset, *sensor);
   input.estimated = DefaultEstimatedNames(input.start, *sensor, true);
@@ -252,7 +252,7 @@ void RunSpeedCase(const Scenario& base, const std::string& out_dir) {
   options.seed = 1;
   options.noise_px = 0.3;
   const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
-  std::unique_ptr<SensorModel> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
+  std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
   CalibrationProblemInput input;
   input.start = StateLayoutFor(simulation.dataset, *sensor);
   input.estimated = DefaultEstimatedNames(input.start, *sensor, true);

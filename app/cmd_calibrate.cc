@@ -49,7 +49,7 @@ struct CalibrateArguments {
 // labels of the captures whose points were detected.
 std::set<std::string> DetectImagePoints(Dataset* dataset, bool quiet) {
   if (!dataset->HasUndetectedImages()) return {};
-  const std::unique_ptr<TargetModel> target =
+  const std::unique_ptr<PointTarget> target =
       ValueOrThrow(CreateDatasetTarget(*dataset), kExitBadInput);
   const ImageDetectionSummary summary =
       ValueOrThrow(DetectImageCaptures(*target, dataset), kExitBadInput);
@@ -64,7 +64,7 @@ std::set<std::string> DetectImagePoints(Dataset* dataset, bool quiet) {
 // Start values of the camera that the dataset must give (a zero focal length
 // or pixel size would make every ray undefined); the principal point
 // defaults to the image centre (Section 5.4).
-void CompleteCameraStart(const Dataset& dataset, const SensorModel& sensor, SystemState* start) {
+void CompleteCameraStart(const Dataset& dataset, const ProjectiveSensor& sensor, SystemState* start) {
   for (size_t k = 0; k < start->intrinsic_names.size(); ++k) {
     const std::string& name = start->intrinsic_names[k];
     if (dataset.sensor.start.count(name) != 0) continue;
@@ -80,7 +80,7 @@ void CompleteCameraStart(const Dataset& dataset, const SensorModel& sensor, Syst
 }
 
 // Default set, then the dataset's fix/free, then the command line's.
-std::vector<std::string> EstimatedNames(const Dataset& dataset, const SensorModel& sensor,
+std::vector<std::string> EstimatedNames(const Dataset& dataset, const ProjectiveSensor& sensor,
                                         const SystemState& start, const CalibrateArguments& args) {
   const std::vector<std::string> defaults =
       DefaultEstimatedNames(start, sensor, /*with_offsets=*/!dataset.HandEyeOnly());
@@ -151,10 +151,11 @@ void PrintSummary(const CalibrationResult& result, int num_captures) {
 
 void RunCalibrate(const CalibrateArguments& args) {
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
-  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
-  if (!sensor->IsProjective()) {
+  std::unique_ptr<SensorModel> any_sensor = ValueOrThrow(DatasetSensor(dataset));
+  const std::unique_ptr<ProjectiveSensor> sensor = TakeProjective(&any_sensor);
+  if (!sensor) {
     throw CommandError(kExitNotImplemented,
-                       "calibrate: sensor \"" + sensor->Name() +
+                       "calibrate: sensor \"" + any_sensor->Name() +
                            "\" is a 3D sensor; the Gauss-Helmert adjustment (paper Section 6) "
                            "is not implemented yet");
   }

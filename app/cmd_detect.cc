@@ -72,9 +72,9 @@ TargetSource TargetFromFile(const std::string& file) {
   return source;
 }
 
-std::unique_ptr<TargetModel> CreateTarget(const TargetSource& source) {
-  StatusOr<std::unique_ptr<TargetModel>> target =
-      GlobalPluginRegistry().CreateTarget(source.plugin, source.config_json, source.base_dir);
+std::unique_ptr<PointTarget> CreateTarget(const TargetSource& source) {
+  StatusOr<std::unique_ptr<PointTarget>> target =
+      GlobalPluginRegistry().CreatePointTarget(source.plugin, source.config_json, source.base_dir);
   if (!target.ok()) throw CommandError(kExitBadInput, source.description + ": " + target.message());
   return std::move(target).value();
 }
@@ -151,8 +151,8 @@ class ProgressBar {
 // object per thread (plugins need not make Detect thread-safe); each worker
 // writes the overlay of its image right after detecting it.
 void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs) {
-  std::vector<std::unique_ptr<TargetModel>> targets;
-  std::vector<const TargetModel*> target_pointers;
+  std::vector<std::unique_ptr<PointTarget>> targets;
+  std::vector<const PointTarget*> target_pointers;
   for (int t = 0; t < jobs; ++t) {
     targets.push_back(CreateTarget(source));
     target_pointers.push_back(targets.back().get());

@@ -57,7 +57,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
                                           ": the evaluation moves the robot by joints; this "
                                           "dataset carries flange poses only");
   }
-  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset), kExitBadInput);
+  const std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(DatasetCamera(dataset), kExitBadInput);
   const std::vector<ControlPoint> points = ValueOrThrow(DatasetControlPoints(dataset), kExitBadInput);
   const SystemState layout = StateLayoutFor(dataset, *sensor);
   const TruthInfo truth_info = ValueOrThrow(LoadTruth(arguments.truth), kExitBadInput);
@@ -73,7 +73,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
     // The nominal model is fitted to the captures' points: an image-level
     // dataset is detected first, as `robocal calibrate` does.
     if (dataset.HasUndetectedImages()) {
-      const std::unique_ptr<TargetModel> target =
+      const std::unique_ptr<PointTarget> target =
           ValueOrThrow(CreateDatasetTarget(dataset), kExitBadInput);
       ValueOrThrow(DetectImageCaptures(*target, &dataset), kExitBadInput);
     }

@@ -50,9 +50,9 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
       ValueOrThrow(ReadTextFile(scenario.target_definition_file), kExitBadInput);
   const std::string folder =
       scenario.target_definition_file.substr(0, scenario.target_definition_file.find_last_of('/'));
-  std::unique_ptr<TargetModel> target = ValueOrThrow(
-      GlobalPluginRegistry().CreateTarget(scenario.target_plugin, text, folder), kExitBadInput);
-  std::unique_ptr<SensorModel> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
+  std::unique_ptr<PointTarget> target = ValueOrThrow(
+      GlobalPluginRegistry().CreatePointTarget(scenario.target_plugin, text, folder), kExitBadInput);
+  std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
   ThrowIfError(EnsureDirectory(dir + "/images"));
   PixelRayCache cache;
   RenderOptions options;

@@ -39,12 +39,12 @@ struct CaptureArguments {
 void RunCapture(const CaptureArguments& arguments) {
   const EvaluationPlan plan = LoadEvaluationPlan(arguments.joints);
   const Dataset dataset = ValueOrThrow(LoadDataset(arguments.dataset), kExitBadInput);
-  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset), kExitBadInput);
+  const std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(DatasetCamera(dataset), kExitBadInput);
   const std::vector<ControlPoint> points = ValueOrThrow(DatasetControlPoints(dataset), kExitBadInput);
   const TruthInfo truth_info = ValueOrThrow(LoadTruth(arguments.truth), kExitBadInput);
   SystemState truth = StateLayoutFor(dataset, *sensor);
   ThrowIfError(ApplyNamedValues(truth_info.parameters, arguments.truth, &truth), kExitBadInput);
-  std::unique_ptr<TargetModel> target;
+  std::unique_ptr<PointTarget> target;
   if (arguments.images) target = ValueOrThrow(CreateDatasetTarget(dataset), kExitBadInput);
 
   // Everything is computed before the first file is written.

@@ -154,7 +154,7 @@ EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::st
                                           ": the evaluation moves the robot by joints; this "
                                           "dataset carries flange poses only");
   }
-  cell.sensor = ValueOrThrow(DatasetSensor(cell.dataset), kExitBadInput);
+  cell.sensor = ValueOrThrow(DatasetCamera(cell.dataset), kExitBadInput);
   cell.points = ValueOrThrow(DatasetControlPoints(cell.dataset), kExitBadInput);
   cell.printed_side = ValueOrThrow(DatasetPrintedSide(cell.dataset), kExitBadInput);
   cell.calibrated = StateLayoutFor(cell.dataset, *cell.sensor);
@@ -162,7 +162,7 @@ EvaluationCell LoadEvaluationCell(const std::string& dataset_file, const std::st
   // dataset is detected first, like `robocal calibrate` does (the circle-centre
   // bias is not corrected for this fit).
   if (fit_nominal && cell.dataset.HasUndetectedImages()) {
-    const std::unique_ptr<TargetModel> target =
+    const std::unique_ptr<PointTarget> target =
         ValueOrThrow(CreateDatasetTarget(cell.dataset), kExitBadInput);
     ValueOrThrow(DetectImageCaptures(*target, &cell.dataset), kExitBadInput);
   }
@@ -218,7 +218,7 @@ std::vector<ImagePoint> LoadRecordedPoints(const EvaluationCell& cell, const std
     const std::string image_file = (fs::path(dir) / (stem + extension)).string();
     if (!fs::exists(image_file)) continue;
     const GrayImage image = ValueOrThrow(ReadGrayImage(image_file), kExitBadInput);
-    const std::unique_ptr<TargetModel> target =
+    const std::unique_ptr<PointTarget> target =
         ValueOrThrow(CreateDatasetTarget(cell.dataset), kExitBadInput);
     const Detection detection = target->Detect(image);
     if (!detection.found || detection.points.empty()) {

@@ -53,7 +53,7 @@ std::string EvaluationPlanJson(const EvaluationPlan& plan, const std::string& ne
 // The dataset's camera, control points and the two models of the plan.
 struct EvaluationCell {
   Dataset dataset;
-  std::unique_ptr<SensorModel> sensor;
+  std::unique_ptr<ProjectiveSensor> sensor;
   std::vector<ControlPoint> points;
   int printed_side = -1;
   SystemState calibrated;

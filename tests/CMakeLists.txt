@@ -124,7 +124,7 @@ add_test(NAME cli.module_layering
 # Test-only plugins that the host must refuse (tests/test_plugin_registry.cc);
 # kept out of the plugin folder so that `robocal plugins` never sees them.
 set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
-foreach(test_plugin bad_abi bad_build_tag misnamed)
+foreach(test_plugin bad_abi old_abi bad_build_tag misnamed)
   robocal_add_plugin(${test_plugin} SOURCES plugins/${test_plugin}_plugin.cc
                      OUTPUT_DIRECTORY ${ROBOCAL_TEST_PLUGIN_DIR} NO_INSTALL)
   add_dependencies(robocal_tests robocal_plugin_${test_plugin})

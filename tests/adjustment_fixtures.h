@@ -18,12 +18,11 @@ namespace robocal::testing {
 
 // Intrinsics (c, kappa, sx, sy, cx, cy), HALCON units; sy fixed by default.
 //   x_u = c x_s / z_s;  x_d = 2 x_u / (1 + sqrt(1 - 4 kappa r_u^2));  x_i = x_d / sx + cx.
-class TestDivisionCamera : public SensorModel {
+class TestDivisionCamera : public ProjectiveSensor {
  public:
   TestDivisionCamera(int width = 1280, int height = 1024);
   std::string Name() const override { return "test_camera"; }
   std::string DistortionModel() const override { return "division"; }
-  bool IsProjective() const override { return true; }
   const std::vector<ParameterInfo>& Parameters() const override { return parameters_; }
   int ImageWidth() const override { return width_; }
   int ImageHeight() const override { return height_; }

@@ -47,7 +47,7 @@ inline const PluginInfo* LoadBuiltPlugin(const std::string& name, std::string* e
 
 // A sensor from the built sensor plugin `name` and the "sensor" JSON text,
 // or null with *error set (the factory's message on bad config).
-inline std::unique_ptr<SensorModel> CreateBuiltSensor(const std::string& name,
+inline std::unique_ptr<ProjectiveSensor> CreateBuiltSensor(const std::string& name,
                                                       const std::string& config_json,
                                                       std::string* error) {
   const PluginInfo* info = LoadBuiltPlugin(name, error);
@@ -56,7 +56,10 @@ inline std::unique_ptr<SensorModel> CreateBuiltSensor(const std::string& name,
     *error = name + ": not a sensor plugin";
     return nullptr;
   }
-  return std::unique_ptr<SensorModel>(info->create_sensor(config_json, error));
+  std::unique_ptr<SensorModel> sensor(info->create_sensor(config_json, error));
+  std::unique_ptr<ProjectiveSensor> camera = TakeProjective(&sensor);
+  if (sensor && !camera) *error = name + ": not a camera";
+  return camera;
 }
 
 }  // namespace robocal::testing

@@ -1,5 +1,5 @@
 // Test helpers for the image renderer and the image targets: a minimal
-// pinhole SensorModel and simple analytic targets with exact truth.
+// pinhole ProjectiveSensor and simple analytic targets with exact truth.
 #pragma once
 
 #include <cmath>
@@ -19,7 +19,7 @@ using PinholeTestCamera = PinholeSensor;
 
 // A plate of constant reflectance over [-extent, extent]^2, optionally split
 // at the line a x + b y = c into dark (a x + b y < c) and `reflectance`.
-class HalfPlaneTestTarget : public TargetModel {
+class HalfPlaneTestTarget : public PointTarget {
  public:
   HalfPlaneTestTarget(double reflectance, double extent, Eigen::Vector3d line = Eigen::Vector3d(0, 0, -1))
       : reflectance_(reflectance), extent_(extent), line_(line) {}

@@ -18,7 +18,7 @@ namespace robocal::testing {
 struct SimulatedCalibration {
   Scenario scenario;
   Simulation simulation;
-  std::unique_ptr<SensorModel> sensor;
+  std::unique_ptr<ProjectiveSensor> sensor;
   CalibrationProblemInput input;
   StatusOr<CalibrationResult> result = Status::Error("not run");
 };

@@ -28,18 +28,19 @@ std::string ReadShareTarget(const std::string& name) {
 }
 
 // A target from the built apriltag_board plugin, or null with *error.
-std::unique_ptr<TargetModel> CreateBoard(const std::string& definition, std::string* error) {
+std::unique_ptr<PointTarget> CreateBoard(const std::string& definition, std::string* error) {
   const PluginInfo* info = testing::LoadBuiltPlugin("apriltag_board", error);
   if (info == nullptr) return nullptr;
   EXPECT_EQ(info->kind, PluginKind::kTarget);
-  return std::unique_ptr<TargetModel>(info->create_target(definition, kShareTargets, error));
+  std::unique_ptr<TargetModel> created(info->create_target(definition, kShareTargets, error));
+  return TakePointTarget(&created);
 }
 
 // The paper's camera (NOTES.md): c = 8.43 mm, kappa = 2000 1/m^2,
 // sx = 5.21 um, sy = 5.2 um, (cx, cy) = (645, 502) px, 1280 x 1024 px.
 const std::vector<double> kPaperCamera = {0.00843, 2000.0, 5.21e-6, 5.2e-6, 645.0, 502.0};
 
-std::unique_ptr<SensorModel> PaperCamera() {
+std::unique_ptr<ProjectiveSensor> PaperCamera() {
   std::string error;
   auto camera = testing::CreateBuiltSensor(
       "camera", R"({"plugin": "camera", "distortion": "division", "image_size_px": [1280, 1024]})", &error);
@@ -55,7 +56,7 @@ Rigid3d LookAt(const Eigen::Vector3d& centre_w, double distance, double tilt_x, 
   return R;
 }
 
-Eigen::Vector3d BoardCentre(const TargetModel& board) {
+Eigen::Vector3d BoardCentre(const PointTarget& board) {
   const Eigen::Vector4d e = board.PlateExtent();
   return Eigen::Vector3d(0.5 * (e[0] + e[1]), 0.5 * (e[2] + e[3]), 0.0);
 }
@@ -69,7 +70,7 @@ struct CornerErrors {
   double max = 0.0;
 };
 
-CornerErrors CompareWithTruth(const TargetModel& board, const SensorModel& camera,
+CornerErrors CompareWithTruth(const PointTarget& board, const ProjectiveSensor& camera,
                               const std::vector<double>& k, const Rigid3d& T_s_w,
                               const Detection& detection) {
   std::map<int, Eigen::Vector2d> truth;

@@ -12,9 +12,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "plugin_test_util.h"
+#include "robocal/plugin_registry.h"
 #include "support/gradient_check.h"
 
 namespace robocal {
@@ -81,9 +84,9 @@ std::vector<CameraCase> AllCases() {
   return cases;
 }
 
-std::unique_ptr<SensorModel> MakeCamera(const CameraCase& camera) {
+std::unique_ptr<ProjectiveSensor> MakeCamera(const CameraCase& camera) {
   std::string error;
-  std::unique_ptr<SensorModel> sensor = CreateBuiltSensor("camera", SensorJson(camera), &error);
+  std::unique_ptr<ProjectiveSensor> sensor = CreateBuiltSensor("camera", SensorJson(camera), &error);
   EXPECT_NE(sensor, nullptr) << camera.name << ": " << error;
   if (sensor != nullptr) {
     EXPECT_EQ(sensor->NumParameters(), static_cast<int>(camera.intrinsics.size()));
@@ -104,7 +107,7 @@ Eigen::Vector2d UndistortedByEquation(const CameraCase& camera, const Eigen::Vec
 
 // A random visible point: a random pixel of the image, unprojected, at a
 // random depth in [0.2, 2] m.
-Eigen::Vector3d RandomVisiblePoint(const SensorModel& sensor, const CameraCase& camera,
+Eigen::Vector3d RandomVisiblePoint(const ProjectiveSensor& sensor, const CameraCase& camera,
                                    std::mt19937* rng) {
   std::uniform_real_distribution<double> column(0.0, camera.width - 1.0);
   std::uniform_real_distribution<double> row(0.0, camera.height - 1.0);
@@ -148,7 +151,7 @@ TEST(CameraPluginTest, AnswersItsInterface) {
   EXPECT_STREQ(info->name, "camera");
   EXPECT_STREQ(info->build_tag, HostBuildTag());
 
-  const std::unique_ptr<SensorModel> division = MakeCamera(DivisionCases()[0]);
+  const std::unique_ptr<ProjectiveSensor> division = MakeCamera(DivisionCases()[0]);
   ASSERT_NE(division, nullptr);
   EXPECT_EQ(division->Name(), "camera");
   EXPECT_EQ(division->DistortionModel(), "division");
@@ -156,7 +159,7 @@ TEST(CameraPluginTest, AnswersItsInterface) {
   EXPECT_EQ(division->ImageWidth(), 1280);
   EXPECT_EQ(division->ImageHeight(), 1024);
 
-  const std::unique_ptr<SensorModel> polynomial = MakeCamera(PolynomialCases()[0]);
+  const std::unique_ptr<ProjectiveSensor> polynomial = MakeCamera(PolynomialCases()[0]);
   ASSERT_NE(polynomial, nullptr);
   EXPECT_EQ(polynomial->DistortionModel(), "polynomial");
   EXPECT_EQ(polynomial->ImageWidth(), 2448);
@@ -179,7 +182,7 @@ TEST(CameraPluginTest, ParametersHaveTheHalconNamesUnitsAndOrder) {
   for (const auto& [camera, expected] :
        {std::make_pair(DivisionCases()[0], division),
         std::make_pair(PolynomialCases()[0], polynomial)}) {
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const std::vector<ParameterInfo>& parameters = sensor->Parameters();
     ASSERT_EQ(parameters.size(), expected.size()) << camera.distortion;
@@ -246,7 +249,7 @@ TEST(CameraPluginTest, RejectsOtherBadConfigsNamingTheField) {
 TEST(CameraModelTest, UnprojectProjectRoundTripOverPixelGrid) {
   for (const CameraCase& camera : AllCases()) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     double max_error_px = 0.0;
     constexpr int kSteps = 40;
@@ -279,7 +282,7 @@ TEST(CameraModelTest, UnprojectProjectRoundTripOverPixelGrid) {
 TEST(CameraModelTest, ProjectUnprojectGivesTheRayOfThePoint) {
   for (const CameraCase& camera : AllCases()) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const unsigned seed = 20240301;
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -324,7 +327,7 @@ TEST(CameraModelTest, ProjectUnprojectGivesTheRayOfThePoint) {
 TEST(CameraModelTest, ProjectedPixelSatisfiesTheDistortionEquation) {
   for (const CameraCase& camera : AllCases()) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const unsigned seed = 7;
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -349,7 +352,7 @@ TEST(CameraModelTest, ProjectedPixelSatisfiesTheDistortionEquation) {
 TEST(CameraModelTest, ZeroDistortionIsThePinhole) {
   for (const CameraCase& camera : {DivisionCases()[3], PolynomialCases()[3]}) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const Eigen::Vector3d p_s(0.13, -0.07, 0.9);
     Eigen::Vector2d pixel;
@@ -365,7 +368,7 @@ TEST(CameraModelTest, ZeroDistortionIsThePinhole) {
 TEST(CameraModelTest, JacobiansMatchCentralDifferences) {
   for (const CameraCase& camera : AllCases()) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const std::vector<ParameterInfo>& parameters = sensor->Parameters();
     const unsigned seed = 12345;
@@ -422,7 +425,7 @@ TEST(CameraModelTest, JacobiansMatchCentralDifferences) {
 TEST(CameraModelTest, RejectsPointsBehindOrInTheCameraPlane) {
   for (const CameraCase& camera : AllCases()) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     Eigen::Vector2d pixel;
     Eigen::Matrix<double, 2, 3> d_pi_d_ps;
@@ -444,7 +447,7 @@ TEST(CameraModelTest, RejectsPointsBehindOrInTheCameraPlane) {
 // Pixels with kappa r_d^2 >= 1 are not images of any point.
 TEST(CameraModelTest, DivisionModelRejectsPointsBeyondItsInvertibleRange) {
   const CameraCase camera = DivisionCases()[0];
-  const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+  const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
   ASSERT_NE(sensor, nullptr);
   const double* intrinsics = camera.intrinsics.data();
   Eigen::Vector2d pixel;
@@ -459,7 +462,7 @@ TEST(CameraModelTest, DivisionModelRejectsPointsBeyondItsInvertibleRange) {
   // Barrel (kappa = -15000): every point projects, but pixels with
   // 1 + kappa r_d^2 <= 0 (r_d >= 8.165 mm = 1570 px) map to infinity.
   const CameraCase barrel = DivisionCases()[1];
-  const std::unique_ptr<SensorModel> barrel_sensor = MakeCamera(barrel);
+  const std::unique_ptr<ProjectiveSensor> barrel_sensor = MakeCamera(barrel);
   ASSERT_NE(barrel_sensor, nullptr);
   EXPECT_TRUE(barrel_sensor->Project(barrel.intrinsics.data(), {50.0, 40.0, 1.0}, &pixel, nullptr,
                                      nullptr));
@@ -476,7 +479,7 @@ TEST(CameraModelTest, DivisionModelRejectsPointsBeyondItsInvertibleRange) {
 // refuses pixels beyond the first fold even where the Jacobian is regular again.
 TEST(CameraModelTest, PolynomialModelRejectsPointsBeyondTheFold) {
   const CameraCase camera = PolynomialCases()[2];
-  const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+  const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
   ASSERT_NE(sensor, nullptr);
   const double* intrinsics = camera.intrinsics.data();
   Eigen::Vector2d pixel;
@@ -496,7 +499,7 @@ TEST(CameraModelTest, PolynomialModelRejectsPointsBeyondTheFold) {
 TEST(CameraModelTest, RejectsANonPhysicalInteriorOrientation) {
   for (const CameraCase& camera : {DivisionCases()[0], PolynomialCases()[0]}) {
     SCOPED_TRACE(camera.name);
-    const std::unique_ptr<SensorModel> sensor = MakeCamera(camera);
+    const std::unique_ptr<ProjectiveSensor> sensor = MakeCamera(camera);
     ASSERT_NE(sensor, nullptr);
     const size_t n = camera.intrinsics.size();
     for (const size_t index : {size_t{0}, n - 4, n - 3}) {
@@ -510,33 +513,101 @@ TEST(CameraModelTest, RejectsANonPhysicalInteriorOrientation) {
   }
 }
 
-TEST(StructuredLightPluginTest, IsA3dSensorWithoutInteriorOrientation) {
+// The structured_light plugin from the build tree, as a point sensor.
+std::unique_ptr<PointSensor> CreatePointSensor(const std::string& config, std::string* error) {
+  const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  StatusOr<std::unique_ptr<PointSensor>> sensor =
+      registry.CreatePointSensor("structured_light", config);
+  if (!sensor.ok()) {
+    *error = sensor.message();
+    return nullptr;
+  }
+  return std::move(sensor).value();
+}
+
+TEST(StructuredLightPluginTest, IsAPointSensorWithDepthScaleAndOffset) {
   std::string error;
   const PluginInfo* info = testing::LoadBuiltPlugin("structured_light", &error);
   ASSERT_NE(info, nullptr) << error;
   EXPECT_EQ(info->kind, PluginKind::kSensor);
   EXPECT_STREQ(info->name, "structured_light");
 
-  const auto sensor = CreateBuiltSensor(
-      "structured_light", R"({"plugin": "structured_light", "image_size_px": [1944, 1200]})",
-      &error);
+  const auto sensor = CreatePointSensor(
+      R"({"plugin": "structured_light", "image_size_px": [1944, 1200]})", &error);
   ASSERT_NE(sensor, nullptr) << error;
   EXPECT_EQ(sensor->Name(), "structured_light");
   EXPECT_FALSE(sensor->IsProjective());
-  EXPECT_EQ(sensor->NumParameters(), 0);
-  EXPECT_EQ(sensor->DistortionModel(), "");
-  EXPECT_EQ(sensor->ImageWidth(), 1944);
-  EXPECT_EQ(sensor->ImageHeight(), 1200);
-  // A 3D sensor observes p_s directly: there is no pixel to project to.
-  Eigen::Vector2d pixel;
-  Eigen::Vector3d ray_s;
-  EXPECT_FALSE(sensor->Project(nullptr, {0.0, 0.0, 1.0}, &pixel, nullptr, nullptr));
-  EXPECT_FALSE(sensor->Unproject(nullptr, {10.0, 10.0}, &ray_s));
+  EXPECT_EQ(sensor->AsPoint(), sensor.get());
+  ASSERT_EQ(sensor->NumParameters(), 2);
+  EXPECT_EQ(sensor->Parameters()[0].name, "depth_scale");
+  EXPECT_EQ(sensor->Parameters()[1].name, "depth_offset");
+  EXPECT_EQ(sensor->Parameters()[1].unit, "m");
+  EXPECT_TRUE(sensor->Parameters()[0].fixed_by_default);
+  EXPECT_TRUE(sensor->Parameters()[1].fixed_by_default);
+  EXPECT_DOUBLE_EQ(sensor->MinRange(), 0.3);
+  EXPECT_DOUBLE_EQ(sensor->MaxRange(), 1.2);
+  std::vector<double> start;
+  ASSERT_TRUE(sensor->StartValues({}, &start, &error)) << error;
+  EXPECT_EQ(start, std::vector<double>({0.0, 0.0}));
 
-  const auto minimal = CreateBuiltSensor("structured_light", R"({"plugin": "structured_light"})",
-                                         &error);
-  ASSERT_NE(minimal, nullptr) << error;
-  EXPECT_EQ(minimal->ImageWidth(), 0);
+  // The null interior orientation changes nothing.
+  const Eigen::Vector3d m(0.05, -0.1, 0.8);
+  const double zero[2] = {0.0, 0.0};
+  Eigen::Vector3d p_s;
+  sensor->CorrectPoint(zero, m, &p_s, nullptr, nullptr);
+  EXPECT_LT((p_s - m).norm(), 1e-15);
+
+  // p_s = m (1 + s) + o m / |m|, Jacobians against central differences.
+  const double intrinsics[2] = {2e-3, -1.5e-3};
+  Eigen::Matrix3d d_measured;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> d_intrinsics;
+  sensor->CorrectPoint(intrinsics, m, &p_s, &d_measured, &d_intrinsics);
+  EXPECT_LT((p_s - (m * (1 + 2e-3) - 1.5e-3 * m.normalized())).norm(), 1e-15);
+  const double h = 1e-6;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::Vector3d plus, minus;
+    sensor->CorrectPoint(intrinsics, m + h * Eigen::Vector3d::Unit(c), &plus, nullptr, nullptr);
+    sensor->CorrectPoint(intrinsics, m - h * Eigen::Vector3d::Unit(c), &minus, nullptr, nullptr);
+    EXPECT_LT(((plus - minus) / (2 * h) - d_measured.col(c)).norm(), 1e-8) << "column " << c;
+  }
+  for (int c = 0; c < 2; ++c) {
+    double shifted[2] = {intrinsics[0], intrinsics[1]};
+    Eigen::Vector3d plus, minus;
+    shifted[c] += h;
+    sensor->CorrectPoint(shifted, m, &plus, nullptr, nullptr);
+    shifted[c] -= 2 * h;
+    sensor->CorrectPoint(shifted, m, &minus, nullptr, nullptr);
+    EXPECT_LT(((plus - minus) / (2 * h) - d_intrinsics.col(c)).norm(), 1e-8) << "parameter " << c;
+  }
+  // Default precision: isotropic 0.1 mm.
+  EXPECT_LT((sensor->PointCovariance(m) - 1e-8 * Eigen::Matrix3d::Identity()).norm(), 1e-20);
+  // Not a camera.
+  const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  const auto camera = registry.CreateCamera("structured_light", R"({"plugin": "structured_light"})");
+  ASSERT_FALSE(camera.ok());
+  EXPECT_NE(camera.message().find("is a 3D (point) sensor"), std::string::npos) << camera.message();
+}
+
+TEST(StructuredLightPluginTest, PrecisionAlongTheRayGrowsWithTheSquareOfTheDistance) {
+  std::string error;
+  const auto sensor = CreatePointSensor(
+      R"({"plugin": "structured_light",
+          "precision": {"model": "along_ray", "sigma_mm": 0.2, "lateral_fraction": 0.25},
+          "working_range_m": [0.4, 1.0]})",
+      &error);
+  ASSERT_NE(sensor, nullptr) << error;
+  EXPECT_DOUBLE_EQ(sensor->MinRange(), 0.4);
+  for (double z : {0.5, 1.0}) {
+    const Eigen::Vector3d m = z * Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+    const Eigen::Matrix3d C = sensor->PointCovariance(m);
+    const Eigen::Vector3d u = m.normalized();
+    const double sigma_ray = 0.2e-3 * z * z;
+    EXPECT_NEAR(std::sqrt(u.dot(C * u)), sigma_ray, 1e-15) << z;
+    const Eigen::Vector3d lateral = u.cross(Eigen::Vector3d::UnitX()).normalized();
+    EXPECT_NEAR(std::sqrt(lateral.dot(C * lateral)), 0.25 * sigma_ray, 1e-15) << z;
+    EXPECT_LT((C - C.transpose()).norm(), 1e-24);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues().minCoeff(), 0.0);
+  }
 }
 
 TEST(StructuredLightPluginTest, RejectsBadConfigsNamingTheField) {
@@ -545,11 +616,15 @@ TEST(StructuredLightPluginTest, RejectsBadConfigsNamingTheField) {
       {R"({"plugin": "camera"})", "sensor.plugin"},
       {R"({"image_size_px": "big"})", "sensor.image_size_px"},
       {R"(3)", "sensor"},
+      {R"({"precision": {"model": "gaussian"}})", "sensor.precision.model"},
+      {R"({"precision": {"sigma_mm": -1}})", "sensor.precision.sigma_mm"},
+      {R"({"working_range_m": [1.2, 0.3]})", "sensor.working_range_m"},
   };
   for (const auto& [json, field] : bad) {
     std::string error;
-    EXPECT_EQ(CreateBuiltSensor("structured_light", json, &error), nullptr) << json;
-    EXPECT_EQ(error.rfind(field + ":", 0), 0u) << json << " gave: " << error;
+    EXPECT_EQ(CreatePointSensor(json, &error), nullptr) << json;
+    EXPECT_NE(error.find("'structured_light': " + field + ":"), std::string::npos)
+        << json << " gave: " << error;
   }
 }
 

@@ -15,7 +15,7 @@ namespace {
 struct Cell {
   Scenario scenario;
   Simulation simulation;
-  std::unique_ptr<SensorModel> sensor;
+  std::unique_ptr<ProjectiveSensor> sensor;
 };
 
 Cell MakeCell() {

@@ -46,7 +46,7 @@ Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, do
   return T_w_s.Inverse();
 }
 
-std::unique_ptr<TargetModel> LoadTarget(const std::string& file) {
+std::unique_ptr<PointTarget> LoadTarget(const std::string& file) {
   std::string error;
   const PluginInfo* info = testing::LoadBuiltPlugin("halcon_circles", &error);
   if (info == nullptr) ADD_FAILURE() << error;
@@ -54,8 +54,10 @@ std::unique_ptr<TargetModel> LoadTarget(const std::string& file) {
   StatusOr<std::string> text = ReadTextFile(std::string(ROBOCAL_TEST_DATA_DIR) + "/../../share/targets/" + file);
   if (!text.ok()) ADD_FAILURE() << text.message();
   if (!text.ok()) return nullptr;
-  std::unique_ptr<TargetModel> target(info->create_target(*text, "", &error));
-  if (!target) ADD_FAILURE() << error;
+  std::unique_ptr<TargetModel> created(info->create_target(*text, "", &error));
+  if (!created) ADD_FAILURE() << error;
+  std::unique_ptr<PointTarget> target = TakePointTarget(&created);
+  if (created && !target) ADD_FAILURE() << "halcon_circles is not a point target";
   return target;
 }
 
@@ -74,7 +76,7 @@ struct Scene {
   std::vector<double> Intrinsics() const { return {focal_px, (width - 1) / 2.0, (height - 1) / 2.0}; }
 };
 
-GrayImage Render(const TargetModel& target, const Scene& scene, int supersampling = 8) {
+GrayImage Render(const PointTarget& target, const Scene& scene, int supersampling = 8) {
   HomographyRenderOptions options;
   options.width = scene.width;
   options.height = scene.height;
@@ -91,7 +93,7 @@ struct Errors {
   double max_corrected = 0.0;
 };
 
-Errors Compare(const TargetModel& target, const Scene& scene, const Detection& detection) {
+Errors Compare(const PointTarget& target, const Scene& scene, const Detection& detection) {
   const PinholeSensor sensor;
   const std::vector<double> k = scene.Intrinsics();
   Errors e;
@@ -450,7 +452,7 @@ TEST(HalconCirclesDetect, DistortedNoisyImageThroughCameraPlugin) {
   ASSERT_TRUE(target);
   std::string error;
   // The paper's camera (NOTES.md) at half resolution: 640 x 512 px of 10.42 um.
-  const std::unique_ptr<SensorModel> camera = testing::CreateBuiltSensor(
+  const std::unique_ptr<ProjectiveSensor> camera = testing::CreateBuiltSensor(
       "camera", R"({"plugin": "camera", "distortion": "division", "image_size_px": [640, 512]})", &error);
   ASSERT_NE(camera, nullptr) << error;
   std::map<std::string, double> values = {{"c", 0.00843}, {"kappa", 2000.0}, {"sx", 10.42e-6},
@@ -548,7 +550,7 @@ TEST(HalconCirclesDetect, ReferencePoseStraightOnIsIdentifiedOrAmbiguous) {
   const auto target = LoadTarget("halcon_640x500.json");
   ASSERT_TRUE(target);
   std::string error;
-  const std::unique_ptr<SensorModel> camera = testing::CreateBuiltSensor(
+  const std::unique_ptr<ProjectiveSensor> camera = testing::CreateBuiltSensor(
       "camera", R"({"plugin": "camera", "distortion": "division", "image_size_px": [1280, 1024]})", &error);
   ASSERT_NE(camera, nullptr) << error;
   std::map<std::string, double> values = {{"c", 0.00843}, {"kappa", 2000.0}, {"sx", 5.21e-6},

@@ -88,7 +88,7 @@ struct GroupErrors {
 };
 
 CalibrationProblemInput ProblemFor(const Simulation& simulation, const Scenario& scenario,
-                                   const SensorModel& sensor,
+                                   const ProjectiveSensor& sensor,
                                    const std::vector<std::vector<ImagePoint>>& points) {
   CalibrationProblemInput input;
   input.sensor = &sensor;
@@ -112,8 +112,8 @@ CalibrationProblemInput ProblemFor(const Simulation& simulation, const Scenario&
 // sensor and the halcon_circles target, all through the plugin registry.
 struct Cell {
   Scenario scenario;
-  std::unique_ptr<SensorModel> sensor;
-  std::unique_ptr<TargetModel> target;
+  std::unique_ptr<ProjectiveSensor> sensor;
+  std::unique_ptr<PointTarget> target;
 };
 
 void MakeCell(int poses, Cell* cell) {
@@ -127,15 +127,15 @@ void MakeCell(int poses, Cell* cell) {
   scenario.poses.max_distance = 0.75;
   scenario.poses.min_visible_fraction = 0.4;
   scenario.poses.max_tilt = 45.0 * M_PI / 180.0;
-  StatusOr<std::unique_ptr<SensorModel>> sensor = CreateScenarioSensor(scenario);
+  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = CreateScenarioSensor(scenario);
   ASSERT_TRUE(sensor.ok()) << sensor.message();
   cell->sensor = std::move(sensor).value();
   StatusOr<std::string> definition = ReadTextFile(scenario.target_definition_file);
   ASSERT_TRUE(definition.ok()) << definition.message();
   const std::string folder =
       scenario.target_definition_file.substr(0, scenario.target_definition_file.find_last_of('/'));
-  StatusOr<std::unique_ptr<TargetModel>> created =
-      GlobalPluginRegistry().CreateTarget(scenario.target_plugin, *definition, folder);
+  StatusOr<std::unique_ptr<PointTarget>> created =
+      GlobalPluginRegistry().CreatePointTarget(scenario.target_plugin, *definition, folder);
   ASSERT_TRUE(created.ok()) << created.message();
   cell->target = std::move(created).value();
 }
@@ -258,7 +258,7 @@ TEST(ImagePipeline, DetectImageCapturesSkipsImagesWithoutTarget) {
   dataset.stations[0].captures.assign(2, image_capture);
   dataset.stations[0].captures[0].image_file = dir + "/plate.png";
   dataset.stations[0].captures[1].image_file = dir + "/blank.png";
-  const std::unique_ptr<TargetModel> target = CreateDatasetTarget(dataset).value();
+  const std::unique_ptr<PointTarget> target = CreateDatasetTarget(dataset).value();
   const ImageDetectionSummary summary = DetectImageCaptures(*target, &dataset).value();
   EXPECT_EQ(summary.images, 2);
   EXPECT_EQ(summary.detected, 1);
@@ -290,8 +290,8 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
   Cell cell;
   ASSERT_NO_FATAL_FAILURE(MakeCell(10, &cell));
   const Scenario& scenario = cell.scenario;
-  const SensorModel* sensor = cell.sensor.get();
-  const TargetModel* target = cell.target.get();
+  const ProjectiveSensor* sensor = cell.sensor.get();
+  const PointTarget* target = cell.target.get();
 
   RenderOptions render;
   render.noise_sigma_grey = 3.0;

@@ -74,6 +74,15 @@ TEST(PluginRegistryTest, RefusesAPluginWithAnotherAbiNumber) {
       << record.message();
 }
 
+TEST(PluginRegistryTest, RefusesAPluginOfThePreviousAbi) {
+  // ABI 2 had one SensorModel / TargetModel interface for every kind.
+  ASSERT_EQ(kPluginAbiVersion, 3u);
+  const StatusOr<PluginRecord> record = PluginRegistry::LoadFile(TestPlugin("old_abi"));
+  ASSERT_FALSE(record.ok());
+  EXPECT_TRUE(Contains(record.message(), "librobocal_old_abi.so")) << record.message();
+  EXPECT_TRUE(Contains(record.message(), "ABI version 2, expected 3")) << record.message();
+}
+
 TEST(PluginRegistryTest, RefusesAPluginWithAnotherBuildTag) {
   const StatusOr<PluginRecord> record = PluginRegistry::LoadFile(TestPlugin("bad_build_tag"));
   ASSERT_FALSE(record.ok());
@@ -106,8 +115,9 @@ TEST(PluginRegistryTest, ScanKeepsRefusedFilesWithTheirReasons) {
   for (const auto& [file, reason] : registry.Rejected()) {
     reasons[std::filesystem::path(file).filename().string()] = reason;
   }
-  ASSERT_EQ(reasons.size(), 3u);
+  ASSERT_EQ(reasons.size(), 4u);
   EXPECT_TRUE(Contains(reasons["librobocal_bad_abi.so"], "ABI version"));
+  EXPECT_TRUE(Contains(reasons["librobocal_old_abi.so"], "ABI version 2"));
   EXPECT_TRUE(Contains(reasons["librobocal_bad_build_tag.so"], "build tag"));
   EXPECT_TRUE(Contains(reasons["librobocal_misnamed.so"], "plugin name"));
   // The refused files do not hide the good ones.

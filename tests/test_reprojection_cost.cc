@@ -149,7 +149,7 @@ TEST(ReprojectionCost, ResidualOnlyPathMatchesJacobianPath) {
 }
 
 TEST(ReprojectionCost, PolynomialCameraPluginJacobianMatchesCentralDifferences) {
-  StatusOr<std::unique_ptr<SensorModel>> sensor = GlobalPluginRegistry().CreateSensor(
+  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = GlobalPluginRegistry().CreateCamera(
       "camera", R"({"plugin": "camera", "distortion": "polynomial", "image_size_px": [1280, 1024]})");
   ASSERT_TRUE(sensor.ok()) << sensor.message();
   ASSERT_EQ((*sensor)->NumParameters(), 10);

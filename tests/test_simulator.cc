@@ -55,7 +55,7 @@ TEST(Simulator, PosesSatisfyTiltVisibilityAndKinematics) {
   const Scenario scenario = LoadDefaultScenario().value();
   const Simulation simulation = SimulateDefault(7, FixedAt::kTruth, 0.0);
   ASSERT_EQ(simulation.captures.size(), 15u);
-  const std::unique_ptr<SensorModel> sensor = CreateScenarioSensor(scenario).value();
+  const std::unique_ptr<ProjectiveSensor> sensor = CreateScenarioSensor(scenario).value();
   const size_t num_points = scenario.control_points.size();
   const Station& station = simulation.dataset.stations.at(0);
   for (size_t k = 0; k < simulation.captures.size(); ++k) {
@@ -133,7 +133,7 @@ TEST(Simulator, TruthAndDatasetFilesRoundTrip) {
   ASSERT_TRUE(SaveTruth(simulation, scenario, dir + "/truth.json").ok());
 
   const Dataset dataset = LoadDataset(dir + "/dataset.json").value();
-  const std::unique_ptr<SensorModel> sensor = DatasetSensor(dataset).value();
+  const std::unique_ptr<ProjectiveSensor> sensor = DatasetCamera(dataset).value();
   const TruthInfo truth = LoadTruth(dir + "/truth.json").value();
   EXPECT_EQ(truth.fixed_at, "nominal");
   EXPECT_EQ(truth.seed, 5u);

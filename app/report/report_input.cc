@@ -201,7 +201,7 @@ void AddTargetGeometry(const Dataset& dataset, ReportInput* input) {
   if (!dataset.target.plugin.empty() && !dataset.target.definition_file.empty()) {
     StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
     if (text.ok()) {
-      auto target = GlobalPluginRegistry().CreateTarget(
+      auto target = GlobalPluginRegistry().CreatePointTarget(
           dataset.target.plugin, *text, fs::path(dataset.target.definition_file).parent_path());
       if (target.ok()) {
         extent = (*target)->PlateExtent();

@@ -13,7 +13,7 @@ constexpr double kSpacing = 0.030;     // m between neighbouring marks
 constexpr double kMarkRadius = 0.006;  // m
 constexpr double kBorder = 0.015;      // m of plate around the outer marks
 
-class Grid3x3Target : public robocal::TargetModel {
+class Grid3x3Target : public robocal::PointTarget {
  public:
   Grid3x3Target() {
     // Control points in w (z = 0), ids row by row, the centre mark at the origin.

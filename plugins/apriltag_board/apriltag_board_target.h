@@ -15,7 +15,7 @@ struct apriltag_family;
 
 namespace robocal::apriltag_board {
 
-class AprilTagBoardTarget : public TargetModel {
+class AprilTagBoardTarget : public PointTarget {
  public:
   explicit AprilTagBoardTarget(const AprilGridDefinition& definition);
   ~AprilTagBoardTarget() override;

@@ -1,8 +1,11 @@
 // The cad_frustum target plugin: a 3D (non-planar) calibration object
 // described by a triangulated CAD model, e.g. share/targets/frustum_wedge.json
-// (the paper's sheet-of-light object, Section 5.2 and Fig. 2b). Its control
-// points are the mesh vertices. The object is observed by 3D sensors and is
-// matched in point clouds; image detection does not apply to it.
+// (the paper's sheet-of-light object, Section 5.2 and Fig. 2b). It is a
+// SurfaceTarget: the triangles grouped into planar faces, handed to the host
+// for the point-to-plane conditions of the 3D path; it has no control points
+// and no image detection.
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,51 +13,121 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
 #include "cad_mesh.h"
 #include "robocal/plugin_abi.h"
 
 namespace robocal {
 namespace {
 
-// Uniform matte surface for the image simulator (the body is light grey).
-constexpr double kBodyReflectance = 0.8;
+// Coplanar triangles: normals within this angle and planes within this
+// distance of each other form one face. CAD vertices are rounded (to about
+// 1e-8 m in frustum_wedge.json); these are far above that and far below any
+// real difference between faces.
+constexpr double kCoplanarAngle_rad = 1e-5;
+constexpr double kCoplanarDistance_m = 1e-6;
+// Faces whose outward normal has z_w above this are seen from above and used
+// for calibration; the vertical sides and the underside (if modelled) are not.
+constexpr double kMinUpwardNormal = 0.1;
 
-class CadFrustumTarget : public TargetModel {
- public:
-  explicit CadFrustumTarget(CadMesh mesh) : mesh_(std::move(mesh)) {
-    for (size_t i = 0; i < mesh_.vertices_w.size(); ++i) {
-      ControlPoint point;
-      point.id = static_cast<int>(i);
-      point.p_w = mesh_.vertices_w[i];
-      control_points_.push_back(point);
-    }
+// The least-squares plane through the vertices of a face's triangles: n is
+// the eigenvector of the smallest eigenvalue of their scatter matrix (its
+// sign kept along the triangles' outward normal), offset = n . centroid.
+void FitPlane(const CadMesh& mesh, SurfaceFace* face) {
+  std::vector<int> vertices;
+  for (int t : face->triangles) {
+    for (int k = 0; k < 3; ++k) vertices.push_back(mesh.triangles[static_cast<size_t>(t)][k]);
   }
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int v : vertices) centroid += mesh.vertices_w[static_cast<size_t>(v)];
+  centroid /= static_cast<double>(vertices.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (int v : vertices) {
+    const Eigen::Vector3d d = mesh.vertices_w[static_cast<size_t>(v)] - centroid;
+    scatter += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+  Eigen::Vector3d normal = eigen.eigenvectors().col(0);
+  if (normal.dot(face->normal_w) < 0.0) normal = -normal;
+  face->normal_w = normal;
+  face->offset_m = normal.dot(centroid);
+}
+
+// Groups coplanar triangles into faces; names from the definition's "faces"
+// list where given (the name of the listed face holding the first triangle).
+std::vector<SurfaceFace> GroupPlanarFaces(const CadMesh& mesh,
+                                          const std::vector<std::string>& triangle_names) {
+  std::vector<SurfaceFace> faces;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& triangle = mesh.triangles[t];
+    const Eigen::Vector3d& a = mesh.vertices_w[static_cast<size_t>(triangle[0])];
+    const Eigen::Vector3d normal =
+        (mesh.vertices_w[static_cast<size_t>(triangle[1])] - a)
+            .cross(mesh.vertices_w[static_cast<size_t>(triangle[2])] - a)
+            .normalized();
+    const double offset = normal.dot(a);
+    SurfaceFace* face = nullptr;
+    for (SurfaceFace& candidate : faces) {
+      if (candidate.normal_w.dot(normal) > std::cos(kCoplanarAngle_rad) &&
+          std::abs(candidate.offset_m - offset) < kCoplanarDistance_m) {
+        face = &candidate;
+        break;
+      }
+    }
+    if (face == nullptr) {
+      faces.emplace_back();
+      face = &faces.back();
+      face->normal_w = normal;
+      face->offset_m = offset;
+      face->name = t < triangle_names.size() && !triangle_names[t].empty()
+                       ? triangle_names[t]
+                       : "face" + std::to_string(faces.size() - 1);
+      face->used_for_calibration = normal.z() > kMinUpwardNormal;
+    }
+    face->triangles.push_back(static_cast<int>(t));
+  }
+  for (SurfaceFace& face : faces) FitPlane(mesh, &face);
+  return faces;
+}
+
+// The object as a triangulated surface grouped into planar faces: what the
+// point-to-plane conditions of the 3D path use (paper Section 6).
+class CadFrustumTarget : public SurfaceTarget {
+ public:
+  CadFrustumTarget(CadMesh mesh, const std::vector<std::string>& triangle_names)
+      : mesh_(std::move(mesh)), faces_(GroupPlanarFaces(mesh_, triangle_names)) {}
 
   std::string Name() const override { return "cad_frustum"; }
-  const std::vector<ControlPoint>& ControlPoints() const override { return control_points_; }
-  bool IsPlanar() const override { return false; }
-
-  // The footprint of the mesh in the x-y plane of w: [x0, x1] x [y0, y1].
-  Eigen::Vector4d PlateExtent() const override { return mesh_.FootprintXY(); }
-
-  double Reflectance(double x, double y) const override {
-    const Eigen::Vector4d extent = mesh_.FootprintXY();
-    const bool inside = x >= extent[0] && x <= extent[1] && y >= extent[2] && y <= extent[3];
-    return inside ? kBodyReflectance : -1.0;
-  }
-
-  Detection Detect(const GrayImage&) const override {
-    Detection detection;
-    detection.found = false;
-    detection.message =
-        "cad_frustum: image detection does not apply; this target is matched in point clouds";
-    return detection;
-  }
+  const std::vector<Eigen::Vector3d>& Vertices() const override { return mesh_.vertices_w; }
+  const std::vector<Eigen::Vector3i>& Triangles() const override { return mesh_.triangles; }
+  const std::vector<SurfaceFace>& Faces() const override { return faces_; }
 
  private:
   CadMesh mesh_;
-  std::vector<ControlPoint> control_points_;
+  std::vector<SurfaceFace> faces_;
 };
+
+// The definition's optional "faces": [{"name", "triangles": [indices]}] as a
+// name per triangle ("" where none).
+std::vector<std::string> TriangleNames(const nlohmann::json& definition, size_t num_triangles) {
+  std::vector<std::string> names(num_triangles);
+  const auto faces = definition.find("faces");
+  if (faces == definition.end() || !faces->is_array()) return names;
+  for (const nlohmann::json& face : *faces) {
+    if (!face.is_object() || !face.contains("name") || !face["name"].is_string()) continue;
+    for (const nlohmann::json& index : face.value("triangles", nlohmann::json::array())) {
+      if (index.is_number_integer() && index.get<long long>() >= 0 &&
+          static_cast<size_t>(index.get<long long>()) < num_triangles) {
+        names[static_cast<size_t>(index.get<long long>())] = face["name"].get<std::string>();
+      }
+    }
+  }
+  return names;
+}
 
 TargetModel* Create(const std::string& config_json, const std::string&, std::string* error) {
   nlohmann::json definition;
@@ -70,13 +143,14 @@ TargetModel* Create(const std::string& config_json, const std::string&, std::str
     *error = "cad_frustum: " + mesh_error;
     return nullptr;
   }
-  return new CadFrustumTarget(std::move(*mesh));
+  const std::vector<std::string> names = TriangleNames(definition, mesh->triangles.size());
+  return new CadFrustumTarget(std::move(*mesh), names);
 }
 
 }  // namespace
 }  // namespace robocal
 
-ROBOCAL_DEFINE_TARGET_PLUGIN("cad_frustum", "0.2.0",
-                             "3D object from a triangulated CAD model (frustum on a wedge); "
-                             "matched in point clouds, not in images",
+ROBOCAL_DEFINE_TARGET_PLUGIN("cad_frustum", "0.3.0",
+                             "3D object from a triangulated CAD model (frustum on a wedge), "
+                             "planar faces for point-to-plane matching",
                              &robocal::Create)

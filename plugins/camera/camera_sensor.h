@@ -1,4 +1,4 @@
-// The camera sensor: robocal::SensorModel for the HALCON-style perspective
+// The camera sensor: robocal::ProjectiveSensor for the HALCON-style perspective
 // camera with the division or the polynomial distortion model
 // (camera_model.h, docs/camera-models.md).
 #pragma once
@@ -12,16 +12,21 @@
 
 namespace robocal::camera {
 
-class CameraSensor final : public SensorModel {
+class CameraSensor final : public ProjectiveSensor {
  public:
   explicit CameraSensor(const CameraConfig& config) : config_(config) {}
 
   std::string Name() const override { return "camera"; }
   std::string DistortionModel() const override { return DistortionName(config_.distortion); }
-  bool IsProjective() const override { return true; }
   const std::vector<ParameterInfo>& Parameters() const override {
     return CameraParameters(config_.distortion);
   }
+  // Start values (paper Section 5.4): the principal point defaults to the
+  // image centre, the distortion to 0 (no distortion); the focal length and
+  // the pixel size must be given (from the data sheet): a zero c or s would
+  // make every ray undefined.
+  bool StartValues(const std::map<std::string, double>& given, std::vector<double>* values,
+                   std::string* error) const override;
   int ImageWidth() const override { return config_.image_width; }
   int ImageHeight() const override { return config_.image_height; }
 

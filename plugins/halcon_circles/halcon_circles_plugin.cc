@@ -16,7 +16,7 @@ namespace robocal::circles {
 
 namespace {
 
-class HalconCirclesTarget : public TargetModel {
+class HalconCirclesTarget : public PointTarget {
  public:
   explicit HalconCirclesTarget(CircleTargetDefinition definition) : plate_(std::move(definition)) {}
 

@@ -16,5 +16,5 @@ robocal::SensorModel* CreateStructuredLight(const std::string& config_json, std:
 }  // namespace
 
 ROBOCAL_DEFINE_SENSOR_PLUGIN("structured_light", "1.0.0",
-                             "3D sensor observing points in its own frame, no interior orientation",
+                             "3D sensor observing points in its own frame (depth scale and offset, per-point precision)",
                              &CreateStructuredLight)

@@ -1,18 +1,22 @@
-// The structured-light (3D) sensor: robocal::SensorModel for a sensor that
-// measures 3D points p_s directly in its own frame s (paper Section 6; e.g. a
-// Zivid or a sheet-of-light sensor).
+// The structured-light (3D) sensor: a robocal::PointSensor that measures 3D
+// points m directly in its own frame s (paper Section 6; e.g. a Zivid Two
+// projector-camera sensor).
 //
-// It has no interior orientation to estimate: Parameters() is empty and the
-// observations enter the Gauss-Helmert adjustment (paper eq. 28) as points,
-// not pixels. So IsProjective() is false and Project / Unproject always
-// return false: there is no image projection to evaluate. (A depth-scale
-// parameter could be added here once the Gauss-Helmert adjustment exists to
-// estimate it; it is not modelled now.)
+// Interior orientation (both fixed by default, docs/camera-models.md):
+//   depth_scale  s  [1]   p_s = m (1 + s) + o m / |m|
+//   depth_offset o  [m]   (a scale error and a constant offset along the ray)
+// Precision of a measured point (PointCovariance), one of
+//   "isotropic": C = sigma^2 I
+//   "along_ray": C = sigma_lat^2 (I - u u^T) + sigma_ray(|m|)^2 u u^T,
+//                u = m / |m|, sigma_ray(z) = sigma (z / 1 m)^2 (triangulation
+//                error grows with the square of the distance), sigma_lat =
+//                lateral_fraction * sigma_ray.
 //
 // Config: the dataset's "sensor" object, e.g.
-//   {"plugin": "structured_light", "image_size_px": [1944, 1200]}
-// "image_size_px" is optional (the resolution of the sensor's camera, for
-// reports); "distortion" must be absent or "none".
+//   {"plugin": "structured_light", "image_size_px": [1944, 1200],
+//    "precision": {"model": "along_ray", "sigma_mm": 0.1, "lateral_fraction": 0.1},
+//    "working_range_m": [0.3, 1.2]}
+// Every key but "plugin" is optional; "distortion" must be absent or "none".
 #pragma once
 
 #include <string>
@@ -23,31 +27,36 @@
 
 namespace robocal::structured_light {
 
+enum class PrecisionModel { kIsotropic, kAlongRay };
+
 struct StructuredLightConfig {
-  int image_width = 0;   // px, 0 when not given
-  int image_height = 0;  // px, 0 when not given
+  int image_width = 0;   // px of the sensor's camera, for reports; 0 when not given
+  int image_height = 0;
+  PrecisionModel precision = PrecisionModel::kIsotropic;
+  double sigma_m = 1e-4;           // isotropic sigma, or sigma_ray at 1 m
+  double lateral_fraction = 0.1;   // along_ray: sigma_lat / sigma_ray
+  double min_range_m = 0.3;        // Zivid Two working range
+  double max_range_m = 1.2;
 };
 
 // Parses and validates the "sensor" JSON text; errors name the field.
 StatusOr<StructuredLightConfig> ParseStructuredLightConfig(const std::string& sensor_json);
 
-class StructuredLightSensor final : public SensorModel {
+class StructuredLightSensor final : public PointSensor {
  public:
   explicit StructuredLightSensor(const StructuredLightConfig& config) : config_(config) {}
 
   std::string Name() const override { return "structured_light"; }
-  bool IsProjective() const override { return false; }
   const std::vector<ParameterInfo>& Parameters() const override;
-  int ImageWidth() const override { return config_.image_width; }
-  int ImageHeight() const override { return config_.image_height; }
+  int ImageWidth() const { return config_.image_width; }
+  int ImageHeight() const { return config_.image_height; }
 
-  // Always false: a 3D sensor observes p_s itself, there is no pixel.
-  bool Project(const double* intrinsics, const Eigen::Vector3d& p_s, Eigen::Vector2d* pixel,
-               Eigen::Matrix<double, 2, 3>* d_pixel_d_point,
-               Eigen::Matrix<double, 2, Eigen::Dynamic>* d_pixel_d_intrinsics) const override;
-  // Always false, for the same reason.
-  bool Unproject(const double* intrinsics, const Eigen::Vector2d& pixel,
-                 Eigen::Vector3d* ray_s) const override;
+  void CorrectPoint(const double* intrinsics, const Eigen::Vector3d& measured,
+                    Eigen::Vector3d* p_s, Eigen::Matrix3d* d_point_d_measured,
+                    Eigen::Matrix<double, 3, Eigen::Dynamic>* d_point_d_intrinsics) const override;
+  Eigen::Matrix3d PointCovariance(const Eigen::Vector3d& measured) const override;
+  double MinRange() const override { return config_.min_range_m; }
+  double MaxRange() const override { return config_.max_range_m; }
 
  private:
   StructuredLightConfig config_;

@@ -20,7 +20,7 @@ void SeedJets(const double* values, int count, int first_slot, PoseJet* jets) {
 
 }  // namespace
 
-CaptureReprojectionCost::CaptureReprojectionCost(const SensorModel* sensor,
+CaptureReprojectionCost::CaptureReprojectionCost(const ProjectiveSensor* sensor,
                                                  const RobotModel* robot,
                                                  std::vector<double> joints,
                                                  std::vector<Eigen::Vector3d> points_w,
@@ -39,7 +39,7 @@ CaptureReprojectionCost::CaptureReprojectionCost(const SensorModel* sensor,
   SetBlockSizes();
 }
 
-CaptureReprojectionCost::CaptureReprojectionCost(const SensorModel* sensor, const Rigid3d& T_b_t,
+CaptureReprojectionCost::CaptureReprojectionCost(const ProjectiveSensor* sensor, const Rigid3d& T_b_t,
                                                  std::vector<Eigen::Vector3d> points_w,
                                                  std::vector<Eigen::Vector2d> observed_px,
                                                  std::vector<double> sqrt_weights)

@@ -8,7 +8,7 @@
 
 namespace robocal {
 
-StatusOr<Eigen::Vector2d> CircleCentreBias(const SensorModel& sensor, const double* intrinsics,
+StatusOr<Eigen::Vector2d> CircleCentreBias(const ProjectiveSensor& sensor, const double* intrinsics,
                                            const Rigid3d& T_s_w, const ControlPoint& point,
                                            int boundary_points) {
   ROBOCAL_CHECK(point.radius > 0.0, "control point " << point.id << " has no radius");
@@ -38,7 +38,7 @@ StatusOr<Eigen::Vector2d> CircleCentreBias(const SensorModel& sensor, const doub
   return Eigen::Vector2d(ellipse->centre - centre_i);
 }
 
-StatusOr<std::vector<ImagePoint>> CorrectCircleCentres(const SensorModel& sensor,
+StatusOr<std::vector<ImagePoint>> CorrectCircleCentres(const ProjectiveSensor& sensor,
                                                        const double* intrinsics,
                                                        const Rigid3d& T_s_w,
                                                        const std::vector<ControlPoint>& control_points,

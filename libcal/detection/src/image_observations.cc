@@ -18,14 +18,14 @@
 namespace robocal {
 
 StatusOr<std::vector<ImageDetectionResult>> DetectImages(
-    const std::vector<const TargetModel*>& targets, const std::vector<std::string>& image_files,
+    const std::vector<const PointTarget*>& targets, const std::vector<std::string>& image_files,
     const DetectedImageCallback& on_detected) {
   ROBOCAL_CHECK(!targets.empty(), "no target to detect with");
   std::vector<ImageDetectionResult> results(image_files.size());
   std::atomic<size_t> next{0};
   std::mutex error_mutex;
   std::optional<Status> first_error;
-  auto worker = [&](const TargetModel& target) {
+  auto worker = [&](const PointTarget& target) {
     for (size_t i = next++; i < image_files.size(); i = next++) {
       ImageDetectionResult& result = results[i];
       Status status = Status::Ok();
@@ -51,14 +51,14 @@ StatusOr<std::vector<ImageDetectionResult>> DetectImages(
     worker(*targets[0]);
   } else {
     std::vector<std::thread> threads;
-    for (const TargetModel* target : targets) threads.emplace_back(worker, std::cref(*target));
+    for (const PointTarget* target : targets) threads.emplace_back(worker, std::cref(*target));
     for (std::thread& thread : threads) thread.join();
   }
   if (first_error) return *first_error;
   return results;
 }
 
-StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const TargetModel*>& targets,
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const PointTarget*>& targets,
                                                     Dataset* dataset) {
   ROBOCAL_CHECK(dataset != nullptr, "dataset is null");
   std::vector<Capture*> captures;
@@ -100,8 +100,8 @@ StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const Targ
   return summary;
 }
 
-StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset) {
-  return DetectImageCaptures(std::vector<const TargetModel*>{&target}, dataset);
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const PointTarget& target, Dataset* dataset) {
+  return DetectImageCaptures(std::vector<const PointTarget*>{&target}, dataset);
 }
 
 bool HasCircularMarks(const std::vector<ControlPoint>& control_points) {

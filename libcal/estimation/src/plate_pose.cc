@@ -17,7 +17,7 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-bool ProjectWithPoseJacobian(const SensorModel& sensor, const std::vector<double>& intrinsics,
+bool ProjectWithPoseJacobian(const ProjectiveSensor& sensor, const std::vector<double>& intrinsics,
                              const Rigid3d& T_s_w, const Eigen::Vector3d& p_w,
                              Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_pixel_d_delta) {
   const Eigen::Vector3d p_s = T_s_w * p_w;
@@ -39,7 +39,7 @@ struct Correspondences {
 
 // Gauss-Newton on the pixel residuals (header comment). Returns false when a
 // point leaves the sensor's domain.
-bool RefineInPixels(const SensorModel& sensor, const std::vector<double>& intrinsics,
+bool RefineInPixels(const ProjectiveSensor& sensor, const std::vector<double>& intrinsics,
                     const Correspondences& pairs, Rigid3d* T_s_w) {
   for (int iteration = 0; iteration < 30; ++iteration) {
     Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
@@ -70,7 +70,7 @@ bool RefineInPixels(const SensorModel& sensor, const std::vector<double>& intrin
 
 }  // namespace
 
-StatusOr<Rigid3d> EstimatePlatePose(const SensorModel& sensor, const std::vector<double>& intrinsics,
+StatusOr<Rigid3d> EstimatePlatePose(const ProjectiveSensor& sensor, const std::vector<double>& intrinsics,
                                     const std::vector<ImagePoint>& observed,
                                     const std::vector<ControlPoint>& control_points) {
   std::map<int, Eigen::Vector3d> by_id;

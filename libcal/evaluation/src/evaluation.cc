@@ -56,7 +56,7 @@ Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
 }
 
 StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
-                                                   const SensorModel& sensor,
+                                                   const ProjectiveSensor& sensor,
                                                    const std::vector<ControlPoint>& points,
                                                    const EvaluationOptions& options) {
   ROBOCAL_CHECK(options.station >= 0 && options.station < static_cast<int>(truth.world_base.size()),
@@ -101,13 +101,13 @@ StatusOr<std::vector<double>> StartJoints(const SystemState& model, const Rigid3
                                      RandomJointSeed(model.robot, &seed_rng));
 }
 
-std::vector<ImagePoint> ReferenceProjection(const SensorModel& sensor, const SystemState& model,
+std::vector<ImagePoint> ReferenceProjection(const ProjectiveSensor& sensor, const SystemState& model,
                                             const std::vector<ControlPoint>& points,
                                             const Rigid3d& T_s2_w) {
   return ProjectVisiblePoints(sensor, model.intrinsics, T_s2_w, points, 0.0, nullptr);
 }
 
-StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const SensorModel& sensor,
+StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const ProjectiveSensor& sensor,
                                               const std::vector<ControlPoint>& points,
                                               const std::vector<double>& q1,
                                               const std::vector<ImagePoint>& image1,
@@ -121,7 +121,7 @@ StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const Se
   return SolveModelInverseKinematics(model.robot, model.offsets, T_b_t2, q1);
 }
 
-StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const SensorModel& sensor,
+StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const ProjectiveSensor& sensor,
                                              const std::vector<ControlPoint>& points,
                                              const std::vector<ImagePoint>& projected,
                                              const Rigid3d& T_s2_w,
@@ -161,7 +161,7 @@ Status AverageEvaluation(ModelEvaluation* evaluation) {
 }
 
 StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemState& truth,
-                                        const SystemState& model, const SensorModel& sensor,
+                                        const SystemState& model, const ProjectiveSensor& sensor,
                                         const std::vector<ControlPoint>& points,
                                         const std::vector<Rigid3d>& flange_poses,
                                         const EvaluationOptions& options) {

@@ -25,7 +25,7 @@ std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset) {
   return captures;
 }
 
-std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const SensorModel& sensor,
+std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const ProjectiveSensor& sensor,
                                                bool with_offsets) {
   std::vector<std::string> names;
   if (with_offsets) {
@@ -47,7 +47,7 @@ std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const S
   return names;
 }
 
-SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor) {
+SystemState StateLayoutFor(const Dataset& dataset, const ProjectiveSensor& sensor) {
   SystemState state;
   state.robot = dataset.robot;
   state.offsets.assign(static_cast<size_t>(kParametersPerJoint * dataset.robot.NumJoints()), 0.0);
@@ -60,7 +60,7 @@ SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor) {
   return state;
 }
 
-StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const SensorModel& sensor,
+StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const ProjectiveSensor& sensor,
                                                   const std::vector<ControlPoint>& control_points,
                                                   const SystemState& start) {
   CalibrationProblemInput input;

@@ -8,14 +8,14 @@ namespace {
 
 // The target of the dataset's "target" section, for the control points and
 // the printed side; errors read "<dataset>: target: ...".
-StatusOr<std::unique_ptr<TargetModel>> DatasetTarget(const Dataset& dataset) {
+StatusOr<std::unique_ptr<PointTarget>> DatasetTarget(const Dataset& dataset) {
   if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
     return Status::Error(dataset.path + ": target: no control points and no target definition");
   }
   StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
   ROBOCAL_RETURN_IF_ERROR(text.status());
   const std::string& file = dataset.target.definition_file;
-  StatusOr<std::unique_ptr<TargetModel>> target = GlobalPluginRegistry().CreateTarget(
+  StatusOr<std::unique_ptr<PointTarget>> target = GlobalPluginRegistry().CreatePointTarget(
       dataset.target.plugin, *text, file.substr(0, file.find_last_of('/')));
   if (!target.ok()) return target.status().WithPrefix(dataset.path + ": target: ");
   return target;
@@ -34,12 +34,12 @@ StatusOr<Scenario> LoadScenario(const std::string& path) {
 
 StatusOr<Scenario> LoadDefaultScenario() { return LoadDefaultScenario(GlobalPluginRegistry()); }
 
-StatusOr<std::unique_ptr<SensorModel>> CreateScenarioSensor(const Scenario& scenario) {
-  return GlobalPluginRegistry().CreateSensor(scenario.sensor_plugin, scenario.SensorConfigJson());
+StatusOr<std::unique_ptr<ProjectiveSensor>> CreateScenarioSensor(const Scenario& scenario) {
+  return GlobalPluginRegistry().CreateCamera(scenario.sensor_plugin, scenario.SensorConfigJson());
 }
 
 StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options) {
-  StatusOr<std::unique_ptr<SensorModel>> sensor = CreateScenarioSensor(scenario);
+  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = CreateScenarioSensor(scenario);
   if (!sensor.ok()) return sensor.status().WithPrefix(scenario.path + ": sensor: ");
   return Simulate(scenario, **sensor, options);
 }
@@ -51,7 +51,14 @@ StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset) {
   return sensor;
 }
 
-StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset) {
+StatusOr<std::unique_ptr<ProjectiveSensor>> DatasetCamera(const Dataset& dataset) {
+  StatusOr<std::unique_ptr<ProjectiveSensor>> camera =
+      GlobalPluginRegistry().CreateCamera(dataset.sensor.plugin, dataset.sensor.config_json);
+  if (!camera.ok()) return camera.status().WithPrefix(dataset.path + ": sensor: ");
+  return camera;
+}
+
+StatusOr<std::unique_ptr<PointTarget>> CreateDatasetTarget(const Dataset& dataset) {
   if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
     return Status::Error(dataset.path +
                          ": target: image captures need a target plugin and definition file "
@@ -63,22 +70,22 @@ StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& datase
   const size_t slash = file.find_last_of('/');
   const std::string base_dir =
       slash == std::string::npos ? std::string(".") : file.substr(0, slash);
-  StatusOr<std::unique_ptr<TargetModel>> target =
-      GlobalPluginRegistry().CreateTarget(dataset.target.plugin, *text, base_dir);
+  StatusOr<std::unique_ptr<PointTarget>> target =
+      GlobalPluginRegistry().CreatePointTarget(dataset.target.plugin, *text, base_dir);
   if (!target.ok()) return Status::Error(dataset.path + ": target: " + target.message());
   return target;
 }
 
 StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset) {
   if (!dataset.target.control_points.empty()) return dataset.target.control_points;
-  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
+  StatusOr<std::unique_ptr<PointTarget>> target = DatasetTarget(dataset);
   ROBOCAL_RETURN_IF_ERROR(target.status());
   return (*target)->ControlPoints();
 }
 
 StatusOr<int> DatasetPrintedSide(const Dataset& dataset) {
   if (!dataset.target.control_points.empty() && dataset.target.definition_file.empty()) return -1;
-  StatusOr<std::unique_ptr<TargetModel>> target = DatasetTarget(dataset);
+  StatusOr<std::unique_ptr<PointTarget>> target = DatasetTarget(dataset);
   ROBOCAL_RETURN_IF_ERROR(target.status());
   return (*target)->PrintedSide();
 }

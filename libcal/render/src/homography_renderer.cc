@@ -24,7 +24,7 @@ namespace {
 
 class PlaneSampler {
  public:
-  PlaneSampler(const TargetModel& target, const Eigen::Matrix3d& H_i_w,
+  PlaneSampler(const PointTarget& target, const Eigen::Matrix3d& H_i_w,
                const HomographyRenderOptions& options)
       : target_(target), H_w_i_(H_i_w.inverse()), options_(options) {}
 
@@ -38,14 +38,14 @@ class PlaneSampler {
   }
 
  private:
-  const TargetModel& target_;
+  const PointTarget& target_;
   Eigen::Matrix3d H_w_i_;
   const HomographyRenderOptions& options_;
 };
 
 }  // namespace
 
-GrayImage RenderThroughHomography(const TargetModel& target, const Eigen::Matrix3d& H_i_w,
+GrayImage RenderThroughHomography(const PointTarget& target, const Eigen::Matrix3d& H_i_w,
                                   const HomographyRenderOptions& options) {
   const int w = options.width, h = options.height, n = std::max(1, options.supersampling);
   PlaneSampler sampler(target, H_i_w, options);

@@ -91,7 +91,7 @@ bool PixelRayGrid::RayAt(double x, double y, Eigen::Vector3d* ray_s) const {
 }
 
 StatusOr<std::shared_ptr<const PixelRayGrid>> ComputePixelRayGrid(
-    const SensorModel& sensor, const std::vector<double>& intrinsics, int width, int height,
+    const ProjectiveSensor& sensor, const std::vector<double>& intrinsics, int width, int height,
     int num_threads) {
   if (!sensor.IsProjective())
     return Status::Error("render: sensor '" + sensor.Name() + "' is not projective");
@@ -125,7 +125,7 @@ StatusOr<std::shared_ptr<const PixelRayGrid>> ComputePixelRayGrid(
 }
 
 StatusOr<std::shared_ptr<const PixelRayGrid>> PixelRayCache::Get(
-    const SensorModel& sensor, const std::vector<double>& intrinsics, int width, int height,
+    const ProjectiveSensor& sensor, const std::vector<double>& intrinsics, int width, int height,
     int num_threads) {
   const std::string name = sensor.Name() + "/" + sensor.DistortionModel();
   {
@@ -144,7 +144,7 @@ StatusOr<std::shared_ptr<const PixelRayGrid>> PixelRayCache::Get(
   return grid;
 }
 
-StatusOr<GrayImage> RenderTargetImage(const TargetModel& target, const SensorModel& sensor,
+StatusOr<GrayImage> RenderTargetImage(const PointTarget& target, const ProjectiveSensor& sensor,
                                       const std::vector<double>& intrinsics, const Rigid3d& T_s_w,
                                       const RenderOptions& options, PixelRayCache* cache) {
   std::string error;

@@ -119,7 +119,7 @@ class WorldBaseKind : public ParameterBlockKind {
 };
 
 // camera.<name>: the interior orientation i, names and units from the sensor
-// plugin (SensorModel::Parameters()).
+// plugin (ProjectiveSensor::Parameters()).
 class InteriorOrientationKind : public ParameterBlockKind {
  public:
   std::string Name() const override { return "camera"; }

@@ -79,7 +79,7 @@ Status ReadTarget(const JsonNode& node, const PluginRegistry& plugins, Scenario*
     if (file.ok() && record.ok()) {
       StatusOr<std::string> text = ReadTextFile(*file);
       ROBOCAL_RETURN_IF_ERROR(text.status());
-      auto target = plugins.CreateTarget(plugin, *text, FolderOf(*file));
+      auto target = plugins.CreatePointTarget(plugin, *text, FolderOf(*file));
       if (target.ok()) {
         scenario->target_plugin = plugin;
         scenario->target_definition_file = *file;

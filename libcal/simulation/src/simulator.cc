@@ -36,7 +36,7 @@ const char* FixedAtName(FixedAt fixed_at) {
   return fixed_at == FixedAt::kTruth ? "truth" : "nominal";
 }
 
-StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
+StatusOr<std::vector<double>> IntrinsicsByName(const ProjectiveSensor& sensor,
                                                const std::map<std::string, double>& values,
                                                const std::string& what) {
   std::vector<double> intrinsics;
@@ -107,7 +107,7 @@ double PlateTilt(const Rigid3d& T_s_w) {
   return std::acos(std::min(1.0, std::abs(T_s_w.rotation(2, 2))));
 }
 
-std::vector<ImagePoint> ProjectVisiblePoints(const SensorModel& sensor,
+std::vector<ImagePoint> ProjectVisiblePoints(const ProjectiveSensor& sensor,
                                              const std::vector<double>& intrinsics,
                                              const Rigid3d& T_s_w,
                                              const std::vector<ControlPoint>& points,
@@ -130,7 +130,7 @@ std::vector<ImagePoint> ProjectVisiblePoints(const SensorModel& sensor,
   return visible;
 }
 
-StatusOr<Simulation> Simulate(const Scenario& scenario, const SensorModel& sensor,
+StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& sensor,
                               const SimulationOptions& options) {
   if (!(options.error_factor >= 0.0)) return Status::Error("error factor must be >= 0");
   const double noise_px = options.noise_px.value_or(scenario.noise_px);

@@ -48,7 +48,7 @@ struct CalibrationProblemInput {
   std::vector<std::string> estimated;      // names of the estimated parameters
   std::vector<CaptureObservations> captures;
   std::vector<ControlPoint> control_points;  // p_w by id
-  const SensorModel* sensor = nullptr;     // not owned; must outlive Calibrate()
+  const ProjectiveSensor* sensor = nullptr;     // not owned; must outlive Calibrate()
 
   bool HandEyeOnly() const;
 };

@@ -48,12 +48,12 @@ class CaptureReprojectionCost : public ceres::CostFunction {
  public:
   // Kinematic mode: T_b_t = ForwardKinematics(robot, joints, Delta).
   // `sensor` and `robot` are not owned and must outlive the cost function.
-  CaptureReprojectionCost(const SensorModel* sensor, const RobotModel* robot,
+  CaptureReprojectionCost(const ProjectiveSensor* sensor, const RobotModel* robot,
                           std::vector<double> joints, std::vector<Eigen::Vector3d> points_w,
                           std::vector<Eigen::Vector2d> observed_px,
                           std::vector<double> sqrt_weights);
   // Hand-eye-only mode: the flange pose T_b_t is given.
-  CaptureReprojectionCost(const SensorModel* sensor, const Rigid3d& T_b_t,
+  CaptureReprojectionCost(const ProjectiveSensor* sensor, const Rigid3d& T_b_t,
                           std::vector<Eigen::Vector3d> points_w,
                           std::vector<Eigen::Vector2d> observed_px,
                           std::vector<double> sqrt_weights);
@@ -97,7 +97,7 @@ class CaptureReprojectionCost : public ceres::CostFunction {
                                  Eigen::Matrix2d* d_d_pixel,
                                  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>>* d_p) const;
 
-  const SensorModel* sensor_;
+  const ProjectiveSensor* sensor_;
   const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
   std::vector<double> joints_;
   Rigid3d T_t_b_fixed_;                 // hand-eye-only mode

@@ -28,7 +28,7 @@ namespace robocal {
 // the plane z = 0 of w around p_w) seen by camera `sensor` with `intrinsics`
 // at pose T_s_w. `boundary_points` points of the circle are projected.
 // Errors: the circle is not entirely in front of the camera / not projectable.
-StatusOr<Eigen::Vector2d> CircleCentreBias(const SensorModel& sensor, const double* intrinsics,
+StatusOr<Eigen::Vector2d> CircleCentreBias(const ProjectiveSensor& sensor, const double* intrinsics,
                                            const Rigid3d& T_s_w, const ControlPoint& point,
                                            int boundary_points = 64);
 
@@ -36,7 +36,7 @@ StatusOr<Eigen::Vector2d> CircleCentreBias(const SensorModel& sensor, const doub
 // p_i -= b. `control_points` is the target's list (looked up by id). Points
 // with radius 0 (corners) or unknown ids are returned unchanged; a point whose
 // bias cannot be computed is an error naming its id.
-StatusOr<std::vector<ImagePoint>> CorrectCircleCentres(const SensorModel& sensor,
+StatusOr<std::vector<ImagePoint>> CorrectCircleCentres(const ProjectiveSensor& sensor,
                                                        const double* intrinsics,
                                                        const Rigid3d& T_s_w,
                                                        const std::vector<ControlPoint>& control_points,

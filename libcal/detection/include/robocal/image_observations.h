@@ -64,7 +64,7 @@ using DetectedImageCallback = std::function<Status(
 // error, not a failure. Errors: the first error of `on_detected`, or an
 // exception thrown by a plugin ("<file>: detection failed: <what>").
 StatusOr<std::vector<ImageDetectionResult>> DetectImages(
-    const std::vector<const TargetModel*>& targets, const std::vector<std::string>& image_files,
+    const std::vector<const PointTarget*>& targets, const std::vector<std::string>& image_files,
     const DetectedImageCallback& on_detected = nullptr);
 
 // Fills the points of every image capture (source kImage, no points yet) of
@@ -73,9 +73,9 @@ StatusOr<std::vector<ImageDetectionResult>> DetectImages(
 // through DetectImages, on one thread per element of `targets` (the one-target
 // overload: serial). Error: an image file that cannot be read (the message
 // names it and the first such capture).
-StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const TargetModel*>& targets,
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const std::vector<const PointTarget*>& targets,
                                                     Dataset* dataset);
-StatusOr<ImageDetectionSummary> DetectImageCaptures(const TargetModel& target, Dataset* dataset);
+StatusOr<ImageDetectionSummary> DetectImageCaptures(const PointTarget& target, Dataset* dataset);
 
 // True when some control point is a circular mark (radius > 0).
 bool HasCircularMarks(const std::vector<ControlPoint>& control_points);

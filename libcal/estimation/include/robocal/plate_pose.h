@@ -22,14 +22,14 @@ namespace robocal {
 // The pixel of p_w seen from T_s_w and d pixel / d(v, w) of the left
 // perturbation above (2 x 6, translation part first). False when p_w leaves
 // the sensor's domain.
-bool ProjectWithPoseJacobian(const SensorModel& sensor, const std::vector<double>& intrinsics,
+bool ProjectWithPoseJacobian(const ProjectiveSensor& sensor, const std::vector<double>& intrinsics,
                              const Rigid3d& T_s_w, const Eigen::Vector3d& p_w,
                              Eigen::Vector2d* pixel, Eigen::Matrix<double, 2, 6>* d_pixel_d_delta);
 
 // T_s_w (p_s = T_s_w p_w) from the observed pixels of `control_points` (matched
 // by id). Errors: fewer than 4 points with known ids and computable rays,
 // PnP fails, or the refinement leaves the sensor's domain.
-StatusOr<Rigid3d> EstimatePlatePose(const SensorModel& sensor, const std::vector<double>& intrinsics,
+StatusOr<Rigid3d> EstimatePlatePose(const ProjectiveSensor& sensor, const std::vector<double>& intrinsics,
                                     const std::vector<ImagePoint>& observed,
                                     const std::vector<ControlPoint>& control_points);
 

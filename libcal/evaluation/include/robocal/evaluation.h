@@ -63,7 +63,7 @@ struct ModelEvaluation {
 
 // Reference pose of Section 7.1 step 2: the camera parallel to the plate at
 // distance d from the plate centre c, e.g. T_s2_w = (I, (-c_x, -c_y, d - c_z)).
-// `printed_side` is TargetModel::PrintedSide(): the camera sits on that side
+// `printed_side` is PointTarget::PrintedSide(): the camera sits on that side
 // of the plate, its optical axis along the plate normal (alpha = beta = gamma
 // = 0 for -1; a half turn about x for +1).
 Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
@@ -72,7 +72,7 @@ Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
 // Draws the evaluation flange poses T_b_t1 (plate visible for the TRUE
 // system, the same for every model so models are compared on equal poses).
 StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
-                                                   const SensorModel& sensor,
+                                                   const ProjectiveSensor& sensor,
                                                    const std::vector<ControlPoint>& points,
                                                    const EvaluationOptions& options);
 
@@ -87,7 +87,7 @@ StatusOr<std::vector<double>> StartJoints(const SystemState& model, const Rigid3
 
 // Step 3: p_proj = pi(T_s2_w * p_w, i_M), the synthetic reference image with
 // the model's camera (visible marks only, no noise).
-std::vector<ImagePoint> ReferenceProjection(const SensorModel& sensor, const SystemState& model,
+std::vector<ImagePoint> ReferenceProjection(const ProjectiveSensor& sensor, const SystemState& model,
                                             const std::vector<ControlPoint>& points,
                                             const Rigid3d& T_s2_w);
 
@@ -95,7 +95,7 @@ std::vector<ImagePoint> ReferenceProjection(const SensorModel& sensor, const Sys
 //   T_b_w = FK_M(q1) * T_t_s,M * T_s1_w,  T_b_t2 = T_b_w * T_w_s2 * T_s_t,M,
 //   q2 = IK_M(T_b_t2) seeded with q1.
 // Errors: the pose estimation or the inverse kinematics failed.
-StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const SensorModel& sensor,
+StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const ProjectiveSensor& sensor,
                                               const std::vector<ControlPoint>& points,
                                               const std::vector<double>& q1,
                                               const std::vector<ImagePoint>& image1,
@@ -107,7 +107,7 @@ StatusOr<std::vector<double>> ReferenceJoints(const SystemState& model, const Se
 // E_T = (|t(D)| + |t(T_s2_w^-1 T_s2_w^extr)|) / 2. Fills the metrics and
 // num_points of a PoseEvaluation (not its joints). Errors: no common id, PnP
 // failed.
-StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const SensorModel& sensor,
+StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const ProjectiveSensor& sensor,
                                              const std::vector<ControlPoint>& points,
                                              const std::vector<ImagePoint>& projected,
                                              const Rigid3d& T_s2_w,
@@ -121,7 +121,7 @@ Status AverageEvaluation(ModelEvaluation* evaluation);
 // kinematics or pose estimation fails is skipped with a note; error when all
 // are skipped or the reference pose is unreachable.
 StatusOr<ModelEvaluation> EvaluateModel(const std::string& name, const SystemState& truth,
-                                        const SystemState& model, const SensorModel& sensor,
+                                        const SystemState& model, const ProjectiveSensor& sensor,
                                         const std::vector<ControlPoint>& points,
                                         const std::vector<Rigid3d>& flange_poses,
                                         const EvaluationOptions& options);

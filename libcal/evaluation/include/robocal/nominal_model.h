@@ -25,17 +25,17 @@ std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset);
 // Default estimated names: the default offsets (parameter_selection.h) when
 // `with_offsets`, hand_eye.*, world_base[l].* and the camera parameters not
 // fixed by default.
-std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const SensorModel& sensor,
+std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const ProjectiveSensor& sensor,
                                                bool with_offsets);
 
 // A SystemState laid out for `dataset` and `sensor`: its robot, zero offsets,
 // one world-base pose per station, the sensor's parameters with the dataset's
 // start values (0 where none is given).
-SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor);
+SystemState StateLayoutFor(const Dataset& dataset, const ProjectiveSensor& sensor);
 
 // Adjusts hand_eye, world_base and camera with all offsets fixed at 0, from
 // `start` (its offsets are ignored). Errors from Calibrate().
-StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const SensorModel& sensor,
+StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const ProjectiveSensor& sensor,
                                                   const std::vector<ControlPoint>& control_points,
                                                   const SystemState& start);
 

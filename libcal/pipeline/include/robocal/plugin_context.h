@@ -28,23 +28,25 @@ StatusOr<Scenario> LoadScenario(const std::string& path);
 StatusOr<Scenario> LoadDefaultScenario();
 
 // The scenario's true sensor model, from scenario.SensorConfigJson().
-StatusOr<std::unique_ptr<SensorModel>> CreateScenarioSensor(const Scenario& scenario);
+StatusOr<std::unique_ptr<ProjectiveSensor>> CreateScenarioSensor(const Scenario& scenario);
 
 // Simulate(scenario, sensor, options) with the scenario's sensor plugin;
 // error "<scenario>: sensor: ..." when it cannot be created.
 StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options);
 
-// The dataset's sensor. Errors: "<dataset>: sensor: ...".
+// The dataset's sensor, of either kind. Errors: "<dataset>: sensor: ...".
 StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset);
+// The dataset's sensor as a camera; a 3D sensor is an error.
+StatusOr<std::unique_ptr<ProjectiveSensor>> DatasetCamera(const Dataset& dataset);
 
-// The dataset's target, created from its plugin name and definition file.
-// Errors name the dataset and the field.
-StatusOr<std::unique_ptr<TargetModel>> CreateDatasetTarget(const Dataset& dataset);
+// The dataset's target (with control points, for image captures), created
+// from its plugin name and definition file. Errors name the dataset and the field.
+StatusOr<std::unique_ptr<PointTarget>> CreateDatasetTarget(const Dataset& dataset);
 
 // The dataset's control points: the explicit list, else the target plugin's.
 StatusOr<std::vector<ControlPoint>> DatasetControlPoints(const Dataset& dataset);
 
-// TargetModel::PrintedSide() of the dataset's target plugin; -1 (the HALCON
+// PointTarget::PrintedSide() of the dataset's target plugin; -1 (the HALCON
 // convention) for explicit control points.
 StatusOr<int> DatasetPrintedSide(const Dataset& dataset);
 

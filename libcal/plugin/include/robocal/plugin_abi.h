@@ -28,8 +28,11 @@
 
 namespace robocal {
 
-// Bump when anything in PluginInfo, SensorModel or TargetModel changes.
-constexpr std::uint32_t kPluginAbiVersion = 2;
+// Bump when anything in PluginInfo or the interfaces of sensor_model.h and
+// target_model.h changes.
+// 3: sensors and targets split by kind (ProjectiveSensor / PointSensor,
+//    PointTarget / SurfaceTarget), SensorModel::StartValues.
+constexpr std::uint32_t kPluginAbiVersion = 3;
 
 #define ROBOCAL_STRINGIFY_INNER(x) #x
 #define ROBOCAL_STRINGIFY(x) ROBOCAL_STRINGIFY_INNER(x)

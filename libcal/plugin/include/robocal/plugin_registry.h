@@ -68,6 +68,19 @@ class PluginRegistry {
                                                       const std::string& config_json,
                                                       const std::string& base_dir) const;
 
+  // The same, for the kind the caller needs; a plugin of the other kind is an
+  // error that says what it is ("... is a 3D (point) sensor; expected a camera").
+  StatusOr<std::unique_ptr<ProjectiveSensor>> CreateCamera(const std::string& name,
+                                                           const std::string& config_json) const;
+  StatusOr<std::unique_ptr<PointSensor>> CreatePointSensor(const std::string& name,
+                                                           const std::string& config_json) const;
+  StatusOr<std::unique_ptr<PointTarget>> CreatePointTarget(const std::string& name,
+                                                           const std::string& config_json,
+                                                           const std::string& base_dir) const;
+  StatusOr<std::unique_ptr<SurfaceTarget>> CreateSurfaceTarget(const std::string& name,
+                                                               const std::string& config_json,
+                                                               const std::string& base_dir) const;
+
  private:
   std::string DescribeFound() const;
 

@@ -32,7 +32,7 @@ Eigen::Matrix3d PinholeHomography(double focal_px, double cx, double cy, const R
 // Renders the target's Reflectance(x_w, y_w) seen through H_i_w. Each pixel
 // integrates the grey of GreyOfSample over its square [u - 1/2, u + 1/2] x
 // [v - 1/2, v + 1/2], then QuantiseGrey (image_renderer.h).
-GrayImage RenderThroughHomography(const TargetModel& target, const Eigen::Matrix3d& H_i_w,
+GrayImage RenderThroughHomography(const PointTarget& target, const Eigen::Matrix3d& H_i_w,
                                   const HomographyRenderOptions& options);
 
 }  // namespace robocal

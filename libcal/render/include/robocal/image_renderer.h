@@ -107,7 +107,7 @@ struct PixelRayGrid {
 
 // Builds the corner-ray grid (parallel over rows).
 StatusOr<std::shared_ptr<const PixelRayGrid>> ComputePixelRayGrid(
-    const SensorModel& sensor, const std::vector<double>& intrinsics, int width, int height,
+    const ProjectiveSensor& sensor, const std::vector<double>& intrinsics, int width, int height,
     int num_threads = 0);
 
 // Keeps the ray grids of the last few cameras, so that a series of captures
@@ -115,7 +115,7 @@ StatusOr<std::shared_ptr<const PixelRayGrid>> ComputePixelRayGrid(
 class PixelRayCache {
  public:
   explicit PixelRayCache(int capacity = 4) : capacity_(capacity) {}
-  StatusOr<std::shared_ptr<const PixelRayGrid>> Get(const SensorModel& sensor,
+  StatusOr<std::shared_ptr<const PixelRayGrid>> Get(const ProjectiveSensor& sensor,
                                                     const std::vector<double>& intrinsics,
                                                     int width, int height, int num_threads = 0);
 
@@ -129,7 +129,7 @@ class PixelRayCache {
 // `intrinsics` from pose T_s_w (p_s = T_s_w p_w). `cache` may be null.
 // Errors: options invalid, sensor not projective, no image size, wrong
 // number of intrinsics.
-StatusOr<GrayImage> RenderTargetImage(const TargetModel& target, const SensorModel& sensor,
+StatusOr<GrayImage> RenderTargetImage(const PointTarget& target, const ProjectiveSensor& sensor,
                                       const std::vector<double>& intrinsics, const Rigid3d& T_s_w,
                                       const RenderOptions& options,
                                       PixelRayCache* cache = nullptr);

@@ -24,7 +24,7 @@ struct PoseSampling {
   double min_distance = 0.6;          // camera centre to aim point, m
   double max_distance = 1.0;
   double aim_jitter = 0.08;           // aim point: plate centre + uniform +-jitter in x, y (m)
-  int printed_side = -1;              // TargetModel::PrintedSide(): cameras at z_w < 0 (-1) or > 0 (+1)
+  int printed_side = -1;              // PointTarget::PrintedSide(): cameras at z_w < 0 (-1) or > 0 (+1)
 };
 
 // Maximum amplitudes of the uniform joint errors (paper Table 1), SI.

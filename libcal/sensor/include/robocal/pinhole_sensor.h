@@ -13,13 +13,12 @@
 
 namespace robocal {
 
-class PinholeSensor : public SensorModel {
+class PinholeSensor : public ProjectiveSensor {
  public:
   // An image size of 0 means "not set" (ImageWidth()/ImageHeight() return 0).
   explicit PinholeSensor(int width = 0, int height = 0) : width_(width), height_(height) {}
 
   std::string Name() const override { return "pinhole"; }
-  bool IsProjective() const override { return true; }
   const std::vector<ParameterInfo>& Parameters() const override { return params_; }
   int ImageWidth() const override { return width_; }
   int ImageHeight() const override { return height_; }

@@ -1,8 +1,16 @@
-// The calibration-target interface that target plugins implement
-// (docs/plugins.md). Doubles, Eigen and std types only: it crosses dlopen.
+// The calibration-target interfaces that target plugins implement
+// (docs/plugins.md), one per kind of object:
+//   PointTarget    control points with ids, found in images (circle plates,
+//                  AprilTag boards): the camera path (paper Section 5);
+//   SurfaceTarget  a triangulated surface grouped into planar faces, matched
+//                  with point clouds (the CAD frustum): the 3D path (Section 6).
+// A plugin's factory returns a TargetModel; the host asks for the kind it
+// needs with AsPointTarget() / AsSurfaceTarget() (virtual: no RTTI across
+// dlopen). Doubles, Eigen and std types only: they cross dlopen.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,11 +52,21 @@ struct Detection {
   std::vector<int> outline_ids;
 };
 
+class PointTarget;
+class SurfaceTarget;
+
 class TargetModel {
  public:
   virtual ~TargetModel() = default;
-
   virtual std::string Name() const = 0;
+  // The kind-specific interface, or null.
+  virtual const PointTarget* AsPointTarget() const { return nullptr; }
+  virtual const SurfaceTarget* AsSurfaceTarget() const { return nullptr; }
+};
+
+class PointTarget : public TargetModel {
+ public:
+  const PointTarget* AsPointTarget() const final { return this; }
 
   virtual const std::vector<ControlPoint>& ControlPoints() const = 0;
 
@@ -73,5 +91,32 @@ class TargetModel {
   // not in the image is a normal outcome: found = false with a message.
   virtual Detection Detect(const GrayImage& image) const = 0;
 };
+
+// A planar face of a surface target: the plane n_w . p_w = offset_m (|n_w| = 1,
+// pointing out of the object) and the triangles that form it.
+struct SurfaceFace {
+  std::string name;                 // e.g. "top", "tilted", "frustum_side_2"
+  Eigen::Vector3d normal_w = Eigen::Vector3d::UnitZ();
+  double offset_m = 0.0;
+  std::vector<int> triangles;       // indices into SurfaceTarget::Triangles()
+  bool used_for_calibration = true; // faces the point-to-plane conditions use
+};
+
+class SurfaceTarget : public TargetModel {
+ public:
+  const SurfaceTarget* AsSurfaceTarget() const final { return this; }
+
+  // The triangulated surface in w (metres); triangles counter-clockwise seen
+  // from outside.
+  virtual const std::vector<Eigen::Vector3d>& Vertices() const = 0;
+  virtual const std::vector<Eigen::Vector3i>& Triangles() const = 0;
+  // Coplanar triangles grouped into faces; every triangle in exactly one face.
+  virtual const std::vector<SurfaceFace>& Faces() const = 0;
+};
+
+// Ownership of `*target` as its point / surface interface; null (and
+// *target untouched) when it is of the other kind.
+std::unique_ptr<PointTarget> TakePointTarget(std::unique_ptr<TargetModel>* target);
+std::unique_ptr<SurfaceTarget> TakeSurfaceTarget(std::unique_ptr<TargetModel>* target);
 
 }  // namespace robocal

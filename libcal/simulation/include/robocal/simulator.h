@@ -65,11 +65,11 @@ struct Simulation {
 // Errors: bad options, camera values that do not fit `sensor`, or no valid
 // pose within max_attempts_per_pose (the message names the constraint that
 // failed most).
-StatusOr<Simulation> Simulate(const Scenario& scenario, const SensorModel& sensor,
+StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& sensor,
                               const SimulationOptions& options);
 
 // Intrinsics vector of `sensor` from values by name; error names a missing one.
-StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
+StatusOr<std::vector<double>> IntrinsicsByName(const ProjectiveSensor& sensor,
                                                const std::map<std::string, double>& values,
                                                const std::string& what);
 
@@ -86,7 +86,7 @@ double PlateTilt(const Rigid3d& T_s_w);
 // Projects the control points with `intrinsics` from T_s_w and keeps those
 // inside the image [-0.5, W - 0.5] x [-0.5, H - 0.5]; adds N(0, noise_px^2)
 // to each coordinate when rng is given.
-std::vector<ImagePoint> ProjectVisiblePoints(const SensorModel& sensor,
+std::vector<ImagePoint> ProjectVisiblePoints(const ProjectiveSensor& sensor,
                                              const std::vector<double>& intrinsics,
                                              const Rigid3d& T_s_w,
                                              const std::vector<ControlPoint>& points,
