@@ -45,6 +45,19 @@ TEST(ParameterName, RefusesMalformedNames) {
   }
 }
 
+TEST(ParameterName, PrefixNamesTheKindAlsoOfMalformedNames) {
+  for (const char* text : {"joint2.theta", "joint2", "joint99999.d", "joint2.theta.x"}) {
+    const ParameterName prefix = ParameterNamePrefix(text);
+    EXPECT_EQ(prefix.kind, "joint") << text;
+    EXPECT_EQ(prefix.index_style, ParameterName::IndexStyle::kSuffix) << text;
+  }
+  EXPECT_EQ(ParameterNamePrefix("world_base[x").index_style, ParameterName::IndexStyle::kBracket);
+  EXPECT_EQ(ParameterNamePrefix("jointx.a").kind, "jointx");
+  EXPECT_EQ(ParameterNamePrefix("joint.a").index_style, ParameterName::IndexStyle::kNone);
+  EXPECT_EQ(ParameterNamePrefix("2joint.a").kind, "");
+  EXPECT_EQ(ParameterNamePrefix("2joint.a").index_style, ParameterName::IndexStyle::kNone);
+}
+
 TEST(ParameterName, FormatsRoundTrip) {
   ParameterName name;
   for (const std::string& text :

@@ -1,6 +1,6 @@
 # scene: what a calibration is about: datasets (docs/dataset-format.md), the
-# system state, its parameter blocks and names (parameter_blocks.h,
-# parameter_name.h), simulation scenarios.
+# system state, its parameter blocks (parameter_blocks.h; their names follow
+# util's parameter_name.h), simulation scenarios.
 robocal_add_module(NAME scene
   SOURCES
     src/dataset.cc
@@ -8,7 +8,6 @@ robocal_add_module(NAME scene
     src/dataset_sections.cc
     src/dataset_stations.cc
     src/dataset_save.cc
-    src/parameter_name.cc
     src/parameter_blocks.cc
     src/builtin_parameter_blocks.cc
     src/system_state.cc

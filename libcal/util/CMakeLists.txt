@@ -1,10 +1,12 @@
 # util: errors (Status), whole-file I/O, the share/ folder lookup, the F
-# distribution; internal/json_node.h reads JSON with paths in the messages
-# for the modules above (not installed).
+# distribution, the grammar of parameter names (parameter_name.h);
+# internal/json_node.h reads JSON with paths in the messages for the modules
+# above (not installed).
 robocal_add_module(NAME util
   SOURCES
     src/file_io.cc
     src/json_node.cc
+    src/parameter_name.cc
     src/f_distribution.cc
     src/share_files.cc
   PRIVATE_LIBRARIES nlohmann_json::nlohmann_json

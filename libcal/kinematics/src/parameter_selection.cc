@@ -1,6 +1,5 @@
 #include "robocal/parameter_selection.h"
 
-#include <cctype>
 #include <cmath>
 #include <random>
 #include <set>
@@ -10,9 +9,13 @@
 #include <Eigen/SVD>
 
 #include "robocal/kinematics.h"
+#include "robocal/parameter_name.h"
 
 namespace robocal {
 namespace {
+
+// The kind of the joint parameter names ("joint2.theta", parameter_name.h).
+constexpr char kJointKind[] = "joint";
 
 constexpr int kPoseColumns = 12;  // world-base (6) then hand-eye (6)
 constexpr int kJetSize = kPoseColumns + kParametersPerJoint * kMaxJoints;
@@ -138,35 +141,33 @@ int CountEstimated(const std::vector<bool>& estimated) {
 
 std::string OffsetName(int index) {
   ROBOCAL_CHECK(index >= 0, "negative offset index " << index);
-  return "joint" + std::to_string(index / kParametersPerJoint + 1) + "." +
-         JointParameterName(index % kParametersPerJoint);
+  return FormatSuffixIndexedName(kJointKind, index / kParametersPerJoint + 1,
+                                 JointParameterName(index % kParametersPerJoint));
 }
 
 bool IsJointParameterName(const std::string& name) {
-  return name.size() > 5 && name.compare(0, 5, "joint") == 0 &&
-         std::isdigit(static_cast<unsigned char>(name[5]));
+  const ParameterName prefix = ParameterNamePrefix(name);
+  return prefix.kind == kJointKind && prefix.index_style == ParameterName::IndexStyle::kSuffix;
 }
 
 StatusOr<int> OffsetIndexFromName(const RobotModel& robot, const std::string& name) {
   const std::string expected = "expected joint<i>.theta|d|a|alpha|beta with i in 1.." +
                                std::to_string(robot.NumJoints()) + " (robot " + robot.name + ")";
-  if (!IsJointParameterName(name)) return Status::Error("parameter \"" + name + "\": " + expected);
-  const size_t dot = name.find('.');
-  const std::string number = name.substr(5, dot == std::string::npos ? std::string::npos : dot - 5);
-  if (dot == std::string::npos || number.find_first_not_of("0123456789") != std::string::npos ||
-      number.size() > 3) {
+  ParameterName parsed;
+  if (!ParseParameterName(name, &parsed) || parsed.kind != kJointKind ||
+      parsed.index_style != ParameterName::IndexStyle::kSuffix) {
     return Status::Error("parameter \"" + name + "\": " + expected);
   }
-  const int joint = std::stoi(number);
+  const int joint = parsed.index;
   if (joint < 1 || joint > robot.NumJoints()) {
-    return Status::Error("parameter \"" + name + "\": no joint " + number + "; " + expected);
+    return Status::Error("parameter \"" + name + "\": no joint " + std::to_string(joint) + "; " +
+                         expected);
   }
-  const std::string parameter = name.substr(dot + 1);
   for (int p = 0; p < kParametersPerJoint; ++p) {
-    if (parameter == JointParameterName(p)) return kParametersPerJoint * (joint - 1) + p;
+    if (parsed.component == JointParameterName(p)) return kParametersPerJoint * (joint - 1) + p;
   }
-  return Status::Error("parameter \"" + name + "\": unknown joint parameter \"" + parameter +
-                       "\"; " + expected);
+  return Status::Error("parameter \"" + name + "\": unknown joint parameter \"" +
+                       parsed.component + "\"; " + expected);
 }
 
 Status ApplyFixFree(const RobotModel& robot, const std::vector<std::string>& fix,

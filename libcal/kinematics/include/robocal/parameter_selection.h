@@ -56,7 +56,8 @@ std::string OffsetName(int index);
 // parameter and what was expected (an existing joint, a known parameter).
 StatusOr<int> OffsetIndexFromName(const RobotModel& robot, const std::string& name);
 
-// True for names of the form "joint<digits>.<anything>".
+// True for names written for the joint kind: "joint<digits>..." (by
+// ParameterNamePrefix, parameter_name.h), well formed or not.
 bool IsJointParameterName(const std::string& name);
 
 // Applies the job's fix/free lists to `estimated` (size 5n). Names that are

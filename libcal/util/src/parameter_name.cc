@@ -23,6 +23,13 @@ bool ParseDigits(const std::string& text, size_t begin, size_t end, int* value) 
   return true;
 }
 
+// End of the kind at the start of `text` (0: no kind).
+size_t KindEnd(const std::string& text) {
+  size_t k = 0;
+  while (k < text.size() && IsKindChar(text[k])) ++k;
+  return k;
+}
+
 }  // namespace
 
 std::string ParameterName::Block() const {
@@ -36,9 +43,20 @@ std::string ParameterName::Block() const {
 
 std::string ParameterName::Full() const { return Block() + "." + component; }
 
+ParameterName ParameterNamePrefix(const std::string& text) {
+  ParameterName prefix;
+  const size_t k = KindEnd(text);
+  prefix.kind = text.substr(0, k);
+  if (k > 0 && k < text.size() && IsDigit(text[k])) {
+    prefix.index_style = ParameterName::IndexStyle::kSuffix;
+  } else if (k > 0 && k < text.size() && text[k] == '[') {
+    prefix.index_style = ParameterName::IndexStyle::kBracket;
+  }
+  return prefix;
+}
+
 bool ParseParameterName(const std::string& text, ParameterName* name) {
-  size_t k = 0;
-  while (k < text.size() && IsKindChar(text[k])) ++k;
+  size_t k = KindEnd(text);
   if (k == 0) return false;
   ParameterName parsed;
   parsed.kind = text.substr(0, k);

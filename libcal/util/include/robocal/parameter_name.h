@@ -37,6 +37,14 @@ struct ParameterName {
 // decided by the parameter-block registry (parameter_blocks.h), not here.
 bool ParseParameterName(const std::string& text, ParameterName* name);
 
+// The kind a name is written for and the style of index right after it, read
+// from its first characters only, so also for names that do not parse:
+// "joint2.theta", "joint2" and "joint99999.d" are all written for kind "joint"
+// with a suffix index, "world_base[x" for "world_base" with a bracket one.
+// Only kind and index_style are set. Lets a caller claim the names of its kind
+// and report a malformed one in its own terms (parameter_selection.h).
+ParameterName ParameterNamePrefix(const std::string& text);
+
 // The three formatted forms.
 std::string FormatParameterName(const std::string& kind, const std::string& component);
 std::string FormatSuffixIndexedName(const std::string& kind, int index,
