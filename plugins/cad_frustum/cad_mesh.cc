@@ -4,17 +4,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_node.h"
+
 namespace robocal {
 namespace {
 
 constexpr double kMetresPerMillimetre = 1e-3;
 
-bool IsNumberTriple(const nlohmann::json& value) {
-  if (!value.is_array() || value.size() != 3) return false;
-  for (const auto& element : value) {
-    if (!element.is_number()) return false;
-  }
-  return true;
+using internal::JsonNode;
+
+// The message of a failed read, for the std::string error of ParseCadMesh.
+std::optional<CadMesh> Fail(const Status& status, std::string* error) {
+  *error = status.message();
+  return std::nullopt;
 }
 
 }  // namespace
@@ -32,53 +34,40 @@ Eigen::Vector4d CadMesh::FootprintXY() const {
   return extent;
 }
 
-std::optional<CadMesh> ParseCadMesh(const nlohmann::json& definition, std::string* error) {
-  if (!definition.is_object()) {
-    *error = "definition: expected a JSON object";
-    return std::nullopt;
+std::optional<CadMesh> ParseCadMesh(const nlohmann::json& json, std::string* error) {
+  static const std::string kNoFile;  // the caller names the plugin; messages start at the field
+  const JsonNode definition = JsonNode::At(json, "", kNoFile);
+  if (!definition.IsObject()) {
+    return Fail(internal::JsonError(kNoFile, "definition", "expected a JSON object"), error);
   }
   CadMesh mesh;
-  if (definition.contains("name") && definition["name"].is_string()) {
-    mesh.name = definition["name"].get<std::string>();
+  if (definition.Field("name").IsString()) mesh.name = definition.Field("name").Value().get<std::string>();
+  const JsonNode vertices = definition.Field("vertices_mm");
+  if (!vertices.IsArray() || vertices.Size() < 4) {
+    return Fail(vertices.Error("expected an array of at least 4 points [x, y, z] in mm"), error);
   }
-  const auto vertices = definition.find("vertices_mm");
-  if (vertices == definition.end() || !vertices->is_array() || vertices->size() < 4) {
-    *error = "vertices_mm: expected an array of at least 4 points [x, y, z] in mm";
-    return std::nullopt;
-  }
-  for (size_t i = 0; i < vertices->size(); ++i) {
-    const nlohmann::json& vertex = (*vertices)[i];
-    if (!IsNumberTriple(vertex)) {
-      *error = "vertices_mm[" + std::to_string(i) + "]: expected an array of 3 numbers (mm)";
-      return std::nullopt;
+  for (size_t i = 0; i < vertices.Size(); ++i) {
+    std::vector<double> p_mm;
+    if (!vertices.Element(i).ReadNumberArray(3, &p_mm).ok()) {
+      return Fail(vertices.Element(i).Error("expected an array of 3 numbers (mm)"), error);
     }
-    mesh.vertices_w.emplace_back(vertex[0].get<double>() * kMetresPerMillimetre,
-                                 vertex[1].get<double>() * kMetresPerMillimetre,
-                                 vertex[2].get<double>() * kMetresPerMillimetre);
+    mesh.vertices_w.emplace_back(p_mm[0] * kMetresPerMillimetre, p_mm[1] * kMetresPerMillimetre,
+                                 p_mm[2] * kMetresPerMillimetre);
   }
-  const auto triangles = definition.find("triangles");
-  if (triangles == definition.end() || !triangles->is_array() || triangles->empty()) {
-    *error = "triangles: expected a non-empty array of vertex index triples";
-    return std::nullopt;
+  const JsonNode triangles = definition.Field("triangles");
+  if (!triangles.IsArray() || triangles.Size() == 0) {
+    return Fail(triangles.Error("expected a non-empty array of vertex index triples"), error);
   }
   const int num_vertices = static_cast<int>(mesh.vertices_w.size());
-  for (size_t i = 0; i < triangles->size(); ++i) {
-    const nlohmann::json& triangle = (*triangles)[i];
-    bool valid = triangle.is_array() && triangle.size() == 3;
-    Eigen::Vector3i indices(0, 0, 0);
-    for (int k = 0; valid && k < 3; ++k) {
-      valid = triangle[k].is_number_integer() && triangle[k].get<int>() >= 0 &&
-              triangle[k].get<int>() < num_vertices;
-      if (valid) indices[k] = triangle[k].get<int>();
+  for (size_t i = 0; i < triangles.Size(); ++i) {
+    const std::string what =
+        "3 distinct vertex indices in [0, " + std::to_string(num_vertices - 1) + "]";
+    std::vector<int> k;
+    if (!triangles.Element(i).ReadIntArray(3, 0, num_vertices - 1, what, &k).ok() ||
+        k[0] == k[1] || k[1] == k[2] || k[0] == k[2]) {
+      return Fail(triangles.Element(i).Error("expected " + what), error);
     }
-    valid = valid && indices[0] != indices[1] && indices[1] != indices[2] &&
-            indices[0] != indices[2];
-    if (!valid) {
-      *error = "triangles[" + std::to_string(i) + "]: expected 3 distinct vertex indices in [0, " +
-               std::to_string(num_vertices - 1) + "]";
-      return std::nullopt;
-    }
-    mesh.triangles.push_back(indices);
+    mesh.triangles.emplace_back(k[0], k[1], k[2]);
   }
   return mesh;
 }

@@ -6,81 +6,52 @@
 #include <nlohmann/json.hpp>
 
 #include "camera_parameters.h"
+#include "json_node.h"
 
 namespace robocal::camera {
 namespace {
 
-constexpr const char* kAllowedDistortions = "one of \"division\", \"polynomial\"";
+using internal::JsonNode;
+
 constexpr const char* kImageSizeExpectation =
-    "expected [width, height] in pixels, two integers in 1..1000000";
+    "[width, height] in pixels, two integers in 1..1000000";
 
 }  // namespace
 
 StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json) {
-  const nlohmann::json sensor =
+  const nlohmann::json document =
       nlohmann::json::parse(sensor_json, nullptr, /*allow_exceptions=*/false);
-  if (sensor.is_discarded() || !sensor.is_object()) {
-    return Status::Error("sensor: expected a JSON object");
-  }
+  static const std::string kNoFile;  // the host names the file; messages start at "sensor"
+  const JsonNode sensor = JsonNode::At(document, "sensor", kNoFile);
+  if (!sensor.IsObject()) return sensor.Error("expected a JSON object");
   CameraConfig config;
 
-  if (const auto plugin = sensor.find("plugin"); plugin != sensor.end()) {
-    if (!plugin->is_string() || plugin->get<std::string>() != "camera") {
-      return Status::Error("sensor.plugin: expected \"camera\", got " + plugin->dump());
-    }
+  std::string text;
+  if (sensor.Has("plugin")) {
+    ROBOCAL_RETURN_IF_ERROR(sensor.Field("plugin").ReadChoice({"camera"}, &text));
   }
+  ROBOCAL_RETURN_IF_ERROR(sensor.Field("distortion").ReadChoice({"division", "polynomial"}, &text));
+  config.distortion = text == "division" ? DistortionKind::kDivision : DistortionKind::kPolynomial;
 
-  const auto distortion = sensor.find("distortion");
-  if (distortion == sensor.end()) {
-    return Status::Error(std::string("sensor.distortion: missing; expected ") +
-                         kAllowedDistortions);
-  }
-  if (distortion->is_string() && distortion->get<std::string>() == "division") {
-    config.distortion = DistortionKind::kDivision;
-  } else if (distortion->is_string() && distortion->get<std::string>() == "polynomial") {
-    config.distortion = DistortionKind::kPolynomial;
-  } else {
-    return Status::Error(std::string("sensor.distortion: expected ") + kAllowedDistortions +
-                         ", got " + distortion->dump());
-  }
-
-  const auto size = sensor.find("image_size_px");
-  if (size == sensor.end()) {
-    return Status::Error(std::string("sensor.image_size_px: missing; ") + kImageSizeExpectation);
-  }
-  const auto positive_integer = [](const nlohmann::json& value) {
-    return value.is_number_integer() && value.get<long long>() > 0 &&
-           value.get<long long>() <= 1000000;
-  };
-  if (!size->is_array() || size->size() != 2 || !positive_integer((*size)[0]) ||
-      !positive_integer((*size)[1])) {
-    return Status::Error(std::string("sensor.image_size_px: ") + kImageSizeExpectation + ", got " +
-                         size->dump());
-  }
-  config.image_width = (*size)[0].get<int>();
-  config.image_height = (*size)[1].get<int>();
+  std::vector<int> size;
+  ROBOCAL_RETURN_IF_ERROR(
+      sensor.Field("image_size_px").ReadIntArray(2, 1, 1000000, kImageSizeExpectation, &size));
+  config.image_width = size[0];
+  config.image_height = size[1];
 
   // Start values are the host's to read; the plugin checks that each names a
   // parameter of the chosen model (a K1 start value for a division camera is
   // a mistake, not a setting to ignore).
-  if (const auto start = sensor.find("start"); start != sensor.end()) {
-    if (!start->is_object()) {
-      return Status::Error(
-          "sensor.start: expected an object of start values by parameter name, got " +
-          start->dump());
-    }
+  if (const JsonNode start = sensor.Field("start"); start.Exists()) {
+    if (!start.IsObject()) return start.Expected("an object of start values by parameter name");
     const std::vector<ParameterInfo>& parameters = CameraParameters(config.distortion);
-    for (const auto& item : start->items()) {
-      const bool known = std::any_of(parameters.begin(), parameters.end(),
-                                     [&](const ParameterInfo& p) { return p.name == item.key(); });
-      if (!known) {
-        std::string names;
-        for (const ParameterInfo& parameter : parameters) {
-          names += (names.empty() ? "" : ", ") + parameter.name;
-        }
-        return Status::Error("sensor.start." + item.key() + ": not a parameter of the " +
-                             DistortionName(config.distortion) + " model; expected one of " +
-                             names);
+    std::vector<std::string> names;
+    for (const ParameterInfo& parameter : parameters) names.push_back(parameter.name);
+    for (const auto& item : start.Value().items()) {
+      if (std::find(names.begin(), names.end(), item.key()) == names.end()) {
+        return start.Field(item.key())
+            .Error(std::string("not a parameter of the ") + DistortionName(config.distortion) +
+                   " model; expected one of " + internal::JoinNames(names));
       }
     }
   }

@@ -5,74 +5,45 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_node.h"
+
 namespace robocal::circles {
 
 namespace {
 
-using nlohmann::json;
+using internal::JsonNode;
 
-class Fields {
- public:
-  Fields(const json& j, std::string source) : j_(j), source_(std::move(source)) {}
-
-  Status Error(const std::string& key, const std::string& expected) const {
-    return Status::Error(source_ + ": " + key + ": expected " + expected);
+Status ParseFinders(const JsonNode& root, CircleTargetDefinition* def) {
+  const JsonNode finders = root.Field("finders");
+  if (!finders.IsArray() || finders.Size() == 0) {
+    return finders.Expected("a non-empty array of finder patterns");
   }
-  bool Has(const std::string& key) const { return j_.contains(key); }
-
-  Status PositiveNumber(const std::string& key, double* value) const {
-    if (!j_.contains(key) || !j_[key].is_number() || !(j_[key].get<double>() > 0.0)) {
-      return Error(key, "a positive number");
-    }
-    *value = j_[key].get<double>();
-    return Status::Ok();
-  }
-  Status PositiveInt(const std::string& key, int* value) const {
-    if (!j_.contains(key) || !j_[key].is_number_integer() || j_[key].get<int>() <= 0) {
-      return Error(key, "a positive integer");
-    }
-    *value = j_[key].get<int>();
-    return Status::Ok();
-  }
-
- private:
-  const json& j_;
-  std::string source_;
-};
-
-Status ParseFinders(const json& j, const std::string& source, CircleTargetDefinition* def) {
-  if (!j.contains("finders") || !j["finders"].is_array() || j["finders"].empty()) {
-    return Status::Error(source + ": finders: expected a non-empty array of finder patterns");
-  }
-  for (size_t i = 0; i < j["finders"].size(); ++i) {
-    const json& f = j["finders"][i];
-    const std::string path = source + ": finders[" + std::to_string(i) + "]";
-    if (!f.is_object() || !f.contains("col") || !f["col"].is_number_integer() ||
-        !f.contains("row") || !f["row"].is_number_integer()) {
-      return Status::Error(path + ": expected an object with integer col and row");
-    }
+  for (size_t i = 0; i < finders.Size(); ++i) {
+    const JsonNode f = finders.Element(i);
     Finder finder;
-    finder.col = f["col"].get<int>();
-    finder.row = f["row"].get<int>();
+    if (!f.IsObject() || !f.Field("col").ReadInt(&finder.col).ok() ||
+        !f.Field("row").ReadInt(&finder.row).ok()) {
+      return f.Expected("an object with integer col and row");
+    }
     if (finder.col < 1 || finder.col > def->cols - 2 || finder.row < 1 ||
         finder.row > def->rows - 2) {
-      return Status::Error(path + ": expected an interior mark (all six neighbours on the plate)");
+      return f.Error("expected an interior mark (all six neighbours on the plate)");
     }
-    finder.centre_hole = f.value("centre_hole", true);
-    if (!f.contains("holes_at_deg") || !f["holes_at_deg"].is_array()) {
-      return Status::Error(path + ".holes_at_deg: expected an array of 4 or 6 of 0, 60, ..., 300");
+    if (f.Has("centre_hole")) {
+      ROBOCAL_RETURN_IF_ERROR(f.Field("centre_hole").ReadBool(&finder.centre_hole));
     }
-    int count = 0;
-    for (const json& angle : f["holes_at_deg"]) {
-      const int deg = angle.is_number_integer() ? angle.get<int>() : -1;
-      if (deg < 0 || deg % 60 != 0 || deg >= 360 || finder.hole_at[deg / 60]) {
-        return Status::Error(path + ".holes_at_deg: expected distinct values of 0, 60, ..., 300");
+    const JsonNode holes = f.Field("holes_at_deg");
+    if (!holes.IsArray()) return holes.Expected("an array of 4 or 6 of 0, 60, ..., 300");
+    for (size_t k = 0; k < holes.Size(); ++k) {
+      int deg = -1;
+      if (!holes.Element(k).ReadInt(&deg).ok() || deg < 0 || deg % 60 != 0 || deg >= 360 ||
+          finder.hole_at[deg / 60]) {
+        return holes.Error("expected distinct values of 0, 60, ..., 300");
       }
       finder.hole_at[deg / 60] = true;
-      ++count;
     }
-    if (count != 4 && count != 6) {
-      return Status::Error(path + ".holes_at_deg: expected 4 or 6 neighbours with holes");
+    if (holes.Size() != 4 && holes.Size() != 6) {
+      return holes.Error("expected 4 or 6 neighbours with holes");
     }
     def->finders.push_back(finder);
   }
@@ -86,15 +57,14 @@ Status ParseFinders(const json& j, const std::string& source, CircleTargetDefini
         bool same = f.centre_hole == g.centre_hole;
         for (int d = 0; d < 6 && same; ++d) same = f.hole_at[d] == g.hole_at[(d + s) % 6];
         if (same) {
-          return Status::Error(source + ": finders[" + std::to_string(k) +
-                               "]: expected a hole pattern that differs from every rotation of "
-                               "finders[" + std::to_string(i) + "]");
+          return finders.Element(k).Error(
+              "expected a hole pattern that differs from every rotation of finders[" +
+              std::to_string(i) + "]");
         }
       }
       if (std::abs(f.row - g.row) < 4 && std::abs(f.col - g.col) < 4) {
-        return Status::Error(source + ": finders[" + std::to_string(k) +
-                             "]: expected at least 4 rows or columns away from finders[" +
-                             std::to_string(i) + "]");
+        return finders.Element(k).Error("expected at least 4 rows or columns away from finders[" +
+                                        std::to_string(i) + "]");
       }
     }
   }
@@ -105,58 +75,57 @@ Status ParseFinders(const json& j, const std::string& source, CircleTargetDefini
 
 StatusOr<CircleTargetDefinition> ParseCircleTarget(const std::string& json_text,
                                                    const std::string& source) {
-  json j;
-  try {
-    j = json::parse(json_text);
-  } catch (const json::exception& e) {
-    return Status::Error(source + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) return Status::Error(source + ": expected a JSON object");
-  Fields fields(j, source);
+  StatusOr<nlohmann::json> document = internal::ParseJson(json_text, source);
+  ROBOCAL_RETURN_IF_ERROR(document.status());
+  const JsonNode root = JsonNode::Root(*document, source);
+  if (!root.IsObject()) return Status::Error(source + ": expected a JSON object");
   CircleTargetDefinition def;
-  def.name = j.value("name", std::string("halcon_circles"));
-  const std::string layout = j.value("layout", std::string());
-  if (layout == "hexagonal") {
-    def.layout = CircleLayout::kHexagonal;
-  } else if (layout == "rect_grid_origin_dot") {
-    def.layout = CircleLayout::kRectGridOriginDot;
-  } else {
-    return fields.Error("layout", "\"hexagonal\" or \"rect_grid_origin_dot\"");
-  }
+  def.name = "halcon_circles";
+  if (root.Has("name")) ROBOCAL_RETURN_IF_ERROR(root.Field("name").ReadString(&def.name));
+  std::string layout;
+  ROBOCAL_RETURN_IF_ERROR(
+      root.Field("layout").ReadChoice({"hexagonal", "rect_grid_origin_dot"}, &layout));
+  def.layout = layout == "hexagonal" ? CircleLayout::kHexagonal : CircleLayout::kRectGridOriginDot;
   double spacing_mm, diameter_mm, width_mm, height_mm;
-  ROBOCAL_RETURN_IF_ERROR(fields.PositiveInt("marks_per_row", &def.cols));
-  ROBOCAL_RETURN_IF_ERROR(fields.PositiveInt("rows", &def.rows));
-  ROBOCAL_RETURN_IF_ERROR(fields.PositiveNumber("spacing_mm", &spacing_mm));
-  ROBOCAL_RETURN_IF_ERROR(fields.PositiveNumber("mark_diameter_mm", &diameter_mm));
-  ROBOCAL_RETURN_IF_ERROR(fields.PositiveNumber("plate_width_mm", &width_mm));
-  ROBOCAL_RETURN_IF_ERROR(fields.PositiveNumber("plate_height_mm", &height_mm));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("marks_per_row").ReadPositiveInt(&def.cols));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("rows").ReadPositiveInt(&def.rows));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("spacing_mm").ReadPositiveNumber(&spacing_mm));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("mark_diameter_mm").ReadPositiveNumber(&diameter_mm));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("plate_width_mm").ReadPositiveNumber(&width_mm));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("plate_height_mm").ReadPositiveNumber(&height_mm));
   def.spacing = spacing_mm * 1e-3;
   def.mark_radius = diameter_mm * 0.5e-3;
-  if (def.cols < 2 || def.rows < 2) return fields.Error("rows", "at least 2 rows of 2 marks");
-  const std::string front = j.value("front", std::string("+z"));
-  if (front != "+z" && front != "-z") return fields.Error("front", "\"+z\" or \"-z\"");
+  if (def.cols < 2 || def.rows < 2) {
+    return root.Field("rows").Error("expected at least 2 rows of 2 marks");
+  }
+  std::string front = "+z";
+  if (root.Has("front")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("front").ReadChoice({"+z", "-z"}, &front));
+  }
   def.front_is_positive_z = front == "+z";
 
   double max_radius = def.spacing / 2.0;
   if (def.layout == CircleLayout::kHexagonal) {
     double hole_mm;
-    ROBOCAL_RETURN_IF_ERROR(fields.PositiveNumber("hole_diameter_mm", &hole_mm));
+    ROBOCAL_RETURN_IF_ERROR(root.Field("hole_diameter_mm").ReadPositiveNumber(&hole_mm));
     def.hole_radius = hole_mm * 0.5e-3;
     if (def.hole_radius >= 0.8 * def.mark_radius) {
-      return fields.Error("hole_diameter_mm", "at most 0.8 * mark_diameter_mm");
+      return root.Field("hole_diameter_mm").Error("expected at most 0.8 * mark_diameter_mm");
     }
-    ROBOCAL_RETURN_IF_ERROR(ParseFinders(j, source, &def));
+    ROBOCAL_RETURN_IF_ERROR(ParseFinders(root, &def));
   } else {
     double origin_mm;
-    ROBOCAL_RETURN_IF_ERROR(fields.PositiveNumber("origin_dot_diameter_mm", &origin_mm));
+    ROBOCAL_RETURN_IF_ERROR(root.Field("origin_dot_diameter_mm").ReadPositiveNumber(&origin_mm));
     def.origin_dot_radius = origin_mm * 0.5e-3;
     if (def.origin_dot_radius < 1.2 * def.mark_radius) {
-      return fields.Error("origin_dot_diameter_mm", "at least 1.2 * mark_diameter_mm");
+      return root.Field("origin_dot_diameter_mm")
+          .Error("expected at least 1.2 * mark_diameter_mm");
     }
     max_radius = std::max(def.mark_radius, def.origin_dot_radius);
   }
   if (def.mark_radius >= def.spacing / 2.0 || max_radius >= 0.9 * def.spacing) {
-    return fields.Error("mark_diameter_mm", "marks smaller than spacing_mm (they must not touch)");
+    return root.Field("mark_diameter_mm")
+        .Error("expected marks smaller than spacing_mm (they must not touch)");
   }
 
   // Plate extent: centred on the mark field unless plate_corner_mm gives the
@@ -169,18 +138,18 @@ StatusOr<CircleTargetDefinition> ParseCircleTarget(const std::string& json_text,
   }
   const Eigen::Vector2d size(width_mm * 1e-3, height_mm * 1e-3);
   Eigen::Vector2d corner = 0.5 * (low + high) - 0.5 * size;
-  if (j.contains("plate_corner_mm")) {
-    const json& c = j["plate_corner_mm"];
-    if (!c.is_array() || c.size() != 2 || !c[0].is_number() || !c[1].is_number()) {
-      return fields.Error("plate_corner_mm", "[x0, y0], the lower-left plate corner in w");
+  if (root.Has("plate_corner_mm")) {
+    std::vector<double> c;
+    if (!root.Field("plate_corner_mm").ReadNumberArray(2, &c).ok()) {
+      return root.Field("plate_corner_mm").Expected("[x0, y0], the lower-left plate corner in w");
     }
-    corner = Eigen::Vector2d(c[0].get<double>(), c[1].get<double>()) * 1e-3;
+    corner = Eigen::Vector2d(c[0], c[1]) * 1e-3;
   }
   def.plate_extent << corner.x(), corner.x() + size.x(), corner.y(), corner.y() + size.y();
   const double margin = max_radius;
   if (low.x() - margin < def.plate_extent(0) || high.x() + margin > def.plate_extent(1) ||
       low.y() - margin < def.plate_extent(2) || high.y() + margin > def.plate_extent(3)) {
-    return fields.Error("plate_width_mm", "a plate that holds all marks (" +
+    return root.Field("plate_width_mm").Error("expected a plate that holds all marks (" +
                                               std::to_string((high.x() - low.x() + 2 * margin) * 1e3) +
                                               " x " +
                                               std::to_string((high.y() - low.y() + 2 * margin) * 1e3) +

@@ -2,40 +2,33 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_node.h"
+
 namespace robocal::structured_light {
 
 StatusOr<StructuredLightConfig> ParseStructuredLightConfig(const std::string& sensor_json) {
-  const nlohmann::json sensor =
+  const nlohmann::json document =
       nlohmann::json::parse(sensor_json, nullptr, /*allow_exceptions=*/false);
-  if (sensor.is_discarded() || !sensor.is_object()) {
-    return Status::Error("sensor: expected a JSON object");
+  static const std::string kNoFile;  // the host names the file; messages start at "sensor"
+  const internal::JsonNode sensor = internal::JsonNode::At(document, "sensor", kNoFile);
+  if (!sensor.IsObject()) return sensor.Error("expected a JSON object");
+  std::string text;
+  if (sensor.Has("plugin")) {
+    ROBOCAL_RETURN_IF_ERROR(sensor.Field("plugin").ReadChoice({"structured_light"}, &text));
   }
-  if (const auto plugin = sensor.find("plugin"); plugin != sensor.end()) {
-    if (!plugin->is_string() || plugin->get<std::string>() != "structured_light") {
-      return Status::Error("sensor.plugin: expected \"structured_light\", got " + plugin->dump());
-    }
-  }
-  if (const auto distortion = sensor.find("distortion"); distortion != sensor.end()) {
-    if (!distortion->is_string() || distortion->get<std::string>() != "none") {
-      return Status::Error(
-          "sensor.distortion: expected \"none\" or no entry (a 3D sensor has no distortion "
-          "model), got " + distortion->dump());
-    }
+  if (sensor.Has("distortion") && !sensor.Field("distortion").ReadChoice({"none"}, &text).ok()) {
+    return sensor.Field("distortion")
+        .Expected("\"none\" or no entry (a 3D sensor has no distortion model)");
   }
   StructuredLightConfig config;
-  if (const auto size = sensor.find("image_size_px"); size != sensor.end()) {
-    const auto positive_integer = [](const nlohmann::json& value) {
-      return value.is_number_integer() && value.get<long long>() > 0 &&
-             value.get<long long>() <= 1000000;
-    };
-    if (!size->is_array() || size->size() != 2 || !positive_integer((*size)[0]) ||
-        !positive_integer((*size)[1])) {
-      return Status::Error(
-          "sensor.image_size_px: expected [width, height] in pixels, two integers in "
-          "1..1000000, got " + size->dump());
-    }
-    config.image_width = (*size)[0].get<int>();
-    config.image_height = (*size)[1].get<int>();
+  if (sensor.Has("image_size_px")) {
+    std::vector<int> size;
+    ROBOCAL_RETURN_IF_ERROR(sensor.Field("image_size_px")
+                                .ReadIntArray(2, 1, 1000000,
+                                              "[width, height] in pixels, two integers in 1..1000000",
+                                              &size));
+    config.image_width = size[0];
+    config.image_height = size[1];
   }
   return config;
 }

@@ -10,14 +10,6 @@ namespace {
 
 using internal::JsonNode;
 
-StatusOr<nlohmann::json> ParseFile(const std::string& path) {
-  StatusOr<std::string> text = ReadTextFile(path);
-  ROBOCAL_RETURN_IF_ERROR(text.status());
-  nlohmann::json document = nlohmann::json::parse(*text, nullptr, false);
-  if (document.is_discarded()) return Status::Error(path + ": not valid JSON");
-  return document;
-}
-
 Status ReadParameters(const JsonNode& root, std::vector<NamedValue>* values) {
   const JsonNode parameters = root.Field("parameters");
   ROBOCAL_RETURN_IF_ERROR(parameters.ExpectArray("parameter objects {name, value, unit}"));
@@ -73,7 +65,7 @@ Status SaveTruth(const Simulation& simulation, const Scenario& scenario, const s
 }
 
 StatusOr<TruthInfo> LoadTruth(const std::string& path) {
-  StatusOr<nlohmann::json> document = ParseFile(path);
+  StatusOr<nlohmann::json> document = internal::ParseJsonFile(path);
   ROBOCAL_RETURN_IF_ERROR(document.status());
   const JsonNode root = JsonNode::Root(*document, path);
   if (!root.IsObject()) return root.Expected("a truth.json object");
@@ -102,7 +94,7 @@ StatusOr<TruthInfo> LoadTruth(const std::string& path) {
 }
 
 StatusOr<std::vector<NamedValue>> LoadParameterValues(const std::string& path) {
-  StatusOr<nlohmann::json> document = ParseFile(path);
+  StatusOr<nlohmann::json> document = internal::ParseJsonFile(path);
   ROBOCAL_RETURN_IF_ERROR(document.status());
   std::vector<NamedValue> values;
   ROBOCAL_RETURN_IF_ERROR(ReadParameters(JsonNode::Root(*document, path), &values));
@@ -114,8 +106,8 @@ Status ApplyNamedValues(const std::vector<NamedValue>& values, const std::string
   for (size_t k = 0; k < values.size(); ++k) {
     const Status status = SetNamedValue(values[k].name, values[k].value, state);
     if (!status.ok()) {
-      return Status::Error(file + ": parameters[" + std::to_string(k) + "].name: " +
-                           status.message());
+      return internal::JsonError(file, "parameters[" + std::to_string(k) + "].name",
+                                 status.message());
     }
   }
   return Status::Ok();

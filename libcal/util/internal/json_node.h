@@ -18,7 +18,9 @@ namespace robocal::internal {
 
 class JsonNode {
  public:
-  // The document root; its path prints as "top level".
+  // The document root; its path prints as "top level". `file` may be empty
+  // for a fragment that has no file of its own (a plugin's config, handed
+  // over as text): its messages then start at the path.
   static JsonNode Root(const nlohmann::json& document, const std::string& file);
   // A value at `path` inside its document ("" = top level), e.g. an inline
   // "robot" object handed to a reader of its own.
@@ -65,6 +67,12 @@ class JsonNode {
   Status ReadString(std::string* out) const;  // non-empty
   Status ReadText(std::string* out) const;    // any string, also empty
   Status ReadBool(bool* out) const;           // true or false
+  // One of the strings `choices`; else "expected one of \"a\", \"b\"".
+  Status ReadChoice(const std::vector<std::string>& choices, std::string* out) const;
+  // An array of `size` integers (integral JSON numbers) in min..max; else
+  // "expected <what>" (what names the whole array, e.g. "[width, height] in pixels").
+  Status ReadIntArray(int size, int min, int max, const std::string& what,
+                      std::vector<int>* out) const;
   // A number, or null -> `if_null` (files write NaN and infinity as null).
   Status ReadNumberOrNull(double if_null, double* out) const;
   Status ReadStringList(std::vector<std::string>* out) const;  // array of non-empty strings
@@ -81,6 +89,16 @@ class JsonNode {
   std::string path_;
   const std::string* file_ = nullptr;  // owned by the caller, outlives the node
 };
+
+// "<file>: <path>: <message>" ("<path>: <message>" when file is empty), on one
+// line: the one form of the messages above, also for a caller that holds a
+// path but no node any more (e.g. values read earlier from "parameters[3]").
+Status JsonError(const std::string& file, const std::string& path, const std::string& message);
+
+// `text` parsed; "<file>: not valid JSON: <what>" when it is not.
+StatusOr<nlohmann::json> ParseJson(const std::string& text, const std::string& file);
+// The file at `path` read and parsed.
+StatusOr<nlohmann::json> ParseJsonFile(const std::string& path);
 
 // Joins the strings with ", " (for "expected one of a, b, c").
 std::string JoinNames(const std::vector<std::string>& names);

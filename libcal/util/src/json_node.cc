@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "robocal/file_io.h"
+
 namespace robocal::internal {
 
 using nlohmann::json;
@@ -38,7 +40,25 @@ Status JsonNode::Expected(const std::string& what) const {
 }
 
 Status JsonNode::Error(const std::string& message) const {
-  return Status::Error(SingleLine(*file_ + ": " + Path() + ": " + message));
+  return JsonError(*file_, Path(), message);
+}
+
+Status JsonError(const std::string& file, const std::string& path, const std::string& message) {
+  return Status::Error(SingleLine((file.empty() ? "" : file + ": ") + path + ": " + message));
+}
+
+StatusOr<json> ParseJson(const std::string& text, const std::string& file) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    return Status::Error(SingleLine(file + ": not valid JSON: " + e.what()));
+  }
+}
+
+StatusOr<json> ParseJsonFile(const std::string& path) {
+  StatusOr<std::string> text = ReadTextFile(path);
+  ROBOCAL_RETURN_IF_ERROR(text.status());
+  return ParseJson(*text, path);
 }
 
 std::string JsonNode::Describe() const {
@@ -139,6 +159,34 @@ Status JsonNode::ReadText(std::string* out) const {
 Status JsonNode::ReadBool(bool* out) const {
   if (!Exists() || !value_->is_boolean()) return Expected("true or false");
   *out = value_->get<bool>();
+  return Status::Ok();
+}
+
+Status JsonNode::ReadChoice(const std::vector<std::string>& choices, std::string* out) const {
+  std::vector<std::string> quoted;
+  for (const std::string& choice : choices) {
+    if (IsString() && value_->get_ref<const std::string&>() == choice) {
+      *out = choice;
+      return Status::Ok();
+    }
+    quoted.push_back("\"" + choice + "\"");
+  }
+  return Expected(choices.size() == 1 ? quoted[0] : "one of " + JoinNames(quoted));
+}
+
+Status JsonNode::ReadIntArray(int size, int min, int max, const std::string& what,
+                              std::vector<int>* out) const {
+  if (!IsArray() || Size() != static_cast<std::size_t>(size)) return Expected(what);
+  std::vector<int> values(Size(), 0);
+  for (std::size_t i = 0; i < Size(); ++i) {
+    const json& element = (*value_)[i];
+    if (!element.is_number_integer() || element.get<long long>() < min ||
+        element.get<long long>() > max) {
+      return Expected(what);
+    }
+    values[i] = element.get<int>();
+  }
+  *out = std::move(values);
   return Status::Ok();
 }
 
