@@ -173,7 +173,7 @@ TEST(AprilTagBoard, MalformedDefinitionsNameTheKey) {
       {good + "  nested: 1\n", "line 6: expected a flat 'key: value' line"},
       {R"({"target_type": "aprilgrid", "tagCols": 6, "tagRows": 6, "tagSize": "big", "tagSpacing": 0.3})", "tagSize: expected a number > 0"},
       {R"({"target_type": "aprilgrid", "tagCols": [6], "tagRows": 6})", "tagCols: expected a number or a string"},
-      {R"({"target_type": "aprilgrid",)", "invalid JSON"},
+      {R"({"target_type": "aprilgrid",)", "not valid JSON"},
       {R"({"definition_file": "no_such_grid.yaml"})", "no_such_grid.yaml: cannot open"},
       {R"({"plugin": "halcon_circles", "target_type": "aprilgrid"})", "plugin: expected 'apriltag_board'"},
   };

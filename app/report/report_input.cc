@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_node.h"
+
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
 #include "robocal/plugin_context.h"
@@ -16,54 +18,49 @@ namespace robocal::report {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using internal::JsonNode;
 
 constexpr const char* kPoseNames[6] = {"tx", "ty", "tz", "alpha", "beta", "gamma"};
 
-std::optional<double> NumberField(const json& object, std::initializer_list<const char*> keys) {
+// Lenient readers: the first of `keys` that holds the right kind of value,
+// nullopt when none does (a report draws what it can).
+std::optional<double> NumberField(const JsonNode& object, std::initializer_list<const char*> keys) {
   for (const char* key : keys) {
-    const auto it = object.find(key);
-    if (it != object.end() && it->is_number()) return it->get<double>();
+    double value = 0.0;
+    if (object.Field(key).ReadNumber(&value).ok()) return value;
   }
   return std::nullopt;
 }
 
-std::optional<int> IntField(const json& object, std::initializer_list<const char*> keys) {
+std::optional<int> IntField(const JsonNode& object, std::initializer_list<const char*> keys) {
   for (const char* key : keys) {
-    const auto it = object.find(key);
-    if (it != object.end() && it->is_number_integer()) return it->get<int>();
+    int value = 0;
+    if (object.Field(key).ReadInt(&value).ok()) return value;
   }
   return std::nullopt;
 }
 
-std::optional<Eigen::Vector2d> PairField(const json& object,
+std::optional<Eigen::Vector2d> PairField(const JsonNode& object,
                                          std::initializer_list<const char*> keys) {
   for (const char* key : keys) {
-    const auto it = object.find(key);
-    if (it != object.end() && it->is_array() && it->size() == 2 && (*it)[0].is_number() &&
-        (*it)[1].is_number()) {
-      return Eigen::Vector2d((*it)[0].get<double>(), (*it)[1].get<double>());
-    }
+    std::vector<double> pair;
+    if (object.Field(key).ReadNumberArray(2, &pair).ok()) return Eigen::Vector2d(pair[0], pair[1]);
   }
   return std::nullopt;
 }
 
 // A 4x4 (nested or flat, row-major) or 3x4 matrix; null otherwise.
-std::optional<Rigid3d> RigidField(const json& object, const char* key) {
-  const auto it = object.find(key);
-  if (it == object.end() || !it->is_array()) return std::nullopt;
+std::optional<Rigid3d> RigidField(const JsonNode& object, const char* key) {
+  const JsonNode matrix = object.Field(key);
+  if (!matrix.IsArray()) return std::nullopt;
   std::vector<double> values;
-  for (const json& row : *it) {
-    if (row.is_array()) {
-      for (const json& element : row) {
-        if (!element.is_number()) return std::nullopt;
-        values.push_back(element.get<double>());
-      }
-    } else if (row.is_number()) {
-      values.push_back(row.get<double>());
-    } else {
+  for (size_t r = 0; r < matrix.Size(); ++r) {
+    const JsonNode row = matrix.Element(r);
+    std::vector<double> numbers(1, 0.0);
+    if (!(row.IsArray() ? row.ReadNumberArray(-1, &numbers) : row.ReadNumber(&numbers[0])).ok()) {
       return std::nullopt;
     }
+    values.insert(values.end(), numbers.begin(), numbers.end());
   }
   if (values.size() != 16 && values.size() != 12) return std::nullopt;
   Rigid3d rigid;
@@ -74,24 +71,23 @@ std::optional<Rigid3d> RigidField(const json& object, const char* key) {
   return rigid;
 }
 
-void ReadParameters(const json& root, ReportInput* input) {
-  const auto parameters = root.find("parameters");
-  if (parameters == root.end() || !parameters->is_array()) {
+void ReadParameters(const JsonNode& root, ReportInput* input) {
+  const JsonNode parameters = root.Field("parameters");
+  if (!parameters.IsArray()) {
     input->notes.push_back("result.json has no \"parameters\" array");
     return;
   }
-  for (const json& entry : *parameters) {
-    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) continue;
+  for (size_t k = 0; k < parameters.Size(); ++k) {
+    const JsonNode entry = parameters.Element(k);
+    ParameterRow row;
+    if (!entry.Field("name").ReadText(&row.name).ok()) continue;
     const std::optional<double> value = NumberField(entry, {"value"});
     if (!value) continue;
-    ParameterRow row;
-    row.name = entry["name"].get<std::string>();
     row.value = *value;
     row.std = NumberField(entry, {"std", "sigma"});
-    if (entry.contains("unit") && entry["unit"].is_string()) row.unit = entry["unit"];
-    if (entry.contains("estimated") && entry["estimated"].is_boolean()) {
-      row.estimated = entry["estimated"].get<bool>();
-    }
+    // Optional fields: a missing or mistyped one keeps the default.
+    (void)entry.Field("unit").ReadText(&row.unit);
+    (void)entry.Field("estimated").ReadBool(&row.estimated);
     row.T = NumberField(entry, {"T"});
     input->parameters.push_back(row);
   }
@@ -115,14 +111,15 @@ std::optional<Rigid3d> PoseFromParameters(const std::map<std::string, double>& v
   return RigidFromPose(pose);
 }
 
-void ReadResiduals(const json& root, ReportInput* input) {
-  const auto residuals = root.find("residuals");
-  if (residuals == root.end() || !residuals->is_array()) {
+void ReadResiduals(const JsonNode& root, ReportInput* input) {
+  const JsonNode residuals = root.Field("residuals");
+  if (!residuals.IsArray()) {
     input->notes.push_back("result.json has no \"residuals\" array: no residual plots");
     return;
   }
-  for (const json& entry : *residuals) {
-    if (!entry.is_object()) continue;
+  for (size_t k = 0; k < residuals.Size(); ++k) {
+    const JsonNode entry = residuals.Element(k);
+    if (!entry.IsObject()) continue;
     ResidualRow row;
     const std::optional<double> dx = NumberField(entry, {"dx_px", "vx_px"});
     const std::optional<double> dy = NumberField(entry, {"dy_px", "vy_px"});
@@ -148,7 +145,7 @@ void ReadResiduals(const json& root, ReportInput* input) {
 }
 
 // Scene geometry from the parameters and result.json's own capture poses.
-void ReadSceneFromResult(const json& root, ReportInput* input) {
+void ReadSceneFromResult(const JsonNode& root, ReportInput* input) {
   const std::map<std::string, double> values = ParameterValues(*input);
   input->T_s_t = PoseFromParameters(values, "hand_eye");
   for (int l = 0;; ++l) {
@@ -159,21 +156,20 @@ void ReadSceneFromResult(const json& root, ReportInput* input) {
     station.T_b_w = *T_b_w;
     input->stations.push_back(station);
   }
-  const auto captures = root.find("captures");
-  if (captures != root.end() && captures->is_array()) {
-    for (const json& entry : *captures) {
-      if (!entry.is_object()) continue;
-      CaptureScene capture;
-      capture.station = IntField(entry, {"station"}).value_or(0);
-      if (auto T_b_s = RigidField(entry, "T_b_s")) {
-        capture.T_b_s = *T_b_s;
-      } else if (auto T_b_t = RigidField(entry, "T_b_t"); T_b_t && input->T_s_t) {
-        capture.T_b_s = *T_b_t * input->T_s_t->Inverse();
-      } else {
-        continue;
-      }
-      input->captures.push_back(capture);
+  const JsonNode captures = root.Field("captures");
+  for (size_t k = 0; captures.IsArray() && k < captures.Size(); ++k) {
+    const JsonNode entry = captures.Element(k);
+    if (!entry.IsObject()) continue;
+    CaptureScene capture;
+    capture.station = IntField(entry, {"station"}).value_or(0);
+    if (auto T_b_s = RigidField(entry, "T_b_s")) {
+      capture.T_b_s = *T_b_s;
+    } else if (auto T_b_t = RigidField(entry, "T_b_t"); T_b_t && input->T_s_t) {
+      capture.T_b_s = *T_b_t * input->T_s_t->Inverse();
+    } else {
+      continue;
     }
+    input->captures.push_back(capture);
   }
   input->camera.width_px = IntField(root, {"image_width_px", "image_width"}).value_or(0);
   input->camera.height_px = IntField(root, {"image_height_px", "image_height"}).value_or(0);
@@ -296,15 +292,10 @@ void AddDataset(const std::string& dataset_file, ReportInput* input) {
 
 StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
                                       const std::string& dataset_file) {
-  StatusOr<std::string> text = ReadTextFile(result_file);
-  if (!text.ok()) return text.status();
-  json root;
-  try {
-    root = json::parse(*text);
-  } catch (const json::parse_error& e) {
-    return Status::Error(result_file + ": not valid JSON: " + e.what());
-  }
-  if (!root.is_object()) return Status::Error(result_file + ": expected a JSON object");
+  StatusOr<nlohmann::json> document = internal::ParseJsonFile(result_file);
+  ROBOCAL_RETURN_IF_ERROR(document.status());
+  const JsonNode root = JsonNode::Root(*document, result_file);
+  if (!root.IsObject()) return Status::Error(result_file + ": expected a JSON object");
 
   ReportInput input;
   input.result_file = result_file;
@@ -312,8 +303,8 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   input.sigma0 = NumberField(root, {"sigma0", "sigma0_px"});
   input.redundancy = IntField(root, {"redundancy"});
   input.iterations = IntField(root, {"iterations"});
-  if (root.contains("converged") && root["converged"].is_boolean()) {
-    input.converged = root["converged"].get<bool>();
+  if (bool converged = false; root.Field("converged").ReadBool(&converged).ok()) {
+    input.converged = converged;
   }
   input.rms_px = NumberField(root, {"rms_px"});
   input.num_observations = IntField(root, {"num_observations"});
@@ -321,8 +312,7 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   ReadSceneFromResult(root, &input);
 
   std::string dataset_path = dataset_file;
-  if (dataset_path.empty() && root.contains("dataset") && root["dataset"].is_string()) {
-    dataset_path = root["dataset"].get<std::string>();
+  if (dataset_path.empty() && root.Field("dataset").ReadString(&dataset_path).ok()) {
     // Relative to result.json first, else as given (relative to the working folder).
     const fs::path beside_result = fs::path(result_file).parent_path() / dataset_path;
     std::error_code ec;

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_node.h"
+
 namespace robocal::apriltag_board {
 namespace {
 
@@ -67,16 +69,15 @@ Status ReadFlatYaml(const std::string& text, const std::string& source,
   return Status::Ok();
 }
 
-Status ReadJson(const nlohmann::json& json, const std::string& source,
-                std::map<std::string, std::string>* values) {
-  if (!json.is_object()) return Status::Error(source + ": expected a JSON object");
-  for (const auto& [key, value] : json.items()) {
+Status ReadJson(const internal::JsonNode& json, std::map<std::string, std::string>* values) {
+  if (!json.IsObject()) return Status::Error(json.File() + ": expected a JSON object");
+  for (const auto& [key, value] : json.Value().items()) {
     if (value.is_string()) {
       (*values)[key] = value.get<std::string>();
     } else if (value.is_number()) {
       (*values)[key] = value.dump();
     } else {
-      return Status::Error(source + ": " + key + ": expected a number or a string");
+      return json.Field(key).Expected("a number or a string");
     }
   }
   return Status::Ok();
@@ -167,16 +168,14 @@ StatusOr<AprilGridDefinition> ParseAprilGridDefinition(const std::string& text,
   std::map<std::string, std::string> values;
   const std::string trimmed = Trim(text);
   if (!trimmed.empty() && trimmed.front() == '{') {
-    nlohmann::json json;
-    try {
-      json = nlohmann::json::parse(trimmed);
-    } catch (const nlohmann::json::exception& e) {
-      return Status::Error(source + ": invalid JSON: " + e.what());
-    }
-    if (json.is_object() && json.contains("definition_file")) {
-      if (!json["definition_file"].is_string())
-        return Status::Error(source + ": definition_file: expected a file name (string)");
-      const std::string name = json["definition_file"].get<std::string>();
+    StatusOr<nlohmann::json> document = internal::ParseJson(trimmed, source);
+    ROBOCAL_RETURN_IF_ERROR(document.status());
+    const internal::JsonNode json = internal::JsonNode::Root(*document, source);
+    if (json.Has("definition_file")) {
+      std::string name;
+      if (!json.Field("definition_file").ReadText(&name).ok()) {
+        return json.Field("definition_file").Expected("a file name (string)");
+      }
       const std::string path =
           (name.empty() || name.front() == '/' || base_dir.empty()) ? name : base_dir + "/" + name;
       std::ifstream file(path);
@@ -185,7 +184,7 @@ StatusOr<AprilGridDefinition> ParseAprilGridDefinition(const std::string& text,
       content << file.rdbuf();
       return ParseAprilGridDefinition(content.str(), path, base_dir);
     }
-    ROBOCAL_RETURN_IF_ERROR(ReadJson(json, source, &values));
+    ROBOCAL_RETURN_IF_ERROR(ReadJson(json, &values));
   } else {
     ROBOCAL_RETURN_IF_ERROR(ReadFlatYaml(text, source, &values));
   }
