@@ -105,16 +105,34 @@ void RunPlan(const PlanArguments& arguments) {
             << " model(s), wrote " << arguments.out << "\n";
 }
 
-// Steps 5-7 from the images recorded at q1.
-void RunRetarget(const StageArguments& arguments) {
+// What a stage of the real-cell evaluation starts from: the plan, which must
+// be at `stage` (written by `previous`), its cell and the reference pose T_s2_w.
+struct StageInput {
+  EvaluationPlan plan;
+  EvaluationCell cell;
+  Rigid3d T_s2_w;
+};
+
+StageInput LoadStage(const StageArguments& arguments, const std::string& stage,
+                     const std::string& previous) {
   EvaluationPlan plan = LoadEvaluationPlan(arguments.plan);
-  if (plan.stage != "step4") {
-    throw CommandError(kExitBadInput, arguments.plan + ": stage: expected \"step4\" (a plan of "
-                                      "`robocal evaluate plan`), found \"" + plan.stage + "\"");
+  if (plan.stage != stage) {
+    throw CommandError(kExitBadInput, arguments.plan + ": stage: expected \"" + stage +
+                                          "\" (a plan of `" + previous + "`), found \"" +
+                                          plan.stage + "\"");
   }
   RequireDirectory(arguments.images);
-  const EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result, HasNominal(plan));
+  EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result, HasNominal(plan));
   const Rigid3d T_s2_w = ReferencePose(cell.points, plan.distance_m, cell.printed_side);
+  return {std::move(plan), std::move(cell), T_s2_w};
+}
+
+// Steps 5-7 from the images recorded at q1.
+void RunRetarget(const StageArguments& arguments) {
+  StageInput input = LoadStage(arguments, "step4", "robocal evaluate plan");
+  EvaluationPlan& plan = input.plan;
+  const EvaluationCell& cell = input.cell;
+  const Rigid3d& T_s2_w = input.T_s2_w;
   int retargeted = 0, skipped = 0;
   for (size_t m = 0; m < plan.models.size(); ++m) {
     const SystemState state = ModelState(cell, plan.models[m].name);
@@ -151,14 +169,10 @@ void RunRetarget(const StageArguments& arguments) {
 
 // Steps 8-10 from the images recorded at q2.
 void RunScore(const StageArguments& arguments) {
-  const EvaluationPlan plan = LoadEvaluationPlan(arguments.plan);
-  if (plan.stage != "step7") {
-    throw CommandError(kExitBadInput, arguments.plan + ": stage: expected \"step7\" (a plan of "
-                                      "`robocal evaluate retarget`), found \"" + plan.stage + "\"");
-  }
-  RequireDirectory(arguments.images);
-  const EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result, HasNominal(plan));
-  const Rigid3d T_s2_w = ReferencePose(cell.points, plan.distance_m, cell.printed_side);
+  const StageInput input = LoadStage(arguments, "step7", "robocal evaluate retarget");
+  const EvaluationPlan& plan = input.plan;
+  const EvaluationCell& cell = input.cell;
+  const Rigid3d& T_s2_w = input.T_s2_w;
   std::vector<ModelEvaluation> evaluations;
   for (size_t m = 0; m < plan.models.size(); ++m) {
     const SystemState state = ModelState(cell, plan.models[m].name);
