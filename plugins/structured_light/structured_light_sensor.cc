@@ -7,22 +7,6 @@
 #include "json_node.h"
 
 namespace robocal::structured_light {
-namespace {
-
-// A positive finite number at `key` of `object`, or an error naming `path`.
-Status ReadPositive(const nlohmann::json& object, const char* key, const std::string& path,
-                    double* value) {
-  const auto found = object.find(key);
-  if (found == object.end()) return Status::Ok();
-  if (!found->is_number() || !(found->get<double>() > 0.0) || !std::isfinite(found->get<double>())) {
-    return Status::Error(path + key + ": expected a positive number, got " + found->dump());
-  }
-  *value = found->get<double>();
-  return Status::Ok();
-}
-
-}  // namespace
-
 StatusOr<StructuredLightConfig> ParseStructuredLightConfig(const std::string& sensor_json) {
   const nlohmann::json document =
       nlohmann::json::parse(sensor_json, nullptr, /*allow_exceptions=*/false);
@@ -47,32 +31,33 @@ StatusOr<StructuredLightConfig> ParseStructuredLightConfig(const std::string& se
     config.image_width = size[0];
     config.image_height = size[1];
   }
-  if (const auto precision = sensor.find("precision"); precision != sensor.end()) {
-    if (!precision->is_object()) {
-      return Status::Error("sensor.precision: expected an object, got " + precision->dump());
+  if (sensor.Has("precision")) {
+    const internal::JsonNode precision = sensor.Field("precision");
+    ROBOCAL_RETURN_IF_ERROR(precision.ExpectObject({"model", "sigma_mm", "lateral_fraction"}));
+    if (precision.Has("model")) {
+      std::string model;
+      ROBOCAL_RETURN_IF_ERROR(precision.Field("model").ReadChoice({"isotropic", "along_ray"}, &model));
+      config.precision = model == "along_ray" ? PrecisionModel::kAlongRay : PrecisionModel::kIsotropic;
     }
-    const std::string model = precision->value("model", "isotropic");
-    if (model == "along_ray") {
-      config.precision = PrecisionModel::kAlongRay;
-    } else if (model != "isotropic") {
-      return Status::Error("sensor.precision.model: expected \"isotropic\" or \"along_ray\", got \"" +
-                           model + "\"");
+    if (precision.Has("sigma_mm")) {
+      double sigma_mm = 0.0;
+      ROBOCAL_RETURN_IF_ERROR(precision.Field("sigma_mm").ReadPositiveNumber(&sigma_mm));
+      config.sigma_m = sigma_mm * 1e-3;
     }
-    double sigma_mm = config.sigma_m * 1e3;
-    ROBOCAL_RETURN_IF_ERROR(ReadPositive(*precision, "sigma_mm", "sensor.precision.", &sigma_mm));
-    config.sigma_m = sigma_mm * 1e-3;
-    ROBOCAL_RETURN_IF_ERROR(ReadPositive(*precision, "lateral_fraction", "sensor.precision.",
-                                         &config.lateral_fraction));
+    if (precision.Has("lateral_fraction")) {
+      ROBOCAL_RETURN_IF_ERROR(
+          precision.Field("lateral_fraction").ReadPositiveNumber(&config.lateral_fraction));
+    }
   }
-  if (const auto range = sensor.find("working_range_m"); range != sensor.end()) {
-    if (!range->is_array() || range->size() != 2 || !(*range)[0].is_number() ||
-        !(*range)[1].is_number() || !((*range)[0].get<double>() > 0.0) ||
-        !((*range)[1].get<double>() > (*range)[0].get<double>())) {
-      return Status::Error("sensor.working_range_m: expected [near, far] in metres with "
-                           "0 < near < far, got " + range->dump());
+  if (sensor.Has("working_range_m")) {
+    const internal::JsonNode range = sensor.Field("working_range_m");
+    std::vector<double> near_far;
+    ROBOCAL_RETURN_IF_ERROR(range.ReadNumberArray(2, &near_far));
+    if (!(near_far[0] > 0.0 && near_far[1] > near_far[0])) {
+      return range.Expected("[near, far] in metres with 0 < near < far");
     }
-    config.min_range_m = (*range)[0].get<double>();
-    config.max_range_m = (*range)[1].get<double>();
+    config.min_range_m = near_far[0];
+    config.max_range_m = near_far[1];
   }
   return config;
 }
