@@ -11,10 +11,11 @@
 
 #include "bench_commands.h"
 #include "cli_common.h"
+#include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
-#include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
+#include "robocal/share_files.h"
 #include "robocal/simulator.h"
 
 namespace robocal::cli {
@@ -86,20 +87,12 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   options.fixed_at = level.fixed_at;
   StatusOr<Simulation> simulation = Simulate(scenario, options);
   if (!simulation.ok()) { *message = simulation.message(); return false; }
-  std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
-  CalibrationProblemInput input;
-  input.start = StateLayoutFor(simulation->dataset, *sensor);
-  input.estimated = DefaultEstimatedNames(input.start, *sensor, true);
-  input.captures = CapturesFromDataset(simulation->dataset);
-  input.control_points = scenario.control_points;
-  input.sensor = sensor.get();
-  StatusOr<InitializationResult> initial = InitializePoses(input);
-  if (!initial.ok()) { *message = initial.message(); return false; }
-  input.start = initial->state;
-  StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
-  if (!result.ok()) { *message = result.message(); return false; }
+  StatusOr<CameraCalibrationRun> run =
+      RunCameraCalibration(&simulation->dataset, CameraCalibrationJob());
+  if (!run.ok()) { *message = run.message(); return false; }
+  const CalibrationResult* result = &run->result;
   StatusOr<CalibrationResult> nominal_fit =
-      CalibrateNominalModel(simulation->dataset, *sensor, scenario.control_points, result->state);
+      CalibrateNominalModel(simulation->dataset, *run->sensor, scenario.control_points, result->state);
   if (!nominal_fit.ok()) { *message = nominal_fit.message(); return false; }
 
   EvaluationOptions evaluation;
@@ -110,12 +103,12 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   evaluation.sampling = scenario.poses;
   const SystemState& truth = simulation->truth;
   StatusOr<std::vector<Rigid3d>> poses =
-      DrawEvaluationPoses(truth, *sensor, scenario.control_points, evaluation);
+      DrawEvaluationPoses(truth, *run->sensor, scenario.control_points, evaluation);
   if (!poses.ok()) { *message = poses.message(); return false; }
-  StatusOr<ModelEvaluation> nominal = EvaluateModel("nominal", truth, nominal_fit->state, *sensor,
+  StatusOr<ModelEvaluation> nominal = EvaluateModel("nominal", truth, nominal_fit->state, *run->sensor,
                                                     scenario.control_points, *poses, evaluation);
   StatusOr<ModelEvaluation> calibrated = EvaluateModel(
-      "calibrated", truth, result->state, *sensor, scenario.control_points, *poses, evaluation);
+      "calibrated", truth, result->state, *run->sensor, scenario.control_points, *poses, evaluation);
   if (!nominal.ok() || !calibrated.ok()) {
     *message = nominal.ok() ? calibrated.message() : nominal.message();
     return false;
@@ -224,45 +217,21 @@ void PrintRow(const LevelResult& r) {
 }
 
 // The paper's real size (Section 7.4 camera robot): 3 stations x 30 images,
-// about 600 points per image, polynomial distortion.
-Scenario SpeedScenario(const Scenario& base) {
-  Scenario scenario = base;
-  scenario.distortion = "polynomial";
-  scenario.camera_truth = {{"c", 0.00843}, {"K1", 800.0}, {"K2", -2.0e6}, {"K3", 0.0},
-                           {"P1", 0.01},   {"P2", -0.02}, {"sx", 5.21e-6}, {"sy", 5.2e-6},
-                           {"cx", 645.0},  {"cy", 502.0}};
-  scenario.camera_start = {{"c", 0.008}, {"K1", 0.0}, {"K2", 0.0},     {"K3", 0.0},
-                           {"P1", 0.0},  {"P2", 0.0}, {"sx", 5.2e-6}, {"sy", 5.2e-6},
-                           {"cx", 640.0}, {"cy", 512.0}};
-  scenario.stations.resize(3);
-  const auto pose = [](double x, double y, double z, double a, double b, double g) {
-    Pose6d p;
-    p << x * 1e-3, y * 1e-3, z * 1e-3, a * kDeg, b * kDeg, g * kDeg;
-    return p;
-  };
-  scenario.stations[1] = {"plate_left", pose(-150, 300, 350, -15, 10, 60)};
-  scenario.stations[2] = {"plate_right", pose(300, -150, 350, 15, -15, -40)};
-  scenario.poses.per_station = 30;
-  return scenario;
-}
-
-void RunSpeedCase(const Scenario& base, const std::string& out_dir) {
-  const Scenario scenario = SpeedScenario(base);
+// about 700 points per image, polynomial distortion, 0.3 px noise
+// (share/scenarios/paper_camera_speed.json).
+void RunSpeedCase(const std::string& out_dir) {
+  const std::string file =
+      ValueOrThrow(FindShareFile("scenarios/paper_camera_speed.json"), kExitBadInput);
+  const Scenario scenario = ValueOrThrow(LoadScenario(file), kExitBadInput);
   SimulationOptions options;
   options.seed = 1;
-  options.noise_px = 0.3;
-  const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
-  std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
-  CalibrationProblemInput input;
-  input.start = StateLayoutFor(simulation.dataset, *sensor);
-  input.estimated = DefaultEstimatedNames(input.start, *sensor, true);
-  input.captures = CapturesFromDataset(simulation.dataset);
-  input.control_points = scenario.control_points;
-  input.sensor = sensor.get();
-  input.start = ValueOrThrow(InitializePoses(input), kExitFailure).state;
+  Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  CameraCalibrationRun run =
+      ValueOrThrow(RunCameraCalibration(&simulation.dataset, CameraCalibrationJob()), kExitFailure);
+  const CalibrationProblemInput& input = run.input;
+  const CalibrationResult& result = run.result;
   size_t points = 0;
   for (const CaptureObservations& capture : input.captures) points += capture.points.size();
-  const CalibrationResult result = ValueOrThrow(Calibrate(input, CalibrationOptions()), kExitFailure);
 
   // OpenCV's calibrateCamera on the same points (its own model: k1 k2 p1 p2 k3).
   std::vector<std::vector<cv::Point3f>> object_points;
@@ -362,7 +331,7 @@ void RunBench(const BenchArguments& arguments) {
     ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
     std::printf("wrote %s/experiments.csv\n", arguments.out.c_str());
   }
-  if (speed) RunSpeedCase(scenario, arguments.out);
+  if (speed) RunSpeedCase(arguments.out);
 }
 
 }  // namespace

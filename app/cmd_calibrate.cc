@@ -2,17 +2,14 @@
 // the camera-guided robot calibration of paper Section 5.
 //
 //   1. load and validate the dataset (exit 2 on any error in it);
-//   2. create the sensor and, for image captures, the target through the
-//      plugin registry and detect the control points (image_observations.h;
-//      an image without the target is reported in one line and skipped);
-//   3. start values (Section 5.4): nominal kinematics with zero offsets, the
-//      dataset's camera start values, hand-eye and world-base poses from PnP
-//      + the linear hand-eye method (initialization.h);
-//   4. the Gauss-Markov adjustment (calibration.h) with the default estimated
-//      set, changed by the dataset's calibration.fix/free and --fix/--free;
-//      then, for circular marks detected in images, the circle-centre bias
-//      correction rounds (Section 5.6; off with --no-bias-correction);
-//   5. a summary table and result.json (written atomically).
+//   2. the camera-calibration pipeline of libcal (camera_calibration.h):
+//      detection of image captures (an image without the target is reported
+//      in one line and skipped), start values from the sensor plugin,
+//      the estimated set (defaults, the dataset's calibration.fix/free, then
+//      --fix/--free), initialisation, the Gauss-Markov adjustment and, for
+//      circular marks detected in images, the circle-centre bias correction
+//      (Section 5.6; off with --no-bias-correction);
+//   3. a summary table and result.json (written atomically).
 // A degenerate pose set or a failed adjustment exits with 1 and the message.
 #include <cmath>
 #include <cstdio>
@@ -21,11 +18,8 @@
 #include <set>
 
 #include "cli_common.h"
-#include "robocal/calibration.h"
+#include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
-#include "robocal/image_observations.h"
-#include "robocal/initialization.h"
-#include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
 
@@ -42,76 +36,6 @@ struct CalibrateArguments {
   bool correct_pre_extracted = false;
   bool quiet = false;
 };
-
-// Detects the control points of every image capture in place
-// (image_observations.h); an image without the target is one line, and its
-// capture is skipped. An unreadable image file exits with 2. Returns the
-// labels of the captures whose points were detected.
-std::set<std::string> DetectImagePoints(Dataset* dataset, bool quiet) {
-  if (!dataset->HasUndetectedImages()) return {};
-  const std::unique_ptr<PointTarget> target =
-      ValueOrThrow(CreateDatasetTarget(*dataset), kExitBadInput);
-  const ImageDetectionSummary summary =
-      ValueOrThrow(DetectImageCaptures(*target, dataset), kExitBadInput);
-  if (!quiet) {
-    for (const std::string& line : summary.skipped) std::cout << line << ", skipped\n";
-    std::cout << "detection: target found in " << summary.detected << " of " << summary.images
-              << " images, " << summary.points << " points\n";
-  }
-  return {summary.detected_captures.begin(), summary.detected_captures.end()};
-}
-
-// Start values of the camera that the dataset must give (a zero focal length
-// or pixel size would make every ray undefined); the principal point
-// defaults to the image centre (Section 5.4).
-void CompleteCameraStart(const Dataset& dataset, const ProjectiveSensor& sensor, SystemState* start) {
-  for (size_t k = 0; k < start->intrinsic_names.size(); ++k) {
-    const std::string& name = start->intrinsic_names[k];
-    if (dataset.sensor.start.count(name) != 0) continue;
-    if (name == "cx" && sensor.ImageWidth() > 0) {
-      start->intrinsics[k] = 0.5 * sensor.ImageWidth();
-    } else if (name == "cy" && sensor.ImageHeight() > 0) {
-      start->intrinsics[k] = 0.5 * sensor.ImageHeight();
-    } else if (name == "c" || name == "sx" || name == "sy") {
-      throw CommandError(kExitBadInput, dataset.path + ": sensor.start." + name +
-                                            ": expected a start value (from the data sheet)");
-    }
-  }
-}
-
-// Default set, then the dataset's fix/free, then the command line's.
-std::vector<std::string> EstimatedNames(const Dataset& dataset, const ProjectiveSensor& sensor,
-                                        const SystemState& start, const CalibrateArguments& args) {
-  const std::vector<std::string> defaults =
-      DefaultEstimatedNames(start, sensor, /*with_offsets=*/!dataset.HandEyeOnly());
-  std::vector<std::string> order;
-  std::set<std::string> estimated(defaults.begin(), defaults.end());
-  auto apply = [&](const std::vector<std::string>& names, bool free, const std::string& where) {
-    SystemState probe = start;
-    for (const std::string& name : names) {
-      if (FindNamedValue(name, &probe) == nullptr) {
-        throw CommandError(kExitBadInput, where + ": unknown parameter \"" + name +
-                                              "\" (expected joint<i>.theta|d|a|alpha|beta, "
-                                              "hand_eye.<tx..gamma>, world_base[<l>].<tx..gamma> "
-                                              "or camera.<name>)");
-      }
-      if (free) {
-        estimated.insert(name);
-      } else {
-        estimated.erase(name);
-      }
-    }
-  };
-  apply(dataset.options.fix, false, dataset.path + ": calibration.fix");
-  apply(dataset.options.free, true, dataset.path + ": calibration.free");
-  apply(args.fix, false, "--fix");
-  apply(args.free, true, "--free");
-  // Canonical order (FlattenState) for a stable result.json.
-  for (const NamedValue& value : FlattenState(start)) {
-    if (estimated.count(value.name) != 0) order.push_back(value.name);
-  }
-  return order;
-}
 
 // Value in display units: m -> mm, rad -> deg, else SI.
 std::pair<double, std::string> DisplayScale(const std::string& unit) {
@@ -151,11 +75,10 @@ void PrintSummary(const CalibrationResult& result, int num_captures) {
 
 void RunCalibrate(const CalibrateArguments& args) {
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
-  std::unique_ptr<SensorModel> any_sensor = ValueOrThrow(DatasetSensor(dataset));
-  const std::unique_ptr<ProjectiveSensor> sensor = TakeProjective(&any_sensor);
-  if (!sensor) {
+  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
+  if (!sensor->IsProjective()) {
     throw CommandError(kExitNotImplemented,
-                       "calibrate: sensor \"" + any_sensor->Name() +
+                       "calibrate: sensor \"" + sensor->Name() +
                            "\" is a 3D sensor; the Gauss-Helmert adjustment (paper Section 6) "
                            "is not implemented yet");
   }
@@ -168,50 +91,33 @@ void RunCalibrate(const CalibrateArguments& args) {
       }
     }
   }
-  const std::set<std::string> detected = DetectImagePoints(&dataset, args.quiet);
-
-  CalibrationProblemInput input;
-  input.sensor = sensor.get();
-  input.control_points = ValueOrThrow(DatasetControlPoints(dataset));
-  input.captures = CapturesFromDataset(dataset);
-  if (input.captures.empty()) {
-    throw CommandError(kExitFailure, args.dataset + ": no capture has observed points");
+  CameraCalibrationJob job;
+  job.fix = args.fix;
+  job.free = args.free;
+  job.options.max_iterations = args.max_iterations;
+  job.bias_correction = !args.no_bias_correction;
+  job.correct_pre_extracted = args.correct_pre_extracted;
+  PipelineStage stage = PipelineStage::kInput;
+  StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&dataset, job, &stage);
+  if (!run.ok()) {
+    // Bad input (the dataset, its files, start values, names) exits with 2;
+    // a calibration that fails on good input (degenerate poses, no
+    // convergence to a usable solution) with 1.
+    const bool bad_input = stage == PipelineStage::kInput || stage == PipelineStage::kDetection;
+    throw CommandError(bad_input ? kExitBadInput : kExitFailure, run.message());
   }
-  input.start = StateLayoutFor(dataset, *sensor);
-  CompleteCameraStart(dataset, *sensor, &input.start);
-  input.estimated = EstimatedNames(dataset, *sensor, input.start, args);
-
-  const InitializationResult initialization =
-      ValueOrThrow(InitializePoses(input), kExitFailure);
+  if (!args.quiet && run->detection.images > 0) {
+    for (const std::string& line : run->detection.skipped) std::cout << line << ", skipped\n";
+    std::cout << "detection: target found in " << run->detection.detected << " of "
+              << run->detection.images << " images, " << run->detection.points << " points\n";
+  }
   if (!args.quiet) {
-    for (const std::string& note : initialization.notes) std::cout << note << "\n";
+    for (const std::string& note : run->initialization_notes) std::cout << note << "\n";
   }
-  input.start = initialization.state;
-
-  CalibrationOptions options;
-  options.max_iterations = args.max_iterations;
-  // Circle-centre bias (Section 5.6): the points detected here are raw
-  // ellipse centres and are corrected unless switched off; pre-extracted
-  // points only with --correct-pre-extracted (a simulated dataset holds
-  // projected circle centres already).
-  BiasCorrectionOptions bias_options;
-  bool any_corrected = false;
-  for (const CaptureObservations& capture : input.captures) {
-    const bool correct = detected.count(capture.label) != 0 || args.correct_pre_extracted;
-    bias_options.correct_capture.push_back(correct);
-    any_corrected |= correct;
-  }
-  CalibrationResult result;
-  if (!args.no_bias_correction && any_corrected && HasCircularMarks(input.control_points)) {
-    const BiasCorrectedCalibration corrected = ValueOrThrow(
-        CalibrateWithCircleBiasCorrection(input, options, bias_options), kExitFailure);
-    result = corrected.result;  // its notes end with the correction summary
-  } else {
-    result = ValueOrThrow(Calibrate(input, options), kExitFailure);
-  }
+  const CalibrationResult& result = run->result;
   if (!args.quiet) {
     for (const std::string& note : result.notes) std::cout << note << "\n";
-    PrintSummary(result, static_cast<int>(input.captures.size()));
+    PrintSummary(result, static_cast<int>(run->input.captures.size()));
   }
   ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
   if (!args.quiet) std::cout << "wrote " << args.output << "\n";

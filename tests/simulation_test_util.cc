@@ -1,7 +1,6 @@
 #include "simulation_test_util.h"
 
-#include "robocal/initialization.h"
-#include "robocal/nominal_model.h"
+#include "robocal/camera_calibration.h"
 #include "robocal/plugin_context.h"
 
 namespace robocal::testing {
@@ -10,21 +9,18 @@ std::unique_ptr<SimulatedCalibration> SimulateAndCalibrate(const SimulationOptio
   auto run = std::make_unique<SimulatedCalibration>();
   run->scenario = LoadDefaultScenario().value();
   run->simulation = Simulate(run->scenario, options).value();
-  run->sensor = CreateScenarioSensor(run->scenario).value();
-  const Dataset& dataset = run->simulation.dataset;
-  CalibrationProblemInput& input = run->input;
-  input.start = StateLayoutFor(dataset, *run->sensor);
-  input.estimated = DefaultEstimatedNames(input.start, *run->sensor, /*with_offsets=*/true);
-  input.captures = CapturesFromDataset(dataset);
-  input.control_points = run->scenario.control_points;
-  input.sensor = run->sensor.get();
-  StatusOr<InitializationResult> initial = InitializePoses(input);
-  if (!initial.ok()) {
-    run->result = initial.status();
+  Dataset dataset = run->simulation.dataset;
+  StatusOr<CameraCalibrationRun> calibration =
+      RunCameraCalibration(&dataset, CameraCalibrationJob());
+  if (!calibration.ok()) {
+    run->sensor = CreateScenarioSensor(run->scenario).value();
+    run->result = calibration.status();
     return run;
   }
-  input.start = initial->state;
-  run->result = Calibrate(input, CalibrationOptions());
+  run->sensor = std::move(calibration->sensor);
+  run->input = std::move(calibration->input);
+  run->input.sensor = run->sensor.get();
+  run->result = std::move(calibration->result);
   return run;
 }
 

@@ -30,6 +30,7 @@
 #include "robocal/image_renderer.h"
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
+#include "robocal/parameter_blocks.h"
 #include "robocal/plugin_context.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
@@ -93,7 +94,7 @@ CalibrationProblemInput ProblemFor(const Simulation& simulation, const Scenario&
   CalibrationProblemInput input;
   input.sensor = &sensor;
   input.start = StateLayoutFor(simulation.dataset, sensor);
-  input.estimated = DefaultEstimatedNames(input.start, sensor, /*with_offsets=*/true);
+  input.estimated = DefaultFreeParameterNames(input.start, /*with_offsets=*/true);
   input.control_points = scenario.control_points;
   std::vector<CaptureObservations> all = CapturesFromDataset(simulation.dataset);
   EXPECT_EQ(all.size(), points.size());

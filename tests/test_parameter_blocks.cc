@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include "adjustment_fixtures.h"
-#include "robocal/nominal_model.h"
 #include "robocal/parameter_name.h"
 
 namespace robocal {
@@ -132,7 +131,6 @@ TEST(ParameterBlocks, DefaultFreeNamesMatchTheSensorAndTheParameterSelection) {
   SystemState state = scene.truth;
   SetIntrinsicLayout(scene.camera, &state);
   const std::vector<std::string> names = DefaultFreeParameterNames(state, true);
-  EXPECT_EQ(names, DefaultEstimatedNames(state, scene.camera, true));
   EXPECT_EQ(names, scene.estimated);
   const std::vector<std::string> hand_eye_only = DefaultFreeParameterNames(state, false);
   EXPECT_EQ(hand_eye_only.size(), names.size() - 18);

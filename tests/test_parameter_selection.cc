@@ -1,5 +1,7 @@
 #include "robocal/parameter_selection.h"
 
+#include <algorithm>
+
 #include <random>
 #include <set>
 
@@ -7,6 +9,7 @@
 
 #include "kinematics_test_util.h"
 #include "robocal/kinematics.h"
+#include "robocal/parameter_blocks.h"
 
 namespace robocal {
 namespace {
@@ -112,7 +115,9 @@ TEST(ParameterSelectionTest, PoseOffsetJacobianMatchesCentralDifferences) {
 TEST(ParameterSelectionTest, FreeingADegenerateOffsetLosesRank) {
   const RobotModel robot = LoadTestRobot("ur5e");
   std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
-  ASSERT_TRUE(ApplyFixFree(robot, {}, {"joint1.theta", "joint6.a"}, &estimated).ok());
+  for (const char* name : {"joint1.theta", "joint6.a"}) {
+    estimated[static_cast<size_t>(OffsetIndexFromName(robot, name).value())] = true;
+  }
   EXPECT_EQ(CountEstimated(estimated), 20);
   EXPECT_EQ(PoseJacobianRank(robot, estimated), 12 + 18);
 }
@@ -154,39 +159,68 @@ TEST(ParameterSelectionTest, SmallNominalDeviationsKeepTheSelection) {
   }
 }
 
-TEST(ParameterSelectionTest, FixAndFreeByName) {
-  const RobotModel robot = LoadTestRobot("ur5e");
-  std::vector<bool> estimated = DefaultEstimatedOffsets(robot);
-  std::vector<std::string> others;
-  ASSERT_TRUE(ApplyFixFree(robot, {"joint2.beta", "camera.sy"}, {"joint6.theta", "hand_eye.tx"},
-                           &estimated, &others)
-                  .ok());
-  EXPECT_FALSE(estimated[kParametersPerJoint * 1 + kJointBeta]);
-  EXPECT_TRUE(estimated[kParametersPerJoint * 5 + kJointTheta]);
-  EXPECT_EQ(CountEstimated(estimated), 18);
-  EXPECT_EQ(others, (std::vector<std::string>{"camera.sy", "hand_eye.tx"}));
+// A UR5e system with one station and a two-parameter camera, for the fix /
+// free merge (parameter_blocks.h ApplyFixFree).
+SystemState FixFreeState() {
+  SystemState state;
+  state.robot = LoadTestRobot("ur5e");
+  state.world_base.assign(1, Pose6d::Zero());
+  state.intrinsic_names = {"c", "sy"};
+  state.intrinsic_units = {"m", "m/px"};
+  state.intrinsic_fixed_by_default = {false, true};
+  state.intrinsics = {0.008, 5.2e-6};
+  return state;
 }
 
-TEST(ParameterSelectionTest, UnknownJointNamesAreErrorsNamingThem) {
-  const RobotModel robot = LoadTestRobot("ur5e");
-  const std::vector<bool> before = DefaultEstimatedOffsets(robot);
-  for (const std::string bad : {"joint7.theta", "joint0.a", "joint2.length", "joint2", "jointx.a",
-                                 "joint2.theta.x"}) {
-    std::vector<bool> estimated = before;
-    const Status status = ApplyFixFree(robot, {"joint3.a", bad}, {}, &estimated);
-    if (bad == std::string("jointx.a")) {
-      EXPECT_TRUE(status.ok()) << "not a joint name: passed on to the caller";
-      continue;
-    }
-    ASSERT_FALSE(status.ok()) << bad;
-    EXPECT_NE(status.message().find("\"" + std::string(bad) + "\""), std::string::npos)
-        << status.message();
-    EXPECT_EQ(estimated, before) << "a failed call leaves the mask unchanged";
+TEST(ParameterSelectionTest, FixAndFreeByName) {
+  const SystemState state = FixFreeState();
+  const std::vector<std::string> defaults = DefaultFreeParameterNames(state, true);
+  ASSERT_EQ(defaults.size(), 18u + 6 + 6 + 1);
+  const StatusOr<std::vector<std::string>> merged =
+      ApplyFixFree(state, defaults, {"joint2.beta", "camera.c"}, {"joint6.theta", "camera.sy"},
+                   "--fix/--free");
+  ASSERT_TRUE(merged.ok()) << merged.message();
+  const auto has = [&](const std::string& name) {
+    return std::find(merged->begin(), merged->end(), name) != merged->end();
+  };
+  EXPECT_FALSE(has("joint2.beta"));
+  EXPECT_FALSE(has("camera.c"));
+  EXPECT_TRUE(has("joint6.theta"));
+  EXPECT_TRUE(has("camera.sy"));
+  EXPECT_EQ(merged->size(), defaults.size());
+  // Canonical order, whatever the order of the lists.
+  std::vector<std::string> canonical;
+  for (const NamedValue& value : FlattenState(state)) {
+    if (has(value.name)) canonical.push_back(value.name);
   }
-  std::vector<bool> estimated = before;
-  const Status both = ApplyFixFree(robot, {"joint2.a"}, {"joint2.a"}, &estimated);
+  EXPECT_EQ(*merged, canonical);
+  // A later source overrides an earlier one.
+  const StatusOr<std::vector<std::string>> again =
+      ApplyFixFree(state, *merged, {"joint6.theta"}, {"joint2.beta"}, "--fix/--free");
+  ASSERT_TRUE(again.ok()) << again.message();
+  EXPECT_EQ(std::count(again->begin(), again->end(), "joint6.theta"), 0);
+  EXPECT_EQ(std::count(again->begin(), again->end(), "joint2.beta"), 1);
+}
+
+TEST(ParameterSelectionTest, UnknownNamesAreErrorsNamingThem) {
+  const SystemState state = FixFreeState();
+  const std::vector<std::string> defaults = DefaultFreeParameterNames(state, true);
+  for (const std::string bad : {"joint7.theta", "joint0.a", "joint2.length", "joint2", "jointx.a",
+                                 "joint2.theta.x", "world_base[1].tx", "camera.kappa",
+                                 "hand_eye.delta"}) {
+    const StatusOr<std::vector<std::string>> merged =
+        ApplyFixFree(state, defaults, {"joint3.a", bad}, {}, "dataset.json: calibration.fix");
+    ASSERT_FALSE(merged.ok()) << bad;
+    EXPECT_NE(merged.message().find("\"" + std::string(bad) + "\""), std::string::npos)
+        << merged.message();
+    EXPECT_EQ(merged.message().rfind("dataset.json: calibration.fix: ", 0), 0u)
+        << merged.message();
+  }
+  const StatusOr<std::vector<std::string>> both =
+      ApplyFixFree(state, defaults, {"joint2.a"}, {"joint2.a"}, "--fix/--free");
   ASSERT_FALSE(both.ok());
-  EXPECT_NE(both.message().find("joint2.a"), std::string::npos);
+  EXPECT_NE(both.message().find("\"joint2.a\" is in both fix and free"), std::string::npos)
+      << both.message();
 }
 
 TEST(ParameterSelectionTest, OffsetNamesRoundTrip) {

@@ -1,5 +1,7 @@
 #include "robocal/nominal_model.h"
 
+#include "robocal/parameter_blocks.h"
+
 #include "robocal/parameter_selection.h"
 
 namespace robocal {
@@ -25,28 +27,6 @@ std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset) {
   return captures;
 }
 
-std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const ProjectiveSensor& sensor,
-                                               bool with_offsets) {
-  std::vector<std::string> names;
-  if (with_offsets) {
-    const std::vector<bool> estimated = DefaultEstimatedOffsets(state.robot);
-    for (size_t k = 0; k < estimated.size(); ++k) {
-      if (estimated[k]) names.push_back(OffsetName(static_cast<int>(k)));
-    }
-  }
-  static const char* const kPose[] = {"tx", "ty", "tz", "alpha", "beta", "gamma"};
-  for (const char* component : kPose) names.push_back(std::string("hand_eye.") + component);
-  for (size_t l = 0; l < state.world_base.size(); ++l) {
-    for (const char* component : kPose) {
-      names.push_back("world_base[" + std::to_string(l) + "]." + component);
-    }
-  }
-  for (const ParameterInfo& info : sensor.Parameters()) {
-    if (!info.fixed_by_default) names.push_back("camera." + info.name);
-  }
-  return names;
-}
-
 SystemState StateLayoutFor(const Dataset& dataset, const ProjectiveSensor& sensor) {
   SystemState state;
   state.robot = dataset.robot;
@@ -67,7 +47,7 @@ StatusOr<CalibrationResult> CalibrateNominalModel(const Dataset& dataset, const 
   input.start = start;
   input.start.offsets.assign(static_cast<size_t>(kParametersPerJoint * start.robot.NumJoints()),
                              0.0);
-  input.estimated = DefaultEstimatedNames(input.start, sensor, /*with_offsets=*/false);
+  input.estimated = DefaultFreeParameterNames(input.start, /*with_offsets=*/false);
   input.captures = CapturesFromDataset(dataset);
   input.control_points = control_points;
   input.sensor = &sensor;

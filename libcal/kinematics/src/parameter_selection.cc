@@ -170,36 +170,6 @@ StatusOr<int> OffsetIndexFromName(const RobotModel& robot, const std::string& na
                        parsed.component + "\"; " + expected);
 }
 
-Status ApplyFixFree(const RobotModel& robot, const std::vector<std::string>& fix,
-                    const std::vector<std::string>& free, std::vector<bool>* estimated,
-                    std::vector<std::string>* not_joint_names) {
-  ROBOCAL_CHECK(estimated != nullptr &&
-                    static_cast<int>(estimated->size()) == kParametersPerJoint * robot.NumJoints(),
-                "mask of " << (estimated ? estimated->size() : 0) << " entries for "
-                           << robot.NumJoints() << " joints");
-  const std::set<std::string> fixed_names(fix.begin(), fix.end());
-  for (const std::string& name : free) {
-    if (fixed_names.count(name) != 0) {
-      return Status::Error("parameter \"" + name + "\": in both fix and free; expected one of them");
-    }
-  }
-  std::vector<bool> result = *estimated;
-  for (int list = 0; list < 2; ++list) {
-    const std::vector<std::string>& names = list == 0 ? fix : free;
-    for (const std::string& name : names) {
-      if (!IsJointParameterName(name)) {
-        if (not_joint_names != nullptr) not_joint_names->push_back(name);
-        continue;
-      }
-      const StatusOr<int> index = OffsetIndexFromName(robot, name);
-      if (!index.ok()) return index.status();
-      result[static_cast<size_t>(*index)] = (list == 1);
-    }
-  }
-  *estimated = result;
-  return Status::Ok();
-}
-
 int PoseJacobianRank(const RobotModel& robot, const std::vector<bool>& estimated,
                      int num_configurations) {
   ROBOCAL_CHECK(static_cast<int>(estimated.size()) == kParametersPerJoint * robot.NumJoints(),

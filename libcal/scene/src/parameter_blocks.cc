@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 
 #include "robocal/parameter_name.h"
 
@@ -104,6 +105,36 @@ std::vector<std::string> DefaultFreeParameterNames(const SystemState& state, boo
     }
   }
   return names;
+}
+
+StatusOr<std::vector<std::string>> ApplyFixFree(const SystemState& state,
+                                                const std::vector<std::string>& estimated,
+                                                const std::vector<std::string>& fix,
+                                                const std::vector<std::string>& free,
+                                                const std::string& where) {
+  const std::vector<NamedValue> all = FlattenState(state);
+  std::set<std::string> known, chosen(estimated.begin(), estimated.end());
+  for (const NamedValue& value : all) known.insert(value.name);
+  const std::set<std::string> fixed(fix.begin(), fix.end());
+  for (const std::vector<std::string>* names : {&fix, &free}) {
+    for (const std::string& name : *names) {
+      if (known.count(name) == 0) {
+        return Status::Error(where + ": unknown parameter \"" + name + "\" (expected " +
+                             DescribeParameterNames() + " of this system)");
+      }
+      if (names == &free && fixed.count(name) != 0) {
+        return Status::Error(where + ": parameter \"" + name +
+                             "\" is in both fix and free; expected one of them");
+      }
+    }
+  }
+  for (const std::string& name : fix) chosen.erase(name);
+  for (const std::string& name : free) chosen.insert(name);
+  std::vector<std::string> ordered;
+  for (const NamedValue& value : all) {
+    if (chosen.count(value.name) != 0) ordered.push_back(value.name);
+  }
+  return ordered;
 }
 
 std::string DescribeParameterNames() {

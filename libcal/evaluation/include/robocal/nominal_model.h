@@ -22,12 +22,6 @@ namespace robocal {
 // readings or flange poses). Captures without points are skipped.
 std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset);
 
-// Default estimated names: the default offsets (parameter_selection.h) when
-// `with_offsets`, hand_eye.*, world_base[l].* and the camera parameters not
-// fixed by default.
-std::vector<std::string> DefaultEstimatedNames(const SystemState& state, const ProjectiveSensor& sensor,
-                                               bool with_offsets);
-
 // A SystemState laid out for `dataset` and `sensor`: its robot, zero offsets,
 // one world-base pose per station, the sensor's parameters with the dataset's
 // start values (0 where none is given).

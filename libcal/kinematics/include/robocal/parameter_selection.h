@@ -60,15 +60,6 @@ StatusOr<int> OffsetIndexFromName(const RobotModel& robot, const std::string& na
 // ParameterNamePrefix, parameter_name.h), well formed or not.
 bool IsJointParameterName(const std::string& name);
 
-// Applies the job's fix/free lists to `estimated` (size 5n). Names that are
-// not joint parameter names (e.g. "camera.sy", "hand_eye.tx") are passed on
-// in `not_joint_names` (may be null) for the caller to handle; a malformed or
-// unknown joint name ("joint9.d" on a 6-axis arm, "joint2.length") and a name
-// in both lists are errors naming it.
-Status ApplyFixFree(const RobotModel& robot, const std::vector<std::string>& fix,
-                    const std::vector<std::string>& free, std::vector<bool>* estimated,
-                    std::vector<std::string>* not_joint_names = nullptr);
-
 // The pose Jacobian behind rule 3, at the nominal model (all parameters 0):
 // for each configuration q_k six rows d e_k / d(xi_b, xi_t, Delta) of the
 // body-frame error

@@ -154,6 +154,18 @@ Status EnableExtensionBlock(const std::string& kind, SystemState* state);
 // (hand-eye-only mode).
 std::vector<std::string> DefaultFreeParameterNames(const SystemState& state, bool with_offsets);
 
+// The one merge of fix / free lists into an estimated set (the dataset's
+// calibration.fix/free and the command line's --fix/--free both use it):
+// every name must exist in `state` (the error names it, `where` and what
+// names the system has), a name in both lists is an error, `free` adds, `fix`
+// removes; the result is in canonical order. Apply twice to let a later
+// source (the command line) override an earlier one (the dataset).
+StatusOr<std::vector<std::string>> ApplyFixFree(const SystemState& state,
+                                                const std::vector<std::string>& estimated,
+                                                const std::vector<std::string>& fix,
+                                                const std::vector<std::string>& free,
+                                                const std::string& where);
+
 // The names every kind accepts, for error messages:
 // "joint<i>.theta|d|a|alpha|beta, hand_eye.<tx..gamma>, ...".
 std::string DescribeParameterNames();
