@@ -38,6 +38,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_calibration.cc
   test_parameter_blocks.cc
   test_extension_block.cc
+  test_camera_calibration_pipeline.cc
   test_adjustment_pinning.cc
   test_degeneracy.cc
   test_initialization.cc
