@@ -26,12 +26,12 @@ set -euo pipefail
 # over the whole file (may span lines; \1 etc. in the replacement). Either way
 # the pattern must occur exactly once in the file.
 MUTATIONS=(
-  'M1|libcal/src/gauss_markov.cc|fixed|VarianceFactorSigma0(linearization.weighted_square_sum, result.redundancy)|VarianceFactorSigma0(linearization.weighted_square_sum, result.num_observations)|sigma0 with r = n_l instead of n_l - n_x'
-  'M2|libcal/src/dataset_sections.cc|regex|\n[ \t]*if \(!plugin\.Exists\(\)\) return plugin\.Expected\("the plugin that reads target\.definition"\);|\n    // mutation M2: check removed|loader: target.definition without target.plugin accepted'
-  'M3|libcal/src/gauss_markov.cc|fixed|result.covariance = result.sigma0 * result.sigma0 * analysis.inverse;|result.covariance = result.sigma0 * analysis.inverse;|C_xx scaled by sigma0 instead of sigma0^2'
-  'M4|libcal/src/adjustment_statistics.cc|fixed|estimate.T = square / variance;|estimate.T = square / std::sqrt(variance);|Gruen T = x^2 / sigma instead of x^2 / sigma^2'
-  'M5|libcal/src/adjustment_statistics.cc|fixed|FDistributionQuantile(1.0 - alpha, 1.0, d2)|FDistributionQuantile(alpha, 1.0, d2)|significance threshold F(alpha) instead of F(1 - alpha)'
-  'M6|libcal/include/robocal/kinematics.h|regex|RotationX\(alpha\) \*(\s*)RotationY\(beta\);|RotationY(beta) *\1RotationX(alpha);|DHHM joint transform Ry(beta) Rx(alpha) instead of Rx(alpha) Ry(beta)'
+  'M1|libcal/estimation/src/adjustment_statistics.cc|fixed|statistics.sigma0 = VarianceFactorSigma0(weighted_square_sum, redundancy);|statistics.sigma0 = VarianceFactorSigma0(weighted_square_sum, redundancy + static_cast<int>(N.rows()));|sigma0 with r = n_l instead of n_l - n_x'
+  'M2|libcal/scene/src/dataset_sections.cc|regex|\n[ \t]*if \(!plugin\.Exists\(\)\) return plugin\.Expected\("the plugin that reads target\.definition"\);|\n    // mutation M2: check removed|loader: target.definition without target.plugin accepted'
+  'M3|libcal/estimation/src/adjustment_statistics.cc|fixed|statistics.covariance = statistics.sigma0 * statistics.sigma0 * analysis.inverse;|statistics.covariance = statistics.sigma0 * analysis.inverse;|C_xx scaled by sigma0 instead of sigma0^2'
+  'M4|libcal/estimation/src/adjustment_statistics.cc|fixed|estimate.T = square / variance;|estimate.T = square / std::sqrt(variance);|Gruen T = x^2 / sigma instead of x^2 / sigma^2'
+  'M5|libcal/estimation/src/adjustment_statistics.cc|fixed|FDistributionQuantile(1.0 - alpha, 1.0, d2)|FDistributionQuantile(alpha, 1.0, d2)|significance threshold F(alpha) instead of F(1 - alpha)'
+  'M6|libcal/kinematics/include/robocal/kinematics.h|regex|RotationX\(alpha\) \*(\s*)RotationY\(beta\);|RotationY(beta) *\1RotationX(alpha);|DHHM joint transform Ry(beta) Rx(alpha) instead of Rx(alpha) Ry(beta)'
 )
 
 only=""

@@ -83,7 +83,7 @@ Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks&
     const CaptureObservations& capture = input.captures[j];
     const std::string where = CaptureLabel(capture, j);
     const Rigid3d T_b_t = hand_eye_only ? *capture.T_b_t : state.T_b_t(*capture.joints);
-    const Rigid3d T_s_w = state.T_s_t() * T_b_t.Inverse() * state.T_b_w(capture.station);
+    const Rigid3d T_s_w = SensorFromWorld(state.T_s_t(), T_b_t, state.T_b_w(capture.station));
     ResidualTerm term;
     term.capture = static_cast<int>(j);
     term.rows_per_observation = 2;
