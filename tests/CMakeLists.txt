@@ -32,7 +32,7 @@ set(TEST_DATASET_SOURCES
   test_dataset_schema.cc
 )
 set(TEST_ADJUSTMENT_SOURCES
-  adjustment_fixtures.cc
+  support/synthetic_scene.cc
   test_f_distribution.cc
   test_reprojection_cost.cc
   test_calibration.cc

@@ -16,7 +16,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "adjustment_fixtures.h"
+#include "support/synthetic_scene.h"
 #include "robocal/adjustment_statistics.h"
 #include "robocal/calibration.h"
 #include "robocal/f_distribution.h"

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "adjustment_fixtures.h"
+#include "support/synthetic_scene.h"
 
 namespace robocal {
 namespace {

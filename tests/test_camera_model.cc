@@ -563,22 +563,20 @@ TEST(StructuredLightPluginTest, IsAPointSensorWithDepthScaleAndOffset) {
   Eigen::Matrix<double, 3, Eigen::Dynamic> d_intrinsics;
   sensor->CorrectPoint(intrinsics, m, &p_s, &d_measured, &d_intrinsics);
   EXPECT_LT((p_s - (m * (1 + 2e-3) - 1.5e-3 * m.normalized())).norm(), 1e-15);
-  const double h = 1e-6;
-  for (int c = 0; c < 3; ++c) {
-    Eigen::Vector3d plus, minus;
-    sensor->CorrectPoint(intrinsics, m + h * Eigen::Vector3d::Unit(c), &plus, nullptr, nullptr);
-    sensor->CorrectPoint(intrinsics, m - h * Eigen::Vector3d::Unit(c), &minus, nullptr, nullptr);
-    EXPECT_LT(((plus - minus) / (2 * h) - d_measured.col(c)).norm(), 1e-8) << "column " << c;
-  }
-  for (int c = 0; c < 2; ++c) {
-    double shifted[2] = {intrinsics[0], intrinsics[1]};
-    Eigen::Vector3d plus, minus;
-    shifted[c] += h;
-    sensor->CorrectPoint(shifted, m, &plus, nullptr, nullptr);
-    shifted[c] -= 2 * h;
-    sensor->CorrectPoint(shifted, m, &minus, nullptr, nullptr);
-    EXPECT_LT(((plus - minus) / (2 * h) - d_intrinsics.col(c)).norm(), 1e-8) << "parameter " << c;
-  }
+  const testing::GradientCheckResult check = testing::CheckJacobians(
+      [&](const testing::ParameterBlocks& x, Eigen::VectorXd* value) {
+        Eigen::Vector3d corrected;
+        sensor->CorrectPoint(x[1].data(), Eigen::Vector3d(x[0][0], x[0][1], x[0][2]), &corrected,
+                             nullptr, nullptr);
+        *value = corrected;
+        return true;
+      },
+      {{m.x(), m.y(), m.z()}, {intrinsics[0], intrinsics[1]}},
+      {Eigen::MatrixXd(d_measured), Eigen::MatrixXd(d_intrinsics)});
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 1e-7;
+  tolerance.roundoff = 1e-16;
+  EXPECT_TRUE(check.Within(tolerance));
   // Default precision: isotropic 0.1 mm.
   EXPECT_LT((sensor->PointCovariance(m) - 1e-8 * Eigen::Matrix3d::Identity()).norm(), 1e-20);
   // Not a camera.

@@ -10,12 +10,13 @@
 
 #include <gtest/gtest.h>
 
-#include "adjustment_fixtures.h"
+#include "support/synthetic_scene.h"
 #include "robocal/adjustment_problem.h"
 #include "robocal/calibration.h"
 #include "robocal/parameter_blocks.h"
 #include "robocal/reprojection_cost.h"
 #include "robocal/result_io.h"
+#include "support/gradient_check.h"
 
 namespace robocal {
 namespace {
@@ -224,42 +225,6 @@ TEST(ExtensionBlock, JointScaleSigmaMatchesActualErrorsOverSeeds) {
   }
 }
 
-// Central differences of a cost over one parameter block; steps of
-// `absolute_step`, or relative to the value when `absolute_step` is 0.
-double MaxJacobianError(const ceres::CostFunction& cost, std::vector<std::vector<double>> blocks,
-                        int block, double absolute_step) {
-  std::vector<const double*> pointers;
-  for (const std::vector<double>& b : blocks) pointers.push_back(b.data());
-  const int rows = cost.num_residuals();
-  const int size = cost.parameter_block_sizes()[static_cast<size_t>(block)];
-  std::vector<std::vector<double>> jacobians(blocks.size());
-  std::vector<double*> jacobian_pointers;
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    jacobians[b].resize(static_cast<size_t>(rows * cost.parameter_block_sizes()[b]));
-    jacobian_pointers.push_back(jacobians[b].data());
-  }
-  std::vector<double> residual(static_cast<size_t>(rows)), plus(residual), minus(residual);
-  EXPECT_TRUE(cost.Evaluate(pointers.data(), residual.data(), jacobian_pointers.data()));
-  double largest = 0.0;
-  for (int c = 0; c < size; ++c) {
-    const double value = std::abs(blocks[block][c]);
-    const double h = absolute_step > 0.0 ? absolute_step : (value > 0.0 ? 1e-6 * value : 1e-8);
-    const double saved = blocks[block][c];
-    blocks[block][c] = saved + h;
-    pointers[block] = blocks[block].data();
-    EXPECT_TRUE(cost.Evaluate(pointers.data(), plus.data(), nullptr));
-    blocks[block][c] = saved - h;
-    EXPECT_TRUE(cost.Evaluate(pointers.data(), minus.data(), nullptr));
-    blocks[block][c] = saved;
-    for (int r = 0; r < rows; ++r) {
-      const double numeric = (plus[r] - minus[r]) / (2 * h);
-      const double analytic = jacobians[block][static_cast<size_t>(r * size + c)];
-      largest = std::max(largest, std::abs(numeric - analytic) / std::max(1.0, std::abs(numeric)));
-    }
-  }
-  return largest;
-}
-
 TEST(ExtensionBlock, HookJacobiansMatchCentralDifferences) {
   testing::SyntheticScene scene = ScaledJointScene(9, 0.0);
   const SystemState& truth = scene.truth;
@@ -286,11 +251,14 @@ TEST(ExtensionBlock, HookJacobiansMatchCentralDifferences) {
       {1e-3, -2e-3, 5e-4, 0.0, 1e-3, 0.0},
       {0.05},
       {0.3, -0.2}};
-  for (int block = 0; block < 7; ++block) {
-    // Intrinsics span 1e-6 (sx in m/px) to 1e3 (kappa): relative steps there.
-    EXPECT_LT(MaxJacobianError(cost, blocks, block, block == 3 ? 0.0 : 1e-7), 2e-5)
-        << "block " << block;
-  }
+  // Steps that change the largest pixel by about 1e-3 px (the intrinsics
+  // span 1e-6 for sx in m/px to 1e3 for kappa).
+  const testing::GradientCheckResult check = testing::CheckCostFunctionJacobians(cost, blocks);
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 2e-5;
+  tolerance.roundoff = 1e-12;  // pixels of ~1e3 carry ~1e-13 of rounding
+  EXPECT_TRUE(check.Within(tolerance));
+  EXPECT_EQ(check.columns.size(), 6u + 6 + 30 + 6 + 6 + 1 + 2);
 }
 
 TEST(ExtensionBlock, LinearizeGivesColumnsOutsideTheModel) {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "adjustment_fixtures.h"
+#include "support/synthetic_scene.h"
 #include "robocal/parameter_name.h"
 
 namespace robocal {

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "adjustment_fixtures.h"
+#include "support/synthetic_scene.h"
 #include "robocal/kinematics.h"
 #include "robocal/plugin_context.h"
 #include "support/gradient_check.h"

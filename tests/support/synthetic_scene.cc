@@ -1,4 +1,4 @@
-#include "adjustment_fixtures.h"
+#include "synthetic_scene.h"
 
 #include <cmath>
 
