@@ -14,32 +14,35 @@ bool SensorModel::StartValues(const std::map<std::string, double>& given,
   return true;
 }
 
-std::unique_ptr<ProjectiveSensor> TakeProjective(std::unique_ptr<SensorModel>* sensor) {
-  const ProjectiveSensor* typed = *sensor ? (*sensor)->AsProjective() : nullptr;
+namespace {
+
+// Moves ownership out of `owner` into a pointer of the derived interface that
+// `as` (AsProjective, AsPointTarget, ...) names; leaves `owner` untouched and
+// returns null when the object is not of that kind.
+template <typename Typed, typename Base>
+std::unique_ptr<Typed> TakeAs(std::unique_ptr<Base>* owner, const Typed* (Base::*as)() const) {
+  const Typed* typed = *owner ? ((**owner).*as)() : nullptr;
   if (typed == nullptr) return nullptr;
-  sensor->release();
-  return std::unique_ptr<ProjectiveSensor>(const_cast<ProjectiveSensor*>(typed));
+  owner->release();
+  return std::unique_ptr<Typed>(const_cast<Typed*>(typed));
+}
+
+}  // namespace
+
+std::unique_ptr<ProjectiveSensor> TakeProjective(std::unique_ptr<SensorModel>* sensor) {
+  return TakeAs(sensor, &SensorModel::AsProjective);
 }
 
 std::unique_ptr<PointSensor> TakePoint(std::unique_ptr<SensorModel>* sensor) {
-  const PointSensor* typed = *sensor ? (*sensor)->AsPoint() : nullptr;
-  if (typed == nullptr) return nullptr;
-  sensor->release();
-  return std::unique_ptr<PointSensor>(const_cast<PointSensor*>(typed));
+  return TakeAs(sensor, &SensorModel::AsPoint);
 }
 
 std::unique_ptr<PointTarget> TakePointTarget(std::unique_ptr<TargetModel>* target) {
-  const PointTarget* typed = *target ? (*target)->AsPointTarget() : nullptr;
-  if (typed == nullptr) return nullptr;
-  target->release();
-  return std::unique_ptr<PointTarget>(const_cast<PointTarget*>(typed));
+  return TakeAs(target, &TargetModel::AsPointTarget);
 }
 
 std::unique_ptr<SurfaceTarget> TakeSurfaceTarget(std::unique_ptr<TargetModel>* target) {
-  const SurfaceTarget* typed = *target ? (*target)->AsSurfaceTarget() : nullptr;
-  if (typed == nullptr) return nullptr;
-  target->release();
-  return std::unique_ptr<SurfaceTarget>(const_cast<SurfaceTarget*>(typed));
+  return TakeAs(target, &TargetModel::AsSurfaceTarget);
 }
 
 }  // namespace robocal
