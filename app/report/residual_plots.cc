@@ -221,27 +221,33 @@ std::vector<Arrow> PlacedResiduals(const ReportInput& input, double* width, doub
   return arrows;
 }
 
+// The placed residuals and the plotted sensor area.
+struct PlottedResiduals {
+  std::vector<Arrow> arrows;
+  double width = 0.0;  // [px]
+  double height = 0.0;
+};
+
 // PlacedResiduals, or the error "<png_path>: no residual with a known
 // observed position to plot" when there is none.
-StatusOr<std::vector<Arrow>> PlacedResidualsToPlot(const ReportInput& input,
-                                                   const std::string& png_path, double* width,
-                                                   double* height) {
-  std::vector<Arrow> arrows = PlacedResiduals(input, width, height);
-  if (arrows.empty()) {
+
+StatusOr<PlottedResiduals> PlacedResidualsToPlot(const ReportInput& input,
+                                                 const std::string& png_path) {
+  PlottedResiduals plotted;
+  plotted.arrows = PlacedResiduals(input, &plotted.width, &plotted.height);
+  if (plotted.arrows.empty()) {
     return Status::Error(png_path + ": no residual with a known observed position to plot");
   }
-  return arrows;
+  return plotted;
 }
 
 }  // namespace
 
 Status RenderResidualVectors(const ReportInput& input, const std::string& png_path,
                              nlohmann::json* summary) {
-  double width = 0.0;
-  double height = 0.0;
-  StatusOr<std::vector<Arrow>> placed = PlacedResidualsToPlot(input, png_path, &width, &height);
+  StatusOr<PlottedResiduals> placed = PlacedResidualsToPlot(input, png_path);
   if (!placed.ok()) return placed.status();
-  const std::vector<Arrow> arrows = std::move(placed).value();
+  const auto& [arrows, width, height] = *placed;
   // Magnify so that an RMS-long vector is 2 % of the image width, but at most
   // half the mean spacing of the points (sqrt(W H / N)), so arrows stay apart.
   double square_sum = 0.0;
@@ -266,11 +272,9 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
 
 Status RenderResidualField(const ReportInput& input, const std::string& png_path,
                            nlohmann::json* summary) {
-  double width = 0.0;
-  double height = 0.0;
-  StatusOr<std::vector<Arrow>> placed = PlacedResidualsToPlot(input, png_path, &width, &height);
+  StatusOr<PlottedResiduals> placed = PlacedResidualsToPlot(input, png_path);
   if (!placed.ok()) return placed.status();
-  const std::vector<Arrow> arrows = std::move(placed).value();
+  const auto& [arrows, width, height] = *placed;
   const std::vector<ResidualCell> cells =
       BinResiduals(input.residuals, width, height, kFieldColumns);
   if (cells.empty()) {
