@@ -196,19 +196,9 @@ SpeedRow Speed(const std::string& target_name, int width, int height, double foc
   camera.height = height;
   camera.focal_px = focal_px;
   const GrayImage image = Render(*target, camera, BenchLookAt(Eigen::Vector3d::Zero(), distance, 0.4, 0.2, -1.0));  // hexagonal: front -z
-  std::vector<double> times;
   int marks = 0;
-  const int opencv_threads = cv::getNumThreads();
-  cv::setNumThreads(1);  // one core
-  for (int r = 0; r < runs; ++r) {
-    const double start = ThreadCpuSeconds();
-    const Detection d = target->Detect(image);
-    times.push_back(ThreadCpuSeconds() - start);
-    marks = static_cast<int>(d.points.size());
-  }
-  cv::setNumThreads(opencv_threads);
-  std::sort(times.begin(), times.end());
-  return {width, height, marks, times[times.size() / 2]};
+  const double seconds = MedianDetectSeconds(runs, [&] { return target->Detect(image); }, &marks);
+  return {width, height, marks, seconds};
 }
 
 void RunCircleBench(const BenchOptions& options) {
@@ -234,7 +224,7 @@ void RunCircleBench(const BenchOptions& options) {
     csv << r.target << "," << r.tilt_deg << "," << r.mark_px << "," << r.images << "," << r.found << ","
         << r.raw.Rms() << "," << r.raw.Bias() << "," << r.corrected.Rms() << "," << r.corrected.Bias()
         << "," << r.opencv_found << "," << r.opencv.Rms() << "," << r.opencv.Bias() << "\n";
-    auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    const auto number = JsonNumberOrNull;
     json_rows.push_back({{"target", r.target}, {"tilt_deg", r.tilt_deg}, {"mark_px", r.mark_px},
                          {"images", r.images}, {"found", r.found}, {"raw_rms_px", number(r.raw.Rms())},
                          {"raw_bias_px", number(r.raw.Bias())}, {"corrected_rms_px", number(r.corrected.Rms())},
@@ -247,12 +237,8 @@ void RunCircleBench(const BenchOptions& options) {
     json_speed.push_back({{"width_px", s.width}, {"height_px", s.height}, {"marks", s.marks},
                           {"seconds_per_image", s.seconds_per_image}, {"images_per_second", 1.0 / s.seconds_per_image}});
   }
-  const std::string csv_file = (std::filesystem::path(options.out_dir) / "bench_detect.csv").string();
-  const std::string json_file = (std::filesystem::path(options.out_dir) / "bench_detect.json").string();
-  ThrowIfError(WriteFileAtomically(csv_file, csv.str()), kExitFailure);
-  ThrowIfError(WriteFileAtomically(json_file, nlohmann::json({{"accuracy", json_rows}, {"speed", json_speed}}).dump(1) + "\n"),
-               kExitFailure);
-  std::printf("\nwrote %s and %s\n", csv_file.c_str(), json_file.c_str());
+  WriteBenchFiles(options.out_dir, "bench_detect", csv.str(),
+                  nlohmann::json({{"accuracy", json_rows}, {"speed", json_speed}}));
 }
 
 void RunBench(const BenchOptions& options) {

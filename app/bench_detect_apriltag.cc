@@ -186,19 +186,9 @@ TagSpeedRow Speed(const BenchCamera& camera, int runs) {
   const double distance = camera.FocalPx() * (extent[3] - extent[2]) / (0.9 * camera.height);
   const GrayImage image =
       Render(*board, *sensor, camera, BenchLookAt(centre, distance, 20.0 * M_PI / 180.0, 0.2, 1.0), 3, nullptr);
-  std::vector<double> times;
   int corners = 0;
-  const int opencv_threads = cv::getNumThreads();
-  cv::setNumThreads(1);  // one core
-  for (int r = 0; r < runs; ++r) {
-    const double start = ThreadCpuSeconds();
-    const Detection d = board->Detect(image);
-    times.push_back(ThreadCpuSeconds() - start);
-    corners = static_cast<int>(d.points.size());
-  }
-  cv::setNumThreads(opencv_threads);
-  std::sort(times.begin(), times.end());
-  return {camera.width, camera.height, corners, times[times.size() / 2]};
+  const double seconds = MedianDetectSeconds(runs, [&] { return board->Detect(image); }, &corners);
+  return {camera.width, camera.height, corners, seconds};
 }
 
 }  // namespace
@@ -227,7 +217,7 @@ void RunAprilTagBench(const std::string& out_dir, bool quick) {
                 s.seconds_per_image, 1.0 / s.seconds_per_image);
   }
 
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const auto number = JsonNumberOrNull;
   std::ostringstream csv;
   csv << "target,tilt_deg,tag_px,images,found,points,rms_px,bias_px,mean_x_px,mean_y_px,max_px,"
          "opencv_points,opencv_rms_px,opencv_bias_px,opencv_mean_x_px,opencv_mean_y_px,opencv_max_px\n";
@@ -257,11 +247,7 @@ void RunAprilTagBench(const std::string& out_dir, bool quick) {
       {"bias_correction", "none (corners are points)"},
       {"accuracy", json_rows},
       {"speed", json_speed}};
-  const std::string csv_file = (std::filesystem::path(out_dir) / "bench_detect_apriltag.csv").string();
-  const std::string json_file = (std::filesystem::path(out_dir) / "bench_detect_apriltag.json").string();
-  ThrowIfError(WriteFileAtomically(csv_file, csv.str()), kExitFailure);
-  ThrowIfError(WriteFileAtomically(json_file, json.dump(1) + "\n"), kExitFailure);
-  std::printf("\nwrote %s and %s\n", csv_file.c_str(), json_file.c_str());
+  WriteBenchFiles(out_dir, "bench_detect_apriltag", csv.str(), json);
 }
 
 }  // namespace robocal::cli

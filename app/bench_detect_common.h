@@ -1,14 +1,22 @@
 // Helpers shared by the parts of `robocal bench detect` (docs/targets.md
-// "Bench"): error statistics, camera poses of the sweep, thread CPU clock.
+// "Bench"): error statistics, camera poses of the sweep, thread CPU clock,
+// speed runs and the CSV/JSON output.
 #pragma once
 
 #include <time.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
+#include "cli_common.h"
 #include "robocal/rigid3.h"
 
 namespace robocal::cli {
@@ -50,6 +58,40 @@ inline double ThreadCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Median thread CPU time [s] of `runs` calls of `detect()` (which returns a
+// Detection), with OpenCV held to one thread meanwhile; *points gets the
+// number of points of the last detection.
+template <typename Detect>
+double MedianDetectSeconds(int runs, const Detect& detect, int* points) {
+  std::vector<double> times;
+  const int opencv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);  // one core
+  for (int r = 0; r < runs; ++r) {
+    const double start = ThreadCpuSeconds();
+    const auto d = detect();
+    times.push_back(ThreadCpuSeconds() - start);
+    *points = static_cast<int>(d.points.size());
+  }
+  cv::setNumThreads(opencv_threads);
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+// A statistic for the JSON output: NaN (nothing measured) becomes null.
+inline nlohmann::json JsonNumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// Writes <out_dir>/<stem>.csv and <out_dir>/<stem>.json and says so on stdout.
+inline void WriteBenchFiles(const std::string& out_dir, const std::string& stem, const std::string& csv,
+                            const nlohmann::json& json) {
+  const std::string csv_file = (std::filesystem::path(out_dir) / (stem + ".csv")).string();
+  const std::string json_file = (std::filesystem::path(out_dir) / (stem + ".json")).string();
+  ThrowIfError(WriteFileAtomically(csv_file, csv), kExitFailure);
+  ThrowIfError(WriteFileAtomically(json_file, json.dump(1) + "\n"), kExitFailure);
+  std::printf("\nwrote %s and %s\n", csv_file.c_str(), json_file.c_str());
 }
 
 }  // namespace robocal::cli
