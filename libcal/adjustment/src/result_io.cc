@@ -257,13 +257,7 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   ROBOCAL_RETURN_IF_ERROR(timings.Field("covariance_s").ReadNumber(&result.timings.covariance_s));
   ROBOCAL_RETURN_IF_ERROR(timings.Field("total_s").ReadNumber(&result.timings.total_s));
 
-  const JsonNode parameters = root.Field("parameters");
-  if (!parameters.IsArray()) {
-    return parameters.Expected("an array of {name, value, std, unit, estimated, T}");
-  }
-  for (size_t k = 0; k < parameters.Size(); ++k) {
-    const JsonNode item = parameters.Element(k);
-    if (!item.IsObject()) return item.Expected("an object");
+  const auto read_parameter = [&result](const JsonNode& item) {
     ParameterEstimate p;
     ROBOCAL_RETURN_IF_ERROR(item.Field("name").ReadText(&p.name));
     ROBOCAL_RETURN_IF_ERROR(item.Field("value").ReadNumber(&p.value));
@@ -279,16 +273,15 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
     p.significant = item.Value().value("significant", false);
     p.highly_significant = item.Value().value("highly_significant", false);
     result.parameters.push_back(p);
-  }
+    return Status::Ok();
+  };
+  ROBOCAL_RETURN_IF_ERROR(root.Field("parameters").ReadObjectArray(
+      "an array of {name, value, std, unit, estimated, T}", "an object", read_parameter));
   ROBOCAL_RETURN_IF_ERROR(root.Field("estimated_names").ReadTextList(&result.estimated_names));
   const int n = static_cast<int>(result.estimated_names.size());
   ROBOCAL_RETURN_IF_ERROR(ReadMatrix(root.Field("covariance"), n, &result.covariance));
   ROBOCAL_RETURN_IF_ERROR(ReadMatrix(root.Field("correlation"), n, &result.correlation));
-  const JsonNode residuals = root.Field("residuals");
-  if (!residuals.IsArray()) return residuals.Expected("an array");
-  for (size_t k = 0; k < residuals.Size(); ++k) {
-    const JsonNode item = residuals.Element(k);
-    if (!item.IsObject()) return item.Expected("an object");
+  const auto read_residual = [&result](const JsonNode& item) {
     ObservationResidual r;
     ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("capture"), &r.capture));
     ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("station"), &r.station));
@@ -296,7 +289,10 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
     ROBOCAL_RETURN_IF_ERROR(item.Field("dx_px").ReadNumber(&r.dx_px));
     ROBOCAL_RETURN_IF_ERROR(item.Field("dy_px").ReadNumber(&r.dy_px));
     result.residuals.push_back(r);
-  }
+    return Status::Ok();
+  };
+  ROBOCAL_RETURN_IF_ERROR(
+      root.Field("residuals").ReadObjectArray("an array", "an object", read_residual));
   if (root.Has("notes")) ROBOCAL_RETURN_IF_ERROR(root.Field("notes").ReadTextList(&result.notes));
   return result;
 }

@@ -11,20 +11,18 @@ namespace {
 using internal::JsonNode;
 
 Status ReadParameters(const JsonNode& root, std::vector<NamedValue>* values) {
-  const JsonNode parameters = root.Field("parameters");
-  ROBOCAL_RETURN_IF_ERROR(parameters.ExpectArray("parameter objects {name, value, unit}"));
-  for (size_t k = 0; k < parameters.Size(); ++k) {
-    const JsonNode item = parameters.Element(k);
-    if (!item.IsObject()) return item.Expected("an object {name, value, unit}");
-    NamedValue value;
-    ROBOCAL_RETURN_IF_ERROR(item.Field("name").ReadString(&value.name));
-    ROBOCAL_RETURN_IF_ERROR(item.Field("value").ReadNumber(&value.value));
-    if (item.Has("unit") && item.Field("unit").IsString()) {
-      value.unit = item.Field("unit").Value().get<std::string>();
-    }
-    values->push_back(value);
-  }
-  return Status::Ok();
+  return root.Field("parameters").ReadObjectArray(
+      "an array of parameter objects {name, value, unit}", "an object {name, value, unit}",
+      [values](const JsonNode& item) {
+        NamedValue value;
+        ROBOCAL_RETURN_IF_ERROR(item.Field("name").ReadString(&value.name));
+        ROBOCAL_RETURN_IF_ERROR(item.Field("value").ReadNumber(&value.value));
+        if (item.Has("unit") && item.Field("unit").IsString()) {
+          value.unit = item.Field("unit").Value().get<std::string>();
+        }
+        values->push_back(value);
+        return Status::Ok();
+      });
 }
 
 }  // namespace

@@ -80,6 +80,20 @@ class JsonNode {
   Status ReadTextList(std::vector<std::string>* out) const;  // array of strings, empty allowed
   // A size x size array of arrays of numbers (row major).
   Status ReadSquareMatrix(int size, std::vector<std::vector<double>>* rows) const;
+  // An array of objects: `read(element)` (returning a Status) for each
+  // element in order, stopping at the first error; else "expected
+  // <array_what>" here or "expected <object_what>" at the element ("a[3]").
+  template <typename Read>
+  Status ReadObjectArray(const std::string& array_what, const std::string& object_what,
+                         const Read& read) const {
+    if (!IsArray()) return Expected(array_what);
+    for (std::size_t k = 0; k < Size(); ++k) {
+      const JsonNode item = Element(k);
+      if (!item.IsObject()) return item.Expected(object_what);
+      ROBOCAL_RETURN_IF_ERROR(read(item));
+    }
+    return Status::Ok();
+  }
 
  private:
   JsonNode(const nlohmann::json* value, std::string path, const std::string* file)
