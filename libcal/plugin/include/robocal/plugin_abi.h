@@ -108,6 +108,19 @@ SensorModel* CreateSensorFromConfig(const char* plugin_name, Parse parse,
     return &info;                                                                   \
   }
 
+// Defines the entry point of a sensor plugin together with its factory, which
+// builds a `Sensor` from the dataset's "sensor" object as validated by
+// `parse` (robocal::CreateSensorFromConfig: null with *error set on bad
+// input). Use once per plugin, at global scope.
+#define ROBOCAL_DEFINE_SENSOR_PLUGIN_FROM_CONFIG(name, version, description, Sensor, parse)  \
+  namespace {                                                                            \
+  ::robocal::SensorModel* RobocalCreatePluginSensor(const std::string& config_json,      \
+                                                    std::string* error) {                \
+    return ::robocal::CreateSensorFromConfig<Sensor>(name, parse, config_json, error);   \
+  }                                                                                      \
+  }                                                                                      \
+  ROBOCAL_DEFINE_SENSOR_PLUGIN(name, version, description, &RobocalCreatePluginSensor)
+
 // Defines the entry point of a target plugin whose factory is `factory`.
 #define ROBOCAL_DEFINE_TARGET_PLUGIN(name, version, description, factory)            \
   ROBOCAL_PLUGIN_EXPORT const ::robocal::PluginInfo* robocal_plugin_entry(void) {    \
