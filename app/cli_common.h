@@ -50,6 +50,16 @@ inline Status WriteFileAtomically(const std::string& path, const std::string& te
 // Creates a directory (and parents); error names the path.
 Status EnsureDirectory(const std::string& path);
 
+// Adds `name` (e.g. "--blur-px") for a value that must be >= 0 and keeps its
+// initial value, shown as the default in --help.
+template <typename T>
+CLI::Option* AddNonNegativeOption(CLI::App* command, const std::string& name, T* value,
+                                  const std::string& description) {
+  return command->add_option(name, *value, description)
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 // Registration of each subcommand (one file per command).
 void AddSimulateCommand(CLI::App& app);
 void AddDetectCommand(CLI::App& app);

@@ -97,26 +97,27 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
                                  options),
                    kExitFailure);
 
-  nlohmann::json root;
-  root["format"] = "robocal-evaluation";
-  root["version"] = 1;
-  root["dataset"] = arguments.dataset;
-  root["result"] = arguments.result;
-  root["truth"] = arguments.truth;
-  root["mode"] = "simulated";
-  root["reference"] = {{"distance_m", options.distance}, {"rotation_deg", {0, 0, 0}}};
-  root["poses"] = options.poses;
-  root["seed"] = options.seed;
-  root["noise_px"] = options.noise_px;
-  root["models"] = {{"nominal", ModelEvaluationJson(nominal_eval)},
-                    {"calibrated", ModelEvaluationJson(calibrated_eval)}};
   const auto reduction = [](double before, double after) {
     return before > 0.0 ? 1.0 - after / before : 0.0;
   };
-  root["reduction"] = {
-      {"E_RMS", reduction(nominal_eval.mean_E_RMS_px, calibrated_eval.mean_E_RMS_px)},
-      {"E_T", reduction(nominal_eval.mean_E_T_m, calibrated_eval.mean_E_T_m)},
-      {"E_R", reduction(nominal_eval.mean_E_R_rad, calibrated_eval.mean_E_R_rad)}};
+  const nlohmann::json root = {
+      {"format", "robocal-evaluation"},
+      {"version", 1},
+      {"dataset", arguments.dataset},
+      {"result", arguments.result},
+      {"truth", arguments.truth},
+      {"mode", "simulated"},
+      {"reference", {{"distance_m", options.distance}, {"rotation_deg", {0, 0, 0}}}},
+      {"poses", options.poses},
+      {"seed", options.seed},
+      {"noise_px", options.noise_px},
+      {"models",
+       {{"nominal", ModelEvaluationJson(nominal_eval)},
+        {"calibrated", ModelEvaluationJson(calibrated_eval)}}},
+      {"reduction",
+       {{"E_RMS", reduction(nominal_eval.mean_E_RMS_px, calibrated_eval.mean_E_RMS_px)},
+        {"E_T", reduction(nominal_eval.mean_E_T_m, calibrated_eval.mean_E_T_m)},
+        {"E_R", reduction(nominal_eval.mean_E_R_rad, calibrated_eval.mean_E_R_rad)}}}};
   ThrowIfError(WriteFileAtomically(arguments.out, root.dump(2) + "\n"), kExitFailure);
 
   std::cout << "robocal evaluate: " << options.poses << " poses, reference at d = "

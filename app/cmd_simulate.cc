@@ -139,10 +139,8 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("--noise-px", arguments->noise_px,
                       "sigma of the Gaussian pixel noise (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);
-  command->add_option("--error-factor", arguments->error_factor,
-                      "factor on the Table 1 joint error amplitudes")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddNonNegativeOption(command, "--error-factor", &arguments->error_factor,
+                       "factor on the Table 1 joint error amplitudes");
   command->add_option("--poses", arguments->poses,
                       "poses per station (default: the scenario's)")
       ->check(CLI::PositiveNumber);
@@ -154,14 +152,10 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_flag("--images", arguments->images,
                     "also render one PNG per capture and write dataset_images.json, the "
                     "image-level dataset that calibrate detects itself (needs the target plugin)");
-  command->add_option("--image-noise-grey", arguments->image_noise_grey,
-                      "with --images: sigma of the Gaussian grey-level noise")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  command->add_option("--blur-px", arguments->blur_px,
-                      "with --images: sigma of the Gaussian defocus blur [px]")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddNonNegativeOption(command, "--image-noise-grey", &arguments->image_noise_grey,
+                       "with --images: sigma of the Gaussian grey-level noise");
+  AddNonNegativeOption(command, "--blur-px", &arguments->blur_px,
+                       "with --images: sigma of the Gaussian defocus blur [px]");
   command->add_option("--supersampling", arguments->supersampling,
                       "with --images: n x n samples per pixel")
       ->check(CLI::Range(1, 16))

@@ -108,10 +108,8 @@ void AddSimulateCaptureCommand(CLI::App* simulate) {
   command->add_option("--out", arguments->out, "output folder")->required();
   command->add_flag("--images", arguments->images,
                     "render PNGs with the dataset's target plugin instead of points files");
-  command->add_option("--noise-px", arguments->noise_px,
-                      "points files: sigma of the Gaussian pixel noise")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddNonNegativeOption(command, "--noise-px", &arguments->noise_px,
+                       "points files: sigma of the Gaussian pixel noise");
   command->add_option("--seed", arguments->seed, "seed of the noise")->capture_default_str();
   command->callback([arguments] { RunCapture(*arguments); });
 }
