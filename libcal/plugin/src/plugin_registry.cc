@@ -272,53 +272,46 @@ StatusOr<std::unique_ptr<TargetModel>> PluginRegistry::CreateTarget(
   return target;
 }
 
+namespace {
+
+// `created` as the interface `take` extracts, or `error` when it is of the other kind.
+template <typename Kind, typename Base>
+StatusOr<std::unique_ptr<Kind>> AsKind(StatusOr<std::unique_ptr<Base>> created,
+                                       std::unique_ptr<Kind> (*take)(std::unique_ptr<Base>*),
+                                       const std::string& error) {
+  if (!created.ok()) return created.status();
+  std::unique_ptr<Kind> typed = take(&*created);
+  if (!typed) return Status::Error(error);
+  return typed;
+}
+
+}  // namespace
+
 StatusOr<std::unique_ptr<ProjectiveSensor>> PluginRegistry::CreateCamera(
     const std::string& name, const std::string& config_json) const {
-  StatusOr<std::unique_ptr<SensorModel>> sensor = CreateSensor(name, config_json);
-  if (!sensor.ok()) return sensor.status();
-  std::unique_ptr<ProjectiveSensor> camera = TakeProjective(&*sensor);
-  if (!camera) {
-    return Status::Error("sensor plugin '" + name +
-                         "' is a 3D (point) sensor; expected a camera (pixels)");
-  }
-  return camera;
+  return AsKind(CreateSensor(name, config_json), &TakeProjective,
+                "sensor plugin '" + name + "' is a 3D (point) sensor; expected a camera (pixels)");
 }
 
 StatusOr<std::unique_ptr<PointSensor>> PluginRegistry::CreatePointSensor(
     const std::string& name, const std::string& config_json) const {
-  StatusOr<std::unique_ptr<SensorModel>> sensor = CreateSensor(name, config_json);
-  if (!sensor.ok()) return sensor.status();
-  std::unique_ptr<PointSensor> point_sensor = TakePoint(&*sensor);
-  if (!point_sensor) {
-    return Status::Error("sensor plugin '" + name +
-                         "' is a camera; expected a 3D (point) sensor");
-  }
-  return point_sensor;
+  return AsKind(CreateSensor(name, config_json), &TakePoint,
+                "sensor plugin '" + name + "' is a camera; expected a 3D (point) sensor");
 }
 
 StatusOr<std::unique_ptr<PointTarget>> PluginRegistry::CreatePointTarget(
     const std::string& name, const std::string& config_json, const std::string& base_dir) const {
-  StatusOr<std::unique_ptr<TargetModel>> target = CreateTarget(name, config_json, base_dir);
-  if (!target.ok()) return target.status();
-  std::unique_ptr<PointTarget> point_target = TakePointTarget(&*target);
-  if (!point_target) {
-    return Status::Error("target plugin '" + name +
-                         "' is a surface target (matched in point clouds); expected a target "
-                         "with control points found in images");
-  }
-  return point_target;
+  return AsKind(CreateTarget(name, config_json, base_dir), &TakePointTarget,
+                "target plugin '" + name +
+                    "' is a surface target (matched in point clouds); expected a target with "
+                    "control points found in images");
 }
 
 StatusOr<std::unique_ptr<SurfaceTarget>> PluginRegistry::CreateSurfaceTarget(
     const std::string& name, const std::string& config_json, const std::string& base_dir) const {
-  StatusOr<std::unique_ptr<TargetModel>> target = CreateTarget(name, config_json, base_dir);
-  if (!target.ok()) return target.status();
-  std::unique_ptr<SurfaceTarget> surface = TakeSurfaceTarget(&*target);
-  if (!surface) {
-    return Status::Error("target plugin '" + name +
-                         "' has control points found in images; expected a surface target");
-  }
-  return surface;
+  return AsKind(CreateTarget(name, config_json, base_dir), &TakeSurfaceTarget,
+                "target plugin '" + name +
+                    "' has control points found in images; expected a surface target");
 }
 
 }  // namespace robocal

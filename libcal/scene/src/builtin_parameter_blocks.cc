@@ -23,15 +23,32 @@ constexpr double kMaxOffsetAngle_rad = 0.35;  // 20 deg
 constexpr double kMaxHandEyeDistance_m = 5.0;
 constexpr double kMaxWorldBaseDistance_m = 100.0;
 
-void AddPose(const std::string& block_name, double max_distance_m, ParameterBlock* block) {
+// A pose block (eq. 1): <label>.tx|ty|tz [m] within +-max_distance_m,
+// .alpha|beta|gamma [rad].
+ParameterBlock PoseBlock(const std::string& kind, const std::string& label, double* values,
+                         double max_distance_m, int station) {
+  ParameterBlock block;
+  block.kind = kind;
+  block.label = label;
+  block.values = values;
+  block.station = station;
   for (int k = 0; k < kPoseSize; ++k) {
-    block->names.push_back(block_name + "." + kPoseComponents[k]);
+    block.names.push_back(label + "." + kPoseComponents[k]);
     const bool translation = k < kPoseAlpha;
-    block->units.push_back(translation ? "m" : "rad");
-    block->lower.push_back(translation ? -max_distance_m : -kInf);
-    block->upper.push_back(translation ? max_distance_m : kInf);
+    block.units.push_back(translation ? "m" : "rad");
+    block.lower.push_back(translation ? -max_distance_m : -kInf);
+    block.upper.push_back(translation ? max_distance_m : kInf);
   }
+  return block;
 }
+
+// Pose kinds: every pose parameter is estimated by default.
+class PoseKind : public ParameterBlockKind {
+ public:
+  std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
+    return std::vector<bool>(static_cast<size_t>(block.Size()), true);
+  }
+};
 
 // joint<i>.<theta|d|a|alpha|beta>: the offsets Delta of eqs. (9)-(13), one
 // block over all joints (the forward kinematics takes them together).
@@ -72,26 +89,18 @@ class JointOffsetsKind : public ParameterBlockKind {
 };
 
 // hand_eye.<tx..gamma>: T_s_t.
-class HandEyeKind : public ParameterBlockKind {
+class HandEyeKind : public PoseKind {
  public:
   std::string Name() const override { return "hand_eye"; }
   std::string Description() const override { return "hand-eye pose T_s_t (tool -> sensor)"; }
   std::string NamePattern() const override { return "hand_eye.<tx|ty|tz|alpha|beta|gamma>"; }
   std::vector<ParameterBlock> Blocks(SystemState* state) const override {
-    ParameterBlock block;
-    block.kind = Name();
-    block.label = "hand_eye";
-    block.values = state->hand_eye.data();
-    AddPose("hand_eye", kMaxHandEyeDistance_m, &block);
-    return {block};
-  }
-  std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
-    return std::vector<bool>(static_cast<size_t>(block.Size()), true);
+    return {PoseBlock(Name(), "hand_eye", state->hand_eye.data(), kMaxHandEyeDistance_m, -1)};
   }
 };
 
 // world_base[<l>].<tx..gamma>: T_b_w of station l.
-class WorldBaseKind : public ParameterBlockKind {
+class WorldBaseKind : public PoseKind {
  public:
   std::string Name() const override { return "world_base"; }
   std::string Description() const override {
@@ -103,18 +112,11 @@ class WorldBaseKind : public ParameterBlockKind {
   std::vector<ParameterBlock> Blocks(SystemState* state) const override {
     std::vector<ParameterBlock> blocks;
     for (size_t l = 0; l < state->world_base.size(); ++l) {
-      ParameterBlock block;
-      block.kind = Name();
-      block.label = "world_base[" + std::to_string(l) + "]";
-      block.values = state->world_base[l].data();
-      block.station = static_cast<int>(l);
-      AddPose(block.label, kMaxWorldBaseDistance_m, &block);
-      blocks.push_back(std::move(block));
+      const std::string label = "world_base[" + std::to_string(l) + "]";
+      blocks.push_back(PoseBlock(Name(), label, state->world_base[l].data(),
+                                 kMaxWorldBaseDistance_m, static_cast<int>(l)));
     }
     return blocks;
-  }
-  std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
-    return std::vector<bool>(static_cast<size_t>(block.Size()), true);
   }
 };
 
