@@ -1,26 +1,46 @@
-# app/: the robocal command-line front end and, in report/, the VTK offscreen
-# report renderer as its own library.
+# app/: the robocal command-line front end, grouped like libcal into one
+# folder and one target each, layered by their link lists:
+#   cli/       robocal_cli       CLI helpers shared by every command (errors -> exit codes,
+#                                atomic outputs, option helpers); the Add*Command declarations
+#   commands/  robocal_commands  the subcommands (simulate, detect, calibrate, evaluate, ...)
+#   benches/   robocal_benches   `robocal bench ...` (paper experiments, detectors vs OpenCV)
+#   report/    robocal_report    the VTK offscreen report renderer (own Xvfb)
+#   robocal_main.cc              the executable: registers the commands and benches
 add_subdirectory(report)
 
-add_executable(robocal
-  robocal_main.cc
-  cli_common.cc
-  cmd_simulate.cc
-  cmd_detect.cc
-  cmd_calibrate.cc
-  cmd_evaluate.cc
-  cmd_evaluate_real.cc
-  evaluation_plan.cc
-  cmd_simulate_capture.cc
-  cmd_report.cc
-  cmd_discover.cc
-  cmd_bench.cc
-  bench_paper_camera.cc
-  bench_detect.cc
-  bench_detect_apriltag.cc
-  cmd_plugins.cc
-  cmd_validate.cc
+add_library(robocal_cli STATIC cli/cli_common.cc)
+target_include_directories(robocal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(robocal_cli PUBLIC cal CLI11::CLI11 nlohmann_json::nlohmann_json)
+robocal_enable_warnings(robocal_cli)
+
+add_library(robocal_commands STATIC
+  commands/cmd_simulate.cc
+  commands/cmd_simulate_capture.cc
+  commands/cmd_detect.cc
+  commands/cmd_calibrate.cc
+  commands/cmd_evaluate.cc
+  commands/cmd_evaluate_real.cc
+  commands/evaluation_plan.cc
+  commands/cmd_report.cc
+  commands/cmd_discover.cc
+  commands/cmd_plugins.cc
+  commands/cmd_validate.cc
 )
-target_link_libraries(robocal PRIVATE cal robocal_report CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(robocal_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/commands)
+target_link_libraries(robocal_commands PRIVATE robocal_cli robocal_report ${OpenCV_LIBS})
+robocal_enable_warnings(robocal_commands)
+
+add_library(robocal_benches STATIC
+  benches/cmd_bench.cc
+  benches/bench_paper_camera.cc
+  benches/bench_detect.cc
+  benches/bench_detect_apriltag.cc
+)
+target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches)
+target_link_libraries(robocal_benches PRIVATE robocal_cli ${OpenCV_LIBS})
+robocal_enable_warnings(robocal_benches)
+
+add_executable(robocal robocal_main.cc)
+target_link_libraries(robocal PRIVATE robocal_commands robocal_benches robocal_cli)
 robocal_enable_warnings(robocal)
 install(TARGETS robocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
