@@ -121,6 +121,16 @@ TEST(CadFrustumPluginTest, BadDefinitionNamesTheField) {
                               "triangles": [[0,1,7]]})", &message), nullptr);
   EXPECT_NE(message.find("triangles[0]: expected 3 distinct vertex indices in [0, 3]"),
             std::string::npos) << message;
+  EXPECT_EQ(CreateFrustum(R"({"vertices_mm": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]],
+                              "triangles": [[0,1,2]],
+                              "faces": [{"name": "top", "triangles": [0, 4]}]})", &message),
+            nullptr);
+  EXPECT_NE(message.find("faces[0].triangles: expected triangle indices in [0, 0]"),
+            std::string::npos) << message;
+  EXPECT_EQ(CreateFrustum(R"({"vertices_mm": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]],
+                              "triangles": [[0,1,2]], "faces": [{"triangles": [0]}]})", &message),
+            nullptr);
+  EXPECT_NE(message.find("faces[0].name"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "cad_mesh.h"
+#include "json_node.h"
 #include "robocal/plugin_abi.h"
 
 namespace robocal {
@@ -111,39 +112,19 @@ class CadFrustumTarget : public SurfaceTarget {
   std::vector<SurfaceFace> faces_;
 };
 
-// The definition's optional "faces": [{"name", "triangles": [indices]}] as a
-// name per triangle ("" where none).
-std::vector<std::string> TriangleNames(const nlohmann::json& definition, size_t num_triangles) {
-  std::vector<std::string> names(num_triangles);
-  const auto faces = definition.find("faces");
-  if (faces == definition.end() || !faces->is_array()) return names;
-  for (const nlohmann::json& face : *faces) {
-    if (!face.is_object() || !face.contains("name") || !face["name"].is_string()) continue;
-    for (const nlohmann::json& index : face.value("triangles", nlohmann::json::array())) {
-      if (index.is_number_integer() && index.get<long long>() >= 0 &&
-          static_cast<size_t>(index.get<long long>()) < num_triangles) {
-        names[static_cast<size_t>(index.get<long long>())] = face["name"].get<std::string>();
-      }
-    }
-  }
-  return names;
-}
-
 TargetModel* Create(const std::string& config_json, const std::string&, std::string* error) {
-  nlohmann::json definition;
-  try {
-    definition = nlohmann::json::parse(config_json);
-  } catch (const nlohmann::json::parse_error& e) {
-    *error = std::string("cad_frustum: definition is not valid JSON: ") + e.what();
+  const StatusOr<nlohmann::json> definition = internal::ParseJson(config_json, "definition");
+  if (!definition.ok()) {
+    *error = "cad_frustum: " + definition.message();
     return nullptr;
   }
   std::string mesh_error;
-  std::optional<CadMesh> mesh = ParseCadMesh(definition, &mesh_error);
+  std::optional<CadMesh> mesh = ParseCadMesh(*definition, &mesh_error);
   if (!mesh) {
     *error = "cad_frustum: " + mesh_error;
     return nullptr;
   }
-  const std::vector<std::string> names = TriangleNames(definition, mesh->triangles.size());
+  const std::vector<std::string> names = mesh->triangle_names;
   return new CadFrustumTarget(std::move(*mesh), names);
 }
 

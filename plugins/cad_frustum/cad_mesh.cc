@@ -69,6 +69,29 @@ std::optional<CadMesh> ParseCadMesh(const nlohmann::json& json, std::string* err
     }
     mesh.triangles.emplace_back(k[0], k[1], k[2]);
   }
+  // Optional names of faces: [{"name": "...", "triangles": [indices]}].
+  mesh.triangle_names.assign(mesh.triangles.size(), "");
+  const JsonNode faces = definition.Field("faces");
+  if (faces.Exists()) {
+    const int max_triangle = static_cast<int>(mesh.triangles.size()) - 1;
+    const Status status = faces.ReadObjectArray(
+        "an array of faces {\"name\", \"triangles\"}", "a face {\"name\", \"triangles\"}",
+        [&](const JsonNode& face) {
+          std::string name;
+          ROBOCAL_RETURN_IF_ERROR(face.Field("name").ReadString(&name));
+          const JsonNode indices = face.Field("triangles");
+          if (!indices.IsArray() || indices.Size() == 0) {
+            return indices.Expected("a non-empty array of triangle indices");
+          }
+          const std::string what = "triangle indices in [0, " + std::to_string(max_triangle) + "]";
+          std::vector<int> list;
+          ROBOCAL_RETURN_IF_ERROR(indices.ReadIntArray(static_cast<int>(indices.Size()), 0,
+                                                       max_triangle, what, &list));
+          for (int t : list) mesh.triangle_names[static_cast<size_t>(t)] = name;
+          return Status::Ok();
+        });
+    if (!status.ok()) return Fail(status, error);
+  }
   return mesh;
 }
 

@@ -3,6 +3,7 @@
 //   "vertices_mm": [[x, y, z], ...]   points in w, millimetres
 //   "triangles":   [[i, j, k], ...]   vertex indices, counter-clockwise seen
 //                                     from outside (normal = (p_j - p_i) x (p_k - p_i))
+//   "faces" (optional): [{"name": "...", "triangles": [indices]}, ...]
 #pragma once
 
 #include <optional>
@@ -18,6 +19,9 @@ struct CadMesh {
   std::string name;
   std::vector<Eigen::Vector3d> vertices_w;  // metres
   std::vector<Eigen::Vector3i> triangles;
+  // The name of the face each triangle belongs to ("faces" of the
+  // definition; "" where none is given).
+  std::vector<std::string> triangle_names;
 
   // [x0, x1, y0, y1] of the vertices in w.
   Eigen::Vector4d FootprintXY() const;
