@@ -34,6 +34,9 @@ struct CalibrateArguments {
   int max_iterations = 100;
   bool no_bias_correction = false;
   bool correct_pre_extracted = false;
+  bool no_outlier_rejection = false;
+  double outlier_alpha = 0.001;
+  double sigma0_warning_factor = 3.0;
   bool quiet = false;
 };
 
@@ -97,6 +100,9 @@ void RunCalibrate(const CalibrateArguments& args) {
   job.options.max_iterations = args.max_iterations;
   job.bias_correction = !args.no_bias_correction;
   job.correct_pre_extracted = args.correct_pre_extracted;
+  job.outlier_rejection.enabled = !args.no_outlier_rejection;
+  job.outlier_rejection.alpha = args.outlier_alpha;
+  job.outlier_rejection.sigma0_warning_factor = args.sigma0_warning_factor;
   PipelineStage stage = PipelineStage::kInput;
   StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&dataset, job, &stage);
   if (!run.ok()) {
@@ -118,6 +124,10 @@ void RunCalibrate(const CalibrateArguments& args) {
   if (!args.quiet) {
     for (const std::string& note : result.notes) std::cout << note << "\n";
     PrintSummary(result, static_cast<int>(run->input.captures.size()));
+    if (job.outlier_rejection.enabled) {
+      std::cout << "gross errors: " << result.rejected_points.size() << " point(s), "
+                << result.rejected_captures.size() << " capture(s) rejected\n";
+    }
   }
   ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
   if (!args.quiet) std::cout << "wrote " << args.output << "\n";
@@ -149,6 +159,17 @@ void AddCalibrateCommand(CLI::App& app) {
                     "also remove the circle-centre bias from the dataset's pre-extracted points "
                     "(raw ellipse centres, e.g. from another detector); simulated points are "
                     "projected centres already and must not be corrected");
+  command->add_flag("--no-outlier-rejection", args->no_outlier_rejection,
+                    "do not test the points for gross errors (data snooping, robust start; "
+                    "docs/adjustment.md \"Gross errors\")");
+  command->add_option("--outlier-alpha", args->outlier_alpha,
+                      "family-wise level of the gross-error test over all points")
+      ->check(CLI::Range(1e-12, 0.5))
+      ->capture_default_str();
+  command->add_option("--sigma0-warning-factor", args->sigma0_warning_factor,
+                      "warn when sigma0 exceeds this times the stated point precision (1 px)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   command->add_flag("--quiet", args->quiet, "print nothing but errors");
   command->callback([args] { RunCalibrate(*args); });
 }

@@ -39,6 +39,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_parameter_blocks.cc
   test_extension_block.cc
   test_camera_calibration_pipeline.cc
+  test_gross_errors.cc
   test_adjustment_pinning.cc
   test_degeneracy.cc
   test_initialization.cc

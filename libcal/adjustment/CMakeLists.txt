@@ -6,6 +6,7 @@ robocal_add_module(NAME adjustment
     src/gauss_markov.cc
     src/initialization.cc
     src/result_io.cc
+    src/gross_errors.cc
   DEPENDS util geometry kinematics sensor scene estimation
   PUBLIC_LIBRARIES Ceres::ceres
   PRIVATE_LIBRARIES ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <map>
 
+#include <ceres/loss_function.h>
+
 #include "robocal/adjustment_problem.h"
 #include "robocal/adjustment_statistics.h"
 #include "robocal/calibration.h"
@@ -73,8 +75,8 @@ StatusOr<CameraBlocks> FindCameraBlocks(const AdjustmentProblem& problem, int nu
 // One reprojection term per capture (eq. 19); points that do not project at
 // the start values (behind the camera) are dropped with a note.
 Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks& blocks,
-                       const SystemState& state, AdjustmentProblem* problem,
-                       std::vector<std::string>* notes) {
+                       const SystemState& state, double robust_scale,
+                       AdjustmentProblem* problem, std::vector<std::string>* notes) {
   const bool hand_eye_only = input.HandEyeOnly();
   std::map<int, Eigen::Vector3d> p_w_of_id;
   for (const ControlPoint& point : input.control_points) p_w_of_id[point.id] = point.p_w;
@@ -130,7 +132,8 @@ Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks&
     if (!hand_eye_only) term.blocks.push_back(blocks.offsets);
     term.blocks.push_back(blocks.intrinsics);
     term.blocks.insert(term.blocks.end(), blocks.effects.begin(), blocks.effects.end());
-    problem->AddTerm(std::move(term));
+    problem->AddTerm(std::move(term),
+                     robust_scale > 0.0 ? new ceres::CauchyLoss(robust_scale) : nullptr);
   }
   return Status::Ok();
 }
@@ -157,13 +160,13 @@ void NoteOutOfRange(const AdjustmentProblem& problem, std::vector<std::string>* 
 }  // namespace
 
 Status AddReprojectionTerms(const CalibrationProblemInput& input, AdjustmentProblem* problem,
-                            std::vector<std::string>* notes) {
+                            std::vector<std::string>* notes, double robust_scale) {
   ROBOCAL_CHECK(problem != nullptr && notes != nullptr, "null problem or notes");
   const SystemState& state = problem->State();
   const StatusOr<CameraBlocks> blocks =
       FindCameraBlocks(*problem, static_cast<int>(state.world_base.size()), input.HandEyeOnly());
   if (!blocks.ok()) return blocks.status();
-  return AddCaptureTerms(input, *blocks, state, problem, notes);
+  return AddCaptureTerms(input, *blocks, state, robust_scale, problem, notes);
 }
 
 Status ValidateCalibrationInput(const CalibrationProblemInput& input) {

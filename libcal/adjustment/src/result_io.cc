@@ -184,6 +184,21 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
                          {"dx_px", r.dx_px},
                          {"dy_px", r.dy_px}});
   }
+  ojson rejected_points = ojson::array();
+  for (const RejectedPoint& point : result.rejected_points) {
+    rejected_points.push_back({{"capture", point.capture},
+                               {"label", point.capture_label},
+                               {"point_id", point.point_id},
+                               {"T", NumberOrNull(point.T)},
+                               {"critical", point.critical},
+                               {"dx_px", point.dx_px},
+                               {"dy_px", point.dy_px}});
+  }
+  ojson rejected_captures = ojson::array();
+  for (const RejectedCapture& capture : result.rejected_captures) {
+    rejected_captures.push_back(
+        {{"capture", capture.capture}, {"label", capture.label}, {"reason", capture.reason}});
+  }
   ojson root = {
       {"format", kResultFormatName},
       {"version", kResultFormatVersion},
@@ -210,6 +225,8 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"covariance", MatrixJson(result.covariance)},
       {"correlation", MatrixJson(result.correlation)},
       {"residuals", residuals},
+      {"rejected_points", rejected_points},
+      {"rejected_captures", rejected_captures},
       {"notes", result.notes},
       {"state", StateJson(result.state)}};
   return root.dump(1) + "\n";
@@ -294,6 +311,36 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   ROBOCAL_RETURN_IF_ERROR(
       root.Field("residuals").ReadObjectArray("an array", "an object", read_residual));
   if (root.Has("notes")) ROBOCAL_RETURN_IF_ERROR(root.Field("notes").ReadTextList(&result.notes));
+  // Gross errors (optional: results written before they were detected).
+  const auto read_rejected_point = [&result](const JsonNode& item) {
+    RejectedPoint point;
+    ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("capture"), &point.capture));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("label").ReadText(&point.capture_label));
+    ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("point_id"), &point.point_id));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("T").ReadNumberOrNull(
+        std::numeric_limits<double>::infinity(), &point.T));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("critical").ReadNumber(&point.critical));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("dx_px").ReadNumber(&point.dx_px));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("dy_px").ReadNumber(&point.dy_px));
+    result.rejected_points.push_back(point);
+    return Status::Ok();
+  };
+  if (root.Has("rejected_points")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("rejected_points")
+                                .ReadObjectArray("an array", "an object", read_rejected_point));
+  }
+  const auto read_rejected_capture = [&result](const JsonNode& item) {
+    RejectedCapture capture;
+    ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("capture"), &capture.capture));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("label").ReadText(&capture.label));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("reason").ReadText(&capture.reason));
+    result.rejected_captures.push_back(capture);
+    return Status::Ok();
+  };
+  if (root.Has("rejected_captures")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("rejected_captures")
+                                .ReadObjectArray("an array", "an object", read_rejected_capture));
+  }
   return result;
 }
 

@@ -3,9 +3,13 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <exception>
 #include <thread>
+
+#include "robocal/f_distribution.h"
 
 namespace robocal {
 namespace {
@@ -91,7 +95,7 @@ Status AdjustmentProblem::SetEstimated(const std::vector<std::string>& names) {
   return Status::Ok();
 }
 
-void AdjustmentProblem::AddTerm(ResidualTerm term) {
+void AdjustmentProblem::AddTerm(ResidualTerm term, ceres::LossFunction* loss) {
   ROBOCAL_CHECK(!finalized_, "AddTerm after Finalize");
   ROBOCAL_CHECK(term.cost != nullptr, "term without a cost function");
   const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
@@ -117,7 +121,7 @@ void AdjustmentProblem::AddTerm(ResidualTerm term) {
     pointers.push_back(blocks_[static_cast<size_t>(block)].values);
     block_used_[static_cast<size_t>(block)] = true;
   }
-  problem_->AddResidualBlock(term.cost, nullptr, pointers);
+  problem_->AddResidualBlock(term.cost, loss, pointers);
   num_rows_ += term.NumRows();
   terms_.push_back(std::move(term));
 }
@@ -308,6 +312,114 @@ Linearization AdjustmentProblem::Linearize(int num_threads, bool other_columns) 
   result.N = result.N.selfadjointView<Eigen::Lower>();
   if (other_columns) result.other = std::move(other_index);
   return result;
+}
+
+void AdjustmentProblem::EvaluateTerm(size_t t, Eigen::VectorXd* residual,
+                                     Eigen::MatrixXd* A) const {
+  const ResidualTerm& term = terms_[t];
+  const int rows = term.NumRows();
+  const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
+  std::vector<RowMajorMatrix> jacobian(sizes.size());
+  std::vector<double*> jacobian_pointers(sizes.size());
+  std::vector<const double*> values(sizes.size());
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    jacobian[b].resize(rows, sizes[b]);
+    jacobian_pointers[b] = jacobian[b].data();
+    values[b] = blocks_[static_cast<size_t>(term.blocks[b])].values;
+  }
+  residual->resize(rows);
+  const bool ok = term.cost->Evaluate(values.data(), residual->data(), jacobian_pointers.data());
+  ROBOCAL_CHECK(ok, "evaluation failed at the solution for capture " << term.capture);
+  *A = Eigen::MatrixXd::Zero(rows, NumUnknowns());
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    const int start = block_start_[static_cast<size_t>(term.blocks[b])];
+    for (int c = 0; c < sizes[b]; ++c) {
+      const int column = free_index_[static_cast<size_t>(start + c)];
+      if (column >= 0) A->col(column) = jacobian[b].col(c);
+    }
+  }
+}
+
+double SnoopingCriticalValue(double alpha, int rows_per_observation, int redundancy,
+                             bool a_priori) {
+  ROBOCAL_CHECK(alpha > 0.0 && alpha < 1.0 && rows_per_observation > 0, "alpha " << alpha);
+  const double m = rows_per_observation;
+  if (a_priori || redundancy - rows_per_observation <= 0) {
+    // chi^2(m) = m F(m, inf); for m = 2 this is -2 ln(alpha).
+    if (rows_per_observation == 2) return -2.0 * std::log(alpha);
+    return m * FDistributionQuantile(1.0 - alpha, m, std::numeric_limits<double>::infinity());
+  }
+  return m * FDistributionQuantile(1.0 - alpha, m, static_cast<double>(redundancy) - m);
+}
+
+std::vector<std::vector<ObservationTest>> AdjustmentProblem::ObservationTests(
+    const Eigen::MatrixXd& N_inverse, double a_priori_sigma0, int num_threads) const {
+  ROBOCAL_CHECK(finalized_, "ObservationTests before Finalize");
+  ROBOCAL_CHECK(N_inverse.rows() == NumUnknowns() && N_inverse.cols() == NumUnknowns(),
+                "N^-1 is " << N_inverse.rows() << " x " << N_inverse.cols() << ", "
+                           << NumUnknowns() << " unknowns");
+  std::vector<std::vector<ObservationTest>> tests(terms_.size());
+  std::vector<double> square_sums(terms_.size(), 0.0);
+  const size_t chunks =
+      std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(num_threads), terms_.size()));
+  std::vector<std::exception_ptr> errors(chunks);
+  std::vector<std::thread> threads;
+  for (size_t c = 0; c < chunks; ++c) {
+    const size_t begin = terms_.size() * c / chunks, end = terms_.size() * (c + 1) / chunks;
+    auto work = [&, c, begin, end] {
+      try {
+        Eigen::VectorXd v;
+        Eigen::MatrixXd A;
+        for (size_t t = begin; t < end; ++t) {
+          EvaluateTerm(t, &v, &A);
+          square_sums[t] = v.squaredNorm();
+          const int m = terms_[t].rows_per_observation;
+          for (int i = 0; i < terms_[t].NumObservations(); ++i) {
+            const Eigen::MatrixXd A_i = A.middleRows(i * m, m);
+            // Q_vv,i = I - A_i N^-1 A_i^T (whitened).
+            const Eigen::MatrixXd Q_vv =
+                Eigen::MatrixXd::Identity(m, m) - A_i * N_inverse * A_i.transpose();
+            ObservationTest test;
+            test.redundancy = Q_vv.trace();
+            if (test.redundancy >= kMinRedundancyNumber) {
+              const Eigen::VectorXd v_i = v.segment(i * m, m);
+              const Eigen::LDLT<Eigen::MatrixXd> ldlt(Q_vv);
+              test.q = std::max(0.0, v_i.dot(ldlt.solve(v_i)));
+            }
+            tests[t].push_back(test);
+          }
+        }
+      } catch (...) {
+        errors[c] = std::current_exception();
+      }
+    };
+    if (c + 1 == chunks) {
+      work();
+    } else {
+      threads.emplace_back(work);
+    }
+  }
+  for (std::thread& thread : threads) thread.join();
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  double omega = 0.0;  // v^T P v
+  for (double square_sum : square_sums) omega += square_sum;
+  const int r = Redundancy();
+  for (size_t t = 0; t < terms_.size(); ++t) {
+    const int m = terms_[t].rows_per_observation;
+    for (ObservationTest& test : tests[t]) {
+      if (a_priori_sigma0 > 0.0) {
+        test.T = test.q / (a_priori_sigma0 * a_priori_sigma0);
+      } else if (r > m) {
+        const double variance_without_i = std::max(omega - test.q, 0.0) / (r - m);
+        test.T = variance_without_i > 0.0 ? test.q / variance_without_i
+                                       : (test.q > 0.0 ? std::numeric_limits<double>::infinity()
+                                                       : 0.0);
+      }
+    }
+  }
+  return tests;
 }
 
 }  // namespace robocal

@@ -96,7 +96,8 @@ StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
     run.bias = corrected->bias;
     run.result = std::move(corrected->result);  // its notes end with the correction summary
   } else {
-    StatusOr<CalibrationResult> result = Calibrate(input, job.options);
+    StatusOr<CalibrationResult> result =
+        CalibrateWithOutlierRejection(input, job.options, job.outlier_rejection);
     if (!result.ok()) return result.status();
     run.result = std::move(result).value();
   }

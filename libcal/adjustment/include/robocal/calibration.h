@@ -65,6 +65,24 @@ struct ObservationResidual {
   double dy_px = 0.0;
 };
 
+// An observed point left out by the gross-error test (gross_errors.h).
+struct RejectedPoint {
+  int capture = 0;            // index into CalibrationProblemInput::captures
+  std::string capture_label;
+  int point_id = 0;
+  double T = 0.0;             // test value when it was rejected (ObservationTest::T)
+  double critical = 0.0;      // the critical value it exceeded
+  double dx_px = 0.0;         // residual f(x) - l at that fit, px
+  double dy_px = 0.0;
+};
+
+// A capture left out as a unit (its points inconsistent with the others).
+struct RejectedCapture {
+  int capture = 0;
+  std::string label;
+  std::string reason;
+};
+
 struct AdjustmentTimings {
   double jacobian_s = 0.0;    // Ceres Jacobian evaluations
   double solve_s = 0.0;       // rest of the minimiser (linear solves, residuals)
@@ -94,6 +112,9 @@ struct CalibrationResult {
   std::vector<ObservationResidual> residuals;
   AdjustmentTimings timings;
   std::vector<std::string> notes;  // e.g. points dropped because behind the camera
+  // Gross errors found by CalibrateWithOutlierRejection (empty from Calibrate()).
+  std::vector<RejectedPoint> rejected_points;
+  std::vector<RejectedCapture> rejected_captures;
 };
 
 // Checks sizes and consistency of the input (sensor set, joints per capture,
@@ -107,8 +128,11 @@ Status ValidateCalibrationInput(const CalibrationProblemInput& input);
 // Calibrate() uses it; so can tools that linearise the camera model
 // elsewhere (score tests, residual diagnostics). Input as validated by
 // ValidateCalibrationInput().
+// With robust_scale > 0 every term gets a ceres::CauchyLoss(robust_scale)
+// (in whitened units) over its rows; give captures of one point each to make
+// the loss act per point.
 Status AddReprojectionTerms(const CalibrationProblemInput& input, AdjustmentProblem* problem,
-                            std::vector<std::string>* notes);
+                            std::vector<std::string>* notes, double robust_scale = 0.0);
 
 // Runs the adjustment from input.start. Errors: inconsistent input (names the
 // capture / parameter), too few observations (r <= 0), a degenerate pose set

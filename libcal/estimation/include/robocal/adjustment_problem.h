@@ -33,6 +33,7 @@
 
 namespace ceres {
 class CostFunction;
+class LossFunction;
 class Problem;
 }  // namespace ceres
 
@@ -110,6 +111,33 @@ struct Linearization {
   Eigen::VectorXd g_o;                     // A_o^T P v
 };
 
+// Data snooping of one observation i (m = rows_per_observation rows) at the
+// current solution, all in whitened quantities (v = sqrt(P)(f(x^) - l)):
+//   Q_vv,i = I_m - A_i N^-1 A_i^T            (cofactor of v_i; N = A^T P A, eq. 27)
+//   r_i    = trace(Q_vv,i)                    (redundancy number; sum_i r_i = r)
+//   q_i    = v_i^T Q_vv,i^-1 v_i              (normalised square of v_i)
+// and the test value T_i of H0 "observation i has no gross error":
+//   Baarda (a-priori sigma_0 given):  T_i = q_i / sigma_0^2     ~ chi^2(m)
+//   Pope / externally studentised (sigma_0 from the data): with the square
+//   sum without observation i, Omega_(i) = v^T P v - q_i (the exact
+//   leave-one-out value of a linear model) and sigma_(i)^2 = Omega_(i) / (r - m),
+//                                     T_i = q_i / sigma_(i)^2   ~ m F(m, r - m)
+// (Baarda 1968; Pope 1976; Foerstner & Wrobel 2016, Sections 4.6.4-4.6.5).
+// For m = 1, sqrt(T_i) is Baarda's w_i = |v_i| / (sigma_0 sqrt(r_i)). An
+// observation the others do not control (r_i < kMinRedundancyNumber) cannot
+// be tested: T_i = 0.
+struct ObservationTest {
+  double redundancy = 0.0;  // r_i
+  double q = 0.0;           // v_i^T Q_vv,i^-1 v_i
+  double T = 0.0;           // test value, see above
+};
+constexpr double kMinRedundancyNumber = 1e-6;
+
+// The critical value of T_i at level alpha: the chi^2(m) quantile (Baarda,
+// a_priori = true) or m F(1 - alpha; m, r - m) (Pope).
+double SnoopingCriticalValue(double alpha, int rows_per_observation, int redundancy,
+                             bool a_priori);
+
 class AdjustmentProblem {
  public:
   // The blocks of `state` (not owned; must outlive the problem), none estimated.
@@ -134,8 +162,12 @@ class AdjustmentProblem {
   Status SetEstimated(const std::vector<std::string>& names);
 
   // Adds a term (the problem takes the cost function). Checks that the cost's
-  // block sizes match the blocks and its rows the observations.
-  void AddTerm(ResidualTerm term);
+  // block sizes match the blocks and its rows the observations. An optional
+  // robust loss rho(|r|^2) over the term's rows (Ceres' LossFunction, e.g.
+  // CauchyLoss; the problem takes it, one object per term) changes what
+  // Solve() minimises; Linearize() and ObservationTests() ignore it (they are
+  // the Gauss-Markov quantities at the current values).
+  void AddTerm(ResidualTerm term, ceres::LossFunction* loss = nullptr);
   const std::vector<ResidualTerm>& Terms() const { return terms_; }
   int NumObservationRows() const { return num_rows_; }
 
@@ -153,9 +185,20 @@ class AdjustmentProblem {
   // A, v at the current values, terms split into num_threads chunks.
   Linearization Linearize(int num_threads, bool other_columns) const;
 
+  // ObservationTest per term and observation at the current values, with
+  // N_inverse = N^-1 over the estimated columns (EstimationStatistics:
+  // covariance / sigma0^2, or NormalMatrixAnalysis::inverse). a_priori_sigma0
+  // > 0: Baarda's test; 0: Pope's, sigma_0 from the residuals. Threaded like
+  // Linearize().
+  std::vector<std::vector<ObservationTest>> ObservationTests(const Eigen::MatrixXd& N_inverse,
+                                                             double a_priori_sigma0,
+                                                             int num_threads) const;
+
  private:
   Linearization LinearizeTerms(size_t begin, size_t end, bool other_columns,
                                const std::vector<int>& other_index) const;
+  // Whitened residual and Jacobian (estimated columns) of term t.
+  void EvaluateTerm(size_t t, Eigen::VectorXd* residual, Eigen::MatrixXd* A) const;
 
   SystemState* state_;
   std::vector<ParameterBlock> blocks_;

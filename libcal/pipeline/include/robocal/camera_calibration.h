@@ -10,7 +10,8 @@
 //           --> initialisation of hand-eye and world-base poses (Section 5.4)
 //           --> the Gauss-Markov adjustment (calibration.h), with the
 //               circle-centre bias correction rounds for circular marks
-//               detected in images (Section 5.6)
+//               detected in images (Section 5.6), else with gross-error
+//               detection (gross_errors.h)
 //           --> the result.
 // No knowledge of a particular sensor or target lives here: defaults and
 // start values come from the plugins and the parameter-block registry.
@@ -24,6 +25,7 @@
 
 #include "robocal/calibration.h"
 #include "robocal/dataset.h"
+#include "robocal/gross_errors.h"
 #include "robocal/image_observations.h"
 #include "robocal/sensor_model.h"
 #include "robocal/status.h"
@@ -40,6 +42,9 @@ struct CameraCalibrationJob {
   // simulated dataset holds projected circle centres already).
   bool bias_correction = true;
   bool correct_pre_extracted = false;
+  // Gross-error detection (gross_errors.h) of the adjustment without the
+  // circle-centre bias correction.
+  OutlierRejectionOptions outlier_rejection;
 };
 
 // Where a pipeline stopped, so that a front end can tell bad input from a
