@@ -267,7 +267,11 @@ StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
     if (!snooping.ok()) return first;
     const double critical =
         Critical(rejection, snooping->points.size(), snooping->redundancy, a_priori);
-    if (!AnyAbove(snooping->points, critical)) {
+    // Many gross errors inflate sigma0^ and hide each other from Pope's
+    // test; sigma0^ far above the stated precision starts the robust fit too.
+    const double stated_sigma = a_priori ? rejection.a_priori_sigma0 : rejection.stated_precision_px;
+    if (!AnyAbove(snooping->points, critical) &&
+        first->sigma0 <= rejection.sigma0_warning_factor * stated_sigma) {
       WarnAboutSigma0(rejection, &first.value());
       return first;
     }
