@@ -20,6 +20,7 @@ add_executable(robocal
   bench_detect_apriltag.cc
   cmd_plugins.cc
   cmd_validate.cc
+  cmd_export.cc
 )
 target_link_libraries(robocal PRIVATE cal robocal_report CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 robocal_enable_warnings(robocal)

@@ -70,5 +70,6 @@ void AddDiscoverCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddPluginsCommand(CLI::App& app);
 void AddValidateCommand(CLI::App& app);
+void AddExportCommand(CLI::App& app);
 
 }  // namespace robocal::cli

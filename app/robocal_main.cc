@@ -84,6 +84,7 @@ constexpr const char* kExamples =
     "  calibrate  robocal calibrate sim/dataset.json -o out/result.json\n"
     "  evaluate   robocal evaluate sim/dataset.json --result out/result.json --truth sim/truth.json\n"
     "  report     robocal report out/result.json -o out/report\n"
+    "  export     robocal export urdf out/result.json -o out/robot.urdf\n"
     "  discover   robocal discover            (not implemented yet: exit code 3)\n"
     "  bench      robocal bench paper-camera\n"
     "  plugins    robocal plugins\n"
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
     AddCalibrateCommand(app);
     AddEvaluateCommand(app);
     AddReportCommand(app);
+    AddExportCommand(app);
     AddDiscoverCommand(app);
     AddBenchCommand(app);
     AddPluginsCommand(app);

@@ -31,6 +31,7 @@ set(ROBOCAL_MODULE_LEVELS
   detection
   simulation
   evaluation
+  interop
   pipeline
 )
 

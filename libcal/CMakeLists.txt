@@ -18,6 +18,7 @@ add_subdirectory(render)
 add_subdirectory(detection)
 add_subdirectory(simulation)
 add_subdirectory(evaluation)
+add_subdirectory(interop)
 add_subdirectory(pipeline)
 
 # robocal::cal, the whole library: what app/, plugins/, tests/ and

@@ -16,6 +16,7 @@ set(TEST_KINEMATICS_SOURCES
   test_parameter_selection.cc
   test_inverse_kinematics.cc
   test_robot_io.cc
+  test_export.cc
 )
 set(TEST_CAMERA_SOURCES
   test_camera_model.cc
@@ -98,6 +99,7 @@ set(CLI_TESTS
   image_pipeline.sh
   bench_detect_apriltag.sh
   evaluate_real_flow.sh
+  export.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

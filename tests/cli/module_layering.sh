@@ -69,7 +69,7 @@ configure_probe depends_on_same_level error \
   "robocal_add_module(NAME sensor)" \
   "robocal_add_module(NAME kinematics DEPENDS geometry sensor)"
 configure_probe scene_uses_pipeline error \
-  "layering violation: module 'scene' (level 4) may not depend on 'pipeline' (level 11)" \
+  "layering violation: module 'scene' (level 4) may not depend on 'pipeline' (level 12)" \
   "${bottom[@]}" \
   "robocal_add_module(NAME scene DEPENDS kinematics pipeline)"
 configure_probe unknown_module error \

@@ -1,0 +1,93 @@
+// Export of a calibrated system to the files other tools read
+// (docs/interop.md): the hand-eye for ROS tf, the arm as URDF, the Universal
+// Robots kinematics YAML, and the camera in OpenCV's and ROS's camera YAML.
+// Every function returns the whole file text (or an error naming the field);
+// writing it is the caller's job (WriteFileAtomically), so nothing is ever
+// half written.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robocal/rigid3.h"
+#include "robocal/status.h"
+#include "robocal/system_state.h"
+
+namespace robocal {
+
+// ---------------------------------------------------------------------------
+// Geometry shared by the exporters, public so that tests can check it.
+
+// URDF / ROS "rpy", fixed axes: R = Rz(yaw) Ry(pitch) Rx(roll); returns
+// (roll, pitch, yaw) with pitch in [-pi/2, pi/2].
+Eigen::Vector3d RollPitchYawFromRotation(const Eigen::Matrix3d& rotation);
+Eigen::Matrix3d RotationFromRollPitchYaw(const Eigen::Vector3d& rpy);
+
+// The calibrated chain split into URDF joint origins. With the DHHM joint
+// transform (eq. 5) of joint i and its calibrated constants (nominal +
+// offset, the reading q_i left out),
+//   T_{i-1}_{i}(q_i) = H_i M_i(q_i) K_i,
+//   H_i = Rz(theta_i) Tz(d_i),  K_i = Tx(a_i) Rx(alpha_i) Ry(beta_i),
+//   M_i = Rz(q_i) (revolute) or Tz(q_i) (prismatic),
+// and since H_i and M_i commute (both rotate about / move along z),
+//   T_b_t(q) = O_1 M_1(q_1) O_2 M_2(q_2) ... O_n M_n(q_n) O_flange
+// with the joint origins O_1 = H_1, O_i = K_{i-1} H_i and O_flange = K_n.
+struct JointOrigins {
+  std::vector<Rigid3d> joints;  // O_1 .. O_n, the parent of joint i to the joint frame
+  Rigid3d flange;               // O_flange = K_n, last joint frame to the flange t
+};
+JointOrigins CalibratedJointOrigins(const SystemState& state);
+
+// ---------------------------------------------------------------------------
+// The formats.
+
+// `hand-eye`: T_t_s = T_s_t^-1, the sensor in the flange frame, as
+// translation [m] + unit quaternion (x y z qx qy qz qw, the order of ROS
+// static_transform_publisher) and as a 4 x 4 matrix, in YAML.
+std::string HandEyeYaml(const SystemState& state);
+
+// `urdf`: links base, link_1 .. link_n, flange, sensor; joints joint_1 ..
+// joint_n (revolute / prismatic about z, origins of CalibratedJointOrigins),
+// a fixed joint link_n -> flange and the fixed hand-eye joint flange -> sensor.
+// Errors: a state without a robot.
+StatusOr<std::string> RobotUrdf(const SystemState& state, const std::string& robot_name);
+
+// `ur-kinematics`: the calibration YAML of the Universal Robots ROS driver and
+// ur_description: kinematics: shoulder, upper_arm, forearm, wrist_1, wrist_2,
+// wrist_3, each x y z roll pitch yaw (= O_1 .. O_6), plus hash. Errors: not six
+// revolute joints, or O_flange not the identity (ur_description has no place
+// for it; 1e-12 m / rad) unless `allow_flange_rest`: then the file is written
+// with O_flange and the sensor pose in wrist_3_link (O_flange * T_t_s) in a
+// comment, and only the chain up to wrist_3_link is exact.
+StatusOr<std::string> UrKinematicsYaml(const SystemState& state, bool allow_flange_rest = false);
+
+// OpenCV's pinhole camera with the five coefficients of its standard model
+// (k1 k2 p1 p2 k3), fitted to a robocal camera (docs/interop.md).
+struct OpenCvCamera {
+  int image_width = 0;
+  int image_height = 0;
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  // px
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+  std::string source_model;   // "division" | "polynomial"
+  double max_error_px = 0.0;  // largest |OpenCV - robocal| pixel over the fit grid
+  double rms_error_px = 0.0;
+  int grid_points = 0;
+};
+
+// OpenCV's projection of a point (X, Y, Z) in the camera frame, Z > 0.
+Eigen::Vector2d OpenCvProject(const OpenCvCamera& camera, const Eigen::Vector3d& p_s);
+
+// Fits OpenCV's model to the camera of `state` (plugin "camera", division or
+// polynomial distortion) over a grid of `grid_step_px` across the image.
+// Errors name the missing or unsupported field.
+StatusOr<OpenCvCamera> FitOpenCvCamera(const SystemState& state, int image_width,
+                                       int image_height, double grid_step_px = 8.0);
+
+// `opencv-camera`: cv::FileStorage YAML (%YAML:1.0, opencv-matrix nodes).
+std::string OpenCvCameraYaml(const OpenCvCamera& camera);
+// `ros-camera-info`: the YAML of camera_calibration_parsers (plumb_bob).
+std::string RosCameraInfoYaml(const OpenCvCamera& camera, const std::string& camera_name);
+
+}  // namespace robocal

@@ -1,0 +1,400 @@
+// Exporters of a calibrated system (robocal/interop.h, docs/interop.md).
+#include "robocal/interop.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+
+#include "robocal/kinematics.h"
+
+namespace robocal {
+namespace {
+
+// Shortest text that reads back to the same double.
+std::string Num(double value) {
+  if (value == 0.0) return "0";  // also turns -0 into 0
+  char buffer[32];
+  for (int precision = 15; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  return buffer;
+}
+
+std::string Vec(const Eigen::Vector3d& v, const char* separator = " ") {
+  return Num(v.x()) + separator + Num(v.y()) + separator + Num(v.z());
+}
+
+std::string List(const std::vector<double>& values) {
+  std::string text = "[";
+  for (size_t i = 0; i < values.size(); ++i) text += (i ? ", " : "") + Num(values[i]);
+  return text + "]";
+}
+
+// Calibrated constants of joint i (nominal + offset, eqs. 9-13 without q_i).
+struct JointConstants {
+  double theta, d, a, alpha, beta;
+};
+
+JointConstants Constants(const SystemState& state, int i) {
+  const NominalJoint& joint = state.robot.joints[i];
+  const auto offset = [&](int parameter) {
+    const size_t index = static_cast<size_t>(kParametersPerJoint * i + parameter);
+    return index < state.offsets.size() ? state.offsets[index] : 0.0;
+  };
+  return {joint.theta + offset(kJointTheta), joint.d + offset(kJointD),
+          joint.a + offset(kJointA), joint.alpha + offset(kJointAlpha),
+          joint.beta + offset(kJointBeta)};
+}
+
+// FNV-1a, 64 bit: a stable fingerprint of the exported numbers.
+std::string Fingerprint(const std::string& text) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  char buffer[24];
+  std::snprintf(buffer, sizeof(buffer), "%016" PRIx64, hash);
+  return buffer;
+}
+
+double Intrinsic(const SystemState& state, const std::string& name, bool* found) {
+  for (size_t i = 0; i < state.intrinsic_names.size() && i < state.intrinsics.size(); ++i) {
+    if (state.intrinsic_names[i] == name) return state.intrinsics[i];
+  }
+  *found = false;
+  return 0.0;
+}
+
+}  // namespace
+
+Eigen::Vector3d RollPitchYawFromRotation(const Eigen::Matrix3d& r) {
+  // R = Rz(y) Ry(p) Rx(r): R(2,0) = -sin p, R(2,1) = cos p sin r,
+  // R(2,2) = cos p cos r, R(1,0) = sin y cos p, R(0,0) = cos y cos p.
+  const double pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
+  if (std::hypot(r(0, 0), r(1, 0)) < 1e-12) {
+    // Gimbal lock: only yaw -/+ roll is defined; put it all in yaw.
+    const double yaw = std::atan2(-r(0, 1), r(1, 1));
+    return Eigen::Vector3d(0.0, pitch, yaw);
+  }
+  return Eigen::Vector3d(std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0)));
+}
+
+Eigen::Matrix3d RotationFromRollPitchYaw(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+JointOrigins CalibratedJointOrigins(const SystemState& state) {
+  JointOrigins origins;
+  Rigid3d previous_k = Rigid3d::Identity();  // K_0 = I
+  for (int i = 0; i < state.robot.NumJoints(); ++i) {
+    const JointConstants k = Constants(state, i);
+    const Rigid3d h = RotationZ(k.theta) * TranslationZ(k.d);
+    origins.joints.push_back(previous_k * h);
+    previous_k = TranslationX(k.a) * RotationX(k.alpha) * RotationY(k.beta);
+  }
+  origins.flange = previous_k;
+  return origins;
+}
+
+std::string HandEyeYaml(const SystemState& state) {
+  const Rigid3d T_t_s = state.T_s_t().Inverse();
+  Eigen::Quaterniond q(T_t_s.rotation);
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() *= -1.0;  // one of the two signs, qw >= 0
+  const Eigen::Vector3d& t = T_t_s.translation;
+  const Eigen::Matrix4d m = T_t_s.Matrix();
+  std::ostringstream out;
+  out << "# robocal hand-eye: T_t_s, the pose of the sensor frame in the flange (tool) frame,\n"
+         "# p_flange = T_t_s * p_sensor (the inverse of result.json's hand_eye = T_s_t).\n"
+         "# ROS: ros2 run tf2_ros static_transform_publisher "
+      << Vec(t) << " " << Num(q.x()) << " " << Num(q.y()) << " " << Num(q.z()) << " "
+      << Num(q.w()) << " flange sensor\n"
+      << "parent_frame: flange\n"
+      << "child_frame: sensor\n"
+      << "translation_m: [" << Vec(t, ", ") << "]\n"
+      << "quaternion_xyzw: " << List({q.x(), q.y(), q.z(), q.w()}) << "\n"
+      << "static_transform_publisher: \"" << Vec(t) << " " << Num(q.x()) << " " << Num(q.y())
+      << " " << Num(q.z()) << " " << Num(q.w()) << "\"\n"
+      << "matrix:\n";
+  for (int row = 0; row < 4; ++row) {
+    out << "  - " << List({m(row, 0), m(row, 1), m(row, 2), m(row, 3)}) << "\n";
+  }
+  return out.str();
+}
+
+StatusOr<std::string> RobotUrdf(const SystemState& state, const std::string& robot_name) {
+  if (state.robot.NumJoints() == 0) {
+    return Status::Error("state.robot.joints: expected a robot with joints, got none "
+                         "(hand-eye-only result: export hand-eye instead)");
+  }
+  const JointOrigins origins = CalibratedJointOrigins(state);
+  const auto origin = [](const Rigid3d& o) {
+    return "<origin xyz=\"" + Vec(o.translation) + "\" rpy=\"" +
+           Vec(RollPitchYawFromRotation(o.rotation)) + "\"/>";
+  };
+  const int n = state.robot.NumJoints();
+  const auto link = [n](int i) {
+    return i == 0 ? std::string("base") : "link_" + std::to_string(i);
+  };
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\"?>\n"
+         "<!-- Written by robocal export urdf: the calibrated DHHM chain (docs/interop.md).\n"
+         "     Joint values are robocal's readings (rad / m). Limits are placeholders. -->\n"
+      << "<robot name=\"" << (robot_name.empty() ? "robot" : robot_name) << "\">\n";
+  for (int i = 0; i <= n; ++i) out << "  <link name=\"" << link(i) << "\"/>\n";
+  out << "  <link name=\"flange\"/>\n  <link name=\"sensor\"/>\n";
+  for (int i = 0; i < n; ++i) {
+    const bool revolute = state.robot.joints[i].type == JointType::kRevolute;
+    out << "  <joint name=\"joint_" << i + 1 << "\" type=\""
+        << (revolute ? "revolute" : "prismatic") << "\">\n"
+        << "    <parent link=\"" << link(i) << "\"/>\n"
+        << "    <child link=\"" << link(i + 1) << "\"/>\n"
+        << "    " << origin(origins.joints[i]) << "\n"
+        << "    <axis xyz=\"0 0 1\"/>\n"
+        << (revolute ? "    <limit lower=\"-6.283185307179586\" upper=\"6.283185307179586\" "
+                       "effort=\"0\" velocity=\"0\"/>\n"
+                     : "    <limit lower=\"-10\" upper=\"10\" effort=\"0\" velocity=\"0\"/>\n")
+        << "  </joint>\n";
+  }
+  out << "  <joint name=\"flange_joint\" type=\"fixed\">\n"
+      << "    <parent link=\"" << link(n) << "\"/>\n    <child link=\"flange\"/>\n"
+      << "    " << origin(origins.flange) << "\n  </joint>\n"
+      << "  <joint name=\"hand_eye\" type=\"fixed\">\n"
+      << "    <parent link=\"flange\"/>\n    <child link=\"sensor\"/>\n"
+      << "    " << origin(state.T_s_t().Inverse()) << "\n  </joint>\n"
+      << "</robot>\n";
+  return out.str();
+}
+
+StatusOr<std::string> UrKinematicsYaml(const SystemState& state, bool allow_flange_rest) {
+  if (state.robot.NumJoints() != 6 || state.robot.NumRevolute() != 6) {
+    return Status::Error("state.robot.joints: expected 6 revolute joints (a Universal Robots arm), "
+                         "got " + std::to_string(state.robot.NumJoints()) + " joints");
+  }
+  const JointOrigins origins = CalibratedJointOrigins(state);
+  const double rest_angle = Eigen::AngleAxisd(origins.flange.rotation).angle();
+  const double rest_length = origins.flange.translation.norm();
+  const bool has_rest = rest_angle > 1e-12 || rest_length > 1e-12;
+  if (has_rest && !allow_flange_rest) {
+    return Status::Error("joint6.a/alpha/beta: expected a6 = alpha6 = beta6 = 0 (ur_description "
+                         "has no transform after wrist_3), got a fixed rest of " +
+                         Num(rest_length) + " m, " + Num(rest_angle) +
+                         " rad (use the urdf export, or --allow-flange-rest)");
+  }
+  static const char* const kNames[6] = {"shoulder", "upper_arm", "forearm",
+                                        "wrist_1",  "wrist_2",   "wrist_3"};
+  std::ostringstream body;
+  for (int i = 0; i < 6; ++i) {
+    const Rigid3d& o = origins.joints[i];
+    const Eigen::Vector3d rpy = RollPitchYawFromRotation(o.rotation);
+    body << "  " << kNames[i] << ":\n"
+         << "    x: " << Num(o.translation.x()) << "\n"
+         << "    y: " << Num(o.translation.y()) << "\n"
+         << "    z: " << Num(o.translation.z()) << "\n"
+         << "    roll: " << Num(rpy.x()) << "\n"
+         << "    pitch: " << Num(rpy.y()) << "\n"
+         << "    yaw: " << Num(rpy.z()) << "\n";
+  }
+  std::ostringstream out;
+  out << "# Written by robocal export ur-kinematics (docs/interop.md): the calibrated DHHM\n"
+         "# chain as ur_description's joint origins, T = Trans(x, y, z) Rz(yaw) Ry(pitch)"
+         " Rx(roll),\n# each followed by the joint's rotation about its z axis.\n"
+      << (has_rest ? "# NOT in this file: the rest after wrist_3, O_flange = Tx(a6) Rx(alpha6) "
+                     "Ry(beta6), xyz rpy = " +
+                         Vec(origins.flange.translation) + " " +
+                         Vec(RollPitchYawFromRotation(origins.flange.rotation)) +
+                         ".\n# The sensor in wrist_3_link is then O_flange * T_t_s, xyz rpy = " +
+                         Vec((origins.flange * state.T_s_t().Inverse()).translation) + " " +
+                         Vec(RollPitchYawFromRotation(
+                             (origins.flange * state.T_s_t().Inverse()).rotation)) +
+                         "\n"
+                   : std::string())
+      << "kinematics:\n"
+      << body.str() << "  hash: calib_robocal_" << Fingerprint(body.str()) << "\n";
+  return out.str();
+}
+
+Eigen::Vector2d OpenCvProject(const OpenCvCamera& c, const Eigen::Vector3d& p_s) {
+  // x' = X/Z, y' = Y/Z, r^2 = x'^2 + y'^2,
+  // x'' = x' (1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x' y' + p2 (r^2 + 2 x'^2)
+  // y'' = y' (1 + k1 r^2 + k2 r^4 + k3 r^6) + p1 (r^2 + 2 y'^2) + 2 p2 x' y'
+  // u = fx x'' + cx, v = fy y'' + cy.
+  const double x = p_s.x() / p_s.z(), y = p_s.y() / p_s.z();
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (c.k1 + r2 * (c.k2 + r2 * c.k3));
+  const double xd = x * radial + 2.0 * c.p1 * x * y + c.p2 * (r2 + 2.0 * x * x);
+  const double yd = y * radial + c.p1 * (r2 + 2.0 * y * y) + 2.0 * c.p2 * x * y;
+  return Eigen::Vector2d(c.fx * xd + c.cx, c.fy * yd + c.cy);
+}
+
+StatusOr<OpenCvCamera> FitOpenCvCamera(const SystemState& state, int image_width,
+                                       int image_height, double grid_step_px) {
+  if (state.sensor_plugin != "camera") {
+    return Status::Error("state.sensor_plugin: expected \"camera\", got \"" +
+                         state.sensor_plugin + "\"");
+  }
+  if (image_width <= 0 || image_height <= 0) {
+    return Status::Error("sensor.image_width/image_height: expected the image size in px, got " +
+                         std::to_string(image_width) + " x " + std::to_string(image_height));
+  }
+  const bool division = state.distortion == "division";
+  if (!division && state.distortion != "polynomial") {
+    return Status::Error("state.distortion: expected \"division\" or \"polynomial\", got \"" +
+                         state.distortion + "\"");
+  }
+  bool found = true;
+  const double c = Intrinsic(state, "c", &found), sx = Intrinsic(state, "sx", &found),
+               sy = Intrinsic(state, "sy", &found), cx = Intrinsic(state, "cx", &found),
+               cy = Intrinsic(state, "cy", &found);
+  double kappa = 0, K1 = 0, K2 = 0, K3 = 0, P1 = 0, P2 = 0;
+  if (division) {
+    kappa = Intrinsic(state, "kappa", &found);
+  } else {
+    K1 = Intrinsic(state, "K1", &found), K2 = Intrinsic(state, "K2", &found);
+    K3 = Intrinsic(state, "K3", &found), P1 = Intrinsic(state, "P1", &found);
+    P2 = Intrinsic(state, "P2", &found);
+  }
+  if (!found) {
+    return Status::Error("state.intrinsic_names: expected the camera parameters c, sx, sy, cx, "
+                         "cy and the " + state.distortion + " coefficients");
+  }
+  if (!(c > 0.0 && sx > 0.0 && sy > 0.0)) {
+    return Status::Error("state.intrinsics: expected c, sx, sy > 0");
+  }
+  OpenCvCamera camera;
+  camera.image_width = image_width;
+  camera.image_height = image_height;
+  camera.source_model = state.distortion;
+  camera.fx = c / sx;
+  camera.fy = c / sy;
+  camera.cx = cx;
+  camera.cy = cy;
+
+  // HALCON maps a distorted image-plane point p_d [m] to the undistorted p_u
+  // (eq. 16 / 17); OpenCV maps the normalised undistorted n_u = p_u / c to the
+  // normalised distorted n_d = p_d / c. For each pixel of the grid p_d is
+  // known, p_u follows explicitly, and OpenCV's n_d(n_u) is linear in
+  // (k1 k2 p1 p2 k3): a linear least-squares fit in pixels (rows scaled by
+  // fx, fy).
+  struct Sample {
+    Eigen::Vector2d n_u, n_d;
+  };
+  std::vector<Sample> samples;
+  for (double row = 0.0; row <= image_height - 1 + 1e-9; row += grid_step_px) {
+    for (double col = 0.0; col <= image_width - 1 + 1e-9; col += grid_step_px) {
+      const Eigen::Vector2d p_d((col - cx) * sx, (row - cy) * sy);
+      const double r2 = p_d.squaredNorm();
+      Eigen::Vector2d p_u;
+      if (division) {
+        const double s = 1.0 + kappa * r2;
+        if (!(s > 0.0) || !(kappa * r2 < 1.0)) continue;  // outside the invertible domain
+        p_u = p_d / s;
+      } else {
+        const double x = p_d.x(), y = p_d.y();
+        const double f = 1.0 + r2 * (K1 + r2 * (K2 + r2 * K3));
+        p_u << x * f + P1 * (r2 + 2.0 * x * x) + 2.0 * P2 * x * y,
+            y * f + 2.0 * P1 * x * y + P2 * (r2 + 2.0 * y * y);
+        const double h = K1 + 2.0 * K2 * r2 + 3.0 * K3 * r2 * r2;
+        const double j00 = f + 2.0 * h * x * x + 6.0 * P1 * x + 2.0 * P2 * y;
+        const double j01 = 2.0 * h * x * y + 2.0 * P1 * y + 2.0 * P2 * x;
+        const double j11 = f + 2.0 * h * y * y + 2.0 * P1 * x + 6.0 * P2 * y;
+        if (!(j00 * j11 - j01 * j01 > 0.0)) continue;  // beyond the fold
+      }
+      samples.push_back({p_u / c, p_d / c});
+    }
+  }
+  if (samples.size() < 10) {
+    return Status::Error("state.intrinsics: the distortion leaves fewer than 10 valid grid points");
+  }
+  const int n = static_cast<int>(samples.size());
+  Eigen::MatrixXd a(2 * n, 5);
+  Eigen::VectorXd b(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const double x = samples[i].n_u.x(), y = samples[i].n_u.y(), r2 = x * x + y * y;
+    // columns k1 k2 p1 p2 k3
+    a.row(2 * i) << x * r2, x * r2 * r2, 2.0 * x * y, r2 + 2.0 * x * x, x * r2 * r2 * r2;
+    a.row(2 * i + 1) << y * r2, y * r2 * r2, r2 + 2.0 * y * y, 2.0 * x * y, y * r2 * r2 * r2;
+    b(2 * i) = samples[i].n_d.x() - x;
+    b(2 * i + 1) = samples[i].n_d.y() - y;
+    a.row(2 * i) *= camera.fx;
+    b(2 * i) *= camera.fx;
+    a.row(2 * i + 1) *= camera.fy;
+    b(2 * i + 1) *= camera.fy;
+  }
+  // Scale the columns so that QR sees numbers of one size.
+  Eigen::VectorXd scale(5);
+  for (int j = 0; j < 5; ++j) {
+    const double norm = a.col(j).norm();
+    scale(j) = norm > 0.0 ? 1.0 / norm : 1.0;
+    a.col(j) *= scale(j);
+  }
+  const Eigen::VectorXd solution = a.colPivHouseholderQr().solve(b).cwiseProduct(scale);
+  camera.k1 = solution(0);
+  camera.k2 = solution(1);
+  camera.p1 = solution(2);
+  camera.p2 = solution(3);
+  camera.k3 = solution(4);
+
+  double sum2 = 0.0;
+  for (const Sample& sample : samples) {
+    const Eigen::Vector2d pixel = OpenCvProject(camera, sample.n_u.homogeneous());
+    const Eigen::Vector2d target(camera.fx * sample.n_d.x() + cx, camera.fy * sample.n_d.y() + cy);
+    const double error = (pixel - target).norm();
+    camera.max_error_px = std::max(camera.max_error_px, error);
+    sum2 += error * error;
+  }
+  camera.rms_error_px = std::sqrt(sum2 / n);
+  camera.grid_points = n;
+  return camera;
+}
+
+std::string OpenCvCameraYaml(const OpenCvCamera& c) {
+  const auto matrix = [](int rows, int cols, const std::vector<double>& data) {
+    return std::string(" !!opencv-matrix\n   rows: ") + std::to_string(rows) +
+           "\n   cols: " + std::to_string(cols) + "\n   dt: d\n   data: " + List(data) + "\n";
+  };
+  std::ostringstream out;
+  out << "%YAML:1.0\n---\n"
+      << "image_width: " << c.image_width << "\n"
+      << "image_height: " << c.image_height << "\n"
+      << "camera_matrix:" << matrix(3, 3, {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1})
+      << "distortion_coefficients:" << matrix(1, 5, {c.k1, c.k2, c.p1, c.p2, c.k3})
+      << "source_model: \"" << c.source_model << "\"\n"
+      << "fit_max_error_px: " << Num(c.max_error_px) << "\n"
+      << "fit_rms_error_px: " << Num(c.rms_error_px) << "\n"
+      << "fit_grid_points: " << c.grid_points << "\n";
+  return out.str();
+}
+
+std::string RosCameraInfoYaml(const OpenCvCamera& c, const std::string& camera_name) {
+  const auto matrix = [](int rows, int cols, const std::vector<double>& data) {
+    return "\n  rows: " + std::to_string(rows) + "\n  cols: " + std::to_string(cols) +
+           "\n  data: " + List(data) + "\n";
+  };
+  std::ostringstream out;
+  out << "# Written by robocal export ros-camera-info from the " << c.source_model
+      << " model (docs/interop.md).\n"
+      << "# OpenCV plumb_bob fit over " << c.grid_points << " grid points: max error "
+      << Num(c.max_error_px) << " px, rms " << Num(c.rms_error_px) << " px.\n"
+      << "image_width: " << c.image_width << "\n"
+      << "image_height: " << c.image_height << "\n"
+      << "camera_name: " << (camera_name.empty() ? "camera" : camera_name) << "\n"
+      << "camera_matrix:" << matrix(3, 3, {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1})
+      << "distortion_model: plumb_bob\n"
+      << "distortion_coefficients:" << matrix(1, 5, {c.k1, c.k2, c.p1, c.p2, c.k3})
+      << "rectification_matrix:" << matrix(3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1})
+      << "projection_matrix:"
+      << matrix(3, 4, {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0});
+  return out.str();
+}
+
+}  // namespace robocal

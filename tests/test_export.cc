@@ -1,0 +1,428 @@
+// Exporters (robocal/interop.h, docs/interop.md), each read back by a parser
+// of its own here and checked against robocal's geometry: the URDF and the UR
+// kinematics YAML against the DHHM forward kinematics (eq. 5) over 50 random
+// joint configurations to 1e-12 m / rad, the hand-eye against T_s_t^-1, the
+// OpenCV camera (read with cv::FileStorage) against the camera plugin.
+#include <cmath>
+#include <map>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "kinematics_test_util.h"
+#include "plugin_test_util.h"
+#include "robocal/interop.h"
+#include "robocal/kinematics.h"
+
+namespace robocal {
+namespace {
+
+using kinematics_test::AllRobotNames;
+using kinematics_test::LoadTestRobot;
+using kinematics_test::RandomOffsets;
+using kinematics_test::RandomReadings;
+
+constexpr double kTolerance = 1e-12;  // m and rad
+constexpr int kConfigurations = 50;
+
+// Trans(xyz) Rz(y) Ry(p) Rx(r), written out from the URDF spec (fixed axes).
+Rigid3d FromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
+  const double cr = std::cos(rpy.x()), sr = std::sin(rpy.x());
+  const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());
+  const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
+  Eigen::Matrix3d rx, ry, rz;
+  rx << 1, 0, 0, 0, cr, -sr, 0, sr, cr;
+  ry << cp, 0, sp, 0, 1, 0, -sp, 0, cp;
+  rz << cy, -sy, 0, sy, cy, 0, 0, 0, 1;
+  return Rigid3d(rz * ry * rx, xyz);
+}
+
+Eigen::Vector3d ParseTriple(const std::string& text) {
+  std::istringstream in(text);
+  Eigen::Vector3d v;
+  in >> v.x() >> v.y() >> v.z();
+  EXPECT_FALSE(in.fail()) << text;
+  return v;
+}
+
+void ExpectNear(const Rigid3d& expected, const Rigid3d& actual, const std::string& label) {
+  EXPECT_LT((expected.translation - actual.translation).norm(), kTolerance) << label;
+  EXPECT_LT(RotationAngleBetween(expected.rotation, actual.rotation), kTolerance) << label;
+}
+
+// A minimal URDF reader: the <joint> elements with their type, parent, child,
+// origin and axis; enough for a serial chain.
+struct UrdfJoint {
+  std::string name, type, parent, child;
+  Rigid3d origin;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // URDF default
+};
+
+
+std::string Attribute(const std::string& element, const std::string& name) {
+  const std::regex pattern("\\b" + name + "=\"([^\"]*)\"");
+  std::smatch match;
+  return std::regex_search(element, match, pattern) ? match[1].str() : std::string();
+}
+
+std::map<std::string, UrdfJoint> ParseUrdfJoints(const std::string& xml) {
+  std::map<std::string, UrdfJoint> joints;  // by child link
+  const std::regex joint_pattern("<joint\\s([^>]*)>([\\s\\S]*?)</joint>");
+  const std::regex tag_pattern("<(parent|child|origin|axis)\\s([^>]*)/>");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), joint_pattern);
+       it != std::sregex_iterator(); ++it) {
+    UrdfJoint joint;
+    joint.name = Attribute((*it)[1].str(), "name");
+    joint.type = Attribute((*it)[1].str(), "type");
+    const std::string body = (*it)[2].str();
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+    for (auto tag = std::sregex_iterator(body.begin(), body.end(), tag_pattern);
+         tag != std::sregex_iterator(); ++tag) {
+      const std::string kind = (*tag)[1].str(), attributes = (*tag)[2].str();
+      if (kind == "parent") joint.parent = Attribute(attributes, "link");
+      if (kind == "child") joint.child = Attribute(attributes, "link");
+      if (kind == "axis") joint.axis = ParseTriple(Attribute(attributes, "xyz"));
+      if (kind == "origin") {
+        if (!Attribute(attributes, "xyz").empty()) xyz = ParseTriple(Attribute(attributes, "xyz"));
+        if (!Attribute(attributes, "rpy").empty()) rpy = ParseTriple(Attribute(attributes, "rpy"));
+      }
+    }
+    joint.origin = FromXyzRpy(xyz, rpy);
+    joints[joint.child] = joint;
+  }
+  return joints;
+}
+
+// T_root_link from the URDF: walk from `link` up to the root, each joint
+// contributing origin * motion(q) (rotation about / translation along axis).
+Rigid3d UrdfLinkPose(const std::map<std::string, UrdfJoint>& joints, const std::string& link,
+                     const std::map<std::string, double>& values) {
+  Rigid3d pose = Rigid3d::Identity();
+  std::string current = link;
+  for (int guard = 0; guard < 64; ++guard) {
+    const auto it = joints.find(current);
+    if (it == joints.end()) return pose;
+    const UrdfJoint& joint = it->second;
+    Rigid3d motion = Rigid3d::Identity();
+    const double q = values.count(joint.name) ? values.at(joint.name) : 0.0;
+    if (joint.type == "revolute" || joint.type == "continuous") {
+      motion.rotation = Eigen::AngleAxisd(q, joint.axis.normalized()).toRotationMatrix();
+    } else if (joint.type == "prismatic") {
+      motion.translation = q * joint.axis.normalized();
+    }
+    pose = joint.origin * motion * pose;
+    current = joint.parent;
+  }
+  ADD_FAILURE() << "URDF chain does not end";
+  return pose;
+}
+
+SystemState StateOf(const RobotModel& robot, const std::vector<double>& offsets) {
+  SystemState state;
+  state.robot = robot;
+  state.offsets = offsets;
+  state.hand_eye << 0.05, 0.03, 0.1, 20 * M_PI / 180, 30 * M_PI / 180, 40 * M_PI / 180;
+  return state;
+}
+
+TEST(ExportUrdf, ForwardKinematicsEqualsDhhmOverRandomConfigurations) {
+  for (const std::string& name : AllRobotNames()) {
+    SCOPED_TRACE(name);
+    const RobotModel robot = LoadTestRobot(name);
+    std::mt19937 rng(12);  // seed printed by the trace: 12
+    // Offsets 20 x the paper's amplitudes, so that beta and every other
+    // parameter is far from zero.
+    const SystemState state = StateOf(robot, RandomOffsets(robot, rng, 20.0));
+    const StatusOr<std::string> urdf = RobotUrdf(state, name);
+    ASSERT_TRUE(urdf.ok()) << urdf.message();
+    const auto joints = ParseUrdfJoints(*urdf);
+    ASSERT_EQ(joints.size(), static_cast<size_t>(robot.NumJoints() + 2));
+    int prismatic = 0;
+    for (const auto& [child, joint] : joints) prismatic += joint.type == "prismatic";
+    EXPECT_EQ(prismatic, robot.NumPrismatic());
+    ExpectNear(state.T_s_t().Inverse(), joints.at("sensor").origin, "hand-eye joint");
+    for (int trial = 0; trial < kConfigurations; ++trial) {
+      const std::vector<double> q = RandomReadings(robot, rng);
+      std::map<std::string, double> values;
+      for (int i = 0; i < robot.NumJoints(); ++i) values["joint_" + std::to_string(i + 1)] = q[i];
+      const Rigid3d T_b_t = ForwardKinematics(robot, q, state.offsets);
+      ExpectNear(T_b_t, UrdfLinkPose(joints, "flange", values), "flange, trial " + std::to_string(trial));
+      ExpectNear(T_b_t * state.T_s_t().Inverse(), UrdfLinkPose(joints, "sensor", values),
+                 "sensor, trial " + std::to_string(trial));
+    }
+  }
+}
+
+TEST(ExportUrdf, RefusesAStateWithoutRobot) {
+  const StatusOr<std::string> urdf = RobotUrdf(SystemState(), "none");
+  ASSERT_FALSE(urdf.ok());
+  EXPECT_NE(urdf.message().find("state.robot.joints"), std::string::npos) << urdf.message();
+}
+
+// The UR kinematics YAML: "  <frame>:" then "    <key>: <value>" lines.
+std::map<std::string, std::map<std::string, double>> ParseUrYaml(const std::string& yaml,
+                                                                 std::string* hash) {
+  std::map<std::string, std::map<std::string, double>> frames;
+  std::istringstream in(yaml);
+  std::string line, frame;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t colon = line.find(':');
+    const size_t indent = line.find_first_not_of(' ');
+    const std::string key = line.substr(indent, colon - indent);
+    const std::string value = colon + 1 < line.size() ? line.substr(colon + 2) : "";
+    if (indent == 2 && key == "hash") *hash = value;
+    else if (indent == 2) frame = key;
+    else if (indent == 4) frames[frame][key] = std::stod(value);
+  }
+  return frames;
+}
+
+TEST(ExportUrKinematics, ForwardKinematicsEqualsDhhmOverRandomConfigurations) {
+  for (const char* name : {"ur3e", "ur5e", "ur10e", "ur16e"}) {
+    SCOPED_TRACE(name);
+    const RobotModel robot = LoadTestRobot(name);
+    std::mt19937 rng(34);
+    std::vector<double> offsets = RandomOffsets(robot, rng, 20.0);
+    // The last joint's a, alpha, beta stay nominal (fixed by default,
+    // docs/conventions.md): ur_description has no frame after wrist_3.
+    for (int p : {kJointA, kJointAlpha, kJointBeta}) offsets[5 * kParametersPerJoint + p] = 0.0;
+    const SystemState state = StateOf(robot, offsets);
+    const StatusOr<std::string> yaml = UrKinematicsYaml(state);
+    ASSERT_TRUE(yaml.ok()) << yaml.message();
+    std::string hash;
+    const auto frames = ParseUrYaml(*yaml, &hash);
+    EXPECT_EQ(hash.rfind("calib_", 0), 0u) << hash;
+    const char* names[6] = {"shoulder", "upper_arm", "forearm", "wrist_1", "wrist_2", "wrist_3"};
+    for (int trial = 0; trial < kConfigurations; ++trial) {
+      const std::vector<double> q = RandomReadings(robot, rng);
+      Rigid3d T = Rigid3d::Identity();
+      for (int i = 0; i < 6; ++i) {
+        ASSERT_EQ(frames.count(names[i]), 1u) << names[i];
+        const auto& f = frames.at(names[i]);
+        T = T * FromXyzRpy({f.at("x"), f.at("y"), f.at("z")}, {f.at("roll"), f.at("pitch"), f.at("yaw")}) *
+            Rigid3d(Eigen::AngleAxisd(q[i], Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                    Eigen::Vector3d::Zero());
+      }
+      ExpectNear(ForwardKinematics(robot, q, offsets), T, "trial " + std::to_string(trial));
+    }
+  }
+}
+
+TEST(ExportUrKinematics, NominalUr5eMatchesThePublishedFrames) {
+  const StatusOr<std::string> yaml = UrKinematicsYaml(StateOf(LoadTestRobot("ur5e"), {}));
+  ASSERT_TRUE(yaml.ok()) << yaml.message();
+  std::string hash;
+  const auto frames = ParseUrYaml(*yaml, &hash);
+  EXPECT_NEAR(frames.at("shoulder").at("z"), 0.1625, 1e-15);
+  EXPECT_NEAR(frames.at("upper_arm").at("roll"), M_PI / 2, 1e-15);
+  EXPECT_NEAR(frames.at("forearm").at("x"), -0.425, 1e-15);
+  EXPECT_NEAR(frames.at("wrist_1").at("x"), -0.3922, 1e-15);
+  EXPECT_NEAR(frames.at("wrist_1").at("z"), 0.1333, 1e-15);
+  EXPECT_NEAR(frames.at("wrist_2").at("y"), -0.0997, 1e-15);
+  EXPECT_NEAR(frames.at("wrist_3").at("y"), 0.0996, 1e-15);
+}
+
+TEST(ExportUrKinematics, RefusesARestAfterTheLastJointAndOtherRobots) {
+  const RobotModel robot = LoadTestRobot("ur5e");
+  std::vector<double> offsets(kParametersPerJoint * 6, 0.0);
+  offsets[5 * kParametersPerJoint + kJointA] = 1e-4;
+  const StatusOr<std::string> yaml = UrKinematicsYaml(StateOf(robot, offsets));
+  ASSERT_FALSE(yaml.ok());
+  EXPECT_NE(yaml.message().find("joint6"), std::string::npos) << yaml.message();
+  const StatusOr<std::string> track =
+      UrKinematicsYaml(StateOf(LoadTestRobot("ur5e_on_linear_track"), {}));
+  ASSERT_FALSE(track.ok());
+  EXPECT_NE(track.message().find("6 revolute"), std::string::npos) << track.message();
+}
+
+std::vector<double> YamlList(const std::string& yaml, const std::string& key) {
+  const std::regex pattern(key + ": \\[([^\\]]*)\\]");
+  std::smatch match;
+  std::vector<double> values;
+  if (!std::regex_search(yaml, match, pattern)) {
+    ADD_FAILURE() << "no " << key;
+    return values;
+  }
+  std::string text = match[1].str();
+  for (char& c : text) c = c == ',' ? ' ' : c;
+  std::istringstream in(text);
+  for (double v; in >> v;) values.push_back(v);
+  return values;
+}
+
+TEST(ExportHandEye, TranslationQuaternionAndMatrixAreTheInverseHandEye) {
+  SystemState state;
+  state.hand_eye << -0.09e-3, 75.99e-3, -128.916e-3, 0.189 * M_PI / 180, 0.432 * M_PI / 180,
+      225.102 * M_PI / 180;
+  const std::string yaml = HandEyeYaml(state);
+  const Rigid3d T_t_s = state.T_s_t().Inverse();
+  const std::vector<double> t = YamlList(yaml, "translation_m");
+  const std::vector<double> q = YamlList(yaml, "quaternion_xyzw");
+  ASSERT_EQ(t.size(), 3u);
+  ASSERT_EQ(q.size(), 4u);
+  const Eigen::Quaterniond quaternion(q[3], q[0], q[1], q[2]);
+  EXPECT_NEAR(quaternion.norm(), 1.0, 1e-15);
+  ExpectNear(T_t_s, Rigid3d(quaternion.toRotationMatrix(), {t[0], t[1], t[2]}), "quaternion");
+  // static_transform_publisher order, and the 4 x 4 rows.
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(yaml, match, std::regex("static_transform_publisher: \"([^\"]*)\"")));
+  std::istringstream in(match[1].str());
+  for (int i = 0; i < 7; ++i) {
+    double v = 0;
+    in >> v;
+    EXPECT_EQ(v, i < 3 ? t[i] : q[i - 3]) << i;
+  }
+  Eigen::Matrix4d m;
+  std::istringstream rows(yaml.substr(yaml.find("matrix:")));
+  std::string line;
+  std::getline(rows, line);
+  for (int r = 0; r < 4; ++r) {
+    std::getline(rows, line);
+    const std::vector<double> row = YamlList("x: " + line.substr(line.find('[')), "x");
+    ASSERT_EQ(row.size(), 4u);
+    for (int c = 0; c < 4; ++c) m(r, c) = row[c];
+  }
+  ExpectNear(T_t_s, Rigid3d(m.topLeftCorner<3, 3>(), m.topRightCorner<3, 1>()), "matrix");
+  EXPECT_EQ(m.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+}
+
+// The camera of `names` / `values` as a SystemState and as the built plugin.
+struct CameraCase {
+  std::string name, distortion;
+  int width, height;
+  std::vector<double> intrinsics;
+};
+
+SystemState CameraState(const CameraCase& camera) {
+  SystemState state;
+  state.sensor_plugin = "camera";
+  state.distortion = camera.distortion;
+  state.intrinsic_names = camera.distortion == "division"
+                              ? std::vector<std::string>{"c", "kappa", "sx", "sy", "cx", "cy"}
+                              : std::vector<std::string>{"c", "K1", "K2", "K3", "P1",
+                                                         "P2", "sx", "sy", "cx", "cy"};
+  state.intrinsics = camera.intrinsics;
+  return state;
+}
+
+// OpenCV's camera read back with cv::FileStorage.
+OpenCvCamera ReadWithFileStorage(const std::string& yaml) {
+  cv::FileStorage storage(yaml, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  EXPECT_TRUE(storage.isOpened());
+  cv::Mat k, d;
+  storage["camera_matrix"] >> k;
+  storage["distortion_coefficients"] >> d;
+  OpenCvCamera camera;
+  EXPECT_EQ(k.rows, 3);
+  EXPECT_EQ(d.total(), 5u);
+  camera.fx = k.at<double>(0, 0), camera.fy = k.at<double>(1, 1);
+  camera.cx = k.at<double>(0, 2), camera.cy = k.at<double>(1, 2);
+  camera.k1 = d.at<double>(0), camera.k2 = d.at<double>(1), camera.p1 = d.at<double>(2);
+  camera.p2 = d.at<double>(3), camera.k3 = d.at<double>(4);
+  camera.image_width = static_cast<int>(storage["image_width"]);
+  camera.image_height = static_cast<int>(storage["image_height"]);
+  camera.max_error_px = static_cast<double>(storage["fit_max_error_px"]);
+  return camera;
+}
+
+// The largest |OpenCV - robocal| pixel over rays through a grid of pixels
+// (the plugin's Unproject, then both projections), and a check of
+// OpenCvProject against cv::projectPoints on the same points.
+double LargestPixelError(const CameraCase& camera, const OpenCvCamera& opencv) {
+  std::string error;
+  const std::unique_ptr<ProjectiveSensor> sensor = testing::CreateBuiltSensor(
+      "camera",
+      R"({"plugin": "camera", "distortion": ")" + camera.distortion + R"(", "image_size_px": [)" +
+          std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}",
+      &error);
+  EXPECT_NE(sensor, nullptr) << error;
+  if (sensor == nullptr) return 1e9;
+  double largest = 0.0;
+  std::vector<cv::Point3d> points;
+  std::vector<Eigen::Vector2d> ours;
+  for (double row = 3.5; row < camera.height; row += 37.0) {
+    for (double col = 1.25; col < camera.width; col += 41.0) {
+      Eigen::Vector3d ray;
+      if (!sensor->Unproject(camera.intrinsics.data(), {col, row}, &ray)) continue;
+      const Eigen::Vector3d p_s = 0.7 * ray;
+      Eigen::Vector2d pixel;
+      EXPECT_TRUE(sensor->Project(camera.intrinsics.data(), p_s, &pixel, nullptr, nullptr));
+      EXPECT_LT((pixel - Eigen::Vector2d(col, row)).norm(), 1e-6);
+      const Eigen::Vector2d theirs = OpenCvProject(opencv, p_s);
+      largest = std::max(largest, (theirs - pixel).norm());
+      points.emplace_back(p_s.x(), p_s.y(), p_s.z());
+      ours.push_back(theirs);
+    }
+  }
+  const cv::Matx33d k(opencv.fx, 0, opencv.cx, 0, opencv.fy, opencv.cy, 0, 0, 1);
+  const std::vector<double> d = {opencv.k1, opencv.k2, opencv.p1, opencv.p2, opencv.k3};
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), k, d, projected);
+  for (size_t i = 0; i < projected.size(); ++i) {
+    EXPECT_LT(std::hypot(projected[i].x - ours[i].x(), projected[i].y - ours[i].y()), 1e-9);
+  }
+  return largest;
+}
+
+TEST(ExportCamera, WithoutDistortionTheConversionIsExact) {
+  for (const CameraCase& camera :
+       {CameraCase{"pinhole_division", "division", 1280, 1024, {8e-3, 0, 5.2e-6, 5.25e-6, 640.5, 511}},
+        CameraCase{"pinhole_polynomial", "polynomial", 1280, 1024,
+                   {8e-3, 0, 0, 0, 0, 0, 5.2e-6, 5.25e-6, 640.5, 511}}}) {
+    SCOPED_TRACE(camera.name);
+    const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+    ASSERT_TRUE(fitted.ok()) << fitted.message();
+    const OpenCvCamera read = ReadWithFileStorage(OpenCvCameraYaml(*fitted));
+    EXPECT_DOUBLE_EQ(read.fx, 8e-3 / 5.2e-6);
+    EXPECT_DOUBLE_EQ(read.fy, 8e-3 / 5.25e-6);
+    EXPECT_LT(fitted->max_error_px, 1e-9);
+    EXPECT_LT(LargestPixelError(camera, read), 1e-9);
+  }
+}
+
+// HALCON's models map distorted -> undistorted, OpenCV's undistorted ->
+// distorted: they are not the same family, so the conversion is a fit. The
+// error the file states bounds what an independent check finds.
+TEST(ExportCamera, DistortedModelsAreFittedAndTheStoredErrorIsHonest) {
+  for (const CameraCase& camera :
+       {CameraCase{"paper_division", "division", 1280, 1024, {8.43e-3, 2000.0, 5.21e-6, 5.2e-6, 645.0, 502.0}},
+        CameraCase{"real_ids_polynomial", "polynomial", 2448, 2440,
+                   {12.123e-3, 661.24, -5.063e6, 112.398e9, 13.198e-3, -21.494e-3, 3.45e-6,
+                    3.45e-6, 1214.214, 1020.814}}}) {
+    SCOPED_TRACE(camera.name);
+    const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+    ASSERT_TRUE(fitted.ok()) << fitted.message();
+    const OpenCvCamera read = ReadWithFileStorage(OpenCvCameraYaml(*fitted));
+    EXPECT_EQ(read.max_error_px, fitted->max_error_px);
+    const double largest = LargestPixelError(camera, read);
+    std::cout << camera.name << ": fit max " << fitted->max_error_px << " px, rms "
+              << fitted->rms_error_px << " px; independent check max " << largest << " px\n";
+    EXPECT_LE(largest, 1.05 * fitted->max_error_px + 1e-9);
+    EXPECT_LT(fitted->max_error_px, 1.0);  // a usable fit for these lenses
+    const std::string ros = RosCameraInfoYaml(*fitted, "cam");
+    const std::vector<double> d = YamlList(ros, "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data");
+    ASSERT_EQ(d.size(), 5u);
+    EXPECT_EQ(d[0], read.k1);
+    EXPECT_EQ(d[4], read.k3);
+    EXPECT_NE(ros.find("distortion_model: plumb_bob"), std::string::npos);
+  }
+}
+
+TEST(ExportCamera, ErrorsNameTheField) {
+  SystemState state;
+  state.sensor_plugin = "structured_light";
+  EXPECT_NE(FitOpenCvCamera(state, 10, 10).message().find("state.sensor_plugin"), std::string::npos);
+  state.sensor_plugin = "camera";
+  state.distortion = "division";
+  EXPECT_NE(FitOpenCvCamera(state, 10, 10).message().find("intrinsic_names"), std::string::npos);
+  EXPECT_NE(FitOpenCvCamera(state, 0, 10).message().find("image_width"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace robocal
