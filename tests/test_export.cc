@@ -3,7 +3,9 @@
 // kinematics YAML against the DHHM forward kinematics (eq. 5) over 50 random
 // joint configurations to 1e-12 m / rad, the hand-eye against T_s_t^-1, the
 // OpenCV camera (read with cv::FileStorage) against the camera plugin.
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <random>
 #include <regex>
@@ -50,9 +52,21 @@ Eigen::Vector3d ParseTriple(const std::string& text) {
   return v;
 }
 
+// The largest differences ExpectNear has seen since the last PrintLargest.
+double largest_m = 0.0, largest_rad = 0.0;
+
 void ExpectNear(const Rigid3d& expected, const Rigid3d& actual, const std::string& label) {
-  EXPECT_LT((expected.translation - actual.translation).norm(), kTolerance) << label;
-  EXPECT_LT(RotationAngleBetween(expected.rotation, actual.rotation), kTolerance) << label;
+  const double m = (expected.translation - actual.translation).norm();
+  const double rad = RotationAngleBetween(expected.rotation, actual.rotation);
+  largest_m = std::max(largest_m, m);
+  largest_rad = std::max(largest_rad, rad);
+  EXPECT_LT(m, kTolerance) << label;
+  EXPECT_LT(rad, kTolerance) << label;
+}
+
+void PrintLargest(const std::string& what) {
+  std::cout << what << ": largest difference " << largest_m << " m, " << largest_rad << " rad\n";
+  largest_m = largest_rad = 0.0;
 }
 
 // A minimal URDF reader: the <joint> elements with their type, parent, child,
@@ -155,6 +169,7 @@ TEST(ExportUrdf, ForwardKinematicsEqualsDhhmOverRandomConfigurations) {
       ExpectNear(T_b_t * state.T_s_t().Inverse(), UrdfLinkPose(joints, "sensor", values),
                  "sensor, trial " + std::to_string(trial));
     }
+    PrintLargest(name + " URDF vs DHHM");
   }
 }
 
@@ -162,6 +177,16 @@ TEST(ExportUrdf, RefusesAStateWithoutRobot) {
   const StatusOr<std::string> urdf = RobotUrdf(SystemState(), "none");
   ASSERT_FALSE(urdf.ok());
   EXPECT_NE(urdf.message().find("state.robot.joints"), std::string::npos) << urdf.message();
+}
+
+TEST(ExportUrdf, RefusesModelExtensions) {
+  SystemState state = StateOf(LoadTestRobot("ur5e"), {});
+  state.extensions["joint_elasticity"] = {1e-6};
+  for (const StatusOr<std::string>& text : {RobotUrdf(state, "x"), UrKinematicsYaml(state)}) {
+    ASSERT_FALSE(text.ok());
+    EXPECT_NE(text.message().find("state.extensions: \"joint_elasticity\""), std::string::npos)
+        << text.message();
+  }
 }
 
 // The UR kinematics YAML: "  <frame>:" then "    <key>: <value>" lines.
@@ -211,6 +236,7 @@ TEST(ExportUrKinematics, ForwardKinematicsEqualsDhhmOverRandomConfigurations) {
       }
       ExpectNear(ForwardKinematics(robot, q, offsets), T, "trial " + std::to_string(trial));
     }
+    PrintLargest(std::string(name) + " UR kinematics vs DHHM");
   }
 }
 

@@ -71,6 +71,15 @@ double Intrinsic(const SystemState& state, const std::string& name, bool* found)
   return 0.0;
 }
 
+// URDF and the UR file hold the DHHM chain only: a result with model
+// extensions (parameter_blocks.h) enabled is not representable.
+Status CheckNoExtensions(const SystemState& state, const char* format) {
+  if (state.extensions.empty()) return Status::Ok();
+  return Status::Error("state.extensions: \"" + state.extensions.begin()->first +
+                       "\" is enabled, which " + format +
+                       " cannot represent (expected a result without model extensions)");
+}
+
 }  // namespace
 
 Eigen::Vector3d RollPitchYawFromRotation(const Eigen::Matrix3d& r) {
@@ -136,6 +145,7 @@ StatusOr<std::string> RobotUrdf(const SystemState& state, const std::string& rob
     return Status::Error("state.robot.joints: expected a robot with joints, got none "
                          "(hand-eye-only result: export hand-eye instead)");
   }
+  ROBOCAL_RETURN_IF_ERROR(CheckNoExtensions(state, "URDF"));
   const JointOrigins origins = CalibratedJointOrigins(state);
   const auto origin = [](const Rigid3d& o) {
     return "<origin xyz=\"" + Vec(o.translation) + "\" rpy=\"" +
@@ -180,6 +190,7 @@ StatusOr<std::string> UrKinematicsYaml(const SystemState& state, bool allow_flan
     return Status::Error("state.robot.joints: expected 6 revolute joints (a Universal Robots arm), "
                          "got " + std::to_string(state.robot.NumJoints()) + " joints");
   }
+  ROBOCAL_RETURN_IF_ERROR(CheckNoExtensions(state, "the UR kinematics file"));
   const JointOrigins origins = CalibratedJointOrigins(state);
   const double rest_angle = Eigen::AngleAxisd(origins.flange.rotation).angle();
   const double rest_length = origins.flange.translation.norm();
