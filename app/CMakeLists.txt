@@ -25,6 +25,7 @@ add_library(robocal_commands STATIC
   commands/cmd_discover.cc
   commands/cmd_plugins.cc
   commands/cmd_validate.cc
+  commands/cmd_export.cc
 )
 target_include_directories(robocal_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/commands)
 target_link_libraries(robocal_commands PRIVATE robocal_cli robocal_report ${OpenCV_LIBS})
