@@ -30,6 +30,7 @@ set(TEST_DATASET_SOURCES
   test_dataset_errors.cc
   test_dataset_save.cc
   test_dataset_schema.cc
+  test_output_paths.cc
 )
 set(TEST_ADJUSTMENT_SOURCES
   support/synthetic_scene.cc

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "robocal/status.h"
 
@@ -24,7 +25,10 @@ enum class MissingFolder {
 // and renamed over `path`. A failure leaves `path` untouched (old content or
 // absent) and removes the temporary file. Errors name the path:
 // "<path>: cannot open for writing: <reason>", "<path>: write failed: <reason>",
-// "<path>: cannot write: <reason>" (rename).
+// "<path>: cannot write: <reason>" (rename). An existing `path` that is not a
+// regular file, or is a symlink, is refused ("<path>: refusing to write: ...",
+// as CheckOutputPath) before anything is written. The temporary is removed
+// when the process gets SIGINT or SIGTERM (TemporaryFileGuard).
 Status WriteFileAtomically(const std::string& path, const std::string& bytes,
                            MissingFolder missing_folder = MissingFolder::kFail);
 
@@ -35,5 +39,38 @@ Status WriteFileAtomically(const std::string& path, const std::string& bytes,
 Status WriteFileAtomically(const std::string& path,
                            const std::function<Status(std::string* bytes)>& encode,
                            MissingFolder missing_folder = MissingFolder::kFail);
+
+// What an output path names: one file, or a folder the command fills.
+enum class OutputKind { kFile, kFolder };
+
+// The rule of docs/cli.md "Output files": a command writes nothing that
+// could destroy data. Returns an error, "<output>: refusing to write: <why>",
+// when `output`
+//   - is a symlink (even one to a regular file: the link would be replaced);
+//   - exists and is not what `kind` expects: a FIFO, a character or block
+//     device (/dev/null, /dev/full), a socket, a directory where a file is
+//     expected, or a file where a folder is expected;
+//   - exists and is one of `inputs` (same st_dev and st_ino; inputs that do
+//     not exist are ignored).
+// An output that does not exist yet is fine. Call it before any work.
+Status CheckOutputPath(const std::string& output, const std::vector<std::string>& inputs,
+                       OutputKind kind = OutputKind::kFile);
+
+// Registers a temporary file for removal on SIGINT and SIGTERM while the
+// guard lives (the handler unlinks every live temporary, then re-raises the
+// signal with its default action). The destructor only unregisters; removing
+// or renaming the file is the owner's job. WriteFileAtomically guards its
+// temporary. At most 64 temporaries are guarded at a time; further ones are
+// not (their removal on a signal is then not guaranteed).
+class TemporaryFileGuard {
+ public:
+  explicit TemporaryFileGuard(const std::string& path);
+  ~TemporaryFileGuard();
+  TemporaryFileGuard(const TemporaryFileGuard&) = delete;
+  TemporaryFileGuard& operator=(const TemporaryFileGuard&) = delete;
+
+ private:
+  int slot_ = -1;
+};
 
 }  // namespace robocal
