@@ -37,6 +37,7 @@
 //   dataset_robot     inline robot (D), neither object nor string (E),
 //                     robot file missing (D), unreadable robot file (E),
 //                     unknown name (D)
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -125,6 +126,97 @@ TEST_F(DatasetLoaderErrors, ReferencedPathIsAFolder) {
   Capture(1).erase("points");
   Capture(1)["image"] = "images/folder.png";
   ExpectError("stations[0].captures[1].image", "expected a regular file");
+}
+
+// --- physical checks (issue 11 item 2) ---------------------------------------
+
+// A PNG header of width x height (signature and IHDR only; the loader reads no more).
+std::string PngHeader(std::uint32_t width, std::uint32_t height) {
+  std::string bytes = "\x89PNG\r\n\x1a\n";
+  bytes += std::string("\0\0\0\x0dIHDR", 8);
+  for (const std::uint32_t value : {width, height}) {
+    for (int shift = 24; shift >= 0; shift -= 8) bytes += static_cast<char>((value >> shift) & 0xff);
+  }
+  bytes += std::string("\x08\0\0\0\0\0\0\0\0", 9);
+  return bytes;
+}
+
+TEST_F(DatasetLoaderErrors, PointFarOutsideTheImage) {
+  Capture(1)["points"][2] = {2, -5000.0, 99999.0};
+  ExpectError("stations[0].captures[1].points[2]", "expected a point inside the image of 1280 x 1024 px");
+}
+
+TEST_F(DatasetLoaderErrors, PointsJustOutsideTheImageWithinTheMarginLoad) {
+  Capture(1)["points"][2] = {2, -10.0, 1030.0};
+  const std::string path = WriteText(folder_ / "margin.json", dataset_.dump(2));
+  EXPECT_TRUE(LoadDataset(path).ok()) << LoadDataset(path).message();
+}
+
+TEST_F(DatasetLoaderErrors, ImageOfAnotherSize) {
+  WriteText(folder_ / "images" / "small.png", PngHeader(640, 512));
+  dataset_["target"]["plugin"] = "halcon_circles";
+  Capture(1).erase("points");
+  Capture(1)["image"] = "images/small.png";
+  ExpectError("stations[0].captures[1].image", "1280 x 1024 px (" + (folder_ / "images" / "small.png").string() +
+                                                   " is 640 x 512 px)");
+}
+
+TEST_F(DatasetLoaderErrors, ImageOfTheRightSizeLoads) {
+  WriteText(folder_ / "images" / "right.png", PngHeader(1280, 1024));
+  dataset_["target"]["plugin"] = "halcon_circles";
+  Capture(1).erase("points");
+  Capture(1)["image"] = "images/right.png";
+  const std::string path = WriteText(folder_ / "right.json", dataset_.dump(2));
+  EXPECT_TRUE(LoadDataset(path).ok()) << LoadDataset(path).message();
+}
+
+TEST_F(DatasetLoaderErrors, PngFileThatIsText) {
+  WriteText(folder_ / "images" / "text.png", "not an image\n");
+  dataset_["target"]["plugin"] = "halcon_circles";
+  Capture(1).erase("points");
+  Capture(1)["image"] = "images/text.png";
+  ExpectError("stations[0].captures[1].image", "expected a PNG image");
+}
+
+TEST_F(DatasetLoaderErrors, JointReadingOutsideTheLimits) {
+  Capture(2)["joints_deg"][3] = 1e6;
+  ExpectError("stations[0].captures[2].joints_deg[3]",
+              "expected a reading of joint 4 within its limits [-360, 360] deg (robot ur5e), got the number 1000000");
+}
+
+TEST_F(DatasetLoaderErrors, JointReadingInRadiansOutsideTheDefaultLimits) {
+  json robot = ReadJsonFile(TestDataFile("../../share/robots/ur5e.json"));
+  for (json& joint : robot["joints"]) joint.erase("limits_deg");  // default: +-2 pi
+  dataset_["robot"] = robot;
+  Capture(0).erase("joints_deg");
+  Capture(0)["joints"] = {0.1, -1.0, 7.0, 0.0, 0.0, 0.0};
+  ExpectError("stations[0].captures[0].joints[2]", "within its limits [-6.28319, 6.28319] rad");
+}
+
+TEST_F(DatasetLoaderErrors, JointLimitsOfTheRobotFile) {
+  json robot = ReadJsonFile(TestDataFile("../../share/robots/ur5e.json"));
+  robot["joints"][0]["limits_deg"] = {-5, 5};
+  dataset_["robot"] = robot;
+  ExpectError("stations[0].captures[0].joints_deg[0]", "within its limits [-5, 5] deg");
+  robot["joints"][0]["limits_deg"] = {5, -5};
+  dataset_["robot"] = robot;
+  ExpectError("robot.joints[0].limits_deg", "expected [min, max] with min < max");
+}
+
+TEST_F(DatasetLoaderErrors, NumberTooLargeForADouble) {
+  std::string text = dataset_.dump(2);
+  const std::string sx = "\"sx\": 5.2e-06";
+  ASSERT_NE(text.find(sx), std::string::npos);
+  text.replace(text.find(sx), sx.size(), "\"sx\": 1e400");
+  const std::string path = WriteText(folder_ / "overflow.json", text);
+  const StatusOr<Dataset> dataset = LoadDataset(path);
+  ASSERT_FALSE(dataset.ok());
+  EXPECT_EQ(dataset.message().rfind(path + ": not valid JSON: number overflow", 0), 0u) << dataset.message();
+}
+
+TEST_F(DatasetLoaderErrors, ImageSizeAboveTheLimit) {
+  dataset_["sensor"]["image_size_px"] = {20001, 1024};
+  ExpectError("sensor.image_size_px", "expected [width, height] of at most 20000 px each");
 }
 
 // --- sensor -----------------------------------------------------------------

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "robocal/target_model.h"
+
 #include "json_node.h"
 
 namespace robocal::apriltag_board {
@@ -126,6 +128,12 @@ StatusOr<AprilGridDefinition> Validate(const std::map<std::string, std::string>&
     if (!ParseInt(it->second, k.value) || *k.value < k.min)
       return Status::Error(source + ": " + k.key + ": expected an integer >= 1, got '" +
                            it->second + "'");
+  }
+  if (4LL * def.tag_cols * def.tag_rows > kMaxTargetMarks) {
+    return Status::Error(source + ": tagCols x tagRows: expected at most " +
+                         std::to_string(kMaxTargetMarks) + " tag corners (4 per tag), got " +
+                         std::to_string(def.tag_cols) + " x " + std::to_string(def.tag_rows) +
+                         " tags");
   }
   it = values.find("tagSize");
   if (it == values.end()) return missing("tagSize");

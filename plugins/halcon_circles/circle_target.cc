@@ -98,6 +98,11 @@ StatusOr<CircleTargetDefinition> ParseCircleTarget(const std::string& json_text,
   if (def.cols < 2 || def.rows < 2) {
     return root.Field("rows").Error("expected at least 2 rows of 2 marks");
   }
+  if (static_cast<long long>(def.cols) * def.rows > kMaxTargetMarks) {
+    return root.Field("rows").Error(
+        "expected at most " + std::to_string(kMaxTargetMarks) + " marks (rows x marks_per_row), got " +
+        std::to_string(def.rows) + " x " + std::to_string(def.cols));
+  }
   std::string front = "+z";
   if (root.Has("front")) {
     ROBOCAL_RETURN_IF_ERROR(root.Field("front").ReadChoice({"+z", "-z"}, &front));

@@ -12,7 +12,7 @@ trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/images"
 cp "$real" "$work/images/ros_a.png"
 cp "$real" "$work/images/ros_b.png"
-cp "$here/../data/circles/blank_320x240.png" "$work/images/blank.png"
+cp "$here/../data/circles/blank_640x480.png" "$work/images/blank.png"
 
 capture() {  # image file
   cat <<JSON

@@ -13,7 +13,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
   > /dev/null || { echo "FAIL: simulate --images failed"; exit 1; }
 [ -f "$work/sim/dataset_images.json" ] ||
   { echo "FAIL: simulate --images wrote no dataset_images.json"; exit 1; }
-cp "$here/../data/circles/blank_320x240.png" "$work/sim/images/blank.png"
+cp "$here/../data/circles/blank_1280x1024.png" "$work/sim/images/blank.png"
 printf 'not a png' > "$work/sim/images/broken.png"
 
 # simulate's image-level dataset as it is.

@@ -34,13 +34,38 @@ Status ReadAngle(const JsonNode& joint, const std::string& key, bool optional, d
   return Status::Ok();
 }
 
+// Optional joint limits [min, max] of the reading: "limits_deg" (revolute
+// joints, degrees) or "limits" (SI: rad or m); min < max.
+Status ReadLimits(const JsonNode& joint_node, NominalJoint* joint) {
+  const JsonNode deg = joint_node.Field("limits_deg");
+  const JsonNode si = joint_node.Field("limits");
+  if (deg.Exists() && si.Exists()) {
+    return si.Error("expected either limits_deg or limits (SI), not both");
+  }
+  if (!deg.Exists() && !si.Exists()) return Status::Ok();
+  const JsonNode node = deg.Exists() ? deg : si;
+  if (deg.Exists() && joint->type != JointType::kRevolute) {
+    return deg.Error("expected limits_deg only on a revolute joint (use \"limits\" in m)");
+  }
+  std::vector<double> limits;
+  if (!node.IsArray() || node.Size() != 2) return node.Expected("[min, max]");
+  ROBOCAL_RETURN_IF_ERROR(node.ReadNumberArray(2, &limits));
+  if (!(limits[0] < limits[1])) return node.Expected("[min, max] with min < max");
+  const double scale = deg.Exists() ? kDegree : 1.0;
+  joint->has_limits = true;
+  joint->q_min = limits[0] * scale;
+  joint->q_max = limits[1] * scale;
+  return Status::Ok();
+}
+
 Status ReadJoint(const JsonNode& node, NominalJoint* joint) {
   if (!node.IsObject()) {
     return node.Expected(
         "a joint object {\"type\", \"theta_deg\", \"d\", \"a\", \"alpha_deg\", \"beta_deg\"}");
   }
   ROBOCAL_RETURN_IF_ERROR(node.ExpectObject(
-      {"type", "theta_deg", "theta", "d", "a", "alpha_deg", "alpha", "beta_deg", "beta"}));
+      {"type", "theta_deg", "theta", "d", "a", "alpha_deg", "alpha", "beta_deg", "beta",
+       "limits_deg", "limits"}));
   const JsonNode type = node.Field("type");
   const std::string expected_type = "\"revolute\" or \"prismatic\"";
   if (!type.IsString()) return type.Expected(expected_type);
@@ -57,7 +82,7 @@ Status ReadJoint(const JsonNode& node, NominalJoint* joint) {
   ROBOCAL_RETURN_IF_ERROR(node.Field("a").ReadNumber(&joint->a));
   ROBOCAL_RETURN_IF_ERROR(ReadAngle(node, "alpha", false, &joint->alpha));
   ROBOCAL_RETURN_IF_ERROR(ReadAngle(node, "beta", true, &joint->beta));
-  return Status::Ok();
+  return ReadLimits(node, joint);
 }
 
 }  // namespace
@@ -139,6 +164,11 @@ Json RobotJson(const RobotModel& robot) {
     j["a"] = joint.a;
     j["alpha_deg"] = joint.alpha / kDegree;
     j["beta_deg"] = joint.beta / kDegree;
+    if (joint.has_limits && joint.type == JointType::kRevolute) {
+      j["limits_deg"] = {joint.q_min / kDegree, joint.q_max / kDegree};
+    } else if (joint.has_limits) {
+      j["limits"] = {joint.q_min, joint.q_max};
+    }
     joints.push_back(j);
   }
   Json value = Json::object();

@@ -3,8 +3,13 @@
 // dataset_robot.cc); then checks what spans sections. docs/dataset-format.md.
 #include "robocal/dataset.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
@@ -109,6 +114,8 @@ Status CheckFormatAndVersion(const JsonNode& root) {
   return Status::Ok();
 }
 
+Status CheckObservationsFitTheImage(const JsonNode& root, const Dataset& dataset);
+
 // What spans sections: pixel observations need a camera description, image
 // captures a target plugin to detect with, point ids must be control points.
 Status CheckAcrossSections(const JsonNode& root, const Dataset& dataset) {
@@ -133,6 +140,7 @@ Status CheckAcrossSections(const JsonNode& root, const Dataset& dataset) {
     return target.Field("plugin").Expected(
         "the target plugin that detects the control points (the captures hold images)");
   }
+  if (has_pixels) ROBOCAL_RETURN_IF_ERROR(CheckObservationsFitTheImage(root, dataset));
   if (dataset.target.control_points.empty()) return Status::Ok();
   std::map<int, bool> known;
   for (const ControlPoint& point : dataset.target.control_points) known[point.id] = true;
@@ -151,6 +159,70 @@ Status CheckAcrossSections(const JsonNode& root, const Dataset& dataset) {
   return Status::Ok();
 }
 
+// Width and height from a PNG file's IHDR chunk (the first 24 bytes; the
+// pixels are not read). Returns false when the file is not a PNG file.
+bool ReadPngSize(const std::string& file, int* width, int* height) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char header[24] = {};
+  if (!in.read(reinterpret_cast<char*>(header), sizeof(header))) return false;
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(header, kSignature, 8) != 0 || std::memcmp(header + 12, "IHDR", 4) != 0) {
+    return false;
+  }
+  const auto big_endian = [&header](int at) {
+    return (static_cast<std::uint32_t>(header[at]) << 24) |
+           (static_cast<std::uint32_t>(header[at + 1]) << 16) |
+           (static_cast<std::uint32_t>(header[at + 2]) << 8) | header[at + 3];
+  };
+  *width = static_cast<int>(std::min<std::uint32_t>(big_endian(16), 1u << 30));
+  *height = static_cast<int>(std::min<std::uint32_t>(big_endian(20), 1u << 30));
+  return true;
+}
+
+// The physical checks of the observations (docs/dataset-format.md "Checks
+// beyond the schema"): image points inside the image, up to a margin of
+// kImageMarginFraction of its size on each side; PNG images of the sensor's
+// image_size_px (read from the header only).
+Status CheckObservationsFitTheImage(const JsonNode& root, const Dataset& dataset) {
+  const int width = dataset.sensor.image_width, height = dataset.sensor.image_height;
+  const double margin_x = kImageMarginFraction * width, margin_y = kImageMarginFraction * height;
+  const JsonNode stations = root.Field("stations");
+  for (size_t l = 0; l < dataset.stations.size(); ++l) {
+    const std::vector<Capture>& captures = dataset.stations[l].captures;
+    for (size_t k = 0; k < captures.size(); ++k) {
+      const JsonNode capture = stations.Element(l).Field("captures").Element(k);
+      if (captures[k].source == ObservationSource::kImage) {
+        int image_width = 0, image_height = 0;
+        const std::string extension = std::filesystem::path(captures[k].image_file).extension().string();
+        const bool is_png = ReadPngSize(captures[k].image_file, &image_width, &image_height);
+        if (!is_png && (extension == ".png" || extension == ".PNG")) {
+          return capture.Field("image").Expected("a PNG image (" + captures[k].image_file +
+                                                 " does not start with a PNG header)");
+        }
+        if (is_png && (image_width != width || image_height != height)) {
+          return capture.Field("image").Expected(
+              "an image of sensor.image_size_px " + std::to_string(width) + " x " +
+              std::to_string(height) + " px (" + captures[k].image_file + " is " +
+              std::to_string(image_width) + " x " + std::to_string(image_height) + " px)");
+        }
+      }
+      for (size_t j = 0; j < captures[k].points.size(); ++j) {
+        const Eigen::Vector2d& p = captures[k].points[j].p_i;
+        if (p.x() < -0.5 - margin_x || p.x() > width - 0.5 + margin_x || p.y() < -0.5 - margin_y ||
+            p.y() > height - 0.5 + margin_y) {
+          std::ostringstream what;
+          what << "a point inside the image of " << width << " x " << height << " px (x_px in ["
+               << -0.5 - margin_x << ", " << width - 0.5 + margin_x << "], y_px in ["
+               << -0.5 - margin_y << ", " << height - 0.5 + margin_y << "]), got point "
+               << captures[k].points[j].id << " at (" << p.x() << ", " << p.y() << ") px";
+          return capture.Field("points").Element(j).Error("expected " + what.str());
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<Dataset> LoadDataset(const std::string& path) {
@@ -159,8 +231,9 @@ StatusOr<Dataset> LoadDataset(const std::string& path) {
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(*text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.what() = "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
+  } catch (const nlohmann::json::exception& e) {
+    // e.what() = "[json.exception.parse_error.101] parse error at line 3, column 5: ...",
+    // or "[json.exception.out_of_range.406] number overflow parsing '1e400'".
     std::string message = e.what();
     const size_t bracket = message.find("] ");
     if (message.rfind("[json.exception", 0) == 0 && bracket != std::string::npos) {

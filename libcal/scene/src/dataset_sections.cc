@@ -16,6 +16,10 @@ Status ReadSensorSection(const JsonNode& node, SensorConfig* sensor) {
     if (!size.IsArray() || size.Size() != 2) return size.Expected("[width, height] in pixels");
     ROBOCAL_RETURN_IF_ERROR(size.Element(0).ReadPositiveInt(&sensor->image_width));
     ROBOCAL_RETURN_IF_ERROR(size.Element(1).ReadPositiveInt(&sensor->image_height));
+    if (sensor->image_width > kMaxImageSidePx || sensor->image_height > kMaxImageSidePx) {
+      return size.Expected("[width, height] of at most " + std::to_string(kMaxImageSidePx) +
+                           " px each");
+    }
   }
   const JsonNode distortion = node.Field("distortion");
   if (distortion.Exists()) ROBOCAL_RETURN_IF_ERROR(distortion.ReadString(&sensor->distortion));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "dataset_internal.h"
 
@@ -48,9 +49,18 @@ Status ReadJoints(const JsonNode& node, bool in_degrees, const RobotModel& robot
                          " has " + std::to_string(n) + " joints)");
   }
   ROBOCAL_RETURN_IF_ERROR(node.ReadNumberArray(n, joints));
-  if (in_degrees) {
-    for (int i = 0; i < n; ++i) {
-      (*joints)[i] *= robot.joints[i].type == JointType::kRevolute ? kDegree : kMillimetre;
+  for (int i = 0; i < n; ++i) {
+    const bool revolute = robot.joints[i].type == JointType::kRevolute;
+    // Display unit of this reading: the key's (joints_deg: deg or mm) or SI.
+    const double unit = in_degrees ? (revolute ? kDegree : kMillimetre) : 1.0;
+    const std::string unit_name = in_degrees ? (revolute ? " deg" : " mm") : (revolute ? " rad" : " m");
+    if (in_degrees) (*joints)[i] *= unit;
+    const auto [q_min, q_max] = JointLimits(robot.joints[i]);
+    if ((*joints)[i] < q_min || (*joints)[i] > q_max) {
+      std::ostringstream limits;
+      limits << "a reading of joint " << i + 1 << " within its limits [" << q_min / unit << ", "
+             << q_max / unit << "]" << unit_name << " (robot " << robot.name << ")";
+      return node.Element(i).Expected(limits.str());
     }
   }
   return Status::Ok();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robocal/status.h"
@@ -21,7 +22,16 @@ struct NominalJoint {
   double a = 0.0;
   double alpha = 0.0;
   double beta = 0.0;
+  // Limits of the joint reading q, SI (rad or m), from the robot file's
+  // "limits_deg" (revolute) or "limits" (SI). Without them: revolute joints
+  // [-2 pi, 2 pi] (DefaultJointLimits), prismatic joints unlimited.
+  bool has_limits = false;
+  double q_min = 0.0;
+  double q_max = 0.0;
 };
+
+// The limits a reading of `joint` must lie in: its own, or the default.
+std::pair<double, double> JointLimits(const NominalJoint& joint);
 
 struct RobotModel {
   std::string name;

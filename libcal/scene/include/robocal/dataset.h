@@ -62,6 +62,12 @@ struct JobOptions {
 constexpr const char* kDatasetFormatName = "robocal-dataset";
 constexpr int kDatasetFormatVersion = 1;
 
+// Limits and margins of the loader's physical checks (docs/dataset-format.md
+// "Checks beyond the schema").
+constexpr int kMaxImageSidePx = 20000;       // image_size_px: at most this per side
+constexpr double kImageMarginFraction = 0.05;  // points may lie this fraction of the
+                                               // image size outside the image
+
 struct Dataset {
   std::string path;       // absolute path of the dataset file
   std::string base_dir;   // its folder

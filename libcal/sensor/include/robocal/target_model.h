@@ -18,6 +18,11 @@
 
 namespace robocal {
 
+// The most control points (marks, tag corners) a target definition may
+// describe (docs/targets.md); a plugin refuses a larger definition before it
+// allocates anything.
+constexpr long long kMaxTargetMarks = 1000000;
+
 // A control point of the target in the world (object) frame w, metres.
 // `radius` is the radius of a circular mark (0 for corners); it lets the
 // host remove the perspective bias of circle centres (paper Section 5.6).
