@@ -242,6 +242,7 @@ void RunCircleBench(const BenchOptions& options) {
 }
 
 void RunBench(const BenchOptions& options) {
+  CheckOutput(options.out_dir, {}, OutputKind::kFolder);
   ThrowIfError(EnsureDirectory(options.out_dir));
   if (options.part == "all" || options.part == "circles") RunCircleBench(options);
   if (options.part == "all") std::printf("\n");

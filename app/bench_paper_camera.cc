@@ -282,6 +282,7 @@ void RunSpeedCase(const std::string& out_dir) {
 
 void RunBench(const BenchArguments& arguments) {
   const Scenario scenario = ValueOrThrow(LoadDefaultScenario(), kExitBadInput);
+  CheckOutput(arguments.out, {}, OutputKind::kFolder);
   ThrowIfError(EnsureDirectory(arguments.out));
   std::vector<int> experiments;
   bool speed = false;

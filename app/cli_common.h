@@ -5,11 +5,16 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "robocal/file_io.h"
 #include "robocal/status.h"
+
+namespace robocal {
+struct Dataset;
+}  // namespace robocal
 
 namespace robocal::cli {
 
@@ -19,6 +24,11 @@ enum ExitCode : int {
   kExitBadInput = 2,        // a file, field or option is wrong
   kExitNotImplemented = 3,  // the feature is not there yet
 };
+
+// Upper bounds on counts a user passes (docs/cli.md "Limits"); a larger
+// value is refused with exit code 2 before anything is allocated.
+constexpr int kMaxSimulatedPoses = 10000;   // simulate --poses, per station
+constexpr int kMaxEvaluationPoses = 10000;  // evaluate --poses, evaluate plan --poses
 
 class CommandError : public std::runtime_error {
  public:
@@ -46,6 +56,17 @@ T ValueOrThrow(StatusOr<T> result, int exit_code = kExitBadInput) {
 inline Status WriteFileAtomically(const std::string& path, const std::string& text) {
   return robocal::WriteFileAtomically(path, text, MissingFolder::kCreate);
 }
+
+// The output rule of docs/cli.md: throws CommandError(kExitBadInput) with
+// robocal::CheckOutputPath's message when `output` is one of `inputs`, a
+// symlink, or exists and is not a regular file (kFile) / a folder (kFolder).
+// Every command calls it for each output before any work.
+void CheckOutput(const std::string& output, const std::vector<std::string>& inputs,
+                 OutputKind kind = OutputKind::kFile);
+
+// Every file a dataset reads, for CheckOutput: the dataset itself (`path` as
+// given and its absolute path), its target definition, images and clouds.
+std::vector<std::string> DatasetInputFiles(const std::string& path, const Dataset* dataset);
 
 // Creates a directory (and parents); error names the path.
 Status EnsureDirectory(const std::string& path);

@@ -10,7 +10,9 @@
 //      circular marks detected in images, the circle-centre bias correction
 //      (Section 5.6; off with --no-bias-correction);
 //   3. a summary table and result.json (written atomically).
-// A degenerate pose set or a failed adjustment exits with 1 and the message.
+// A degenerate pose set or a failed adjustment exits with 1 and the message;
+// an adjustment that does not converge writes its result ("converged": false)
+// and exits with 1. The output is checked before any work (CheckOutput).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -74,7 +76,9 @@ void PrintSummary(const CalibrationResult& result, int num_captures) {
 }
 
 void RunCalibrate(const CalibrateArguments& args) {
+  CheckOutput(args.output, {args.dataset});
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
+  CheckOutput(args.output, DatasetInputFiles(args.dataset, &dataset));
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
   if (!sensor->IsProjective()) {
     throw CommandError(kExitNotImplemented,
@@ -121,6 +125,12 @@ void RunCalibrate(const CalibrateArguments& args) {
   }
   ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
   if (!args.quiet) std::cout << "wrote " << args.output << "\n";
+  if (!result.converged) {
+    throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
+                                         std::to_string(result.iterations) +
+                                         " iterations; wrote " + args.output +
+                                         " marked \"converged\": false");
+  }
 }
 
 }  // namespace

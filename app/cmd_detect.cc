@@ -232,7 +232,34 @@ struct DetectOptions {
   int jobs = 0;
 };
 
+// Throws CommandError unless every file the run writes may be written
+// (CheckOutput): none is an input, a symlink or a non-regular file.
+void CheckJobOutputs(const std::vector<Job>& all, const std::vector<std::string>& inputs) {
+  for (const Job& job : all) {
+    CheckOutput(job.output_stem + ".points.json", inputs);
+    CheckOutput(job.output_stem + ".overlay.png", inputs);
+  }
+}
+
+void RunDetectInto(const DetectOptions& options);
+
+// A failed run leaves no output folder it created itself when the folder is
+// still empty (files already written stay).
 void RunDetect(const DetectOptions& options) {
+  CheckOutput(options.out_dir, {}, OutputKind::kFolder);
+  std::error_code ec;
+  const bool existed = fs::exists(options.out_dir, ec);
+  try {
+    RunDetectInto(options);
+  } catch (...) {
+    if (!existed && fs::is_directory(options.out_dir, ec) && fs::is_empty(options.out_dir, ec)) {
+      fs::remove(options.out_dir, ec);
+    }
+    throw;
+  }
+}
+
+void RunDetectInto(const DetectOptions& options) {
   const int jobs = options.jobs > 0 ? options.jobs
                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool is_dataset = options.inputs.size() == 1 && fs::path(options.inputs[0]).extension() == ".json";
@@ -262,6 +289,9 @@ void RunDetect(const DetectOptions& options) {
       job.output_stem = UniqueStem(options.out_dir, input, &used_stems);
       all.push_back(job);
     }
+    std::vector<std::string> inputs = options.inputs;
+    inputs.push_back(options.target_file);
+    CheckJobOutputs(all, inputs);
     RunJobs(source, &all, std::min<int>(jobs, all.size()));
     int found = 0;
     for (const Job& job : all) {
@@ -305,6 +335,12 @@ void RunDetect(const DetectOptions& options) {
     }
   }
   if (all.empty()) throw CommandError(kExitBadInput, dataset.path + ": no capture has an image");
+  const std::string out_file =
+      (fs::path(options.out_dir) / (fs::path(dataset.path).stem().string() + "_points.json")).string();
+  std::vector<std::string> inputs = DatasetInputFiles(options.inputs[0], &dataset);
+  inputs.push_back(options.target_file);
+  CheckJobOutputs(all, inputs);
+  CheckOutput(out_file, inputs);
   RunJobs(source, &all, std::min<int>(jobs, all.size()));
   ThrowIfUnreadable(all);
   // Captures without the target are left out of the pre-extracted dataset.
@@ -329,8 +365,6 @@ void RunDetect(const DetectOptions& options) {
     }
     dataset.stations[l].captures = std::move(kept);
   }
-  const std::string out_file =
-      (fs::path(options.out_dir) / (fs::path(dataset.path).stem().string() + "_points.json")).string();
   ThrowIfError(SaveDataset(dataset, out_file), kExitFailure);
   std::cout << "detect: target found in " << found << " of " << all.size() << " images; wrote " << out_file
             << " and the overlays in " << options.out_dir << "\n";

@@ -51,7 +51,13 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
                        "`retarget`, `score` "
                        "(docs/evaluation.md \"Real robot\")");
   }
+  const std::vector<std::string> named_inputs = {arguments.dataset, arguments.result,
+                                                 arguments.truth, arguments.nominal_result};
+  CheckOutput(arguments.out, named_inputs);
   Dataset dataset = ValueOrThrow(LoadDataset(arguments.dataset), kExitBadInput);
+  std::vector<std::string> inputs = DatasetInputFiles(arguments.dataset, &dataset);
+  inputs.insert(inputs.end(), named_inputs.begin(), named_inputs.end());
+  CheckOutput(arguments.out, inputs);
   if (dataset.HandEyeOnly()) {
     throw CommandError(kExitBadInput, arguments.dataset +
                                           ": the evaluation moves the robot by joints; this "
@@ -141,8 +147,10 @@ void AddEvaluateCommand(CLI::App& app) {
                       "result of a hand-eye calibration with nominal kinematics (default: "
                       "computed here)");
   command->add_option("-o,--out", arguments->out, "evaluation.json");
-  command->add_option("--poses", arguments->poses, "evaluation poses (default: truth.json's, 10)")
-      ->check(CLI::PositiveNumber);
+  command->add_option("--poses", arguments->poses,
+                      "evaluation poses (default: truth.json's, 10; at most " +
+                          std::to_string(kMaxEvaluationPoses) + ")")
+      ->check(CLI::Range(1, kMaxEvaluationPoses));
   command->add_option("--distance-m", arguments->distance_m,
                       "distance d of the reference pose (default: truth.json's, 0.5)")
       ->check(CLI::PositiveNumber);

@@ -64,6 +64,7 @@ void RequireDirectory(const std::string& dir) {
 // Step 4 for each model, on flange poses drawn with the calibrated model (the
 // truth is unknown) and shared by the models.
 void RunPlan(const PlanArguments& arguments) {
+  CheckOutput(arguments.out, {arguments.dataset, arguments.result});
   const EvaluationCell cell =
       LoadEvaluationCell(arguments.dataset, arguments.result, arguments.model != "calibrated");
   EvaluationOptions options;
@@ -115,7 +116,9 @@ struct StageInput {
 
 StageInput LoadStage(const StageArguments& arguments, const std::string& stage,
                      const std::string& previous) {
+  CheckOutput(arguments.out, {arguments.plan});
   EvaluationPlan plan = LoadEvaluationPlan(arguments.plan);
+  CheckOutput(arguments.out, {arguments.plan, plan.dataset, plan.result});
   if (plan.stage != stage) {
     throw CommandError(kExitBadInput, arguments.plan + ": stage: expected \"" + stage +
                                           "\" (a plan of `" + previous + "`), found \"" +
@@ -258,8 +261,9 @@ void AddEvaluateRealSubcommands(CLI::App* evaluate) {
   plan->add_option("dataset", plan_arguments->dataset, "dataset.json")->required();
   plan->add_option("--result", plan_arguments->result, "result.json")->required();
   plan->add_option("-o,--out", plan_arguments->out, "plan.json")->required();
-  plan->add_option("--poses", plan_arguments->poses, "number of evaluation poses")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  plan->add_option("--poses", plan_arguments->poses,
+                   "number of evaluation poses (at most " + std::to_string(kMaxEvaluationPoses) + ")")
+      ->check(CLI::Range(1, kMaxEvaluationPoses))->capture_default_str();
   plan->add_option("--distance-m", plan_arguments->distance_m, "reference distance d")
       ->check(CLI::PositiveNumber)->capture_default_str();
   plan->add_option("--seed", plan_arguments->seed, "seed of the evaluation poses")->capture_default_str();

@@ -35,6 +35,11 @@ void AddReportCommand(CLI::App& app) {
                       "Dataset the result was computed from (default: the \"dataset\" field of "
                       "result.json); gives camera poses, target and image size");
   command->callback([options] {
+    CheckOutput(options->out_dir, {}, OutputKind::kFolder);
+    for (const char* name : {"scene.png", "residuals_per_image.png", "residual_vectors.png",
+                             "residual_field.png", "report.json"}) {
+      CheckOutput(options->out_dir + "/" + name, {options->result_file, options->dataset_file});
+    }
     const report::ReportInput input = ValueOrThrow(
         report::LoadReportInput(options->result_file, options->dataset_file), kExitBadInput);
     ThrowIfError(report::RenderReport(input, options->out_dir), kExitFailure);

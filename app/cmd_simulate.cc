@@ -86,6 +86,10 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
 }
 
 void RunSimulate(const SimulateArguments& arguments) {
+  CheckOutput(arguments.out, {}, OutputKind::kFolder);
+  for (const char* name : {"/dataset.json", "/dataset_images.json", "/truth.json"}) {
+    CheckOutput(arguments.out + name, {arguments.scenario});
+  }
   const Scenario scenario = ValueOrThrow(LoadScenario(arguments.scenario), kExitBadInput);
   SimulationOptions options;
   options.seed = arguments.seed;
@@ -142,8 +146,9 @@ void AddSimulateCommand(CLI::App& app) {
   AddNonNegativeOption(command, "--error-factor", &arguments->error_factor,
                        "factor on the Table 1 joint error amplitudes");
   command->add_option("--poses", arguments->poses,
-                      "poses per station (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+                      "poses per station (default: the scenario's; at most " +
+                          std::to_string(kMaxSimulatedPoses) + ")")
+      ->check(CLI::Range(1, kMaxSimulatedPoses));
   command->add_option("--fixed-at", arguments->fixed_at,
                       "where the parameters that are not estimated stand in the dataset: "
                       "their true values (folded into the robot model) or nominal")

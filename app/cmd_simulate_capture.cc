@@ -37,6 +37,7 @@ struct CaptureArguments {
 };
 
 void RunCapture(const CaptureArguments& arguments) {
+  CheckOutput(arguments.out, {}, OutputKind::kFolder);
   const EvaluationPlan plan = LoadEvaluationPlan(arguments.joints);
   const Dataset dataset = ValueOrThrow(LoadDataset(arguments.dataset), kExitBadInput);
   const std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(DatasetCamera(dataset), kExitBadInput);
@@ -82,6 +83,10 @@ void RunCapture(const CaptureArguments& arguments) {
       }
     }
   }
+  std::vector<std::string> inputs = DatasetInputFiles(arguments.dataset, &dataset);
+  inputs.insert(inputs.end(), {arguments.truth, arguments.joints});
+  for (const auto& [path, text] : text_files) CheckOutput(path, inputs);
+  for (const auto& [path, image] : image_files) CheckOutput(path, inputs);
   ThrowIfError(EnsureDirectory(arguments.out));
   for (const auto& [path, text] : text_files) ThrowIfError(WriteFileAtomically(path, text), kExitFailure);
   for (const auto& [path, image] : image_files) ThrowIfError(WritePng(image, path), kExitFailure);

@@ -99,6 +99,7 @@ set(CLI_TESTS
   image_pipeline.sh
   bench_detect_apriltag.sh
   evaluate_real_flow.sh
+  output_safety.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
