@@ -77,6 +77,11 @@ expect_grep '"converged": false' "$work/result.json" "result not marked not conv
 # Limits: refused at once (a timeout guards against a run that allocates).
 refused simulate_poses "poses" timeout 20 "$robocal" simulate --out "$work/big" --poses 2000000000
 [[ ! -e "$work/big" ]] || fail "simulate --poses 2e9 created its folder"
+sed 's/"per_station": [0-9]*/"per_station": 2000000000/' "$here/../../share/scenarios/paper_camera.json" \
+  > "$work/huge_scenario.json"
+grep -q '"per_station": 2000000000' "$work/huge_scenario.json" || fail "could not edit the scenario"
+refused scenario_poses "poses.per_station: expected a positive integer of at most 10000" \
+  timeout 20 "$robocal" simulate --out "$work/big" --scenario "$work/huge_scenario.json"
 refused evaluate_poses "poses" timeout 20 "$robocal" evaluate "$dataset" --result "$truth" \
   --truth "$truth" -o "$work/evaluation.json" --poses 100000000
 

@@ -15,6 +15,16 @@ namespace {
 using internal::JsonNode;
 
 constexpr double kDeg = M_PI / 180.0;
+// The limits of docs/cli.md "Limits", for counts given in a scenario file
+// (the same as simulate --poses and evaluate --poses).
+constexpr int kMaxScenarioPoses = 10000;
+
+// A positive count of at most `limit`: "<file>: <path>: expected at most N, got ...".
+Status ReadBoundedCount(const JsonNode& node, int limit, int* out) {
+  ROBOCAL_RETURN_IF_ERROR(node.ReadPositiveInt(out));
+  if (*out > limit) return node.Expected("a positive integer of at most " + std::to_string(limit));
+  return Status::Ok();
+}
 
 std::string FolderOf(const std::string& path) {
   const size_t slash = path.find_last_of('/');
@@ -60,8 +70,10 @@ Status ReadSensor(const JsonNode& node, Scenario* scenario) {
   if (node.Has("distortion")) {
     ROBOCAL_RETURN_IF_ERROR(node.Field("distortion").ReadString(&scenario->distortion));
   }
-  ROBOCAL_RETURN_IF_ERROR(node.Field("image_width").ReadPositiveInt(&scenario->image_width));
-  ROBOCAL_RETURN_IF_ERROR(node.Field("image_height").ReadPositiveInt(&scenario->image_height));
+  ROBOCAL_RETURN_IF_ERROR(
+      ReadBoundedCount(node.Field("image_width"), kMaxImageSidePx, &scenario->image_width));
+  ROBOCAL_RETURN_IF_ERROR(
+      ReadBoundedCount(node.Field("image_height"), kMaxImageSidePx, &scenario->image_height));
   ROBOCAL_RETURN_IF_ERROR(ReadNumberMap(node.Field("truth"), &scenario->camera_truth));
   ROBOCAL_RETURN_IF_ERROR(ReadNumberMap(node.Field("start"), &scenario->camera_start));
   return Status::Ok();
@@ -115,7 +127,8 @@ Status ReadTarget(const JsonNode& node, const PluginRegistry& plugins, Scenario*
 Status ReadPoses(const JsonNode& node, PoseSampling* poses) {
   ROBOCAL_RETURN_IF_ERROR(node.ExpectObject(
       {"per_station", "min_visible_fraction", "max_tilt_deg", "distance_m", "aim_jitter_m"}));
-  ROBOCAL_RETURN_IF_ERROR(node.Field("per_station").ReadPositiveInt(&poses->per_station));
+  ROBOCAL_RETURN_IF_ERROR(
+      ReadBoundedCount(node.Field("per_station"), kMaxScenarioPoses, &poses->per_station));
   ROBOCAL_RETURN_IF_ERROR(
       node.Field("min_visible_fraction").ReadNumber(&poses->min_visible_fraction));
   if (poses->min_visible_fraction < 0.0 || poses->min_visible_fraction > 1.0) {
@@ -194,7 +207,8 @@ Status ReadScenario(const JsonNode& root, const PluginRegistry& plugins, Scenari
     ROBOCAL_RETURN_IF_ERROR(evaluation.ExpectObject({"distance_m", "poses"}));
     ROBOCAL_RETURN_IF_ERROR(
         evaluation.Field("distance_m").ReadPositiveNumber(&scenario->evaluation_distance));
-    ROBOCAL_RETURN_IF_ERROR(evaluation.Field("poses").ReadPositiveInt(&scenario->evaluation_poses));
+    ROBOCAL_RETURN_IF_ERROR(ReadBoundedCount(evaluation.Field("poses"), kMaxScenarioPoses,
+                                             &scenario->evaluation_poses));
   }
   return Status::Ok();
 }
