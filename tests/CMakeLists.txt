@@ -31,6 +31,7 @@ set(TEST_DATASET_SOURCES
   test_dataset_errors.cc
   test_dataset_save.cc
   test_dataset_schema.cc
+  test_output_paths.cc
 )
 set(TEST_ADJUSTMENT_SOURCES
   support/synthetic_scene.cc
@@ -101,6 +102,7 @@ set(CLI_TESTS
   bench_detect_apriltag.sh
   evaluate_real_flow.sh
   export.sh
+  output_safety.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
