@@ -27,6 +27,25 @@ ceres::LinearSolverType ChooseLinearSolver(LinearSolverChoice choice, int num_un
 
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// The whitened residual of one term and its Jacobian per parameter block
+// (rows x block size), evaluated at the blocks' current values.
+void EvaluateWithJacobians(const ResidualTerm& term, const std::vector<ParameterBlock>& blocks,
+                           Eigen::VectorXd* residual, std::vector<RowMajorMatrix>* jacobian) {
+  const int rows = term.NumRows();
+  const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
+  jacobian->resize(sizes.size());
+  std::vector<double*> jacobian_pointers(sizes.size());
+  std::vector<const double*> values(sizes.size());
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    (*jacobian)[b].resize(rows, sizes[b]);
+    jacobian_pointers[b] = (*jacobian)[b].data();
+    values[b] = blocks[static_cast<size_t>(term.blocks[b])].values;
+  }
+  residual->resize(rows);
+  const bool ok = term.cost->Evaluate(values.data(), residual->data(), jacobian_pointers.data());
+  ROBOCAL_CHECK(ok, "evaluation failed at the solution for capture " << term.capture);
+}
+
 }  // namespace
 
 bool AdjustmentOptions::IsValid(std::string* error) const {
@@ -224,17 +243,9 @@ Linearization AdjustmentProblem::LinearizeTerms(size_t begin, size_t end, bool o
     const ResidualTerm& term = terms_[t];
     const int rows = term.NumRows();
     const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
-    std::vector<RowMajorMatrix> jacobian(sizes.size());
-    std::vector<double*> jacobian_pointers(sizes.size());
-    std::vector<const double*> values(sizes.size());
-    for (size_t b = 0; b < sizes.size(); ++b) {
-      jacobian[b].resize(rows, sizes[b]);
-      jacobian_pointers[b] = jacobian[b].data();
-      values[b] = blocks_[static_cast<size_t>(term.blocks[b])].values;
-    }
-    Eigen::VectorXd residual(rows);
-    const bool ok = term.cost->Evaluate(values.data(), residual.data(), jacobian_pointers.data());
-    ROBOCAL_CHECK(ok, "evaluation failed at the solution for capture " << term.capture);
+    Eigen::VectorXd residual;
+    std::vector<RowMajorMatrix> jacobian;
+    EvaluateWithJacobians(term, blocks_, &residual, &jacobian);
 
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, num_unknowns);
     Eigen::MatrixXd A_other = Eigen::MatrixXd::Zero(rows, num_other);
@@ -319,17 +330,8 @@ void AdjustmentProblem::EvaluateTerm(size_t t, Eigen::VectorXd* residual,
   const ResidualTerm& term = terms_[t];
   const int rows = term.NumRows();
   const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
-  std::vector<RowMajorMatrix> jacobian(sizes.size());
-  std::vector<double*> jacobian_pointers(sizes.size());
-  std::vector<const double*> values(sizes.size());
-  for (size_t b = 0; b < sizes.size(); ++b) {
-    jacobian[b].resize(rows, sizes[b]);
-    jacobian_pointers[b] = jacobian[b].data();
-    values[b] = blocks_[static_cast<size_t>(term.blocks[b])].values;
-  }
-  residual->resize(rows);
-  const bool ok = term.cost->Evaluate(values.data(), residual->data(), jacobian_pointers.data());
-  ROBOCAL_CHECK(ok, "evaluation failed at the solution for capture " << term.capture);
+  std::vector<RowMajorMatrix> jacobian;
+  EvaluateWithJacobians(term, blocks_, residual, &jacobian);
   *A = Eigen::MatrixXd::Zero(rows, NumUnknowns());
   for (size_t b = 0; b < sizes.size(); ++b) {
     const int start = block_start_[static_cast<size_t>(term.blocks[b])];
