@@ -44,7 +44,7 @@ CaptureReprojectionCost::CaptureReprojectionCost(const ProjectiveSensor* sensor,
                                                  std::vector<Eigen::Vector2d> observed_px,
                                                  std::vector<double> sqrt_weights)
     : sensor_(sensor),
-      T_t_b_fixed_(T_b_t.Inverse()),
+      T_b_t_fixed_(T_b_t),
       points_w_(std::move(points_w)),
       observed_px_(std::move(observed_px)),
       sqrt_weights_(std::move(sqrt_weights)) {
@@ -167,15 +167,14 @@ Eigen::Vector2d CaptureReprojectionCost::CorrectedPixel(
 Rigid3d CaptureReprojectionCost::SensorFromWorld(double const* const* parameters) const {
   const Rigid3d T_s_t = RigidFromPose(parameters[0]);
   const Rigid3d T_b_w = RigidFromPose(parameters[1]);
-  const Rigid3d T_t_b =
+  const Rigid3d T_b_t =
       HasOffsets()
           ? ForwardKinematics<double>(
                 *robot_,
                 has_joint_effect_ ? EffectiveJoints(parameters, nullptr).data() : joints_.data(),
                 parameters[2])
-                .Inverse()
-          : T_t_b_fixed_;
-  return T_s_t * T_t_b * T_b_w;
+          : T_b_t_fixed_;
+  return robocal::SensorFromWorld(T_s_t, T_b_t, T_b_w);
 }
 
 bool CaptureReprojectionCost::EvaluateResiduals(double const* const* parameters,
@@ -209,21 +208,21 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
   PoseJet offsets[kParametersPerJoint * kMaxJoints];
   SeedJets(parameters[0], kPoseSize, kHandEyeSlot, hand_eye);
   SeedJets(parameters[1], kPoseSize, kWorldBaseSlot, world_base);
-  Rigid3<PoseJet> T_t_b;
+  Rigid3<PoseJet> T_b_t;
   std::vector<std::vector<double>> d_joints_d_effect;  // per effect: n x size
   if (HasOffsets()) {
     SeedJets(parameters[2], num_offsets, kOffsetSlot, offsets);
     if (has_joint_effect_) {
       const std::vector<double> joints = EffectiveJoints(parameters, &d_joints_d_effect);
-      T_t_b = ForwardKinematics<PoseJet>(*robot_, joints.data(), offsets).Inverse();
+      T_b_t = ForwardKinematics<PoseJet>(*robot_, joints.data(), offsets);
     } else {
-      T_t_b = ForwardKinematics<PoseJet>(*robot_, joints_.data(), offsets).Inverse();
+      T_b_t = ForwardKinematics<PoseJet>(*robot_, joints_.data(), offsets);
     }
   } else {
-    T_t_b = T_t_b_fixed_.Cast<PoseJet>();
+    T_b_t = T_b_t_fixed_.Cast<PoseJet>();
   }
-  const Rigid3<PoseJet> T_s_w =
-      RigidFromPose<PoseJet>(hand_eye) * T_t_b * RigidFromPose<PoseJet>(world_base);
+  const Rigid3<PoseJet> T_s_w = robocal::SensorFromWorld(
+      RigidFromPose<PoseJet>(hand_eye), T_b_t, RigidFromPose<PoseJet>(world_base));
 
   Eigen::Matrix3d R;
   Eigen::Vector3d t;

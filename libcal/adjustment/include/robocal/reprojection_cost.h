@@ -3,7 +3,8 @@
 // (docs/adjustment.md "Cost function").
 //
 // For point k with control point p_w,k and observed pixel l_k:
-//   T_s_w = T_s_t(e_s) * T_t_b(q, Delta) * T_b_w(e_b)     (once per capture)
+//   T_s_w = T_s_t(e_s) * T_t_b(q, Delta) * T_b_w(e_b)     (once per capture,
+//           SensorFromWorld in rigid3.h, the one place the chain is composed)
 //   p_s,k = T_s_w * p_w,k
 //   r_k   = sqrt(w_k) * (pi(p_s,k, i) - l_k)               (2 rows)
 // Parameter blocks, in this order:
@@ -100,7 +101,7 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   const ProjectiveSensor* sensor_;
   const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
   std::vector<double> joints_;
-  Rigid3d T_t_b_fixed_;                 // hand-eye-only mode
+  Rigid3d T_b_t_fixed_;                 // hand-eye-only mode: the given flange pose
   std::vector<Eigen::Vector3d> points_w_;
   std::vector<Eigen::Vector2d> observed_px_;
   std::vector<double> sqrt_weights_;
