@@ -26,16 +26,6 @@
 namespace robocal {
 namespace {
 
-CalibrationProblemInput InputFor(const testing::SyntheticScene& scene, const SystemState& start) {
-  CalibrationProblemInput input;
-  input.start = start;
-  input.estimated = scene.estimated;
-  input.captures = scene.captures;
-  input.control_points = scene.control_points;
-  input.sensor = &scene.camera;
-  return input;
-}
-
 // The captures with Gaussian pixel noise sigma_k = noise_px / sqrt(w_k)
 // added, w_k the capture's weights (1 when it has none).
 std::vector<CaptureObservations> NoisyCaptures(const std::vector<CaptureObservations>& clean,
@@ -110,7 +100,7 @@ TEST(AdjustmentIdentities, Sigma0SquaredTimesRedundancyIsVtPvWithUnitWeights) {
   options.noise_px = 0.7;
   std::printf("[ seed     ] scene %llu, start 131\n", static_cast<unsigned long long>(options.seed));
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
-  ExpectVarianceFactorIdentity(InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 131)),
+  ExpectVarianceFactorIdentity(testing::InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 131)),
                                "unit w");
 }
 
@@ -129,7 +119,7 @@ TEST(AdjustmentIdentities, Sigma0SquaredTimesRedundancyIsVtPvWithNonUnitWeights)
     }
   }
   scene.captures = NoisyCaptures(scene.captures, 0.6, 133);
-  ExpectVarianceFactorIdentity(InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 134)),
+  ExpectVarianceFactorIdentity(testing::InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 134)),
                                "weighted");
 }
 
@@ -215,7 +205,7 @@ TEST(AdjustmentIdentities, CovarianceIsSigma0SquaredTimesInverseOfCentralDiffere
   }
   scene.captures = NoisyCaptures(scene.captures, 0.4, 136);
   const CalibrationProblemInput input =
-      InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 137));
+      testing::InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 137));
   const StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
   ASSERT_TRUE(result.ok()) << result.message();
   ASSERT_TRUE(result->converged) << result->solver_message;
@@ -284,7 +274,7 @@ TEST(AdjustmentIdentities, GruenTestIsValueSquaredOverVarianceAgainstTheFQuantil
   std::printf("[ seed     ] scene %llu, start 138\n", static_cast<unsigned long long>(options.seed));
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
   const CalibrationProblemInput input =
-      InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 138));
+      testing::InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 138));
   for (const double alpha : {0.01, 0.05}) {
     CalibrationOptions calibration_options;
     calibration_options.significance_alpha = alpha;
@@ -336,7 +326,7 @@ TEST(AdjustmentNoiseLevels, StdScalesWithTheNoiseFrom0_3To3Px) {
   const SystemState start = testing::PerturbedStart(scene, 0.005, 0.02, 142);
   std::map<double, CalibrationResult> results;
   for (const double noise : {0.3, 3.0}) {
-    CalibrationProblemInput input = InputFor(scene, start);
+    CalibrationProblemInput input = testing::InputFor(scene, start);
     input.captures = NoisyCaptures(scene.captures, noise, 141);
     StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
     ASSERT_TRUE(result.ok()) << "noise " << noise << ": " << result.message();
@@ -398,7 +388,7 @@ TEST(AdjustmentNoiseLevels, GruenTestOfZeroOffsetsIsRarelySignificant) {
   int samples = 0, significant = 0;
   double sum_T = 0.0;
   for (std::uint64_t seed = 201; seed <= 230; ++seed) {
-    CalibrationProblemInput input = InputFor(scene, start);
+    CalibrationProblemInput input = testing::InputFor(scene, start);
     input.captures = NoisyCaptures(scene.captures, noise, seed);
     const StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
     ASSERT_TRUE(result.ok()) << "seed " << seed << ": " << result.message();
@@ -483,7 +473,7 @@ void ExpectUnbiasedVarianceFactor(const LowRedundancyCase& c) {
   EXPECT_GT(F001, 10.9);
   double sum_ratio = 0.0;
   for (int seed = 1000; seed < 1000 + kSeeds; ++seed) {
-    CalibrationProblemInput input = InputFor(small, small.truth);
+    CalibrationProblemInput input = testing::InputFor(small, small.truth);
     input.captures = NoisyCaptures(small.captures, c.noise_px, static_cast<std::uint64_t>(seed));
     const StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
     ASSERT_TRUE(result.ok()) << "seed " << seed << ": " << result.message();

@@ -11,16 +11,6 @@
 namespace robocal {
 namespace {
 
-CalibrationProblemInput InputFor(const testing::SyntheticScene& scene, const SystemState& start) {
-  CalibrationProblemInput input;
-  input.start = start;
-  input.estimated = scene.estimated;
-  input.captures = scene.captures;
-  input.control_points = scene.control_points;
-  input.sensor = &scene.camera;
-  return input;
-}
-
 // Largest |estimate - truth| over the estimated parameters, SI.
 double MaxParameterError(const CalibrationResult& result, const SystemState& truth,
                          std::string* worst) {
@@ -46,7 +36,7 @@ TEST(Calibration, NoiseFreeRecoversTruth) {
     ASSERT_EQ(scene.captures.size(), 24u) << "seed " << seed;
     const SystemState start = testing::PerturbedStart(scene, 0.005, 0.02, seed + 100);
     const StatusOr<CalibrationResult> result =
-        Calibrate(InputFor(scene, start), CalibrationOptions());
+        Calibrate(testing::InputFor(scene, start), CalibrationOptions());
     ASSERT_TRUE(result.ok()) << result.message();
     std::string worst;
     const double error = MaxParameterError(*result, scene.truth, &worst);
@@ -73,7 +63,7 @@ TEST(Calibration, HandEyeOnlyRecoversTruth) {
   options.hand_eye_only = true;
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
   const SystemState start = testing::PerturbedStart(scene, 0.01, 0.03, 7);
-  const StatusOr<CalibrationResult> result = Calibrate(InputFor(scene, start), CalibrationOptions());
+  const StatusOr<CalibrationResult> result = Calibrate(testing::InputFor(scene, start), CalibrationOptions());
   ASSERT_TRUE(result.ok()) << result.message();
   std::string worst;
   const double error = MaxParameterError(*result, scene.truth, &worst);
@@ -95,7 +85,7 @@ TEST(Calibration, HandEyeOnlyRefusesKinematicParameters) {
   options.poses_per_station = 3;
   options.hand_eye_only = true;
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
-  CalibrationProblemInput input = InputFor(scene, scene.truth);
+  CalibrationProblemInput input = testing::InputFor(scene, scene.truth);
   input.estimated.push_back("joint2.theta");
   const StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
   ASSERT_FALSE(result.ok());
@@ -106,7 +96,7 @@ TEST(Calibration, UnknownParameterNameIsAnError) {
   testing::SceneOptions options;
   options.poses_per_station = 3;
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
-  CalibrationProblemInput input = InputFor(scene, scene.truth);
+  CalibrationProblemInput input = testing::InputFor(scene, scene.truth);
   input.estimated.push_back("camera.focus");
   const StatusOr<CalibrationResult> result = Calibrate(input, CalibrationOptions());
   ASSERT_FALSE(result.ok());
@@ -141,7 +131,7 @@ TEST(Calibration, NoisyDataSigma0AndReportedStd) {
     const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
     const SystemState start = testing::PerturbedStart(scene, 0.005, 0.02, seed);
     const StatusOr<CalibrationResult> result =
-        Calibrate(InputFor(scene, start), CalibrationOptions());
+        Calibrate(testing::InputFor(scene, start), CalibrationOptions());
     ASSERT_TRUE(result.ok()) << "seed " << seed << ": " << result.message();
     sum_sigma0 += result->sigma0;
     ++runs;
@@ -187,7 +177,7 @@ TEST(Calibration, PointWeightsEnterTheVarianceFactor) {
     }
   }
   const StatusOr<CalibrationResult> result = Calibrate(
-      InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 53)), CalibrationOptions());
+      testing::InputFor(scene, testing::PerturbedStart(scene, 0.005, 0.02, 53)), CalibrationOptions());
   ASSERT_TRUE(result.ok()) << result.message();
   std::printf("weighted: sigma0 %.4f (expected 1), rms %.3f px\n", result->sigma0, result->rms_px);
   EXPECT_NEAR(result->sigma0, 1.0, 0.05);

@@ -10,16 +10,6 @@
 namespace robocal {
 namespace {
 
-CalibrationProblemInput InputFor(const testing::SyntheticScene& scene, const SystemState& start) {
-  CalibrationProblemInput input;
-  input.start = start;
-  input.estimated = scene.estimated;
-  input.captures = scene.captures;
-  input.control_points = scene.control_points;
-  input.sensor = &scene.camera;
-  return input;
-}
-
 // Unknown poses: zero, so nothing of the truth leaks into the start.
 SystemState WithoutPoses(SystemState state) {
   state.hand_eye.setZero();
@@ -45,7 +35,7 @@ TEST(Initialization, FrameMappingRecoversExactPoses) {
   options.offset_factor = 0.0;
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
   const StatusOr<InitializationResult> init =
-      InitializePoses(InputFor(scene, WithoutPoses(scene.truth)));
+      InitializePoses(testing::InputFor(scene, WithoutPoses(scene.truth)));
   ASSERT_TRUE(init.ok()) << init.message();
   EXPECT_LT(TranslationError(init->state.hand_eye, scene.truth.hand_eye), 1e-6);
   EXPECT_LT(RotationError(init->state.hand_eye, scene.truth.hand_eye), 1e-6);
@@ -70,7 +60,7 @@ TEST(Initialization, RoughHandEyeFromNoisyDataThenCalibrationConverges) {
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
   SystemState start = testing::PerturbedStart(scene, 0.0, 0.0, 1);
   start = WithoutPoses(start);
-  const StatusOr<InitializationResult> init = InitializePoses(InputFor(scene, start));
+  const StatusOr<InitializationResult> init = InitializePoses(testing::InputFor(scene, start));
   ASSERT_TRUE(init.ok()) << init.message();
   const double dt = TranslationError(init->state.hand_eye, scene.truth.hand_eye);
   const double dr = RotationError(init->state.hand_eye, scene.truth.hand_eye);
@@ -79,7 +69,7 @@ TEST(Initialization, RoughHandEyeFromNoisyDataThenCalibrationConverges) {
   EXPECT_LT(dr, 2.0 * M_PI / 180.0);
 
   const StatusOr<CalibrationResult> result =
-      Calibrate(InputFor(scene, init->state), CalibrationOptions());
+      Calibrate(testing::InputFor(scene, init->state), CalibrationOptions());
   ASSERT_TRUE(result.ok()) << result.message();
   EXPECT_NEAR(result->sigma0, 0.5, 0.05);
   EXPECT_LT(TranslationError(result->state.hand_eye, scene.truth.hand_eye), 1e-3);
@@ -93,7 +83,7 @@ TEST(Initialization, HandEyeOnlyUsesTheGivenFlangePoses) {
   options.hand_eye_only = true;
   const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
   const StatusOr<InitializationResult> init =
-      InitializePoses(InputFor(scene, WithoutPoses(scene.truth)));
+      InitializePoses(testing::InputFor(scene, WithoutPoses(scene.truth)));
   ASSERT_TRUE(init.ok()) << init.message();
   EXPECT_LT(TranslationError(init->state.hand_eye, scene.truth.hand_eye), 1e-6);
   EXPECT_LT(RotationError(init->state.world_base[0], scene.truth.world_base[0]), 1e-6);
@@ -106,7 +96,7 @@ TEST(Initialization, ImageWithTooFewPointsIsSkippedWithNote) {
   testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
   scene.captures[2].points.resize(3);
   const StatusOr<InitializationResult> init =
-      InitializePoses(InputFor(scene, WithoutPoses(scene.truth)));
+      InitializePoses(testing::InputFor(scene, WithoutPoses(scene.truth)));
   ASSERT_TRUE(init.ok()) << init.message();
   EXPECT_FALSE(init->T_s_w[2].has_value());
   ASSERT_EQ(init->notes.size(), 1u);

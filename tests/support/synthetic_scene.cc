@@ -267,4 +267,14 @@ SystemState PerturbedStart(const SyntheticScene& scene, double pose_error_m,
   return start;
 }
 
+CalibrationProblemInput InputFor(const SyntheticScene& scene, const SystemState& start) {
+  CalibrationProblemInput input;
+  input.start = start;
+  input.estimated = scene.estimated;
+  input.captures = scene.captures;
+  input.control_points = scene.control_points;
+  input.sensor = &scene.camera;
+  return input;
+}
+
 }  // namespace robocal::testing

@@ -73,4 +73,8 @@ SyntheticScene MakeSyntheticScene(const SceneOptions& options);
 SystemState PerturbedStart(const SyntheticScene& scene, double pose_error_m,
                            double pose_error_rad, std::uint64_t seed);
 
+// The adjustment input of a scene from `start`: its default estimated set,
+// observations, control points and camera (which must outlive the input).
+CalibrationProblemInput InputFor(const SyntheticScene& scene, const SystemState& start);
+
 }  // namespace robocal::testing
