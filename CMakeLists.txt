@@ -28,6 +28,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)  # libyaml-cpp-dev: interop import (target yaml-cpp)
 find_package(CLI11 CONFIG QUIET)
 
 include(cmake/RobocalWarnings.cmake)

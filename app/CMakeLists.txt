@@ -26,6 +26,7 @@ add_library(robocal_commands STATIC
   commands/cmd_plugins.cc
   commands/cmd_validate.cc
   commands/cmd_export.cc
+  commands/cmd_import.cc
 )
 target_include_directories(robocal_commands PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/commands)
 target_link_libraries(robocal_commands PRIVATE robocal_cli robocal_report ${OpenCV_LIBS})

@@ -85,6 +85,7 @@ constexpr const char* kExamples =
     "  evaluate   robocal evaluate sim/dataset.json --result out/result.json --truth sim/truth.json\n"
     "  report     robocal report out/result.json -o out/report\n"
     "  export     robocal export urdf out/result.json -o out/robot.urdf\n"
+    "  import     robocal import industrial-calibration ic/cal_data.yaml -o cell/dataset.json\n"
     "  discover   robocal discover            (not implemented yet: exit code 3)\n"
     "  bench      robocal bench paper-camera\n"
     "  plugins    robocal plugins\n"
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
     AddEvaluateCommand(app);
     AddReportCommand(app);
     AddExportCommand(app);
+    AddImportCommand(app);
     AddDiscoverCommand(app);
     AddBenchCommand(app);
     AddPluginsCommand(app);

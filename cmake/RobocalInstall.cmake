@@ -50,3 +50,4 @@ install(FILES
           ${PROJECT_BINARY_DIR}/robocalConfigVersion.cmake
           ${PROJECT_SOURCE_DIR}/cmake/RobocalPlugin.cmake
         DESTINATION ${ROBOCAL_CMAKE_INSTALL_DIR})
+include(${CMAKE_CURRENT_LIST_DIR}/RobocalPackage.cmake)

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libpcl-dev
-  libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev
+  libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev libyaml-cpp-dev
   xvfb xauth
 )
 

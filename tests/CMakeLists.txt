@@ -18,6 +18,10 @@ set(TEST_KINEMATICS_SOURCES
   test_robot_io.cc
   test_export.cc
 )
+# Import of other tools' data sets (renders and calibrates a simulated cell).
+set(TEST_INTEROP_SOURCES
+  test_industrial_calibration_import.cc
+)
 set(TEST_CAMERA_SOURCES
   test_camera_model.cc
 )
@@ -74,6 +78,7 @@ add_executable(robocal_tests
   ${TEST_SIMULATION_SOURCES}
   ${TEST_DETECTION_SOURCES}
   ${TEST_RENDERING_SOURCES}
+  ${TEST_INTEROP_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
                       ${OpenCV_LIBS} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
@@ -103,6 +108,9 @@ set(CLI_TESTS
   evaluate_real_flow.sh
   export.sh
   output_safety.sh
+  import_industrial_calibration.sh
+  install_run.sh
+  deb_package.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

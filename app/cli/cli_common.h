@@ -92,5 +92,6 @@ void AddBenchCommand(CLI::App& app);
 void AddPluginsCommand(CLI::App& app);
 void AddValidateCommand(CLI::App& app);
 void AddExportCommand(CLI::App& app);
+void AddImportCommand(CLI::App& app);
 
 }  // namespace robocal::cli

@@ -10,7 +10,7 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-subcommands="simulate detect calibrate evaluate report discover bench plugins validate export"
+subcommands="simulate detect calibrate evaluate report discover bench plugins validate export import"
 
 "$robocal" --help > "$work/help.txt" 2>&1 || fail "robocal --help exits $?"
 for name in $subcommands; do

@@ -33,9 +33,13 @@ StatusOr<std::string> FindShareFile(const std::string& relative_path) {
   if (const char* env = std::getenv("ROBOCAL_SHARE_DIR"); env != nullptr && *env != '\0') {
     roots.push_back(env);
   }
-  roots.push_back(ROBOCAL_SOURCE_SHARE_DIR);
+  // An installed executable (bin/robocal) finds the share folder of its own
+  // prefix before the source tree it was built from, so that a relocated
+  // install (cmake --install --prefix, a .deb) never reads the build
+  // machine's files; in the build tree that folder does not exist.
   const std::string exe_dir = ExecutableDirectory();
   if (!exe_dir.empty()) roots.push_back(exe_dir + "/../share/robocal");
+  roots.push_back(ROBOCAL_SOURCE_SHARE_DIR);
   const fs::path install_share_dir = ROBOCAL_INSTALL_SHARE_DIR;
   roots.push_back(install_share_dir.is_absolute()
                       ? install_share_dir.string()

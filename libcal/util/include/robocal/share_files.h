@@ -14,8 +14,9 @@ namespace robocal {
 std::string ExecutableDirectory();
 
 // Finds a file under share/ (robots/, targets/, scenarios/): ROBOCAL_SHARE_DIR,
-// then the source tree's share/, then <exe>/../share/robocal, then the
-// install prefix's share/robocal. The error lists the folders searched.
+// then <exe>/../share/robocal (an installed copy, wherever it was installed
+// or unpacked), then the source tree's share/, then the configured install
+// prefix's share/robocal. The error lists the folders searched.
 StatusOr<std::string> FindShareFile(const std::string& relative_path);
 
 }  // namespace robocal

@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# `robocal import industrial-calibration` (docs/interop.md "Import"): a data
+# folder in the industrial_calibration layout (images rendered by `robocal
+# simulate --images`, pose files, cal_data.yaml with the inline configuration)
+# imports into a dataset and a target definition that `robocal validate`
+# accepts; bad input (missing pose file, malformed quaternion, unknown target
+# type, static camera, missing intrinsics, output over an input) exits with 2,
+# one line naming the file and the field, and writes nothing.
+# The calibration to the simulated truth is tests/test_industrial_calibration_import.cc.
+# Usage: bash import_industrial_calibration.sh PATH/TO/robocal
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
+cell="$here/../data/industrial_calibration/cell.json"
+
+expect_ok simulate "$robocal" simulate --scenario "$cell" --out "$work/sim" --poses 3 --seed 4 \
+  --images --supersampling 1
+ic="$work/ic"
+mkdir -p "$ic/images" "$ic/poses"
+{
+  echo "data:"
+  for k in 0 1 2; do
+    cp "$work/sim/images/station0_capture$k.png" "$ic/images/$k.png"
+    printf 'x: 0.%d\ny: 0.2\nz: 0.5\nqx: 0.0\nqy: 1.0\nqz: 0.0\nqw: 0.0\n' "$k" > "$ic/poses/$k.yaml"
+    printf '  - pose: poses/%d.yaml\n    image: images/%d.png\n' "$k" "$k"
+  done
+  cat <<'YAML'
+intrinsics:
+  fx: 1600.0
+  fy: 1620.0
+  cx: 640.0
+  cy: 512.0
+camera_mount_to_camera_guess:
+  x: 0.0
+  y: 0.0
+  z: 0.1
+  qx: 0.0
+  qy: 0.0
+  qz: -0.7071068
+  qw: 0.7071068
+target_finder:
+  type: ModifiedCircleGridTargetFinder
+  rows: 7
+  cols: 9
+  spacing: 0.03
+  circle_detector_params:
+    minThreshold: 20
+homography_threshold: 2.0
+static_camera: false
+YAML
+} > "$ic/cal_data.yaml"
+
+expect_ok import "$robocal" import industrial-calibration "$ic/cal_data.yaml" -o "$work/out/dataset.json"
+expect_grep "imported 3 observations of a 7 x 9 modified circle grid \(30 mm\), images 1280 x 1024 px" \
+  "$work/import.out" "import summary"
+expect_grep "ignored .*target_finder.circle_detector_params.*homography_threshold" "$work/import.out" \
+  "ignored fields not listed"
+[[ -f "$work/out/dataset_target.json" ]] || fail "no target definition beside the dataset"
+expect_grep '"layout": "rect_grid_origin_dot"' "$work/out/dataset_target.json" "target layout"
+expect_grep '"marks_per_row": 9' "$work/out/dataset_target.json" "cols -> marks_per_row"
+expect_grep '"rows": 7' "$work/out/dataset_target.json" "rows"
+expect_grep '"spacing_mm": 30' "$work/out/dataset_target.json" "spacing in mm"
+expect_grep '"front": "\+z"' "$work/out/dataset_target.json" "printed side +z"
+expect_grep '"flange_pose"' "$work/out/dataset.json" "flange poses"
+expect_grep '"tx": 0\.1' "$work/out/dataset.json" "x of pose 1 -> tx"
+expect_grep '"alpha_deg": 180' "$work/out/dataset.json" "qy = 1 -> alpha 180 deg"
+# c = fy * 5 um, sx = c / fx.
+expect_grep '"c": 0\.0081' "$work/out/dataset.json" "start value c = fy * pixel pitch"
+expect_grep '"sx": 5\.062' "$work/out/dataset.json" "start value sx = c / fx"
+expect_grep '"image": "\.\./ic/images/0\.png"' "$work/out/dataset.json" "image path relative to the dataset"
+expect_ok validate "$robocal" validate "$work/out/dataset.json"
+# The target definition detects the grid in the rendered images.
+expect_ok detect "$robocal" detect "$work/out/dataset.json" --out "$work/detected"
+
+# --target-out and --distortion polynomial.
+expect_ok import_poly "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
+  -o "$work/poly/cell.json" --target-out "$work/poly/grid.json" --distortion polynomial \
+  --mark-diameter-mm 14
+expect_grep '"K1": 0' "$work/poly/cell.json" "polynomial start values"
+expect_grep '"mark_diameter_mm": 14' "$work/poly/grid.json" "--mark-diameter-mm"
+
+# Bad input: exit 2, one line naming file and field, no output.
+bad_case() {
+  local label="$1" pattern="$2"
+  shift 2
+  expect_fail 2 "$label" "$robocal" import industrial-calibration "$@" -o "$work/bad/dataset.json"
+  expect_grep "$pattern" "$work/$label.err" "$label: message"
+  [[ "$(wc -l < "$work/$label.err")" -eq 1 ]] || fail "$label: not one line on stderr"
+  [[ ! -e "$work/bad" ]] || fail "$label: output written despite the error"
+}
+copy_case() {  # copy_case NAME: a fresh copy of the folder in $work/NAME
+  rm -rf "$work/$1"
+  cp -r "$ic" "$work/$1"
+}
+
+copy_case missing_pose
+rm "$work/missing_pose/poses/1.yaml"
+bad_case missing_pose "cal_data.yaml: data\[1\]\.pose: expected an existing pose file, got \"poses/1.yaml\"" \
+  "$work/missing_pose/cal_data.yaml"
+
+copy_case bad_quaternion
+printf 'x: 0.1\ny: 0.2\nz: 0.5\nqx: 0.5\nqy: 1.0\nqz: 0.0\nqw: 1.0\n' > "$work/bad_quaternion/poses/2.yaml"
+bad_case bad_quaternion "poses/2.yaml: qx, qy, qz, qw: expected a unit quaternion .* got norm 1.5" \
+  "$work/bad_quaternion/cal_data.yaml"
+
+copy_case text_quaternion
+printf 'x: 0.1\ny: 0.2\nz: 0.5\nqx: 0.0\nqy: 1.0\nqz: 0.0\nqw: one\n' > "$work/text_quaternion/poses/0.yaml"
+bad_case text_quaternion "poses/0.yaml: qw: expected a number, got the string \"one\"" \
+  "$work/text_quaternion/cal_data.yaml"
+
+copy_case missing_qw
+printf 'x: 0.1\ny: 0.2\nz: 0.5\nqx: 0.0\nqy: 1.0\nqz: 0.0\n' > "$work/missing_qw/poses/0.yaml"
+bad_case missing_qw "poses/0.yaml: qw: expected a number, got nothing \(the field is missing\)" \
+  "$work/missing_qw/cal_data.yaml"
+
+copy_case charuco
+sed -i 's/type: ModifiedCircleGridTargetFinder/type: CharucoGridBoardTargetFinder/' "$work/charuco/cal_data.yaml"
+bad_case charuco "cal_data.yaml: target_finder.type: expected ModifiedCircleGridTargetFinder .*got the string \"CharucoGridBoardTargetFinder\"" \
+  "$work/charuco/cal_data.yaml"
+
+copy_case static
+sed -i 's/static_camera: false/static_camera: true/' "$work/static/cal_data.yaml"
+bad_case static "cal_data.yaml: static_camera: expected false" "$work/static/cal_data.yaml"
+
+copy_case no_intrinsics
+sed -i 's/^intrinsics:/camera:/' "$work/no_intrinsics/cal_data.yaml"
+bad_case no_intrinsics "cal_data.yaml: intrinsics: expected the camera intrinsics guess.*--config" \
+  "$work/no_intrinsics/cal_data.yaml"
+
+copy_case bad_rows
+sed -i 's/rows: 7/rows: seven/' "$work/bad_rows/cal_data.yaml"
+bad_case bad_rows "cal_data.yaml: target_finder.rows: expected an integer in \[2, 1000\], got the string \"seven\"" \
+  "$work/bad_rows/cal_data.yaml"
+
+copy_case not_yaml
+printf 'data: [\n' > "$work/not_yaml/cal_data.yaml"
+bad_case not_yaml "cal_data.yaml: not valid YAML: line" "$work/not_yaml/cal_data.yaml"
+
+bad_case absent "cal_data.yaml: cannot open" "$work/absent/cal_data.yaml"
+
+# Never over an input: the dataset and the target path are checked.
+expect_fail 2 over_input "$robocal" import industrial-calibration "$ic/cal_data.yaml" -o "$ic/poses/0.yaml"
+grep -q "^qw: 0.0$" "$ic/poses/0.yaml" || fail "an input was overwritten"
+expect_fail 2 target_over_input "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
+  -o "$work/t/dataset.json" --target-out "$ic/cal_data.yaml"
+[[ ! -e "$work/t/dataset.json" ]] || fail "dataset written although the target path is an input"
+
+finish import_industrial_calibration
