@@ -18,8 +18,8 @@ mkdir -p "$ic/images" "$ic/poses"
 {
   echo "data:"
   for k in 0 1 2; do
-    cp "$work/sim/images/station0_capture$k.png" "$ic/images/$k.png"
-    printf 'x: 0.%d\ny: 0.2\nz: 0.5\nqx: 0.0\nqy: 1.0\nqz: 0.0\nqw: 0.0\n' "$k" > "$ic/poses/$k.yaml"
+    cp "$work/sim/images/station0_capture00$k.png" "$ic/images/$k.png"
+    printf 'x: 0.%d\ny: 0.2\nz: 0.5\nqx: 0.0\nqy: 0.0\nqz: 0.7071068\nqw: 0.7071068\n' "$k" > "$ic/poses/$k.yaml"
     printf '  - pose: poses/%d.yaml\n    image: images/%d.png\n' "$k" "$k"
   done
   cat <<'YAML'
@@ -61,7 +61,7 @@ expect_grep '"spacing_mm": 30' "$work/out/dataset_target.json" "spacing in mm"
 expect_grep '"front": "\+z"' "$work/out/dataset_target.json" "printed side +z"
 expect_grep '"flange_pose"' "$work/out/dataset.json" "flange poses"
 expect_grep '"tx": 0\.1' "$work/out/dataset.json" "x of pose 1 -> tx"
-expect_grep '"alpha_deg": 180' "$work/out/dataset.json" "qy = 1 -> alpha 180 deg"
+expect_grep '"gamma_deg": (89\.99999|90\.00000|90\.0,)' "$work/out/dataset.json" "qz = qw -> gamma 90 deg"
 # c = fy * 5 um, sx = c / fx.
 expect_grep '"c": 0\.0081' "$work/out/dataset.json" "start value c = fy * pixel pitch"
 expect_grep '"sx": 5\.062' "$work/out/dataset.json" "start value sx = c / fx"
@@ -138,7 +138,7 @@ bad_case absent "cal_data.yaml: cannot open" "$work/absent/cal_data.yaml"
 
 # Never over an input: the dataset and the target path are checked.
 expect_fail 2 over_input "$robocal" import industrial-calibration "$ic/cal_data.yaml" -o "$ic/poses/0.yaml"
-grep -q "^qw: 0.0$" "$ic/poses/0.yaml" || fail "an input was overwritten"
+grep -q "^qw: 0.7071068$" "$ic/poses/0.yaml" || fail "an input was overwritten"
 expect_fail 2 target_over_input "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
   -o "$work/t/dataset.json" --target-out "$ic/cal_data.yaml"
 [[ ! -e "$work/t/dataset.json" ]] || fail "dataset written although the target path is an input"

@@ -10,21 +10,21 @@
 namespace robocal::interop_yaml {
 
 YamlField YamlField::Child(const std::string& key) const {
-  YamlField child;
-  child.file = file;
-  child.path = path.empty() ? key : path + "." + key;
-  if (node.IsMap()) child.node = node[key];
-  else child.node = YAML::Node(YAML::NodeType::Undefined);
-  return child;
+  const std::string child_path = path.empty() ? key : path + "." + key;
+  if (!node.IsMap()) return YamlField(YAML::Node(YAML::NodeType::Undefined), file, child_path);
+  const YAML::Node& map = node;
+  const YAML::Node child = map[key];  // invalid ("zombie") when missing
+  if (!child.IsDefined()) return YamlField(YAML::Node(YAML::NodeType::Undefined), file, child_path);
+  return YamlField(child, file, child_path);
 }
 
 YamlField YamlField::Element(std::size_t index) const {
-  YamlField element;
-  element.file = file;
-  element.path = path + "[" + std::to_string(index) + "]";
-  if (node.IsSequence() && index < node.size()) element.node = node[index];
-  else element.node = YAML::Node(YAML::NodeType::Undefined);
-  return element;
+  const std::string element_path = path + "[" + std::to_string(index) + "]";
+  if (!node.IsSequence() || index >= node.size()) {
+    return YamlField(YAML::Node(YAML::NodeType::Undefined), file, element_path);
+  }
+  const YAML::Node& list = node;
+  return YamlField(list[index], file, element_path);
 }
 
 Status YamlField::Error(const std::string& message) const {
@@ -50,10 +50,9 @@ std::string DescribeNode(const YAML::Node& node) {
 }
 
 StatusOr<YamlField> LoadYamlFile(const std::string& path, const std::string& shown_name) {
-  YamlField field;
-  field.file = shown_name;
+  YamlField field(YAML::Node(), shown_name, "");
   try {
-    field.node = YAML::LoadFile(path);
+    field.node.reset(YAML::LoadFile(path));
   } catch (const YAML::BadFile&) {
     return Status::Error(shown_name + ": cannot open (" + path + ")");
   } catch (const YAML::ParserException& error) {

@@ -19,6 +19,19 @@ struct YamlField {
   std::string file;  // shown in messages
   std::string path;  // e.g. "data[2].pose"; empty at the top level
 
+  YamlField() = default;
+  YamlField(YAML::Node n, std::string f, std::string p)
+      : node(std::move(n)), file(std::move(f)), path(std::move(p)) {}
+  YamlField(const YamlField&) = default;
+  // Rebinds: YAML::Node's own operator= would assign through into the node
+  // it refers to (and so overwrite the document).
+  YamlField& operator=(const YamlField& other) {
+    node.reset(other.node);
+    file = other.file;
+    path = other.path;
+    return *this;
+  }
+
   bool Present() const { return node.IsDefined() && !node.IsNull(); }
   // The child `key` of a map (undefined when missing or when this is no map).
   YamlField Child(const std::string& key) const;
