@@ -116,6 +116,7 @@ void WriteSimulatedFolder(std::uint64_t seed, Layout layout, const std::string& 
   render.noise_sigma_grey = 2.0;
   render.num_threads = 2;
   PixelRayCache cache;
+  fs::create_directories(dir + "/images");
   const Rigid3d T_s_t = simulation.truth.T_s_t();
   const Rigid3d T_b_w = simulation.truth.T_b_w(0);
   std::string data = "data:\n";
@@ -174,6 +175,13 @@ StatusOr<IndustrialCalibrationImport> ImportFolder(const SimulatedFolder& folder
                                                    const std::string& out_dir) {
   IndustrialCalibrationImportOptions options;
   options.config_files = folder.config_files;
+  // The pixel pitch of the camera's data sheet (the truth's sy): sy is fixed
+  // in the calibration, so c, kappa and sx are comparable with the truth
+  // only on the true scale (import --pixel-pitch-um).
+  const SystemState& truth = folder.simulation.truth;
+  for (std::size_t k = 0; k < truth.intrinsic_names.size(); ++k) {
+    if (truth.intrinsic_names[k] == "sy") options.pixel_pitch = truth.intrinsics.at(k);
+  }
   options.dataset_path = out_dir + "/dataset.json";
   options.target_path = out_dir + "/dataset_target.json";
   StatusOr<IndustrialCalibrationImport> imported =
