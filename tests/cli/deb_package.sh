@@ -17,7 +17,7 @@ deb="$(ls "$work"/package/robocal_*.deb 2> /dev/null | head -n 1)"
 expect_ok info dpkg-deb --field "$deb" Package Version Architecture Depends Suggests
 expect_grep "^Package: robocal$" "$work/info.out" "wrong package name"
 expect_grep "^Version: ${version//./\\.}$" "$work/info.out" "wrong version"
-for library in libceres libopencv-core libyaml-cpp libc6 libstdc\\+\\+6; do
+for library in libopencv-core libyaml-cpp libcholmod3 libgoogle-glog libc6 libstdc\\+\\+6; do
   expect_grep "^Depends: .*$library" "$work/info.out" "Depends lacks $library"
 done
 expect_grep "^Suggests: .*libceres-dev" "$work/info.out" "Suggests lacks libceres-dev"

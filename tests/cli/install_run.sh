@@ -28,8 +28,10 @@ check_installed() {
     fail "$label: lists plugins of the build tree"
   fi
   # The share folder of the prefix is searched before the source tree.
-  expect_fail 2 "${label}_share" env ROBOCAL_SHARE_DIR= "$exe" simulate --scenario no_such_cell \
-    --out "$work/${label}_none"
+  sed 's/"robot": "ur5e"/"robot": "no_such_arm"/' "$root/share/robocal/scenarios/paper_camera.json" \
+    > "$work/${label}_cell.json"
+  expect_fail 2 "${label}_share" env ROBOCAL_SHARE_DIR= "$exe" simulate \
+    --scenario "$work/${label}_cell.json" --out "$work/${label}_none"
   expect_grep "not found in the share folders \($root/share/robocal," "$work/${label}_share.err" \
     "$label: the prefix's share folder is not searched first"
   expect_ok "${label}_simulate" env ROBOCAL_PLUGIN_PATH= ROBOCAL_SHARE_DIR= "$exe" simulate \
