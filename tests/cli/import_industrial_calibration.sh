@@ -70,6 +70,28 @@ expect_ok validate "$robocal" validate "$work/out/dataset.json"
 # The target definition detects the grid in the rendered images.
 expect_ok detect "$robocal" detect "$work/out/dataset.json" --out "$work/detected"
 
+# The frame convention on the real ROS-Industrial print (shared/realdata, 640 x 480 px, big dot
+# bottom left): imported as a 10 x 10, 25 mm grid and detected, id 0 is the big dot (about
+# (323, 295) px), id 9 the right end of its row, id 90 the top-left dot, id 99 the top right.
+real_image="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
+if [[ -f "$real_image" ]]; then
+  mkdir -p "$work/real/images" "$work/real/poses"
+  cp "$real_image" "$work/real/images/0.png"
+  printf 'x: 0.0\ny: 0.0\nz: 0.5\nqx: 1.0\nqy: 0.0\nqz: 0.0\nqw: 0.0\n' > "$work/real/poses/0.yaml"
+  printf 'data:\n  - pose: poses/0.yaml\n    image: images/0.png\nintrinsics: {fx: 550.0, fy: 550.0, cx: 320.0, cy: 240.0}\ntarget_finder:\n  type: industrial_calibration::ModifiedCircleGridTargetFinderPlugin\n  rows: 10\n  cols: 10\n  spacing: 0.025\n' \
+    > "$work/real/cal_data.yaml"
+  expect_ok real_import "$robocal" import industrial-calibration "$work/real/cal_data.yaml" \
+    -o "$work/real_out/dataset.json"
+  expect_ok real_detect "$robocal" detect "$work/real_out/dataset.json" --out "$work/real_det"
+  points="$work/real_det/dataset_points.json"
+  expect_grep "^ *\[0, 32[0-5]\.[0-9]*, 29[3-8]\.[0-9]*\]" "$points" "real image: id 0 is not the big dot"
+  expect_grep "^ *\[9, 48[0-6]\.[0-9]*, 29[3-9]\.[0-9]*\]" "$points" "real image: id 9 is not the end of the big dot's row"
+  expect_grep "^ *\[90, 32[0-6]\.[0-9]*, 13[0-7]\.[0-9]*\]" "$points" "real image: id 90 is not the top-left dot"
+  expect_grep "^ *\[99, 48[0-6]\.[0-9]*, 13[3-9]\.[0-9]*\]" "$points" "real image: id 99 is not the top-right dot"
+else
+  echo "note: $real_image not found; the real-image check is skipped"
+fi
+
 # --target-out and --distortion polynomial.
 expect_ok import_poly "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
   -o "$work/poly/cell.json" --target-out "$work/poly/grid.json" --distortion polynomial \
