@@ -107,7 +107,8 @@ void AddImportCommand(CLI::App& app) {
                       "the dataset)");
   command->add_option("--config", options->config_files,
                       "more YAML files with configuration sections (intrinsics, target_finder, "
-                      "pose guesses), read after INPUT; repeatable");
+                      "pose guesses), read after INPUT; repeatable (--config A --config B)")
+      ->allow_extra_args(false);
   command->add_option("--distortion", options->distortion, "camera model to estimate")
       ->check(CLI::IsMember(std::vector<std::string>{"division", "polynomial"}))
       ->capture_default_str();
