@@ -8,6 +8,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libpcl-dev
   libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev libyaml-cpp-dev
+  dpkg-dev  # dpkg-shlibdeps: the Depends of the .deb (cpack, cmake/RobocalPackage.cmake)
   xvfb xauth
 )
 
