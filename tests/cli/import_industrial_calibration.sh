@@ -92,6 +92,20 @@ else
   echo "note: $real_image not found; the real-image check is skipped"
 fi
 
+# The older layout: the bare list, the configuration in files given with --config (one each),
+# the target finder file with the finder's keys at its top level.
+mkdir -p "$work/old"
+for k in 0 1 2; do printf -- '- pose: ../ic/poses/%d.yaml\n  image: ../ic/images/%d.png\n' "$k" "$k"; done \
+  > "$work/old/cal_data.yaml"
+printf 'intrinsics:\n  fx: 1600.0\n  fy: 1620.0\n  cx: 640.0\n  cy: 512.0\n' > "$work/old/camera_intr.yaml"
+printf 'type: industrial_calibration::ModifiedCircleGridTargetFinderPlugin\nrows: 7\ncols: 9\nspacing: 0.03\n' \
+  > "$work/old/target_finder.yaml"
+expect_ok import_old "$robocal" import industrial-calibration --config "$work/old/camera_intr.yaml" \
+  "$work/old/cal_data.yaml" --config "$work/old/target_finder.yaml" -o "$work/old_out/dataset.json"
+expect_grep "imported 3 observations of a 7 x 9 modified circle grid" "$work/import_old.out" \
+  "older layout with --config"
+expect_ok validate_old "$robocal" validate "$work/old_out/dataset.json"
+
 # --target-out and --distortion polynomial.
 expect_ok import_poly "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
   -o "$work/poly/cell.json" --target-out "$work/poly/grid.json" --distortion polynomial \
