@@ -46,6 +46,10 @@ set(TEST_ADJUSTMENT_SOURCES
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc
+  support/synthetic_scan_scene.cc
+  test_scan_plane_cost.cc
+  test_scan_calibration.cc
+  test_scan_calibration_statistics.cc
 )
 set(TEST_SIMULATION_SOURCES
   simulation_test_util.cc
@@ -53,6 +57,7 @@ set(TEST_SIMULATION_SOURCES
   test_simulator.cc
   test_evaluation.cc
   test_calibration_statistics.cc
+  test_scan_evaluation.cc
 )
 set(TEST_DETECTION_SOURCES
   test_halcon_circles.cc

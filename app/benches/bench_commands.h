@@ -15,4 +15,8 @@ void AddBenchPaperCameraCommand(CLI::App& bench);
 // the circle-detection part).
 void AddBenchDetectCommand(CLI::App& bench);
 
+// robocal bench scan-adjust: speed of the Gauss-Helmert scan adjustment
+// (bench_scan_adjust.cc).
+void AddBenchScanAdjustCommand(CLI::App& bench);
+
 }  // namespace robocal::cli

@@ -1,5 +1,6 @@
 # adjustment: the calibration problem and its Gauss-Markov solution (eq. 19,
-# Sections 5.3-5.4, eqs. 26-27), start values, result files.
+# Sections 5.3-5.4, eqs. 26-27), the Gauss-Helmert solution for scans
+# (eq. 28, Section 6.3), start values, result files.
 robocal_add_module(NAME adjustment
   SOURCES
     src/reprojection_cost.cc
@@ -7,6 +8,9 @@ robocal_add_module(NAME adjustment
     src/initialization.cc
     src/result_io.cc
     src/gross_errors.cc
+    src/scan_plane_cost.cc
+    src/scan_correspondence.cc
+    src/gauss_helmert.cc
   DEPENDS util geometry kinematics sensor scene estimation
   PUBLIC_LIBRARIES Ceres::ceres
   PRIVATE_LIBRARIES ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

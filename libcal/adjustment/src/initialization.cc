@@ -34,19 +34,6 @@ Rigid3d RigidFromCv(const cv::Mat& R, const cv::Mat& t) {
   return Rigid3d(rotation, translation);
 }
 
-// Mean translation and averaged rotation of several estimates of one transform.
-Rigid3d AverageRigid(const std::vector<Rigid3d>& transforms, const std::vector<double>& weights) {
-  std::vector<Eigen::Matrix3d> rotations;
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  for (size_t k = 0; k < transforms.size(); ++k) {
-    rotations.push_back(transforms[k].rotation);
-    translation += weights[k] * transforms[k].translation;
-    total += weights[k];
-  }
-  return Rigid3d(AverageRotation(rotations, weights), translation / total);
-}
-
 }  // namespace
 
 Eigen::Matrix3d AverageRotation(const std::vector<Eigen::Matrix3d>& rotations,
@@ -64,6 +51,102 @@ Eigen::Matrix3d AverageRotation(const std::vector<Eigen::Matrix3d>& rotations,
   return Eigen::Quaterniond(v(0), v(1), v(2), v(3)).normalized().toRotationMatrix();
 }
 
+Rigid3d AverageRigid(const std::vector<Rigid3d>& transforms, const std::vector<double>& weights) {
+  ROBOCAL_CHECK(!transforms.empty() && transforms.size() == weights.size(),
+                transforms.size() << " transforms, " << weights.size() << " weights");
+  std::vector<Eigen::Matrix3d> rotations;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (size_t k = 0; k < transforms.size(); ++k) {
+    rotations.push_back(transforms[k].rotation);
+    translation += weights[k] * transforms[k].translation;
+    total += weights[k];
+  }
+  return Rigid3d(AverageRotation(rotations, weights), translation / total);
+}
+
+Status PosesFromViews(const std::vector<SensorView>& views, HandEyeMethod method,
+                      const std::string& what, SystemState* state) {
+  const int num_stations = static_cast<int>(state->world_base.size());
+  std::vector<Rigid3d> hand_eye_per_station;
+  std::vector<double> station_weights;
+  for (int l = 0; l < num_stations; ++l) {
+    std::vector<cv::Mat> R_world2cam, t_world2cam, R_base2gripper, t_base2gripper;
+    std::vector<cv::Mat> R_gripper2base, t_gripper2base;
+    for (const SensorView& view : views) {
+      if (view.station != l || !view.T_s_w) continue;
+      const Rigid3d T_t_b = view.T_b_t.Inverse();
+      R_world2cam.push_back(ToCv(view.T_s_w->rotation));
+      t_world2cam.push_back(ToCv(view.T_s_w->translation));
+      R_base2gripper.push_back(ToCv(T_t_b.rotation));
+      t_base2gripper.push_back(ToCv(T_t_b.translation));
+      R_gripper2base.push_back(ToCv(view.T_b_t.rotation));
+      t_gripper2base.push_back(ToCv(view.T_b_t.translation));
+    }
+    if (static_cast<int>(R_world2cam.size()) < kMinImagesPerStation) {
+      return Status::Error("initialisation: station " + std::to_string(l) + " has " +
+                           std::to_string(R_world2cam.size()) + " " + what +
+                           " with a pose; the hand-eye method needs at least " +
+                           std::to_string(kMinImagesPerStation));
+    }
+    try {
+      if (method == HandEyeMethod::kShahRobotWorld) {
+        cv::Mat R_base2world, t_base2world, R_gripper2cam, t_gripper2cam;
+        cv::calibrateRobotWorldHandEye(R_world2cam, t_world2cam, R_base2gripper, t_base2gripper,
+                                       R_base2world, t_base2world, R_gripper2cam, t_gripper2cam,
+                                       cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH);
+        hand_eye_per_station.push_back(RigidFromCv(R_gripper2cam, t_gripper2cam));  // T_s_t
+      } else {
+        cv::Mat R_cam2gripper, t_cam2gripper;
+        cv::calibrateHandEye(R_gripper2base, t_gripper2base, R_world2cam, t_world2cam,
+                             R_cam2gripper, t_cam2gripper, cv::CALIB_HAND_EYE_DANIILIDIS);
+        hand_eye_per_station.push_back(RigidFromCv(R_cam2gripper, t_cam2gripper).Inverse());
+      }
+    } catch (const cv::Exception& e) {
+      return Status::Error("initialisation: station " + std::to_string(l) +
+                           ": hand-eye method failed: " + e.what());
+    }
+    station_weights.push_back(static_cast<double>(R_world2cam.size()));
+  }
+
+  // Average T_s_t, then T_b_w,l = mean over the views of BaseFromWorld.
+  const Rigid3d T_s_t = AverageRigid(hand_eye_per_station, station_weights);
+  state->hand_eye = PoseFromRigid(T_s_t);
+  for (int l = 0; l < num_stations; ++l) {
+    std::vector<Rigid3d> estimates;
+    for (const SensorView& view : views) {
+      if (view.station != l || !view.T_s_w) continue;
+      estimates.push_back(BaseFromWorld(view.T_b_t, T_s_t, *view.T_s_w));
+    }
+    state->world_base[static_cast<size_t>(l)] =
+        PoseFromRigid(AverageRigid(estimates, std::vector<double>(estimates.size(), 1.0)));
+  }
+  return Status::Ok();
+}
+
+StatusOr<InitializationResult> InitializeScanPoses(const ScanCalibrationInput& input) {
+  ROBOCAL_RETURN_IF_ERROR(ValidateScanCalibrationInput(input));
+  InitializationResult result;
+  result.state = input.start;
+  SystemState& state = result.state;
+  if (state.offsets.empty()) {
+    state.offsets.assign(static_cast<size_t>(kParametersPerJoint * state.robot.NumJoints()), 0.0);
+  }
+  std::vector<SensorView> views;
+  for (size_t j = 0; j < input.scans.size(); ++j) {
+    const ScanObservations& scan = input.scans[j];
+    const Rigid3d T_b_t = scan.T_b_t ? *scan.T_b_t : state.T_b_t(*scan.joints);
+    if (!scan.T_s_w) {
+      result.notes.push_back((scan.label.empty() ? "scan " + std::to_string(j) : scan.label) +
+                             ": skipped for initialisation: no object pose from the matching");
+    }
+    result.T_s_w.push_back(scan.T_s_w);
+    views.push_back({scan.station, T_b_t, scan.T_s_w});
+  }
+  ROBOCAL_RETURN_IF_ERROR(PosesFromViews(views, HandEyeMethod::kDaniilidis, "scans", &state));
+  return result;
+}
+
 StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input) {
   ROBOCAL_RETURN_IF_ERROR(ValidateCalibrationInput(input));
   InitializationResult result;
@@ -71,7 +154,6 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
   SystemState& state = result.state;
   const int num_joints = state.robot.NumJoints();
   if (state.offsets.empty()) state.offsets.assign(kParametersPerJoint * num_joints, 0.0);
-  const int num_stations = static_cast<int>(state.world_base.size());
 
   // 1. PnP per image; T_b_t per image from the kinematics or the flange pose.
   std::vector<Rigid3d> T_b_t(input.captures.size());
@@ -91,51 +173,13 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
     result.T_s_w[j] = *pose;
   }
 
-  // 2. Robot-world/hand-eye per station.
-  std::vector<Rigid3d> hand_eye_per_station;
-  std::vector<double> station_weights;
-  for (int l = 0; l < num_stations; ++l) {
-    std::vector<cv::Mat> R_world2cam, t_world2cam, R_base2gripper, t_base2gripper;
-    for (size_t j = 0; j < input.captures.size(); ++j) {
-      if (input.captures[j].station != l || !result.T_s_w[j]) continue;
-      const Rigid3d& T_s_w = *result.T_s_w[j];
-      const Rigid3d T_t_b = T_b_t[j].Inverse();
-      R_world2cam.push_back(ToCv(T_s_w.rotation));
-      t_world2cam.push_back(ToCv(T_s_w.translation));
-      R_base2gripper.push_back(ToCv(T_t_b.rotation));
-      t_base2gripper.push_back(ToCv(T_t_b.translation));
-    }
-    if (static_cast<int>(R_world2cam.size()) < kMinImagesPerStation) {
-      return Status::Error("initialisation: station " + std::to_string(l) + " has " +
-                           std::to_string(R_world2cam.size()) +
-                           " images with a pose; the hand-eye method needs at least " +
-                           std::to_string(kMinImagesPerStation));
-    }
-    cv::Mat R_base2world, t_base2world, R_gripper2cam, t_gripper2cam;
-    try {
-      cv::calibrateRobotWorldHandEye(R_world2cam, t_world2cam, R_base2gripper, t_base2gripper,
-                                     R_base2world, t_base2world, R_gripper2cam, t_gripper2cam,
-                                     cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH);
-    } catch (const cv::Exception& e) {
-      return Status::Error("initialisation: station " + std::to_string(l) +
-                           ": hand-eye method failed: " + e.what());
-    }
-    hand_eye_per_station.push_back(RigidFromCv(R_gripper2cam, t_gripper2cam));  // T_s_t
-    station_weights.push_back(static_cast<double>(R_world2cam.size()));
+  // 2-3. Hand-eye per station, averaged; world-base poses averaged.
+  std::vector<SensorView> views;
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    views.push_back({input.captures[j].station, T_b_t[j], result.T_s_w[j]});
   }
-
-  // 3. Average T_s_t, then T_b_w,l = mean over images of BaseFromWorld.
-  const Rigid3d T_s_t = AverageRigid(hand_eye_per_station, station_weights);
-  state.hand_eye = PoseFromRigid(T_s_t);
-  for (int l = 0; l < num_stations; ++l) {
-    std::vector<Rigid3d> estimates;
-    for (size_t j = 0; j < input.captures.size(); ++j) {
-      if (input.captures[j].station != l || !result.T_s_w[j]) continue;
-      estimates.push_back(BaseFromWorld(T_b_t[j], T_s_t, *result.T_s_w[j]));
-    }
-    state.world_base[l] =
-        PoseFromRigid(AverageRigid(estimates, std::vector<double>(estimates.size(), 1.0)));
-  }
+  ROBOCAL_RETURN_IF_ERROR(
+      PosesFromViews(views, HandEyeMethod::kShahRobotWorld, "images", &state));
   return result;
 }
 

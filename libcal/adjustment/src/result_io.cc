@@ -229,6 +229,24 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"rejected_captures", rejected_captures},
       {"notes", result.notes},
       {"state", StateJson(result.state)}};
+  root["functional_model"] = result.functional_model;
+  if (result.functional_model == "gauss_helmert") {
+    // Scans: sigma0 and the conditions in metres; d and v per point (eqs. 28, 38-39).
+    ojson scan_residuals = ojson::array();
+    for (const ScanPointResidual& r : result.scan_residuals) {
+      scan_residuals.push_back({{"scan", r.scan},
+                                {"station", r.station},
+                                {"point", r.point},
+                                {"face", r.face},
+                                {"distance_m", r.distance_m},
+                                {"correction_m",
+                                 {r.correction_m.x(), r.correction_m.y(), r.correction_m.z()}}});
+    }
+    root["sigma0_unit"] = "m";
+    root["rms_distance_m"] = result.rms_distance_m;
+    root["correspondence_changes"] = result.correspondence_changes;
+    root["scan_residuals"] = scan_residuals;
+  }
   return root.dump(1) + "\n";
 }
 
@@ -340,6 +358,37 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   if (root.Has("rejected_captures")) {
     ROBOCAL_RETURN_IF_ERROR(root.Field("rejected_captures")
                                 .ReadObjectArray("an array", "an object", read_rejected_capture));
+  }
+  if (root.Has("functional_model")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("functional_model")
+                                .ReadChoice({"gauss_markov", "gauss_helmert"},
+                                            &result.functional_model));
+  }
+  if (result.functional_model == "gauss_helmert") {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("rms_distance_m").ReadNumber(&result.rms_distance_m));
+    const JsonNode changes = root.Field("correspondence_changes");
+    if (!changes.Value().is_array()) return changes.Expected("an array of counts");
+    for (const auto& count : changes.Value()) {
+      if (!count.is_number_integer() || count.get<long long>() < 0) {
+        return changes.Expected("an array of counts (non-negative integers)");
+      }
+      result.correspondence_changes.push_back(count.get<int>());
+    }
+    const auto read_scan_residual = [&result](const JsonNode& item) {
+      ScanPointResidual r;
+      ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("scan"), &r.scan));
+      ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("station"), &r.station));
+      ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("point"), &r.point));
+      ROBOCAL_RETURN_IF_ERROR(ReadCount(item.Field("face"), &r.face));
+      ROBOCAL_RETURN_IF_ERROR(item.Field("distance_m").ReadNumber(&r.distance_m));
+      std::vector<double> v;
+      ROBOCAL_RETURN_IF_ERROR(item.Field("correction_m").ReadNumberArray(3, &v));
+      r.correction_m = Eigen::Vector3d(v[0], v[1], v[2]);
+      result.scan_residuals.push_back(r);
+      return Status::Ok();
+    };
+    ROBOCAL_RETURN_IF_ERROR(root.Field("scan_residuals")
+                                .ReadObjectArray("an array", "an object", read_scan_residual));
   }
   return result;
 }

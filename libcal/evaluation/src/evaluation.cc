@@ -55,27 +55,21 @@ Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
   return T_s2_w;
 }
 
-StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
-                                                   const ProjectiveSensor& sensor,
-                                                   const std::vector<ControlPoint>& points,
-                                                   const EvaluationOptions& options) {
-  ROBOCAL_CHECK(options.station >= 0 && options.station < static_cast<int>(truth.world_base.size()),
-                "station " << options.station);
-  const Eigen::Vector3d centre_w = PlateCentre(points);
-  const size_t min_visible = static_cast<size_t>(
-      std::ceil(options.sampling.min_visible_fraction * static_cast<double>(points.size())));
-  const Rigid3d T_b_w = truth.T_b_w(options.station);
+StatusOr<std::vector<Rigid3d>> DrawReachableFlangePoses(
+    const SystemState& truth, int station, const Eigen::Vector3d& centre_w,
+    const PoseSampling& sampling, int poses, std::uint64_t seed, int max_attempts,
+    const std::function<bool(const Rigid3d& T_s_w)>& sees, const std::string& what) {
+  ROBOCAL_CHECK(station >= 0 && station < static_cast<int>(truth.world_base.size()),
+                "station " << station);
+  const Rigid3d T_b_w = truth.T_b_w(station);
   std::vector<Rigid3d> flange_poses;
-  for (int j = 0; j < options.poses; ++j) {
-    std::mt19937_64 rng = PoseStream(options.seed, j, kStreamDraw);
+  for (int j = 0; j < poses; ++j) {
+    std::mt19937_64 rng = PoseStream(seed, j, kStreamDraw);
     bool found = false;
-    for (int attempt = 0; attempt < options.max_attempts && !found; ++attempt) {
-      const Rigid3d T_s_w = SampleCameraPose(options.sampling, centre_w, &rng);
-      if (PlateTilt(T_s_w) > options.sampling.max_tilt) continue;
-      if (ProjectVisiblePoints(sensor, truth.intrinsics, T_s_w, points, 0.0, nullptr).size() <
-          min_visible) {
-        continue;
-      }
+    for (int attempt = 0; attempt < max_attempts && !found; ++attempt) {
+      const Rigid3d T_s_w = SampleCameraPose(sampling, centre_w, &rng);
+      if (PlateTilt(T_s_w) > sampling.max_tilt) continue;
+      if (!sees(T_s_w)) continue;
       const Rigid3d T_b_t = BaseFromTool(T_b_w, T_s_w, truth.T_s_t());
       if (!SolveModelInverseKinematics(truth.robot, truth.offsets, T_b_t,
                                        RandomJointSeed(truth.robot, &rng))
@@ -86,12 +80,36 @@ StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
       found = true;
     }
     if (!found) {
-      return Status::Error("evaluation: no reachable pose with the plate in view for pose " +
-                           std::to_string(j + 1) + " in " + std::to_string(options.max_attempts) +
+      return Status::Error("evaluation: no reachable pose with the " + what + " for pose " +
+                           std::to_string(j + 1) + " in " + std::to_string(max_attempts) +
                            " attempts");
     }
   }
   return flange_poses;
+}
+
+void ReferencePoseErrors(const Rigid3d& T_s2_w, const Rigid3d& T_s2_w_extr, double* E_T_m,
+                         double* E_R_rad) {
+  const Rigid3d forward = T_s2_w * T_s2_w_extr.Inverse();
+  const Rigid3d backward = T_s2_w.Inverse() * T_s2_w_extr;
+  *E_R_rad = RotationAngleBetween(Eigen::Matrix3d::Identity(), forward.rotation);
+  *E_T_m = 0.5 * (forward.translation.norm() + backward.translation.norm());
+}
+
+StatusOr<std::vector<Rigid3d>> DrawEvaluationPoses(const SystemState& truth,
+                                                   const ProjectiveSensor& sensor,
+                                                   const std::vector<ControlPoint>& points,
+                                                   const EvaluationOptions& options) {
+  const size_t min_visible = static_cast<size_t>(
+      std::ceil(options.sampling.min_visible_fraction * static_cast<double>(points.size())));
+  return DrawReachableFlangePoses(
+      truth, options.station, PlateCentre(points), options.sampling, options.poses, options.seed,
+      options.max_attempts,
+      [&](const Rigid3d& T_s_w) {
+        return ProjectVisiblePoints(sensor, truth.intrinsics, T_s_w, points, 0.0, nullptr).size() >=
+               min_visible;
+      },
+      "plate in view");
 }
 
 StatusOr<std::vector<double>> StartJoints(const SystemState& model, const Rigid3d& T_b_t1,
@@ -134,10 +152,7 @@ StatusOr<PoseEvaluation> ScoreReferenceImage(const SystemState& model, const Pro
   // Step 10.
   StatusOr<Rigid3d> T_s2_w_extr = EstimatePlatePose(sensor, model.intrinsics, extracted, points);
   if (!T_s2_w_extr.ok()) return T_s2_w_extr.status();
-  const Rigid3d forward = T_s2_w * T_s2_w_extr->Inverse();
-  const Rigid3d backward = T_s2_w.Inverse() * *T_s2_w_extr;
-  pose.E_R_rad = RotationAngleBetween(Eigen::Matrix3d::Identity(), forward.rotation);
-  pose.E_T_m = 0.5 * (forward.translation.norm() + backward.translation.norm());
+  ReferencePoseErrors(T_s2_w, *T_s2_w_extr, &pose.E_T_m, &pose.E_R_rad);
   return pose;
 }
 

@@ -83,6 +83,17 @@ struct RejectedCapture {
   std::string reason;
 };
 
+// One measured 3D point after a Gauss-Helmert adjustment (scan_calibration.h):
+// its condition value and the correction of the observation (eqs. 38-39).
+struct ScanPointResidual {
+  int scan = 0;               // index into ScanCalibrationInput::scans
+  int station = 0;
+  int point = 0;              // index into the scan's points
+  int face = 0;               // the face it was assigned to at x^
+  double distance_m = 0.0;    // d = (G pi)^T p at x^ (eq. 28), signed
+  Eigen::Vector3d correction_m = Eigen::Vector3d::Zero();  // v = Q_ll B^T k (eqs. 38-39)
+};
+
 struct AdjustmentTimings {
   double jacobian_s = 0.0;    // Ceres Jacobian evaluations
   double solve_s = 0.0;       // rest of the minimiser (linear solves, residuals)
@@ -96,9 +107,11 @@ struct CalibrationResult {
   std::vector<std::string> estimated_names;  // order of covariance/correlation rows
   Eigen::MatrixXd covariance;                // C_xx, eq. 27, SI
   Eigen::MatrixXd correlation;
-  double sigma0 = 0.0;       // eq. 26, px (for unit weights)
+  // "gauss_markov" (camera: pixels) or "gauss_helmert" (3D scans: points).
+  std::string functional_model = "gauss_markov";
+  double sigma0 = 0.0;       // eq. 26, px (for unit weights); scans: eq. 37, m
   int redundancy = 0;        // r = n_l - n_x
-  int num_observations = 0;  // n_l = 2 * points
+  int num_observations = 0;  // n_l = 2 * points; scans: the number of conditions (points)
   int num_unknowns = 0;      // n_x
   double F_threshold_alpha_01 = 0.0;   // F(0.99; 1, r)
   double F_threshold_alpha_001 = 0.0;  // F(0.999; 1, r)
@@ -110,6 +123,12 @@ struct CalibrationResult {
   // lambda_min / lambda_max of the column-normalised normal matrix (degeneracy.h).
   double smallest_relative_eigenvalue = 0.0;
   std::vector<ObservationResidual> residuals;
+  // Scans (gauss_helmert) only: per point d and v; the RMS of d; how many
+  // points changed their face in each outer iteration (the first entry
+  // counts the initial assignment against the given or previous faces).
+  std::vector<ScanPointResidual> scan_residuals;
+  double rms_distance_m = 0.0;
+  std::vector<int> correspondence_changes;
   AdjustmentTimings timings;
   std::vector<std::string> notes;  // e.g. points dropped because behind the camera
   // Gross errors found by CalibrateWithOutlierRejection (empty from Calibrate()).

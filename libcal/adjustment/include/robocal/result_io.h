@@ -19,6 +19,13 @@
 //              "sensor_plugin": "camera", "distortion": "division",
 //              "intrinsic_names": [...], "intrinsic_units": [...], "intrinsics": [...]}}
 //
+// Scans (Gauss-Helmert, scan_calibration.h) add, with "functional_model":
+// "gauss_helmert" (cameras: "gauss_markov"), "sigma0_unit": "m",
+//    "rms_distance_m": .., "correspondence_changes": [312, 4, 0],
+//    "scan_residuals": [{"scan": 0, "station": 0, "point": 17, "face": 5,
+//                        "distance_m": 4.1e-4, "correction_m": [x, y, z]}, ...]
+// (d of eq. 28 signed, v of eqs. 38-39); "residuals" is then empty.
+//
 // T and p_value are null when not defined (parameter not estimated; T
 // infinite for noise-free data).
 #pragma once

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,21 @@ struct ModelEvaluation {
 // = 0 for -1; a half turn about x for +1).
 Rigid3d ReferencePose(const std::vector<ControlPoint>& points, double distance,
                       int printed_side = -1);
+
+// The pose drawing shared by the camera and the 3D-sensor evaluation: per
+// pose j a reproducible stream of `seed` draws sensor poses T_s_w
+// (SampleCameraPose with `sampling`: aim near centre_w, tilt <= max_tilt)
+// until `sees(T_s_w)` holds and the TRUE robot reaches T_b_t = T_b_w T_w_s
+// T_s_t; returns those T_b_t1. Error names the pose that found none.
+StatusOr<std::vector<Rigid3d>> DrawReachableFlangePoses(
+    const SystemState& truth, int station, const Eigen::Vector3d& centre_w,
+    const PoseSampling& sampling, int poses, std::uint64_t seed, int max_attempts,
+    const std::function<bool(const Rigid3d& T_s_w)>& sees, const std::string& what);
+
+// Step 10 of Sections 7.1 and 7.2: D = T_s2_w (T_s2_w^extr)^-1, E_R = angle(D),
+// E_T = (|t(D)| + |t(T_s2_w^-1 T_s2_w^extr)|) / 2.
+void ReferencePoseErrors(const Rigid3d& T_s2_w, const Rigid3d& T_s2_w_extr, double* E_T_m,
+                         double* E_R_rad);
 
 // Draws the evaluation flange poses T_b_t1 (plate visible for the TRUE
 // system, the same for every model so models are compared on equal poses).

@@ -1,0 +1,279 @@
+// CalibrateScans (Gauss-Helmert, paper Section 6.3) on synthetic scans of the
+// paper's 3D cell (support/synthetic_scan_scene.h): recovery of the truth,
+// correspondences re-assigned, the corrections of eqs. (38)-(39), the
+// degeneracy report, Gruen's test, the scan initialisation and bad input.
+#include "robocal/scan_calibration.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "robocal/initialization.h"
+#include "robocal/kinematics.h"
+#include "robocal/scan_plane_cost.h"
+#include "support/synthetic_scan_scene.h"
+
+namespace robocal {
+namespace {
+
+double MaxParameterError(const CalibrationResult& result, const SystemState& truth,
+                         std::string* worst) {
+  double largest = 0.0;
+  for (const ParameterEstimate& p : result.parameters) {
+    if (!p.estimated) continue;
+    const double error = std::abs(p.value - GetNamedValue(p.name, truth).value());
+    if (error > largest) {
+      largest = error;
+      *worst = p.name;
+    }
+  }
+  return largest;
+}
+
+void PrintSummary(const char* what, const CalibrationResult& result, double error,
+                  const std::string& worst) {
+  std::printf("%s: n_x %d, r %d, iterations %d, outer %zu, rms %.3g m, sigma0 %.3g m, "
+              "max error %.3g (%s), %.3f s\n",
+              what, result.num_unknowns, result.redundancy, result.iterations,
+              result.correspondence_changes.size(), result.rms_distance_m, result.sigma0, error,
+              worst.c_str(), result.timings.total_s);
+}
+
+TEST(ScanCalibration, NoiseFreeExactCorrespondencesRecoverTruthTo1e9) {
+  for (std::uint64_t seed : {1u, 2u}) {
+    testing::ScanSceneOptions options;
+    options.seed = seed;
+    const testing::ScanScene scene = testing::MakeScanScene(options);
+    const SystemState start = testing::PerturbedScanStart(scene, 0.005, 0.02, seed + 100);
+    const StatusOr<CalibrationResult> result =
+        CalibrateScans(testing::ScanInputFor(scene, start, true), ScanCalibrationOptions());
+    ASSERT_TRUE(result.ok()) << result.message();
+    std::string worst;
+    const double error = MaxParameterError(*result, scene.truth, &worst);
+    PrintSummary("exact faces", *result, error, worst);
+
+    // UR3e: 18 default offsets, hand-eye 6, world-base 6; depth scale/offset fixed.
+    EXPECT_EQ(result->num_unknowns, 18 + 6 + 6);
+    EXPECT_EQ(result->functional_model, "gauss_helmert");
+    EXPECT_LT(error, 1e-9) << worst;
+    EXPECT_LT(result->rms_distance_m, 1e-9);
+    EXPECT_TRUE(result->converged) << result->solver_message;
+    EXPECT_EQ(result->num_observations, 15 * 400);
+    EXPECT_EQ(result->redundancy, result->num_observations - result->num_unknowns);
+    EXPECT_EQ(static_cast<int>(result->scan_residuals.size()), result->num_observations);
+    for (int changed : result->correspondence_changes) EXPECT_EQ(changed, 0);
+  }
+}
+
+TEST(ScanCalibration, NoiseFreeReassignedCorrespondencesRecoverTruthTo1e6) {
+  testing::ScanSceneOptions options;
+  options.seed = 3;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  // Start 5 mm / 0.6 deg off: some points start on the wrong face.
+  const SystemState start = testing::PerturbedScanStart(scene, 0.005, 0.01, 33);
+  const StatusOr<CalibrationResult> result =
+      CalibrateScans(testing::ScanInputFor(scene, start, false), ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  std::string worst;
+  const double error = MaxParameterError(*result, scene.truth, &worst);
+  PrintSummary("re-assigned faces", *result, error, worst);
+  std::printf("changed per outer iteration:");
+  for (int changed : result->correspondence_changes) std::printf(" %d", changed);
+  std::printf("\n");
+  EXPECT_LT(error, 1e-6) << worst;
+  ASSERT_GE(result->correspondence_changes.size(), 2u);
+  EXPECT_GT(result->correspondence_changes.front(), 0);  // the start was wrong for some points
+  EXPECT_EQ(result->correspondence_changes.back(), 0);
+  // The final faces are the true ones.
+  int wrong = 0;
+  for (const ScanPointResidual& r : result->scan_residuals) {
+    wrong += r.face != scene.scans[static_cast<size_t>(r.scan)].faces[static_cast<size_t>(r.point)];
+  }
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(ScanCalibration, HandEyeOnlyRecoversTruth) {
+  testing::ScanSceneOptions options;
+  options.seed = 4;
+  options.scans_per_station = 8;
+  options.points_per_scan = 300;
+  options.hand_eye_only = true;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const SystemState start = testing::PerturbedScanStart(scene, 0.01, 0.03, 7);
+  const StatusOr<CalibrationResult> result =
+      CalibrateScans(testing::ScanInputFor(scene, start, true), ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  std::string worst;
+  const double error = MaxParameterError(*result, scene.truth, &worst);
+  PrintSummary("hand-eye only", *result, error, worst);
+  EXPECT_EQ(result->num_unknowns, 12);
+  EXPECT_LT(error, 1e-9) << worst;
+}
+
+// v = Q_ll B^T k (eqs. 38-39) moves each measured point onto its plane:
+// f(x^, m + v) = 0 to first order, and sum v^T P v = sigma0^2 r (eq. 37).
+TEST(ScanCalibration, CorrectionsPutThePointsOnTheirPlanes) {
+  testing::ScanSceneOptions options;
+  options.seed = 5;
+  options.scans_per_station = 8;
+  options.points_per_scan = 200;
+  options.noise_m = 0.5e-3;
+  options.along_ray = true;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
+  const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  const SystemState& x = result->state;
+  const double reference_variance = ReferenceVariance(input, true);
+  double vPv = 0.0;
+  for (const ScanPointResidual& r : result->scan_residuals) {
+    const ScanObservations& scan = scene.scans[static_cast<size_t>(r.scan)];
+    const Eigen::Vector3d m = scan.points_s[static_cast<size_t>(r.point)];
+    const Rigid3d T_w_s = SensorFromWorld(x.T_s_t(), x.T_b_t(*scan.joints), x.T_b_w(0)).Inverse();
+    const SurfaceFace& face = scene.target->Faces()[static_cast<size_t>(r.face)];
+    EXPECT_NEAR(face.normal_w.dot(T_w_s * m) - face.offset_m, r.distance_m, 1e-15);
+    // The corrected point lies on the plane (to the outer iterations' tolerance).
+    EXPECT_LT(std::abs(face.normal_w.dot(T_w_s * (m + r.correction_m)) - face.offset_m), 1e-12);
+    const Eigen::Matrix3d Q = scene.sensor->PointCovariance(m) / reference_variance;
+    vPv += r.correction_m.dot(Q.inverse() * r.correction_m);
+  }
+  EXPECT_NEAR(std::sqrt(vPv / result->redundancy), result->sigma0, 1e-6 * result->sigma0);
+}
+
+TEST(ScanCalibration, DegeneratePoseSetIsReported) {
+  testing::ScanSceneOptions options;
+  options.seed = 6;
+  options.scans_per_station = 10;
+  options.points_per_scan = 200;
+  options.hand_eye_only = true;
+  options.translations_only = true;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const StatusOr<CalibrationResult> result = CalibrateScans(
+      testing::ScanInputFor(scene, testing::PerturbedScanStart(scene, 0.002, 0.01, 9), true),
+      ScanCalibrationOptions());
+  ASSERT_FALSE(result.ok()) << "sigma0 " << result->sigma0;
+  std::printf("%s\n", result.message().c_str());
+  EXPECT_EQ(result.message().rfind("degenerate pose set: undetermined parameter combinations: ", 0),
+            0u);
+  EXPECT_NE(result.message().find("hand_eye.t"), std::string::npos);
+  EXPECT_NE(result.message().find("world_base[0].t"), std::string::npos);
+
+  options.translations_only = false;
+  const testing::ScanScene regular_scene = testing::MakeScanScene(options);
+  const StatusOr<CalibrationResult> regular = CalibrateScans(
+      testing::ScanInputFor(regular_scene, testing::PerturbedScanStart(regular_scene, 0.002, 0.01, 9), true),
+      ScanCalibrationOptions());
+  EXPECT_TRUE(regular.ok()) << regular.message();
+}
+
+// Gruen's test: with the depth scale freed, its truth 0 is not significant
+// (T below F(0.99; 1, r): at alpha = 0.01 at most one false alarm in 6
+// seeds), while Table-1 joint errors (up to 0.2 mm, 0.05 deg) are, some
+// highly.
+TEST(ScanCalibration, GruenTestFlagsAnInsignificantParameter) {
+  int false_alarms = 0;
+  for (std::uint64_t seed = 7; seed < 13; ++seed) {
+    testing::ScanSceneOptions options;
+    options.seed = seed;
+    options.noise_m = 0.5e-3;
+    const testing::ScanScene scene = testing::MakeScanScene(options);
+    ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
+    input.estimated.push_back("camera.depth_scale");
+    const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+    ASSERT_TRUE(result.ok()) << result.message();
+    int highly = 0;
+    for (const ParameterEstimate& p : result->parameters) {
+      if (p.name == "camera.depth_scale") {
+        std::printf("seed %llu: camera.depth_scale = %.3g +- %.3g, T = %.2f, F(0.99) = %.2f\n",
+                    static_cast<unsigned long long>(seed), p.value, p.std, p.T,
+                    result->F_threshold_alpha_01);
+        EXPECT_TRUE(p.estimated);
+        EXPECT_EQ(p.significant, p.T > result->F_threshold_alpha_01);
+        false_alarms += p.significant;
+      }
+      if (p.estimated && p.name.rfind("joint", 0) == 0) highly += p.highly_significant;
+    }
+    EXPECT_GE(highly, 3) << "seed " << seed;
+  }
+  EXPECT_LE(false_alarms, 1);
+}
+
+TEST(ScanInitialization, DaniilidisPerStationAndAveragedWorldBaseReachTheTruth) {
+  testing::ScanSceneOptions options;
+  options.seed = 8;
+  options.num_stations = 2;
+  options.scans_per_station = 8;
+  options.points_per_scan = 100;
+  options.offset_factor = 0.0;  // exact kinematics: the poses are exact, so is the start
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  SystemState start = scene.truth;
+  start.hand_eye.setZero();
+  for (Pose6d& pose : start.world_base) pose.setZero();
+  const StatusOr<InitializationResult> init =
+      InitializeScanPoses(testing::ScanInputFor(scene, start, true));
+  ASSERT_TRUE(init.ok()) << init.message();
+  const Rigid3d T_s_t = init->state.T_s_t();
+  EXPECT_LT((T_s_t.translation - scene.truth.T_s_t().translation).norm(), 1e-9);
+  EXPECT_LT(RotationAngleBetween(T_s_t.rotation, scene.truth.T_s_t().rotation), 1e-9);
+  for (int l = 0; l < 2; ++l) {
+    EXPECT_LT((init->state.T_b_w(l).translation - scene.truth.T_b_w(l).translation).norm(), 1e-9);
+    EXPECT_LT(RotationAngleBetween(init->state.T_b_w(l).rotation, scene.truth.T_b_w(l).rotation),
+              1e-9);
+  }
+}
+
+TEST(ScanInitialization, StartFromMatchedPosesConvergesWithTableOneErrors) {
+  testing::ScanSceneOptions options;
+  options.seed = 9;
+  options.noise_m = 0.5e-3;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  SystemState start = testing::PerturbedScanStart(scene, 0.0, 0.0, 1);  // estimated offsets 0
+  start.hand_eye.setZero();
+  start.world_base[0].setZero();
+  const StatusOr<InitializationResult> init =
+      InitializeScanPoses(testing::ScanInputFor(scene, start, true));
+  ASSERT_TRUE(init.ok()) << init.message();
+  // The start is within the joint-error effects (~1 mm) of the truth.
+  EXPECT_LT((init->state.T_s_t().translation - scene.truth.T_s_t().translation).norm(), 5e-3);
+  const StatusOr<CalibrationResult> result = CalibrateScans(
+      testing::ScanInputFor(scene, init->state, false), ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  EXPECT_NEAR(result->sigma0, 0.5e-3, 0.025e-3);
+}
+
+TEST(ScanCalibration, BadInputNamesTheScanAndTheField) {
+  testing::ScanSceneOptions options;
+  options.seed = 10;
+  options.scans_per_station = 3;
+  options.points_per_scan = 50;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
+  input.scans[1].faces.pop_back();
+  StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.message().find("stations[0].scans[1]: 49 faces for 50 points"), std::string::npos)
+      << result.message();
+
+  input = testing::ScanInputFor(scene, scene.truth, true);
+  input.scans[2].points_s[3].x() = std::nan("");
+  result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.message().find("stations[0].scans[2]: points: expected finite"), std::string::npos)
+      << result.message();
+
+  input = testing::ScanInputFor(scene, scene.truth, false);
+  input.assign_face = nullptr;
+  result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.message().find("no faces given and no face assignment"), std::string::npos);
+
+  input = testing::ScanInputFor(scene, scene.truth, true);
+  input.scans[0].station = 3;
+  result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.message().find("station 3 has no world_base pose"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace robocal
