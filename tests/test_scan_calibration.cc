@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include "robocal/file_io.h"
 #include "robocal/initialization.h"
+#include "robocal/result_io.h"
 #include "robocal/kinematics.h"
 #include "robocal/scan_plane_cost.h"
 #include "support/synthetic_scan_scene.h"
@@ -33,10 +35,10 @@ double MaxParameterError(const CalibrationResult& result, const SystemState& tru
 
 void PrintSummary(const char* what, const CalibrationResult& result, double error,
                   const std::string& worst) {
-  std::printf("%s: n_x %d, r %d, iterations %d, outer %zu, rms %.3g m, sigma0 %.3g m, "
+  std::printf("%s: n_x %d, r %d, iterations %d, outer %d, rms %.3g m, sigma0 %.3g m, "
               "max error %.3g (%s), %.3f s\n",
               what, result.num_unknowns, result.redundancy, result.iterations,
-              result.correspondence_changes.size(), result.rms_distance_m, result.sigma0, error,
+              result.outer_iterations, result.rms_distance_m, result.sigma0, error,
               worst.c_str(), result.timings.total_s);
 }
 
@@ -62,7 +64,7 @@ TEST(ScanCalibration, NoiseFreeExactCorrespondencesRecoverTruthTo1e9) {
     EXPECT_EQ(result->num_observations, 15 * 400);
     EXPECT_EQ(result->redundancy, result->num_observations - result->num_unknowns);
     EXPECT_EQ(static_cast<int>(result->scan_residuals.size()), result->num_observations);
-    for (int changed : result->correspondence_changes) EXPECT_EQ(changed, 0);
+    EXPECT_TRUE(result->correspondence_changes.empty());
   }
 }
 
@@ -273,6 +275,58 @@ TEST(ScanCalibration, BadInputNamesTheScanAndTheField) {
   result = CalibrateScans(input, ScanCalibrationOptions());
   ASSERT_FALSE(result.ok());
   EXPECT_NE(result.message().find("station 3 has no world_base pose"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace robocal
+
+namespace robocal {
+namespace {
+
+// result.json holds a scan result: sigma0 in metres, d and v per point, the
+// correspondence changes; a broken scan_residuals entry names the field.
+TEST(ScanCalibration, ResultJsonRoundTrip) {
+  testing::ScanSceneOptions options;
+  options.seed = 60;
+  options.scans_per_station = 5;
+  options.points_per_scan = 80;
+  options.noise_m = 0.5e-3;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const StatusOr<CalibrationResult> result = CalibrateScans(
+      testing::ScanInputFor(scene, testing::PerturbedScanStart(scene, 0.002, 0.005, 1), false),
+      ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  const std::string path = std::string(::testing::TempDir()) + "/robocal_scan_result.json";
+  ASSERT_TRUE(WriteCalibrationResult(*result, "", path).ok());
+  const StatusOr<CalibrationResult> back = ReadCalibrationResult(path);
+  ASSERT_TRUE(back.ok()) << back.message();
+  EXPECT_EQ(back->functional_model, "gauss_helmert");
+  EXPECT_DOUBLE_EQ(back->sigma0, result->sigma0);
+  EXPECT_DOUBLE_EQ(back->rms_distance_m, result->rms_distance_m);
+  EXPECT_EQ(back->outer_iterations, result->outer_iterations);
+  EXPECT_EQ(back->correspondence_changes, result->correspondence_changes);
+  ASSERT_EQ(back->scan_residuals.size(), result->scan_residuals.size());
+  for (size_t k = 0; k < back->scan_residuals.size(); ++k) {
+    const ScanPointResidual& a = result->scan_residuals[k];
+    const ScanPointResidual& b = back->scan_residuals[k];
+    EXPECT_EQ(a.scan, b.scan);
+    EXPECT_EQ(a.point, b.point);
+    EXPECT_EQ(a.face, b.face);
+    EXPECT_DOUBLE_EQ(a.distance_m, b.distance_m);
+    EXPECT_LT((a.correction_m - b.correction_m).norm(), 1e-18);
+  }
+  // A truncated correction vector: one message naming the file and the field.
+  std::string text = ReadTextFile(path).value();
+  const size_t at = text.find("\"correction_m\"");
+  ASSERT_NE(at, std::string::npos);
+  const size_t open = text.find('[', at);
+  const size_t comma = text.find(',', open);
+  text.erase(open + 1, comma - open);  // drop the first coordinate
+  ASSERT_TRUE(WriteFileAtomically(path, text).ok());
+  const StatusOr<CalibrationResult> broken = ReadCalibrationResult(path);
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.message().find(path), std::string::npos) << broken.message();
+  EXPECT_NE(broken.message().find("correction_m"), std::string::npos) << broken.message();
 }
 
 }  // namespace

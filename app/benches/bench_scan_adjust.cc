@@ -175,14 +175,19 @@ void RunScanBench(const ScanBenchArguments& arguments) {
       const CalibrationResult result =
           ValueOrThrow(CalibrateScans(run, ScanCalibrationOptions()), kExitFailure);
       const char* kind = exact ? "given" : "re-assigned";
-      std::printf("%6d %-15s %7d %4d %5zu %4d %9.3f %11.3f %8.3f %13.3f %10.4f\n", repeat, kind,
-                  points, result.num_unknowns, result.correspondence_changes.size(),
+      std::printf("%6d %-15s %7d %4d %5d %4d %9.3f %11.3f %8.3f %13.3f %10.4f\n", repeat, kind,
+                  points, result.num_unknowns, result.outer_iterations,
                   result.iterations, result.timings.total_s, result.timings.jacobian_s,
                   result.timings.solve_s, result.timings.covariance_s, result.sigma0 * 1e3);
       if (exact) worst = std::max(worst, result.timings.total_s);
+      if (!exact) {
+        std::printf("       faces changed per outer iteration:");
+        for (int changed : result.correspondence_changes) std::printf(" %d", changed);
+        std::printf("\n");
+      }
       std::ostringstream row;
       row << repeat << "," << kind << "," << run.scans.size() << "," << points << ","
-          << result.num_unknowns << "," << result.correspondence_changes.size() << ","
+          << result.num_unknowns << "," << result.outer_iterations << ","
           << result.iterations << "," << result.timings.total_s << "," << result.timings.jacobian_s
           << "," << result.timings.solve_s << "," << result.timings.covariance_s << ","
           << result.sigma0 * 1e3 << "\n";

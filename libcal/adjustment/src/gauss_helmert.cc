@@ -175,8 +175,8 @@ void AddScanTerms(const ScanCalibrationInput& input, const PointState& points,
 
 bool ScanCalibrationOptions::IsValid(std::string* error) const {
   if (!adjustment.IsValid(error)) return false;
-  if (max_outer_iterations < 1) {
-    *error = "max_outer_iterations must be at least 1";
+  if (max_outer_iterations < 1 || max_reassignments < 1) {
+    *error = "max_outer_iterations and max_reassignments must be at least 1";
     return false;
   }
   if (!(weight_tolerance > 0.0) || !(correction_tolerance_m > 0.0)) {
@@ -362,12 +362,19 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     // At x^: the corrected observations l^ (eqs. 38-39), the assignment, B
     // and the weights there; converged when none of them changes.
     const double correction_change = UpdateCorrections(input, state, &points);
-    const int changed = any_assigned ? AssignFaces(input, state, options.reassign_given, &points) : 0;
-    result.correspondence_changes.push_back(changed);
+    const bool reassign = any_assigned && outer < options.max_reassignments;
+    const int changed = reassign ? AssignFaces(input, state, options.reassign_given, &points) : 0;
+    if (reassign) result.correspondence_changes.push_back(changed);
+    if (any_assigned && outer + 1 == options.max_reassignments && changed > 0) {
+      result.notes.push_back("faces kept after " + std::to_string(options.max_reassignments) +
+                             " re-assignments; " + std::to_string(changed) +
+                             " point(s) changed face in the last one (near face edges)");
+    }
     const double weight_change = UpdateWeights(input, state, &points);
     outer_converged = changed == 0 && weight_change < options.weight_tolerance &&
                       correction_change < options.correction_tolerance_m;
   }
+  result.outer_iterations = outer;
   if (!outer_converged) {
     result.converged = false;
     result.notes.push_back("the outer iterations (weights B Q B^T, correspondences) did not settle in " +

@@ -245,6 +245,7 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
     root["sigma0_unit"] = "m";
     root["rms_distance_m"] = result.rms_distance_m;
     root["correspondence_changes"] = result.correspondence_changes;
+    root["outer_iterations"] = result.outer_iterations;
     root["scan_residuals"] = scan_residuals;
   }
   return root.dump(1) + "\n";
@@ -366,6 +367,7 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   }
   if (result.functional_model == "gauss_helmert") {
     ROBOCAL_RETURN_IF_ERROR(root.Field("rms_distance_m").ReadNumber(&result.rms_distance_m));
+    ROBOCAL_RETURN_IF_ERROR(ReadCount(root.Field("outer_iterations"), &result.outer_iterations));
     const JsonNode changes = root.Field("correspondence_changes");
     if (!changes.Value().is_array()) return changes.Expected("an array of counts");
     for (const auto& count : changes.Value()) {

@@ -124,11 +124,12 @@ struct CalibrationResult {
   double smallest_relative_eigenvalue = 0.0;
   std::vector<ObservationResidual> residuals;
   // Scans (gauss_helmert) only: per point d and v; the RMS of d; how many
-  // points changed their face in each outer iteration (the first entry
-  // counts the initial assignment against the given or previous faces).
+  // points changed their face at each re-assignment after an outer
+  // iteration (empty with given correspondences).
   std::vector<ScanPointResidual> scan_residuals;
   double rms_distance_m = 0.0;
   std::vector<int> correspondence_changes;
+  int outer_iterations = 0;  // scans: Gauss-Helmert outer iterations (B, l^, faces at x^)
   AdjustmentTimings timings;
   std::vector<std::string> notes;  // e.g. points dropped because behind the camera
   // Gross errors found by CalibrateWithOutlierRejection (empty from Calibrate()).

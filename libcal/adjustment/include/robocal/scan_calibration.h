@@ -86,11 +86,15 @@ struct ScanCalibrationOptions {
   // weight_tolerance and the corrected observations moved less than
   // correction_tolerance_m.
   double weight_tolerance = 1e-10;
-  double correction_tolerance_m = 1e-10;
+  double correction_tolerance_m = 1e-9;
   // Q_ll,k from PointSensor::PointCovariance (normalised, see above); false: Q_ll = I.
   bool sensor_covariance = true;
   // Re-assign also the points of scans with given faces.
   bool reassign_given = false;
+  // Re-assign the faces after at most this many outer iterations, then keep
+  // them: with noise a few points near face edges can flip back and forth
+  // (each flip moves x^ a little); the note says how many changed last.
+  int max_reassignments = 6;
 
   bool IsValid(std::string* error) const;
 };
