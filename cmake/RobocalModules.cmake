@@ -22,7 +22,7 @@
 set(ROBOCAL_MODULE_LEVELS
   util
   geometry
-  "kinematics|sensor"
+  "kinematics|sensor|pointcloud"
   plugin
   scene
   estimation

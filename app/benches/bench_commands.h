@@ -15,4 +15,7 @@ void AddBenchPaperCameraCommand(CLI::App& bench);
 // the circle-detection part).
 void AddBenchDetectCommand(CLI::App& bench);
 
+// robocal bench scan: scan simulator and SurfaceIndex speed (bench_scan.cc).
+void AddBenchScanCommand(CLI::App& bench);
+
 }  // namespace robocal::cli

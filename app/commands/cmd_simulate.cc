@@ -1,6 +1,7 @@
 // robocal simulate (docs/cli.md, docs/simulation.md): a scenario -> DIR/dataset.json
 // (observation-level) + DIR/truth.json; with --images also DIR/images/*.png and
 // DIR/dataset_images.json, the image-level dataset of the same captures.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -24,6 +25,8 @@ struct SimulateArguments {
   std::string scenario = "paper_camera";
   std::uint64_t seed = 1;
   std::optional<double> noise_px;
+  std::optional<double> noise_mm;
+  std::optional<int> cloud_stride;
   double error_factor = 1.0;
   std::optional<int> poses;
   std::string fixed_at = "truth";
@@ -85,18 +88,70 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
   return image_dataset;
 }
 
+// Scenario names accept dashes for underscores: --scenario paper-3d is
+// share/scenarios/paper_3d.json.
+std::string ScenarioFileName(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  std::string file = name;
+  std::replace(file.begin(), file.end(), '-', '_');
+  return file;
+}
+
+// A 3D scenario: DIR/clouds/*.ply, DIR/dataset.json (captures with "cloud"),
+// DIR/truth.json.
+void RunSimulateScans(const Scenario& scenario, const SimulateArguments& arguments,
+                      SimulationOptions options) {
+  if (arguments.images) {
+    throw CommandError(kExitBadInput, "simulate --images: scenario " + scenario.name +
+                                          " has a 3D sensor; its captures are point clouds");
+  }
+  if (arguments.noise_px) {
+    throw CommandError(kExitBadInput, "simulate --noise-px: scenario " + scenario.name +
+                                          " has a 3D sensor; use --noise-mm");
+  }
+  if (arguments.noise_mm) options.noise_m = *arguments.noise_mm * 1e-3;
+  options.pixel_stride = arguments.cloud_stride;
+  CheckOutput(arguments.out + "/clouds", {}, OutputKind::kFolder);
+  options.cloud_folder = arguments.out + "/clouds";
+  ThrowIfError(EnsureDirectory(arguments.out));
+  const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
+  ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json"), kExitFailure);
+  size_t points = 0;
+  for (const SimulatedCapture& capture : simulation.captures) points += capture.cloud_points;
+  std::cout << "robocal simulate: scenario " << scenario.name << ", seed " << simulation.seed
+            << ", noise " << simulation.noise_m * 1e3 << " mm, error factor "
+            << simulation.error_factor << ", fixed parameters at "
+            << FixedAtName(simulation.fixed_at) << "\n"
+            << "  " << simulation.captures.size() << " scans, " << points << " points (target "
+            << scenario.target_plugin << ")\n"
+            << "  wrote " << arguments.out << "/dataset.json, " << arguments.out
+            << "/truth.json, " << arguments.out << "/clouds/\n";
+}
+
 void RunSimulate(const SimulateArguments& arguments) {
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
   for (const char* name : {"/dataset.json", "/dataset_images.json", "/truth.json"}) {
     CheckOutput(arguments.out + name, {arguments.scenario});
   }
-  const Scenario scenario = ValueOrThrow(LoadScenario(arguments.scenario), kExitBadInput);
+  const Scenario scenario =
+      ValueOrThrow(LoadScenario(ScenarioFileName(arguments.scenario)), kExitBadInput);
+  if (!scenario.surface_target && (arguments.noise_mm || arguments.cloud_stride)) {
+    throw CommandError(kExitBadInput, std::string("simulate ") +
+                                          (arguments.noise_mm ? "--noise-mm" : "--cloud-stride") +
+                                          ": scenario " + scenario.name +
+                                          " has a camera; use --noise-px");
+  }
   SimulationOptions options;
   options.seed = arguments.seed;
   options.noise_px = arguments.noise_px;
   options.error_factor = arguments.error_factor;
   options.poses = arguments.poses;
   options.fixed_at = arguments.fixed_at == "nominal" ? FixedAt::kNominal : FixedAt::kTruth;
+  if (scenario.surface_target) {
+    RunSimulateScans(scenario, arguments, options);
+    return;
+  }
   const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
 
   ThrowIfError(EnsureDirectory(arguments.out));
@@ -133,9 +188,10 @@ void AddSimulateCommand(CLI::App& app) {
   auto arguments = std::make_shared<SimulateArguments>();
   CLI::App* command = app.add_subcommand(
       "simulate",
-      "Simulates a robot cell (default: the paper's UR5e camera cell) and writes an "
-      "observation-level dataset.json plus the ground truth truth.json (docs/simulation.md)");
-  command->add_option("--out", arguments->out, "output folder (required)");
+      "Simulates a robot cell (default: the paper's UR5e camera cell; paper-3d: the UR3e "
+      "with a 3D sensor and the CAD frustum) and writes an observation-level dataset.json "
+      "plus the ground truth truth.json (docs/simulation.md)");
+  command->add_option("-o,--out", arguments->out, "output folder (required)");
   command->add_option("--scenario", arguments->scenario,
                       "scenario file, or a name under share/scenarios/")
       ->capture_default_str();
@@ -143,6 +199,14 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("--noise-px", arguments->noise_px,
                       "sigma of the Gaussian pixel noise (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);
+  command->add_option("--noise-mm", arguments->noise_mm,
+                      "3D scenarios: sigma of the point noise in mm, the sensor's precision "
+                      "model (default: the scenario's; 0 = no noise)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--cloud-stride", arguments->cloud_stride,
+                      "3D scenarios: cast every n-th row and column of the sensor "
+                      "(default: the scenario's scan.pixel_stride; 1 = all 1944 x 1200 rays)")
+      ->check(CLI::Range(1, 64));
   AddNonNegativeOption(command, "--error-factor", &arguments->error_factor,
                        "factor on the Table 1 joint error amplitudes");
   command->add_option("--poses", arguments->poses,

@@ -112,14 +112,15 @@ class CadFrustumTarget : public SurfaceTarget {
   std::vector<SurfaceFace> faces_;
 };
 
-TargetModel* Create(const std::string& config_json, const std::string&, std::string* error) {
+TargetModel* Create(const std::string& config_json, const std::string& folder,
+                    std::string* error) {
   const StatusOr<nlohmann::json> definition = internal::ParseJson(config_json, "definition");
   if (!definition.ok()) {
     *error = "cad_frustum: " + definition.message();
     return nullptr;
   }
   std::string mesh_error;
-  std::optional<CadMesh> mesh = ParseCadMesh(*definition, &mesh_error);
+  std::optional<CadMesh> mesh = ParseCadMesh(*definition, folder, &mesh_error);
   if (!mesh) {
     *error = "cad_frustum: " + mesh_error;
     return nullptr;

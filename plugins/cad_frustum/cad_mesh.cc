@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_node.h"
+#include "mesh_file.h"
 
 namespace robocal {
 namespace {
@@ -34,7 +35,8 @@ Eigen::Vector4d CadMesh::FootprintXY() const {
   return extent;
 }
 
-std::optional<CadMesh> ParseCadMesh(const nlohmann::json& json, std::string* error) {
+std::optional<CadMesh> ParseCadMesh(const nlohmann::json& json, const std::string& folder,
+                                    std::string* error) {
   static const std::string kNoFile;  // the caller names the plugin; messages start at the field
   const JsonNode definition = JsonNode::At(json, "", kNoFile);
   if (!definition.IsObject()) {
@@ -42,32 +44,67 @@ std::optional<CadMesh> ParseCadMesh(const nlohmann::json& json, std::string* err
   }
   CadMesh mesh;
   if (definition.Field("name").IsString()) mesh.name = definition.Field("name").Value().get<std::string>();
-  const JsonNode vertices = definition.Field("vertices_mm");
-  if (!vertices.IsArray() || vertices.Size() < 4) {
-    return Fail(vertices.Error("expected an array of at least 4 points [x, y, z] in mm"), error);
-  }
-  for (size_t i = 0; i < vertices.Size(); ++i) {
-    std::vector<double> p_mm;
-    if (!vertices.Element(i).ReadNumberArray(3, &p_mm).ok()) {
-      return Fail(vertices.Element(i).Error("expected an array of 3 numbers (mm)"), error);
+  const JsonNode mesh_file = definition.Field("mesh_file");
+  if (mesh_file.Exists()) {
+    if (definition.Has("vertices_mm") || definition.Has("triangles")) {
+      return Fail(mesh_file.Error("expected either \"mesh_file\" or \"vertices_mm\" and "
+                                  "\"triangles\", not both"),
+                  error);
     }
-    mesh.vertices_w.emplace_back(p_mm[0] * kMetresPerMillimetre, p_mm[1] * kMetresPerMillimetre,
-                                 p_mm[2] * kMetresPerMillimetre);
-  }
-  const JsonNode triangles = definition.Field("triangles");
-  if (!triangles.IsArray() || triangles.Size() == 0) {
-    return Fail(triangles.Error("expected a non-empty array of vertex index triples"), error);
-  }
-  const int num_vertices = static_cast<int>(mesh.vertices_w.size());
-  for (size_t i = 0; i < triangles.Size(); ++i) {
-    const std::string what =
-        "3 distinct vertex indices in [0, " + std::to_string(num_vertices - 1) + "]";
-    std::vector<int> k;
-    if (!triangles.Element(i).ReadIntArray(3, 0, num_vertices - 1, what, &k).ok() ||
-        k[0] == k[1] || k[1] == k[2] || k[0] == k[2]) {
-      return Fail(triangles.Element(i).Error("expected " + what), error);
+    std::string file;
+    const Status read = mesh_file.ReadString(&file);
+    if (!read.ok() || file.empty()) {
+      return Fail(mesh_file.Error("expected the path of a .stl, .obj or .ply file"), error);
     }
-    mesh.triangles.emplace_back(k[0], k[1], k[2]);
+    if (file[0] != '/') file = folder + "/" + file;
+    double metres_per_unit = 1.0;
+    const JsonNode unit = definition.Field("unit");
+    if (unit.Exists()) {
+      std::string name;
+      const Status status = unit.ReadChoice({"m", "mm"}, &name);
+      if (!status.ok()) return Fail(status, error);
+      if (name == "mm") metres_per_unit = kMetresPerMillimetre;
+    }
+    const JsonNode scale = definition.Field("scale");
+    if (scale.Exists()) {
+      double factor = 0.0;
+      const Status status = scale.ReadPositiveNumber(&factor);
+      if (!status.ok()) return Fail(status, error);
+      metres_per_unit *= factor;
+    }
+    std::optional<MeshFileContent> content = ReadMeshFile(file, metres_per_unit, error);
+    if (!content) return std::nullopt;
+    mesh.vertices_w = std::move(content->vertices);
+    mesh.triangles = std::move(content->triangles);
+    mesh.mesh_file = file;
+  } else {
+    const JsonNode vertices = definition.Field("vertices_mm");
+    if (!vertices.IsArray() || vertices.Size() < 4) {
+      return Fail(vertices.Error("expected an array of at least 4 points [x, y, z] in mm"), error);
+    }
+    for (size_t i = 0; i < vertices.Size(); ++i) {
+      std::vector<double> p_mm;
+      if (!vertices.Element(i).ReadNumberArray(3, &p_mm).ok()) {
+        return Fail(vertices.Element(i).Error("expected an array of 3 numbers (mm)"), error);
+      }
+      mesh.vertices_w.emplace_back(p_mm[0] * kMetresPerMillimetre, p_mm[1] * kMetresPerMillimetre,
+                                   p_mm[2] * kMetresPerMillimetre);
+    }
+    const JsonNode triangles = definition.Field("triangles");
+    if (!triangles.IsArray() || triangles.Size() == 0) {
+      return Fail(triangles.Error("expected a non-empty array of vertex index triples"), error);
+    }
+    const int num_vertices = static_cast<int>(mesh.vertices_w.size());
+    for (size_t i = 0; i < triangles.Size(); ++i) {
+      const std::string what =
+          "3 distinct vertex indices in [0, " + std::to_string(num_vertices - 1) + "]";
+      std::vector<int> k;
+      if (!triangles.Element(i).ReadIntArray(3, 0, num_vertices - 1, what, &k).ok() ||
+          k[0] == k[1] || k[1] == k[2] || k[0] == k[2]) {
+        return Fail(triangles.Element(i).Error("expected " + what), error);
+      }
+      mesh.triangles.emplace_back(k[0], k[1], k[2]);
+    }
   }
   // Optional names of faces: [{"name": "...", "triangles": [indices]}].
   mesh.triangle_names.assign(mesh.triangles.size(), "");

@@ -4,6 +4,11 @@
 //   "triangles":   [[i, j, k], ...]   vertex indices, counter-clockwise seen
 //                                     from outside (normal = (p_j - p_i) x (p_k - p_i))
 //   "faces" (optional): [{"name": "...", "triangles": [indices]}, ...]
+// or, instead of "vertices_mm" and "triangles", a CAD file:
+//   "mesh_file": "frustum_wedge.stl"  .stl (ASCII/binary), .obj or .ply, relative
+//                                     to the definition's folder
+//   "unit": "m" | "mm"                the file's length unit (default "m")
+//   "scale" (optional): factor        further multiplies the coordinates
 #pragma once
 
 #include <optional>
@@ -22,6 +27,7 @@ struct CadMesh {
   // The name of the face each triangle belongs to ("faces" of the
   // definition; "" where none is given).
   std::vector<std::string> triangle_names;
+  std::string mesh_file;  // the CAD file read, when "mesh_file" was given
 
   // [x0, x1, y0, y1] of the vertices in w.
   Eigen::Vector4d FootprintXY() const;
@@ -29,6 +35,8 @@ struct CadMesh {
 
 // Parses and validates a definition; on failure returns nullopt and sets
 // *error to the JSON path and what was expected.
-std::optional<CadMesh> ParseCadMesh(const nlohmann::json& definition, std::string* error);
+// Relative "mesh_file" paths resolve against `folder` (the definition's).
+std::optional<CadMesh> ParseCadMesh(const nlohmann::json& definition, const std::string& folder,
+                                    std::string* error);
 
 }  // namespace robocal

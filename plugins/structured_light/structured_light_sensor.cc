@@ -33,7 +33,8 @@ StatusOr<StructuredLightConfig> ParseStructuredLightConfig(const std::string& se
   }
   if (sensor.Has("precision")) {
     const internal::JsonNode precision = sensor.Field("precision");
-    ROBOCAL_RETURN_IF_ERROR(precision.ExpectObject({"model", "sigma_mm", "lateral_fraction"}));
+    ROBOCAL_RETURN_IF_ERROR(precision.ExpectObject(
+        {"model", "sigma_mm", "lateral_fraction", "reference_distance_m"}));
     if (precision.Has("model")) {
       std::string model;
       ROBOCAL_RETURN_IF_ERROR(precision.Field("model").ReadChoice({"isotropic", "along_ray"}, &model));
@@ -47,6 +48,10 @@ StatusOr<StructuredLightConfig> ParseStructuredLightConfig(const std::string& se
     if (precision.Has("lateral_fraction")) {
       ROBOCAL_RETURN_IF_ERROR(
           precision.Field("lateral_fraction").ReadPositiveNumber(&config.lateral_fraction));
+    }
+    if (precision.Has("reference_distance_m")) {
+      ROBOCAL_RETURN_IF_ERROR(precision.Field("reference_distance_m")
+                                  .ReadPositiveNumber(&config.reference_distance_m));
     }
   }
   if (sensor.Has("working_range_m")) {
@@ -98,7 +103,8 @@ Eigen::Matrix3d StructuredLightSensor::PointCovariance(const Eigen::Vector3d& me
   }
   const double z = measured.norm();
   const Eigen::Vector3d u = measured / z;
-  const double sigma_ray = sigma * z * z;  // (z / 1 m)^2
+  const double relative = z / config_.reference_distance_m;
+  const double sigma_ray = sigma * relative * relative;  // sigma (z / z0)^2
   const double sigma_lateral = config_.lateral_fraction * sigma_ray;
   const Eigen::Matrix3d along = u * u.transpose();
   return sigma_lateral * sigma_lateral * (Eigen::Matrix3d::Identity() - along) +

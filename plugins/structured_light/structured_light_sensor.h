@@ -8,13 +8,15 @@
 // Precision of a measured point (PointCovariance), one of
 //   "isotropic": C = sigma^2 I
 //   "along_ray": C = sigma_lat^2 (I - u u^T) + sigma_ray(|m|)^2 u u^T,
-//                u = m / |m|, sigma_ray(z) = sigma (z / 1 m)^2 (triangulation
-//                error grows with the square of the distance), sigma_lat =
+//                u = m / |m|, sigma_ray(z) = sigma (z / z0)^2 (triangulation
+//                error grows with the square of the distance; z = |m|, z0 =
+//                reference_distance_m, default 1 m), sigma_lat =
 //                lateral_fraction * sigma_ray.
 //
 // Config: the dataset's "sensor" object, e.g.
 //   {"plugin": "structured_light", "image_size_px": [1944, 1200],
-//    "precision": {"model": "along_ray", "sigma_mm": 0.1, "lateral_fraction": 0.1},
+//    "precision": {"model": "along_ray", "sigma_mm": 0.1, "lateral_fraction": 0.1,
+//                  "reference_distance_m": 0.7},
 //    "working_range_m": [0.3, 1.2]}
 // Every key but "plugin" is optional; "distortion" must be absent or "none".
 #pragma once
@@ -33,7 +35,8 @@ struct StructuredLightConfig {
   int image_width = 0;   // px of the sensor's camera, for reports; 0 when not given
   int image_height = 0;
   PrecisionModel precision = PrecisionModel::kIsotropic;
-  double sigma_m = 1e-4;           // isotropic sigma, or sigma_ray at 1 m
+  double sigma_m = 1e-4;           // isotropic sigma, or sigma_ray at reference_distance_m
+  double reference_distance_m = 1.0;  // along_ray: z0 of sigma_ray(z) = sigma (z / z0)^2
   double lateral_fraction = 0.1;   // along_ray: sigma_lat / sigma_ray
   double min_range_m = 0.3;        // Zivid Two working range
   double max_range_m = 1.2;

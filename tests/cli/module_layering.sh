@@ -113,6 +113,8 @@ compile_probe util robocal/status.h ok
 compile_probe util robocal/rigid3.h error
 compile_probe kinematics robocal/robot_io.h ok
 compile_probe kinematics robocal/sensor_model.h error
+compile_probe pointcloud robocal/point_cloud_io.h ok
+compile_probe pointcloud robocal/rigid3.h error
 compile_probe plugin robocal/plugin_registry.h ok
 compile_probe plugin robocal/dataset.h error
 compile_probe scene robocal/dataset.h ok

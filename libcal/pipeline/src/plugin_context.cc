@@ -2,6 +2,7 @@
 #include "robocal/plugin_context.h"
 
 #include "robocal/file_io.h"
+#include "robocal/scan_simulation.h"
 
 namespace robocal {
 namespace {
@@ -38,7 +39,28 @@ StatusOr<std::unique_ptr<ProjectiveSensor>> CreateScenarioSensor(const Scenario&
   return GlobalPluginRegistry().CreateCamera(scenario.sensor_plugin, scenario.SensorConfigJson());
 }
 
+namespace {
+
+// A 3D scenario: the point sensor made with the noise wanted (its
+// "precision"."sigma_mm" = options.noise_m) and the surface target.
+StatusOr<Simulation> SimulateScanScenario(Scenario scenario, const SimulationOptions& options) {
+  if (options.noise_m) scenario.noise_m = *options.noise_m;
+  StatusOr<std::unique_ptr<PointSensor>> sensor =
+      GlobalPluginRegistry().CreatePointSensor(scenario.sensor_plugin, scenario.SensorConfigJson());
+  if (!sensor.ok()) return sensor.status().WithPrefix(scenario.path + ": sensor: ");
+  StatusOr<std::string> definition = ReadTextFile(scenario.target_definition_file);
+  ROBOCAL_RETURN_IF_ERROR(definition.status());
+  const std::string& file = scenario.target_definition_file;
+  StatusOr<std::unique_ptr<SurfaceTarget>> target = GlobalPluginRegistry().CreateSurfaceTarget(
+      scenario.target_plugin, *definition, file.substr(0, file.find_last_of('/')));
+  if (!target.ok()) return target.status().WithPrefix(scenario.path + ": target: ");
+  return SimulateScans(scenario, **sensor, **target, options);
+}
+
+}  // namespace
+
 StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options) {
+  if (scenario.surface_target) return SimulateScanScenario(scenario, options);
   StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = CreateScenarioSensor(scenario);
   if (!sensor.ok()) return sensor.status().WithPrefix(scenario.path + ": sensor: ");
   return Simulate(scenario, **sensor, options);

@@ -64,8 +64,13 @@ Status ReadNumberMap(const JsonNode& node, std::map<std::string, double>* values
 }
 
 Status ReadSensor(const JsonNode& node, Scenario* scenario) {
-  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject(
-      {"plugin", "distortion", "image_width", "image_height", "truth", "start"}));
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject({"plugin", "distortion", "image_width", "image_height",
+                                             "truth", "start", "precision", "working_range_m"}));
+  nlohmann::json extra = nlohmann::json::object();
+  for (const char* key : {"precision", "working_range_m"}) {
+    if (node.Has(key)) extra[key] = node.Field(key).Value();
+  }
+  scenario->sensor_extra_json = extra.dump();
   ROBOCAL_RETURN_IF_ERROR(node.Field("plugin").ReadString(&scenario->sensor_plugin));
   if (node.Has("distortion")) {
     ROBOCAL_RETURN_IF_ERROR(node.Field("distortion").ReadString(&scenario->distortion));
@@ -91,6 +96,15 @@ Status ReadTarget(const JsonNode& node, const PluginRegistry& plugins, Scenario*
     if (file.ok() && record.ok()) {
       StatusOr<std::string> text = ReadTextFile(*file);
       ROBOCAL_RETURN_IF_ERROR(text.status());
+      auto any_target = plugins.CreateTarget(plugin, *text, FolderOf(*file));
+      if (any_target.ok() && (*any_target)->AsSurfaceTarget() != nullptr) {
+        scenario->target_plugin = plugin;
+        scenario->target_definition_file = *file;
+        scenario->target_from_plugin = true;
+        scenario->surface_target = true;
+        scenario->poses.printed_side = 1;  // sensors above the object (z_w up)
+        return Status::Ok();
+      }
       auto target = plugins.CreatePointTarget(plugin, *text, FolderOf(*file));
       if (target.ok()) {
         scenario->target_plugin = plugin;
@@ -150,6 +164,61 @@ Status ReadPoses(const JsonNode& node, PoseSampling* poses) {
   return Status::Ok();
 }
 
+Status ReadScan(const JsonNode& node, ScanSettings* scan) {
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject({"focal_px", "projector_mm", "max_incidence_deg",
+                                             "pixel_stride", "outlier_fraction", "outlier_range_mm",
+                                             "table"}));
+  if (node.Has("focal_px")) ROBOCAL_RETURN_IF_ERROR(node.Field("focal_px").ReadPositiveNumber(&scan->focal_px));
+  if (node.Has("projector_mm")) {
+    std::vector<double> p;
+    ROBOCAL_RETURN_IF_ERROR(node.Field("projector_mm").ReadNumberArray(3, &p));
+    scan->projector_s = 1e-3 * Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  if (node.Has("max_incidence_deg")) {
+    double degrees = 0.0;
+    ROBOCAL_RETURN_IF_ERROR(node.Field("max_incidence_deg").ReadPositiveNumber(&degrees));
+    if (degrees > 90.0) return node.Field("max_incidence_deg").Expected("a number in (0, 90]");
+    scan->max_incidence = degrees * kDeg;
+  }
+  if (node.Has("pixel_stride")) {
+    ROBOCAL_RETURN_IF_ERROR(ReadBoundedCount(node.Field("pixel_stride"), 64, &scan->pixel_stride));
+  }
+  if (node.Has("outlier_fraction")) {
+    ROBOCAL_RETURN_IF_ERROR(node.Field("outlier_fraction").ReadNumber(&scan->outlier_fraction));
+    if (!(scan->outlier_fraction >= 0.0 && scan->outlier_fraction <= 1.0)) {
+      return node.Field("outlier_fraction").Expected("a number in [0, 1]");
+    }
+  }
+  if (node.Has("outlier_range_mm")) {
+    double range_mm = 0.0;
+    ROBOCAL_RETURN_IF_ERROR(node.Field("outlier_range_mm").ReadPositiveNumber(&range_mm));
+    scan->outlier_range = range_mm * 1e-3;
+  }
+  if (node.Has("table")) {
+    const JsonNode table = node.Field("table");
+    if (table.Value().is_boolean() && !table.Value().get<bool>()) {
+      scan->table = false;
+      return Status::Ok();
+    }
+    ROBOCAL_RETURN_IF_ERROR(table.ExpectObject({"z_mm", "size_mm"}));
+    if (table.Has("z_mm")) {
+      double z_mm = 0.0;
+      ROBOCAL_RETURN_IF_ERROR(table.Field("z_mm").ReadNumber(&z_mm));
+      scan->table_z_w = z_mm * 1e-3;
+    }
+    if (table.Has("size_mm")) {
+      std::vector<double> size;
+      ROBOCAL_RETURN_IF_ERROR(table.Field("size_mm").ReadNumberArray(2, &size));
+      if (!(size[0] > 0.0 && size[1] > 0.0)) {
+        return table.Field("size_mm").Expected("[x, y] in mm, both > 0");
+      }
+      scan->table_size_x = size[0] * 1e-3;
+      scan->table_size_y = size[1] * 1e-3;
+    }
+  }
+  return Status::Ok();
+}
+
 Status ReadJointErrors(const JsonNode& node, JointErrorAmplitudes* errors) {
   ROBOCAL_RETURN_IF_ERROR(
       node.ExpectObject({"theta_deg", "d_mm", "a_mm", "alpha_deg", "beta_deg"}));
@@ -170,7 +239,7 @@ Status ReadJointErrors(const JsonNode& node, JointErrorAmplitudes* errors) {
 Status ReadScenario(const JsonNode& root, const PluginRegistry& plugins, Scenario* scenario) {
   ROBOCAL_RETURN_IF_ERROR(root.ExpectObject({"name", "description", "robot", "sensor", "hand_eye",
                                              "stations", "target", "poses", "joint_errors",
-                                             "noise_px", "evaluation"}));
+                                             "noise_px", "noise_mm", "scan", "evaluation"}));
   ROBOCAL_RETURN_IF_ERROR(root.Field("name").ReadString(&scenario->name));
   if (root.Has("description")) {
     ROBOCAL_RETURN_IF_ERROR(root.Field("description").ReadString(&scenario->description));
@@ -200,8 +269,17 @@ Status ReadScenario(const JsonNode& root, const PluginRegistry& plugins, Scenari
   ROBOCAL_RETURN_IF_ERROR(ReadTarget(root.Field("target"), plugins, scenario));
   ROBOCAL_RETURN_IF_ERROR(ReadPoses(root.Field("poses"), &scenario->poses));
   ROBOCAL_RETURN_IF_ERROR(ReadJointErrors(root.Field("joint_errors"), &scenario->joint_errors));
-  ROBOCAL_RETURN_IF_ERROR(root.Field("noise_px").ReadNumber(&scenario->noise_px));
-  if (scenario->noise_px < 0.0) return root.Field("noise_px").Expected("a number >= 0");
+  if (scenario->surface_target) {
+    double noise_mm = 0.0;
+    ROBOCAL_RETURN_IF_ERROR(root.Field("noise_mm").ReadNumber(&noise_mm));
+    if (noise_mm < 0.0) return root.Field("noise_mm").Expected("a number >= 0 (mm)");
+    scenario->noise_m = noise_mm * 1e-3;
+    scenario->noise_px = 0.0;
+    if (root.Has("scan")) ROBOCAL_RETURN_IF_ERROR(ReadScan(root.Field("scan"), &scenario->scan));
+  } else {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("noise_px").ReadNumber(&scenario->noise_px));
+    if (scenario->noise_px < 0.0) return root.Field("noise_px").Expected("a number >= 0");
+  }
   const JsonNode evaluation = root.Field("evaluation");
   if (evaluation.Exists()) {
     ROBOCAL_RETURN_IF_ERROR(evaluation.ExpectObject({"distance_m", "poses"}));
@@ -235,6 +313,11 @@ std::string Scenario::SensorConfigJson() const {
   nlohmann::json start = nlohmann::json::object();
   for (const auto& [name, value] : camera_start) start[name] = value;
   sensor["start"] = start;
+  const nlohmann::json extra = nlohmann::json::parse(sensor_extra_json, nullptr, false);
+  if (extra.is_object()) {
+    for (auto it = extra.begin(); it != extra.end(); ++it) sensor[it.key()] = it.value();
+  }
+  if (surface_target && noise_m > 0.0) sensor["precision"]["sigma_mm"] = noise_m * 1e3;
   return sensor.dump();
 }
 

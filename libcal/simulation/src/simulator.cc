@@ -6,6 +6,7 @@
 #include "robocal/model_inverse_kinematics.h"
 #include "robocal/kinematics.h"
 #include "robocal/parameter_selection.h"
+#include "simulation_internal.h"
 
 namespace robocal {
 namespace {
@@ -36,7 +37,7 @@ const char* FixedAtName(FixedAt fixed_at) {
   return fixed_at == FixedAt::kTruth ? "truth" : "nominal";
 }
 
-StatusOr<std::vector<double>> IntrinsicsByName(const ProjectiveSensor& sensor,
+StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
                                                const std::map<std::string, double>& values,
                                                const std::string& what) {
   std::vector<double> intrinsics;
@@ -130,31 +131,20 @@ std::vector<ImagePoint> ProjectVisiblePoints(const ProjectiveSensor& sensor,
   return visible;
 }
 
-StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& sensor,
-                              const SimulationOptions& options) {
-  if (!(options.error_factor >= 0.0)) return Status::Error("error factor must be >= 0");
-  const double noise_px = options.noise_px.value_or(scenario.noise_px);
-  if (!(noise_px >= 0.0)) return Status::Error("noise must be >= 0 px");
-  const int poses = options.poses.value_or(scenario.poses.per_station);
-  if (poses < 1) return Status::Error("poses must be >= 1");
+namespace internal {
 
+Status PrepareSimulation(const Scenario& scenario, const SensorModel& sensor,
+                         const SimulationOptions& options, std::mt19937_64* rng,
+                         Simulation* simulation) {
   StatusOr<std::vector<double>> true_intrinsics =
       IntrinsicsByName(sensor, scenario.camera_truth, scenario.path + ": sensor.truth");
   ROBOCAL_RETURN_IF_ERROR(true_intrinsics.status());
   ROBOCAL_RETURN_IF_ERROR(
       IntrinsicsByName(sensor, scenario.camera_start, scenario.path + ": sensor.start").status());
-
-  Simulation simulation;
-  simulation.seed = options.seed;
-  simulation.noise_px = noise_px;
-  simulation.error_factor = options.error_factor;
-  simulation.fixed_at = options.fixed_at;
-  simulation.scenario_name = scenario.name;
-  // Two streams: model and poses, and pixel noise, so that runs that differ
-  // only in the noise level share the robot and the poses.
-  std::mt19937_64 rng(options.seed);
-  std::seed_seq noise_sequence{options.seed, std::uint64_t{0x6e6f697365}};
-  std::mt19937_64 noise_rng(noise_sequence);
+  simulation->seed = options.seed;
+  simulation->error_factor = options.error_factor;
+  simulation->fixed_at = options.fixed_at;
+  simulation->scenario_name = scenario.name;
 
   // True offsets: uniform in +-(Table 1 amplitude x error factor), all joints
   // and all five parameters (the paper perturbs d and beta alike).
@@ -165,7 +155,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
   for (int i = 0; i < num_joints; ++i) {
     for (int k = 0; k < kParametersPerJoint; ++k) {
       true_offsets[kParametersPerJoint * i + k] =
-          options.error_factor * scenario.joint_errors.Of(k) * symmetric(rng);
+          options.error_factor * scenario.joint_errors.Of(k) * symmetric(*rng);
     }
   }
 
@@ -177,17 +167,17 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
     for (int k = 0; k < kParametersPerJoint; ++k) {
       if (estimated[kParametersPerJoint * i + k]) continue;
       const std::string name = OffsetName(kParametersPerJoint * i + k);
-      simulation.fixed_parameters.push_back(name);
+      simulation->fixed_parameters.push_back(name);
       if (options.fixed_at == FixedAt::kTruth) {
         double& offset = truth_offsets[kParametersPerJoint * i + k];
         FoldIntoNominal(k, offset, &dataset_robot.joints[i]);
         offset = 0.0;
-        simulation.folded_parameters.push_back(name);
+        simulation->folded_parameters.push_back(name);
       }
     }
   }
 
-  SystemState& truth = simulation.truth;
+  SystemState& truth = simulation->truth;
   truth.robot = dataset_robot;
   truth.offsets = truth_offsets;
   truth.hand_eye = scenario.hand_eye;
@@ -195,13 +185,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
   SetIntrinsicLayout(sensor, &truth);
   truth.intrinsics = *true_intrinsics;
 
-  const std::vector<ControlPoint>& points = scenario.control_points;
-  const Eigen::Vector3d centre_w = PlateCentre(points);
-  const size_t min_visible = static_cast<size_t>(
-      std::ceil(scenario.poses.min_visible_fraction * static_cast<double>(points.size())));
-  const Rigid3d T_s_t = truth.T_s_t();
-
-  Dataset& dataset = simulation.dataset;
+  Dataset& dataset = simulation->dataset;
   dataset.robot = dataset_robot;
   dataset.sensor.plugin = scenario.sensor_plugin;
   dataset.sensor.distortion = scenario.distortion;
@@ -213,9 +197,18 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
     dataset.target.plugin = scenario.target_plugin;
     dataset.target.definition_file = scenario.target_definition_file;
   } else {
-    dataset.target.control_points = points;
+    dataset.target.control_points = scenario.control_points;
   }
+  return Status::Ok();
+}
 
+Status DrawStationPoses(const Scenario& scenario, const SimulationOptions& options,
+                        const Eigen::Vector3d& aim_w, int poses, const PoseVisibility& visible,
+                        const PoseObservation& observe, std::mt19937_64* rng,
+                        Simulation* simulation) {
+  const SystemState& truth = simulation->truth;
+  const int num_joints = truth.robot.NumJoints();
+  const Rigid3d T_s_t = truth.T_s_t();
   for (size_t l = 0; l < scenario.stations.size(); ++l) {
     Station station;
     station.name = scenario.stations[l].name;
@@ -224,38 +217,31 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
       RefusalCounts refused;
       bool found = false;
       for (int attempt = 0; attempt < options.max_attempts_per_pose && !found; ++attempt) {
-        const Rigid3d T_s_w = SampleCameraPose(scenario.poses, centre_w, &rng);
+        const Rigid3d T_s_w = SampleCameraPose(scenario.poses, aim_w, rng);
         if (PlateTilt(T_s_w) > scenario.poses.max_tilt) { ++refused.tilt; continue; }
-        if (ProjectVisiblePoints(sensor, truth.intrinsics, T_s_w, points, 0.0, nullptr).size() <
-            min_visible) {
-          ++refused.visibility;
-          continue;
-        }
+        if (!visible(T_s_w)) { ++refused.visibility; continue; }
         // T_b_t = T_b_w * T_w_s * T_s_t, reached with the TRUE model.
         const Rigid3d T_b_t = BaseFromTool(T_b_w, T_s_w, T_s_t);
         // A random seed picks one of the arm's solution branches at random.
         StatusOr<std::vector<double>> joints = SolveModelInverseKinematics(
-            truth.robot, truth.offsets, T_b_t, RandomJointSeed(truth.robot, &rng));
+            truth.robot, truth.offsets, T_b_t, RandomJointSeed(truth.robot, rng));
         if (!joints.ok()) { ++refused.inverse_kinematics; continue; }
         // Readings as a controller reports them: revolute joints in (-pi, pi].
         for (int i = 0; i < num_joints; ++i) {
           if (truth.robot.joints[i].type == JointType::kRevolute) (*joints)[i] = WrapAngle((*joints)[i]);
         }
-        // The camera pose the true robot actually reaches (equal up to the IK tolerance).
+        // The sensor pose the true robot actually reaches (equal up to the IK tolerance).
         const Rigid3d T_s_w_reached = SensorFromWorld(T_s_t, truth.T_b_t(*joints), T_b_w);
         Capture capture;
         capture.joints = *joints;
-        capture.source = ObservationSource::kPoints;
-        capture.points = ProjectVisiblePoints(sensor, truth.intrinsics, T_s_w_reached, points,
-                                              noise_px, &noise_rng);
         SimulatedCapture simulated;
         simulated.station = static_cast<int>(l);
         simulated.joints = *joints;
         simulated.T_s_w = T_s_w_reached;
         simulated.tilt = PlateTilt(T_s_w_reached);
-        simulated.visible_fraction =
-            static_cast<double>(capture.points.size()) / static_cast<double>(points.size());
-        simulation.captures.push_back(simulated);
+        ROBOCAL_RETURN_IF_ERROR(observe(static_cast<int>(simulation->captures.size()),
+                                        T_s_w_reached, &capture, &simulated));
+        simulation->captures.push_back(std::move(simulated));
         station.captures.push_back(std::move(capture));
         found = true;
       }
@@ -266,11 +252,52 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
             " attempts (refused: tilt " + std::to_string(refused.tilt) + ", visibility " +
             std::to_string(refused.visibility) + ", inverse kinematics " +
             std::to_string(refused.inverse_kinematics) +
-            "); widen poses.distance_m or move the plate into reach");
+            "); widen poses.distance_m or move the " +
+            (scenario.surface_target ? "object" : "plate") + " into reach");
       }
     }
-    dataset.stations.push_back(std::move(station));
+    simulation->dataset.stations.push_back(std::move(station));
   }
+  return Status::Ok();
+}
+
+}  // namespace internal
+
+StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& sensor,
+                              const SimulationOptions& options) {
+  if (!(options.error_factor >= 0.0)) return Status::Error("error factor must be >= 0");
+  const double noise_px = options.noise_px.value_or(scenario.noise_px);
+  if (!(noise_px >= 0.0)) return Status::Error("noise must be >= 0 px");
+  const int poses = options.poses.value_or(scenario.poses.per_station);
+  if (poses < 1) return Status::Error("poses must be >= 1");
+
+  Simulation simulation;
+  simulation.noise_px = noise_px;
+  // Two streams: model and poses, and pixel noise, so that runs that differ
+  // only in the noise level share the robot and the poses.
+  std::mt19937_64 rng(options.seed);
+  std::seed_seq noise_sequence{options.seed, std::uint64_t{0x6e6f697365}};
+  std::mt19937_64 noise_rng(noise_sequence);
+  ROBOCAL_RETURN_IF_ERROR(internal::PrepareSimulation(scenario, sensor, options, &rng, &simulation));
+
+  const std::vector<ControlPoint>& points = scenario.control_points;
+  const size_t min_visible = static_cast<size_t>(
+      std::ceil(scenario.poses.min_visible_fraction * static_cast<double>(points.size())));
+  const std::vector<double>& intrinsics = simulation.truth.intrinsics;
+  const auto visible = [&](const Rigid3d& T_s_w) {
+    return ProjectVisiblePoints(sensor, intrinsics, T_s_w, points, 0.0, nullptr).size() >=
+           min_visible;
+  };
+  const auto observe = [&](int, const Rigid3d& T_s_w, Capture* capture,
+                           SimulatedCapture* simulated) {
+    capture->source = ObservationSource::kPoints;
+    capture->points = ProjectVisiblePoints(sensor, intrinsics, T_s_w, points, noise_px, &noise_rng);
+    simulated->visible_fraction =
+        static_cast<double>(capture->points.size()) / static_cast<double>(points.size());
+    return Status::Ok();
+  };
+  ROBOCAL_RETURN_IF_ERROR(internal::DrawStationPoses(scenario, options, PlateCentre(points), poses,
+                                                     visible, observe, &rng, &simulation));
   return simulation;
 }
 

@@ -33,7 +33,11 @@ std::string TruthJson(const Simulation& simulation, const Scenario& scenario) {
   root["version"] = 1;
   root["scenario"] = simulation.scenario_name;
   root["seed"] = simulation.seed;
-  root["noise_px"] = simulation.noise_px;
+  if (scenario.surface_target) {
+    root["noise_mm"] = simulation.noise_m * 1e3;
+  } else {
+    root["noise_px"] = simulation.noise_px;
+  }
   root["error_factor"] = simulation.error_factor;
   root["fixed_at"] = FixedAtName(simulation.fixed_at);
   root["fixed_parameters"] = simulation.fixed_parameters;
@@ -53,6 +57,14 @@ std::string TruthJson(const Simulation& simulation, const Scenario& scenario) {
                         {"joints_deg", joints_deg},
                         {"tilt_deg", capture.tilt * 180.0 / M_PI},
                         {"visible_fraction", capture.visible_fraction}});
+    if (scenario.surface_target) {
+      // The true sensor pose, for checks of matching and scans (T_s_w, eq. 1).
+      const Pose6d pose = PoseFromRigid(capture.T_s_w);
+      captures.back()["cloud_points"] = capture.cloud_points;
+      captures.back()["T_s_w"] = {
+          {"translation_mm", {pose(0) * 1e3, pose(1) * 1e3, pose(2) * 1e3}},
+          {"rotation_deg", {pose(3) * 180.0 / M_PI, pose(4) * 180.0 / M_PI, pose(5) * 180.0 / M_PI}}};
+    }
   }
   root["captures"] = captures;
   return root.dump(2) + "\n";

@@ -31,7 +31,10 @@ StatusOr<Scenario> LoadDefaultScenario();
 StatusOr<std::unique_ptr<ProjectiveSensor>> CreateScenarioSensor(const Scenario& scenario);
 
 // Simulate(scenario, sensor, options) with the scenario's sensor plugin;
-// error "<scenario>: sensor: ..." when it cannot be created.
+// error "<scenario>: sensor: ..." when it cannot be created. A 3D scenario
+// (scenario.surface_target) is simulated with scans instead: SimulateScans
+// (scan_simulation.h) with its point sensor, created with the noise
+// options.noise_m (default scenario.noise_m), and its surface target.
 StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions& options);
 
 // The dataset's sensor, of either kind. Errors: "<dataset>: sensor: ...".

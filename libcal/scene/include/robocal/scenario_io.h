@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,22 @@ struct JointErrorAmplitudes {
   double Of(int joint_parameter) const;  // by JointParameter
 };
 
+// How a 3D sensor's scans are simulated (the scenario's "scan" object,
+// docs/simulation.md "Scans"); the scan simulator's ProjectorCameraGeometry
+// and TablePlane are made from it. SI.
+struct ScanSettings {
+  double focal_px = 1820.0;
+  Eigen::Vector3d projector_s = Eigen::Vector3d(0.135, 0.0, 0.0);  // m
+  double max_incidence = 75.0 * M_PI / 180.0;                      // rad
+  int pixel_stride = 1;
+  double outlier_fraction = 0.0;
+  double outlier_range = 0.05;      // m
+  bool table = true;
+  std::optional<double> table_z_w;  // m; default: the lowest vertex of the target
+  double table_size_x = 0.5;        // m, centred under the target
+  double table_size_y = 0.4;
+};
+
 struct ScenarioStation {
   std::string name;
   Pose6d world_base = Pose6d::Zero();  // true T_b_w
@@ -55,6 +72,9 @@ struct Scenario {
   int image_height = 0;
   std::map<std::string, double> camera_truth;  // by parameter name, SI
   std::map<std::string, double> camera_start;
+  // Further keys of the scenario's "sensor" object handed to the plugin as
+  // they are (a 3D sensor's "precision", "working_range_m"), JSON text.
+  std::string sensor_extra_json = "{}";
 
   Pose6d hand_eye = Pose6d::Zero();  // true T_s_t
   std::vector<ScenarioStation> stations;
@@ -65,15 +85,25 @@ struct Scenario {
   std::string target_definition_file;  // absolute; empty for the fallback grid
   std::vector<ControlPoint> control_points;
   bool target_from_plugin = false;
+  // The target is a SurfaceTarget (a 3D object such as cad_frustum): the
+  // scenario is simulated with scans (3D sensor), not images.
+  bool surface_target = false;
+  ScanSettings scan;
 
   PoseSampling poses;
   JointErrorAmplitudes joint_errors;
   double noise_px = 1.0;
+  // 3D scenarios: sigma of the point noise (the sensor's "precision"
+  // "sigma_mm" in SensorConfigJson()); 0 = no noise. The file gives
+  // "noise_px" (cameras) or "noise_mm" (3D sensors).
+  double noise_m = 0.0;
   double evaluation_distance = 0.5;  // m
   int evaluation_poses = 10;
 
   // The "sensor" object of the dataset this scenario produces (JSON text,
-  // with the start values); also the config the sensor plugin is created from.
+  // with the start values and the extra keys; a 3D scenario with noise_m > 0
+  // sets "precision"."sigma_mm" to it); also the config the sensor plugin is
+  // created from.
   std::string SensorConfigJson() const;
 };
 

@@ -35,6 +35,10 @@ struct SimulationOptions {
   std::optional<int> poses;        // per station; default: the scenario's
   FixedAt fixed_at = FixedAt::kTruth;
   int max_attempts_per_pose = 5000;
+  // Scans (SimulateScans, scan_simulation.h) only:
+  std::optional<double> noise_m;     // sigma of the point noise; default: the scenario's
+  std::optional<int> pixel_stride;   // every n-th row and column; default: the scenario's
+  std::string cloud_folder;          // write each scan there as PLY (else keep it in memory)
 };
 
 // One simulated capture, with what the dataset does not keep.
@@ -43,7 +47,11 @@ struct SimulatedCapture {
   std::vector<double> joints;  // rad
   Rigid3d T_s_w;               // true camera pose (from the true forward kinematics)
   double tilt = 0.0;           // rad, optical axis vs plate normal
-  double visible_fraction = 0.0;
+  double visible_fraction = 0.0;  // of the control points; scans: of the used faces' area
+  // Scans: the points in s when SimulationOptions::cloud_folder is empty,
+  // and how many points the scan has (object, table and outliers).
+  std::vector<Eigen::Vector3d> cloud_s;
+  std::size_t cloud_points = 0;
 };
 
 struct Simulation {
@@ -54,6 +62,7 @@ struct Simulation {
   std::vector<SimulatedCapture> captures;
   std::uint64_t seed = 0;
   double noise_px = 0.0;
+  double noise_m = 0.0;  // scans
   double error_factor = 0.0;
   FixedAt fixed_at = FixedAt::kTruth;
   std::string scenario_name;
@@ -69,7 +78,7 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const ProjectiveSensor& 
                               const SimulationOptions& options);
 
 // Intrinsics vector of `sensor` from values by name; error names a missing one.
-StatusOr<std::vector<double>> IntrinsicsByName(const ProjectiveSensor& sensor,
+StatusOr<std::vector<double>> IntrinsicsByName(const SensorModel& sensor,
                                                const std::map<std::string, double>& values,
                                                const std::string& what);
 

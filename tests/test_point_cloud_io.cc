@@ -1,0 +1,128 @@
+// Point-cloud files (point_cloud_io.h): binary PLY round trip, PLY and PCD
+// as other tools write them, and bad files: one message naming the file,
+// nothing printed by PCL.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "robocal/point_cloud_io.h"
+
+namespace robocal {
+namespace {
+
+class PointCloudIoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("robocal_cloud_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& bytes) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  }
+  // Reads `path` expecting a failure whose message names the file and
+  // contains `what`, and nothing on stderr.
+  void ExpectFailure(const std::string& path, const std::string& what) {
+    ::testing::internal::CaptureStderr();
+    ::testing::internal::CaptureStdout();
+    const auto cloud = ReadPointCloud(path);
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    ASSERT_FALSE(cloud.ok()) << path;
+    EXPECT_EQ(cloud.message().rfind(path + ": ", 0), 0u) << cloud.message();
+    EXPECT_NE(cloud.message().find(what), std::string::npos) << cloud.message();
+    EXPECT_EQ(cloud.message().find('\n'), std::string::npos) << cloud.message();
+    EXPECT_EQ(err, "") << "PCL printed to stderr";
+    EXPECT_EQ(out, "") << "PCL printed to stdout";
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(PointCloudIoTest, BinaryPlyRoundTripIsBitExact) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 0.3);
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 5000; ++k) points.emplace_back(normal(rng), normal(rng), 0.5 + normal(rng));
+  const std::string path = (dir_ / "cloud.ply").string();
+  ASSERT_TRUE(WritePointCloudPly(path, points).ok());
+  PointCloudReadInfo info;
+  const auto read = ReadPointCloud(path, &info);
+  ASSERT_TRUE(read.ok()) << read.message();
+  ASSERT_EQ(read->size(), points.size());
+  for (size_t k = 0; k < points.size(); ++k) EXPECT_EQ((*read)[k], points[k]) << k;
+  EXPECT_EQ(info.points_in_file, points.size());
+  EXPECT_EQ(info.invalid_dropped, 0u);
+  // No temporary left beside it.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) files += entry.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+TEST_F(PointCloudIoTest, ReadsAsciiPlyAndPcdAndDropsNaN) {
+  const std::string ply = Write("ascii.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                "property float y\nproperty float z\nproperty uchar red\n"
+                                "end_header\n0.5 0.25 1\nnan nan nan 0\n-1 2 3 7\n");
+  PointCloudReadInfo info;
+  const auto from_ply = ReadPointCloud(ply, &info);
+  ASSERT_TRUE(from_ply.ok()) << from_ply.message();
+  ASSERT_EQ(from_ply->size(), 2u);
+  EXPECT_EQ((*from_ply)[0], Eigen::Vector3d(0.5, 0.25, 1.0));
+  EXPECT_EQ((*from_ply)[1], Eigen::Vector3d(-1.0, 2.0, 3.0));
+  EXPECT_EQ(info.invalid_dropped, 1u);
+  const std::string pcd = Write("cloud.pcd",
+                                "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
+                                "POINTS 2\nDATA ascii\n0.125 0.5 0.75\n1 2 4\n");
+  const auto from_pcd = ReadPointCloud(pcd);
+  ASSERT_TRUE(from_pcd.ok()) << from_pcd.message();
+  ASSERT_EQ(from_pcd->size(), 2u);
+  EXPECT_EQ((*from_pcd)[1], Eigen::Vector3d(1.0, 2.0, 4.0));
+}
+
+TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
+  ExpectFailure((dir_ / "missing.ply").string(), "cannot open");
+  ExpectFailure(Write("empty.ply", ""), "empty file");
+  ExpectFailure(Write("empty.pcd", ""), "empty file");
+  ExpectFailure(Write("text.ply", "this is not a point cloud\n"), "not a PLY file");
+  ExpectFailure(Write("garbage.pcd", "garbage\x01\x02 more garbage\n"), "point cloud");
+  ExpectFailure(Write("cloud.xyz", "1 2 3\n"), "expected a point-cloud file ending in .ply or .pcd");
+  ExpectFailure(Write("no_xyz.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\n"
+                      "property float b\nend_header\n1 2\n"),
+                "x, y, z");
+  ExpectFailure(Write("all_nan.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\nnan nan nan\n"),
+                "no valid points");
+  // A binary PLY cut in the middle of its data.
+  std::vector<Eigen::Vector3d> points(100, Eigen::Vector3d(0.1, 0.2, 0.3));
+  const std::string whole = (dir_ / "whole.ply").string();
+  ASSERT_TRUE(WritePointCloudPly(whole, points).ok());
+  std::ifstream in(whole, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ExpectFailure(Write("truncated.ply", bytes.substr(0, bytes.size() - 1000)), "");
+  ExpectFailure(Write("header_only.ply", bytes.substr(0, bytes.find("end_header"))), "");
+}
+
+TEST_F(PointCloudIoTest, WriteFailureLeavesNothing) {
+  const std::string path = (dir_ / "no_such_folder" / "cloud.ply").string();
+  EXPECT_FALSE(WritePointCloudPly(path, {Eigen::Vector3d::Zero()}).ok());
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(BoundingBoxExtentTest, IsMaxMinusMinPerAxis) {
+  EXPECT_EQ(BoundingBoxExtent({}), Eigen::Vector3d::Zero());
+  EXPECT_EQ(BoundingBoxExtent({Eigen::Vector3d(1, -2, 3), Eigen::Vector3d(-1, 4, 3.5)}),
+            Eigen::Vector3d(2, 6, 0.5));
+}
+
+}  // namespace
+}  // namespace robocal
