@@ -110,6 +110,7 @@ set(CLI_TESTS
   evaluate_real_flow.sh
   export.sh
   output_safety.sh
+  simulate_3d.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
