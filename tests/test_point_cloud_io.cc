@@ -2,6 +2,7 @@
 // as other tools write them, and bad files: one message naming the file,
 // nothing printed by PCL.
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -67,16 +68,27 @@ TEST_F(PointCloudIoTest, BinaryPlyRoundTripIsBitExact) {
 
 TEST_F(PointCloudIoTest, ReadsAsciiPlyAndPcdAndDropsNaN) {
   const std::string ply = Write("ascii.ply",
-                                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
                                 "property float y\nproperty float z\nproperty uchar red\n"
-                                "end_header\n0.5 0.25 1\nnan nan nan 0\n-1 2 3 7\n");
-  PointCloudReadInfo info;
-  const auto from_ply = ReadPointCloud(ply, &info);
+                                "end_header\n0.5 0.25 1 0\n-1 2 3 7\n");
+  const auto from_ply = ReadPointCloud(ply);
   ASSERT_TRUE(from_ply.ok()) << from_ply.message();
   ASSERT_EQ(from_ply->size(), 2u);
   EXPECT_EQ((*from_ply)[0], Eigen::Vector3d(0.5, 0.25, 1.0));
   EXPECT_EQ((*from_ply)[1], Eigen::Vector3d(-1.0, 2.0, 3.0));
-  EXPECT_EQ(info.invalid_dropped, 1u);
+  // NaN points (holes of an organised cloud) are dropped and counted.
+  const std::string with_nan = (dir_ / "nan.ply").string();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(WritePointCloudPly(with_nan, {Eigen::Vector3d(nan, nan, nan), Eigen::Vector3d(1, 2, 3),
+                                            Eigen::Vector3d(0, nan, 1)})
+                  .ok());
+  PointCloudReadInfo info;
+  const auto valid = ReadPointCloud(with_nan, &info);
+  ASSERT_TRUE(valid.ok()) << valid.message();
+  ASSERT_EQ(valid->size(), 1u);
+  EXPECT_EQ((*valid)[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(info.points_in_file, 3u);
+  EXPECT_EQ(info.invalid_dropped, 2u);
   const std::string pcd = Write("cloud.pcd",
                                 "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
                                 "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
@@ -92,7 +104,14 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("empty.ply", ""), "empty file");
   ExpectFailure(Write("empty.pcd", ""), "empty file");
   ExpectFailure(Write("text.ply", "this is not a point cloud\n"), "not a PLY file");
-  ExpectFailure(Write("garbage.pcd", "garbage\x01\x02 more garbage\n"), "point cloud");
+  ExpectFailure(Write("garbage.pcd", "garbage\x01\x02 more garbage\n"), "PCD header");
+  const std::string pcd_header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100\nHEIGHT 1\n"
+      "POINTS 100\nDATA binary\n";
+  ExpectFailure(Write("truncated.pcd", pcd_header + std::string(600, '\0')), "truncated");
+  ExpectFailure(Write("bad_size.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                "one entry per field");
+  ExpectFailure(Write("no_data.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"), "no DATA");
   ExpectFailure(Write("cloud.xyz", "1 2 3\n"), "expected a point-cloud file ending in .ply or .pcd");
   ExpectFailure(Write("no_xyz.ply",
                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\n"

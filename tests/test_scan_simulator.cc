@@ -83,8 +83,10 @@ TEST(ScanSimulatorTest, NoiseFreePointsLieOnTheirFacesAndTheTable) {
     ASSERT_GE(scan.surface[k], 0);
     ++on_object;
     const SurfaceFace& face = target->Faces()[scan.surface[k]];
-    EXPECT_NEAR(face.normal_w.dot(p_w) - face.offset_m, 0.0, 1e-9);
-    EXPECT_LT(object.Closest(p_w)->distance, 1e-9);
+    // The face's plane is fitted to CAD vertices rounded to 1e-7 m; the
+    // triangle itself holds the point to the rounding of the ray cast.
+    EXPECT_NEAR(face.normal_w.dot(p_w) - face.offset_m, 0.0, 1e-8);
+    EXPECT_LT(object.Closest(p_w)->distance, 1e-10);
   }
   EXPECT_GT(on_object, 1000);
   EXPECT_EQ(scan.rays, static_cast<long long>(486 * 300));

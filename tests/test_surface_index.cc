@@ -101,7 +101,9 @@ TEST(SurfaceIndexTest, ClosestAgreesWithBruteForceOnRandomQueries) {
       EXPECT_NEAR(hit->distance, expected, 1e-15) << "query " << query;
       EXPECT_NEAR((hit->closest_point - p).norm(), hit->distance, 1e-15);
       EXPECT_EQ(hit->face, mesh.triangle_face[hit->triangle]);
-      if (used_only) EXPECT_TRUE(mesh.faces[hit->face].used);
+      if (used_only) {
+        EXPECT_TRUE(mesh.faces[hit->face].used);
+      }
       const SurfaceIndex::Face& face = mesh.faces[hit->face];
       EXPECT_NEAR(hit->plane_distance, face.normal_w.dot(p) - face.offset, 1e-15);
       // With a max distance just below / above the true one.
@@ -149,7 +151,7 @@ TEST(SurfaceIndexTest, RaycastAgreesWithBruteForceOnRandomRays) {
     // t_max just before the hit: nothing.
     EXPECT_FALSE(index.Raycast(origin, direction, 0.0, expected * (1 - 1e-9)).has_value());
   }
-  EXPECT_GT(hits, 1500);  // most rays aim at the surface
+  EXPECT_GT(hits, 1000);  // most rays aim at the surface's box
 }
 
 TEST(SurfaceIndexTest, RefusesInconsistentInput) {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <sstream>
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
@@ -67,6 +68,102 @@ double ReadCoordinate(const pcl::PCLPointCloud2& cloud, const pcl::PCLPointField
   }
 }
 
+// PCL's PCDReader trusts its header (it crashes on some garbage), so the
+// header is checked here first: the known keywords in order up to DATA, a
+// type and size per field, positive counts, and for binary data enough
+// bytes after the header.
+Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
+  std::istringstream lines(bytes);
+  std::string line;
+  size_t fields = 0, sizes = 0, types = 0, counts = 0;
+  long long width = -1, height = -1, points = -1, point_step = 0;
+  std::vector<long long> size_values, count_values;
+  int line_number = 0;
+  size_t offset = 0;
+  while (std::getline(lines, line)) {
+    ++line_number;
+    offset += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword) || keyword[0] == '#') continue;
+    const std::string where = path + ": PCD header line " + std::to_string(line_number) + ": ";
+    std::vector<std::string> values;
+    for (std::string value; words >> value;) values.push_back(value);
+    const auto number = [&](const std::string& text, long long* out) {
+      char* end = nullptr;
+      *out = std::strtoll(text.c_str(), &end, 10);
+      return !text.empty() && *end == '\0';
+    };
+    if (keyword == "VERSION" || keyword == "VIEWPOINT") continue;
+    if (keyword == "FIELDS") { fields = values.size(); continue; }
+    if (keyword == "TYPE") {
+      for (const std::string& t : values) {
+        if (t != "F" && t != "I" && t != "U") return Status::Error(where + "expected TYPE F, I or U");
+      }
+      types = values.size();
+      continue;
+    }
+    if (keyword == "SIZE" || keyword == "COUNT") {
+      std::vector<long long>& out = keyword == "SIZE" ? size_values : count_values;
+      for (const std::string& v : values) {
+        long long n = 0;
+        if (!number(v, &n) || n < 1 || n > 1000000) {
+          return Status::Error(where + "expected positive integers after " + keyword);
+        }
+        out.push_back(n);
+      }
+      (keyword == "SIZE" ? sizes : counts) = values.size();
+      continue;
+    }
+    if (keyword == "WIDTH" || keyword == "HEIGHT" || keyword == "POINTS") {
+      long long n = 0;
+      if (values.size() != 1 || !number(values[0], &n) || n < 0 || n > 2000000000LL) {
+        return Status::Error(where + "expected one non-negative integer after " + keyword);
+      }
+      (keyword == "WIDTH" ? width : keyword == "HEIGHT" ? height : points) = n;
+      continue;
+    }
+    if (keyword == "DATA") {
+      if (values.size() != 1 ||
+          (values[0] != "ascii" && values[0] != "binary" && values[0] != "binary_compressed")) {
+        return Status::Error(where + "expected DATA ascii, binary or binary_compressed");
+      }
+      if (fields == 0 || sizes != fields || types != fields || (counts != 0 && counts != fields)) {
+        return Status::Error(path + ": PCD header: expected FIELDS, SIZE, TYPE (and COUNT) with "
+                                    "one entry per field");
+      }
+      if (width < 0) return Status::Error(path + ": PCD header: no WIDTH");
+      if (height < 0) height = 1;
+      if (points >= 0 && points != width * height) {
+        return Status::Error(path + ": PCD header: POINTS is not WIDTH x HEIGHT");
+      }
+      for (size_t k = 0; k < fields; ++k) {
+        point_step += size_values[k] * (counts == 0 ? 1 : count_values[k]);
+      }
+      const long long data = static_cast<long long>(bytes.size()) - static_cast<long long>(offset);
+      if (values[0] == "binary" && data < width * height * point_step) {
+        return Status::Error(path + ": truncated (" + std::to_string(width * height) +
+                             " points declared, data for " +
+                             std::to_string(point_step > 0 ? data / point_step : 0) + ")");
+      }
+      if (values[0] == "binary_compressed") {
+        std::uint32_t compressed = 0;
+        if (data < 8) return Status::Error(path + ": truncated (no compressed data)");
+        std::memcpy(&compressed, bytes.data() + offset, 4);
+        if (static_cast<long long>(compressed) > data - 8) {
+          return Status::Error(path + ": truncated (compressed data shorter than declared)");
+        }
+      }
+      return Status::Ok();
+    }
+    return Status::Error(where + "expected a PCD header keyword (VERSION, FIELDS, SIZE, TYPE, "
+                                 "COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS, DATA), got \"" +
+                         keyword.substr(0, 40) + "\"");
+  }
+  return Status::Error(path + ": not a PCD file (no DATA line)");
+}
+
 }  // namespace
 
 StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path,
@@ -88,6 +185,7 @@ StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path,
   if (extension == "ply" && bytes.compare(0, 3, "ply") != 0) {
     return Status::Error(path + ": not a PLY file (expected the first line \"ply\")");
   }
+  if (extension == "pcd") ROBOCAL_RETURN_IF_ERROR(CheckPcdHeader(bytes, path));
 
   pcl::PCLPointCloud2 cloud;
   int result = -1;
