@@ -2,6 +2,7 @@
 // simulator at full Zivid Two resolution (1944 x 1200 rays) and of the
 // SurfaceIndex queries. Prints a table and writes DIR/scan_bench.csv.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <random>
 #include <sstream>
@@ -118,25 +119,29 @@ void RunScanBench(const ScanBenchArguments& arguments) {
   std::mt19937_64 rng(1);
 
   std::ostringstream csv;
-  csv << "case,repeat,rays,points,shadowed,grazing,seconds,rays_per_second\n";
+  csv << "case,repeat,rays,points,shadowed,grazing,seconds,cpu_seconds,rays_per_second\n";
   std::printf("robocal bench scan: %d x %d rays, %d threads\n", options.geometry.width_px,
               options.geometry.height_px, options.threads);
-  std::printf("%8s %10s %10s %10s %10s %9s %12s\n", "repeat", "rays", "points", "shadowed",
-              "grazing", "seconds", "Mrays/s");
+  // Wall-clock and CPU time (all threads): on a shared machine the first
+  // also holds the waiting for a core.
+  std::printf("%8s %10s %10s %10s %10s %9s %9s %12s\n", "repeat", "rays", "points", "shadowed",
+              "grazing", "seconds", "cpu s", "Mrays/s");
   double total_seconds = 0.0;
   for (int k = 0; k < arguments.repeats; ++k) {
     const Rigid3d T_s_w = SampleCameraPose(sampling, Eigen::Vector3d(0.0, 0.0, -0.02), &rng);
     options.seed = static_cast<std::uint64_t>(k + 1);
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     const SimulatedScan scan = SimulateScan(object, T_s_w, *sensor, options);
     const double seconds = SecondsSince(start);
+    const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     total_seconds += seconds;
-    std::printf("%8d %10lld %10zu %10lld %10lld %9.3f %12.2f\n", k + 1, scan.rays,
-                scan.points_s.size(), scan.shadowed, scan.grazing, seconds,
+    std::printf("%8d %10lld %10zu %10lld %10lld %9.3f %9.3f %12.2f\n", k + 1, scan.rays,
+                scan.points_s.size(), scan.shadowed, scan.grazing, seconds, cpu_seconds,
                 scan.rays / seconds * 1e-6);
     csv << "scan," << k + 1 << "," << scan.rays << "," << scan.points_s.size() << ","
-        << scan.shadowed << "," << scan.grazing << "," << seconds << "," << scan.rays / seconds
-        << "\n";
+        << scan.shadowed << "," << scan.grazing << "," << seconds << "," << cpu_seconds << ","
+        << scan.rays / seconds << "\n";
   }
   std::printf("mean scan time: %.3f s\n\n", total_seconds / arguments.repeats);
 
