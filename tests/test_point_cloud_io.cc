@@ -131,6 +131,41 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("header_only.ply", bytes.substr(0, bytes.find("end_header"))), "");
 }
 
+// PCL's readers crash on some garbage (a PCD header of random bytes did);
+// mutated headers and cut data must give a cloud or one error line, never a
+// crash or console output.
+TEST_F(PointCloudIoTest, MutatedFilesGiveACloudOrOneLine) {
+  std::mt19937_64 rng(17);
+  const std::string pcd = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                          "WIDTH 10\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 10\nDATA binary\n" +
+                          std::string(120, '\x01');
+  const std::string ply_path = (dir_ / "base.ply").string();
+  ASSERT_TRUE(WritePointCloudPly(ply_path, std::vector<Eigen::Vector3d>(10, Eigen::Vector3d(1, 2, 3))).ok());
+  std::ifstream in(ply_path, std::ios::binary);
+  const std::string ply((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t ply_header = ply.find("end_header") + 11;
+  for (int trial = 0; trial < 60; ++trial) {
+    const bool is_pcd = trial % 2 == 0;
+    std::string bytes = is_pcd ? pcd : ply;
+    const size_t header = is_pcd ? pcd.find("DATA") + 12 : ply_header;
+    std::uniform_int_distribution<size_t> position(3, header - 1);
+    std::uniform_int_distribution<int> printable(32, 126);
+    if (trial % 3 == 0) {
+      bytes.resize(std::uniform_int_distribution<size_t>(3, bytes.size() - 1)(rng));
+    } else {
+      for (int k = 0; k < 3; ++k) bytes[position(rng)] = static_cast<char>(printable(rng));
+    }
+    const std::string path = Write("mutated" + std::to_string(trial) + (is_pcd ? ".pcd" : ".ply"), bytes);
+    ::testing::internal::CaptureStderr();
+    const auto cloud = ReadPointCloud(path);
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << path;
+    if (!cloud.ok()) {
+      EXPECT_EQ(cloud.message().rfind(path + ": ", 0), 0u) << cloud.message();
+      EXPECT_EQ(cloud.message().find('\n'), std::string::npos) << cloud.message();
+    }
+  }
+}
+
 TEST_F(PointCloudIoTest, WriteFailureLeavesNothing) {
   const std::string path = (dir_ / "no_such_folder" / "cloud.ply").string();
   EXPECT_FALSE(WritePointCloudPly(path, {Eigen::Vector3d::Zero()}).ok());
