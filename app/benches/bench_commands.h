@@ -18,5 +18,7 @@ void AddBenchDetectCommand(CLI::App& bench);
 // robocal bench scan-adjust: speed of the Gauss-Helmert scan adjustment
 // (bench_scan_adjust.cc).
 void AddBenchScanAdjustCommand(CLI::App& bench);
+// robocal bench scan: scan simulator and SurfaceIndex speed (bench_scan.cc).
+void AddBenchScanCommand(CLI::App& bench);
 
 }  // namespace robocal::cli

@@ -11,6 +11,7 @@ void AddBenchCommand(CLI::App& app) {
   AddBenchPaperCameraCommand(*command);
   AddBenchDetectCommand(*command);
   AddBenchScanAdjustCommand(*command);
+  AddBenchScanCommand(*command);
 }
 
 }  // namespace robocal::cli
