@@ -36,8 +36,12 @@ add_library(robocal_benches STATIC
   benches/bench_paper_camera.cc
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc
+  benches/bench_scan_matching.cc
+  # The test scan generator, until the 3D path's scan simulator replaces it.
+  ${PROJECT_SOURCE_DIR}/tests/support/synthetic_scan.cc
 )
-target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches)
+target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches
+                           ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(robocal_benches PRIVATE robocal_cli ${OpenCV_LIBS})
 robocal_enable_warnings(robocal_benches)
 

@@ -31,7 +31,7 @@ set(ROBOCAL_MODULE_LEVELS
   detection
   simulation
   evaluation
-  interop
+  "interop|matching"
   pipeline
 )
 

@@ -5,7 +5,8 @@
 # of the modules it links.
 #
 # Depends on Eigen, Ceres, SuiteSparse (through Ceres), OpenCV and
-# nlohmann-json only; never on VTK, PCL, AprilTag or Qt.
+# nlohmann-json only; never on VTK, AprilTag or Qt. PCL only inside the
+# matching module (private, never in a public header).
 add_subdirectory(util)
 add_subdirectory(geometry)
 add_subdirectory(kinematics)
@@ -19,6 +20,7 @@ add_subdirectory(detection)
 add_subdirectory(simulation)
 add_subdirectory(evaluation)
 add_subdirectory(interop)
+add_subdirectory(matching)
 add_subdirectory(pipeline)
 
 # robocal::cal, the whole library: what app/, plugins/, tests/ and

@@ -58,6 +58,10 @@ set(TEST_DETECTION_SOURCES
   test_halcon_circles.cc
   test_image_pipeline.cc
 )
+set(TEST_MATCHING_SOURCES
+  support/synthetic_scan.cc
+  test_scan_matching.cc
+)
 set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
   test_apriltag_board.cc
@@ -74,6 +78,7 @@ add_executable(robocal_tests
   ${TEST_SIMULATION_SOURCES}
   ${TEST_DETECTION_SOURCES}
   ${TEST_RENDERING_SOURCES}
+  ${TEST_MATCHING_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
                       ${OpenCV_LIBS} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
@@ -116,7 +121,7 @@ endforeach()
 # include path holds only the headers of the modules it links. The script
 # compiles probes with the include path and definitions of these modules.
 set(ROBOCAL_LAYERING_FLAGS_DIR ${CMAKE_CURRENT_BINARY_DIR}/module_layering)
-foreach(module util kinematics plugin scene adjustment simulation evaluation pipeline)
+foreach(module util kinematics plugin scene adjustment simulation evaluation matching pipeline)
   set(includes "$<TARGET_PROPERTY:robocal_cal_${module},INCLUDE_DIRECTORIES>")
   set(definitions "$<TARGET_PROPERTY:robocal_cal_${module},COMPILE_DEFINITIONS>")
   file(GENERATE OUTPUT ${ROBOCAL_LAYERING_FLAGS_DIR}/${module}.flags

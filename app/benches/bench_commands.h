@@ -15,4 +15,8 @@ void AddBenchPaperCameraCommand(CLI::App& bench);
 // the circle-detection part).
 void AddBenchDetectCommand(CLI::App& bench);
 
+// robocal bench scan-matching: speed and accuracy of the surface matching on
+// 1944 x 1200 scans (bench_scan_matching.cc).
+void AddBenchScanMatchingCommand(CLI::App& bench);
+
 }  // namespace robocal::cli

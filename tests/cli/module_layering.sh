@@ -124,6 +124,8 @@ compile_probe simulation robocal/simulator.h ok
 compile_probe simulation robocal/plugin_context.h error
 compile_probe evaluation robocal/nominal_model.h ok
 compile_probe evaluation robocal/plugin_context.h error
+compile_probe matching robocal/scan_matching.h ok
+compile_probe matching robocal/plugin_context.h error
 compile_probe pipeline robocal/plugin_context.h ok
 
 if ((failures > 0)); then echo "$failures failure(s)" >&2; exit 1; fi

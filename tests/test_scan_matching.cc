@@ -1,0 +1,337 @@
+// SurfaceMatcher (robocal/scan_matching.h) on scans of the CAD frustum wedge
+// from the test scan generator (support/synthetic_scan.h): refinement from a
+// prediction, global matching, rejection of wrong and flipped poses, scans
+// without the object, millimetre clouds, and the Section 6.5 preprocessing.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "robocal/plugin_registry.h"
+#include "robocal/scan_matching.h"
+#include "robocal/share_files.h"
+#include "support/synthetic_scan.h"
+
+namespace robocal {
+namespace {
+
+using testing::CastScan;
+using testing::RandomViewOfObject;
+using testing::SyntheticScan;
+using testing::SyntheticScanOptions;
+
+const SurfaceTarget& Frustum() {
+  static const std::unique_ptr<SurfaceTarget> target = [] {
+    static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+    const StatusOr<std::string> file = FindShareFile("targets/frustum_wedge.json");
+    if (!file.ok()) throw std::runtime_error(file.message());
+    std::ifstream in(*file);
+    std::stringstream text;
+    text << in.rdbuf();
+    auto created = registry.CreateSurfaceTarget("cad_frustum", text.str(), "");
+    if (!created.ok()) throw std::runtime_error(created.message());
+    return std::move(created).value();
+  }();
+  return *target;
+}
+
+const SurfaceMatcher& DefaultMatcher() {
+  static const SurfaceMatcher matcher(Frustum());
+  return matcher;
+}
+
+struct PoseError {
+  double translation_m = 0.0;
+  double rotation_deg = 0.0;
+};
+
+PoseError ErrorOf(const Rigid3d& estimate, const Rigid3d& truth) {
+  // Compared where it matters: the object's points in the sensor frame.
+  PoseError e;
+  e.translation_m = (estimate.translation - truth.translation).norm();
+  e.rotation_deg = RotationAngleBetween(estimate.rotation, truth.rotation) * 180.0 / M_PI;
+  return e;
+}
+
+bool IsRight(const PoseError& e) { return e.translation_m <= 0.001 && e.rotation_deg <= 0.1; }
+
+Rigid3d Perturbed(const Rigid3d& T_s_w, double shift_m, double angle_deg, std::mt19937* random) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const Eigen::Vector3d axis = Eigen::Vector3d(gauss(*random), gauss(*random), gauss(*random)).normalized();
+  const Eigen::Vector3d direction = Eigen::Vector3d(gauss(*random), gauss(*random), gauss(*random)).normalized();
+  Rigid3d delta(Eigen::AngleAxisd(angle_deg * M_PI / 180.0, axis).toRotationMatrix(), shift_m * direction);
+  return T_s_w * delta;  // moves the object in w, about its origin
+}
+
+// A scan of the object seen from a random view, 0.3-0.6 m away.
+struct Case {
+  Rigid3d T_s_w;
+  SyntheticScan scan;
+};
+
+Case RandomCase(unsigned seed, double noise_m = 0.0003, bool crop = false) {
+  std::mt19937 random(seed);
+  Case c;
+  c.T_s_w = RandomViewOfObject(&random, 0.3, 0.6, 60.0, 0.02);
+  SyntheticScanOptions options;
+  options.seed = seed;
+  options.noise_m = noise_m;
+  if (crop) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    // Windows of random size and place until at least 30 % of the object
+    // is in view.
+    for (int tries = 0; tries < 50; ++tries) {
+      const double w = 0.3 + 0.7 * unit(random), h = 0.3 + 0.7 * unit(random);
+      const double u0 = (1.0 - w) * unit(random), v0 = (1.0 - h) * unit(random);
+      options.window = Eigen::Vector4d(u0, v0, u0 + w, v0 + h);
+      c.scan = CastScan(Frustum(), c.T_s_w, options);
+      if (c.scan.VisibleShare() >= 0.3) return c;
+    }
+    options.window = Eigen::Vector4d(0, 0, 1, 1);
+  }
+  c.scan = CastScan(Frustum(), c.T_s_w, options);
+  return c;
+}
+
+TEST(ScanMatchingTest, TheGeneratorSeesTheObjectAndTheTable) {
+  const Case c = RandomCase(3);
+  int object = 0, table = 0;
+  for (const int label : c.scan.labels) {
+    object += label >= 0 ? 1 : 0;
+    table += label == testing::kTableLabel ? 1 : 0;
+  }
+  EXPECT_GT(object, 2000);
+  EXPECT_GT(table, object);
+  // Points on a face lie on its plane (to the noise).
+  for (size_t i = 0; i < c.scan.points_s.size(); ++i) {
+    if (c.scan.labels[i] < 0) continue;
+    const SurfaceFace& face = Frustum().Faces()[c.scan.labels[i]];
+    const Eigen::Vector3d p_w = c.T_s_w.Inverse() * c.scan.points_s[i];
+    ASSERT_LT(std::abs(face.normal_w.dot(p_w) - face.offset_m), 0.003);
+  }
+}
+
+TEST(ScanMatchingTest, RefinesAPredictionToTheTruePose) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const Case c = RandomCase(seed);
+    std::mt19937 random(100 + seed);
+    const Rigid3d predicted = Perturbed(c.T_s_w, 0.005, 2.0, &random);
+    const ScanMatch match = DefaultMatcher().Match(c.scan.points_s, predicted);
+    ASSERT_TRUE(match.found) << "seed " << seed << ": " << match.message;
+    EXPECT_FALSE(match.used_global_matching);
+    const PoseError e = ErrorOf(match.T_s_w, c.T_s_w);
+    EXPECT_LT(e.translation_m, 0.0002) << "seed " << seed;
+    EXPECT_LT(e.rotation_deg, 0.1) << "seed " << seed;
+    EXPECT_LT(match.rms_m, 0.0006) << "seed " << seed;
+    EXPECT_GT(match.inlier_share, 0.9) << "seed " << seed;
+  }
+}
+
+TEST(ScanMatchingTest, NoiseFreeScanGivesTheExactPose) {
+  const Case c = RandomCase(5, 0.0);
+  std::mt19937 random(7);
+  const ScanMatch match = DefaultMatcher().Match(c.scan.points_s, Perturbed(c.T_s_w, 0.003, 1.0, &random));
+  ASSERT_TRUE(match.found) << match.message;
+  const PoseError e = ErrorOf(match.T_s_w, c.T_s_w);
+  EXPECT_LT(e.translation_m, 1e-6);
+  EXPECT_LT(e.rotation_deg, 1e-4);
+}
+
+TEST(ScanMatchingTest, FindsThePoseWithoutAPrediction) {
+  for (unsigned seed = 20; seed < 25; ++seed) {
+    const Case c = RandomCase(seed);
+    const ScanMatch match = DefaultMatcher().Match(c.scan.points_s);
+    ASSERT_TRUE(match.found) << "seed " << seed << ": " << match.message;
+    EXPECT_TRUE(match.used_global_matching);
+    const PoseError e = ErrorOf(match.T_s_w, c.T_s_w);
+    EXPECT_TRUE(IsRight(e)) << "seed " << seed << ": " << e.translation_m * 1e3 << " mm, "
+                            << e.rotation_deg << " deg";
+  }
+}
+
+// The statistical claim of issue 8: over many seeded scans with the object at
+// least 30 % visible, every wrong pose rejected, and the right pose in
+// >= 99 % (not met yet: the global matching finds about 90 %; the test holds
+// the share it reaches so that it cannot drop unnoticed, docs/matching.md).
+TEST(ScanMatchingTest, ManyPartialScansGiveTheRightPoseOrNone) {
+  const int scans = 100;
+  int right = 0, rejected = 0, wrong_accepted = 0;
+  for (int k = 0; k < scans; ++k) {
+    const unsigned seed = 1000 + k;
+    const Case c = RandomCase(seed, 0.0003, /*crop=*/true);
+    ASSERT_GE(c.scan.VisibleShare(), 0.3) << "seed " << seed;
+    const ScanMatch match = DefaultMatcher().Match(c.scan.points_s);
+    if (!match.found) {
+      ++rejected;
+      std::printf("seed %u: rejected (%.0f %% visible): %s\n", seed, 100 * c.scan.VisibleShare(),
+                  match.message.c_str());
+      continue;
+    }
+    const PoseError e = ErrorOf(match.T_s_w, c.T_s_w);
+    if (IsRight(e)) {
+      ++right;
+    } else {
+      ++wrong_accepted;
+      std::printf("seed %u: WRONG pose accepted: %.3f mm, %.3f deg, rms %.3f mm, share %.3f\n", seed,
+                  e.translation_m * 1e3, e.rotation_deg, match.rms_m * 1e3, match.inlier_share);
+    }
+  }
+  std::printf("%d scans: %d right, %d rejected, %d wrong accepted\n", scans, right, rejected, wrong_accepted);
+  EXPECT_EQ(wrong_accepted, 0);
+  EXPECT_GE(right, static_cast<int>(std::ceil(0.85 * scans)));
+}
+
+TEST(ScanMatchingTest, RejectsFlippedAndWrongPoses) {
+  const Case c = RandomCase(31);
+  SurfaceMatcherOptions options;
+  options.icp_max_iterations = 0;  // judge the given pose as it is
+  const SurfaceMatcher judge(Frustum(), options);
+  // The right pose passes ...
+  const ScanMatch right = judge.Match(c.scan.points_s, c.T_s_w);
+  EXPECT_TRUE(right.found) << right.message;
+  // ... flipped by 180 deg about the object's z (the tilted plane then falls
+  // the other way) or x (upside down), or shifted by 20 mm, does not.
+  const Rigid3d flips[] = {
+      c.T_s_w * Rigid3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero()),
+      c.T_s_w * Rigid3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(), Eigen::Vector3d(0, 0, -0.02)),
+      c.T_s_w * Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.02, 0.0, 0.0))};
+  for (const Rigid3d& wrong : flips) {
+    const ScanMatch match = judge.Match(c.scan.points_s, wrong);
+    EXPECT_FALSE(match.found);
+    EXPECT_NE(match.message.find("rejected"), std::string::npos) << match.message;
+  }
+  // With ICP from the flipped poses: the right pose, or a rejection.
+  for (const Rigid3d& wrong : flips) {
+    const ScanMatch match = DefaultMatcher().Match(c.scan.points_s, wrong);
+    if (match.found) {
+      const PoseError e = ErrorOf(match.T_s_w, c.T_s_w);
+      EXPECT_TRUE(IsRight(e)) << e.translation_m * 1e3 << " mm " << e.rotation_deg << " deg, rms "
+                              << match.rms_m * 1e3 << " mm, share " << match.inlier_share << ", "
+                              << match.inlier_count << " inliers";
+    }
+  }
+}
+
+TEST(ScanMatchingTest, ThresholdsOfTheAcceptanceAreHonoured) {
+  const Case c = RandomCase(32, 0.0005);
+  // The same right pose fails when the thresholds are set beyond it.
+  SurfaceMatcherOptions strict;
+  strict.max_rms_m = 0.0001;
+  EXPECT_NE(SurfaceMatcher(Frustum(), strict).Match(c.scan.points_s, c.T_s_w).message.find("max_rms_m"),
+            std::string::npos);
+  strict = SurfaceMatcherOptions();
+  strict.min_inlier_share = 1.0;
+  strict.inlier_distance_m = 0.0002;
+  EXPECT_NE(SurfaceMatcher(Frustum(), strict).Match(c.scan.points_s, c.T_s_w).message.find("min_inlier_share"),
+            std::string::npos);
+  strict = SurfaceMatcherOptions();
+  strict.min_inlier_points = 1000000;
+  EXPECT_FALSE(SurfaceMatcher(Frustum(), strict).Match(c.scan.points_s, c.T_s_w).found);
+  std::string error;
+  SurfaceMatcherOptions invalid;
+  invalid.median_factor = 0.0;
+  EXPECT_FALSE(invalid.IsValid(&error));
+  EXPECT_NE(error.find("median_factor"), std::string::npos);
+  EXPECT_THROW(SurfaceMatcher(Frustum(), invalid), std::invalid_argument);
+}
+
+TEST(ScanMatchingTest, ReportsScansWithoutTheObject) {
+  std::mt19937 random(41);
+  const Rigid3d T_s_w = RandomViewOfObject(&random, 0.4, 0.5, 30.0, 0.0);
+  SyntheticScanOptions options;
+  options.with_object = false;
+  const SyntheticScan table = CastScan(Frustum(), T_s_w, options);
+  const ScanMatch without = DefaultMatcher().Match(table.points_s);
+  EXPECT_FALSE(without.found);
+  EXPECT_FALSE(without.message.empty());
+  // Predicted where the object should be, but only table there.
+  EXPECT_FALSE(DefaultMatcher().Match(table.points_s, T_s_w).found);
+  // Another object (a box) on the table.
+  options.with_clutter_box = true;
+  const SyntheticScan box = CastScan(Frustum(), T_s_w, options);
+  const ScanMatch other = DefaultMatcher().Match(box.points_s);
+  EXPECT_FALSE(other.found) << "rms " << other.rms_m << " share " << other.inlier_share;
+  // An empty scan and one of NaNs.
+  EXPECT_FALSE(DefaultMatcher().Match({}).found);
+  const std::vector<Eigen::Vector3d> nans(1000, Eigen::Vector3d::Constant(std::nan("")));
+  const ScanMatch invalid = DefaultMatcher().Match(nans);
+  EXPECT_FALSE(invalid.found);
+  EXPECT_NE(invalid.message.find("valid points"), std::string::npos) << invalid.message;
+}
+
+TEST(ScanMatchingTest, DetectsAMillimetreCloud) {
+  Case c = RandomCase(51);
+  for (Eigen::Vector3d& p : c.scan.points_s) p *= 1000.0;
+  for (const bool predicted : {false, true}) {
+    const ScanMatch match = predicted ? DefaultMatcher().Match(c.scan.points_s, c.T_s_w)
+                                      : DefaultMatcher().Match(c.scan.points_s);
+    EXPECT_FALSE(match.found);
+    EXPECT_NE(match.message.find("millimetres"), std::string::npos) << match.message;
+  }
+}
+
+// Section 6.5: 10 mm, twice the median, about 500 points spread over the
+// faces, each with the face it lies on.
+TEST(ScanMatchingTest, PreprocessingKeepsAbout500PointsNearTheFaces) {
+  const Case c = RandomCase(61, 0.0005);
+  const ScanMatch match = DefaultMatcher().Match(c.scan.points_s, c.T_s_w);
+  ASSERT_TRUE(match.found) << match.message;
+  EXPECT_LE(match.points_s.size(), 500u);
+  EXPECT_GE(match.points_s.size(), 450u);
+  ASSERT_EQ(match.points_s.size(), match.face_ids.size());
+  EXPECT_GE(match.points_near_surface, match.points_after_median);
+  EXPECT_LT(match.points_after_median, 0.95 * match.points_near_surface);  // the median cut bites
+  const Rigid3d T_w_s = match.T_s_w.Inverse();
+  std::vector<int> per_face(Frustum().Faces().size(), 0);
+  for (size_t i = 0; i < match.points_s.size(); ++i) {
+    const SurfaceFace& face = Frustum().Faces()[match.face_ids[i]];
+    const Eigen::Vector3d p_w = T_w_s * match.points_s[i];
+    EXPECT_LT(std::abs(face.normal_w.dot(p_w) - face.offset_m), 2.0 * 0.0005 * 2.0);
+    ++per_face[match.face_ids[i]];
+  }
+  // Spread: every face that carries at least 3 % of the scan's object
+  // points keeps points, and every object point of the scan has a kept
+  // point within 12 mm (the object is 150 x 100 mm; 500 points leave
+  // about 6 mm between neighbours).
+  std::vector<int> scan_per_face(per_face.size(), 0);
+  int object_points = 0;
+  for (const int label : c.scan.labels) {
+    if (label >= 0) ++scan_per_face[label], ++object_points;
+  }
+  for (size_t f = 0; f < per_face.size(); ++f) {
+    if (scan_per_face[f] >= 0.03 * object_points) {
+      EXPECT_GT(per_face[f], 0) << Frustum().Faces()[f].name;
+    }
+  }
+  double worst_gap = 0.0;
+  for (size_t i = 0; i < c.scan.points_s.size(); i += 7) {
+    if (c.scan.labels[i] < 0) continue;
+    double gap = 1e9;
+    for (const Eigen::Vector3d& q : match.points_s) gap = std::min(gap, (q - c.scan.points_s[i]).norm());
+    worst_gap = std::max(worst_gap, gap);
+  }
+  EXPECT_LT(worst_gap, 0.012);
+  // Stricter thresholds are honoured.
+  SurfaceMatcherOptions options;
+  options.max_surface_distance_m = 0.0005;
+  options.target_point_count = 200;
+  const ScanMatch strict = SurfaceMatcher(Frustum(), options).Match(c.scan.points_s, c.T_s_w);
+  ASSERT_TRUE(strict.found) << strict.message;
+  EXPECT_LE(strict.points_s.size(), 200u);
+  EXPECT_GE(strict.points_s.size(), 180u);
+  for (size_t i = 0; i < strict.points_s.size(); ++i) {
+    const SurfaceFace& face = Frustum().Faces()[strict.face_ids[i]];
+    const Eigen::Vector3d p_w = strict.T_s_w.Inverse() * strict.points_s[i];
+    EXPECT_LE(std::abs(face.normal_w.dot(p_w) - face.offset_m), 0.0005 + 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace robocal
