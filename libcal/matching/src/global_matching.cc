@@ -1,5 +1,6 @@
 #include "global_matching.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -116,15 +117,21 @@ GlobalModel::ScanPtr GlobalModel::PrepareScan(const std::vector<Eigen::Vector3d>
                                                double* table_seconds,
                                                double* feature_seconds) const {
   auto start = std::chrono::steady_clock::now();
+  // An even subset of at most kMaxVoxelInput points feeds the voxel grid
+  // (a dense scan has tens of points per voxel; every k-th keeps them).
+  constexpr size_t kMaxVoxelInput = 1000000;
+  const size_t stride = std::max<size_t>(1, (points_s.size() + kMaxVoxelInput - 1) / kMaxVoxelInput);
   Cloud::Ptr full(new Cloud);
-  full->reserve(points_s.size());
-  for (const Eigen::Vector3d& p : points_s) {
+  full->reserve(points_s.size() / stride + 1);
+  for (size_t i = 0; i < points_s.size(); i += stride) {
+    const Eigen::Vector3d& p = points_s[i];
     full->push_back(pcl::PointXYZ(float(p.x()), float(p.y()), float(p.z())));
   }
   Cloud::Ptr voxels(new Cloud);
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setInputCloud(full);
   grid.setLeafSize(float(settings_.voxel_m), float(settings_.voxel_m), float(settings_.voxel_m));
+  grid.setMinimumPointsNumberPerVoxel(static_cast<unsigned>(settings_.min_points_per_voxel));
   grid.filter(*voxels);
   full.reset();
   *voxel_seconds = SecondsSince(start);

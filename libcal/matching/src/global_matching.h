@@ -17,6 +17,7 @@ namespace robocal::matching_internal {
 
 struct GlobalSettings {
   double voxel_m = 0.004;
+  int min_points_per_voxel = 3;
   double normal_radius_m = 0.010;
   double feature_radius_m = 0.020;
   double table_distance_m = 0.003;

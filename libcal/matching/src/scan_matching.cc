@@ -74,6 +74,7 @@ bool SurfaceMatcherOptions::IsValid(std::string* error) const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(model_sample_spacing_m)) return fail("model_sample_spacing_m must be > 0");
   if (!positive(global_voxel_m)) return fail("global_voxel_m must be > 0");
+  if (global_min_points_per_voxel < 1) return fail("global_min_points_per_voxel must be >= 1");
   if (!positive(normal_radius_m) || !positive(feature_radius_m)) {
     return fail("normal_radius_m and feature_radius_m must be > 0");
   }
@@ -154,6 +155,10 @@ struct SurfaceMatcher::Model {
   // axis of least spread: the poses a nearly symmetric object is most
   // easily confused with; tried when a global hypothesis fails.
   std::vector<Rigid3d> half_turns_w;
+  // Centroid of the dense samples, and the largest distance from it to a
+  // corner of the faces' box.
+  Eigen::Vector3d centroid_w = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
 
   Model(const SurfaceTarget& t, const SurfaceMatcherOptions& o) : target(t), options(o), geometry(t) {}
 
@@ -177,6 +182,7 @@ SurfaceMatcher::SurfaceMatcher(const SurfaceTarget& target, const SurfaceMatcher
   const SurfaceSamples dense = matching_internal::SampleFaces(model_->geometry, options.model_sample_spacing_m);
   GlobalSettings global;
   global.voxel_m = options.global_voxel_m;
+  global.min_points_per_voxel = options.global_min_points_per_voxel;
   global.normal_radius_m = options.normal_radius_m;
   global.feature_radius_m = options.feature_radius_m;
   global.table_distance_m = options.table_distance_m;
@@ -189,6 +195,14 @@ SurfaceMatcher::SurfaceMatcher(const SurfaceTarget& target, const SurfaceMatcher
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : dense.points_w) centroid += p;
   centroid /= double(dense.points_w.size());
+  model_->centroid_w = centroid;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d& low = model_->geometry.box_min_w();
+    const Eigen::Vector3d& high = model_->geometry.box_max_w();
+    const Eigen::Vector3d c((corner & 1) ? high.x() : low.x(), (corner & 2) ? high.y() : low.y(),
+                            (corner & 4) ? high.z() : low.z());
+    model_->radius_m = std::max(model_->radius_m, (c - centroid).norm());
+  }
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& p : dense.points_w) scatter += (p - centroid) * (p - centroid).transpose();
   const Eigen::Matrix3d axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
@@ -488,16 +502,27 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
     if (!aligned) {
       if (first_rejection.empty()) {
         first_rejection = "object not found: the global matching found no pose (" +
-                          std::to_string(GlobalModel::ScanSize(*scan)) + " scan voxels)";
+                          std::to_string(GlobalModel::ScanSize(*scan)) + " scan voxels" +
+                          (notes.empty() ? std::string() : ", " + notes) + ")";
       }
       continue;
     }
+    // The hypotheses below share the centroid: crop the scan once to a
+    // ball around it that holds the object's box at every one of them.
+    start = Clock::now();
+    const Eigen::Vector3d centre_s = T_w_s.Inverse() * model_->centroid_w;
+    const double radius = model_->radius_m + o.prediction_margin_m;
+    std::vector<Eigen::Vector3d> ball_s;
+    for (const Eigen::Vector3d& p : *input) {
+      if ((p - centre_s).squaredNorm() <= radius * radius) ball_s.push_back(p);
+    }
+    AddTime(&match, "crop", SecondsSince(start));
     std::vector<Rigid3d> starts = {T_w_s};
     for (const Rigid3d& turn : model_->half_turns_w) starts.push_back(turn * T_w_s);
     ScanMatch attempt_match = match;
     for (const Rigid3d& start_T_w_s : starts) {
       attempt_match = match;
-      model_->Refine(*input, start_T_w_s.Inverse(), &attempt_match);
+      model_->Refine(ball_s, start_T_w_s.Inverse(), &attempt_match);
       if (attempt_match.found) {
         attempt_match.message = notes;
         return attempt_match;

@@ -40,8 +40,11 @@ struct SurfaceMatcherOptions {
   double model_sample_spacing_m = 0.001;
 
   // --- global matching (no prediction) ------------------------------------
-  // Voxel size of the subsampled scan and model for the descriptors.
+  // Voxel size of the subsampled scan and model for the descriptors; a scan
+  // voxel with fewer points than global_min_points_per_voxel is dropped
+  // (isolated outliers, flying pixels).
   double global_voxel_m = 0.004;
+  int global_min_points_per_voxel = 3;
   // Radii of the normal estimation and of the FPFH descriptor.
   double normal_radius_m = 0.010;
   double feature_radius_m = 0.020;
