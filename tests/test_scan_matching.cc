@@ -76,11 +76,13 @@ struct Case {
   SyntheticScan scan;
 };
 
-Case RandomCase(unsigned seed, double noise_m = 0.0003, bool crop = false) {
+Case RandomCase(unsigned seed, double noise_m = 0.0003, bool crop = false, int width = 280, int height = 175) {
   std::mt19937 random(seed);
   Case c;
   c.T_s_w = RandomViewOfObject(&random, 0.3, 0.6, 60.0, 0.02);
   SyntheticScanOptions options;
+  options.width = width;
+  options.height = height;
   options.seed = seed;
   options.noise_m = noise_m;
   if (crop) {
@@ -162,12 +164,17 @@ TEST(ScanMatchingTest, FindsThePoseWithoutAPrediction) {
 // the share it reaches so that it cannot drop unnoticed, docs/matching.md).
 TEST(ScanMatchingTest, ManyPartialScansGiveTheRightPoseOrNone) {
   const int scans = 100;
+  // The test scans are sparse (about 1 mm between points, 280 x 175 rays):
+  // keep every voxel.
+  SurfaceMatcherOptions options;
+  options.global_min_points_per_voxel = 1;
+  const SurfaceMatcher matcher(Frustum(), options);
   int right = 0, rejected = 0, wrong_accepted = 0;
   for (int k = 0; k < scans; ++k) {
     const unsigned seed = 1000 + k;
     const Case c = RandomCase(seed, 0.0003, /*crop=*/true);
     ASSERT_GE(c.scan.VisibleShare(), 0.3) << "seed " << seed;
-    const ScanMatch match = DefaultMatcher().Match(c.scan.points_s);
+    const ScanMatch match = matcher.Match(c.scan.points_s);
     if (!match.found) {
       ++rejected;
       std::printf("seed %u: rejected (%.0f %% visible): %s\n", seed, 100 * c.scan.VisibleShare(),
