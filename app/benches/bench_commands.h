@@ -20,5 +20,8 @@ void AddBenchDetectCommand(CLI::App& bench);
 void AddBenchScanAdjustCommand(CLI::App& bench);
 // robocal bench scan: scan simulator and SurfaceIndex speed (bench_scan.cc).
 void AddBenchScanCommand(CLI::App& bench);
+// robocal bench scan-matching: speed and accuracy of the surface matching on
+// 1944 x 1200 scans (bench_scan_matching.cc).
+void AddBenchScanMatchingCommand(CLI::App& bench);
 
 }  // namespace robocal::cli

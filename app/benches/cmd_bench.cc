@@ -12,6 +12,7 @@ void AddBenchCommand(CLI::App& app) {
   AddBenchDetectCommand(*command);
   AddBenchScanAdjustCommand(*command);
   AddBenchScanCommand(*command);
+  AddBenchScanMatchingCommand(*command);
 }
 
 }  // namespace robocal::cli
