@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
+#include "library_output.h"
 
 namespace {
 
@@ -91,12 +92,17 @@ constexpr const char* kExamples =
     "\n"
     "Exit codes: 0 ok, 1 computation failed, 2 bad input (file, field, option), 3 not implemented.\n"
     "Every failure prints one line \"robocal: <message>\" naming the file, the field and what was\n"
-    "expected. Formats: docs/dataset-format.md; commands: docs/cli.md.";
+    "expected; what libraries print (Ceres, libpng, OpenCV) is shown only with --verbose, an\n"
+    "option accepted anywhere on the command line. Formats: docs/dataset-format.md; commands:\n"
+    "docs/cli.md.";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::set_terminate(TerminateWithOneLine);
+  // Library output (glog, libpng, OpenCV, PCL, VTK) off the terminal unless
+  // --verbose: every failure is one line (library_output.h).
+  if (!TakeVerboseFlag(&argc, argv)) CaptureLibraryOutput();
   try {
     CLI::App app{
         "robocal: calibrates a vision-guided robot (kinematics, hand-eye pose, object poses, "

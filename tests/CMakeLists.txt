@@ -42,6 +42,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_extension_block.cc
   test_camera_calibration_pipeline.cc
   test_gross_errors.cc
+  test_convergence.cc
   test_adjustment_pinning.cc
   test_degeneracy.cc
   test_initialization.cc
@@ -103,6 +104,8 @@ set(CLI_TESTS
   evaluate_real_flow.sh
   export.sh
   output_safety.sh
+  plugins_on_demand.sh
+  stderr_one_line.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)
@@ -136,5 +139,10 @@ foreach(test_plugin bad_abi old_abi bad_build_tag misnamed)
   add_dependencies(robocal_tests robocal_plugin_${test_plugin})
 endforeach()
 target_compile_definitions(robocal_tests PRIVATE ROBOCAL_TEST_PLUGIN_DIR="${ROBOCAL_TEST_PLUGIN_DIR}")
+# A plugin that crashes in its entry point, in a folder of its own
+# (tests/cli/plugins_on_demand.sh puts it on ROBOCAL_PLUGIN_PATH).
+robocal_add_plugin(crashing SOURCES plugins/crashing_plugin.cc
+                   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/crashing_plugin NO_INSTALL)
+add_dependencies(robocal_tests robocal_plugin_crashing)
 # tests/test_report_render.cc renders through app/report.
 target_link_libraries(robocal_tests PRIVATE robocal_report)

@@ -34,6 +34,7 @@ struct CalibrateArguments {
   std::vector<std::string> fix;
   std::vector<std::string> free;
   int max_iterations = 100;
+  double sigma_step_tolerance = 1e-3;
   bool no_bias_correction = false;
   bool correct_pre_extracted = false;
   bool no_outlier_rejection = false;
@@ -102,6 +103,7 @@ void RunCalibrate(const CalibrateArguments& args) {
   job.fix = args.fix;
   job.free = args.free;
   job.options.max_iterations = args.max_iterations;
+  job.options.sigma_step_tolerance = args.sigma_step_tolerance;
   job.bias_correction = !args.no_bias_correction;
   job.correct_pre_extracted = args.correct_pre_extracted;
   job.outlier_rejection.enabled = !args.no_outlier_rejection;
@@ -162,6 +164,12 @@ void AddCalibrateCommand(CLI::App& app) {
   command->add_option("--max-iterations", args->max_iterations,
                       "iteration limit of the adjustment")
       ->check(CLI::PositiveNumber);
+  command->add_option("--sigma-step-tolerance", args->sigma_step_tolerance,
+                      "converged when every parameter's last update is below this fraction of "
+                      "its standard deviation (docs/adjustment.md \"Convergence\"); 0: only "
+                      "Ceres' own tolerances")
+      ->check(CLI::Range(0.0, 0.5))
+      ->capture_default_str();
   command->add_flag("--no-bias-correction", args->no_bias_correction,
                     "do not remove the perspective bias of circle centres (paper Section 5.6); "
                     "it is removed by default from the circular marks detected in images");

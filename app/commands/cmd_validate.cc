@@ -57,11 +57,16 @@ std::string Summary(const Dataset& dataset) {
 void CheckPluginInstalled(const Dataset& dataset, PluginKind kind, const std::string& name,
                           const std::string& field) {
   if (name.empty()) return;
+  // Loads only the plugin named (plugins are loaded on demand); the list of
+  // the others comes from the file names on the search path.
+  const StatusOr<PluginRecord> found = GlobalPluginRegistry().Find(name, kind);
+  if (found.ok()) return;
   std::string installed;
-  for (const PluginRecord& record : GlobalPluginRegistry().Plugins()) {
-    if (record.kind != kind) continue;
-    if (record.name == name) return;
-    installed += (installed.empty() ? "" : ", ") + record.name;
+  for (const std::string& file : GlobalPluginRegistry().Files()) {
+    const std::string other = PluginRegistry::NameOfFile(file);
+    if (installed.find(other) == std::string::npos) {
+      installed += (installed.empty() ? "" : ", ") + other;
+    }
   }
   throw CommandError(kExitBadInput,
                      dataset.path + ": " + field + ": expected an installed " +

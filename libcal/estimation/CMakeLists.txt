@@ -8,6 +8,7 @@ robocal_add_module(NAME estimation
     src/adjustment_statistics.cc
     src/degeneracy.cc
     src/plate_pose.cc
+    src/sigma_step_criterion.cc
   DEPENDS util geometry kinematics sensor scene
   PUBLIC_LIBRARIES Ceres::ceres
   PRIVATE_LIBRARIES ${OpenCV_LIBS})

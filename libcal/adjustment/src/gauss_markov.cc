@@ -6,6 +6,7 @@
 // solves (eqs. 22-24 with damping). After convergence the statistics of
 // eqs. (26)-(27) come from the problem's own linearisation at x^
 // (EstimateStatistics, adjustment_statistics.h).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -277,6 +278,7 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   if (!summary.ok()) return summary.status().WithPrefix("calibration: ");
   result.iterations = summary->iterations;
   result.converged = summary->converged;
+  result.last_step_in_sigma = summary->last_step_in_sigma;
   result.solver_message = summary->message;
   result.linear_solver = summary->linear_solver;
   result.timings.jacobian_s = summary->jacobian_s;
@@ -319,6 +321,14 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   result.F_threshold_alpha_001 = statistics->F_threshold_alpha_001;
   result.parameters = ParameterStatistics(state, problem.FreeIndex(), result.covariance,
                                           result.redundancy, options.significance_alpha);
+  result.undetermined =
+      UndeterminedParameters(result.parameters, problem.FreeIndex(), linearization.N,
+                             result.covariance, result.sigma0);
+  for (const UndeterminedParameter& parameter : result.undetermined) {
+    const auto it = std::find_if(result.parameters.begin(), result.parameters.end(),
+                                 [&](const ParameterEstimate& p) { return p.name == parameter.name; });
+    result.notes.push_back("warning: " + DescribeUndetermined(parameter, it->unit));
+  }
   result.timings.covariance_s = SecondsSince(covariance_start);
   NoteOutOfRange(problem, &result.notes);
   if (!result.converged) {

@@ -1,5 +1,8 @@
 #include "robocal/initialization.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <Eigen/Eigenvalues>
@@ -45,6 +48,42 @@ Rigid3d AverageRigid(const std::vector<Rigid3d>& transforms, const std::vector<d
     total += weights[k];
   }
   return Rigid3d(AverageRotation(rotations, weights), translation / total);
+}
+
+// Below these, two flange orientations count as equal and two rotation axes
+// as parallel (the hand-eye method needs two motions about non-parallel
+// axes, Tsai & Lenz 1989; Shah 2013).
+constexpr double kMinRelativeRotation_rad = 2.0 * M_PI / 180.0;
+constexpr double kMinAxisAngle_rad = 3.0 * M_PI / 180.0;
+
+// The rotations of the flange relative to the first image of a station,
+// R_j = R_b_t,0^T R_b_t,j (axes in flange frame 0): all about one axis, or
+// none, leaves the hand-eye pose undetermined (about that axis: its rotation
+// and the translation along it). `where` names the station.
+Status CheckFlangeRotations(const std::vector<Rigid3d>& T_b_t, const std::string& where) {
+  std::vector<Eigen::Vector3d> axes;
+  for (size_t j = 1; j < T_b_t.size(); ++j) {
+    const Eigen::AngleAxisd relative(T_b_t[0].rotation.transpose() * T_b_t[j].rotation);
+    if (relative.angle() > kMinRelativeRotation_rad) axes.push_back(relative.axis());
+  }
+  const std::string images = std::to_string(T_b_t.size()) + " images";
+  if (axes.empty()) {
+    return Status::Error("degenerate pose set: " + where + ": the flange orientations of its " +
+                         images + " differ by less than 2 deg, so the hand-eye rotation and "
+                         "translation are undetermined; add poses rotated about two different "
+                         "axes");
+  }
+  for (const Eigen::Vector3d& axis : axes) {
+    const double sine = axis.cross(axes.front()).norm();  // sign-invariant
+    if (std::asin(std::min(1.0, sine)) > kMinAxisAngle_rad) return Status::Ok();
+  }
+  const Eigen::Vector3d& axis = axes.front();
+  char text[96];
+  std::snprintf(text, sizeof(text), "(%.2f, %.2f, %.2f)", axis.x(), axis.y(), axis.z());
+  return Status::Error("degenerate pose set: " + where + ": every flange rotation of its " +
+                       images + " is about one axis " + text +
+                       " of the flange, so the hand-eye rotation about it and the translation "
+                       "along it are undetermined; add poses rotated about a second axis");
 }
 
 }  // namespace
@@ -96,8 +135,10 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
   std::vector<double> station_weights;
   for (int l = 0; l < num_stations; ++l) {
     std::vector<cv::Mat> R_world2cam, t_world2cam, R_base2gripper, t_base2gripper;
+    std::vector<Rigid3d> flange_poses;
     for (size_t j = 0; j < input.captures.size(); ++j) {
       if (input.captures[j].station != l || !result.T_s_w[j]) continue;
+      flange_poses.push_back(T_b_t[j]);
       const Rigid3d& T_s_w = *result.T_s_w[j];
       const Rigid3d T_t_b = T_b_t[j].Inverse();
       R_world2cam.push_back(ToCv(T_s_w.rotation));
@@ -111,14 +152,20 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
                            " images with a pose; the hand-eye method needs at least " +
                            std::to_string(kMinImagesPerStation));
     }
+    const std::string station = "station " + std::to_string(l);
+    ROBOCAL_RETURN_IF_ERROR(CheckFlangeRotations(flange_poses, station));
     cv::Mat R_base2world, t_base2world, R_gripper2cam, t_gripper2cam;
     try {
       cv::calibrateRobotWorldHandEye(R_world2cam, t_world2cam, R_base2gripper, t_base2gripper,
                                      R_base2world, t_base2world, R_gripper2cam, t_gripper2cam,
                                      cv::CALIB_ROBOT_WORLD_HAND_EYE_SHAH);
     } catch (const cv::Exception& e) {
-      return Status::Error("initialisation: station " + std::to_string(l) +
-                           ": hand-eye method failed: " + e.what());
+      // OpenCV finds a singular system ("determinant(R) is null") when the
+      // poses do not determine the hand-eye pose.
+      return Status::Error("degenerate pose set: " + station + ": the hand-eye method (Shah "
+                           "2013) has no unique solution for its " +
+                           std::to_string(flange_poses.size()) + " images (OpenCV: " + e.err +
+                           "); add poses that differ in rotation about two axes");
     }
     hand_eye_per_station.push_back(RigidFromCv(R_gripper2cam, t_gripper2cam));  // T_s_t
     station_weights.push_back(static_cast<double>(R_world2cam.size()));

@@ -199,12 +199,21 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
     rejected_captures.push_back(
         {{"capture", capture.capture}, {"label", capture.label}, {"reason", capture.reason}});
   }
+  ojson undetermined = ojson::array();
+  for (const UndeterminedParameter& parameter : result.undetermined) {
+    undetermined.push_back({{"name", parameter.name},
+                            {"value", parameter.value},
+                            {"std", parameter.std},
+                            {"T", parameter.T},
+                            {"variance_inflation", parameter.variance_inflation}});
+  }
   ojson root = {
       {"format", kResultFormatName},
       {"version", kResultFormatVersion},
       {"dataset", dataset_path},
       {"converged", result.converged},
       {"iterations", result.iterations},
+      {"last_step_in_sigma", result.last_step_in_sigma},
       {"sigma0", result.sigma0},
       {"redundancy", result.redundancy},
       {"num_observations", result.num_observations},
@@ -227,6 +236,7 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"residuals", residuals},
       {"rejected_points", rejected_points},
       {"rejected_captures", rejected_captures},
+      {"undetermined_parameters", undetermined},
       {"notes", result.notes},
       {"state", StateJson(result.state)}};
   return root.dump(1) + "\n";
@@ -311,6 +321,25 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   ROBOCAL_RETURN_IF_ERROR(
       root.Field("residuals").ReadObjectArray("an array", "an object", read_residual));
   if (root.Has("notes")) ROBOCAL_RETURN_IF_ERROR(root.Field("notes").ReadTextList(&result.notes));
+  // Convergence in sigma units (optional: results written before it).
+  if (root.Has("last_step_in_sigma")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("last_step_in_sigma").ReadNumber(&result.last_step_in_sigma));
+  }
+  const auto read_undetermined = [&result](const JsonNode& item) {
+    UndeterminedParameter parameter;
+    ROBOCAL_RETURN_IF_ERROR(item.Field("name").ReadText(&parameter.name));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("value").ReadNumber(&parameter.value));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("std").ReadNumber(&parameter.std));
+    ROBOCAL_RETURN_IF_ERROR(item.Field("T").ReadNumber(&parameter.T));
+    ROBOCAL_RETURN_IF_ERROR(
+        item.Field("variance_inflation").ReadNumber(&parameter.variance_inflation));
+    result.undetermined.push_back(parameter);
+    return Status::Ok();
+  };
+  if (root.Has("undetermined_parameters")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("undetermined_parameters")
+                                .ReadObjectArray("an array", "an object", read_undetermined));
+  }
   // Gross errors (optional: results written before they were detected).
   const auto read_rejected_point = [&result](const JsonNode& item) {
     RejectedPoint point;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "robocal/f_distribution.h"
+#include "sigma_step_criterion.h"
 
 namespace robocal {
 namespace {
@@ -59,6 +60,9 @@ bool AdjustmentOptions::IsValid(std::string* error) const {
     return fail("tolerances must be >= 0");
   }
   if (num_threads < 1) return fail("num_threads must be >= 1");
+  if (!(sigma_step_tolerance >= 0.0 && sigma_step_tolerance < 1.0)) {
+    return fail("sigma_step_tolerance must be in [0, 1)");
+  }
   if (!(initial_trust_region_radius > 0.0) ||
       !(max_trust_region_radius >= initial_trust_region_radius)) {
     return fail("trust region radii must satisfy 0 < initial <= max");
@@ -208,6 +212,13 @@ StatusOr<AdjustmentSolveSummary> AdjustmentProblem::Solve(const AdjustmentOption
   solver_options.max_trust_region_radius = options.max_trust_region_radius;
   solver_options.minimizer_progress_to_stdout = options.verbose;
   solver_options.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  std::unique_ptr<internal::SigmaStepCriterion> sigma_step;
+  if (options.sigma_step_tolerance > 0.0) {
+    sigma_step = std::make_unique<internal::SigmaStepCriterion>(
+        *this, options.sigma_step_tolerance, options.num_threads);
+    solver_options.update_state_every_iteration = true;
+    solver_options.callbacks.push_back(sigma_step.get());
+  }
   std::string ceres_error;
   if (!solver_options.IsValid(&ceres_error)) return Status::Error("solver options: " + ceres_error);
   ceres::Solver::Summary summary;
@@ -215,9 +226,20 @@ StatusOr<AdjustmentSolveSummary> AdjustmentProblem::Solve(const AdjustmentOption
   if (options.verbose) std::printf("%s\n", summary.FullReport().c_str());
   AdjustmentSolveSummary result;
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.converged = summary.termination_type == ceres::CONVERGENCE ||
+                     (sigma_step != nullptr && sigma_step->Met());
   result.usable = summary.termination_type != ceres::FAILURE && summary.IsSolutionUsable();
   result.message = summary.message;
+  if (sigma_step != nullptr) {
+    result.last_step_in_sigma = sigma_step->LastStepInSigma();
+    if (sigma_step->Met()) {
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "Converged: every parameter's last update below %g sigma (largest %.2g sigma)",
+                    options.sigma_step_tolerance, sigma_step->LastStepInSigma());
+      result.message = text;
+    }
+  }
   result.linear_solver = ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
   result.jacobian_s = summary.jacobian_evaluation_time_in_seconds;
   result.solve_s =

@@ -1,6 +1,7 @@
 #include "robocal/adjustment_statistics.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "robocal/degeneracy.h"
@@ -65,6 +66,39 @@ std::vector<ParameterEstimate> ParameterStatistics(const SystemState& state,
     estimates.push_back(estimate);
   }
   return estimates;
+}
+
+std::vector<UndeterminedParameter> UndeterminedParameters(
+    const std::vector<ParameterEstimate>& parameters, const std::vector<int>& free_index,
+    const Eigen::MatrixXd& N, const Eigen::MatrixXd& covariance, double sigma0, double max_T,
+    double min_variance_inflation) {
+  ROBOCAL_CHECK(parameters.size() == free_index.size(),
+                parameters.size() << " parameters, " << free_index.size() << " indices");
+  std::vector<UndeterminedParameter> undetermined;
+  if (!(sigma0 > 0.0)) return undetermined;  // noise-free: every sigma is 0
+  for (size_t k = 0; k < parameters.size(); ++k) {
+    const ParameterEstimate& p = parameters[k];
+    const int column = free_index[k];
+    if (!p.estimated || column < 0 || !(p.T < max_T)) continue;
+    // C_kk / sigma0^2 = (N^-1)_kk.
+    const double inflation = covariance(column, column) / (sigma0 * sigma0) * N(column, column);
+    if (!(inflation >= min_variance_inflation)) continue;
+    undetermined.push_back({p.name, p.value, p.std, p.T, inflation});
+  }
+  return undetermined;
+}
+
+std::string DescribeUndetermined(const UndeterminedParameter& parameter, const std::string& unit) {
+  char text[320];
+  std::snprintf(text, sizeof(text),
+                "%s is not determined by the data: %.4g +- %.3g %s (sigma = %.3g |value|, "
+                "Gruen's T = %.3g, variance inflated %.3g times by its correlation with the "
+                "others); fix it (--fix %s, or \"calibration\": {\"fix\": [...]} in the dataset)",
+                parameter.name.c_str(), parameter.value, parameter.std, unit.c_str(),
+                parameter.value != 0.0 ? parameter.std / std::abs(parameter.value)
+                                       : std::numeric_limits<double>::infinity(),
+                parameter.T, parameter.variance_inflation, parameter.name.c_str());
+  return text;
 }
 
 StatusOr<EstimationStatistics> EstimateStatistics(const Eigen::MatrixXd& N,

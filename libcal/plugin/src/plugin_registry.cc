@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <filesystem>
 #include <sstream>
 #include <system_error>
@@ -186,52 +189,93 @@ PluginRegistry::PluginRegistry(std::vector<std::string> search_path)
     : search_path_(std::move(search_path)) {
   for (const std::string& directory : search_path_) {
     for (const std::string& file : PluginFilesIn(directory)) {
-      StatusOr<PluginRecord> record = LoadFile(file);
-      if (!record.ok()) {
-        rejected_.emplace_back(CanonicalOrAbsolute(file), record.message());
-        continue;
-      }
-      auto same_name = std::find_if(plugins_.begin(), plugins_.end(),
-                                    [&](const PluginRecord& r) { return r.name == record->name; });
-      if (same_name != plugins_.end()) {
-        if (same_name->file != record->file) {
-          rejected_.emplace_back(record->file, "plugin '" + record->name +
-                                                   "' is already loaded from " + same_name->file);
-        }
-        continue;
-      }
-      plugins_.push_back(std::move(record).value());
+      files_.push_back(CanonicalOrAbsolute(file));
     }
   }
+  loaded_.resize(files_.size());
+}
+
+PluginRegistry::~PluginRegistry() = default;
+
+std::string PluginRegistry::NameOfFile(const std::string& file) {
+  return PluginNameFromFileName(fs::path(file).filename().string());
+}
+
+const StatusOr<PluginRecord>& PluginRegistry::LoadedFile(size_t k) const {
+  // Called with mutex_ held.
+  if (!loaded_[k]) loaded_[k] = std::make_unique<StatusOr<PluginRecord>>(LoadFile(files_[k]));
+  return *loaded_[k];
+}
+
+void PluginRegistry::LoadAll() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (all_loaded_) return;
+  for (size_t k = 0; k < files_.size(); ++k) {
+    const StatusOr<PluginRecord>& record = LoadedFile(k);
+    if (!record.ok()) {
+      rejected_.emplace_back(files_[k], record.message());
+      continue;
+    }
+    auto same_name = std::find_if(plugins_.begin(), plugins_.end(),
+                                  [&](const PluginRecord& r) { return r.name == record->name; });
+    if (same_name != plugins_.end()) {
+      if (same_name->file != record->file) {
+        rejected_.emplace_back(record->file, "plugin '" + record->name +
+                                                 "' is already loaded from " + same_name->file);
+      }
+      continue;
+    }
+    plugins_.push_back(*record);
+  }
+  all_loaded_ = true;
+}
+
+const std::vector<PluginRecord>& PluginRegistry::Plugins() const {
+  LoadAll();
+  return plugins_;
+}
+
+const std::vector<std::pair<std::string, std::string>>& PluginRegistry::Rejected() const {
+  LoadAll();
+  return rejected_;
 }
 
 std::string PluginRegistry::DescribeFound() const {
   std::ostringstream text;
-  text << "found:";
-  if (plugins_.empty()) text << " none";
-  for (size_t i = 0; i < plugins_.size(); ++i) {
-    text << (i == 0 ? " " : ", ") << plugins_[i].name << " (" << PluginKindName(plugins_[i].kind)
-         << ")";
+  text << "plugin files found:";
+  std::vector<std::string> names;
+  for (const std::string& file : files_) {
+    const std::string name = NameOfFile(file);
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
-  if (!rejected_.empty()) {
-    text << "; refused: " << rejected_.size() << " file(s), see `robocal plugins`";
-  }
-  text << "; search path:";
+  if (names.empty()) text << " none";
+  for (size_t i = 0; i < names.size(); ++i) text << (i == 0 ? " " : ", ") << names[i];
+  text << " (see `robocal plugins`); search path:";
   if (search_path_.empty()) text << " empty";
   for (const std::string& directory : search_path_) text << " " << directory;
   return text.str();
 }
 
 StatusOr<PluginRecord> PluginRegistry::Find(const std::string& name, PluginKind kind) const {
-  for (const PluginRecord& record : plugins_) {
-    if (record.name != name) continue;
-    if (record.kind != kind) {
-      return Status::Error("plugin '" + name + "' (" + record.file + ") is a " +
-                           PluginKindName(record.kind) + " plugin, expected a " +
+  // Files of that name are loaded in search order until one passes the
+  // checks (as LoadAll() takes them); later files of the name stay unloaded.
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::optional<Status> refused;
+  for (size_t k = 0; k < files_.size(); ++k) {
+    if (NameOfFile(files_[k]) != name) continue;
+    const StatusOr<PluginRecord>& record = LoadedFile(k);
+    if (!record.ok()) {
+      if (!refused) refused = record.status();
+      continue;
+    }
+    if (record->kind != kind) {
+      return Status::Error("plugin '" + name + "' (" + record->file + ") is a " +
+                           PluginKindName(record->kind) + " plugin, expected a " +
                            PluginKindName(kind) + " plugin");
     }
-    return record;
+    return *record;
   }
+  if (refused) return *refused;
   return Status::Error("no " + std::string(PluginKindName(kind)) + " plugin named '" + name +
                        "'; " + DescribeFound());
 }

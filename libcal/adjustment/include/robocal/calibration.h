@@ -104,6 +104,9 @@ struct CalibrationResult {
   double F_threshold_alpha_001 = 0.0;  // F(0.999; 1, r)
   int iterations = 0;
   bool converged = false;
+  // max_k |dx_k| / sigma_k of the last checked update (the stopping rule of
+  // AdjustmentOptions::sigma_step_tolerance); -1 when not checked.
+  double last_step_in_sigma = -1.0;
   std::string solver_message;
   std::string linear_solver;   // e.g. "DENSE_NORMAL_CHOLESKY"
   double rms_px = 0.0;         // sqrt(sum(dx^2 + dy^2) / points)
@@ -112,6 +115,9 @@ struct CalibrationResult {
   std::vector<ObservationResidual> residuals;
   AdjustmentTimings timings;
   std::vector<std::string> notes;  // e.g. points dropped because behind the camera
+  // Parameters the data do not determine (adjustment_statistics.h), each
+  // also a "warning: ..." note with the advice to fix it.
+  std::vector<UndeterminedParameter> undetermined;
   // Gross errors found by CalibrateWithOutlierRejection (empty from Calibrate()).
   std::vector<RejectedPoint> rejected_points;
   std::vector<RejectedCapture> rejected_captures;

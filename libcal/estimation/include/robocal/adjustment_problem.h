@@ -55,6 +55,14 @@ struct AdjustmentOptions {
   double function_tolerance = 1e-12;
   double gradient_tolerance = 1e-16;
   double parameter_tolerance = 1e-14;
+  // The photogrammetric stopping rule (docs/adjustment.md "Convergence"):
+  // converged when every estimated parameter's last update is below this
+  // fraction of its standard deviation, |dx_k| < sigma_step_tolerance *
+  // sigma_k with sigma_k = sigma0 sqrt((N^-1)_kk) at the new values (eqs.
+  // 26-27). 0 switches the rule off (then only Ceres' tolerances above stop).
+  // Ceres' tolerances still apply: noise-free data (sigma0 -> 0) converges
+  // by them.
+  double sigma_step_tolerance = 1e-3;
   // Levenberg-Marquardt damping: Ceres' trust region radius mu, damping
   // D^T D / mu on the Jacobi-scaled normal matrix. Starting at 1e7 makes the
   // first steps nearly Gauss-Newton (3-4 iterations instead of 9 on the
@@ -93,6 +101,9 @@ struct ResidualTerm {
 struct AdjustmentSolveSummary {
   int iterations = 0;
   bool converged = false;
+  // max_k |dx_k| / sigma_k of the last checked step (the rule of
+  // AdjustmentOptions::sigma_step_tolerance); -1 when no step was checked.
+  double last_step_in_sigma = -1.0;
   bool usable = false;          // false: the solve failed, the values are not a solution
   std::string message;
   std::string linear_solver;    // e.g. "DENSE_NORMAL_CHOLESKY"

@@ -59,4 +59,38 @@ std::vector<ParameterEstimate> ParameterStatistics(const SystemState& state,
                                                    const Eigen::MatrixXd& covariance,
                                                    int redundancy, double alpha);
 
+// A parameter the data do not determine (docs/adjustment.md "Convergence"):
+// its standard deviation is huge against its value, Gruen's T = x^2 /
+// sigma_x^2 below kMaxTUndetermined (sigma_x > 100 |x|: the estimate has not
+// moved measurably from 0, or moved only by rounding), and it is held through
+// its correlation with the others, the variance inflation
+//   VIF_k = (N^-1)_kk N_kk = 1 / (1 - R_k^2)  (R_k: multiple correlation of
+//                                               parameter k with the others)
+// at least kMinVarianceInflationUndetermined (the usual multicollinearity
+// bound). K2 and K3 of a low-distortion lens are the typical case
+// (Levenberg-Marquardt hardly moves them: sigma(K3) ~ 1e13 |K3|); such a
+// parameter is best fixed.
+struct UndeterminedParameter {
+  std::string name;
+  double value = 0.0;
+  double std = 0.0;
+  double T = 0.0;
+  double variance_inflation = 0.0;
+};
+constexpr double kMaxTUndetermined = 1e-4;
+constexpr double kMinVarianceInflationUndetermined = 10.0;
+
+// The undetermined parameters among `parameters` (ParameterStatistics at the
+// same solution), with N = A^T P A over the estimated columns (free_index as
+// there).
+std::vector<UndeterminedParameter> UndeterminedParameters(
+    const std::vector<ParameterEstimate>& parameters, const std::vector<int>& free_index,
+    const Eigen::MatrixXd& N, const Eigen::MatrixXd& covariance, double sigma0,
+    double max_T = kMaxTUndetermined,
+    double min_variance_inflation = kMinVarianceInflationUndetermined);
+
+// "camera.K3 = 1.2e+04 +- 3.4e+07 m^-6 (T = 1.2e-07, variance inflation 2.1e+06)"
+// and the advice: "is not determined by the data; fix it (--fix camera.K3)".
+std::string DescribeUndetermined(const UndeterminedParameter& parameter, const std::string& unit);
+
 }  // namespace robocal

@@ -10,6 +10,11 @@
 // A plugin file is named librobocal_<name>.so. A plugin name found twice is
 // taken from the first directory; the later file is listed as refused.
 //
+// Loading is on demand: the constructor only lists the files; Find() and the
+// Create*() calls load the one file named after the plugin asked for, so a
+// broken plugin that no one uses cannot harm a command; Plugins() and
+// Rejected() load every file (`robocal plugins` probes each in a child
+// process instead, docs/plugins.md).
 // Loading: dlopen(RTLD_NOW | RTLD_LOCAL), then robocal_plugin_entry(); the
 // ABI number is read first and a mismatch refused before any other field is
 // touched; then the build tag, the kind, the factory and the name are checked.
@@ -17,6 +22,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,22 +50,30 @@ const char* PluginKindName(PluginKind kind);
 // robocal/plugin_context.h, which only the pipeline module and app/ can name.
 class PluginRegistry {
  public:
-  // Scans the given folders in order; files that fail to load or are refused
-  // are kept in Rejected() with the reason (e.g. an ABI mismatch).
+  // Lists the plugin files of the given folders in order; loads none.
   explicit PluginRegistry(std::vector<std::string> search_path);
+  ~PluginRegistry();
+  PluginRegistry(const PluginRegistry&) = delete;
+  PluginRegistry& operator=(const PluginRegistry&) = delete;
 
   // The search path described above, for the current environment.
   static std::vector<std::string> DefaultSearchPath();
 
   std::vector<std::string> SearchPath() const { return search_path_; }
-  const std::vector<PluginRecord>& Plugins() const { return plugins_; }
-  // (file, reason) of every file that was refused.
-  const std::vector<std::pair<std::string, std::string>>& Rejected() const { return rejected_; }
+  // Every librobocal_<name>.so on the search path, in search order (absolute).
+  const std::vector<std::string>& Files() const { return files_; }
+  // "librobocal_<name>.so" -> "<name>"; "" for any other file name.
+  static std::string NameOfFile(const std::string& file);
+  // Loads every file: the plugins that passed the checks, and (file, reason)
+  // of every file that was refused (e.g. an ABI mismatch, a name found twice).
+  const std::vector<PluginRecord>& Plugins() const;
+  const std::vector<std::pair<std::string, std::string>>& Rejected() const;
 
   // Loads one file and checks ABI number, build tag, kind and name.
   static StatusOr<PluginRecord> LoadFile(const std::string& file);
 
-  // The plugin called `name`, or an error that lists the plugins found.
+  // The plugin called `name` (loads the first file librobocal_<name>.so on
+  // the path, once), or an error that lists the plugin files found.
   StatusOr<PluginRecord> Find(const std::string& name, PluginKind kind) const;
 
   StatusOr<std::unique_ptr<SensorModel>> CreateSensor(const std::string& name,
@@ -83,10 +97,16 @@ class PluginRegistry {
 
  private:
   std::string DescribeFound() const;
+  void LoadAll() const;
+  const StatusOr<PluginRecord>& LoadedFile(size_t k) const;  // with mutex_ held
 
   std::vector<std::string> search_path_;
-  std::vector<PluginRecord> plugins_;
-  std::vector<std::pair<std::string, std::string>> rejected_;
+  std::vector<std::string> files_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<StatusOr<PluginRecord>>> loaded_;  // per file, once tried
+  mutable bool all_loaded_ = false;
+  mutable std::vector<PluginRecord> plugins_;
+  mutable std::vector<std::pair<std::string, std::string>> rejected_;
 };
 
 }  // namespace robocal
