@@ -106,6 +106,8 @@ set(CLI_TESTS
   output_safety.sh
   plugins_on_demand.sh
   stderr_one_line.sh
+  fingerprints.sh
+  validate_agrees.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

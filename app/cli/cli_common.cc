@@ -3,7 +3,12 @@
 #include <filesystem>
 #include <system_error>
 
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
 #include "robocal/dataset.h"
+#include "robocal/fingerprint.h"
 
 namespace robocal::cli {
 
@@ -28,6 +33,45 @@ std::vector<std::string> DatasetInputFiles(const std::string& path, const Datase
     }
   }
   return files;
+}
+
+std::string DatasetFingerprint(const Dataset& dataset) {
+  std::vector<std::string> files = {dataset.path};
+  for (const Station& station : dataset.stations) {
+    for (const Capture& capture : station.captures) {
+      if (!capture.image_file.empty()) files.push_back(capture.image_file);
+      if (!capture.cloud_file.empty()) files.push_back(capture.cloud_file);
+    }
+  }
+  return ValueOrThrow(FingerprintOfFiles(files), kExitBadInput);
+}
+
+void CheckDatasetFingerprint(const std::string& file, const std::string& dataset_path,
+                             const std::string& fingerprint, bool ignore) {
+  const StatusOr<std::string> text = ReadTextFile(file);
+  if (!text.ok()) return;  // the command's own reader reports it
+  const nlohmann::json root = nlohmann::json::parse(*text, nullptr, false);
+  if (!root.is_object()) return;
+  std::vector<std::string> recorded;
+  std::string key;
+  if (const auto it = root.find("dataset_fingerprint"); it != root.end() && it->is_string() && !it->get<std::string>().empty()) {
+    key = "dataset_fingerprint";
+    recorded.push_back(it->get<std::string>());
+  } else if (const auto list = root.find("dataset_fingerprints");
+             list != root.end() && list->is_array()) {
+    key = "dataset_fingerprints";
+    for (const nlohmann::json& item : *list) {
+      if (item.is_string()) recorded.push_back(item.get<std::string>());
+    }
+  }
+  if (recorded.empty() || ignore) return;
+  if (std::find(recorded.begin(), recorded.end(), fingerprint) != recorded.end()) return;
+  throw CommandError(kExitBadInput,
+                     file + ": " + key + ": expected " + fingerprint + ", the fingerprint of " +
+                         dataset_path + ", got " + recorded.front() +
+                         (recorded.size() > 1 ? " (and others)" : "") +
+                         ": it belongs to another dataset, or the dataset or its observation "
+                         "files changed since (--ignore-fingerprint to use it anyway)");
 }
 
 Status EnsureDirectory(const std::string& path) {

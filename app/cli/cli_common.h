@@ -68,6 +68,19 @@ void CheckOutput(const std::string& output, const std::vector<std::string>& inpu
 // given and its absolute path), its target definition, images and clouds.
 std::vector<std::string> DatasetInputFiles(const std::string& path, const Dataset* dataset);
 
+// The fingerprint of a dataset (robocal/fingerprint.h; docs/cli.md
+// "Fingerprints"): of the dataset file and every observation file it
+// references (images, clouds), in capture order.
+std::string DatasetFingerprint(const Dataset& dataset);
+
+// Refuses with exit code 2 when `file` (result.json: "dataset_fingerprint",
+// truth.json: "dataset_fingerprints") records the fingerprint of another
+// dataset than `dataset_path`'s `fingerprint`; a file without one passes
+// (written before fingerprints). `ignore` (--ignore-fingerprint) lets a
+// mismatch pass.
+void CheckDatasetFingerprint(const std::string& file, const std::string& dataset_path,
+                             const std::string& fingerprint, bool ignore);
+
 // Creates a directory (and parents); error names the path.
 Status EnsureDirectory(const std::string& path);
 

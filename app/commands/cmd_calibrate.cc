@@ -83,6 +83,7 @@ void RunCalibrate(const CalibrateArguments& args) {
   CheckOutput(args.output, {args.dataset});
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
   CheckOutput(args.output, DatasetInputFiles(args.dataset, &dataset));
+  const std::string fingerprint = DatasetFingerprint(dataset);
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
   if (!sensor->IsProjective()) {
     throw CommandError(kExitNotImplemented,
@@ -126,6 +127,7 @@ void RunCalibrate(const CalibrateArguments& args) {
   if (!args.quiet) {
     for (const std::string& note : run->initialization_notes) std::cout << note << "\n";
   }
+  run->result.dataset_fingerprint = fingerprint;
   const CalibrationResult& result = run->result;
   if (!args.quiet) {
     for (const std::string& note : result.notes) std::cout << note << "\n";

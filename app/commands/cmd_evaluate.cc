@@ -29,6 +29,7 @@ struct EvaluateArguments {
   std::string result;
   std::string truth;
   std::string nominal_result;
+  bool ignore_fingerprint = false;
   std::string out;
   int poses = 0;            // 0: truth.json's, else 10
   double distance_m = 0.0;  // 0: truth.json's, else 0.5
@@ -58,6 +59,11 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
   std::vector<std::string> inputs = DatasetInputFiles(arguments.dataset, &dataset);
   inputs.insert(inputs.end(), named_inputs.begin(), named_inputs.end());
   CheckOutput(arguments.out, inputs);
+  const std::string fingerprint = DatasetFingerprint(dataset);
+  CheckDatasetFingerprint(arguments.result, arguments.dataset, fingerprint,
+                          arguments.ignore_fingerprint);
+  CheckDatasetFingerprint(arguments.truth, arguments.dataset, fingerprint,
+                          arguments.ignore_fingerprint);
   if (dataset.HandEyeOnly()) {
     throw CommandError(kExitBadInput, arguments.dataset +
                                           ": the evaluation moves the robot by joints; this "
@@ -143,6 +149,9 @@ void AddEvaluateCommand(CLI::App& app) {
   command->add_option("dataset", arguments->dataset, "dataset.json");
   command->add_option("--result", arguments->result, "result.json of `robocal calibrate`");
   command->add_option("--truth", arguments->truth, "truth.json of `robocal simulate`");
+  command->add_flag("--ignore-fingerprint", arguments->ignore_fingerprint,
+                    "use a result or truth whose dataset fingerprint is not the dataset's "
+                    "(docs/cli.md \"Fingerprints\")");
   command->add_option("--nominal-result", arguments->nominal_result,
                       "result of a hand-eye calibration with nominal kinematics (default: "
                       "computed here)");

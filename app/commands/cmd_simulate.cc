@@ -101,11 +101,18 @@ void RunSimulate(const SimulateArguments& arguments) {
 
   ThrowIfError(EnsureDirectory(arguments.out));
   ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
+  // truth.json names the datasets it belongs to by their fingerprints (as
+  // `calibrate` computes them from the files just written).
+  std::vector<std::string> fingerprints = {DatasetFingerprint(
+      ValueOrThrow(LoadDataset(arguments.out + "/dataset.json"), kExitFailure))};
   if (arguments.images) {
     const Dataset image_dataset = RenderImages(scenario, simulation, arguments);
     ThrowIfError(SaveDataset(image_dataset, arguments.out + "/dataset_images.json"), kExitFailure);
+    fingerprints.push_back(DatasetFingerprint(
+        ValueOrThrow(LoadDataset(arguments.out + "/dataset_images.json"), kExitFailure)));
   }
-  ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json"), kExitFailure);
+  ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json", fingerprints),
+               kExitFailure);
 
   size_t points = 0;
   for (const Station& station : simulation.dataset.stations) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli_common.h"
+#include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
 #include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
@@ -52,8 +53,8 @@ std::string Summary(const Dataset& dataset) {
 }
 
 // The plugins the dataset names must be on the plugin search path:
-// "<file>: sensor.plugin: expected an installed sensor plugin (camera,
-// structured_light), got \"kamera\"".
+// "<file>: sensor.plugin: expected an installed sensor plugin (plugin files
+// found: camera, ...), got \"kamera\"".
 void CheckPluginInstalled(const Dataset& dataset, PluginKind kind, const std::string& name,
                           const std::string& field) {
   if (name.empty()) return;
@@ -70,8 +71,8 @@ void CheckPluginInstalled(const Dataset& dataset, PluginKind kind, const std::st
   }
   throw CommandError(kExitBadInput,
                      dataset.path + ": " + field + ": expected an installed " +
-                         PluginKindName(kind) + " plugin (" +
-                         (installed.empty() ? "none found" : installed) + "), got \"" + name +
+                         PluginKindName(kind) + " plugin (plugin files found: " +
+                         (installed.empty() ? "none" : installed) + "), got \"" + name +
                          "\" (see robocal plugins)");
 }
 
@@ -84,9 +85,10 @@ void AddValidateCommand(CLI::App& app) {
       "joint counts)");
   command->footer(
       "Example: robocal validate cell/dataset.json\n"
-      "Runs every check of the loader (docs/dataset-format.md) and checks that the sensor and\n"
-      "target plugins are installed. Exit code 0 when valid, 2 with one line naming the file,\n"
-      "the field and what was expected.");
+      "Runs every check of the loader (docs/dataset-format.md), checks that the sensor and\n"
+      "target plugins are installed, and runs the checks `calibrate` makes before the adjustment\n"
+      "(plugin definitions, ids on the target, start values, calibration.fix/free). Exit code 0\n"
+      "when valid, 2 with one line naming the file, the field and what was expected.");
   auto dataset_path = std::make_shared<std::string>();
   auto skip_plugins = std::make_shared<bool>(false);
   command->add_option("DATASET", *dataset_path, "dataset file (docs/dataset-format.md)")
@@ -98,6 +100,18 @@ void AddValidateCommand(CLI::App& app) {
     if (!*skip_plugins) {
       CheckPluginInstalled(dataset, PluginKind::kSensor, dataset.sensor.plugin, "sensor.plugin");
       CheckPluginInstalled(dataset, PluginKind::kTarget, dataset.target.plugin, "target.plugin");
+      // The checks `calibrate` makes before the adjustment, the same code
+      // (camera_calibration.h), so both give the same verdict.
+      const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
+      bool clouds = false;
+      for (const Station& station : dataset.stations) {
+        for (const Capture& capture : station.captures) {
+          clouds = clouds || capture.source == ObservationSource::kCloud;
+        }
+      }
+      if (sensor->IsProjective() && !clouds) {
+        ThrowIfError(CheckCameraCalibrationInput(dataset, CameraCalibrationJob()));
+      }
     }
     std::cout << Summary(dataset);
   });

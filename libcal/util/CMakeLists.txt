@@ -5,6 +5,7 @@
 robocal_add_module(NAME util
   SOURCES
     src/file_io.cc
+    src/fingerprint.cc
     src/json_node.cc
     src/parameter_name.cc
     src/f_distribution.cc

@@ -211,6 +211,7 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"format", kResultFormatName},
       {"version", kResultFormatVersion},
       {"dataset", dataset_path},
+      {"dataset_fingerprint", result.dataset_fingerprint},
       {"converged", result.converged},
       {"iterations", result.iterations},
       {"last_step_in_sigma", result.last_step_in_sigma},
@@ -321,6 +322,9 @@ StatusOr<CalibrationResult> ReadCalibrationResult(const std::string& path) {
   ROBOCAL_RETURN_IF_ERROR(
       root.Field("residuals").ReadObjectArray("an array", "an object", read_residual));
   if (root.Has("notes")) ROBOCAL_RETURN_IF_ERROR(root.Field("notes").ReadTextList(&result.notes));
+  if (root.Has("dataset_fingerprint")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("dataset_fingerprint").ReadText(&result.dataset_fingerprint));
+  }
   // Convergence in sigma units (optional: results written before it).
   if (root.Has("last_step_in_sigma")) {
     ROBOCAL_RETURN_IF_ERROR(root.Field("last_step_in_sigma").ReadNumber(&result.last_step_in_sigma));

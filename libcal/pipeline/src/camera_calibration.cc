@@ -1,5 +1,7 @@
 #include "robocal/camera_calibration.h"
 
+#include <set>
+
 #include "robocal/initialization.h"
 #include "robocal/nominal_model.h"
 #include "robocal/parameter_blocks.h"
@@ -32,6 +34,45 @@ StatusOr<std::vector<std::string>> EstimatedParameterNames(const Dataset& datase
   return ApplyFixFree(start, *from_dataset, job.fix, job.free, "--fix/--free");
 }
 
+Status CheckCameraCalibrationInput(const Dataset& dataset, const CameraCalibrationJob& job) {
+  StatusOr<std::unique_ptr<ProjectiveSensor>> camera = DatasetCamera(dataset);
+  if (!camera.ok()) return camera.status();
+  // The target definition is checked by its plugin even when explicit
+  // control points make it unnecessary for pre-extracted captures.
+  if (!dataset.target.plugin.empty() && !dataset.target.definition_file.empty()) {
+    StatusOr<std::unique_ptr<PointTarget>> target = CreateDatasetTarget(dataset);
+    if (!target.ok()) return target.status();
+  }
+  StatusOr<std::vector<ControlPoint>> control_points = DatasetControlPoints(dataset);
+  if (!control_points.ok()) return control_points.status();
+  std::set<int> ids;
+  for (const ControlPoint& point : *control_points) ids.insert(point.id);
+  for (size_t l = 0; l < dataset.stations.size(); ++l) {
+    for (size_t k = 0; k < dataset.stations[l].captures.size(); ++k) {
+      const Capture& capture = dataset.stations[l].captures[k];
+      for (size_t i = 0; i < capture.points.size(); ++i) {
+        if (ids.count(capture.points[i].id) != 0) continue;
+        return Status::Error(dataset.path + ": stations[" + std::to_string(l) + "].captures[" +
+                             std::to_string(k) + "].points[" + std::to_string(i) +
+                             "][0]: expected the id of a control point of the target, got " +
+                             std::to_string(capture.points[i].id));
+      }
+    }
+  }
+  StatusOr<SystemState> start = CameraStartState(dataset, **camera);
+  if (!start.ok()) return start.status();
+  StatusOr<std::vector<std::string>> estimated = EstimatedParameterNames(dataset, *start, job);
+  if (!estimated.ok()) return estimated.status();
+  CalibrationProblemInput input;
+  input.sensor = camera->get();
+  input.start = std::move(start).value();
+  input.estimated = std::move(estimated).value();
+  input.control_points = std::move(control_points).value();
+  input.captures = CapturesFromDataset(dataset);
+  if (input.captures.empty()) return Status::Ok();  // image captures: detection comes first
+  return ValidateCalibrationInput(input).WithPrefix(dataset.path + ": ");
+}
+
 StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
                                                     const CameraCalibrationJob& job,
                                                     PipelineStage* stage) {
@@ -39,6 +80,7 @@ StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
   PipelineStage ignored;
   if (stage == nullptr) stage = &ignored;
   *stage = PipelineStage::kInput;
+  ROBOCAL_RETURN_IF_ERROR(CheckCameraCalibrationInput(*dataset, job));
   CameraCalibrationRun run;
   StatusOr<std::unique_ptr<ProjectiveSensor>> camera = DatasetCamera(*dataset);
   if (!camera.ok()) return camera.status();

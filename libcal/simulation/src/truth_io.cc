@@ -27,12 +27,14 @@ Status ReadParameters(const JsonNode& root, std::vector<NamedValue>* values) {
 
 }  // namespace
 
-std::string TruthJson(const Simulation& simulation, const Scenario& scenario) {
+std::string TruthJson(const Simulation& simulation, const Scenario& scenario,
+                      const std::vector<std::string>& dataset_fingerprints) {
   nlohmann::json root;
   root["format"] = "robocal-truth";
   root["version"] = 1;
   root["scenario"] = simulation.scenario_name;
   root["seed"] = simulation.seed;
+  if (!dataset_fingerprints.empty()) root["dataset_fingerprints"] = dataset_fingerprints;
   root["noise_px"] = simulation.noise_px;
   root["error_factor"] = simulation.error_factor;
   root["fixed_at"] = FixedAtName(simulation.fixed_at);
@@ -58,8 +60,9 @@ std::string TruthJson(const Simulation& simulation, const Scenario& scenario) {
   return root.dump(2) + "\n";
 }
 
-Status SaveTruth(const Simulation& simulation, const Scenario& scenario, const std::string& path) {
-  return WriteFileAtomically(path, TruthJson(simulation, scenario));
+Status SaveTruth(const Simulation& simulation, const Scenario& scenario, const std::string& path,
+                 const std::vector<std::string>& dataset_fingerprints) {
+  return WriteFileAtomically(path, TruthJson(simulation, scenario, dataset_fingerprints));
 }
 
 StatusOr<TruthInfo> LoadTruth(const std::string& path) {

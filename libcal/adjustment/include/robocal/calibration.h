@@ -118,6 +118,9 @@ struct CalibrationResult {
   // Parameters the data do not determine (adjustment_statistics.h), each
   // also a "warning: ..." note with the advice to fix it.
   std::vector<UndeterminedParameter> undetermined;
+  // The fingerprint of the dataset this result belongs to (set by the
+  // front end, robocal/fingerprint.h); empty: not recorded.
+  std::string dataset_fingerprint;
   // Gross errors found by CalibrateWithOutlierRejection (empty from Calibrate()).
   std::vector<RejectedPoint> rejected_points;
   std::vector<RejectedCapture> rejected_captures;

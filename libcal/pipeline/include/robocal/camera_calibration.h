@@ -60,6 +60,16 @@ struct CameraCalibrationRun {
   CalibrationResult result;
 };
 
+// Every check the pipeline makes before the adjustment, in its order, and
+// what `robocal validate` runs (one set of checks, docs/cli.md): the sensor
+// plugin and its configuration, the target plugin and its definition, the
+// control points, every observed point id on the target, the start values,
+// the estimated set (calibration.fix/free, then the job's), and
+// ValidateCalibrationInput on the captures with points. Image captures are
+// checked by the loader (readable PNG header, size = sensor.image_size_px);
+// their detection is not a check. RunCameraCalibration() starts with it.
+Status CheckCameraCalibrationInput(const Dataset& dataset, const CameraCalibrationJob& job);
+
 // Runs the pipeline on `dataset` (image captures get their detected points
 // in place). On failure *stage (may be null) says where; the message names the
 // dataset, the field or the capture.

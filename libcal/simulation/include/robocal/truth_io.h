@@ -3,7 +3,7 @@
 // "truth.json"):
 //
 //   {"format": "robocal-truth", "version": 1, "scenario": "paper_camera",
-//    "seed": 1, "noise_px": 1.0, "error_factor": 1.0, "fixed_at": "truth",
+//    "seed": 1, "dataset_fingerprints": ["fnv1a64:..."], "noise_px": 1.0, "error_factor": 1.0, "fixed_at": "truth",
 //    "fixed_parameters": ["joint1.theta", ...],
 //    "folded_into_dataset_robot": ["joint1.theta", ...],
 //    "evaluation": {"distance_m": 0.5, "poses": 10},
@@ -35,11 +35,14 @@ struct TruthInfo {
   int evaluation_poses = 10;
 };
 
-// The text of truth.json.
-std::string TruthJson(const Simulation& simulation, const Scenario& scenario);
+// The text of truth.json; with the fingerprints (robocal/fingerprint.h) of
+// the dataset files written from the simulation, "dataset_fingerprints".
+std::string TruthJson(const Simulation& simulation, const Scenario& scenario,
+                      const std::vector<std::string>& dataset_fingerprints = {});
 
 // Writes truth.json atomically.
-Status SaveTruth(const Simulation& simulation, const Scenario& scenario, const std::string& path);
+Status SaveTruth(const Simulation& simulation, const Scenario& scenario, const std::string& path,
+                 const std::vector<std::string>& dataset_fingerprints = {});
 
 StatusOr<TruthInfo> LoadTruth(const std::string& path);
 

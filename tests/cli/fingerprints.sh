@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# result.json and truth.json carry the fingerprint of their dataset
+# (docs/cli.md "Fingerprints"); `evaluate` and `report` refuse a result or a
+# truth of another dataset, or of a dataset edited since, with exit code 2
+# and one line; --ignore-fingerprint lets it pass.
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
+
+expect_ok simulate_a "$robocal" simulate --out "$work/a" --seed 1 --poses 8
+expect_ok simulate_b "$robocal" simulate --out "$work/b" --seed 2 --poses 8
+expect_grep '"dataset_fingerprints": \[' "$work/a/truth.json" "truth.json has the fingerprints"
+expect_ok calibrate_a "$robocal" calibrate "$work/a/dataset.json" -o "$work/ra.json" --quiet
+expect_grep '"dataset_fingerprint": "fnv1a64:[0-9a-f]{16}"' "$work/ra.json" "result.json has the fingerprint"
+
+expect_ok evaluate_same "$robocal" evaluate "$work/a/dataset.json" --result "$work/ra.json" \
+  --truth "$work/a/truth.json" --poses 3 -o "$work/ea.json"
+
+# A result of dataset a evaluated on dataset b (with b's truth): refused.
+expect_fail 2 evaluate_other_result "$robocal" evaluate "$work/b/dataset.json" --result "$work/ra.json" \
+  --truth "$work/b/truth.json" --poses 3 -o "$work/eb.json"
+expect_grep "ra\.json: dataset_fingerprint: expected fnv1a64:.*b/dataset\.json.*--ignore-fingerprint" \
+  "$work/evaluate_other_result.err" "names the result, the dataset and the override"
+[[ "$(wc -l < "$work/evaluate_other_result.err")" == 1 ]] || fail "evaluate_other_result: not one line"
+[[ ! -e "$work/eb.json" ]] || fail "evaluate_other_result wrote its output"
+
+# The truth of another dataset: refused.
+expect_fail 2 evaluate_other_truth "$robocal" evaluate "$work/a/dataset.json" --result "$work/ra.json" \
+  --truth "$work/b/truth.json" --poses 3 -o "$work/ec.json"
+expect_grep "b/truth\.json: dataset_fingerprints: expected" "$work/evaluate_other_truth.err" "names the truth"
+
+# The override.
+expect_ok evaluate_ignore "$robocal" evaluate "$work/b/dataset.json" --result "$work/ra.json" \
+  --truth "$work/b/truth.json" --poses 3 -o "$work/ed.json" --ignore-fingerprint
+
+# The dataset edited after calibrating (one observation moved): refused.
+cp "$work/a/dataset.json" "$work/a_edited.json"
+python3 - "$work/a_edited.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["stations"][0]["captures"][0]["points"][0][1] += 0.5
+json.dump(d, open(sys.argv[1], "w"))
+PY
+expect_fail 2 evaluate_edited "$robocal" evaluate "$work/a_edited.json" --result "$work/ra.json" \
+  --truth "$work/a/truth.json" --poses 3 -o "$work/ee.json"
+
+# report: a result with another dataset is refused before rendering.
+expect_fail 2 report_other "$robocal" report "$work/ra.json" --dataset "$work/b/dataset.json" -o "$work/report"
+expect_grep "ra\.json: dataset_fingerprint: expected" "$work/report_other.err" "report names the result"
+[[ ! -e "$work/report" ]] || fail "report_other created its folder"
+finish
