@@ -1,5 +1,8 @@
 #include "robocal/initialization.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <Eigen/Eigenvalues>
@@ -32,6 +35,43 @@ Rigid3d RigidFromCv(const cv::Mat& R, const cv::Mat& t) {
   cv::cv2eigen(R, rotation);
   cv::cv2eigen(t, translation);
   return Rigid3d(rotation, translation);
+}
+
+// Below these, two flange orientations count as equal and two rotation axes
+// as parallel (the hand-eye method needs two motions about non-parallel
+// axes, Tsai & Lenz 1989; Shah 2013).
+constexpr double kMinRelativeRotation_rad = 2.0 * M_PI / 180.0;
+constexpr double kMinAxisAngle_rad = 3.0 * M_PI / 180.0;
+
+// The rotations of the flange relative to the first view of a station,
+// R_j = R_b_t,0^T R_b_t,j (axes in flange frame 0): all about one axis, or
+// none, leaves the hand-eye pose undetermined (about that axis: its rotation
+// and the translation along it). `where` names the station, `what` the views.
+Status CheckFlangeRotations(const std::vector<Rigid3d>& T_b_t, const std::string& where,
+                            const std::string& what) {
+  std::vector<Eigen::Vector3d> axes;
+  for (size_t j = 1; j < T_b_t.size(); ++j) {
+    const Eigen::AngleAxisd relative(T_b_t[0].rotation.transpose() * T_b_t[j].rotation);
+    if (relative.angle() > kMinRelativeRotation_rad) axes.push_back(relative.axis());
+  }
+  const std::string views = std::to_string(T_b_t.size()) + " " + what;
+  if (axes.empty()) {
+    return Status::Error("degenerate pose set: " + where + ": the flange orientations of its " +
+                         views + " differ by less than 2 deg, so the hand-eye rotation and "
+                         "translation are undetermined; add poses rotated about two different "
+                         "axes");
+  }
+  for (const Eigen::Vector3d& axis : axes) {
+    const double sine = axis.cross(axes.front()).norm();  // sign-invariant
+    if (std::asin(std::min(1.0, sine)) > kMinAxisAngle_rad) return Status::Ok();
+  }
+  const Eigen::Vector3d& axis = axes.front();
+  char text[96];
+  std::snprintf(text, sizeof(text), "(%.2f, %.2f, %.2f)", axis.x(), axis.y(), axis.z());
+  return Status::Error("degenerate pose set: " + where + ": every flange rotation of its " +
+                       views + " is about one axis " + text +
+                       " of the flange, so the hand-eye rotation about it and the translation "
+                       "along it are undetermined; add poses rotated about a second axis");
 }
 
 }  // namespace
@@ -73,8 +113,10 @@ Status PosesFromViews(const std::vector<SensorView>& views, HandEyeMethod method
   for (int l = 0; l < num_stations; ++l) {
     std::vector<cv::Mat> R_world2cam, t_world2cam, R_base2gripper, t_base2gripper;
     std::vector<cv::Mat> R_gripper2base, t_gripper2base;
+    std::vector<Rigid3d> flange_poses;
     for (const SensorView& view : views) {
       if (view.station != l || !view.T_s_w) continue;
+      flange_poses.push_back(view.T_b_t);
       const Rigid3d T_t_b = view.T_b_t.Inverse();
       R_world2cam.push_back(ToCv(view.T_s_w->rotation));
       t_world2cam.push_back(ToCv(view.T_s_w->translation));
@@ -89,6 +131,8 @@ Status PosesFromViews(const std::vector<SensorView>& views, HandEyeMethod method
                            " with a pose; the hand-eye method needs at least " +
                            std::to_string(kMinImagesPerStation));
     }
+    const std::string station = "station " + std::to_string(l);
+    ROBOCAL_RETURN_IF_ERROR(CheckFlangeRotations(flange_poses, station, what));
     try {
       if (method == HandEyeMethod::kShahRobotWorld) {
         cv::Mat R_base2world, t_base2world, R_gripper2cam, t_gripper2cam;
@@ -103,8 +147,12 @@ Status PosesFromViews(const std::vector<SensorView>& views, HandEyeMethod method
         hand_eye_per_station.push_back(RigidFromCv(R_cam2gripper, t_cam2gripper).Inverse());
       }
     } catch (const cv::Exception& e) {
-      return Status::Error("initialisation: station " + std::to_string(l) +
-                           ": hand-eye method failed: " + e.what());
+      // OpenCV finds a singular system ("determinant(R) is null") when the
+      // poses do not determine the hand-eye pose.
+      return Status::Error("degenerate pose set: " + station + ": the hand-eye method has no "
+                           "unique solution for its " + std::to_string(flange_poses.size()) +
+                           " " + what + " (OpenCV: " + e.err +
+                           "); add poses that differ in rotation about two axes");
     }
     station_weights.push_back(static_cast<double>(R_world2cam.size()));
   }
