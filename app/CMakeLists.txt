@@ -36,6 +36,7 @@ add_library(robocal_benches STATIC
   benches/bench_paper_camera.cc
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc
+  benches/bench_discover.cc
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches)
 target_link_libraries(robocal_benches PRIVATE robocal_cli ${OpenCV_LIBS})

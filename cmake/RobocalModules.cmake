@@ -33,6 +33,7 @@ set(ROBOCAL_MODULE_LEVELS
   evaluation
   interop
   pipeline
+  discovery
 )
 
 # Sets <out_var> to the level (0 = lowest) of <module>, or -1 when unknown.

@@ -20,6 +20,7 @@ add_subdirectory(simulation)
 add_subdirectory(evaluation)
 add_subdirectory(interop)
 add_subdirectory(pipeline)
+add_subdirectory(discovery)
 
 # robocal::cal, the whole library: what app/, plugins/, tests/ and
 # find_package(robocal) users link.

@@ -46,6 +46,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc
+  test_discovery.cc
 )
 set(TEST_SIMULATION_SOURCES
   simulation_test_util.cc

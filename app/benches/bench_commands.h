@@ -15,4 +15,6 @@ void AddBenchPaperCameraCommand(CLI::App& bench);
 // the circle-detection part).
 void AddBenchDetectCommand(CLI::App& bench);
 
+void AddBenchDiscoverCommand(CLI::App& bench);
+
 }  // namespace robocal::cli

@@ -10,6 +10,7 @@ void AddBenchCommand(CLI::App& app) {
   command->require_subcommand(1);
   AddBenchPaperCameraCommand(*command);
   AddBenchDetectCommand(*command);
+  AddBenchDiscoverCommand(*command);
 }
 
 }  // namespace robocal::cli

@@ -1,26 +1,150 @@
-// robocal discover: not implemented yet. The discovery workflow arrives with
-// a later issue; until then the command says so and exits with code 3.
+// robocal discover DATASET -o DIR (docs/discovery.md, docs/cli.md): model-gap
+// discovery on a camera dataset.
+//
+//   1. load the dataset (exit 2 on any error), detect image captures;
+//   2. the held-out split, before any fit (by capture, stratified by
+//      station, seeded: --holdout, --seed);
+//   3. the baseline: the camera-calibration pipeline on the fit captures;
+//   4. the discovery loop (libcal discovery.h): score tests of the
+//      candidate-effect library, Holm, add the winner, refit, held-out RMS;
+//   5. DIR/discovery.json and DIR/result.json (the extended model, which
+//      evaluate and report read), both written atomically once computed.
+// Progress lines go to stderr.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <set>
+
 #include "cli_common.h"
+#include "robocal/camera_calibration.h"
+#include "robocal/dataset.h"
+#include "robocal/dataset_discovery.h"
+#include "robocal/discovery.h"
+#include "robocal/discovery_io.h"
+#include "robocal/effect_library.h"
+#include "robocal/holdout_split.h"
+#include "robocal/image_observations.h"
+#include "robocal/nominal_model.h"
+#include "robocal/plugin_context.h"
+#include "robocal/result_io.h"
 
 namespace robocal::cli {
+namespace {
+
+struct DiscoverArguments {
+  std::string dataset;
+  std::string output;
+  double holdout = 0.3;
+  std::uint64_t seed = 1;
+  int folds = 0;
+  double alpha = 0.01;
+  double min_separability = 1e-3;
+  int max_iterations = 6;
+  bool no_fix_proposals = false;
+  std::vector<std::string> fix;
+  std::vector<std::string> free;
+  bool quiet = false;
+};
+
+void RunDiscover(const DiscoverArguments& args) {
+  const std::string discovery_path = args.output + "/discovery.json";
+  const std::string result_path = args.output + "/result.json";
+  CheckOutput(args.output, {args.dataset}, OutputKind::kFolder);
+  HoldoutOptions holdout{args.holdout, args.seed, args.folds};
+  DiscoveryOptions options;
+  options.alpha = args.alpha;
+  options.min_separability = args.min_separability;
+  options.max_iterations = args.max_iterations;
+  options.propose_fixing = !args.no_fix_proposals;
+  std::string error;
+  if (!holdout.IsValid(&error) || !options.IsValid(&error)) {
+    throw CommandError(kExitBadInput, "discover: " + error);
+  }
+  Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
+  const std::vector<std::string> inputs = DatasetInputFiles(args.dataset, &dataset);
+  CheckOutput(args.output, inputs, OutputKind::kFolder);
+  CheckOutput(discovery_path, inputs);
+  CheckOutput(result_path, inputs);
+  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
+  if (!sensor->IsProjective()) {
+    throw CommandError(kExitNotImplemented,
+                       "discover: sensor \"" + sensor->Name() +
+                           "\" is a 3D sensor; discovery works on camera datasets so far");
+  }
+  const auto say = [&](const std::string& line) {
+    if (!args.quiet) std::cerr << line << std::endl;
+  };
+  CameraCalibrationJob job;
+  job.fix = args.fix;
+  job.free = args.free;
+  PipelineStage stage = PipelineStage::kInput;
+  StatusOr<DatasetDiscovery> run = DiscoverOnDataset(&dataset, holdout, options, job, say, &stage);
+  if (!run.ok()) {
+    const bool bad_input = stage == PipelineStage::kInput || stage == PipelineStage::kDetection;
+    throw CommandError(bad_input ? kExitBadInput : kExitFailure, "discover: " + run.message());
+  }
+  const DiscoveryReport* report = &run->report;
+  ThrowIfError(EnsureDirectory(args.output));
+  ThrowIfError(WriteFileAtomically(discovery_path, DiscoveryJson(*report, run->info)));
+  ThrowIfError(WriteCalibrationResult(report->final_result, dataset.path, result_path));
+  if (!args.quiet) {
+    std::printf("named: %s\n", report->named.empty() ? "none" : "");
+    for (const std::string& name : report->named) std::printf("  %s\n", name.c_str());
+    for (const UnexplainedStructure& u : report->unexplained) {
+      std::printf("unexplained: %s (%s)\n", u.name.c_str(), u.reason.c_str());
+    }
+    for (const FixProposal& f : report->fix_proposals) {
+      if (f.proposed) std::printf("proposed for fixing: %s (Gruen T = %.2f)\n", f.parameter.c_str(), f.T);
+    }
+    std::printf("held-out RMS %.4f -> %.4f px; stop: %s\nwrote %s and %s\n",
+                report->rms_holdout_baseline_px, report->rms_holdout_final_px,
+                report->stop_reason.c_str(), discovery_path.c_str(), result_path.c_str());
+  }
+}
+
+}  // namespace
 
 void AddDiscoverCommand(CLI::App& app) {
+  // The candidate-effect library is registered at start-up, so that every
+  // command (evaluate, report, calibrate) reads a result.json with its extensions.
+  ThrowIfError(RegisterEffectLibrary(), kExitFailure);
+  auto args = std::make_shared<DiscoverArguments>();
   CLI::App* command = app.add_subcommand(
       "discover",
-      "Not implemented yet (exit code 3): will look for effects the calibration model lacks");
+      "model-gap discovery: score-test candidate effects the calibration model lacks, add the "
+      "significant ones and show the held-out gap shrink (docs/discovery.md)");
+  command->add_option("dataset", args->dataset, "camera dataset (docs/dataset-format.md)")
+      ->required();
+  command->add_option("-o,--output", args->output,
+                      "folder to write discovery.json and result.json into")
+      ->required();
+  command->add_option("--holdout", args->holdout,
+                      "share of each station's captures held out of every fit, [0, 1)")
+      ->capture_default_str();
+  command->add_option("--seed", args->seed, "seed of the held-out split")->capture_default_str();
+  command->add_option("--folds", args->folds,
+                      "also compare baseline and final model by k-fold cross-validation over all "
+                      "captures (0 = off, else 2..100)")
+      ->capture_default_str();
+  command->add_option("--alpha", args->alpha, "family-wise level of the score tests (Holm)")
+      ->capture_default_str();
+  command->add_option("--min-separability", args->min_separability,
+                      "least share of a candidate's signature the model must not absorb")
+      ->capture_default_str();
+  command->add_option("--max-iterations", args->max_iterations, "effects added at most")
+      ->capture_default_str();
+  command->add_flag("--no-fix-proposals", args->no_fix_proposals,
+                    "do not test fixing insignificant parameters of the model");
+  command->add_option("--fix", args->fix, "do not estimate this parameter (repeatable)");
+  command->add_option("--free", args->free, "estimate this parameter (repeatable)");
+  command->add_flag("--quiet", args->quiet, "no progress lines, no summary");
   command->footer(
-      "Example (future): robocal discover cell/dataset.json cell/result.json\n"
-      "When a calibrated system still shows residuals far above its point noise (the paper's real "
-      "camera robot: 3.54 px against 0.27 px), some effect is not in the model. `discover` will "
-      "take a dataset and its result.json, analyse the residuals (against joint angles, image "
-      "position, time) and test candidate model extensions for significance. It arrives with a "
-      "later issue; today it only reports that it is not implemented.");
-  command->allow_extras();
-  command->callback([] {
-    throw CommandError(kExitNotImplemented,
-                       "discover: not implemented yet (the discovery workflow arrives with a "
-                       "later issue)");
-  });
+      "Example: robocal discover cell/dataset.json -o cell/discovery\n"
+      "Writes discovery.json (every candidate per iteration with T, p, p_holm, estimates, "
+      "sigma, separability, class; what was added; held-out RMS; stop reason; unexplained "
+      "structure) and result.json of the extended model. Exit 0 on success, 1 when a fit "
+      "fails, 2 on bad input.");
+  command->callback([args] { RunDiscover(*args); });
 }
 
 }  // namespace robocal::cli

@@ -9,6 +9,7 @@
 #include "cli_common.h"
 #include "cmd_simulate_capture.h"
 #include "robocal/dataset.h"
+#include "robocal/effect_injection.h"
 #include "robocal/image_renderer.h"
 #include "robocal/plugin_context.h"
 #include "robocal/file_io.h"
@@ -31,6 +32,7 @@ struct SimulateArguments {
   double image_noise_grey = 2.0;
   double blur_px = 0.0;
   int supersampling = 3;
+  std::vector<std::string> inject;  // NAME=VALUE, docs/discovery.md "Simulator injection"
 };
 
 // Renders one PNG per capture from the true camera pose (image_renderer.h)
@@ -97,7 +99,28 @@ void RunSimulate(const SimulateArguments& arguments) {
   options.error_factor = arguments.error_factor;
   options.poses = arguments.poses;
   options.fixed_at = arguments.fixed_at == "nominal" ? FixedAt::kNominal : FixedAt::kTruth;
-  const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  if (!arguments.inject.empty()) {
+    if (arguments.images) {
+      throw CommandError(kExitNotImplemented,
+                         "simulate: --inject with --images: rendered images cannot show injected "
+                         "effects yet (docs/discovery.md)");
+    }
+    InjectedEffects effects;
+    for (const std::string& item : arguments.inject) {
+      ThrowIfError(ParseInjection(item, simulation.truth, &effects), kExitBadInput);
+    }
+    const std::unique_ptr<ProjectiveSensor> sensor =
+        ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
+    Eigen::Vector2d centre(0.5 * (sensor->ImageWidth() - 1), 0.5 * (sensor->ImageHeight() - 1));
+    for (size_t k = 0; k < simulation.truth.intrinsic_names.size(); ++k) {
+      if (simulation.truth.intrinsic_names[k] == "cx") centre.x() = simulation.truth.intrinsics[k];
+      if (simulation.truth.intrinsic_names[k] == "cy") centre.y() = simulation.truth.intrinsics[k];
+    }
+    effects.lens_bump_centre_px = centre;
+    ThrowIfError(InjectEffects(effects, *sensor, scenario.control_points, centre, &simulation),
+                 kExitFailure);
+  }
 
   ThrowIfError(EnsureDirectory(arguments.out));
   ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
@@ -140,6 +163,10 @@ void AddSimulateCommand(CLI::App& app) {
                       "scenario file, or a name under share/scenarios/")
       ->capture_default_str();
   command->add_option("--seed", arguments->seed, "random seed")->capture_default_str();
+  command->add_option("--inject", arguments->inject,
+                      "hide a model effect in the points, NAME=VALUE (SI), e.g. "
+                      "joint2.elastic=2e-4, camera_decentering.P1=1e-4, lens_bump=2, "
+                      "joint3.cyclic5=3e-4 (repeatable; docs/discovery.md)");
   command->add_option("--noise-px", arguments->noise_px,
                       "sigma of the Gaussian pixel noise (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);

@@ -42,7 +42,8 @@ expect_one_line 2 "$robocal" --no-such-option
 expect_one_line 2 "$robocal" validate
 expect_one_line 2 "$robocal" validate "$work/absent.json"
 expect_one_line 2 "$robocal" validate a.json b.json
-expect_one_line 3 "$robocal" discover
+expect_one_line 2 "$robocal" discover
+expect_one_line 2 "$robocal" discover "$work/absent.json" -o "$work/discovery"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"

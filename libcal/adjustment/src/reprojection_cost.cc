@@ -93,6 +93,7 @@ EffectContext CaptureReprojectionCost::Context() const {
   context.num_joints = HasOffsets() ? robot_->NumJoints() : 0;
   context.station = station_;
   context.capture = capture_;
+  context.robot = robot_;
   return context;
 }
 

@@ -61,6 +61,7 @@ struct EffectContext {
   int num_joints = 0;
   int station = 0;
   int capture = 0;
+  const RobotModel* robot = nullptr;  // nominal model (null in hand-eye-only mode)
 };
 
 // Hook 1, joint space: q -> q + delta(q; p). d_delta_d_p is num_joints x

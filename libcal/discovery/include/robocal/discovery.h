@@ -1,0 +1,134 @@
+// Model-gap discovery (docs/discovery.md): find where the model and the data
+// disagree, name the missing effect, add it, and show on held-out captures
+// that the gap shrinks.
+//
+// The loop, from a baseline fit x^ on the fit captures:
+//   1. score test (score_test.h) of every candidate of the library
+//      (effect_library.h) at x^, Holm-adjusted over the family;
+//   2. the winner: the named candidate with the smallest p among those
+//      significant after Holm (p_holm < alpha), separable (separability >=
+//      min_separability) and with predicted values inside its physical
+//      range, and whose residual structure is explained: the increment of
+//      the generic basis of its diagnostic variable over it is not
+//      significant (else unexplained.<variable> is reported);
+//   3. add it, refit, Gruen's test on its parameters, held-out RMS before and
+//      after; keep it only when the held-out RMS improves;
+//   4. repeat until no candidate is significant, held-out RMS stops
+//      improving, or max_iterations.
+// Then the other way: estimated parameters whose Gruen test is not
+// significant and whose fixing at 0 does not raise held-out RMS by more than
+// fix_tolerance are proposed for fixing.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "robocal/calibration.h"
+#include "robocal/effect_library.h"
+#include "robocal/score_test.h"
+#include "robocal/status.h"
+
+namespace robocal {
+
+struct DiscoveryOptions {
+  double alpha = 0.01;              // family-wise level (Holm)
+  double min_separability = 1e-3;
+  int max_iterations = 6;
+  bool propose_fixing = true;
+  double fix_tolerance = 0.002;     // relative rise of held-out RMS still accepted when fixing
+  int max_fix_trials = 6;
+  int num_threads = 2;
+  CalibrationOptions calibration;   // refits
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CandidateResult {
+  Candidate candidate;
+  ScoreTest test;
+  double p_holm = 1.0;
+  bool in_range = true;
+  int equivalence_class = -1;       // index into DiscoveryIteration::classes, or -1
+};
+
+struct EquivalenceClass {
+  std::vector<std::string> members;  // candidate names whose signatures correlate > 0.9
+  double max_correlation = 0.0;
+  std::string separated_by;          // what data would tell them apart
+};
+
+struct AddedParameter {
+  std::string name;
+  double value = 0.0, std = 0.0, T = 0.0;  // Gruen's test after the refit
+  bool significant = false;
+};
+
+struct DiscoveryIteration {
+  int index = 0;
+  double sigma0 = 0.0;            // of the model scored in this iteration
+  double rms_fit_px = 0.0;
+  double rms_holdout_px = 0.0;
+  std::vector<CandidateResult> candidates;
+  std::vector<EquivalenceClass> classes;
+  std::string winner;             // named candidate added ("" if none)
+  std::vector<AddedParameter> added;
+  double rms_fit_after_px = 0.0, rms_holdout_after_px = 0.0, sigma0_after = 0.0;
+  double refit_drop = 0.0;        // actual drop of v^T P v by the refit
+  std::string decision;           // one line
+};
+
+struct UnexplainedStructure {
+  std::string name;      // unexplained.<variable>
+  int iteration = 0;
+  double T = 0.0, p_holm = 1.0;
+  std::string reason;
+};
+
+struct FixProposal {
+  std::string parameter;
+  double T = 0.0;                 // Gruen's T in the final model
+  double rms_holdout_px = 0.0;    // with the parameter fixed at 0
+  bool proposed = false;
+};
+
+struct DiscoveryReport {
+  std::vector<DiscoveryIteration> iterations;
+  std::vector<std::string> named;                  // effects added, in order
+  std::vector<UnexplainedStructure> unexplained;
+  std::vector<std::string> unidentifiable;         // candidates the data cannot identify
+  std::vector<FixProposal> fix_proposals;
+  std::string stop_reason;
+  double rms_holdout_baseline_px = 0.0, rms_holdout_final_px = 0.0;
+  double rms_fit_baseline_px = 0.0, rms_fit_final_px = 0.0;
+  CalibrationResult final_result;
+  double seconds = 0.0;
+};
+
+using DiscoveryProgress = std::function<void(const std::string& line)>;
+
+// `fit.start` holds the baseline solution x^ and fit.estimated its estimated
+// set (e.g. CalibrationResult::state / estimated_names of the baseline);
+// `holdout` are the captures left out of the fit (same stations, sensor,
+// control points). image_centre_px is the pixel reference of the pixel-space
+// effects.
+StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
+                                            const std::vector<CaptureObservations>& holdout,
+                                            const Eigen::Vector2d& image_centre_px,
+                                            const DiscoveryOptions& options,
+                                            const DiscoveryProgress& progress = {});
+
+// RMS of f(x) - l over the points of `captures` at `state` (weighted, px).
+StatusOr<double> PredictionRms(const CalibrationProblemInput& like,
+                               const std::vector<CaptureObservations>& captures,
+                               const SystemState& state);
+
+// Scores every candidate at `state` (estimated set `estimated`) on `fit`'s
+// captures; classes of correlated candidates in *classes when given.
+StatusOr<std::vector<CandidateResult>> ScoreCandidates(const CalibrationProblemInput& fit,
+                                                       const SystemState& state,
+                                                       const Eigen::Vector2d& image_centre_px,
+                                                       int num_threads, double* sigma0,
+                                                       std::vector<EquivalenceClass>* classes);
+
+}  // namespace robocal

@@ -1,0 +1,123 @@
+#include "robocal/discovery_io.h"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+namespace robocal {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+// JSON has no infinity or NaN: those become null.
+ojson Number(double value) { return std::isfinite(value) ? ojson(value) : ojson(nullptr); }
+
+ojson Vector(const Eigen::VectorXd& values) {
+  ojson array = ojson::array();
+  for (int k = 0; k < values.size(); ++k) array.push_back(Number(values(k)));
+  return array;
+}
+
+ojson CandidateJson(const CandidateResult& c) {
+  return ojson{{"name", c.candidate.name},
+               {"variable", c.candidate.variable},
+               {"generic", c.candidate.generic},
+               {"parameters", c.candidate.parameters},
+               {"q", c.test.q},
+               {"identifiable", c.test.identifiable()},
+               {"T", Number(c.test.T)},
+               {"p", Number(c.test.p_value)},
+               {"p_holm", Number(c.p_holm)},
+               {"predicted_drop", Number(c.test.predicted_drop)},
+               {"estimates", Vector(c.test.estimates)},
+               {"sigma", Vector(c.test.sigma)},
+               {"separability", Number(c.test.separability)},
+               {"in_range", c.in_range},
+               {"class", c.equivalence_class}};
+}
+
+}  // namespace
+
+std::string DiscoveryJson(const DiscoveryReport& report, const DiscoveryRunInfo& info) {
+  ojson iterations = ojson::array();
+  for (const DiscoveryIteration& step : report.iterations) {
+    ojson candidates = ojson::array();
+    for (const CandidateResult& c : step.candidates) candidates.push_back(CandidateJson(c));
+    ojson classes = ojson::array();
+    for (const EquivalenceClass& cls : step.classes) {
+      classes.push_back({{"members", cls.members},
+                         {"max_correlation", Number(cls.max_correlation)},
+                         {"separated_by", cls.separated_by}});
+    }
+    ojson added = ojson::array();
+    for (const AddedParameter& p : step.added) {
+      added.push_back({{"name", p.name},
+                       {"value", Number(p.value)},
+                       {"std", Number(p.std)},
+                       {"T", Number(p.T)},
+                       {"significant", p.significant}});
+    }
+    iterations.push_back({{"index", step.index},
+                          {"sigma0", Number(step.sigma0)},
+                          {"rms_fit_px", Number(step.rms_fit_px)},
+                          {"rms_holdout_px", Number(step.rms_holdout_px)},
+                          {"winner", step.winner},
+                          {"decision", step.decision},
+                          {"added", added},
+                          {"refit_drop", Number(step.refit_drop)},
+                          {"sigma0_after", Number(step.sigma0_after)},
+                          {"rms_fit_after_px", Number(step.rms_fit_after_px)},
+                          {"rms_holdout_after_px", Number(step.rms_holdout_after_px)},
+                          {"classes", classes},
+                          {"candidates", candidates}});
+  }
+  ojson unexplained = ojson::array();
+  for (const UnexplainedStructure& u : report.unexplained) {
+    unexplained.push_back({{"name", u.name},
+                           {"iteration", u.iteration},
+                           {"T", Number(u.T)},
+                           {"p_holm", Number(u.p_holm)},
+                           {"reason", u.reason}});
+  }
+  ojson fixes = ojson::array();
+  for (const FixProposal& f : report.fix_proposals) {
+    fixes.push_back({{"parameter", f.parameter},
+                     {"T", Number(f.T)},
+                     {"rms_holdout_px_if_fixed", Number(f.rms_holdout_px)},
+                     {"proposed", f.proposed}});
+  }
+  ojson root{
+      {"format", "robocal discovery"},
+      {"version", 1},
+      {"dataset", info.dataset},
+      {"split",
+       {{"holdout_fraction", info.holdout.fraction},
+        {"seed", info.holdout.seed},
+        {"folds", info.holdout.folds},
+        {"fit_captures", info.fit_captures},
+        {"holdout_captures", info.holdout_captures}}},
+      {"options",
+       {{"alpha", info.options.alpha},
+        {"min_separability", info.options.min_separability},
+        {"max_iterations", info.options.max_iterations}}},
+      {"named", report.named},
+      {"stop_reason", report.stop_reason},
+      {"rms_fit_baseline_px", Number(report.rms_fit_baseline_px)},
+      {"rms_fit_final_px", Number(report.rms_fit_final_px)},
+      {"rms_holdout_baseline_px", Number(report.rms_holdout_baseline_px)},
+      {"rms_holdout_final_px", Number(report.rms_holdout_final_px)},
+      {"sigma0_final", Number(report.final_result.sigma0)},
+      {"unexplained", unexplained},
+      {"unidentifiable", report.unidentifiable},
+      {"fix_proposals", fixes},
+      {"seconds", Number(report.seconds)},
+      {"iterations", iterations}};
+  if (info.holdout.folds > 1) {
+    root["cross_validation"] = {{"folds", info.holdout.folds},
+                                {"rms_baseline_px", Number(info.cv_rms_baseline_px)},
+                                {"rms_final_px", Number(info.cv_rms_final_px)}};
+  }
+  return root.dump(2) + "\n";
+}
+
+}  // namespace robocal

@@ -1,0 +1,296 @@
+// Model-gap discovery (docs/discovery.md): the held-out split, the
+// candidate-effect library's Jacobians against central differences, the
+// gravity-torque proxy against the derivative of the potential energy, the
+// score test against the refit's actual drop, the null distribution of the
+// score statistic over seeds, and the loop on data with a hidden effect.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "robocal/calibration.h"
+#include "robocal/discovery.h"
+#include "robocal/effect_injection.h"
+#include "robocal/effect_library.h"
+#include "robocal/holdout_split.h"
+#include "robocal/kinematics.h"
+#include "robocal/reprojection_cost.h"
+#include "robocal/score_test.h"
+#include "support/gradient_check.h"
+#include "support/synthetic_scene.h"
+
+namespace robocal {
+namespace {
+
+const Eigen::Vector2d kCentre(640.0, 512.0);
+
+TEST(HoldoutSplit, StratifiedSeededAndKeepsEveryStationInTheFit) {
+  std::vector<int> station;
+  for (int j = 0; j < 30; ++j) station.push_back(j < 20 ? 0 : (j < 29 ? 1 : 2));  // 20, 9, 1
+  const std::vector<bool> a = HoldoutSplit(station, 0.3, 7), b = HoldoutSplit(station, 0.3, 7);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, HoldoutSplit(station, 0.3, 8));
+  std::map<int, int> held, total;
+  for (size_t j = 0; j < station.size(); ++j) {
+    ++total[station[j]];
+    held[station[j]] += a[j] ? 1 : 0;
+  }
+  EXPECT_EQ(held[0], 6);
+  EXPECT_EQ(held[1], 3);
+  EXPECT_EQ(held[2], 0);  // a station's only capture stays in the fit
+  EXPECT_EQ(HoldoutSplit(station, 0.0, 7), std::vector<bool>(30, false));
+  const std::vector<int> folds = AssignFolds(station, 5, 3);
+  std::map<int, int> per_fold;
+  for (int f : folds) ++per_fold[f];
+  ASSERT_EQ(per_fold.size(), 5u);
+  for (const auto& [fold, count] : per_fold) EXPECT_EQ(count, 6) << "fold " << fold;
+  HoldoutOptions bad;
+  bad.fraction = 1.0;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("fraction"), std::string::npos);
+}
+
+// V(q) = sum_j m_j g z_j over the proxy's masses; tau_i = -dV/dq_i.
+double PotentialEnergy(const RobotModel& robot, const std::vector<double>& q) {
+  const double zero[kParametersPerJoint] = {0, 0, 0, 0, 0};
+  std::vector<Eigen::Vector3d> origins = {Eigen::Vector3d::Zero()};
+  Rigid3d T = Rigid3d::Identity();
+  for (int k = 0; k < robot.NumJoints(); ++k) {
+    T = T * JointTransform(robot.joints[static_cast<size_t>(k)], q[static_cast<size_t>(k)], zero);
+    origins.push_back(T.translation);
+  }
+  double V = 0.0;
+  for (size_t k = 1; k < origins.size(); ++k) V += 9.81 * 0.5 * (origins[k - 1] + origins[k]).z();
+  return V + 9.81 * origins.back().z();
+}
+
+TEST(EffectLibrary, GravityTorqueIsMinusTheDerivativeOfThePotentialEnergy) {
+  const RobotModel robot = testing::Ur5eModel();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> q(6);
+    for (double& v : q) v = angle(rng);
+    for (int i = 0; i < 6; ++i) {
+      std::vector<double> plus = q, minus = q;
+      plus[static_cast<size_t>(i)] += 1e-6;
+      minus[static_cast<size_t>(i)] -= 1e-6;
+      const double numeric = -(PotentialEnergy(robot, plus) - PotentialEnergy(robot, minus)) / 2e-6;
+      // The mass of link i sits half on the axis, half moved: only masses after
+      // joint i enter both, so compare with the same mass set.
+      EXPECT_NEAR(GravityTorqueProxy(robot, q.data(), i), numeric, 1e-6) << "joint " << i + 1;
+    }
+    EXPECT_NEAR(GravityTorqueProxy(robot, q.data(), 0), 0.0, 1e-12);  // vertical axis
+  }
+}
+
+TEST(EffectLibrary, HookJacobiansMatchCentralDifferences) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  options.seed = 4;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  SystemState state = scene.truth;
+  ASSERT_TRUE(EnableEffectLibrary(kCentre, &state).ok());
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const std::string& kind : EffectLibraryKinds()) {
+    std::vector<double>& values = state.extensions.at(kind);
+    const ParameterBlockKind* k = ParameterBlockRegistry::Global().Find(kind);
+    const size_t terms = k->PixelEffect() != nullptr ? values.size() - 2 : values.size();
+    for (size_t c = 0; c < terms; ++c) values[c] = 1e-4 * unit(rng);
+    if (k->PixelEffect() != nullptr) values[terms] += 30.0, values[terms + 1] -= 20.0;
+  }
+  const CaptureObservations& capture = scene.captures[2];
+  std::map<int, Eigen::Vector3d> p_w;
+  for (const ControlPoint& point : scene.control_points) p_w[point.id] = point.p_w;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> observed;
+  for (const ImagePoint& point : capture.points) {
+    points.push_back(p_w.at(point.id));
+    observed.push_back(point.p_i);
+  }
+  CaptureReprojectionCost cost(&scene.camera, &state.robot, *capture.joints, points, observed,
+                               std::vector<double>(points.size(), 1.0));
+  testing::ParameterBlocks blocks = {{state.hand_eye.data(), state.hand_eye.data() + 6},
+                                     {state.world_base[0].data(), state.world_base[0].data() + 6},
+                                     state.offsets,
+                                     state.intrinsics};
+  for (const std::string& kind : EffectLibraryKinds()) {
+    const ParameterBlockKind* k = ParameterBlockRegistry::Global().Find(kind);
+    const std::vector<double>& values = state.extensions.at(kind);
+    cost.AddEffect({k->JointEffect(), k->TargetEffect(), k->PixelEffect(), static_cast<int>(values.size())});
+    blocks.push_back(values);
+  }
+  // The chain blocks with the slope rule; the effects, linear in their
+  // coefficients, with a step of 1e-4 relative (the pixel references u0, v0
+  // of ~600 px: 0.06 px), small against their curvature.
+  const testing::StepRule slope = testing::SlopeStep();
+  const testing::StepRule step = [&](int block, int column, double value, double largest) {
+    if (block < 4) return slope(block, column, value, largest);
+    return 1e-4 * std::max(1.0, std::abs(value));
+  };
+  const testing::GradientCheckResult check = testing::CheckCostFunctionJacobians(cost, blocks, step);
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 5e-5;
+  tolerance.absolute = 1e-7;
+  tolerance.roundoff = 1e-12;
+  EXPECT_TRUE(check.Within(tolerance));
+}
+
+// A scene with an injected effect, its baseline fit and the fit input.
+struct Baseline {
+  testing::SyntheticScene scene;
+  CalibrationProblemInput input;
+  CalibrationResult result;
+};
+
+Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px,
+                     int poses = 20) {
+  testing::SceneOptions options;
+  options.seed = seed;
+  options.poses_per_station = poses;
+  options.noise_px = noise_px;
+  Baseline baseline{testing::MakeSyntheticScene(options), {}, {}};
+  EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
+                            baseline.scene.control_points, kCentre, &baseline.scene.captures)
+                  .ok());
+  baseline.input = testing::InputFor(baseline.scene, baseline.scene.truth);
+  StatusOr<CalibrationResult> result = Calibrate(baseline.input, {});
+  EXPECT_TRUE(result.ok()) << result.message();
+  baseline.result = std::move(result).value();
+  baseline.input.start = baseline.result.state;
+  return baseline;
+}
+
+TEST(ScoreTest, PredictsTheRefitDropAndTheEstimates) {
+  // A gear-ratio error of joint 2 that the offsets cannot absorb: the score
+  // test's predicted drop of v^T P v and its predicted value must match what
+  // refitting with the parameter gives (linear model: equal up to the
+  // curvature the effect adds).
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  for (double scale : {-3e-3, 4e-3}) {
+    InjectedEffects effects;
+    effects.parameters["joint_scale.j2"] = scale;
+    Baseline baseline = FitBaseline(21, effects, 0.3);
+    double sigma0 = 0.0;
+    StatusOr<std::vector<CandidateResult>> scores =
+        ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, &sigma0, nullptr);
+    ASSERT_TRUE(scores.ok()) << scores.message();
+    const CandidateResult* scale_test = nullptr;
+    for (const CandidateResult& c : *scores) {
+      if (c.candidate.name == "joint2.scale") scale_test = &c;
+    }
+    ASSERT_NE(scale_test, nullptr);
+    CalibrationProblemInput extended = baseline.input;
+    ASSERT_TRUE(EnableExtensionBlock("joint_scale", &extended.start).ok());
+    extended.estimated.push_back("joint_scale.j2");
+    const StatusOr<CalibrationResult> refit = Calibrate(extended, {});
+    ASSERT_TRUE(refit.ok()) << refit.message();
+    const double omega0 = baseline.result.sigma0 * baseline.result.sigma0 * baseline.result.redundancy;
+    const double omega1 = refit->sigma0 * refit->sigma0 * refit->redundancy;
+    const double drop = omega0 - omega1;
+    const double value = GetNamedValue("joint_scale.j2", refit->state).value();
+    std::printf("scale %.1e: predicted drop %.2f, refit drop %.2f; predicted %.3e, refit %.3e, T = %.1f\n",
+                scale, scale_test->test.predicted_drop, drop, scale_test->test.estimates(0), value,
+                scale_test->test.T);
+    EXPECT_NEAR(scale_test->test.predicted_drop, drop, 0.02 * drop);
+    EXPECT_NEAR(scale_test->test.estimates(0), value, 0.02 * std::abs(value));
+    EXPECT_GT(scale_test->test.estimates(0) * scale, 0.0);  // the sign of the truth
+    EXPECT_NEAR(value, scale, 4.0 * scale_test->test.sigma(0));
+    EXPECT_GT(scale_test->test.T, 100.0);
+    EXPECT_LT(scale_test->p_holm, 1e-6);
+    EXPECT_GT(scale_test->test.separability, 0.0);
+    EXPECT_LE(scale_test->test.separability, 1.0);
+  }
+}
+
+TEST(ScoreTest, HolmAdjustment) {
+  const std::vector<double> adjusted = HolmAdjusted({0.01, 0.04, 0.03, 0.5});
+  EXPECT_NEAR(adjusted[0], 0.04, 1e-15);
+  EXPECT_NEAR(adjusted[2], 0.09, 1e-15);
+  EXPECT_NEAR(adjusted[1], 0.09, 1e-15);  // monotone: max(0.08, 0.09)
+  EXPECT_NEAR(adjusted[3], 0.5, 1e-15);
+}
+
+TEST(ScoreTest, NullStatisticFollowsItsDistributionOverSeeds) {
+  // Without an effect, T of a one-parameter candidate is chi^2(1): mean 1,
+  // and p-values are uniform (here: share below 0.1 and the mean).
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  constexpr int kSeeds = 40;
+  double sum_T = 0.0;
+  int below = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    Baseline baseline = FitBaseline(500 + seed, {}, 0.5, 10);
+    StatusOr<std::vector<CandidateResult>> scores =
+        ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
+    ASSERT_TRUE(scores.ok()) << scores.message();
+    for (const CandidateResult& c : *scores) {
+      if (c.candidate.name != "camera.shear") continue;
+      sum_T += c.test.T;
+      below += c.test.p_value < 0.1 ? 1 : 0;
+    }
+  }
+  const double mean_T = sum_T / kSeeds;
+  std::printf("null: mean T of camera.shear %.2f over %d seeds (chi^2(1): 1), p < 0.1 in %d\n",
+              mean_T, kSeeds, below);
+  // Mean of 40 chi^2(1) draws: sd sqrt(2/40) = 0.22.
+  EXPECT_GT(mean_T, 0.4);
+  EXPECT_LT(mean_T, 1.8);
+  EXPECT_LE(below, 11);  // binomial(40, 0.1): mean 4, P(> 11) < 1e-3
+}
+
+TEST(Discovery, NamesAHiddenElasticJointAndTheHeldOutGapShrinks) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  InjectedEffects effects;
+  effects.parameters["joint_elastic.j2"] = 2e-4;  // rad per N m
+  Baseline baseline = FitBaseline(31, effects, 0.3, 24);
+  // Held out: every fourth capture.
+  CalibrationProblemInput fit = baseline.input;
+  std::vector<CaptureObservations> holdout;
+  fit.captures.clear();
+  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
+  }
+  DiscoveryOptions options;
+  options.propose_fixing = false;
+  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
+  ASSERT_TRUE(report.ok()) << report.message();
+  ASSERT_FALSE(report->named.empty());
+  EXPECT_EQ(report->named[0], "joint2.elastic");
+  std::printf("held-out RMS %.4f -> %.4f px (noise 0.3 px), named %zu, %.2f s\n",
+              report->rms_holdout_baseline_px, report->rms_holdout_final_px, report->named.size(),
+              report->seconds);
+  EXPECT_LT(report->rms_holdout_final_px, 0.8 * report->rms_holdout_baseline_px);
+  EXPECT_NEAR(report->rms_holdout_final_px, 0.3 * std::sqrt(2.0), 0.05);  // RMS over (dx, dy)
+  const DiscoveryIteration& first = report->iterations.front();
+  ASSERT_EQ(first.added.size(), 1u);
+  EXPECT_NEAR(first.added[0].value, 2e-4, 4.0 * first.added[0].std);
+  EXPECT_TRUE(first.added[0].significant);
+}
+
+TEST(Discovery, NullDataNamesNothing) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  int named = 0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    Baseline baseline = FitBaseline(700 + seed, {}, 0.5, 16);
+    CalibrationProblemInput fit = baseline.input;
+    std::vector<CaptureObservations> holdout;
+    fit.captures.clear();
+    for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
+      (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
+    }
+    DiscoveryOptions options;
+    options.propose_fixing = false;
+    const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
+    ASSERT_TRUE(report.ok()) << report.message();
+    named += report->named.empty() ? 0 : 1;
+  }
+  EXPECT_EQ(named, 0);  // the rate over 200+ runs comes from robocal bench discover
+}
+
+}  // namespace
+}  // namespace robocal
