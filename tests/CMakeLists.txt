@@ -104,6 +104,7 @@ set(CLI_TESTS
   evaluate_real_flow.sh
   export.sh
   output_safety.sh
+  discover_flow.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

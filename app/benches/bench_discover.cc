@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -143,8 +144,10 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
     return true;
   };
   if (run.type == "single") {
-    run.lambda = kLambdaBands[round % 5];
-    const HiddenEffect& effect = SingleEffects()[static_cast<size_t>(round / 5 + round) % SingleEffects().size()];
+    // Band and effect drawn from the run's own generator: balanced over many runs.
+    std::mt19937_64 pick(seed * 7919 + 17);
+    run.lambda = kLambdaBands[pick() % 5];
+    const HiddenEffect& effect = SingleEffects()[pick() % SingleEffects().size()];
     if (!hide(effect, run.lambda)) return fail("no noncentrality for " + effect.candidate);
   } else if (run.type == "double") {
     run.lambda = 36.0;

@@ -88,8 +88,9 @@ void RunDiscover(const DiscoverArguments& args) {
   ThrowIfError(WriteFileAtomically(discovery_path, DiscoveryJson(*report, run->info)));
   ThrowIfError(WriteCalibrationResult(report->final_result, dataset.path, result_path));
   if (!args.quiet) {
-    std::printf("named: %s\n", report->named.empty() ? "none" : "");
-    for (const std::string& name : report->named) std::printf("  %s\n", name.c_str());
+    std::string named;
+    for (const std::string& name : report->named) named += (named.empty() ? "" : ", ") + name;
+    std::printf("named: %s\n", named.empty() ? "none" : named.c_str());
     for (const UnexplainedStructure& u : report->unexplained) {
       std::printf("unexplained: %s (%s)\n", u.name.c_str(), u.reason.c_str());
     }

@@ -76,6 +76,9 @@ class JointBasisKind : public ExtensionBlockKind {
     }
     return layout;
   }
+  std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
+    return std::vector<bool>(static_cast<size_t>(block.Size()), false);
+  }
   const JointSpaceEffect* JointEffect() const override { return &effect_; }
   const std::vector<std::string>& Terms() const { return terms_; }
 
@@ -147,10 +150,10 @@ class PixelBasisKind : public ExtensionBlockKind {
     layout.push_back({"v0_px", "px", -1e5, 1e5});
     return layout;
   }
+  // Library effects are candidates: never estimated by default (discover
+  // names what it estimates); u0_px, v0_px never.
   std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
-    std::vector<bool> free(static_cast<size_t>(block.Size()), true);
-    free[terms_.size()] = free[terms_.size() + 1] = false;
-    return free;
+    return std::vector<bool>(static_cast<size_t>(block.Size()), false);
   }
   const PixelSpaceEffect* PixelEffect() const override { return &effect_; }
   const std::vector<std::string>& Terms() const { return terms_; }
@@ -196,6 +199,9 @@ class TargetBasisKind : public ExtensionBlockKind {
   std::string Name() const override { return name_; }
   std::string Description() const override { return description_; }
   std::vector<BlockParameterInfo> Layout(const SystemState&) const override { return layout_; }
+  std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
+    return std::vector<bool>(static_cast<size_t>(block.Size()), false);
+  }
   const TargetSpaceEffect* TargetEffect() const override { return &effect_; }
 
  private:

@@ -4,6 +4,8 @@
 
 #include "json_node.h"
 #include "robocal/file_io.h"
+#include "robocal/parameter_blocks.h"
+#include "robocal/parameter_name.h"
 
 namespace robocal {
 namespace {
@@ -102,6 +104,14 @@ StatusOr<std::vector<NamedValue>> LoadParameterValues(const std::string& path) {
 Status ApplyNamedValues(const std::vector<NamedValue>& values, const std::string& file,
                         SystemState* state) {
   for (size_t k = 0; k < values.size(); ++k) {
+    // A value of a registered model extension (e.g. an effect injected by the
+    // simulator) enables its block first.
+    ParameterName parsed;
+    if (FindNamedValue(values[k].name, state) == nullptr &&
+        ParseParameterName(values[k].name, &parsed) &&
+        dynamic_cast<const ExtensionBlockKind*>(ParameterBlockRegistry::Global().Find(parsed.kind)) != nullptr) {
+      ROBOCAL_RETURN_IF_ERROR(EnableExtensionBlock(parsed.kind, state));
+    }
     const Status status = SetNamedValue(values[k].name, values[k].value, state);
     if (!status.ok()) {
       return internal::JsonError(file, "parameters[" + std::to_string(k) + "].name",
