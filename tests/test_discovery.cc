@@ -18,6 +18,7 @@
 #include "robocal/holdout_split.h"
 #include "robocal/kinematics.h"
 #include "robocal/reprojection_cost.h"
+#include "robocal/residual_diagnostics.h"
 #include "robocal/score_test.h"
 #include "support/gradient_check.h"
 #include "support/synthetic_scene.h"
@@ -290,6 +291,50 @@ TEST(Discovery, NullDataNamesNothing) {
     named += report->named.empty() ? 0 : 1;
   }
   EXPECT_EQ(named, 0);  // the rate over 200+ runs comes from robocal bench discover
+}
+
+}  // namespace
+}  // namespace robocal
+
+namespace robocal {
+namespace {
+
+TEST(ResidualDiagnostics, BinsFollowAPatternWithinTheirBands) {
+  // dx = 1e-3 (u - 640) + noise: the image_x means follow the line within
+  // their bands' scale; capture_order RMS is flat.
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  std::uniform_real_distribution<double> u(0.0, 1280.0), v(0.0, 1024.0);
+  CalibrationProblemInput input;
+  input.start.robot = testing::Ur5eModel();
+  CalibrationResult result;
+  for (int j = 0; j < 10; ++j) {
+    CaptureObservations capture;
+    capture.joints = std::vector<double>(6, 0.1 * j);
+    for (int k = 0; k < 400; ++k) {
+      capture.points.push_back({k, Eigen::Vector2d(u(rng), v(rng))});
+      const double dx = 1e-3 * (capture.points.back().p_i.x() - 640.0) + noise(rng);
+      result.residuals.push_back({j, 0, k, dx, noise(rng)});
+    }
+    input.captures.push_back(capture);
+  }
+  const std::vector<ResidualDiagnostic> diagnostics = ResidualDiagnostics(input, result, kCentre, 8);
+  ASSERT_EQ(diagnostics.size(), 4u + 6u);
+  const ResidualDiagnostic& x = diagnostics[1];
+  EXPECT_EQ(x.variable, "image_x");
+  ASSERT_EQ(x.bins.size(), 8u);
+  for (const DiagnosticBin& bin : x.bins) {
+    const double truth = 1e-3 * (bin.centre - 640.0);
+    EXPECT_NEAR(bin.value, truth, 0.1);  // bin half-width 80 px: +-0.08 px of slope
+    EXPECT_LT(bin.lower, bin.value);
+    EXPECT_GT(bin.upper, bin.value);
+  }
+  const ResidualDiagnostic& order = diagnostics[3];
+  EXPECT_EQ(order.variable, "capture_order");
+  for (const DiagnosticBin& bin : order.bins) {
+    EXPECT_GT(bin.count, 0);
+    EXPECT_LT(bin.value, 0.6);
+  }
 }
 
 }  // namespace

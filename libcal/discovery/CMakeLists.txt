@@ -10,5 +10,6 @@ robocal_add_module(NAME discovery
     src/effect_injection.cc
     src/discovery_io.cc
     src/dataset_discovery.cc
+    src/residual_diagnostics.cc
   DEPENDS util geometry kinematics sensor scene estimation adjustment detection simulation evaluation pipeline
   PRIVATE_LIBRARIES nlohmann_json::nlohmann_json)

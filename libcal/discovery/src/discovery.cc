@@ -250,6 +250,7 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
   StatusOr<double> holdout_rms = PredictionRms(model, holdout, current->state);
   if (!holdout_rms.ok()) return holdout_rms.status();
   report.rms_fit_baseline_px = RmsOf(*current);
+  report.diagnostics_baseline = ResidualDiagnostics(model, *current, image_centre_px);
   report.rms_holdout_baseline_px = *holdout_rms;
   say(Format("baseline: sigma0 %.4f px, RMS fit %.4f px, held-out %.4f px", current->sigma0,
              current->rms_px, *holdout_rms));
@@ -282,37 +283,56 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
     });
     const CandidateResult* winner = nullptr;
     std::set<std::string> unexplained_variables;
+    // p of the increment of generic basis g over candidate c (F test with
+    // sigma^2 of the model with both); 1 when it adds no direction.
+    const auto increment = [&](const CandidateResult& c, const CandidateResult& g, double* F_out) {
+      std::vector<std::string> both = c.candidate.parameters;
+      both.insert(both.end(), g.candidate.parameters.begin(), g.candidate.parameters.end());
+      const ScoreTest joint = scored->tester->Test(both);
+      const int q = joint.q - c.test.q;
+      const double omega = scored->sigma0 * scored->sigma0 * scored->redundancy;
+      const int dof = scored->redundancy - joint.q;
+      if (q <= 0 || dof <= 0) return 1.0;
+      const double sigma2 = (omega - joint.predicted_drop) / dof;
+      const double F = (joint.predicted_drop - c.test.predicted_drop) / q / sigma2;
+      *F_out = F;
+      return FDistributionUpperTail(F, q, dof);
+    };
+    // The strongest generic structure of this iteration (significant after Holm).
+    const CandidateResult* strongest = nullptr;
+    for (const CandidateResult& g : step.candidates) {
+      if (!g.candidate.generic || !g.test.identifiable() || g.p_holm >= options.alpha) continue;
+      if (strongest == nullptr || g.test.p_value < strongest->test.p_value ||
+          (g.test.p_value == strongest->test.p_value &&
+           g.test.T / g.test.q > strongest->test.T / strongest->test.q)) {
+        strongest = &g;
+      }
+    }
     for (const CandidateResult* c : eligible) {
       if (unexplained_variables.count(c->candidate.variable)) continue;
-      // Does it explain the structure along its variable? Increment of the
-      // generic basis over it, with sigma^2 of the model with both.
+      // Does it explain the structure along its own variable?
       const CandidateResult* generic = nullptr;
       for (const CandidateResult& g : step.candidates) {
         if (g.candidate.generic && g.candidate.variable == c->candidate.variable) generic = &g;
       }
+      double F = 0.0;
       if (generic != nullptr && generic->test.identifiable()) {
-        std::vector<std::string> both = c->candidate.parameters;
-        both.insert(both.end(), generic->candidate.parameters.begin(),
-                    generic->candidate.parameters.end());
-        const ScoreTest joint = scored->tester->Test(both);
-        const int q = joint.q - c->test.q;
-        const double omega = scored->sigma0 * scored->sigma0 * scored->redundancy;
-        const int dof = scored->redundancy - joint.q;
-        if (q > 0 && dof > 0) {
-          const double sigma2 = (omega - joint.predicted_drop) / dof;
-          const double F = (joint.predicted_drop - c->test.predicted_drop) / q / sigma2;
-          const double p = FDistributionUpperTail(F, q, dof);
-          if (p < options.alpha) {
-            unexplained_variables.insert(c->candidate.variable);
-            report.unexplained.push_back(
-                {"unexplained." + c->candidate.variable, iteration, generic->test.T, generic->p_holm,
-                 c->candidate.name + " is significant but leaves structure along " +
-                     c->candidate.variable + Format(" (increment F = %.1f, p = %.2g)", F, p)});
-            say("  " + c->candidate.name + " does not explain the structure along " +
-                c->candidate.variable + ": unexplained." + c->candidate.variable);
-            continue;
-          }
+        const double p = increment(*c, *generic, &F);
+        if (p < options.alpha) {
+          unexplained_variables.insert(c->candidate.variable);
+          report.unexplained.push_back(
+              {"unexplained." + c->candidate.variable, iteration, generic->test.T, generic->p_holm,
+               c->candidate.name + " is significant but leaves structure along " +
+                   c->candidate.variable + Format(" (increment F = %.1f, p = %.2g)", F, p)});
+          say("  " + c->candidate.name + " does not explain the structure along " +
+              c->candidate.variable + ": unexplained." + c->candidate.variable);
+          continue;
         }
+      }
+      // And the strongest structure of any variable? If not, another candidate
+      // (or unexplained.<that variable>) comes first; this one may come later.
+      if (strongest != nullptr && strongest != generic && increment(*c, *strongest, &F) < options.alpha) {
+        continue;
       }
       winner = c;
       break;
@@ -416,6 +436,7 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
     }
   }
   report.rms_fit_final_px = current->rms_px;
+  report.diagnostics_final = ResidualDiagnostics(model, *current, image_centre_px);
   report.rms_holdout_final_px = *holdout_rms;
   report.final_result = std::move(current).value();
   report.seconds =

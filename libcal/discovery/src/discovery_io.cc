@@ -36,6 +36,22 @@ ojson CandidateJson(const CandidateResult& c) {
                {"class", c.equivalence_class}};
 }
 
+ojson DiagnosticsJson(const std::vector<ResidualDiagnostic>& diagnostics) {
+  ojson list = ojson::array();
+  for (const ResidualDiagnostic& d : diagnostics) {
+    ojson bins = ojson::array();
+    for (const DiagnosticBin& b : d.bins) {
+      bins.push_back({{"centre", Number(b.centre)},
+                      {"count", b.count},
+                      {"value_px", Number(b.value)},
+                      {"lower_px", Number(b.lower)},
+                      {"upper_px", Number(b.upper)}});
+    }
+    list.push_back({{"variable", d.variable}, {"statistic", d.statistic}, {"unit", d.unit}, {"bins", bins}});
+  }
+  return list;
+}
+
 }  // namespace
 
 std::string DiscoveryJson(const DiscoveryReport& report, const DiscoveryRunInfo& info) {
@@ -111,6 +127,8 @@ std::string DiscoveryJson(const DiscoveryReport& report, const DiscoveryRunInfo&
       {"unidentifiable", report.unidentifiable},
       {"fix_proposals", fixes},
       {"seconds", Number(report.seconds)},
+      {"diagnostics", {{"baseline", DiagnosticsJson(report.diagnostics_baseline)},
+                       {"final", DiagnosticsJson(report.diagnostics_final)}}},
       {"iterations", iterations}};
   if (info.holdout.folds > 1) {
     root["cross_validation"] = {{"folds", info.holdout.folds},

@@ -26,6 +26,7 @@
 
 #include "robocal/calibration.h"
 #include "robocal/effect_library.h"
+#include "robocal/residual_diagnostics.h"
 #include "robocal/score_test.h"
 #include "robocal/status.h"
 
@@ -102,6 +103,8 @@ struct DiscoveryReport {
   double rms_holdout_baseline_px = 0.0, rms_holdout_final_px = 0.0;
   double rms_fit_baseline_px = 0.0, rms_fit_final_px = 0.0;
   CalibrationResult final_result;
+  // Binned residuals of the fit captures at the baseline and the final model.
+  std::vector<ResidualDiagnostic> diagnostics_baseline, diagnostics_final;
   double seconds = 0.0;
 };
 
