@@ -55,6 +55,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_scan_plane_cost.cc
   test_scan_calibration.cc
   test_scan_calibration_statistics.cc
+  test_discovery.cc
 )
 set(TEST_SIMULATION_SOURCES
   simulation_test_util.cc
@@ -134,6 +135,7 @@ set(CLI_TESTS
   stderr_one_line.sh
   fingerprints.sh
   validate_agrees.sh
+  discover_flow.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

@@ -23,5 +23,6 @@ void AddBenchScanCommand(CLI::App& bench);
 // robocal bench scan-matching: speed and accuracy of the surface matching on
 // 1944 x 1200 scans (bench_scan_matching.cc).
 void AddBenchScanMatchingCommand(CLI::App& bench);
+void AddBenchDiscoverCommand(CLI::App& bench);
 
 }  // namespace robocal::cli

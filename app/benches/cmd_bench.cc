@@ -13,6 +13,7 @@ void AddBenchCommand(CLI::App& app) {
   AddBenchScanAdjustCommand(*command);
   AddBenchScanCommand(*command);
   AddBenchScanMatchingCommand(*command);
+  AddBenchDiscoverCommand(*command);
 }
 
 }  // namespace robocal::cli
