@@ -8,7 +8,7 @@
 #   robocal_main.cc              the executable: registers the commands and benches
 add_subdirectory(report)
 
-add_library(robocal_cli STATIC cli/cli_common.cc)
+add_library(robocal_cli STATIC cli/cli_common.cc cli/progress.cc)
 target_include_directories(robocal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(robocal_cli PUBLIC cal CLI11::CLI11 nlohmann_json::nlohmann_json)
 robocal_enable_warnings(robocal_cli)

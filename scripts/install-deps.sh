@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libpcl-dev
   libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev
   xvfb xauth
+  chromium python3
 )
 
 missing=()

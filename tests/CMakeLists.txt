@@ -25,6 +25,8 @@ set(TEST_PLUGIN_SOURCES
   test_plugin_registry.cc
   test_cad_frustum_plugin.cc
   test_report_render.cc
+  test_report_figures.cc
+  test_progress.cc
 )
 set(TEST_DATASET_SOURCES
   test_dataset.cc
@@ -96,6 +98,8 @@ set(CLI_TESTS
   plugins_list.sh
   plugin_template.sh
   report_render.sh
+  report_page.sh
+  report_parallel.sh
   detect_images.sh
   calibrate_run.sh
   image_pipeline.sh
@@ -110,6 +114,8 @@ foreach(script ${CLI_TESTS})
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:robocal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+# Without Chromium the page test exits 77: reported as skipped, not passed.
+set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
 
 # The libcal module layering (docs/architecture.md): robocal_add_module()
 # refuses a dependency on a module at or above the own level, and a module's
@@ -137,4 +143,4 @@ foreach(test_plugin bad_abi old_abi bad_build_tag misnamed)
 endforeach()
 target_compile_definitions(robocal_tests PRIVATE ROBOCAL_TEST_PLUGIN_DIR="${ROBOCAL_TEST_PLUGIN_DIR}")
 # tests/test_report_render.cc renders through app/report.
-target_link_libraries(robocal_tests PRIVATE robocal_report)
+target_link_libraries(robocal_tests PRIVATE robocal_report robocal_cli)

@@ -11,6 +11,7 @@
 
 #include "bench_commands.h"
 #include "cli_common.h"
+#include "progress.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
@@ -29,6 +30,7 @@ struct BenchArguments {
   std::string out = "bench-paper-camera";
   int evaluation_poses = 10;
   double evaluation_noise_px = 0.0;
+  bool quiet = false;  // no progress bar or progress lines
 };
 
 // One setting of the simulation (a point on an experiment's x axis).
@@ -203,9 +205,10 @@ std::string CsvRow(const LevelResult& r) {
   return line;
 }
 
-void PrintRow(const LevelResult& r) {
-  std::printf("%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
-              " | %7.3f %6.3f %6.4f\n",
+std::string RowText(const LevelResult& r) {
+  char row[512];
+  std::snprintf(row, sizeof(row), "%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
+              " | %7.3f %6.3f %6.4f",
               r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise_px,
               r.level.error_factor, r.level.poses, r.runs, r.joint_length_error * 1e3,
               r.joint_angle_error / kDeg, r.hand_eye_translation_error * 1e3,
@@ -213,7 +216,7 @@ void PrintRow(const LevelResult& r) {
               r.joint_angle_sigma / kDeg, r.nominal_E_RMS, r.nominal_E_T * 1e3,
               r.nominal_E_R / kDeg, r.calibrated_E_RMS, r.calibrated_E_T * 1e3,
               r.calibrated_E_R / kDeg);
-  std::fflush(stdout);
+  return row;
 }
 
 // The paper's real size (Section 7.4 camera robot): 3 stations x 30 images,
@@ -306,6 +309,9 @@ void RunBench(const BenchArguments& arguments) {
                 "calibrated E_RMS E_T E_R\n");
   }
   std::string csv = CsvHeader();
+  int runs = 0;
+  for (int experiment : experiments) runs += static_cast<int>(LevelsOf(experiment).size()) * arguments.repeats;
+  Progress progress("bench paper-camera", runs, arguments.quiet);
   for (int experiment : experiments) {
     for (const Level& level : LevelsOf(experiment)) {
       LevelResult result;
@@ -315,8 +321,10 @@ void RunBench(const BenchArguments& arguments) {
         std::string message;
         if (RunOnce(scenario, level, static_cast<std::uint64_t>(repeat + 1), arguments, &result,
                     &message)) {
+          progress.Step();
           ++result.runs;
         } else {
+          progress.Step();
           ++result.failed;
           std::fprintf(stderr, "  experiment %d seed %d failed: %s\n", experiment, repeat + 1,
                        message.c_str());
@@ -324,7 +332,7 @@ void RunBench(const BenchArguments& arguments) {
       }
       result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       Average(&result);
-      PrintRow(result);
+      progress.Line(RowText(result));
       csv += CsvRow(result);
     }
   }
@@ -354,6 +362,7 @@ void AddBenchPaperCameraCommand(CLI::App& bench) {
                       "evaluation poses per run")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  command->add_flag("--quiet", arguments->quiet, "no progress bar or progress lines");
   command->add_option("--evaluation-noise-px", arguments->evaluation_noise_px,
                       "pixel noise on the simulated evaluation images")
       ->check(CLI::NonNegativeNumber)

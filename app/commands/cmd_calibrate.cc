@@ -20,6 +20,7 @@
 #include <set>
 
 #include "cli_common.h"
+#include "report_command.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
 #include "robocal/plugin_context.h"
@@ -40,6 +41,7 @@ struct CalibrateArguments {
   double outlier_alpha = 0.001;
   double sigma0_warning_factor = 3.0;
   bool quiet = false;
+  std::string report_dir;  // --report DIR: also write the report (docs/report.md)
 };
 
 // Value in display units: m -> mm, rad -> deg, else SI.
@@ -80,6 +82,7 @@ void PrintSummary(const CalibrationResult& result, int num_captures) {
 
 void RunCalibrate(const CalibrateArguments& args) {
   CheckOutput(args.output, {args.dataset});
+  if (!args.report_dir.empty()) CheckOutput(args.report_dir, {}, OutputKind::kFolder);
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
   CheckOutput(args.output, DatasetInputFiles(args.dataset, &dataset));
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
@@ -135,6 +138,9 @@ void RunCalibrate(const CalibrateArguments& args) {
   }
   ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
   if (!args.quiet) std::cout << "wrote " << args.output << "\n";
+  if (!args.report_dir.empty()) {
+    WriteReport({args.output, args.report_dir, dataset.path, "", args.quiet, false});
+  }
   if (!result.converged) {
     throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
                                          std::to_string(result.iterations) +
@@ -181,6 +187,9 @@ void AddCalibrateCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   command->add_flag("--quiet", args->quiet, "print nothing but errors");
+  command->add_option("--report", args->report_dir,
+                      "also render the report (index.html, figures, report.json) into this "
+                      "folder, as `robocal report` does (docs/report.md)");
   command->callback([args] { RunCalibrate(*args); });
 }
 

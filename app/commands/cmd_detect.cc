@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli_common.h"
+#include "progress.h"
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
 #include "robocal/image_observations.h"
@@ -120,37 +121,10 @@ std::string OverlayPng(const cv::Mat& gray, const Detection& detection) {
   return std::string(png.begin(), png.end());
 }
 
-class ProgressBar {
- public:
-  explicit ProgressBar(int total) : total_(total), enabled_(isatty(STDERR_FILENO) != 0) {}
-  void Step() {
-    const int done = ++done_;
-    if (!enabled_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    constexpr int kWidth = 30;
-    const int filled = total_ > 0 ? done * kWidth / total_ : kWidth;
-    std::cerr << "\r[" << std::string(filled, '#') << std::string(kWidth - filled, ' ') << "] " << done
-              << "/" << total_ << " images" << std::flush;
-    if (done == total_) std::cerr << "\n";
-  }
-  // Prints a line without breaking the bar.
-  void Line(const std::string& text) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (enabled_) std::cerr << "\r\033[K";
-    std::cerr << text << "\n";
-  }
-
- private:
-  int total_;
-  bool enabled_;
-  std::atomic<int> done_{0};
-  std::mutex mutex_;
-};
-
 // Detects all jobs with robocal::DetectImages on `jobs` threads, one target
 // object per thread (plugins need not make Detect thread-safe); each worker
 // writes the overlay of its image right after detecting it.
-void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs) {
+void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs, bool quiet) {
   std::vector<std::unique_ptr<PointTarget>> targets;
   std::vector<const PointTarget*> target_pointers;
   for (int t = 0; t < jobs; ++t) {
@@ -159,7 +133,7 @@ void RunJobs(const TargetSource& source, std::vector<Job>* all, int jobs) {
   }
   std::vector<std::string> files;
   for (const Job& job : *all) files.push_back(job.image_file);
-  ProgressBar progress(static_cast<int>(all->size()));
+  Progress progress("detect", static_cast<int>(all->size()), quiet);
   const auto on_detected = [&](size_t i, const GrayImage& image,
                                const ImageDetectionResult& result) -> Status {
     const Job& job = (*all)[i];
@@ -230,6 +204,7 @@ struct DetectOptions {
   std::string target_file;
   std::string out_dir = "detections";
   int jobs = 0;
+  bool quiet = false;
 };
 
 // Throws CommandError unless every file the run writes may be written
@@ -292,7 +267,7 @@ void RunDetectInto(const DetectOptions& options) {
     std::vector<std::string> inputs = options.inputs;
     inputs.push_back(options.target_file);
     CheckJobOutputs(all, inputs);
-    RunJobs(source, &all, std::min<int>(jobs, all.size()));
+    RunJobs(source, &all, std::min<int>(jobs, all.size()), options.quiet);
     int found = 0;
     for (const Job& job : all) {
       if (!job.readable) continue;
@@ -341,7 +316,7 @@ void RunDetectInto(const DetectOptions& options) {
   inputs.push_back(options.target_file);
   CheckJobOutputs(all, inputs);
   CheckOutput(out_file, inputs);
-  RunJobs(source, &all, std::min<int>(jobs, all.size()));
+  RunJobs(source, &all, std::min<int>(jobs, all.size()), options.quiet);
   ThrowIfUnreadable(all);
   // Captures without the target are left out of the pre-extracted dataset.
   std::vector<std::vector<bool>> keep(dataset.stations.size());
@@ -380,6 +355,7 @@ void AddDetectCommand(CLI::App& app) {
   command->add_option("--target", options->target_file,
                       "target definition (required for plain images; overrides the dataset's)");
   command->add_option("--out", options->out_dir, "output folder (default: detections)");
+  command->add_flag("--quiet", options->quiet, "no progress bar or progress lines");
   command->add_option("--jobs", options->jobs, "images detected in parallel (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   command->footer(

@@ -4,15 +4,23 @@
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingContextOpenGL2
-  InteractionStyle IOImage ChartsCore ViewsContext2D)
+  InteractionStyle IOImage ChartsCore ViewsContext2D FiltersCore)
 
 add_library(robocal_report STATIC
   report_input.cc
   residual_statistics.cc
   offscreen_display.cc
   vtk_output.cc
+  residual_profiles.cc
+  cell_geometry.cc
+  scene_primitives.cc
   scene_view.cc
+  chart_helpers.cc
   residual_plots.cc
+  profile_charts.cc
+  correlation_heatmap.cc
+  evaluation_bars.cc
+  report_html.cc
   report_renderer.cc
 )
 target_include_directories(robocal_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

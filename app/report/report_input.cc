@@ -12,6 +12,7 @@
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
 #include "robocal/plugin_context.h"
+#include "robocal/result_io.h"
 #include "robocal/system_state.h"
 
 namespace robocal::report {
@@ -89,6 +90,10 @@ void ReadParameters(const JsonNode& root, ReportInput* input) {
     (void)entry.Field("unit").ReadText(&row.unit);
     (void)entry.Field("estimated").ReadBool(&row.estimated);
     row.T = NumberField(entry, {"T"});
+    if (bool flag = false; entry.Field("significant").ReadBool(&flag).ok()) row.significant = flag;
+    if (bool flag = false; entry.Field("highly_significant").ReadBool(&flag).ok()) {
+      row.highly_significant = flag;
+    }
     input->parameters.push_back(row);
   }
 }
@@ -144,6 +149,95 @@ void ReadResiduals(const JsonNode& root, ReportInput* input) {
   }
 }
 
+std::optional<bool> BoolField(const JsonNode& object, const char* key) {
+  bool value = false;
+  if (object.Field(key).ReadBool(&value).ok()) return value;
+  return std::nullopt;
+}
+
+// notes, rejected_points, rejected_captures, F_threshold, estimated_names and
+// correlation (a square matrix of their size, else left out with a note).
+void ReadDiagnostics(const JsonNode& root, ReportInput* input) {
+  (void)root.Field("notes").ReadTextList(&input->result_notes);
+  const JsonNode points = root.Field("rejected_points");
+  for (size_t k = 0; points.IsArray() && k < points.Size(); ++k) {
+    const JsonNode entry = points.Element(k);
+    if (!entry.IsObject()) continue;
+    RejectedRow row;
+    row.capture = IntField(entry, {"capture"}).value_or(0);
+    (void)entry.Field("label").ReadText(&row.label);
+    row.point_id = IntField(entry, {"point_id"});
+    row.T = NumberField(entry, {"T"});
+    row.critical = NumberField(entry, {"critical"});
+    row.reason = "gross error";
+    input->rejected.push_back(row);
+  }
+  const JsonNode captures = root.Field("rejected_captures");
+  for (size_t k = 0; captures.IsArray() && k < captures.Size(); ++k) {
+    const JsonNode entry = captures.Element(k);
+    if (!entry.IsObject()) continue;
+    RejectedRow row;
+    row.capture = IntField(entry, {"capture"}).value_or(0);
+    (void)entry.Field("label").ReadText(&row.label);
+    (void)entry.Field("reason").ReadText(&row.reason);
+    input->rejected.push_back(row);
+  }
+  const JsonNode thresholds = root.Field("F_threshold");
+  if (thresholds.IsObject()) {
+    input->F_threshold_01 = NumberField(thresholds, {"alpha_0.01"});
+    input->F_threshold_001 = NumberField(thresholds, {"alpha_0.001"});
+  }
+  std::vector<std::string> names;
+  if (!root.Field("estimated_names").ReadTextList(&names).ok() || names.empty()) return;
+  const JsonNode matrix = root.Field("correlation");
+  const int n = static_cast<int>(names.size());
+  Eigen::MatrixXd correlation(n, n);
+  bool complete = matrix.IsArray() && static_cast<int>(matrix.Size()) == n;
+  for (int r = 0; complete && r < n; ++r) {
+    std::vector<double> row;
+    complete = matrix.Element(r).ReadNumberArray(n, &row).ok();
+    for (int c = 0; complete && c < n; ++c) correlation(r, c) = row[c];
+  }
+  if (!complete) {
+    input->notes.push_back("result.json \"correlation\" is not a " + std::to_string(n) + " x " +
+                           std::to_string(n) + " matrix: no correlation figure");
+    return;
+  }
+  input->estimated_names = names;
+  input->correlation = correlation;
+}
+
+// evaluation.json of `robocal evaluate`: models.nominal / models.calibrated.
+Status ReadEvaluation(const std::string& evaluation_file, ReportInput* input) {
+  StatusOr<nlohmann::json> document = internal::ParseJsonFile(evaluation_file);
+  ROBOCAL_RETURN_IF_ERROR(document.status());
+  const JsonNode root = JsonNode::Root(*document, evaluation_file);
+  const JsonNode models = root.Field("models");
+  if (!models.IsObject()) {
+    return Status::Error(evaluation_file + ": \"models\": expected an object with \"nominal\" "
+                         "and \"calibrated\"");
+  }
+  for (const char* model : {"nominal", "calibrated"}) {
+    const JsonNode entry = models.Field(model);
+    EvaluationRow row;
+    row.model = model;
+    const std::optional<double> rms = NumberField(entry, {"E_RMS_px"});
+    const std::optional<double> translation = NumberField(entry, {"E_T_m"});
+    const std::optional<double> rotation = NumberField(entry, {"E_R_rad"});
+    if (!rms || !translation || !rotation) {
+      return Status::Error(evaluation_file + ": \"models." + model +
+                           "\": expected numbers E_RMS_px, E_T_m, E_R_rad");
+    }
+    row.E_RMS_px = *rms;
+    row.E_T_m = *translation;
+    row.E_R_rad = *rotation;
+    row.poses = IntField(entry, {"poses_evaluated"}).value_or(0);
+    input->evaluation.push_back(row);
+  }
+  input->evaluation_file = evaluation_file;
+  return Status::Ok();
+}
+
 // Scene geometry from the parameters and result.json's own capture poses.
 void ReadSceneFromResult(const JsonNode& root, ReportInput* input) {
   const std::map<std::string, double> values = ParameterValues(*input);
@@ -161,6 +255,7 @@ void ReadSceneFromResult(const JsonNode& root, ReportInput* input) {
     const JsonNode entry = captures.Element(k);
     if (!entry.IsObject()) continue;
     CaptureScene capture;
+    capture.index = static_cast<int>(k);
     capture.station = IntField(entry, {"station"}).value_or(0);
     if (auto T_b_s = RigidField(entry, "T_b_s")) {
       capture.T_b_s = *T_b_s;
@@ -238,21 +333,30 @@ void AddCapturePoses(const Dataset& dataset, ReportInput* input) {
   SystemState state;
   state.robot = dataset.robot;
   for (const ParameterRow& row : input->parameters) {
-    if (row.name.rfind("joint", 0) == 0) SetNamedValue(row.name, row.value, &state);
+    if (row.name.rfind("joint", 0) == 0) (void)SetNamedValue(row.name, row.value, &state);
   }
+  if (!input->state) input->state = state;
   std::vector<CaptureScene> captures;
+  int index = 0;
   for (size_t l = 0; l < dataset.stations.size(); ++l) {
     for (const Capture& capture : dataset.stations[l].captures) {
+      const int capture_index = index++;
       Rigid3d T_b_t;
+      const bool joints_known =
+          capture.joints && static_cast<int>(capture.joints->size()) == state.robot.NumJoints();
       if (capture.T_b_t) {
         T_b_t = *capture.T_b_t;
-      } else if (capture.joints &&
-                 static_cast<int>(capture.joints->size()) == state.robot.NumJoints()) {
+      } else if (joints_known) {
         T_b_t = state.T_b_t(*capture.joints);
       } else {
         continue;
       }
-      captures.push_back({static_cast<int>(l), T_b_t * input->T_s_t->Inverse()});
+      CaptureScene scene;
+      scene.index = capture_index;
+      scene.station = static_cast<int>(l);
+      scene.T_b_s = T_b_t * input->T_s_t->Inverse();
+      if (joints_known) scene.joints = *capture.joints;
+      captures.push_back(scene);
     }
   }
   input->captures = captures;
@@ -291,7 +395,9 @@ void AddDataset(const std::string& dataset_file, ReportInput* input) {
 }  // namespace
 
 StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
-                                      const std::string& dataset_file) {
+                                      const std::string& dataset_file,
+                                      const std::string& evaluation_file,
+                                      bool look_beside_result) {
   StatusOr<nlohmann::json> document = internal::ParseJsonFile(result_file);
   ROBOCAL_RETURN_IF_ERROR(document.status());
   const JsonNode root = JsonNode::Root(*document, result_file);
@@ -309,7 +415,16 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   input.rms_px = NumberField(root, {"rms_px"});
   input.num_observations = IntField(root, {"num_observations"});
   ReadResiduals(root, &input);
+  ReadDiagnostics(root, &input);
   ReadSceneFromResult(root, &input);
+  if (root.Field("state").IsObject()) {
+    StatusOr<SystemState> state = ReadResultState(result_file);
+    if (state.ok()) {
+      input.state = *state;
+    } else {
+      input.notes.push_back("robot not drawn from result.json \"state\": " + state.message());
+    }
+  }
 
   std::string dataset_path = dataset_file;
   if (dataset_path.empty() && root.Field("dataset").ReadString(&dataset_path).ok()) {
@@ -327,6 +442,18 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
         "no dataset and no capture poses in result.json: camera frusta not drawn");
   }
   SetFieldOfView(&input);
+
+  std::string evaluation_path = evaluation_file;
+  if (evaluation_path.empty() && look_beside_result) {
+    const fs::path beside_result = fs::path(result_file).parent_path() / "evaluation.json";
+    std::error_code ec;
+    if (fs::is_regular_file(beside_result, ec)) evaluation_path = beside_result.string();
+  }
+  if (!evaluation_path.empty()) {
+    const Status read = ReadEvaluation(evaluation_path, &input);
+    if (!read.ok() && !evaluation_file.empty()) return read;
+    if (!read.ok()) input.notes.push_back("evaluation not shown: " + read.message());
+  }
   return input;
 }
 

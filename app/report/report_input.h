@@ -7,11 +7,15 @@
 //   parameters [{name, value, std, unit, estimated, T}], sigma0, redundancy,
 //   iterations, converged, rms_px, num_observations,
 //   residuals [{capture, station, point_id|id, dx_px, dy_px, [x_px, y_px]}],
-//   dataset (path, relative to result.json), and for a dataset-free report
+//   dataset (path, relative to result.json), estimated_names + correlation,
+//   notes, rejected_points, rejected_captures, state (robot and offsets, for
+//   the forward kinematics), and for a dataset-free report
 //   captures [{station, T_b_t | T_b_s: 4x4 row-major}], image_width_px, image_height_px.
 // Scene geometry: T_b_w,l from world_base[l].*, T_s_t from hand_eye.*, per
 // capture T_b_s = T_b_t * T_s_t^-1 with T_b_t from the joints and the
 // estimated offsets (ForwardKinematics) or from the flange pose.
+// evaluation.json (`robocal evaluate`, beside result.json or named) gives the
+// nominal vs calibrated E_RMS, E_T, E_R.
 #pragma once
 
 #include <optional>
@@ -22,6 +26,7 @@
 
 #include "robocal/rigid3.h"
 #include "robocal/status.h"
+#include "robocal/system_state.h"
 
 namespace robocal::report {
 
@@ -32,6 +37,27 @@ struct ParameterRow {
   std::string unit;
   bool estimated = false;
   std::optional<double> T;  // Gruen's test statistic
+  std::optional<bool> significant;         // T > F(0.99; 1, r)
+  std::optional<bool> highly_significant;  // T > F(0.999; 1, r)
+};
+
+// An observation or a whole capture that the gross-error test removed.
+struct RejectedRow {
+  int capture = 0;
+  std::string label;
+  std::optional<int> point_id;  // none: the whole capture
+  std::optional<double> T;
+  std::optional<double> critical;
+  std::string reason;
+};
+
+// Mean errors of one model over the evaluation poses (paper Section 7.1).
+struct EvaluationRow {
+  std::string model;  // "nominal" | "calibrated"
+  double E_RMS_px = 0.0;
+  double E_T_m = 0.0;
+  double E_R_rad = 0.0;
+  int poses = 0;
 };
 
 struct ResidualRow {
@@ -50,8 +76,10 @@ struct StationScene {
 };
 
 struct CaptureScene {
+  int index = -1;  // capture index in dataset order (as in the residuals), -1 unknown
   int station = 0;
   Rigid3d T_b_s;
+  std::optional<std::vector<double>> joints;  // SI readings, when known
 };
 
 struct CameraShape {
@@ -72,6 +100,20 @@ struct ReportInput {
   std::optional<double> rms_px;
   std::optional<int> num_observations;
   std::vector<ResidualRow> residuals;
+  std::vector<std::string> result_notes;  // the calibration's own notes and warnings
+  std::vector<RejectedRow> rejected;
+  std::optional<double> F_threshold_01;   // F(0.99; 1, r)
+  std::optional<double> F_threshold_001;  // F(0.999; 1, r)
+
+  // Correlation of the estimated parameters, in the order of estimated_names.
+  std::vector<std::string> estimated_names;
+  Eigen::MatrixXd correlation;
+
+  // The estimated system (robot, offsets, poses), when result.json has "state".
+  std::optional<SystemState> state;
+
+  std::string evaluation_file;  // "" when there is none
+  std::vector<EvaluationRow> evaluation;
 
   std::optional<Rigid3d> T_s_t;
   std::vector<StationScene> stations;
@@ -83,8 +125,14 @@ struct ReportInput {
 
 // Reads result.json (an error only when the file is unreadable or not a JSON
 // object) and, if `dataset_file` is given or result.json names one, the
-// dataset; a dataset that fails to load becomes a note.
+// dataset; a dataset that fails to load becomes a note. `evaluation_file`
+// defaults to evaluation.json beside result.json when that exists and
+// `look_beside_result` (a fresh calibration passes false: an evaluation.json
+// there belongs to an older result); a named one that cannot be read is an
+// error.
 StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
-                                      const std::string& dataset_file = "");
+                                      const std::string& dataset_file = "",
+                                      const std::string& evaluation_file = "",
+                                      bool look_beside_result = true);
 
 }  // namespace robocal::report

@@ -1,11 +1,18 @@
 #include "report_renderer.h"
 
+#include <cmath>
 #include <filesystem>
+#include <functional>
+#include <set>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
 
+#include "correlation_heatmap.h"
+#include "evaluation_bars.h"
 #include "offscreen_display.h"
+#include "profile_charts.h"
+#include "report_html.h"
 #include "residual_plots.h"
 #include "residual_statistics.h"
 #include "robocal/file_io.h"
@@ -13,6 +20,85 @@
 
 namespace robocal::report {
 namespace {
+
+using RenderFunction =
+    std::function<Status(const ReportInput&, const std::string&, nlohmann::json*)>;
+
+struct Figure {
+  std::string file;
+  std::string title;
+  std::string caption;
+  RenderFunction render;
+};
+
+// Stations that have residuals, sorted.
+std::set<int> StationsWithResiduals(const ReportInput& input) {
+  std::set<int> stations;
+  for (const ResidualRow& row : input.residuals) stations.insert(row.station);
+  return stations;
+}
+
+std::vector<Figure> Figures(const ReportInput& input) {
+  std::vector<Figure> figures = {
+      {"scene.png", "The robot cell",
+       "The robot drawn from its forward kinematics with the estimated offsets at one capture "
+       "pose (links between successive joint frames, joint axes as cylinders), the flange frame "
+       "t and the sensor frame s = the flange pose times the inverse hand-eye pose, a camera "
+       "frustum at every capture pose coloured by station, and the calibration object at each "
+       "estimated station pose (base frame b: x red, y green, z blue).",
+       &RenderScene},
+      {"scene_top.png", "The robot cell from above",
+       "The same cell seen along -z of the base frame (x to the right, y up).", &RenderSceneTop},
+      {"residuals_per_image.png", "RMS residual per image",
+       "sqrt(sum |v|^2 / points) of every image; an image far above the others holds a gross "
+       "error or a bad joint reading.",
+       &RenderRmsPerImage},
+      {"residual_vectors.png", "Residual vectors",
+       "Every residual v = f(x^) - l at its observed position in the image (x right, y down), "
+       "magnified by the factor in the title.",
+       &RenderResidualVectors},
+      {"residual_field.png", "Residual field",
+       "The mean residual per square image cell: noise averages out, an effect the model does "
+       "not explain shows as a smooth field.",
+       &RenderResidualField}};
+  const std::set<int> stations = StationsWithResiduals(input);
+  if (stations.size() > 1) {
+    for (const int station : stations) {
+      figures.push_back({"residual_field_station" + std::to_string(station) + ".png",
+                         "Residual field of station " + std::to_string(station),
+                         "The residual field of the images of station " + std::to_string(station) +
+                             " only: a field that differs between stations points at the object "
+                             "or its pose, one shared by all at the camera.",
+                         [station](const ReportInput& in, const std::string& path,
+                                   nlohmann::json* summary) {
+                           return RenderStationResidualField(in, station, path, summary);
+                         }});
+    }
+  }
+  figures.push_back(
+      {"radial_profile.png", "Radial profile of the residuals",
+       "Mean radial component v.(p-c)/r and tangential component of the residuals against the "
+       "distance r from the image centre c, in bins, with a band of +-2 standard errors of the mean: a non-zero radial "
+       "curve is an unmodelled radial distortion.",
+       &RenderRadialProfile});
+  figures.push_back(
+      {"joint_residuals.png", "Residuals against the joint readings",
+       "Mean residual components dx, dy over bins of each joint's reading, with a band "
+       "of +-2 standard errors of the mean: a trend against one joint is a kinematic effect the model misses (e.g. joint "
+       "elasticity or a gear error).",
+       &RenderJointResiduals});
+  figures.push_back(
+      {"correlation.png", "Correlation of the estimated parameters",
+       "rho_ij = C_xx(i,j) / sqrt(C_xx(i,i) C_xx(j,j)), blue -1, white 0, red +1; pairs with "
+       "|rho| > 0.9 carry their value: such parameters are hard to tell apart with these poses.",
+       &RenderCorrelationHeatmap});
+  figures.push_back(
+      {"evaluation.png", "Evaluation: nominal vs calibrated",
+       "Mean E_RMS, E_T and E_R (paper Section 7.1) of the nominal and the calibrated model on "
+       "the evaluation poses of `robocal evaluate`.",
+       &RenderEvaluationBars});
+  return figures;
+}
 
 template <typename T>
 nlohmann::json OptionalJson(const std::optional<T>& value) {
@@ -33,6 +119,8 @@ nlohmann::json SummaryJson(const ReportInput& input) {
   for (const ParameterRow& row : input.parameters) estimated += row.estimated ? 1 : 0;
   summary["num_parameters"] = input.parameters.size();
   summary["num_estimated"] = estimated;
+  summary["F_threshold"] = {{"alpha_0.01", OptionalJson(input.F_threshold_01)},
+                            {"alpha_0.001", OptionalJson(input.F_threshold_001)}};
   return summary;
 }
 
@@ -44,12 +132,47 @@ nlohmann::json ParametersJson(const ReportInput& input) {
                     {"std", OptionalJson(row.std)},
                     {"unit", row.unit},
                     {"estimated", row.estimated},
-                    {"T", OptionalJson(row.T)}});
+                    {"T", OptionalJson(row.T)},
+                    {"significant", OptionalJson(row.significant)},
+                    {"highly_significant", OptionalJson(row.highly_significant)}});
   }
   return rows;
 }
 
+nlohmann::json RejectedJson(const ReportInput& input) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const RejectedRow& row : input.rejected) {
+    rows.push_back({{"capture", row.capture},
+                    {"label", row.label},
+                    {"point_id", OptionalJson(row.point_id)},
+                    {"T", OptionalJson(row.T)},
+                    {"critical", OptionalJson(row.critical)},
+                    {"reason", row.reason}});
+  }
+  return rows;
+}
+
+nlohmann::json EvaluationJson(const ReportInput& input) {
+  if (input.evaluation.empty()) return nullptr;
+  nlohmann::json evaluation = {{"file", input.evaluation_file}};
+  for (const EvaluationRow& row : input.evaluation) {
+    evaluation[row.model] = {{"E_RMS_px", row.E_RMS_px},
+                             {"E_T_mm", row.E_T_m * 1e3},
+                             {"E_R_deg", row.E_R_rad * 180.0 / M_PI}};
+    evaluation["poses"] = row.poses;
+  }
+  return evaluation;
+}
+
 }  // namespace
+
+std::vector<std::string> ReportOutputFiles(const ReportInput& input) {
+  std::vector<std::string> files;
+  for (const Figure& figure : Figures(input)) files.push_back(figure.file);
+  files.push_back("report.json");
+  files.push_back("index.html");
+  return files;
+}
 
 Status RenderReport(const ReportInput& input, const std::string& out_dir) {
   std::error_code ec;
@@ -61,37 +184,38 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
 
   nlohmann::json report;
   report["format"] = "robocal-report";
-  report["version"] = 1;
+  report["version"] = 2;
   report["result"] = std::filesystem::absolute(input.result_file).lexically_normal().string();
   report["summary"] = SummaryJson(input);
   report["parameters"] = ParametersJson(input);
+  report["warnings"] = input.result_notes;
+  report["rejected"] = RejectedJson(input);
+  report["evaluation"] = EvaluationJson(input);
   report["display"] = display.started_xvfb() ? "own Xvfb " + display.display() : display.display();
   nlohmann::json images = nlohmann::json::object();
+  nlohmann::json figures = nlohmann::json::array();
   nlohmann::json notes = input.notes;
 
-  struct Image {
-    const char* file;
-    Status (*render)(const ReportInput&, const std::string&, nlohmann::json*);
-  };
-  const Image kImages[] = {{"scene.png", &RenderScene},
-                           {"residuals_per_image.png", &RenderRmsPerImage},
-                           {"residual_vectors.png", &RenderResidualVectors},
-                           {"residual_field.png", &RenderResidualField}};
-  for (const Image& image : kImages) {
-    const std::string path = (std::filesystem::path(out_dir) / image.file).string();
+  for (const Figure& figure : Figures(input)) {
+    const std::string path = (std::filesystem::path(out_dir) / figure.file).string();
     nlohmann::json details = nlohmann::json::object();
-    const Status rendered = image.render(input, path, &details);
+    const Status rendered = figure.render(input, path, &details);
     if (rendered.ok()) {
-      images[image.file] = details;
+      images[figure.file] = details;
+      figures.push_back({{"file", figure.file}, {"title", figure.title}, {"caption", figure.caption}});
     } else {
-      notes.push_back(std::string(image.file) + " not rendered: " + rendered.message());
+      notes.push_back(figure.file + " not rendered: " + rendered.message());
     }
   }
   if (images.empty()) return Status::Error(out_dir + ": no image could be rendered");
   report["images"] = images;
+  report["figures"] = figures;
   report["notes"] = notes;
-  return WriteFileAtomically((std::filesystem::path(out_dir) / "report.json").string(),
-                             report.dump(2) + "\n");
+  report["page"] = "index.html";
+  ROBOCAL_RETURN_IF_ERROR(WriteFileAtomically(
+      (std::filesystem::path(out_dir) / "report.json").string(), report.dump(2) + "\n"));
+  return WriteFileAtomically((std::filesystem::path(out_dir) / "index.html").string(),
+                             ReportHtml(report));
 }
 
 }  // namespace robocal::report

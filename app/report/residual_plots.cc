@@ -270,8 +270,10 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
   return Status::Ok();
 }
 
-Status RenderResidualField(const ReportInput& input, const std::string& png_path,
-                           nlohmann::json* summary) {
+namespace {
+
+Status RenderField(const ReportInput& input, const std::string& what, const std::string& png_path,
+                   nlohmann::json* summary) {
   StatusOr<PlottedResiduals> placed = PlacedResidualsToPlot(input, png_path);
   if (!placed.ok()) return placed.status();
   const auto& [arrows, width, height] = *placed;
@@ -291,15 +293,33 @@ Status RenderResidualField(const ReportInput& input, const std::string& png_path
   // The longest mean vector spans 0.8 cells.
   const double magnification = max_mean > 0.0 ? 0.8 * cell_size / max_mean : 1.0;
   std::ostringstream title;
-  title << "mean residual per cell (" << kFieldColumns << " columns, >= " << kMinPointsPerCell
-        << " points each), magnified x" << Format(magnification, 1) << "; largest mean "
-        << Format(max_mean, 3) << " px";
+  title << what << "mean residual per cell (" << kFieldColumns << " columns, >= "
+        << kMinPointsPerCell << " points each), magnified x" << Format(magnification, 1)
+        << "; largest mean " << Format(max_mean, 3) << " px";
   ROBOCAL_RETURN_IF_ERROR(
       DrawArrowImage(means, width, height, magnification, title.str(), 2.0, png_path));
   (*summary)["cells"] = cells.size();
   (*summary)["magnification"] = magnification;
   (*summary)["max_mean_residual_px"] = max_mean;
   return Status::Ok();
+}
+
+}  // namespace
+
+Status RenderResidualField(const ReportInput& input, const std::string& png_path,
+                           nlohmann::json* summary) {
+  return RenderField(input, "", png_path, summary);
+}
+
+Status RenderStationResidualField(const ReportInput& input, int station,
+                                  const std::string& png_path, nlohmann::json* summary) {
+  ReportInput of_station = input;
+  of_station.residuals.clear();
+  for (const ResidualRow& row : input.residuals) {
+    if (row.station == station) of_station.residuals.push_back(row);
+  }
+  (*summary)["station"] = station;
+  return RenderField(of_station, "station " + std::to_string(station) + ": ", png_path, summary);
 }
 
 }  // namespace robocal::report

@@ -24,4 +24,8 @@ Status RenderResidualVectors(const ReportInput& input, const std::string& png_pa
 Status RenderResidualField(const ReportInput& input, const std::string& png_path,
                            nlohmann::json* summary);
 
+// The same field for the residuals of one station only.
+Status RenderStationResidualField(const ReportInput& input, int station,
+                                  const std::string& png_path, nlohmann::json* summary);
+
 }  // namespace robocal::report

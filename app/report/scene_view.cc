@@ -5,22 +5,15 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <vtkActor.h>
-#include <vtkBillboardTextActor3D.h>
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
-#include <vtkCellData.h>
-#include <vtkNew.h>
-#include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkTextActor.h>
-#include <vtkTextProperty.h>
-#include <vtkUnsignedCharArray.h>
 
+#include "cell_geometry.h"
+#include "scene_primitives.h"
 #include "vtk_output.h"
 
 namespace robocal::report {
@@ -31,67 +24,9 @@ constexpr int kHeight = 960;
 // Used when the field of view is unknown (no camera.c / sx / sy or image size).
 constexpr double kDefaultHalfFov = 0.4;  // rad
 
-const unsigned char kStationColours[][3] = {
-    {31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40}, {148, 103, 189}, {140, 86, 75}};
-
-const unsigned char* StationColour(int station) {
-  return kStationColours[static_cast<size_t>(std::max(station, 0)) % 6];
-}
-
-// Line segments with one colour per segment.
-class Lines {
- public:
-  void Add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const unsigned char* rgb) {
-    const vtkIdType ia = points_->InsertNextPoint(a.data());
-    const vtkIdType ib = points_->InsertNextPoint(b.data());
-    const vtkIdType ids[2] = {ia, ib};
-    cells_->InsertNextCell(2, ids);
-    colours_->InsertNextTypedTuple(rgb);
-  }
-
-  vtkNew<vtkActor> MakeActor(double width) {
-    colours_->SetNumberOfComponents(3);
-    vtkNew<vtkPolyData> data;
-    data->SetPoints(points_);
-    data->SetLines(cells_);
-    data->GetCellData()->SetScalars(colours_);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(data);
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(mapper);
-    actor->GetProperty()->SetLineWidth(static_cast<float>(width));
-    return actor;
-  }
-
-  Lines() { colours_->SetNumberOfComponents(3); }
-
- private:
-  vtkNew<vtkPoints> points_;
-  vtkNew<vtkCellArray> cells_;
-  vtkNew<vtkUnsignedCharArray> colours_;
-};
-
-const unsigned char kRed[3] = {220, 30, 30};
-const unsigned char kGreen[3] = {30, 170, 30};
-const unsigned char kBlue[3] = {30, 30, 220};
-const unsigned char kGrey[3] = {90, 90, 90};
-
-// The axes of frame f drawn in b: origin T_b_f * 0, x red, y green, z blue.
-void AddFrame(const Rigid3d& T_b_f, double length, Lines* lines) {
-  const Eigen::Vector3d origin = T_b_f.translation;
-  lines->Add(origin, T_b_f * Eigen::Vector3d(length, 0, 0), kRed);
-  lines->Add(origin, T_b_f * Eigen::Vector3d(0, length, 0), kGreen);
-  lines->Add(origin, T_b_f * Eigen::Vector3d(0, 0, length), kBlue);
-}
-
-void AddLabel(vtkRenderer* renderer, const Eigen::Vector3d& p_b, const std::string& text) {
-  vtkNew<vtkBillboardTextActor3D> label;
-  label->SetInput(text.c_str());
-  label->SetPosition(p_b.x(), p_b.y(), p_b.z());
-  label->GetTextProperty()->SetFontSize(20);
-  label->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-  renderer->AddActor(label);
-}
+constexpr Rgb kLinkGrey = {150, 155, 165};
+constexpr Rgb kJointCyan = {23, 190, 207};
+constexpr Rgb kTextGrey = {25, 25, 25};
 
 // Size of the scene (m): largest distance of any drawn point from the base.
 double SceneRadius(const ReportInput& input) {
@@ -105,66 +40,105 @@ double SceneRadius(const ReportInput& input) {
   return radius;
 }
 
-}  // namespace
+// Station colour mixed with white: the fill of the plate.
+Rgb Lighter(const Rgb& rgb, double white) {
+  Rgb out;
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<unsigned char>(rgb[k] + white * (255 - rgb[k]));
+  return out;
+}
 
-Status RenderScene(const ReportInput& input, const std::string& png_path, nlohmann::json* summary) {
-  vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(1.0, 1.0, 1.0);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(kWidth, kHeight);
-  window->AddRenderer(renderer);
+struct CellCounts {
+  int stations = 0;
+  int camera_poses = 0;
+  int control_points = 0;
+  int robot_joints = 0;  // 0: robot not drawn
+  int robot_capture = -1;
+  bool fov_known = false;
+};
 
+// The robot at capture `capture`: links o_{i-1} -> o_i as tubes, joint axis
+// i as a cylinder along z_{i-1} centred at o_{i-1}, flange and sensor frames.
+void AddRobot(const ReportInput& input, const CaptureScene& capture, double radius,
+              vtkRenderer* renderer, Lines* frames) {
+  const SystemState& state = *input.state;
+  const std::vector<Rigid3d> T_b_i = JointFrames(state.robot, state.offsets, *capture.joints);
+  Lines links;
+  Lines axes;
+  const double axis_half_length = 0.045 * radius;
+  for (size_t i = 1; i < T_b_i.size(); ++i) {
+    links.Add(T_b_i[i - 1].translation, T_b_i[i].translation, kLinkGrey);
+    const Eigen::Vector3d z = T_b_i[i - 1].rotation.col(2);
+    axes.Add(T_b_i[i - 1].translation - axis_half_length * z,
+             T_b_i[i - 1].translation + axis_half_length * z, kJointCyan);
+  }
+  renderer->AddActor(links.MakeTubeActor(0.018 * radius, 16));
+  renderer->AddActor(axes.MakeTubeActor(0.03 * radius, 24));
+  const Rigid3d& T_b_t = T_b_i.back();
+  AddFrame(T_b_t, 0.09 * radius, frames);
+  AddFrame(capture.T_b_s, 0.09 * radius, frames);
+  // Flange to sensor: the hand-eye offset as a thin grey line.
+  frames->Add(T_b_t.translation, capture.T_b_s.translation, kTickGrey);
+  AddLabel(renderer, T_b_t * Eigen::Vector3d(0, 0, -0.05 * radius), "flange t", 16);
+  AddLabel(renderer, capture.T_b_s * Eigen::Vector3d(0, 0, -0.05 * radius), "sensor s", 16);
+}
+
+CellCounts BuildCell(const ReportInput& input, vtkRenderer* renderer) {
+  CellCounts counts;
   const double radius = SceneRadius(input);
   const double axis_length = 0.15 * radius;
   Lines frames;
   Lines outlines;
   Lines frusta;
-  vtkNew<vtkPoints> control_points;
-  vtkNew<vtkCellArray> control_vertices;
+  Polygons plates;
+  Lines control_marks;
 
   AddFrame(Rigid3d::Identity(), axis_length, &frames);
   AddLabel(renderer, Eigen::Vector3d(0, 0, -0.08 * radius), "base b");
 
-  int drawn_control_points = 0;
   for (size_t l = 0; l < input.stations.size(); ++l) {
     const StationScene& station = input.stations[l];
-    const int colour_index = static_cast<int>(l);
+    const Rgb colour = StationColour(static_cast<int>(l));
     AddFrame(station.T_b_w, 0.6 * axis_length, &frames);
-    AddLabel(renderer, station.T_b_w * Eigen::Vector3d(0, 0, 0.05 * radius),
-             "w" + std::to_string(l));
+    AddLabel(renderer, station.T_b_w * Eigen::Vector3d(0, 0, 0.05 * radius), "w" + std::to_string(l));
     if (station.plate_extent_w) {
       const Eigen::Vector4d& e = *station.plate_extent_w;
       const Eigen::Vector3d corners_w[4] = {{e[0], e[2], 0}, {e[1], e[2], 0}, {e[1], e[3], 0},
                                             {e[0], e[3], 0}};
+      std::vector<Eigen::Vector3d> corners_b;
       for (int k = 0; k < 4; ++k) {
-        outlines.Add(station.T_b_w * corners_w[k], station.T_b_w * corners_w[(k + 1) % 4],
-                     StationColour(colour_index));
+        corners_b.push_back(station.T_b_w * corners_w[k]);
+        outlines.Add(station.T_b_w * corners_w[k], station.T_b_w * corners_w[(k + 1) % 4], colour);
       }
+      plates.Add(corners_b, Lighter(colour, 0.75));
     }
+    // Control points as small crosses just above the plate (they stay
+    // visible on the fill from either side).
+    const double mark = 0.004 * radius;
     for (const Eigen::Vector3d& p_w : station.control_points_w) {
-      const Eigen::Vector3d p_b = station.T_b_w * p_w;
-      const vtkIdType id = control_points->InsertNextPoint(p_b.data());
-      control_vertices->InsertNextCell(1, &id);
-      ++drawn_control_points;
+      for (const double side : {-1.0, 1.0}) {
+        const Eigen::Vector3d lift(0, 0, side * 0.001 * radius);
+        control_marks.Add(station.T_b_w * (p_w + lift + Eigen::Vector3d(-mark, 0, 0)),
+                          station.T_b_w * (p_w + lift + Eigen::Vector3d(mark, 0, 0)), kTextGrey);
+      }
+      ++counts.control_points;
     }
   }
+  counts.stations = static_cast<int>(input.stations.size());
 
   // Frustum of capture j: apex at the projection centre, edges to the image
   // corners at depth d in s: p_s = (+-tan(hx) d, +-tan(hy) d, d).
-  const bool fov_known = input.camera.half_fov_x && input.camera.half_fov_y;
-  const double tan_x = std::tan(fov_known ? *input.camera.half_fov_x : kDefaultHalfFov);
-  const double tan_y = std::tan(fov_known ? *input.camera.half_fov_y : kDefaultHalfFov * 0.8);
+  counts.fov_known = input.camera.half_fov_x && input.camera.half_fov_y;
+  const double tan_x = std::tan(counts.fov_known ? *input.camera.half_fov_x : kDefaultHalfFov);
+  const double tan_y = std::tan(counts.fov_known ? *input.camera.half_fov_y : kDefaultHalfFov * 0.8);
   const double depth = 0.12 * radius;
   for (const CaptureScene& capture : input.captures) {
-    const unsigned char* colour = StationColour(capture.station);
+    const Rgb colour = StationColour(capture.station);
     const Eigen::Vector3d apex = capture.T_b_s.translation;
     Eigen::Vector3d corners_b[4];
     const double sx[4] = {-1, 1, 1, -1};
     const double sy[4] = {-1, -1, 1, 1};
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d corner_s(sx[k] * tan_x * depth, sy[k] * tan_y * depth, depth);
-      corners_b[k] = capture.T_b_s * corner_s;
+      corners_b[k] = capture.T_b_s * Eigen::Vector3d(sx[k] * tan_x * depth, sy[k] * tan_y * depth, depth);
     }
     for (int k = 0; k < 4; ++k) {
       frusta.Add(apex, corners_b[k], colour);
@@ -172,50 +146,102 @@ Status RenderScene(const ReportInput& input, const std::string& png_path, nlohma
     }
     // Image "up" (-y of s) marked by a short tick on the top edge.
     const Eigen::Vector3d top_mid = 0.5 * (corners_b[0] + corners_b[1]);
-    frusta.Add(top_mid, capture.T_b_s * Eigen::Vector3d(0, -1.4 * tan_y * depth, depth), kGrey);
+    frusta.Add(top_mid, capture.T_b_s * Eigen::Vector3d(0, -1.4 * tan_y * depth, depth), kTickGrey);
+  }
+  counts.camera_poses = static_cast<int>(input.captures.size());
+
+  const int robot_capture = CaptureToDrawRobotAt(input);
+  if (robot_capture >= 0) {
+    AddRobot(input, input.captures[robot_capture], radius, renderer, &frames);
+    counts.robot_joints = input.state->robot.NumJoints();
+    counts.robot_capture = input.captures[robot_capture].index;
   }
 
+  renderer->AddActor(plates.MakeActor());
   renderer->AddActor(frames.MakeActor(4.0));
   renderer->AddActor(outlines.MakeActor(3.0));
   renderer->AddActor(frusta.MakeActor(1.5));
-  if (drawn_control_points > 0) {
-    vtkNew<vtkPolyData> data;
-    data->SetPoints(control_points);
-    data->SetVerts(control_vertices);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(data);
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(mapper);
-    actor->GetProperty()->SetPointSize(3.0f);
-    actor->GetProperty()->SetColor(0.15, 0.15, 0.15);
-    renderer->AddActor(actor);
+  if (control_marks.size() > 0) renderer->AddActor(control_marks.MakeActor(1.0));
+
+  // Legend: one line per station in its colour, then what the colours mean.
+  int y = 20;
+  for (int l = counts.stations - 1; l >= 0; --l) {
+    int poses = 0;
+    for (const CaptureScene& capture : input.captures) poses += capture.station == l ? 1 : 0;
+    AddScreenText(renderer, 14, y,
+                  "station " + std::to_string(l) + ": object w" + std::to_string(l) + " and " +
+                      std::to_string(poses) + " camera frusta",
+                  StationColour(l), 17);
+    y += 24;
   }
+  if (counts.robot_joints > 0) {
+    AddScreenText(renderer, 14, y,
+                  "robot at capture " + std::to_string(counts.robot_capture) +
+                      ": links grey, joint axes cyan; frames x red, y green, z blue",
+                  kTextGrey, 17);
+  } else {
+    AddScreenText(renderer, 14, y, "frames x red, y green, z blue (robot not drawn: no joints)",
+                  kTextGrey, 17);
+  }
+  return counts;
+}
 
+void SetSummary(const CellCounts& counts, nlohmann::json* summary) {
+  (*summary)["stations"] = counts.stations;
+  (*summary)["camera_poses"] = counts.camera_poses;
+  (*summary)["control_points"] = counts.control_points;
+  (*summary)["field_of_view_known"] = counts.fov_known;
+  (*summary)["robot_joints"] = counts.robot_joints;
+  (*summary)["robot_capture"] = counts.robot_capture;
+}
+
+enum class View { kFrontRight, kTop };
+
+Status RenderCell(const ReportInput& input, View view, const std::string& png_path,
+                  nlohmann::json* summary) {
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(1.0, 1.0, 1.0);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(kWidth, kHeight);
+  window->AddRenderer(renderer);
+
+  const CellCounts counts = BuildCell(input, renderer);
   std::ostringstream title;
-  title << "robocal scene: base frame b (x red, y green, z blue), " << input.stations.size()
-        << " object placement(s), " << input.captures.size() << " camera pose(s)";
-  if (!fov_known && !input.captures.empty()) title << " [field of view unknown: frusta nominal]";
-  vtkNew<vtkTextActor> caption;
-  caption->SetInput(title.str().c_str());
-  caption->SetDisplayPosition(12, kHeight - 34);
-  caption->GetTextProperty()->SetFontSize(18);
-  caption->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
-  renderer->AddActor2D(caption);
+  title << "robot cell" << (view == View::kTop ? " from above" : "") << ": "
+        << counts.stations << " object placement(s), " << counts.camera_poses << " camera pose(s)";
+  if (!counts.fov_known && counts.camera_poses > 0) title << " [field of view unknown: frusta nominal]";
+  AddScreenText(renderer, 12, kHeight - 34, title.str(), kTextGrey, 20);
 
-  // View from the front-right, above: z of b up on the screen.
+  // The camera looks at the centre of the drawn props from a fixed
+  // direction; ResetCamera then moves it back until all of them fit.
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetFocalPoint(0, 0, 0);
-  camera->SetPosition(2.2 * radius, -2.6 * radius, 1.8 * radius);
-  camera->SetViewUp(0, 0, 1);
+  if (view == View::kTop) {
+    camera->SetPosition(0, 0, 1);
+    camera->SetViewUp(0, 1, 0);
+  } else {
+    camera->SetPosition(2.2, -2.6, 1.8);
+    camera->SetViewUp(0, 0, 1);
+  }
   renderer->ResetCamera();
-  camera->Zoom(1.1);
+  camera->Zoom(1.3);
+  renderer->ResetCameraClippingRange();
 
   ROBOCAL_RETURN_IF_ERROR(WriteWindowPng(window, png_path));
-  (*summary)["stations"] = input.stations.size();
-  (*summary)["camera_poses"] = input.captures.size();
-  (*summary)["control_points"] = drawn_control_points;
-  (*summary)["field_of_view_known"] = fov_known;
+  SetSummary(counts, summary);
   return Status::Ok();
+}
+
+}  // namespace
+
+Status RenderScene(const ReportInput& input, const std::string& png_path, nlohmann::json* summary) {
+  return RenderCell(input, View::kFrontRight, png_path, summary);
+}
+
+Status RenderSceneTop(const ReportInput& input, const std::string& png_path,
+                      nlohmann::json* summary) {
+  return RenderCell(input, View::kTop, png_path, summary);
 }
 
 }  // namespace robocal::report

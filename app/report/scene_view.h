@@ -1,6 +1,9 @@
-// The 3D scene of a calibration: the robot base frame b, each object
-// placement (its frame w_l, plate outline and control points, p_b = T_b_w,l * p_w)
-// and a camera frustum at every capture pose (p_b = T_b_s * p_s).
+// The robot cell in 3D (paper Figs. 13, 16): the robot drawn from its
+// forward kinematics at one capture pose (links between successive joint
+// frames T_b_i, joint axes z_{i-1} as short cylinders), the flange frame
+// T_b_t and sensor frame T_b_s = T_b_t * T_s_t^-1 of that capture, a camera
+// frustum at every capture pose (coloured by station), and the calibration
+// object at every calibrated station pose (p_b = T_b_w,l * p_w).
 #pragma once
 
 #include <string>
@@ -12,7 +15,11 @@
 
 namespace robocal::report {
 
-// Renders the scene to `png_path`; `summary` receives what was drawn.
+// Perspective view from the front right, above, framing the whole cell.
 Status RenderScene(const ReportInput& input, const std::string& png_path, nlohmann::json* summary);
+
+// The same cell seen from above (z of b towards the viewer, x right).
+Status RenderSceneTop(const ReportInput& input, const std::string& png_path,
+                      nlohmann::json* summary);
 
 }  // namespace robocal::report
