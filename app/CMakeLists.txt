@@ -38,7 +38,7 @@ add_library(robocal_benches STATIC
   benches/bench_detect_apriltag.cc
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches)
-target_link_libraries(robocal_benches PRIVATE robocal_cli ${OpenCV_LIBS})
+target_link_libraries(robocal_benches PRIVATE robocal_cli robocal_report ${OpenCV_LIBS})
 robocal_enable_warnings(robocal_benches)
 
 add_executable(robocal robocal_main.cc)

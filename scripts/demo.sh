@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job of the README: installs missing dependencies, builds, then on
 # the built-in default scenario (the paper's UR5e camera cell) simulates a
-# dataset, calibrates it and writes the report. Prints the output folder.
+# dataset, calibrates it, evaluates nominal vs calibrated and writes the
+# report (OUT/report: index.html, the figures, report.json; offscreen, its
+# own Xvfb, no display needed). Prints the output folder.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${ROBOCAL_BUILD_DIR:-$root/build}
@@ -12,4 +14,4 @@ robocal="$build/app/robocal"
 "$robocal" calibrate "$out/dataset.json" -o "$out/result.json"
 "$robocal" evaluate "$out/dataset.json" --result "$out/result.json" --truth "$out/truth.json" -o "$out/evaluation.json"
 "$robocal" report "$out/result.json" --out "$out/report"
-echo "robocal: results written to $out"
+echo "robocal: results written to $out; open $out/report/index.html"

@@ -2,6 +2,7 @@
 // camera experiments 1-5 (Section 7.3, Table 2) on the default scenario, and
 // the speed case of the paper's real size. Prints a table, writes CSV.
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,8 @@
 #include "bench_commands.h"
 #include "cli_common.h"
 #include "progress.h"
+#include "curve_charts.h"
+#include "offscreen_display.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
@@ -283,6 +286,65 @@ void RunSpeedCase(const std::string& out_dir) {
   ThrowIfError(WriteFileAtomically(out_dir + "/speed.csv", csv), kExitFailure);
 }
 
+// experiment<N>.png beside experiments.csv: the paper-style curves of one
+// experiment (Figs. 9-12): mean parameter error and mean reported sigma of
+// the estimated joint lengths and angles, and mean E_RMS of the nominal and
+// the calibrated model, against the experiment's variable.
+void WriteExperimentCurves(const std::vector<LevelResult>& results, const std::string& out_dir) {
+  report::OffscreenDisplay display;
+  const Status acquired = display.Acquire();
+  if (!acquired.ok()) {
+    std::fprintf(stderr, "bench paper-camera: no curves drawn: %s\n", acquired.message().c_str());
+    return;
+  }
+  std::map<int, std::vector<const LevelResult*>> by_experiment;
+  for (const LevelResult& result : results) by_experiment[result.level.experiment].push_back(&result);
+  for (const auto& [experiment, levels] : by_experiment) {
+    const Level& first = levels.front()->level;
+    const bool noise = experiment == 1 || experiment == 3;
+    const bool factor = experiment == 2 || experiment == 4;
+    const std::string x_title = noise ? "noise [px]" : factor ? "error factor" : "number of poses";
+    auto x_of = [&](const LevelResult* r) {
+      return noise ? r->level.noise_px : factor ? r->level.error_factor : r->level.poses;
+    };
+    report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
+    report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+    report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
+    report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+    report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
+    report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
+    for (const LevelResult* r : levels) {
+      if (r->runs == 0) continue;
+      const double x = x_of(r);
+      for (report::CurveSeries* series :
+           {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
+        series->xs.push_back(x);
+      }
+      length_error.ys.push_back(r->joint_length_error * 1e3);
+      length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
+      angle_error.ys.push_back(r->joint_angle_error / kDeg);
+      angle_sigma.ys.push_back(r->joint_angle_sigma / kDeg);
+      nominal.ys.push_back(r->nominal_E_RMS);
+      calibrated.ys.push_back(r->calibrated_E_RMS);
+    }
+    const std::vector<report::CurvePanel> panels = {
+        {"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
+        {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
+        {"evaluation", x_title, "mean E_RMS [px]", {nominal, calibrated}}};
+    const std::string title = "experiment " + std::to_string(experiment) +
+                              " (parameters not estimated fixed at " + FixedAtName(first.fixed_at) +
+                              "), " + std::to_string(levels.front()->runs + levels.front()->failed) +
+                              " repeats per point";
+    const std::string path = out_dir + "/experiment" + std::to_string(experiment) + ".png";
+    const Status drawn = report::RenderCurvePanels(title, panels, path);
+    if (drawn.ok()) {
+      std::printf("wrote %s\n", path.c_str());
+    } else {
+      std::fprintf(stderr, "bench paper-camera: %s\n", drawn.message().c_str());
+    }
+  }
+}
+
 void RunBench(const BenchArguments& arguments) {
   const Scenario scenario = ValueOrThrow(LoadDefaultScenario(), kExitBadInput);
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
@@ -312,6 +374,7 @@ void RunBench(const BenchArguments& arguments) {
   int runs = 0;
   for (int experiment : experiments) runs += static_cast<int>(LevelsOf(experiment).size()) * arguments.repeats;
   Progress progress("bench paper-camera", runs, arguments.quiet);
+  std::vector<LevelResult> results;
   for (int experiment : experiments) {
     for (const Level& level : LevelsOf(experiment)) {
       LevelResult result;
@@ -334,11 +397,13 @@ void RunBench(const BenchArguments& arguments) {
       Average(&result);
       progress.Line(RowText(result));
       csv += CsvRow(result);
+      results.push_back(result);
     }
   }
   if (!experiments.empty()) {
     ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
     std::printf("wrote %s/experiments.csv\n", arguments.out.c_str());
+    WriteExperimentCurves(results, arguments.out);
   }
   if (speed) RunSpeedCase(arguments.out);
 }

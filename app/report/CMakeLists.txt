@@ -20,6 +20,7 @@ add_library(robocal_report STATIC
   profile_charts.cc
   correlation_heatmap.cc
   evaluation_bars.cc
+  curve_charts.cc
   report_html.cc
   report_renderer.cc
 )

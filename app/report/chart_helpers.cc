@@ -16,6 +16,7 @@
 #include <vtkRenderer.h>
 #include <vtkTable.h>
 
+#include "scene_primitives.h"
 #include "vtk_output.h"
 
 namespace robocal::report {

@@ -8,7 +8,7 @@
 
 #include "residual_profiles.h"
 #include "robocal/status.h"
-#include "scene_primitives.h"
+#include "colours.h"
 
 class vtkChartXY;
 class vtkContextView;

@@ -20,6 +20,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "chart_helpers.h"
+#include "scene_primitives.h"
 #include "vtk_output.h"
 
 namespace robocal::report {

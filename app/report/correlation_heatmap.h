@@ -10,7 +10,7 @@
 
 #include "report_input.h"
 #include "robocal/status.h"
-#include "scene_primitives.h"
+#include "colours.h"
 
 namespace robocal::report {
 

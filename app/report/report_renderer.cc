@@ -1,5 +1,6 @@
 #include "report_renderer.h"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -179,8 +180,15 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
   std::filesystem::create_directories(out_dir, ec);
   if (ec) return Status::Error(out_dir + ": cannot create directory: " + ec.message());
 
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  const Clock::time_point start = Clock::now();
   OffscreenDisplay display;
   ROBOCAL_RETURN_IF_ERROR(display.Acquire());
+  nlohmann::json timings = {{"display", seconds_since(start)}};
+  nlohmann::json figure_timings = nlohmann::json::object();
 
   nlohmann::json report;
   report["format"] = "robocal-report";
@@ -199,7 +207,9 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
   for (const Figure& figure : Figures(input)) {
     const std::string path = (std::filesystem::path(out_dir) / figure.file).string();
     nlohmann::json details = nlohmann::json::object();
+    const Clock::time_point figure_start = Clock::now();
     const Status rendered = figure.render(input, path, &details);
+    figure_timings[figure.file] = seconds_since(figure_start);
     if (rendered.ok()) {
       images[figure.file] = details;
       figures.push_back({{"file", figure.file}, {"title", figure.title}, {"caption", figure.caption}});
@@ -212,6 +222,9 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
   report["figures"] = figures;
   report["notes"] = notes;
   report["page"] = "index.html";
+  timings["figures"] = figure_timings;
+  timings["total"] = seconds_since(start);
+  report["timings_s"] = timings;
   ROBOCAL_RETURN_IF_ERROR(WriteFileAtomically(
       (std::filesystem::path(out_dir) / "report.json").string(), report.dump(2) + "\n"));
   return WriteFileAtomically((std::filesystem::path(out_dir) / "index.html").string(),

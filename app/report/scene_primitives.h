@@ -15,21 +15,17 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "colours.h"
 #include "robocal/rigid3.h"
 
 class vtkRenderer;
 
 namespace robocal::report {
 
-using Rgb = std::array<unsigned char, 3>;
-
 constexpr Rgb kAxisRed = {220, 30, 30};
 constexpr Rgb kAxisGreen = {30, 170, 30};
 constexpr Rgb kAxisBlue = {30, 30, 220};
 constexpr Rgb kTickGrey = {90, 90, 90};
-
-// Colour of station l (matplotlib's tab10 order), shared by every figure.
-Rgb StationColour(int station);
 
 // Line segments with one colour per segment; MakeActor draws them as lines
 // of `width` px, MakeTubeActor as tubes of `radius` m (lit, so 3D).

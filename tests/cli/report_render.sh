@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `robocal report` renders a small synthetic result offscreen without DISPLAY
-# (its own Xvfb): three PNGs that are not trivial, and report.json.
+# (its own Xvfb): the PNGs are not trivial, report.json and index.html.
 # Then, when `robocal simulate` works, a report from a result that names a
 # simulated dataset draws one camera frustum per capture and the plate.
 set -euo pipefail
@@ -68,6 +68,7 @@ report="$work/report/report.json"
 grep -q '"camera_poses": 8' "$report" || { echo "FAIL: report.json: camera_poses != 8" >&2; exit 1; }
 grep -q '"vectors": 192' "$report" || { echo "FAIL: report.json: vectors != 192" >&2; exit 1; }
 grep -q '"display": "own Xvfb :' "$report" || { echo "FAIL: no own Xvfb used" >&2; exit 1; }
+[[ -s "$work/report/index.html" ]] || { echo "FAIL: index.html missing" >&2; exit 1; }
 ls "$work/report" | grep -q tmp && { echo "FAIL: temporary files left" >&2; exit 1; }
 
 # A broken result.json is refused with exit code 2 and writes nothing.
@@ -93,8 +94,8 @@ if "$robocal" simulate --out "$work/sim" > /dev/null 2>&1; then
 JSON
   "$robocal" report "$work/sim_result.json" --out "$work/sim_report" 2> "$work/sim_err.txt"
   cat "$work/sim_err.txt"
-  captures=$(grep -o '"camera_poses": [0-9]*' "$work/sim_report/report.json" | grep -o '[0-9]*$')
-  points=$(grep -o '"control_points": [0-9]*' "$work/sim_report/report.json" | grep -o '[0-9]*$')
+  captures=$(grep -o '"camera_poses": [0-9]*' "$work/sim_report/report.json" | head -1 | grep -o '[0-9]*$')
+  points=$(grep -o '"control_points": [0-9]*' "$work/sim_report/report.json" | head -1 | grep -o '[0-9]*$')
   echo "simulated dataset: $captures camera poses, $points control points drawn"
   (( captures >= 6 )) || { echo "FAIL: frusta from the dataset not drawn" >&2; exit 1; }
   (( points > 0 )) || { echo "FAIL: control points from the dataset not drawn" >&2; exit 1; }
