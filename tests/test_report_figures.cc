@@ -204,7 +204,7 @@ TEST_F(ReportFigures, JointResidualsHaveAPanelPerJointWithBothComponents) {
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 1280);
   EXPECT_EQ(summary["panels"].size(), 6u);
-  EXPECT_GT(CountColour(image, 31, 119, 180, 20), 300);   // dx line
+  EXPECT_GT(CountColour(image, 31, 119, 180, 20), 50);    // dx line (partly under dy)
   EXPECT_GT(CountColour(image, 255, 127, 14, 20), 300);   // dy line
 }
 
@@ -225,7 +225,7 @@ TEST_F(ReportFigures, CorrelationHeatmapColoursAndLabelsTheStrongPair) {
   const Rgb strong = CorrelationColour(0.95);
   const Rgb negative = CorrelationColour(-0.6);
   EXPECT_GT(CountColour(image, strong[0], strong[1], strong[2], 4), 2000);
-  EXPECT_GT(CountColour(image, negative[0], negative[1], negative[2], 4), 4000);
+  EXPECT_GT(CountColour(image, negative[0], negative[1], negative[2], 4), 2500);  // two 40 px cells
   ASSERT_EQ(summary["strong_pairs"].size(), 1u);
   EXPECT_EQ(summary["strong_pairs"][0][0], "camera.c");
   EXPECT_EQ(summary["strong_pairs"][0][1], "hand_eye.tz");

@@ -42,7 +42,7 @@ class Progress {
   Mode mode_;
   std::FILE* out_;
   std::atomic<int> done_{0};
-  int last_decile_ = -1;
+  int last_decile_ = 0;  // tenths already reported by a line
   bool bar_open_ = false;
   std::mutex mutex_;
 };

@@ -225,7 +225,7 @@ Status RenderCell(const ReportInput& input, View view, const std::string& png_pa
     camera->SetViewUp(0, 0, 1);
   }
   renderer->ResetCamera();
-  camera->Zoom(1.3);
+  camera->Zoom(1.2);
   renderer->ResetCameraClippingRange();
 
   ROBOCAL_RETURN_IF_ERROR(WriteWindowPng(window, png_path));

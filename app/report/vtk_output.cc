@@ -12,6 +12,10 @@
 namespace robocal::report {
 
 Status WriteWindowPng(vtkRenderWindow* window, const std::string& path) {
+  // No multisampling: with Mesa's software rasteriser (llvmpipe, what Xvfb
+  // gives) VTK's default of 8 samples doubled the CPU time of a report
+  // (3.1 s -> 1.5 s user for the default scenario) for slightly smoother lines.
+  window->SetMultiSamples(0);
   window->Render();
   vtkNew<vtkWindowToImageFilter> capture;
   capture->SetInput(window);

@@ -1,6 +1,6 @@
 // Writing a VTK render window to a PNG file: encoded in memory, then written
 // with robocal::WriteFileAtomically, so a failed report leaves no half-written
-// image.
+// image. The window is rendered without multisampling (vtk_output.cc).
 #pragma once
 
 #include <string>
