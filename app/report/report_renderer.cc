@@ -49,7 +49,9 @@ std::vector<Figure> Figures(const ReportInput& input) {
        "estimated station pose (base frame b: x red, y green, z blue).",
        &RenderScene},
       {"scene_top.png", "The robot cell from above",
-       "The same cell seen along -z of the base frame (x to the right, y up).", &RenderSceneTop},
+       "The same cell seen along -z of the base frame (x to the right, y up); the plates "
+       "drawn as outlines so that they hide nothing.",
+       &RenderSceneTop},
       {"residuals_per_image.png", "RMS residual per image",
        "sqrt(sum |v|^2 / points) of every image; an image far above the others holds a gross "
        "error or a bad joint reading.",
@@ -79,14 +81,14 @@ std::vector<Figure> Figures(const ReportInput& input) {
   figures.push_back(
       {"radial_profile.png", "Radial profile of the residuals",
        "Mean radial component v.(p-c)/r and tangential component of the residuals against the "
-       "distance r from the image centre c, in bins, with a band of +-2 standard errors of the mean: a non-zero radial "
-       "curve is an unmodelled radial distortion.",
+       "distance r from the image centre c, in bins, with a band of +-2 standard errors of "
+       "the mean: a non-zero radial curve is an unmodelled radial distortion.",
        &RenderRadialProfile});
   figures.push_back(
       {"joint_residuals.png", "Residuals against the joint readings",
        "Mean residual components dx, dy over bins of each joint's reading, with a band "
-       "of +-2 standard errors of the mean: a trend against one joint is a kinematic effect the model misses (e.g. joint "
-       "elasticity or a gear error).",
+       "of +-2 standard errors of the mean: a trend against one joint is a kinematic effect "
+       "the model misses (e.g. joint elasticity or a gear error).",
        &RenderJointResiduals});
   figures.push_back(
       {"correlation.png", "Correlation of the estimated parameters",

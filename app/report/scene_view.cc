@@ -82,7 +82,10 @@ void AddRobot(const ReportInput& input, const CaptureScene& capture, double radi
   AddLabel(renderer, capture.T_b_s * Eigen::Vector3d(0, 0, -0.05 * radius), "sensor s", 16);
 }
 
-CellCounts BuildCell(const ReportInput& input, vtkRenderer* renderer) {
+// `fill_plates`: the plates as filled polygons (the perspective view); the
+// top view draws only their outlines and marks, so that a plate above the
+// robot does not hide it and the cameras below it.
+CellCounts BuildCell(const ReportInput& input, bool fill_plates, vtkRenderer* renderer) {
   CellCounts counts;
   const double radius = SceneRadius(input);
   const double axis_length = 0.15 * radius;
@@ -109,7 +112,7 @@ CellCounts BuildCell(const ReportInput& input, vtkRenderer* renderer) {
         corners_b.push_back(station.T_b_w * corners_w[k]);
         outlines.Add(station.T_b_w * corners_w[k], station.T_b_w * corners_w[(k + 1) % 4], colour);
       }
-      plates.Add(corners_b, Lighter(colour, 0.75));
+      if (fill_plates) plates.Add(corners_b, Lighter(colour, 0.75));
     }
     // Control points as small crosses just above the plate (they stay
     // visible on the fill from either side).
@@ -206,9 +209,9 @@ Status RenderCell(const ReportInput& input, View view, const std::string& png_pa
   window->SetSize(kWidth, kHeight);
   window->AddRenderer(renderer);
 
-  const CellCounts counts = BuildCell(input, renderer);
+  const CellCounts counts = BuildCell(input, view != View::kTop, renderer);
   std::ostringstream title;
-  title << "robot cell" << (view == View::kTop ? " from above" : "") << ": "
+  title << "robot cell" << (view == View::kTop ? " from above (plates as outlines)" : "") << ": "
         << counts.stations << " object placement(s), " << counts.camera_poses << " camera pose(s)";
   if (!counts.fov_known && counts.camera_poses > 0) title << " [field of view unknown: frusta nominal]";
   AddScreenText(renderer, 12, kHeight - 34, title.str(), kTextGrey, 20);
