@@ -8,7 +8,7 @@
 #   robocal_main.cc              the executable: registers the commands and benches
 add_subdirectory(report)
 
-add_library(robocal_cli STATIC cli/cli_common.cc cli/library_output.cc)
+add_library(robocal_cli STATIC cli/cli_common.cc cli/library_output.cc cli/progress.cc)
 target_include_directories(robocal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(robocal_cli PUBLIC cal CLI11::CLI11 nlohmann_json::nlohmann_json)
 robocal_enable_warnings(robocal_cli)
@@ -46,7 +46,7 @@ add_library(robocal_benches STATIC
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches
                            ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(robocal_benches PRIVATE robocal_cli ${OpenCV_LIBS})
+target_link_libraries(robocal_benches PRIVATE robocal_cli robocal_report ${OpenCV_LIBS})
 robocal_enable_warnings(robocal_benches)
 
 add_executable(robocal robocal_main.cc)

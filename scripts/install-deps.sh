@@ -10,6 +10,7 @@ packages=(
   libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev libyaml-cpp-dev
   dpkg-dev  # dpkg-shlibdeps: the Depends of the .deb (cpack, cmake/RobocalPackage.cmake)
   xvfb xauth
+  chromium python3
 )
 
 missing=()

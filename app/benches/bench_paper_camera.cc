@@ -2,6 +2,7 @@
 // camera experiments 1-5 (Section 7.3, Table 2) on the default scenario, and
 // the speed case of the paper's real size. Prints a table, writes CSV.
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,9 @@
 
 #include "bench_commands.h"
 #include "cli_common.h"
+#include "progress.h"
+#include "curve_charts.h"
+#include "offscreen_display.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
@@ -29,6 +33,7 @@ struct BenchArguments {
   std::string out = "bench-paper-camera";
   int evaluation_poses = 10;
   double evaluation_noise_px = 0.0;
+  bool quiet = false;  // no progress bar or progress lines
 };
 
 // One setting of the simulation (a point on an experiment's x axis).
@@ -203,9 +208,10 @@ std::string CsvRow(const LevelResult& r) {
   return line;
 }
 
-void PrintRow(const LevelResult& r) {
-  std::printf("%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
-              " | %7.3f %6.3f %6.4f\n",
+std::string RowText(const LevelResult& r) {
+  char row[512];
+  std::snprintf(row, sizeof(row), "%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
+              " | %7.3f %6.3f %6.4f",
               r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise_px,
               r.level.error_factor, r.level.poses, r.runs, r.joint_length_error * 1e3,
               r.joint_angle_error / kDeg, r.hand_eye_translation_error * 1e3,
@@ -213,7 +219,7 @@ void PrintRow(const LevelResult& r) {
               r.joint_angle_sigma / kDeg, r.nominal_E_RMS, r.nominal_E_T * 1e3,
               r.nominal_E_R / kDeg, r.calibrated_E_RMS, r.calibrated_E_T * 1e3,
               r.calibrated_E_R / kDeg);
-  std::fflush(stdout);
+  return row;
 }
 
 // The paper's real size (Section 7.4 camera robot): 3 stations x 30 images,
@@ -280,6 +286,65 @@ void RunSpeedCase(const std::string& out_dir) {
   ThrowIfError(WriteFileAtomically(out_dir + "/speed.csv", csv), kExitFailure);
 }
 
+// experiment<N>.png beside experiments.csv: the paper-style curves of one
+// experiment (Figs. 9-12): mean parameter error and mean reported sigma of
+// the estimated joint lengths and angles, and mean E_RMS of the nominal and
+// the calibrated model, against the experiment's variable.
+void WriteExperimentCurves(const std::vector<LevelResult>& results, const std::string& out_dir) {
+  report::OffscreenDisplay display;
+  const Status acquired = display.Acquire();
+  if (!acquired.ok()) {
+    std::fprintf(stderr, "bench paper-camera: no curves drawn: %s\n", acquired.message().c_str());
+    return;
+  }
+  std::map<int, std::vector<const LevelResult*>> by_experiment;
+  for (const LevelResult& result : results) by_experiment[result.level.experiment].push_back(&result);
+  for (const auto& [experiment, levels] : by_experiment) {
+    const Level& first = levels.front()->level;
+    const bool noise = experiment == 1 || experiment == 3;
+    const bool factor = experiment == 2 || experiment == 4;
+    const std::string x_title = noise ? "noise [px]" : factor ? "error factor" : "number of poses";
+    auto x_of = [&](const LevelResult* r) {
+      return noise ? r->level.noise_px : factor ? r->level.error_factor : r->level.poses;
+    };
+    report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
+    report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+    report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
+    report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+    report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
+    report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
+    for (const LevelResult* r : levels) {
+      if (r->runs == 0) continue;
+      const double x = x_of(r);
+      for (report::CurveSeries* series :
+           {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
+        series->xs.push_back(x);
+      }
+      length_error.ys.push_back(r->joint_length_error * 1e3);
+      length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
+      angle_error.ys.push_back(r->joint_angle_error / kDeg);
+      angle_sigma.ys.push_back(r->joint_angle_sigma / kDeg);
+      nominal.ys.push_back(r->nominal_E_RMS);
+      calibrated.ys.push_back(r->calibrated_E_RMS);
+    }
+    const std::vector<report::CurvePanel> panels = {
+        {"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
+        {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
+        {"evaluation", x_title, "mean E_RMS [px]", {nominal, calibrated}}};
+    const std::string title = "experiment " + std::to_string(experiment) +
+                              " (parameters not estimated fixed at " + FixedAtName(first.fixed_at) +
+                              "), " + std::to_string(levels.front()->runs + levels.front()->failed) +
+                              " repeats per point";
+    const std::string path = out_dir + "/experiment" + std::to_string(experiment) + ".png";
+    const Status drawn = report::RenderCurvePanels(title, panels, path);
+    if (drawn.ok()) {
+      std::printf("wrote %s\n", path.c_str());
+    } else {
+      std::fprintf(stderr, "bench paper-camera: %s\n", drawn.message().c_str());
+    }
+  }
+}
+
 void RunBench(const BenchArguments& arguments) {
   const Scenario scenario = ValueOrThrow(LoadDefaultScenario(), kExitBadInput);
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
@@ -306,6 +371,10 @@ void RunBench(const BenchArguments& arguments) {
                 "calibrated E_RMS E_T E_R\n");
   }
   std::string csv = CsvHeader();
+  int runs = 0;
+  for (int experiment : experiments) runs += static_cast<int>(LevelsOf(experiment).size()) * arguments.repeats;
+  Progress progress("bench paper-camera", runs, arguments.quiet);
+  std::vector<LevelResult> results;
   for (int experiment : experiments) {
     for (const Level& level : LevelsOf(experiment)) {
       LevelResult result;
@@ -315,8 +384,10 @@ void RunBench(const BenchArguments& arguments) {
         std::string message;
         if (RunOnce(scenario, level, static_cast<std::uint64_t>(repeat + 1), arguments, &result,
                     &message)) {
+          progress.Step();
           ++result.runs;
         } else {
+          progress.Step();
           ++result.failed;
           std::fprintf(stderr, "  experiment %d seed %d failed: %s\n", experiment, repeat + 1,
                        message.c_str());
@@ -324,13 +395,15 @@ void RunBench(const BenchArguments& arguments) {
       }
       result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       Average(&result);
-      PrintRow(result);
+      progress.Line(RowText(result));
       csv += CsvRow(result);
+      results.push_back(result);
     }
   }
   if (!experiments.empty()) {
     ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
     std::printf("wrote %s/experiments.csv\n", arguments.out.c_str());
+    WriteExperimentCurves(results, arguments.out);
   }
   if (speed) RunSpeedCase(arguments.out);
 }
@@ -354,6 +427,7 @@ void AddBenchPaperCameraCommand(CLI::App& bench) {
                       "evaluation poses per run")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  command->add_flag("--quiet", arguments->quiet, "no progress bar or progress lines");
   command->add_option("--evaluation-noise-px", arguments->evaluation_noise_px,
                       "pixel noise on the simulated evaluation images")
       ->check(CLI::NonNegativeNumber)

@@ -1,6 +1,5 @@
 // robocal report RESULT.json --out DIR: renders the calibration report
-// (docs/report.md) offscreen: scene.png, residuals_per_image.png,
-// residual_vectors.png and report.json.
+// (docs/report.md) offscreen: the figures (PNG), report.json and index.html.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -8,25 +7,19 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
-#include "robocal/dataset.h"
+#include "report_command.h"
 #include "report_input.h"
 #include "report_renderer.h"
+#include "robocal/dataset.h"
 
 namespace robocal::cli {
 namespace {
 
-struct ReportOptions {
-  std::string result_file;
-  std::string out_dir;
-  std::string dataset_file;
-  bool ignore_fingerprint = false;
-};
-
 // The dataset of the report: --dataset, else result.json's "dataset" (as
 // written, then relative to result.json's folder); "" when none exists.
-std::string ReportDataset(const ReportOptions& options) {
-  if (!options.dataset_file.empty()) return options.dataset_file;
-  const StatusOr<std::string> text = ReadTextFile(options.result_file);
+std::string ReportDataset(const ReportRequest& request) {
+  if (!request.dataset_file.empty()) return request.dataset_file;
+  const StatusOr<std::string> text = ReadTextFile(request.result_file);
   if (!text.ok()) return "";
   const nlohmann::json root = nlohmann::json::parse(*text, nullptr, false);
   if (!root.is_object() || !root.contains("dataset") || !root["dataset"].is_string()) return "";
@@ -34,55 +27,66 @@ std::string ReportDataset(const ReportOptions& options) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(named, ec)) return named.string();
   const std::filesystem::path beside =
-      std::filesystem::path(options.result_file).parent_path() / named;
+      std::filesystem::path(request.result_file).parent_path() / named;
   return std::filesystem::is_regular_file(beside, ec) ? beside.string() : "";
 }
 
 // A result of another dataset is refused (docs/cli.md "Fingerprints").
-void CheckReportFingerprint(const ReportOptions& options) {
-  const std::string dataset_file = ReportDataset(options);
+void CheckReportFingerprint(const ReportRequest& request) {
+  const std::string dataset_file = ReportDataset(request);
   if (dataset_file.empty()) return;
   const StatusOr<Dataset> dataset = LoadDataset(dataset_file);
   if (!dataset.ok()) return;  // the report shows what it can, with a note
-  CheckDatasetFingerprint(options.result_file, dataset_file, DatasetFingerprint(*dataset),
-                          options.ignore_fingerprint);
+  CheckDatasetFingerprint(request.result_file, dataset_file, DatasetFingerprint(*dataset),
+                          request.ignore_fingerprint);
 }
 
 }  // namespace
 
+void WriteReport(const ReportRequest& request) {
+  CheckOutput(request.out_dir, {}, OutputKind::kFolder);
+  CheckReportFingerprint(request);
+  const report::ReportInput input = ValueOrThrow(
+      report::LoadReportInput(request.result_file, request.dataset_file, request.evaluation_file,
+                              request.look_for_evaluation),
+      kExitBadInput);
+  for (const std::string& name : report::ReportOutputFiles(input)) {
+    CheckOutput(request.out_dir + "/" + name,
+                {request.result_file, request.dataset_file, request.evaluation_file});
+  }
+  ThrowIfError(report::RenderReport(input, request.out_dir), kExitFailure);
+  if (request.quiet) return;
+  for (const std::string& note : input.notes) {
+    std::cerr << "robocal report: note: " << note << "\n";
+  }
+  std::cout << "report written to " << request.out_dir << " (open " << request.out_dir
+            << "/index.html)\n";
+}
+
 void AddReportCommand(CLI::App& app) {
-  auto options = std::make_shared<ReportOptions>();
+  auto request = std::make_shared<ReportRequest>();
   CLI::App* command = app.add_subcommand(
       "report",
-      "Render a calibration report from result.json: the 3D scene (base frame, object "
-      "placements, camera frusta), the RMS residual per image and the residual vectors, as PNG "
+      "Render a calibration report from result.json: index.html (key numbers, parameter table, "
+      "warnings, every figure), the 3D robot cell, residual plots, residual profiles, the "
+      "correlation matrix and, with an evaluation.json, nominal vs calibrated errors, as PNG "
       "images plus report.json. Renders offscreen (starts its own Xvfb when no X display is "
       "reachable).");
-  command->add_option("result", options->result_file, "result.json of `robocal calibrate`")
+  command->add_option("result", request->result_file, "result.json of `robocal calibrate`")
       ->required();
-  command->add_option("--out,-o", options->out_dir, "Output folder (created if missing)")
+  command->add_option("--out,-o", request->out_dir, "Output folder (created if missing)")
       ->required();
-  command->add_option("--dataset", options->dataset_file,
+  command->add_option("--dataset", request->dataset_file,
                       "Dataset the result was computed from (default: the \"dataset\" field of "
-                      "result.json); gives camera poses, target and image size");
-  command->add_flag("--ignore-fingerprint", options->ignore_fingerprint,
+                      "result.json); gives camera poses, joints, target and image size");
+  command->add_option("--evaluation", request->evaluation_file,
+                      "evaluation.json of `robocal evaluate` (default: evaluation.json beside "
+                      "result.json, when it exists)");
+  command->add_flag("--ignore-fingerprint", request->ignore_fingerprint,
                     "report a result whose dataset fingerprint is not the dataset's "
                     "(docs/cli.md \"Fingerprints\")");
-  command->callback([options] {
-    CheckOutput(options->out_dir, {}, OutputKind::kFolder);
-    for (const char* name : {"scene.png", "residuals_per_image.png", "residual_vectors.png",
-                             "residual_field.png", "report.json"}) {
-      CheckOutput(options->out_dir + "/" + name, {options->result_file, options->dataset_file});
-    }
-    CheckReportFingerprint(*options);
-    const report::ReportInput input = ValueOrThrow(
-        report::LoadReportInput(options->result_file, options->dataset_file), kExitBadInput);
-    ThrowIfError(report::RenderReport(input, options->out_dir), kExitFailure);
-    for (const std::string& note : input.notes) {
-      std::cerr << "robocal report: note: " << note << "\n";
-    }
-    std::cout << "report written to " << options->out_dir << "\n";
-  });
+  command->add_flag("--quiet", request->quiet, "print nothing but errors");
+  command->callback([request] { WriteReport(*request); });
 }
 
 }  // namespace robocal::cli
