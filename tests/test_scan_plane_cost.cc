@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "robocal/scan_correspondence.h"
+#include "robocal/surface_index.h"
 #include "support/gradient_check.h"
 #include "support/synthetic_scan_scene.h"
 

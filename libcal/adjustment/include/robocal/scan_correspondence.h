@@ -4,10 +4,8 @@
 // The adjustment re-assigns each point between its outer iterations: the
 // point transformed into w with the current estimate, p_w = T_w_s g(m, i),
 // goes to the nearest face used for calibration. Any spatial index can answer
-// that question through FaceAssignment (e.g. geometry's SurfaceIndex once
-// merged); NearestFaceAssignment is the exact reference answer, a loop over
-// the triangles of the used faces, fine for the few dozen triangles of a CAD
-// calibration object.
+// that question through FaceAssignment; NearestFaceAssignment answers it
+// exactly with geometry's SurfaceIndex (an AABB tree over the triangles).
 #pragma once
 
 #include <functional>
@@ -27,13 +25,10 @@ using FaceAssignment = std::function<int(const Eigen::Vector3d& p_w)>;
 // The planes of `faces`, same order.
 std::vector<WorldPlane> PlanesOfFaces(const std::vector<SurfaceFace>& faces);
 
-// The point of triangle (a, b, c) closest to p (exact: vertex, edge or interior region).
-Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
-
 // Exact nearest used face: the face (index into target.Faces()) of the
 // triangle closest to p_w among the faces with used_for_calibration; -1 when
-// that distance exceeds max_distance_m. `target` must outlive the function.
+// that distance exceeds max_distance_m. A SurfaceIndex (AABB tree) answers
+// the queries; the function holds its own copy of the mesh.
 FaceAssignment NearestFaceAssignment(const SurfaceTarget& target, double max_distance_m);
 
 }  // namespace robocal
