@@ -17,5 +17,8 @@ void AddBenchDetectCommand(CLI::App& bench);
 
 // robocal bench scan: scan simulator and SurfaceIndex speed (bench_scan.cc).
 void AddBenchScanCommand(CLI::App& bench);
+// robocal bench scan-adjust: speed of the Gauss-Helmert scan adjustment
+// (bench_scan_adjust.cc).
+void AddBenchScanAdjustCommand(CLI::App& bench);
 
 }  // namespace robocal::cli

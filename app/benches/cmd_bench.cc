@@ -11,6 +11,7 @@ void AddBenchCommand(CLI::App& app) {
   AddBenchPaperCameraCommand(*command);
   AddBenchDetectCommand(*command);
   AddBenchScanCommand(*command);
+  AddBenchScanAdjustCommand(*command);
 }
 
 }  // namespace robocal::cli
