@@ -20,5 +20,8 @@ void AddBenchScanCommand(CLI::App& bench);
 // robocal bench scan-adjust: speed of the Gauss-Helmert scan adjustment
 // (bench_scan_adjust.cc).
 void AddBenchScanAdjustCommand(CLI::App& bench);
+// robocal bench scan-matching: speed and accuracy of the surface matching on
+// 1944 x 1200 scans (bench_scan_matching.cc).
+void AddBenchScanMatchingCommand(CLI::App& bench);
 
 }  // namespace robocal::cli

@@ -12,6 +12,7 @@ void AddBenchCommand(CLI::App& app) {
   AddBenchDetectCommand(*command);
   AddBenchScanCommand(*command);
   AddBenchScanAdjustCommand(*command);
+  AddBenchScanMatchingCommand(*command);
 }
 
 }  // namespace robocal::cli
