@@ -19,6 +19,7 @@ add_library(robocal_commands STATIC
   commands/cmd_detect.cc
   commands/cmd_calibrate.cc
   commands/cmd_evaluate.cc
+  commands/evaluate_scans.cc
   commands/cmd_evaluate_real.cc
   commands/evaluation_plan.cc
   commands/cmd_report.cc
@@ -34,6 +35,8 @@ robocal_enable_warnings(robocal_commands)
 add_library(robocal_benches STATIC
   benches/cmd_bench.cc
   benches/bench_paper_camera.cc
+  benches/paper_bench_table.cc
+  benches/bench_paper_3d.cc
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc
   benches/bench_scan.cc

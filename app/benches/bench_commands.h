@@ -10,6 +10,8 @@ namespace robocal::cli {
 // robocal bench paper-camera: the paper's camera experiments 1-5 and the
 // real-size speed case (bench_paper_camera.cc).
 void AddBenchPaperCameraCommand(CLI::App& bench);
+// robocal bench paper-3d: the paper's 3D experiments 1-4 (bench_paper_3d.cc).
+void AddBenchPaper3dCommand(CLI::App& bench);
 
 // robocal bench detect: circle detection accuracy (bench_detect.cc, owned by
 // the circle-detection part).

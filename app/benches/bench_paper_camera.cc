@@ -11,6 +11,7 @@
 
 #include "bench_commands.h"
 #include "cli_common.h"
+#include "paper_bench_table.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
@@ -21,7 +22,6 @@
 namespace robocal::cli {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 struct BenchArguments {
   int repeats = 20;
@@ -31,35 +31,8 @@ struct BenchArguments {
   double evaluation_noise_px = 0.0;
 };
 
-// One setting of the simulation (a point on an experiment's x axis).
-struct Level {
-  int experiment = 0;
-  FixedAt fixed_at = FixedAt::kTruth;
-  double noise_px = 1.0;
-  double error_factor = 1.0;
-  int poses = 15;
-};
-
-// Means over the repeats of one level.
-struct LevelResult {
-  Level level;
-  int runs = 0;
-  int failed = 0;
-  // Mean |Delta^ - Delta| over the estimated offsets (comparable with the
-  // sigmas) and over the fixed ones (non-zero only with fixed_at = nominal).
-  double joint_length_error = 0, joint_angle_error = 0;
-  double fixed_length_error = 0, fixed_angle_error = 0;
-  double hand_eye_translation_error = 0, hand_eye_rotation_error = 0;
-  double joint_length_sigma = 0, joint_angle_sigma = 0;  // mean reported sigma (estimated ones)
-  double hand_eye_translation_sigma = 0, hand_eye_rotation_sigma = 0;  // |(s_x, s_y, s_z)|
-  double sigma0 = 0;
-  double nominal_E_RMS = 0, nominal_E_T = 0, nominal_E_R = 0;
-  double calibrated_E_RMS = 0, calibrated_E_T = 0, calibrated_E_R = 0;
-  double seconds = 0;
-};
-
-std::vector<Level> LevelsOf(int experiment) {
-  std::vector<Level> levels;
+std::vector<BenchLevel> LevelsOf(int experiment) {
+  std::vector<BenchLevel> levels;
   const FixedAt fixed = (experiment == 3 || experiment == 4) ? FixedAt::kNominal : FixedAt::kTruth;
   if (experiment == 1 || experiment == 3) {
     for (double noise : {0.0, 1.0, 2.0, 3.0, 4.0}) levels.push_back({experiment, fixed, noise, 1.0, 15});
@@ -71,17 +44,12 @@ std::vector<Level> LevelsOf(int experiment) {
   return levels;
 }
 
-bool IsLength(const std::string& name) {
-  const std::string suffix = name.substr(name.find('.') + 1);
-  return suffix == "d" || suffix == "a";
-}
-
 // Runs one repeat; false (with a message) when a step failed.
-bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
-             const BenchArguments& arguments, LevelResult* sums, std::string* message) {
+bool RunOnce(const Scenario& scenario, const BenchLevel& level, std::uint64_t seed,
+             const BenchArguments& arguments, BenchLevelResult* sums, std::string* message) {
   SimulationOptions options;
   options.seed = seed;
-  options.noise_px = level.noise_px;
+  options.noise_px = level.noise;
   options.error_factor = level.error_factor;
   options.poses = level.poses;
   options.fixed_at = level.fixed_at;
@@ -114,48 +82,7 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
     return false;
   }
 
-  // Parameter errors against the truth (all offsets, estimated or fixed).
-  // Index 0: estimated, 1: fixed.
-  double length_error[2] = {0, 0}, angle_error[2] = {0, 0}, length_sigma = 0, angle_sigma = 0;
-  int lengths[2] = {0, 0}, angles[2] = {0, 0};
-  Eigen::Vector3d hand_eye_sigma = Eigen::Vector3d::Zero(), hand_eye_angle_sigma = Eigen::Vector3d::Zero();
-  for (const ParameterEstimate& estimate : result->parameters) {
-    if (estimate.name.rfind("joint", 0) == 0) {
-      SystemState copy = truth;
-      const double error = std::abs(estimate.value - *FindNamedValue(estimate.name, &copy));
-      const int kind = estimate.estimated ? 0 : 1;
-      if (IsLength(estimate.name)) {
-        length_error[kind] += error;
-        ++lengths[kind];
-        if (estimate.estimated) length_sigma += estimate.std;
-      } else {
-        angle_error[kind] += error;
-        ++angles[kind];
-        if (estimate.estimated) angle_sigma += estimate.std;
-      }
-    } else if (estimate.name.rfind("hand_eye.", 0) == 0) {
-      static const std::vector<std::string> kComponents = {"tx", "ty", "tz", "alpha", "beta", "gamma"};
-      for (int k = 0; k < 6; ++k) {
-        if (estimate.name == "hand_eye." + kComponents[k]) {
-          (k < 3 ? hand_eye_sigma : hand_eye_angle_sigma)(k % 3) = estimate.std;
-        }
-      }
-    }
-  }
-  const Rigid3d estimated_T_s_t = result->state.T_s_t(), true_T_s_t = truth.T_s_t();
-  sums->joint_length_error += length_error[0] / std::max(1, lengths[0]);
-  sums->joint_angle_error += angle_error[0] / std::max(1, angles[0]);
-  sums->fixed_length_error += length_error[1] / std::max(1, lengths[1]);
-  sums->fixed_angle_error += angle_error[1] / std::max(1, angles[1]);
-  sums->joint_length_sigma += length_sigma / std::max(1, lengths[0]);
-  sums->joint_angle_sigma += angle_sigma / std::max(1, angles[0]);
-  sums->hand_eye_translation_error +=
-      (estimated_T_s_t.translation - true_T_s_t.translation).norm();
-  sums->hand_eye_rotation_error +=
-      RotationAngleBetween(estimated_T_s_t.rotation, true_T_s_t.rotation);
-  sums->hand_eye_translation_sigma += hand_eye_sigma.norm();
-  sums->hand_eye_rotation_sigma += hand_eye_angle_sigma.norm();
-  sums->sigma0 += result->sigma0;
+  AddParameterErrors(*result, truth, 1.0, sums);
   sums->nominal_E_RMS += nominal->mean_E_RMS_px;
   sums->nominal_E_T += nominal->mean_E_T_m;
   sums->nominal_E_R += nominal->mean_E_R_rad;
@@ -163,57 +90,6 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   sums->calibrated_E_T += calibrated->mean_E_T_m;
   sums->calibrated_E_R += calibrated->mean_E_R_rad;
   return true;
-}
-
-void Average(LevelResult* result) {
-  const double n = std::max(1, result->runs);
-  for (double* value :
-       {&result->joint_length_error, &result->joint_angle_error, &result->fixed_length_error,
-        &result->fixed_angle_error, &result->hand_eye_translation_error,
-        &result->hand_eye_rotation_error, &result->joint_length_sigma, &result->joint_angle_sigma,
-        &result->hand_eye_translation_sigma, &result->hand_eye_rotation_sigma, &result->sigma0,
-        &result->nominal_E_RMS, &result->nominal_E_T, &result->nominal_E_R,
-        &result->calibrated_E_RMS, &result->calibrated_E_T, &result->calibrated_E_R}) {
-    *value /= n;
-  }
-}
-
-std::string CsvHeader() {
-  return "experiment,fixed_at,noise_px,error_factor,poses,runs,failed,"
-         "joint_length_mae_m,joint_angle_mae_rad,fixed_length_mae_m,fixed_angle_mae_rad,"
-         "hand_eye_translation_error_m,"
-         "hand_eye_rotation_error_rad,joint_length_sigma_m,joint_angle_sigma_rad,"
-         "hand_eye_translation_sigma_m,hand_eye_rotation_sigma_rad,sigma0_px,"
-         "nominal_E_RMS_px,nominal_E_T_m,nominal_E_R_rad,calibrated_E_RMS_px,"
-         "calibrated_E_T_m,calibrated_E_R_rad,seconds\n";
-}
-
-std::string CsvRow(const LevelResult& r) {
-  char line[1024];
-  std::snprintf(line, sizeof(line),
-                "%d,%s,%g,%g,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                "%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n",
-                r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise_px,
-                r.level.error_factor, r.level.poses, r.runs, r.failed, r.joint_length_error,
-                r.joint_angle_error, r.fixed_length_error, r.fixed_angle_error,
-                r.hand_eye_translation_error, r.hand_eye_rotation_error,
-                r.joint_length_sigma, r.joint_angle_sigma, r.hand_eye_translation_sigma,
-                r.hand_eye_rotation_sigma, r.sigma0, r.nominal_E_RMS, r.nominal_E_T,
-                r.nominal_E_R, r.calibrated_E_RMS, r.calibrated_E_T, r.calibrated_E_R, r.seconds);
-  return line;
-}
-
-void PrintRow(const LevelResult& r) {
-  std::printf("%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
-              " | %7.3f %6.3f %6.4f\n",
-              r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise_px,
-              r.level.error_factor, r.level.poses, r.runs, r.joint_length_error * 1e3,
-              r.joint_angle_error / kDeg, r.hand_eye_translation_error * 1e3,
-              r.hand_eye_rotation_error / kDeg, r.joint_length_sigma * 1e3,
-              r.joint_angle_sigma / kDeg, r.nominal_E_RMS, r.nominal_E_T * 1e3,
-              r.nominal_E_R / kDeg, r.calibrated_E_RMS, r.calibrated_E_T * 1e3,
-              r.calibrated_E_R / kDeg);
-  std::fflush(stdout);
 }
 
 // The paper's real size (Section 7.4 camera robot): 3 stations x 30 images,
@@ -296,38 +172,21 @@ void RunBench(const BenchArguments& arguments) {
     }
     experiments.push_back(std::stoi(item));
   }
-  if (!experiments.empty()) {
-    std::printf("paper camera experiments, %d repeats (seeds 1..%d), evaluation: %d poses, d = "
-                "%.2f m, %.1f px noise on the evaluation images\n",
+  std::vector<BenchLevel> levels;
+  for (int experiment : experiments) {
+    for (const BenchLevel& level : LevelsOf(experiment)) levels.push_back(level);
+  }
+  char title[256];
+  std::snprintf(title, sizeof(title),
+                "paper camera experiments, %d repeats (seeds 1..%d), evaluation: %d poses, d = "
+                "%.2f m, %.1f px noise on the evaluation images",
                 arguments.repeats, arguments.repeats, arguments.evaluation_poses,
                 scenario.evaluation_distance, arguments.evaluation_noise_px);
-    std::printf("exp fixed   noise factor poses runs | mean abs error (estimated): len[mm] ang[deg] HEt[mm] "
-                "HEr[deg] | sigma: len[mm] ang[deg] | nominal E_RMS[px] E_T[mm] E_R[deg] | "
-                "calibrated E_RMS E_T E_R\n");
-  }
-  std::string csv = CsvHeader();
-  for (int experiment : experiments) {
-    for (const Level& level : LevelsOf(experiment)) {
-      LevelResult result;
-      result.level = level;
-      const auto start = std::chrono::steady_clock::now();
-      for (int repeat = 0; repeat < arguments.repeats; ++repeat) {
-        std::string message;
-        if (RunOnce(scenario, level, static_cast<std::uint64_t>(repeat + 1), arguments, &result,
-                    &message)) {
-          ++result.runs;
-        } else {
-          ++result.failed;
-          std::fprintf(stderr, "  experiment %d seed %d failed: %s\n", experiment, repeat + 1,
-                       message.c_str());
-        }
-      }
-      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      Average(&result);
-      PrintRow(result);
-      csv += CsvRow(result);
-    }
-  }
+  const std::string csv = RunBenchLevels(
+      title, levels, arguments.repeats, BenchUnits(),
+      [&](const BenchLevel& level, std::uint64_t seed, BenchLevelResult* sums, std::string* message) {
+        return RunOnce(scenario, level, seed, arguments, sums, message);
+      });
   if (!experiments.empty()) {
     ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
     std::printf("wrote %s/experiments.csv\n", arguments.out.c_str());

@@ -9,6 +9,7 @@ void AddBenchCommand(CLI::App& app) {
       "bench", "Benchmarks: print a table and write CSV (not tests; see docs/simulation.md)");
   command->require_subcommand(1);
   AddBenchPaperCameraCommand(*command);
+  AddBenchPaper3dCommand(*command);
   AddBenchDetectCommand(*command);
   AddBenchScanCommand(*command);
   AddBenchScanAdjustCommand(*command);

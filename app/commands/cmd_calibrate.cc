@@ -24,6 +24,7 @@
 #include "robocal/dataset.h"
 #include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
+#include "robocal/scan_pipeline.h"
 
 namespace robocal::cli {
 namespace {
@@ -66,16 +67,66 @@ void PrintSummary(const CalibrationResult& result, int num_captures) {
                 p.std * scale, unit.c_str(), T_text,
                 p.highly_significant ? "yes (0.1 %)" : (p.significant ? "yes (1 %)" : "no"));
   }
+  if (result.functional_model == "gauss_helmert") {
+    std::printf("%d scans, %d points (conditions), %d unknowns, redundancy %d; sigma0 = %.4f mm, "
+                "RMS distance = %.4f mm\n",
+                num_captures, result.num_observations, result.num_unknowns, result.redundancy,
+                result.sigma0 * 1e3, result.rms_distance_m * 1e3);
+  } else {
+    std::printf("%d images, %d observations, %d unknowns, redundancy %d; sigma0 = %.4f px, "
+                "RMS = %.4f px\n",
+                num_captures, result.num_observations, result.num_unknowns, result.redundancy,
+                result.sigma0, result.rms_px);
+  }
   std::printf(
-      "%d images, %d observations, %d unknowns, redundancy %d; sigma0 = %.4f px, RMS = %.4f px\n"
       "%d iterations, %s (%s); F(0.99;1,r) = %.3f, F(0.999;1,r) = %.3f; "
       "lambda_min/lambda_max = %.2g\n"
       "time: jacobian %.3f s, solve %.3f s, covariance %.3f s, total %.3f s\n",
-      num_captures, result.num_observations, result.num_unknowns, result.redundancy, result.sigma0,
-      result.rms_px, result.iterations, result.converged ? "converged" : "NOT converged",
+      result.iterations, result.converged ? "converged" : "NOT converged",
       result.linear_solver.c_str(), result.F_threshold_alpha_01, result.F_threshold_alpha_001,
       result.smallest_relative_eigenvalue, result.timings.jacobian_s, result.timings.solve_s, result.timings.covariance_s,
       result.timings.total_s);
+}
+
+// The 3D path (paper Section 6): the scan pipeline (scan_pipeline.h).
+void RunCalibrateScans(const CalibrateArguments& args, const Dataset& dataset) {
+  ScanCalibrationJob job;
+  job.fix = args.fix;
+  job.free = args.free;
+  job.options.adjustment.max_iterations = args.max_iterations;
+  PipelineStage stage = PipelineStage::kInput;
+  StatusOr<ScanCalibrationRun> run = RunScanCalibration(dataset, job, &stage);
+  if (!run.ok()) {
+    throw CommandError(stage == PipelineStage::kInput ? kExitBadInput : kExitFailure,
+                       run.message());
+  }
+  const CalibrationResult& result = run->result;
+  if (!args.quiet) {
+    double match_seconds = 0.0;
+    for (const ScanCaptureReport& capture : run->captures) {
+      match_seconds += capture.match_seconds;
+      if (!capture.used) {
+        std::cout << capture.cloud_file << ": object not found ("
+                  << (capture.message.empty() ? "no match" : capture.message) << "), left out\n";
+      }
+    }
+    std::cout << "matching: object found in " << run->captures.size() - run->NumLeftOut()
+              << " of " << run->captures.size() << " scans, ";
+    int points = 0;
+    for (const ScanObservations& scan : run->input.scans) points += static_cast<int>(scan.points_s.size());
+    std::cout << points << " points after preprocessing, " << match_seconds << " s\n";
+    for (const std::string& note : run->initialization_notes) std::cout << note << "\n";
+    for (const std::string& note : result.notes) std::cout << note << "\n";
+    PrintSummary(result, static_cast<int>(run->input.scans.size()));
+  }
+  ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
+  if (!args.quiet) std::cout << "wrote " << args.output << "\n";
+  if (!result.converged) {
+    throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
+                                         std::to_string(result.iterations) +
+                                         " iterations; wrote " + args.output +
+                                         " marked \"converged\": false");
+  }
 }
 
 void RunCalibrate(const CalibrateArguments& args) {
@@ -84,17 +135,15 @@ void RunCalibrate(const CalibrateArguments& args) {
   CheckOutput(args.output, DatasetInputFiles(args.dataset, &dataset));
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
   if (!sensor->IsProjective()) {
-    throw CommandError(kExitNotImplemented,
-                       "calibrate: sensor \"" + sensor->Name() +
-                           "\" is a 3D sensor; the Gauss-Helmert adjustment (paper Section 6) "
-                           "is not implemented yet");
+    RunCalibrateScans(args, dataset);
+    return;
   }
   for (const Station& station : dataset.stations) {
     for (const Capture& capture : station.captures) {
       if (capture.source == ObservationSource::kCloud) {
-        throw CommandError(kExitNotImplemented,
-                           "calibrate: point-cloud captures (paper Section 6) are not "
-                           "implemented yet");
+        throw CommandError(kExitBadInput, dataset.path + ": sensor: \"" + sensor->Name() +
+                                              "\" is a camera, but the dataset has "
+                                              "point-cloud captures");
       }
     }
   }

@@ -1,5 +1,6 @@
 // robocal evaluate (docs/evaluation.md): the metrics of paper Section 7.1
-// (E_RMS eq. 41, E_T, E_R) for the nominal and the calibrated model.
+// (E_RMS eq. 41, E_T, E_R) for the nominal and the calibrated model; for a
+// dataset of point clouds those of Section 7.2 (eq. 42, evaluate_scans.h).
 //
 //   robocal evaluate DATASET --result result.json --truth truth.json -o evaluation.json
 //       simulated cell: the truth plays the robot and the camera.
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "evaluate_scans.h"
 #include "evaluation_plan.h"
 #include "robocal/dataset.h"
 #include "robocal/evaluation.h"
@@ -34,6 +36,7 @@ struct EvaluateArguments {
   double distance_m = 0.0;  // 0: truth.json's, else 0.5
   std::uint64_t seed = 1;
   double noise_px = 0.0;    // on the simulated evaluation images (docs/evaluation.md "Noise")
+  bool noisy_scans = false; // 3D cells: the sensor's noise on the evaluation scans
 };
 
 SystemState StateFromFile(const SystemState& layout, const std::string& file) {
@@ -62,6 +65,19 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
     throw CommandError(kExitBadInput, arguments.dataset +
                                           ": the evaluation moves the robot by joints; this "
                                           "dataset carries flange poses only");
+  }
+  if (!ValueOrThrow(DatasetSensor(dataset), kExitBadInput)->IsProjective()) {
+    ScanEvaluateRequest request;
+    request.result = arguments.result;
+    request.truth = arguments.truth;
+    request.nominal_result = arguments.nominal_result;
+    request.out = arguments.out;
+    request.poses = arguments.poses;
+    request.distance_m = arguments.distance_m;
+    request.seed = arguments.seed;
+    request.noisy_scans = arguments.noisy_scans;
+    RunEvaluateSimulatedScans(dataset, request);
+    return;
   }
   const std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(DatasetCamera(dataset), kExitBadInput);
   const std::vector<ControlPoint> points = ValueOrThrow(DatasetControlPoints(dataset), kExitBadInput);
@@ -160,6 +176,10 @@ void AddEvaluateCommand(CLI::App& app) {
                       "pixel noise on the two simulated evaluation images (default 0: the "
                       "metrics then measure the models, not the noise of the evaluation images)")
       ->check(CLI::NonNegativeNumber);
+
+  command->add_flag("--noisy-scans", arguments->noisy_scans,
+                    "3D cells: add the sensor's noise to the simulated evaluation scans (default: "
+                    "noise-free, as --noise-px 0)");
 
   AddEvaluateRealSubcommands(command);
   command->require_subcommand(0, 1);

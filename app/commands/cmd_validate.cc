@@ -8,6 +8,7 @@
 #include "robocal/dataset.h"
 #include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
+#include "robocal/point_cloud_io.h"
 
 namespace robocal::cli {
 namespace {
@@ -70,6 +71,20 @@ void CheckPluginInstalled(const Dataset& dataset, PluginKind kind, const std::st
                          "\" (see robocal plugins)");
 }
 
+// Every cloud file must be readable (not empty, not truncated, x y z fields);
+// one line naming the file otherwise. Returns the number of valid points.
+long long CheckCloudFiles(const Dataset& dataset) {
+  long long points = 0;
+  for (const Station& station : dataset.stations) {
+    for (const Capture& capture : station.captures) {
+      if (capture.source != ObservationSource::kCloud) continue;
+      points += static_cast<long long>(
+          ValueOrThrow(ReadPointCloud(capture.cloud_file), kExitBadInput).size());
+    }
+  }
+  return points;
+}
+
 }  // namespace
 
 void AddValidateCommand(CLI::App& app) {
@@ -79,22 +94,28 @@ void AddValidateCommand(CLI::App& app) {
       "joint counts)");
   command->footer(
       "Example: robocal validate cell/dataset.json\n"
-      "Runs every check of the loader (docs/dataset-format.md) and checks that the sensor and\n"
-      "target plugins are installed. Exit code 0 when valid, 2 with one line naming the file,\n"
-      "the field and what was expected.");
+      "Runs every check of the loader (docs/dataset-format.md), checks that the sensor and\n"
+      "target plugins are installed and reads every point-cloud file. Exit code 0 when valid,\n"
+      "2 with one line naming the file, the field and what was expected.");
   auto dataset_path = std::make_shared<std::string>();
   auto skip_plugins = std::make_shared<bool>(false);
   command->add_option("DATASET", *dataset_path, "dataset file (docs/dataset-format.md)")
       ->required();
   command->add_flag("--no-plugin-check", *skip_plugins,
                     "do not check that the sensor and target plugins are installed");
-  command->callback([dataset_path, skip_plugins] {
+  auto skip_clouds = std::make_shared<bool>(false);
+  command->add_flag("--no-cloud-check", *skip_clouds,
+                    "do not read the point-cloud files (they are read by default, so that an "
+                    "empty or truncated cloud is reported here)");
+  command->callback([dataset_path, skip_plugins, skip_clouds] {
     const Dataset dataset = ValueOrThrow(LoadDataset(*dataset_path));
     if (!*skip_plugins) {
       CheckPluginInstalled(dataset, PluginKind::kSensor, dataset.sensor.plugin, "sensor.plugin");
       CheckPluginInstalled(dataset, PluginKind::kTarget, dataset.target.plugin, "target.plugin");
     }
+    const long long cloud_points = *skip_clouds ? 0 : CheckCloudFiles(dataset);
     std::cout << Summary(dataset);
+    if (cloud_points > 0) std::cout << "  cloud points: " << cloud_points << " (all files read)\n";
   });
 }
 

@@ -1,11 +1,15 @@
 # pipeline: the process-wide plugin registry and everything that creates
 # sensors and targets through it (robocal/plugin_context.h), and the one
 # calibration pipeline dataset -> start values -> initialisation -> adjustment
-# -> result (robocal/camera_calibration.h). The only module, besides app/,
+# -> result, for cameras (robocal/camera_calibration.h) and 3D scans
+# (robocal/scan_pipeline.h). The only module, besides app/,
 # that may name GlobalPluginRegistry().
 robocal_add_module(NAME pipeline
   SOURCES
     src/plugin_context.cc
+    src/pipeline_setup.cc
     src/camera_calibration.cc
-  DEPENDS util geometry kinematics sensor plugin scene estimation adjustment detection simulation
-          evaluation)
+    src/scan_pipeline.cc
+    src/simulated_scan_evaluation.cc
+  DEPENDS util geometry kinematics pointcloud sensor plugin scene estimation adjustment detection simulation
+          evaluation matching)

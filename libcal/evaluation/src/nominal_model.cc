@@ -27,7 +27,7 @@ std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset) {
   return captures;
 }
 
-SystemState StateLayoutFor(const Dataset& dataset, const ProjectiveSensor& sensor) {
+SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor) {
   SystemState state;
   state.robot = dataset.robot;
   state.offsets.assign(static_cast<size_t>(kParametersPerJoint * dataset.robot.NumJoints()), 0.0);

@@ -80,6 +80,27 @@ StatusOr<std::unique_ptr<ProjectiveSensor>> DatasetCamera(const Dataset& dataset
   return camera;
 }
 
+StatusOr<std::unique_ptr<PointSensor>> DatasetPointSensor(const Dataset& dataset) {
+  StatusOr<std::unique_ptr<PointSensor>> sensor =
+      GlobalPluginRegistry().CreatePointSensor(dataset.sensor.plugin, dataset.sensor.config_json);
+  if (!sensor.ok()) return sensor.status().WithPrefix(dataset.path + ": sensor: ");
+  return sensor;
+}
+
+StatusOr<std::unique_ptr<SurfaceTarget>> CreateDatasetSurfaceTarget(const Dataset& dataset) {
+  if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
+    return Status::Error(dataset.path + ": target: expected a surface target with a definition "
+                                        "file (e.g. \"plugin\": \"cad_frustum\")");
+  }
+  StatusOr<std::string> text = ReadTextFile(dataset.target.definition_file);
+  ROBOCAL_RETURN_IF_ERROR(text.status());
+  const std::string& file = dataset.target.definition_file;
+  StatusOr<std::unique_ptr<SurfaceTarget>> target = GlobalPluginRegistry().CreateSurfaceTarget(
+      dataset.target.plugin, *text, file.substr(0, file.find_last_of('/')));
+  if (!target.ok()) return target.status().WithPrefix(dataset.path + ": target: ");
+  return target;
+}
+
 StatusOr<std::unique_ptr<PointTarget>> CreateDatasetTarget(const Dataset& dataset) {
   if (dataset.target.plugin.empty() || dataset.target.definition_file.empty()) {
     return Status::Error(dataset.path +

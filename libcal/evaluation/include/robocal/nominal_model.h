@@ -25,7 +25,7 @@ std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset);
 // A SystemState laid out for `dataset` and `sensor`: its robot, zero offsets,
 // one world-base pose per station, the sensor's parameters with the dataset's
 // start values (0 where none is given).
-SystemState StateLayoutFor(const Dataset& dataset, const ProjectiveSensor& sensor);
+SystemState StateLayoutFor(const Dataset& dataset, const SensorModel& sensor);
 
 // Adjusts hand_eye, world_base and camera with all offsets fixed at 0, from
 // `start` (its offsets are ignored). Errors from Calibrate().

@@ -27,6 +27,7 @@
 #include "robocal/dataset.h"
 #include "robocal/gross_errors.h"
 #include "robocal/image_observations.h"
+#include "robocal/pipeline_setup.h"
 #include "robocal/sensor_model.h"
 #include "robocal/status.h"
 
@@ -47,10 +48,6 @@ struct CameraCalibrationJob {
   OutlierRejectionOptions outlier_rejection;
 };
 
-// Where a pipeline stopped, so that a front end can tell bad input from a
-// calibration that failed.
-enum class PipelineStage { kInput, kDetection, kInitialization, kAdjustment, kDone };
-
 struct CameraCalibrationRun {
   std::unique_ptr<ProjectiveSensor> sensor;  // the dataset's camera (input.sensor points here)
   CalibrationProblemInput input;             // what was adjusted, with the initialised start
@@ -67,12 +64,10 @@ StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
                                                     const CameraCalibrationJob& job,
                                                     PipelineStage* stage = nullptr);
 
-// Start values of the camera from the dataset and the sensor plugin
-// (SensorModel::StartValues), laid out for the dataset (StateLayoutFor).
+// SensorStartState (pipeline_setup.h) of the camera.
 StatusOr<SystemState> CameraStartState(const Dataset& dataset, const ProjectiveSensor& sensor);
 
-// The estimated set: DefaultFreeParameterNames, then the dataset's fix/free,
-// then the job's (ApplyFixFree in parameter_blocks.h).
+// EstimatedParameterNames (pipeline_setup.h) with the job's fix / free.
 StatusOr<std::vector<std::string>> EstimatedParameterNames(const Dataset& dataset,
                                                            const SystemState& start,
                                                            const CameraCalibrationJob& job);

@@ -42,6 +42,12 @@ StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset);
 // The dataset's sensor as a camera; a 3D sensor is an error.
 StatusOr<std::unique_ptr<ProjectiveSensor>> DatasetCamera(const Dataset& dataset);
 
+// The dataset's sensor as a 3D point sensor; a camera is an error.
+StatusOr<std::unique_ptr<PointSensor>> DatasetPointSensor(const Dataset& dataset);
+// The dataset's target as a surface (e.g. cad_frustum). Errors name the
+// dataset and the field.
+StatusOr<std::unique_ptr<SurfaceTarget>> CreateDatasetSurfaceTarget(const Dataset& dataset);
+
 // The dataset's target (with control points, for image captures), created
 // from its plugin name and definition file. Errors name the dataset and the field.
 StatusOr<std::unique_ptr<PointTarget>> CreateDatasetTarget(const Dataset& dataset);

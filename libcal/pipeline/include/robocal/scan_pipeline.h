@@ -1,0 +1,116 @@
+// The one 3D-sensor calibration pipeline (paper Section 6), used by
+// `robocal calibrate`, `robocal evaluate`, the benches and the tests; the
+// camera pipeline's twin (camera_calibration.h), sharing its start values and
+// parameter selection (pipeline_setup.h):
+//
+//   dataset --> point sensor and surface target from their plugins
+//           --> each capture's cloud read (point_cloud_io.h); a cloud far
+//               larger than the object is refused as being in another unit
+//           --> surface matching (scan_matching.h): without a prediction
+//               (global) for a station's first scans; once a station has
+//               `global_scans_per_station` matched scans its hand-eye and
+//               world-base poses are initialised from them and the other
+//               scans are matched with the prediction
+//               T_s_w = T_s_t T_b_t(q)^-1 T_b_w (global again if that fails)
+//           --> Section 6.5 preprocessing (~500 points per scan, face ids)
+//           --> a scan without the object is left out with a note, never fatal
+//           --> start values and the estimated set as for cameras
+//           --> initialisation: object pose per scan -> Daniilidis per
+//               station -> world-base averaged (InitializeScanPoses)
+//           --> the Gauss-Helmert adjustment (CalibrateScans) with the
+//               target's SurfaceIndex as the correspondence callback
+//           --> the result, with notes on left-out scans and re-assigned
+//               correspondences.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "robocal/calibration.h"
+#include "robocal/dataset.h"
+#include "robocal/pipeline_setup.h"
+#include "robocal/scan_calibration.h"
+#include "robocal/scan_matching.h"
+#include "robocal/sensor_model.h"
+#include "robocal/status.h"
+#include "robocal/surface_index.h"
+#include "robocal/target_model.h"
+
+namespace robocal {
+
+struct ScanCalibrationJob {
+  // Applied after the dataset's calibration.fix / calibration.free.
+  std::vector<std::string> fix;
+  std::vector<std::string> free;
+  // Estimate hand-eye and world-base poses only, the offsets fixed at 0
+  // (the nominal model of the evaluation, as CalibrateNominalModel for cameras).
+  bool nominal_kinematics = false;
+  ScanCalibrationOptions options;
+  SurfaceMatcherOptions matching;
+  // Matched scans per station found without a prediction before the
+  // station's poses are initialised and the prediction is used (>= 3, the
+  // hand-eye method's minimum).
+  int global_scans_per_station = 3;
+  // The correspondence callback assigns a point to the nearest used face
+  // within this distance (else it is left out of that iteration).
+  double correspondence_distance_m = 0.01;
+  // The captures' clouds in dataset order (station by station), instead of
+  // reading their cloud files: a simulation kept in memory
+  // (SimulatedCapture::cloud_s). Not owned; null: read the files.
+  const std::vector<std::vector<Eigen::Vector3d>>* clouds_s = nullptr;
+};
+
+// What happened to one capture's cloud.
+struct ScanCaptureReport {
+  std::string label;       // "stations[0].captures[3]"
+  std::string cloud_file;
+  bool used = false;       // the object was found; the scan is in the adjustment
+  bool global = false;     // matched without a prediction
+  int cloud_points = 0;    // valid points read
+  int points = 0;          // after the preprocessing
+  double read_seconds = 0.0;
+  double match_seconds = 0.0;  // matching and preprocessing
+  std::string message;     // why it was left out, or the matcher's notes
+};
+
+struct ScanCalibrationRun {
+  std::unique_ptr<PointSensor> sensor;     // input.sensor points here
+  std::unique_ptr<SurfaceTarget> target;
+  std::shared_ptr<const SurfaceIndex> index;  // the correspondence callback's
+  ScanCalibrationInput input;              // what was adjusted, with the initialised start
+  std::vector<ScanCaptureReport> captures; // every cloud capture, dataset order
+  std::vector<std::string> initialization_notes;
+  CalibrationResult result;
+
+  int NumLeftOut() const;
+};
+
+// Runs the pipeline on `dataset` (every capture must be a cloud). On failure
+// *stage (may be null) says where: kInput for unreadable, empty or truncated
+// clouds, clouds in another unit and no scan with the object; the message
+// names the file or the dataset.
+StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
+                                                const ScanCalibrationJob& job,
+                                                PipelineStage* stage = nullptr);
+
+// The nominal model of the evaluation from a finished run: the same matched
+// scans and initialisation, hand-eye and world-base poses adjusted with the
+// offsets fixed at 0 (as CalibrateNominalModel for cameras).
+StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& run,
+                                                      const ScanCalibrationJob& job);
+
+// True when every capture of the dataset is a point cloud.
+bool IsCloudDataset(const Dataset& dataset);
+
+// The unit check: an error naming `file` when the cloud's bounding box is
+// larger than max_extent_factor object diameters (a cloud in millimetres is
+// 1000 times too large).
+Status CheckCloudUnits(const std::string& file, const std::vector<Eigen::Vector3d>& points,
+                       double object_diameter_m, double max_extent_factor);
+
+// FaceAssignment through `index`: the nearest used face within max_distance_m.
+FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
+                                      double max_distance_m);
+
+}  // namespace robocal

@@ -1,0 +1,251 @@
+#include "robocal/scan_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "robocal/initialization.h"
+#include "robocal/parameter_blocks.h"
+#include "robocal/plugin_context.h"
+#include "robocal/point_cloud_io.h"
+#include "robocal/surface_target_index.h"
+
+namespace robocal {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// One cloud capture of the dataset, in dataset order.
+struct CloudCapture {
+  int station = 0;
+  const Capture* capture = nullptr;
+  std::string label;
+  std::vector<Eigen::Vector3d> points_s;
+};
+
+// T_b_t of a capture with the start offsets (zero) or its flange pose.
+Rigid3d FlangePose(const SystemState& state, const Capture& capture) {
+  return capture.T_b_t ? *capture.T_b_t : state.T_b_t(*capture.joints);
+}
+
+// Hand-eye and world-base pose of one station from its matched scans
+// (Daniilidis, as InitializeScanPoses), for the prediction of its other scans.
+StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<SensorView>& views) {
+  SystemState station = start;
+  station.world_base.assign(1, Pose6d::Zero());
+  std::vector<SensorView> local = views;
+  for (SensorView& view : local) view.station = 0;
+  ROBOCAL_RETURN_IF_ERROR(PosesFromViews(local, HandEyeMethod::kDaniilidis, "scans", &station));
+  return station;
+}
+
+}  // namespace
+
+int ScanCalibrationRun::NumLeftOut() const {
+  int count = 0;
+  for (const ScanCaptureReport& capture : captures) count += capture.used ? 0 : 1;
+  return count;
+}
+
+StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& run,
+                                                      const ScanCalibrationJob& job) {
+  ScanCalibrationInput input = run.input;
+  std::fill(input.start.offsets.begin(), input.start.offsets.end(), 0.0);
+  input.estimated = DefaultFreeParameterNames(input.start, /*with_offsets=*/false);
+  ScanCalibrationOptions options = job.options;
+  options.reassign_given = true;
+  return CalibrateScans(input, options);
+}
+
+bool IsCloudDataset(const Dataset& dataset) {
+  bool any = false;
+  for (const Station& station : dataset.stations) {
+    for (const Capture& capture : station.captures) {
+      if (capture.source != ObservationSource::kCloud) return false;
+      any = true;
+    }
+  }
+  return any;
+}
+
+Status CheckCloudUnits(const std::string& file, const std::vector<Eigen::Vector3d>& points,
+                       double object_diameter_m, double max_extent_factor) {
+  const double extent = BoundingBoxExtent(points).maxCoeff();
+  if (extent <= max_extent_factor * object_diameter_m) return Status::Ok();
+  std::ostringstream message;
+  message << file << ": the cloud spans " << extent << " (file units), "
+          << std::lround(extent / object_diameter_m) << " times the object's size ("
+          << object_diameter_m << " m): expected metres (is it in millimetres?)";
+  return Status::Error(message.str());
+}
+
+FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
+                                      double max_distance_m) {
+  SurfaceIndex::ClosestOptions options;
+  options.used_faces_only = true;
+  options.max_distance = max_distance_m;
+  return [index = std::move(index), options](const Eigen::Vector3d& p_w) {
+    const std::optional<SurfaceIndex::ClosestHit> hit = index->Closest(p_w, options);
+    return hit ? hit->face : -1;
+  };
+}
+
+StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
+                                                const ScanCalibrationJob& job,
+                                                PipelineStage* stage) {
+  PipelineStage ignored;
+  if (stage == nullptr) stage = &ignored;
+  *stage = PipelineStage::kInput;
+  if (!IsCloudDataset(dataset)) {
+    return Status::Error(dataset.path + ": stations: expected point-cloud captures only "
+                                        "(\"cloud\") for a 3D sensor");
+  }
+  if (job.global_scans_per_station < 3) {
+    return Status::Error("scan pipeline: global_scans_per_station must be at least 3");
+  }
+  ScanCalibrationRun run;
+  StatusOr<std::unique_ptr<PointSensor>> sensor = DatasetPointSensor(dataset);
+  if (!sensor.ok()) return sensor.status();
+  run.sensor = std::move(sensor).value();
+  StatusOr<std::unique_ptr<SurfaceTarget>> target = CreateDatasetSurfaceTarget(dataset);
+  if (!target.ok()) return target.status();
+  run.target = std::move(target).value();
+  run.index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*run.target));
+  std::string error;
+  if (!job.matching.IsValid(&error)) return Status::Error("matching options: " + error);
+  const SurfaceMatcher matcher(*run.target, job.matching);
+
+  StatusOr<SystemState> start = SensorStartState(dataset, *run.sensor);
+  if (!start.ok()) return start.status();
+
+  // Read every cloud first: bad files are input errors, before any work.
+  std::vector<CloudCapture> clouds;
+  for (size_t l = 0; l < dataset.stations.size(); ++l) {
+    const Station& station = dataset.stations[l];
+    for (size_t j = 0; j < station.captures.size(); ++j) {
+      CloudCapture cloud;
+      cloud.station = static_cast<int>(l);
+      cloud.capture = &station.captures[j];
+      cloud.label = "stations[" + std::to_string(l) + "].captures[" + std::to_string(j) + "]";
+      ScanCaptureReport report;
+      report.label = cloud.label;
+      report.cloud_file = job.clouds_s == nullptr ? cloud.capture->cloud_file : cloud.label;
+      const auto read_start = std::chrono::steady_clock::now();
+      const size_t index = clouds.size();
+      StatusOr<std::vector<Eigen::Vector3d>> points =
+          job.clouds_s == nullptr ? ReadPointCloud(cloud.capture->cloud_file)
+          : index < job.clouds_s->size()
+              ? StatusOr<std::vector<Eigen::Vector3d>>((*job.clouds_s)[index])
+              : StatusOr<std::vector<Eigen::Vector3d>>(
+                    Status::Error("scan pipeline: " + std::to_string(job.clouds_s->size()) +
+                                  " clouds given for more captures"));
+      if (!points.ok()) return points.status();
+      ROBOCAL_RETURN_IF_ERROR(CheckCloudUnits(report.cloud_file, *points,
+                                              matcher.ObjectDiameter(),
+                                              job.matching.max_extent_factor));
+      report.read_seconds = SecondsSince(read_start);
+      report.cloud_points = static_cast<int>(points->size());
+      cloud.points_s = std::move(points).value();
+      clouds.push_back(std::move(cloud));
+      run.captures.push_back(report);
+    }
+  }
+
+  // Matching, station by station: global until the station's poses can be
+  // initialised, then with the prediction.
+  std::vector<ScanMatch> matches(clouds.size());
+  for (size_t l = 0; l < dataset.stations.size(); ++l) {
+    std::vector<SensorView> views;
+    std::optional<SystemState> station_poses;
+    for (size_t c = 0; c < clouds.size(); ++c) {
+      if (clouds[c].station != static_cast<int>(l)) continue;
+      ScanCaptureReport& report = run.captures[c];
+      const Rigid3d T_b_t = FlangePose(*start, *clouds[c].capture);
+      const auto match_start = std::chrono::steady_clock::now();
+      ScanMatch match;
+      if (station_poses) {
+        const Rigid3d predicted =
+            SensorFromWorld(station_poses->T_s_t(), T_b_t, station_poses->T_b_w(0));
+        match = matcher.Match(clouds[c].points_s, predicted);
+      }
+      if (!match.found) match = matcher.Match(clouds[c].points_s);
+      report.match_seconds = SecondsSince(match_start);
+      report.global = match.used_global_matching;
+      report.message = match.message;
+      report.used = match.found;
+      report.points = match.found ? static_cast<int>(match.points_s.size()) : 0;
+      if (!match.found) continue;
+      views.push_back({0, T_b_t, match.T_s_w});
+      if (!station_poses && static_cast<int>(views.size()) >= job.global_scans_per_station) {
+        StatusOr<SystemState> poses = StationPoses(*start, views);
+        if (poses.ok()) station_poses = std::move(poses).value();
+      }
+      matches[c] = std::move(match);
+    }
+  }
+  int used = 0;
+  for (const ScanCaptureReport& report : run.captures) used += report.used ? 1 : 0;
+  if (used == 0) {
+    return Status::Error(dataset.path + ": the object (" + run.target->Name() +
+                         ") was found in none of the " + std::to_string(clouds.size()) +
+                         " clouds (first: " + run.captures.front().cloud_file + ": " +
+                         run.captures.front().message + ")");
+  }
+
+  ScanCalibrationInput& input = run.input;
+  input.sensor = run.sensor.get();
+  input.faces = run.target->Faces();
+  input.assign_face = SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
+  for (size_t c = 0; c < clouds.size(); ++c) {
+    if (!run.captures[c].used) continue;
+    ScanObservations scan;
+    scan.station = clouds[c].station;
+    scan.joints = clouds[c].capture->joints;
+    scan.T_b_t = clouds[c].capture->T_b_t;
+    scan.points_s = std::move(matches[c].points_s);
+    scan.faces = std::move(matches[c].face_ids);
+    scan.T_s_w = matches[c].T_s_w;
+    scan.label = clouds[c].label;
+    input.scans.push_back(std::move(scan));
+  }
+  input.start = *start;
+  if (job.nominal_kinematics) {
+    input.estimated = DefaultFreeParameterNames(input.start, /*with_offsets=*/false);
+  } else {
+    StatusOr<std::vector<std::string>> estimated =
+        EstimatedParameterNames(dataset, input.start, job.fix, job.free);
+    if (!estimated.ok()) return estimated.status();
+    input.estimated = std::move(estimated).value();
+  }
+
+  *stage = PipelineStage::kInitialization;
+  StatusOr<InitializationResult> initialization = InitializeScanPoses(input);
+  if (!initialization.ok()) return initialization.status();
+  run.initialization_notes = initialization->notes;
+  input.start = initialization->state;
+
+  *stage = PipelineStage::kAdjustment;
+  ScanCalibrationOptions options = job.options;
+  options.reassign_given = true;  // the matcher's faces are the first assignment only
+  StatusOr<CalibrationResult> result = CalibrateScans(input, options);
+  if (!result.ok()) return result.status();
+  run.result = std::move(result).value();
+  for (const ScanCaptureReport& report : run.captures) {
+    if (report.used) continue;
+    run.result.notes.push_back("left out " + report.label + " (" + report.cloud_file +
+                               "): " + (report.message.empty() ? "object not found" : report.message));
+  }
+  int changed = 0;
+  for (int count : run.result.correspondence_changes) changed += count;
+  run.result.notes.push_back("correspondences: " + std::to_string(changed) +
+                             " re-assigned over " +
+                             std::to_string(run.result.correspondence_changes.size()) +
+                             " outer iteration(s)");
+  *stage = PipelineStage::kDone;
+  return run;
+}
+
+}  // namespace robocal
