@@ -121,6 +121,7 @@ set(CLI_TESTS
   export.sh
   output_safety.sh
   simulate_3d.sh
+  scan_pipeline.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# The 3D path end to end (docs/cli.md, docs/adjustment.md "Gauss-Helmert"):
+# simulate --scenario paper-3d -> calibrate -> evaluate on a small cell
+# (8 scans, every 8th ray): the calibrated E_RMS (eq. 42) at least 85 % below
+# the nominal model's; a scan without the object is left out by name; bad
+# clouds (empty, truncated, in millimetres, no object anywhere) give exit 2,
+# one line naming the file, and no result.json.
+source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
+
+expect_ok sim "$robocal" simulate --scenario paper-3d -o "$work/sim" --poses 8 --seed 3 \
+  --cloud-stride 8
+expect_ok validate "$robocal" validate "$work/sim/dataset.json"
+expect_grep "cloud points: [0-9]+" "$work/validate.out" "validate reads the clouds"
+
+expect_ok calibrate "$robocal" calibrate "$work/sim/dataset.json" -o "$work/result.json"
+expect_grep "object found in 8 of 8 scans" "$work/calibrate.out" "every scan matched"
+expect_grep "correspondences: [0-9]+ re-assigned" "$work/calibrate.out" "re-assignment reported"
+expect_grep '"functional_model": "gauss_helmert"' "$work/result.json" "Gauss-Helmert result"
+expect_grep '"name": "hand_eye.tx"' "$work/result.json" "camera-path parameter names"
+
+expect_ok evaluate "$robocal" evaluate "$work/sim/dataset.json" --result "$work/result.json" \
+  --truth "$work/sim/truth.json" --poses 4 -o "$work/evaluation.json"
+python3 - "$work/evaluation.json" <<'PY' || fail "calibrated E_RMS not 85 % below nominal"
+import json, sys
+e = json.load(open(sys.argv[1]))
+before = e["models"]["nominal"]["E_RMS_m"]
+after = e["models"]["calibrated"]["E_RMS_m"]
+print(f"E_RMS nominal {before*1e3:.4f} mm, calibrated {after*1e3:.4f} mm")
+sys.exit(0 if after <= 0.15 * before else 1)
+PY
+
+# Helpers: a copy of the dataset whose cloud k is replaced.
+copy_cell() {  # NAME
+  cp -r "$work/sim" "$work/$1"
+}
+ply_rewrite() {  # FILE MODE: mm (coordinates x 1000) | plane (a flat patch, no object)
+  python3 - "$1" "$2" <<'PY'
+import struct, sys
+path, mode = sys.argv[1], sys.argv[2]
+data = open(path, "rb").read()
+end = data.index(b"end_header\n") + len(b"end_header\n")
+n = (len(data) - end) // 24
+xyz = struct.unpack("<%dd" % (3 * n), data[end:end + 24 * n])
+if mode == "mm":
+    xyz = [v * 1000.0 for v in xyz]
+else:
+    xyz = []
+    for i in range(120):
+        for j in range(120):
+            xyz += [-0.15 + 0.0025 * i, -0.15 + 0.0025 * j, 0.45]
+    n = len(xyz) // 3
+header = (b"ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % n +
+          b"property double x\nproperty double y\nproperty double z\nend_header\n")
+open(path, "wb").write(header + struct.pack("<%dd" % len(xyz), *xyz))
+PY
+}
+
+# One scan without the object: left out by name, the calibration goes on.
+copy_cell one_empty
+ply_rewrite "$work/one_empty/clouds/station0_scan002.ply" plane
+expect_ok one_empty "$robocal" calibrate "$work/one_empty/dataset.json" -o "$work/one_empty.json"
+expect_grep "station0_scan002.ply: object not found.*left out" "$work/one_empty.out" \
+  "the scan without the object is named"
+expect_grep "object found in 7 of 8 scans" "$work/one_empty.out" "7 scans used"
+
+# Bad clouds: exit 2, one line naming the file, nothing written.
+copy_cell bad
+: > "$work/bad/clouds/station0_scan001.ply"
+expect_fail 2 empty "$robocal" calibrate "$work/bad/dataset.json" -o "$work/empty.json"
+expect_grep "station0_scan001.ply: empty file" "$work/empty.err" "empty cloud named"
+[[ ! -e "$work/empty.json" ]] || fail "an empty cloud wrote a result"
+expect_fail 2 validate_empty "$robocal" validate "$work/bad/dataset.json"
+expect_grep "station0_scan001.ply" "$work/validate_empty.err" "validate names the empty cloud"
+
+cp "$work/sim/clouds/station0_scan001.ply" "$work/bad/clouds/station0_scan001.ply"
+head -c 5000 "$work/sim/clouds/station0_scan004.ply" > "$work/bad/clouds/station0_scan004.ply"
+expect_fail 2 truncated "$robocal" calibrate "$work/bad/dataset.json" -o "$work/truncated.json"
+expect_grep "station0_scan004.ply: .*truncated" "$work/truncated.err" "truncated cloud named"
+[[ ! -e "$work/truncated.json" ]] || fail "a truncated cloud wrote a result"
+
+cp "$work/sim/clouds/station0_scan004.ply" "$work/bad/clouds/station0_scan004.ply"
+ply_rewrite "$work/bad/clouds/station0_scan005.ply" mm
+expect_fail 2 millimetres "$robocal" calibrate "$work/bad/dataset.json" -o "$work/mm.json"
+expect_grep "station0_scan005.ply: .*expected metres" "$work/millimetres.err" "mm cloud named"
+[[ ! -e "$work/mm.json" ]] || fail "a cloud in mm wrote a result"
+
+copy_cell none
+for file in "$work"/none/clouds/*.ply; do ply_rewrite "$file" plane; done
+expect_fail 2 no_object "$robocal" calibrate "$work/none/dataset.json" -o "$work/none.json"
+expect_grep "found in none of the 8 clouds" "$work/no_object.err" "no object anywhere"
+[[ ! -e "$work/none.json" ]] || fail "clouds without the object wrote a result"
+for label in empty truncated millimetres no_object; do
+  [[ "$(wc -l < "$work/$label.err")" -eq 1 ]] || fail "$label: expected one line: $(cat "$work/$label.err")"
+done
+
+finish scan_pipeline
