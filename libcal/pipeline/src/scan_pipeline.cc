@@ -42,6 +42,50 @@ StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<S
   return station;
 }
 
+// The adjustment finished with the faces of `reassigned` (its last
+// assignment) fixed: *input gets them, no callback, and the start at the
+// estimate; the outer iterations then update only weights and corrections.
+StatusOr<CalibrationResult> FinishWithFrozenFaces(const CalibrationResult& reassigned,
+                                                  const ScanCalibrationOptions& job_options,
+                                                  ScanCalibrationInput* input) {
+  for (ScanObservations& scan : input->scans) scan.faces.assign(scan.points_s.size(), -1);
+  for (const ScanPointResidual& r : reassigned.scan_residuals) {
+    input->scans.at(static_cast<size_t>(r.scan)).faces.at(static_cast<size_t>(r.point)) = r.face;
+  }
+  input->start = reassigned.state;
+  input->assign_face = nullptr;
+  ScanCalibrationOptions options = job_options;
+  options.reassign_given = false;
+  StatusOr<CalibrationResult> frozen = CalibrateScans(*input, options);
+  if (!frozen.ok()) return frozen.status();
+  std::vector<int> changes = reassigned.correspondence_changes;
+  changes.insert(changes.end(), frozen->correspondence_changes.begin(),
+                 frozen->correspondence_changes.end());
+  frozen->correspondence_changes = changes;
+  frozen->iterations += reassigned.iterations;
+  frozen->notes.insert(frozen->notes.begin(),
+                       "correspondences frozen after " +
+                           std::to_string(reassigned.correspondence_changes.size()) +
+                           " outer iterations (" +
+                           std::to_string(reassigned.correspondence_changes.back()) +
+                           " points still changed face in the last)");
+  return frozen;
+}
+
+// CalibrateScans with re-assigned faces (the given ones are the first
+// assignment), frozen after job.reassignment_iterations if they still change.
+StatusOr<CalibrationResult> AdjustScans(const ScanCalibrationJob& job, ScanCalibrationInput* input) {
+  ScanCalibrationOptions options = job.options;
+  options.reassign_given = true;
+  options.max_outer_iterations = std::max(1, job.reassignment_iterations);
+  StatusOr<CalibrationResult> result = CalibrateScans(*input, options);
+  if (!result.ok()) return result.status();
+  if (!result->correspondence_changes.empty() && result->correspondence_changes.back() != 0) {
+    return FinishWithFrozenFaces(*result, job.options, input);
+  }
+  return result;
+}
+
 }  // namespace
 
 int ScanCalibrationRun::NumLeftOut() const {
@@ -53,11 +97,10 @@ int ScanCalibrationRun::NumLeftOut() const {
 StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& run,
                                                       const ScanCalibrationJob& job) {
   ScanCalibrationInput input = run.input;
+  input.assign_face = SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
   std::fill(input.start.offsets.begin(), input.start.offsets.end(), 0.0);
   input.estimated = DefaultFreeParameterNames(input.start, /*with_offsets=*/false);
-  ScanCalibrationOptions options = job.options;
-  options.reassign_given = true;
-  return CalibrateScans(input, options);
+  return AdjustScans(job, &input);
 }
 
 bool IsCloudDataset(const Dataset& dataset) {
@@ -228,9 +271,7 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   input.start = initialization->state;
 
   *stage = PipelineStage::kAdjustment;
-  ScanCalibrationOptions options = job.options;
-  options.reassign_given = true;  // the matcher's faces are the first assignment only
-  StatusOr<CalibrationResult> result = CalibrateScans(input, options);
+  StatusOr<CalibrationResult> result = AdjustScans(job, &input);
   if (!result.ok()) return result.status();
   run.result = std::move(result).value();
   for (const ScanCaptureReport& report : run.captures) {

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "robocal/scan_plane_cost.h"
+#include "robocal/surface_index.h"
 #include "robocal/target_model.h"
 
 namespace robocal {
@@ -27,9 +28,8 @@ using FaceAssignment = std::function<int(const Eigen::Vector3d& p_w)>;
 // The planes of `faces`, same order.
 std::vector<WorldPlane> PlanesOfFaces(const std::vector<SurfaceFace>& faces);
 
-// The point of triangle (a, b, c) closest to p (exact: vertex, edge or interior region).
-Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+// ClosestPointOnTriangle (the point of a triangle closest to p) is geometry's,
+// surface_index.h.
 
 // Exact nearest used face: the face (index into target.Faces()) of the
 // triangle closest to p_w among the faces with used_for_calibration; -1 when
