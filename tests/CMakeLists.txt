@@ -122,6 +122,7 @@ set(CLI_TESTS
   output_safety.sh
   simulate_3d.sh
   scan_pipeline.sh
+  scan_pipeline_noise_free.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

@@ -1,25 +1,25 @@
 #!/usr/bin/env bash
 # The 3D path end to end (docs/cli.md, docs/adjustment.md "Gauss-Helmert"):
 # simulate --scenario paper-3d -> calibrate -> evaluate on a small cell
-# (8 scans, every 8th ray): the calibrated E_RMS (eq. 42) at least 85 % below
+# (15 scans as in the paper, every 8th ray): the calibrated E_RMS (eq. 42) at least 85 % below
 # the nominal model's; a scan without the object is left out by name; bad
 # clouds (empty, truncated, in millimetres, no object anywhere) give exit 2,
 # one line naming the file, and no result.json.
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 
-expect_ok sim "$robocal" simulate --scenario paper-3d -o "$work/sim" --poses 8 --seed 3 \
+expect_ok sim "$robocal" simulate --scenario paper-3d -o "$work/sim" --poses 15 --seed 3 \
   --cloud-stride 8
 expect_ok validate "$robocal" validate "$work/sim/dataset.json"
 expect_grep "cloud points: [0-9]+" "$work/validate.out" "validate reads the clouds"
 
 expect_ok calibrate "$robocal" calibrate "$work/sim/dataset.json" -o "$work/result.json"
-expect_grep "object found in 8 of 8 scans" "$work/calibrate.out" "every scan matched"
+expect_grep "object found in 15 of 15 scans" "$work/calibrate.out" "every scan matched"
 expect_grep "correspondences: [0-9]+ re-assigned" "$work/calibrate.out" "re-assignment reported"
 expect_grep '"functional_model": "gauss_helmert"' "$work/result.json" "Gauss-Helmert result"
 expect_grep '"name": "hand_eye.tx"' "$work/result.json" "camera-path parameter names"
 
 expect_ok evaluate "$robocal" evaluate "$work/sim/dataset.json" --result "$work/result.json" \
-  --truth "$work/sim/truth.json" --poses 4 -o "$work/evaluation.json"
+  --truth "$work/sim/truth.json" --poses 6 -o "$work/evaluation.json"
 python3 - "$work/evaluation.json" <<'PY' || fail "calibrated E_RMS not 85 % below nominal"
 import json, sys
 e = json.load(open(sys.argv[1]))
@@ -61,7 +61,7 @@ ply_rewrite "$work/one_empty/clouds/station0_scan002.ply" plane
 expect_ok one_empty "$robocal" calibrate "$work/one_empty/dataset.json" -o "$work/one_empty.json"
 expect_grep "station0_scan002.ply: object not found.*left out" "$work/one_empty.out" \
   "the scan without the object is named"
-expect_grep "object found in 7 of 8 scans" "$work/one_empty.out" "7 scans used"
+expect_grep "object found in 14 of 15 scans" "$work/one_empty.out" "14 scans used"
 
 # Bad clouds: exit 2, one line naming the file, nothing written.
 copy_cell bad
@@ -87,7 +87,7 @@ expect_grep "station0_scan005.ply: .*expected metres" "$work/millimetres.err" "m
 copy_cell none
 for file in "$work"/none/clouds/*.ply; do ply_rewrite "$file" plane; done
 expect_fail 2 no_object "$robocal" calibrate "$work/none/dataset.json" -o "$work/none.json"
-expect_grep "found in none of the 8 clouds" "$work/no_object.err" "no object anywhere"
+expect_grep "found in none of the 15 clouds" "$work/no_object.err" "no object anywhere"
 [[ ! -e "$work/none.json" ]] || fail "clouds without the object wrote a result"
 for label in empty truncated millimetres no_object; do
   [[ "$(wc -l < "$work/$label.err")" -eq 1 ]] || fail "$label: expected one line: $(cat "$work/$label.err")"
