@@ -42,48 +42,12 @@ StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<S
   return station;
 }
 
-// The adjustment finished with the faces of `reassigned` (its last
-// assignment) fixed: *input gets them, no callback, and the start at the
-// estimate; the outer iterations then update only weights and corrections.
-StatusOr<CalibrationResult> FinishWithFrozenFaces(const CalibrationResult& reassigned,
-                                                  const ScanCalibrationOptions& job_options,
-                                                  ScanCalibrationInput* input) {
-  for (ScanObservations& scan : input->scans) scan.faces.assign(scan.points_s.size(), -1);
-  for (const ScanPointResidual& r : reassigned.scan_residuals) {
-    input->scans.at(static_cast<size_t>(r.scan)).faces.at(static_cast<size_t>(r.point)) = r.face;
-  }
-  input->start = reassigned.state;
-  input->assign_face = nullptr;
-  ScanCalibrationOptions options = job_options;
-  options.reassign_given = false;
-  StatusOr<CalibrationResult> frozen = CalibrateScans(*input, options);
-  if (!frozen.ok()) return frozen.status();
-  std::vector<int> changes = reassigned.correspondence_changes;
-  changes.insert(changes.end(), frozen->correspondence_changes.begin(),
-                 frozen->correspondence_changes.end());
-  frozen->correspondence_changes = changes;
-  frozen->iterations += reassigned.iterations;
-  frozen->notes.insert(frozen->notes.begin(),
-                       "correspondences frozen after " +
-                           std::to_string(reassigned.correspondence_changes.size()) +
-                           " outer iterations (" +
-                           std::to_string(reassigned.correspondence_changes.back()) +
-                           " points still changed face in the last)");
-  return frozen;
-}
-
-// CalibrateScans with re-assigned faces (the given ones are the first
-// assignment), frozen after job.reassignment_iterations if they still change.
+// CalibrateScans with re-assigned faces (the matcher's are the first
+// assignment; CalibrateScans keeps them after max_reassignments).
 StatusOr<CalibrationResult> AdjustScans(const ScanCalibrationJob& job, ScanCalibrationInput* input) {
   ScanCalibrationOptions options = job.options;
   options.reassign_given = true;
-  options.max_outer_iterations = std::max(1, job.reassignment_iterations);
-  StatusOr<CalibrationResult> result = CalibrateScans(*input, options);
-  if (!result.ok()) return result.status();
-  if (!result->correspondence_changes.empty() && result->correspondence_changes.back() != 0) {
-    return FinishWithFrozenFaces(*result, job.options, input);
-  }
-  return result;
+  return CalibrateScans(*input, options);
 }
 
 }  // namespace

@@ -18,8 +18,8 @@
 //           --> initialisation: object pose per scan -> Daniilidis per
 //               station -> world-base averaged (InitializeScanPoses)
 //           --> the Gauss-Helmert adjustment (CalibrateScans) with the
-//               target's SurfaceIndex as the correspondence callback (frozen
-//               after reassignment_iterations if points still change face)
+//               target's SurfaceIndex as the correspondence callback (kept
+//               after options.max_reassignments outer iterations)
 //           --> the result, with notes on left-out scans and re-assigned
 //               correspondences.
 #pragma once
@@ -56,11 +56,6 @@ struct ScanCalibrationJob {
   // The correspondence callback assigns a point to the nearest used face
   // within this distance (else it is left out of that iteration).
   double correspondence_distance_m = 0.01;
-  // Outer iterations with re-assignment; when points still change face
-  // after these (a few points on an edge between two faces can flip back
-  // and forth for ever), the last assignment is frozen and the adjustment
-  // is finished with it (weights and corrections only).
-  int reassignment_iterations = 10;
   // The captures' clouds in dataset order (station by station), instead of
   // reading their cloud files: a simulation kept in memory
   // (SimulatedCapture::cloud_s). Not owned; null: read the files.
