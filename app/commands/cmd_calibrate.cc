@@ -10,6 +10,9 @@
 //      circular marks detected in images, the circle-centre bias correction
 //      (Section 5.6; off with --no-bias-correction);
 //   3. a summary table and result.json (written atomically).
+// A dataset of point clouds (3D sensor) goes through the scan pipeline
+// instead (scan_pipeline.h: reading, matching, preprocessing, Daniilidis
+// initialisation, Gauss-Helmert; docs/scan-pipeline.md).
 // A degenerate pose set or a failed adjustment exits with 1 and the message;
 // an adjustment that does not converge writes its result ("converged": false)
 // and exits with 1. The output is checked before any work (CheckOutput).
@@ -198,7 +201,8 @@ void AddCalibrateCommand(CLI::App& app) {
   auto args = std::make_shared<CalibrateArguments>();
   CLI::App* command = app.add_subcommand(
       "calibrate", "calibrate robot kinematics, hand-eye and world-base poses and the camera "
-                   "from a dataset (Gauss-Markov adjustment, paper Section 5)");
+                   "from a dataset (Gauss-Markov adjustment, paper Section 5; point clouds of a 3D "
+                   "sensor: surface matching and the Gauss-Helmert adjustment, Section 6)");
   command->add_option("dataset", args->dataset, "dataset file (docs/dataset-format.md)")
       ->required();
   command->add_option("-o,--output", args->output, "result file to write (result.json)")
@@ -209,7 +213,7 @@ void AddCalibrateCommand(CLI::App& app) {
   command->add_option("--free", args->free,
                       "estimate this parameter, e.g. camera.sy (repeatable)");
   command->add_option("--max-iterations", args->max_iterations,
-                      "iteration limit of the adjustment")
+                      "iteration limit of the adjustment (3D: of each outer iteration)")
       ->check(CLI::PositiveNumber);
   command->add_flag("--no-bias-correction", args->no_bias_correction,
                     "do not remove the perspective bias of circle centres (paper Section 5.6); "

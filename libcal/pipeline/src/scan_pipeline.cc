@@ -67,6 +67,18 @@ StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& 
   return AdjustScans(job, &input);
 }
 
+SurfaceMatcherOptions MatchingOptionsForSensor(const SurfaceMatcherOptions& options,
+                                               const PointSensor& sensor) {
+  const double sigma =
+      std::sqrt(sensor.PointCovariance(Eigen::Vector3d(0.0, 0.0, 0.4)).trace() / 3.0);
+  SurfaceMatcherOptions widened = options;
+  if (std::isfinite(sigma)) {
+    widened.inlier_distance_m = std::max(options.inlier_distance_m, 4.0 * sigma);
+    widened.max_rms_m = std::max(options.max_rms_m, 2.0 * sigma);
+  }
+  return widened;
+}
+
 bool IsCloudDataset(const Dataset& dataset) {
   bool any = false;
   for (const Station& station : dataset.stations) {
@@ -121,9 +133,10 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (!target.ok()) return target.status();
   run.target = std::move(target).value();
   run.index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*run.target));
+  const SurfaceMatcherOptions matching = MatchingOptionsForSensor(job.matching, *run.sensor);
   std::string error;
-  if (!job.matching.IsValid(&error)) return Status::Error("matching options: " + error);
-  const SurfaceMatcher matcher(*run.target, job.matching);
+  if (!matching.IsValid(&error)) return Status::Error("matching options: " + error);
+  const SurfaceMatcher matcher(*run.target, matching);
 
   StatusOr<SystemState> start = SensorStartState(dataset, *run.sensor);
   if (!start.ok()) return start.status();
@@ -152,7 +165,7 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
       if (!points.ok()) return points.status();
       ROBOCAL_RETURN_IF_ERROR(CheckCloudUnits(report.cloud_file, *points,
                                               matcher.ObjectDiameter(),
-                                              job.matching.max_extent_factor));
+                                              matching.max_extent_factor));
       report.read_seconds = SecondsSince(read_start);
       report.cloud_points = static_cast<int>(points->size());
       cloud.points_s = std::move(points).value();
@@ -196,7 +209,7 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   int used = 0;
   for (const ScanCaptureReport& report : run.captures) used += report.used ? 1 : 0;
   if (used == 0) {
-    return Status::Error(dataset.path + ": the object (" + run.target->Name() +
+    return Status::Error((dataset.path.empty() ? "dataset" : dataset.path) + ": the object (" + run.target->Name() +
                          ") was found in none of the " + std::to_string(clouds.size()) +
                          " clouds (first: " + run.captures.front().cloud_file + ": " +
                          run.captures.front().message + ")");
