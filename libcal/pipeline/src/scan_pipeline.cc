@@ -67,18 +67,6 @@ StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& 
   return AdjustScans(job, &input);
 }
 
-SurfaceMatcherOptions MatchingOptionsForSensor(const SurfaceMatcherOptions& options,
-                                               const PointSensor& sensor) {
-  const double sigma =
-      std::sqrt(sensor.PointCovariance(Eigen::Vector3d(0.0, 0.0, 0.4)).trace() / 3.0);
-  SurfaceMatcherOptions widened = options;
-  if (std::isfinite(sigma)) {
-    widened.inlier_distance_m = std::max(options.inlier_distance_m, 4.0 * sigma);
-    widened.max_rms_m = std::max(options.max_rms_m, 2.0 * sigma);
-  }
-  return widened;
-}
-
 bool IsCloudDataset(const Dataset& dataset) {
   bool any = false;
   for (const Station& station : dataset.stations) {
@@ -133,7 +121,7 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (!target.ok()) return target.status();
   run.target = std::move(target).value();
   run.index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*run.target));
-  const SurfaceMatcherOptions matching = MatchingOptionsForSensor(job.matching, *run.sensor);
+  const SurfaceMatcherOptions& matching = job.matching;
   std::string error;
   if (!matching.IsValid(&error)) return Status::Error("matching options: " + error);
   const SurfaceMatcher matcher(*run.target, matching);

@@ -1,7 +1,6 @@
 #include "robocal/simulated_scan_evaluation.h"
 
 #include "robocal/scan_correspondence.h"
-#include "robocal/scan_pipeline.h"
 #include "robocal/surface_target_index.h"
 
 namespace robocal {
@@ -11,7 +10,7 @@ StatusOr<SimulatedScanEvaluation> EvaluateSimulatedScanCell(
     const PointSensor& sensor, const SurfaceTarget& target,
     const SimulatedScanEvaluationOptions& options) {
   const SurfaceIndex index = MakeSurfaceIndex(target);
-  const SurfaceMatcher matcher(target, MatchingOptionsForSensor(options.matching, sensor));
+  const SurfaceMatcher matcher(target, options.matching);
   const std::vector<WorldPlane> planes = PlanesOfFaces(target.Faces());
 
   ScanEvaluationOptions evaluation = options.evaluation;

@@ -101,13 +101,6 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
 StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& run,
                                                       const ScanCalibrationJob& job);
 
-// The matcher's acceptance thresholds widened for the sensor's noise sigma
-// (from PointCovariance at 0.4 m): inlier distance at least 4 sigma, RMS at
-// least 2 sigma, so that a correct match of a noisy scan (e.g. 2 mm) is not
-// rejected by thresholds made for a precise one. RunScanCalibration uses it.
-SurfaceMatcherOptions MatchingOptionsForSensor(const SurfaceMatcherOptions& options,
-                                               const PointSensor& sensor);
-
 // True when every capture of the dataset is a point cloud.
 bool IsCloudDataset(const Dataset& dataset);
 
