@@ -140,6 +140,8 @@ set(CLI_TESTS
   fingerprints.sh
   validate_agrees.sh
   discover_flow.sh
+  scan_pipeline.sh
+  scan_pipeline_noise_free.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "robocal/scan_plane_cost.h"
+#include "robocal/surface_index.h"
 #include "robocal/target_model.h"
 
 namespace robocal {
@@ -24,6 +25,9 @@ using FaceAssignment = std::function<int(const Eigen::Vector3d& p_w)>;
 
 // The planes of `faces`, same order.
 std::vector<WorldPlane> PlanesOfFaces(const std::vector<SurfaceFace>& faces);
+
+// ClosestPointOnTriangle (the point of a triangle closest to p) is geometry's,
+// surface_index.h.
 
 // Exact nearest used face: the face (index into target.Faces()) of the
 // triangle closest to p_w among the faces with used_for_calibration; -1 when
