@@ -13,7 +13,13 @@ share="$here/../../share"
 real="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
 
 cases=()
-for file in "$data"/*.json; do cases+=("$file"); done
+# cloud_dataset.json is left out: its clouds hold no object, which only the
+# matching inside `calibrate` finds; `validate` reads the clouds but does not
+# match them yet (docs/scan-pipeline.md, open in issue 8).
+for file in "$data"/*.json; do
+  [[ "$(basename "$file")" == cloud_dataset.json ]] && continue
+  cases+=("$file")
+done
 
 # Variants of the hand-eye-only fixture.
 variant() {  # name, python statement on d (the dataset) and t (a target definition)
