@@ -87,7 +87,7 @@ constexpr const char* kExamples =
     "  report     robocal report out/result.json -o out/report\n"
     "  export     robocal export urdf out/result.json -o out/robot.urdf\n"
     "  import     robocal import industrial-calibration ic/cal_data.yaml -o cell/dataset.json\n"
-    "  discover   robocal discover            (not implemented yet: exit code 3)\n"
+    "  discover   robocal discover sim/dataset.json -o sim/discovery\n"
     "  bench      robocal bench paper-camera\n"
     "  plugins    robocal plugins\n"
     "\n"
