@@ -22,6 +22,9 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # robocal_0.1.0_amd64.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Debian's VTK renders through X only, even offscreen: without a display
+# `robocal report` starts its own Xvfb (app/report/offscreen_display.cc).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "xvfb")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "cmake, g++, libeigen3-dev, libceres-dev, libopencv-dev, nlohmann-json3-dev, libyaml-cpp-dev")
 # Only the packaging: the CPack config is written into the build folder.

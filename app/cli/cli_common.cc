@@ -47,7 +47,8 @@ std::string DatasetFingerprint(const Dataset& dataset) {
 }
 
 void CheckDatasetFingerprint(const std::string& file, const std::string& dataset_path,
-                             const std::string& fingerprint, bool ignore) {
+                             const std::string& fingerprint, bool ignore,
+                             const std::vector<std::string>& also_accepted) {
   const StatusOr<std::string> text = ReadTextFile(file);
   if (!text.ok()) return;  // the command's own reader reports it
   const nlohmann::json root = nlohmann::json::parse(*text, nullptr, false);
@@ -65,7 +66,10 @@ void CheckDatasetFingerprint(const std::string& file, const std::string& dataset
     }
   }
   if (recorded.empty() || ignore) return;
-  if (std::find(recorded.begin(), recorded.end(), fingerprint) != recorded.end()) return;
+  const auto belongs = [&](const std::string& candidate) {
+    return std::find(recorded.begin(), recorded.end(), candidate) != recorded.end();
+  };
+  if (belongs(fingerprint) || std::any_of(also_accepted.begin(), also_accepted.end(), belongs)) return;
   throw CommandError(kExitBadInput,
                      file + ": " + key + ": expected " + fingerprint + ", the fingerprint of " +
                          dataset_path + ", got " + recorded.front() +

@@ -77,9 +77,11 @@ std::string DatasetFingerprint(const Dataset& dataset);
 // truth.json: "dataset_fingerprints") records the fingerprint of another
 // dataset than `dataset_path`'s `fingerprint`; a file without one passes
 // (written before fingerprints). `ignore` (--ignore-fingerprint) lets a
-// mismatch pass.
+// mismatch pass. `also_accepted` lists fingerprints that belong as well: for a
+// truth, those of the datasets this one was made from (Dataset::derived_from).
 void CheckDatasetFingerprint(const std::string& file, const std::string& dataset_path,
-                             const std::string& fingerprint, bool ignore);
+                             const std::string& fingerprint, bool ignore,
+                             const std::vector<std::string>& also_accepted = {});
 
 // Creates a directory (and parents); error names the path.
 Status EnsureDirectory(const std::string& path);

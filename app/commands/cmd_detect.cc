@@ -318,6 +318,9 @@ void RunDetectInto(const DetectOptions& options) {
   CheckOutput(out_file, inputs);
   RunJobs(source, &all, std::min<int>(jobs, all.size()), options.quiet);
   ThrowIfUnreadable(all);
+  // The detected dataset remembers where it came from: the truth of a
+  // simulated cell belongs to it as well (docs/cli.md "Fingerprints").
+  dataset.derived_from.insert(dataset.derived_from.begin(), DatasetFingerprint(dataset));
   // Captures without the target are left out of the pre-extracted dataset.
   std::vector<std::vector<bool>> keep(dataset.stations.size());
   for (size_t l = 0; l < dataset.stations.size(); ++l) keep[l].assign(dataset.stations[l].captures.size(), true);

@@ -66,7 +66,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
   CheckDatasetFingerprint(arguments.result, arguments.dataset, fingerprint,
                           arguments.ignore_fingerprint);
   CheckDatasetFingerprint(arguments.truth, arguments.dataset, fingerprint,
-                          arguments.ignore_fingerprint);
+                          arguments.ignore_fingerprint, dataset.derived_from);
   if (dataset.HandEyeOnly()) {
     throw CommandError(kExitBadInput, arguments.dataset +
                                           ": the evaluation moves the robot by joints; this "

@@ -14,13 +14,14 @@ deb="$(ls "$work"/package/robocal_*.deb 2> /dev/null | head -n 1)"
 [[ "$(basename "$deb")" == "robocal_${version}_$(dpkg --print-architecture).deb" ]] ||
   fail "package file name $(basename "$deb"), expected robocal_${version}_<arch>.deb"
 
-expect_ok info dpkg-deb --field "$deb" Package Version Architecture Depends Suggests
+expect_ok info dpkg-deb --field "$deb" Package Version Architecture Depends Recommends Suggests
 expect_grep "^Package: robocal$" "$work/info.out" "wrong package name"
 expect_grep "^Version: ${version//./\\.}$" "$work/info.out" "wrong version"
 for library in libopencv-core libyaml-cpp libcholmod3 libgoogle-glog libc6 libstdc\\+\\+6; do
   expect_grep "^Depends: .*$library" "$work/info.out" "Depends lacks $library"
 done
 expect_grep "^Suggests: .*libceres-dev" "$work/info.out" "Suggests lacks libceres-dev"
+expect_grep "^Recommends: .*xvfb" "$work/info.out" "Recommends lacks xvfb (robocal report needs an X server)"
 
 expect_ok contents dpkg-deb --contents "$deb"
 for file in ./usr/bin/robocal ./usr/lib/robocal/plugins/librobocal_camera.so \

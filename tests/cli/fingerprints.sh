@@ -2,7 +2,8 @@
 # result.json and truth.json carry the fingerprint of their dataset
 # (docs/cli.md "Fingerprints"); `evaluate` and `report` refuse a result or a
 # truth of another dataset, or of a dataset edited since, with exit code 2
-# and one line; --ignore-fingerprint lets it pass.
+# and one line; --ignore-fingerprint lets it pass. A dataset made by `detect`
+# accepts the truth of the dataset it was detected from.
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 
 expect_ok simulate_a "$robocal" simulate --out "$work/a" --seed 1 --poses 8
@@ -41,6 +42,21 @@ json.dump(d, open(sys.argv[1], "w"))
 PY
 expect_fail 2 evaluate_edited "$robocal" evaluate "$work/a_edited.json" --result "$work/ra.json" \
   --truth "$work/a/truth.json" --poses 3 -o "$work/ee.json"
+
+# simulate --images, then detect: the detected dataset names the image dataset
+# in "derived_from", so the simulated truth belongs to it; a result must still
+# be the detected dataset's own.
+expect_ok simulate_images "$robocal" simulate --out "$work/c" --seed 3 --poses 6 --images
+expect_ok detect "$robocal" detect "$work/c/dataset_images.json" --out "$work/c/detected"
+detected="$work/c/detected/dataset_images_points.json"
+expect_grep '"derived_from": \[' "$detected" "the detected dataset records its origin"
+expect_ok calibrate_detected "$robocal" calibrate "$detected" -o "$work/rc.json" --quiet
+expect_ok evaluate_detected "$robocal" evaluate "$detected" --result "$work/rc.json" \
+  --truth "$work/c/truth.json" --poses 3 -o "$work/edet.json"
+expect_fail 2 evaluate_detected_other_truth "$robocal" evaluate "$detected" --result "$work/rc.json" \
+  --truth "$work/b/truth.json" --poses 3 -o "$work/edet2.json"
+expect_fail 2 evaluate_detected_image_result "$robocal" evaluate "$detected" --result "$work/ra.json" \
+  --truth "$work/c/truth.json" --poses 3 -o "$work/edet3.json"
 
 # report: a result with another dataset is refused before rendering.
 expect_fail 2 report_other "$robocal" report "$work/ra.json" --dataset "$work/b/dataset.json" -o "$work/report"

@@ -58,7 +58,8 @@ int Dataset::NumPoints() const {
 
 const std::vector<std::string>& DatasetTopLevelKeys() {
   static const std::vector<std::string> keys = {"format", "version", "description", "robot",
-                                                "sensor", "target",  "stations",    "calibration"};
+                                                "sensor", "target",  "stations",    "calibration",
+                                                "derived_from"};
   return keys;
 }
 
@@ -271,6 +272,9 @@ StatusOr<Dataset> LoadDataset(const std::string& path) {
   if (root.Has("calibration")) {
     ROBOCAL_RETURN_IF_ERROR(
         internal::ReadCalibrationSection(root.Field("calibration"), &dataset.options));
+  }
+  if (root.Has("derived_from")) {
+    ROBOCAL_RETURN_IF_ERROR(root.Field("derived_from").ReadStringList(&dataset.derived_from));
   }
   ROBOCAL_RETURN_IF_ERROR(CheckAcrossSections(root, dataset));
   return dataset;

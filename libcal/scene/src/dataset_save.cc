@@ -199,6 +199,7 @@ Status SaveDataset(const Dataset& dataset, const std::string& path) {
     if (!dataset.options.free.empty()) calibration["free"] = dataset.options.free;
     document["calibration"] = calibration;
   }
+  if (!dataset.derived_from.empty()) document["derived_from"] = dataset.derived_from;
   std::string text;
   AppendReadable(document, 0, &text);
   return WriteFileAtomically(path, text + "\n");

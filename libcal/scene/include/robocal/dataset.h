@@ -76,6 +76,11 @@ struct Dataset {
   TargetConfig target;
   std::vector<Station> stations;
   JobOptions options;
+  // Fingerprints (robocal/fingerprint.h) of the datasets this one was made
+  // from, nearest first: `robocal detect` writes its input's fingerprint here,
+  // so the truth of a simulated cell still belongs to the detected dataset
+  // (docs/cli.md "Fingerprints"). Empty for an original dataset.
+  std::vector<std::string> derived_from;
 
   bool HandEyeOnly() const;   // captures carry flange poses, not joints
   int NumCaptures() const;
