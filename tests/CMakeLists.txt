@@ -68,7 +68,9 @@ set(TEST_SIMULATION_SOURCES
   test_scan_evaluation.cc
 )
 set(TEST_DETECTION_SOURCES
+  halcon_circles_test_util.cc
   test_halcon_circles.cc
+  test_halcon_circles_border.cc
   test_image_pipeline.cc
 )
 set(TEST_SCAN_SOURCES

@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <Eigen/Dense>
 
+#include "halcon_circles_test_util.h"
 #include "plugin_test_util.h"
 #include "robocal/circle_bias.h"
 #include "robocal/ellipse_fit.h"
@@ -29,99 +30,21 @@
 namespace robocal {
 namespace {
 
-// T_s_w of a camera on the side z_w * side > 0 of the plate looking at
-// `target_w` from `distance`, tilted by `tilt` about the plate's x axis and
-// rolled by `roll` about its optical axis. The hexagonal plates are printed
-// on their -z side (HALCON convention), the ROS grid on its +z side.
-constexpr double kHexSide = -1.0;
-constexpr double kRosSide = 1.0;
-Rigid3d LookAt(const Eigen::Vector3d& target_w, double distance, double tilt, double roll, double side) {
-  const Eigen::Vector3d z_s(0.0, std::sin(tilt), -side * std::cos(tilt));
-  const Eigen::Vector3d x_s(1.0, 0.0, 0.0);
-  const Eigen::Vector3d y_s = z_s.cross(x_s);
-  Eigen::Matrix3d r_w_s;
-  r_w_s << x_s, y_s, z_s;
-  r_w_s = r_w_s * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Rigid3d T_w_s(r_w_s, target_w - distance * z_s);
-  return T_w_s.Inverse();
-}
+using circle_test::Compare;
+using circle_test::Errors;
+using circle_test::kHexSide;
+using circle_test::kRosSide;
+using circle_test::LoadTarget;
+using circle_test::LookAt;
+using circle_test::Render;
+using circle_test::Scene;
 
-std::unique_ptr<PointTarget> LoadTarget(const std::string& file) {
-  std::string error;
-  const PluginInfo* info = testing::LoadBuiltPlugin("halcon_circles", &error);
-  if (info == nullptr) ADD_FAILURE() << error;
-  if (info == nullptr) return nullptr;
-  StatusOr<std::string> text = ReadTextFile(std::string(ROBOCAL_TEST_DATA_DIR) + "/../../share/targets/" + file);
-  if (!text.ok()) ADD_FAILURE() << text.message();
-  if (!text.ok()) return nullptr;
-  std::unique_ptr<TargetModel> created(info->create_target(*text, "", &error));
-  if (!created) ADD_FAILURE() << error;
-  std::unique_ptr<PointTarget> target = TakePointTarget(&created);
-  if (created && !target) ADD_FAILURE() << "halcon_circles is not a point target";
-  return target;
-}
 
 // CPU time of this thread: "one core", whatever else runs on the machine.
 double ThreadCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-struct Scene {
-  double focal_px = 1600.0;
-  int width = 640;
-  int height = 512;
-  Rigid3d T_s_w;
-  std::vector<double> Intrinsics() const { return {focal_px, (width - 1) / 2.0, (height - 1) / 2.0}; }
-};
-
-GrayImage Render(const PointTarget& target, const Scene& scene, int supersampling = 8) {
-  HomographyRenderOptions options;
-  options.width = scene.width;
-  options.height = scene.height;
-  options.supersampling = supersampling;
-  const std::vector<double> k = scene.Intrinsics();
-  return RenderThroughHomography(target, PinholeHomography(k[0], k[1], k[2], scene.T_s_w), options);
-}
-
-struct Errors {
-  int matched = 0;
-  double rms_raw = 0.0;         // ellipse centre vs the true ellipse centre (extraction accuracy)
-  Eigen::Vector2d mean_corrected = Eigen::Vector2d::Zero();  // corrected vs projected centre
-  double rms_corrected = 0.0;
-  double max_corrected = 0.0;
-};
-
-Errors Compare(const PointTarget& target, const Scene& scene, const Detection& detection) {
-  const PinholeSensor sensor;
-  const std::vector<double> k = scene.Intrinsics();
-  Errors e;
-  std::map<int, ControlPoint> by_id;
-  for (const ControlPoint& cp : target.ControlPoints()) by_id[cp.id] = cp;
-  const StatusOr<std::vector<ImagePoint>> corrected =
-      CorrectCircleCentres(sensor, k.data(), scene.T_s_w, target.ControlPoints(), detection.points);
-  EXPECT_TRUE(corrected.ok()) << corrected.message();
-  if (!corrected.ok()) return e;
-  double sum_raw = 0.0, sum_corrected = 0.0;
-  for (size_t i = 0; i < detection.points.size(); ++i) {
-    const ControlPoint& cp = by_id.at(detection.points[i].id);
-    Eigen::Vector2d truth;
-    sensor.Project(k.data(), scene.T_s_w * cp.p_w, &truth, nullptr, nullptr);
-    const Eigen::Vector2d bias = *CircleCentreBias(sensor, k.data(), scene.T_s_w, cp);
-    sum_raw += (detection.points[i].p_i - (truth + bias)).squaredNorm();
-    const Eigen::Vector2d d = (*corrected)[i].p_i - truth;
-    e.mean_corrected += d;
-    sum_corrected += d.squaredNorm();
-    e.max_corrected = std::max(e.max_corrected, d.norm());
-    ++e.matched;
-  }
-  if (e.matched > 0) {
-    e.rms_raw = std::sqrt(sum_raw / e.matched);
-    e.rms_corrected = std::sqrt(sum_corrected / e.matched);
-    e.mean_corrected /= e.matched;
-  }
-  return e;
 }
 
 TEST(HalconCirclesTarget, DefinitionsInShareParse) {

@@ -9,4 +9,5 @@ robocal_add_plugin(halcon_circles
     lattice_growth.cc
     hexagonal_identification.cc
     rect_grid_identification.cc
+    rect_grid_border.cc
   LIBRARIES ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

@@ -35,10 +35,11 @@ class HalconCirclesTarget : public PointTarget {
     }
     const cv::Mat gray(image.height, image.width, CV_8UC1,
                        const_cast<std::uint8_t*>(image.pixels.data()));
-    const std::vector<ImageMark> marks = ExtractMarks(gray, MarkExtractionOptions());
+    std::vector<BorderRegion> border_regions;
+    const std::vector<ImageMark> marks = ExtractMarks(gray, MarkExtractionOptions(), &border_regions);
     const Identification id = plate_.definition().layout == CircleLayout::kHexagonal
                                   ? IdentifyHexagonal(plate_, marks)
-                                  : IdentifyRectGrid(plate_, marks);
+                                  : IdentifyRectGrid(plate_, marks, border_regions, image.width, image.height);
     detection.message = id.message;
     if (!id.ok) return detection;
     detection.found = true;

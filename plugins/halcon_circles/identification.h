@@ -49,6 +49,10 @@ Growth GrowLattice(const CirclePlate& plate, const std::vector<ImageMark>& marks
                    bool check);
 
 Identification IdentifyHexagonal(const CirclePlate& plate, const std::vector<ImageMark>& marks);
-Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<ImageMark>& marks);
+// The origin dot among the complete marks; without one, the border path of
+// rect_grid_border.h (the origin dot cut by the border or outside the image).
+Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<ImageMark>& marks,
+                                const std::vector<BorderRegion>& border_regions, int image_width,
+                                int image_height);
 
 }  // namespace robocal::circles

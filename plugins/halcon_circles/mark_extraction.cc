@@ -99,7 +99,8 @@ std::vector<Eigen::Vector2d> RefineEdges(const cv::Mat& smooth, const Eigen::Vec
 
 }  // namespace
 
-std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOptions& options) {
+std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOptions& options,
+                                    std::vector<BorderRegion>* border_regions) {
   CV_Assert(gray.type() == CV_8UC1);
   std::vector<ImageMark> marks;
   if (gray.cols < 8 || gray.rows < 8) return marks;
@@ -118,7 +119,18 @@ std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOpt
     const cv::Rect box = cv::boundingRect(contour);
     if (box.x < 2 || box.y < 2 || box.x + box.width > gray.cols - 2 ||
         box.y + box.height > gray.rows - 2) {
-      continue;  // touches the image border: cut off
+      // Touches the image border: cut off, kept aside for the rect grid.
+      if (border_regions != nullptr && std::max(box.width, box.height) <= max_diameter) {
+        const cv::Moments m = cv::moments(contour);
+        BorderRegion region;
+        region.area_px = cv::contourArea(contour);
+        region.centroid = m.m00 > 0.0 ? Eigen::Vector2d(m.m10 / m.m00, m.m01 / m.m00)
+                                      : Eigen::Vector2d(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
+        region.box_min = Eigen::Vector2d(box.x, box.y);
+        region.box_max = Eigen::Vector2d(box.x + box.width - 1, box.y + box.height - 1);
+        border_regions->push_back(region);
+      }
+      continue;
     }
     if (std::max(box.width, box.height) > max_diameter) continue;
     const double area = cv::contourArea(contour);

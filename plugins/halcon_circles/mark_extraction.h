@@ -35,7 +35,22 @@ struct MarkExtractionOptions {
   double min_contrast = 15.0;  // grey levels between mark and plate
 };
 
-// Finds the marks in an 8-bit single-channel image.
-std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOptions& options);
+// A dark region that touches the image border (within 2 px): a mark cut by
+// the border, or anything else dark there. Never an observation (the centre
+// of a cut ellipse is biased); the rect grid compares its area with the part
+// of a predicted dot inside the image to recognise a cut origin dot
+// (rect_grid_border.h).
+struct BorderRegion {
+  double area_px = 0.0;  // polygon through its boundary pixels, as ImageMark::area_px
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // of the dark pixels
+  Eigen::Vector2d box_min = Eigen::Vector2d::Zero();   // bounding box of its pixels
+  Eigen::Vector2d box_max = Eigen::Vector2d::Zero();
+};
+
+// Finds the marks in an 8-bit single-channel image; with `border_regions`,
+// also the dark regions that touch the image border (at most 0.3 image sides
+// across, like marks).
+std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOptions& options,
+                                    std::vector<BorderRegion>* border_regions = nullptr);
 
 }  // namespace robocal::circles

@@ -6,6 +6,7 @@
 
 #include "identification.h"
 #include "mark_index.h"
+#include "rect_grid_border.h"
 
 namespace robocal::circles {
 
@@ -15,7 +16,9 @@ double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() 
 
 }  // namespace
 
-Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<ImageMark>& marks) {
+Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<ImageMark>& marks,
+                                const std::vector<BorderRegion>& border_regions, int image_width,
+                                int image_height) {
   Identification result;
   if (marks.size() < 4) {
     result.message = "only " + std::to_string(marks.size()) + " dots found";
@@ -41,8 +44,7 @@ Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<Imag
     if (ratio > std::sqrt(expected_ratio) && ratio < 2.0 * expected_ratio) origin_candidates.push_back(i);
   }
   if (origin_candidates.empty()) {
-    result.message = std::to_string(marks.size()) + " dots but no larger origin dot among them";
-    return result;
+    return IdentifyRectGridAtBorder(plate, marks, border_regions, image_width, image_height);
   }
   if (origin_candidates.size() > 1) {
     result.message = std::to_string(origin_candidates.size()) + " candidates for the origin dot (ambiguous)";
