@@ -174,7 +174,7 @@ std::vector<ImageMark> ExtractMarks(const cv::Mat& gray, const MarkExtractionOpt
     const double outer_reach = std::clamp(0.45 * coarse->b, 1.5, 3.0);
     Ellipse current = *coarse;
     bool ok = true;
-    for (int pass = 0; pass < 2 && ok; ++pass) {
+    for (int pass = 0; pass < 3 && ok; ++pass) {
       std::vector<Eigen::Vector2d> edges =
           RefineEdges(smooth, offset, current, inner_reach, outer_reach, options.min_contrast);
       std::optional<Ellipse> fine;
