@@ -6,7 +6,9 @@
 //  3. subpixel edge points: along the normals of the current ellipse, the
 //     grey profile (image smoothed with a Gaussian, sigma 0.6-1 px, bilinear) is
 //     searched for the crossing of the mean of its inner and outer levels;
-//  4. an ellipse fitted to the edge points (Fitzgibbon); steps 3-4 twice.
+//  4. an ellipse fitted to the edge points (Fitzgibbon); steps 3-4 three
+//     times (the third makes the centre independent of the threshold's
+//     contour, e.g. of a crop of the image, to < 0.05 px).
 #pragma once
 
 #include <vector>
