@@ -1,0 +1,34 @@
+# ROBOCAL_SANITIZE: a comma-separated list of sanitizers that every target of
+# the tree (libcal, plugins, app, tests) is built with, e.g.
+#   cmake -DROBOCAL_SANITIZE=address,undefined ...
+# (docs/testing.md). Empty (the default): a normal build.
+#
+# UndefinedBehaviorSanitizer does not recover (-fno-sanitize-recover): the
+# first finding ends the process with a non-zero code, so a test fails. The
+# tree is optimised with -O1 and -g1: line numbers in the stack traces, half
+# the compile time of -O2 -g (the CI budget, docs/testing.md).
+set(ROBOCAL_SANITIZE "" CACHE STRING
+    "Sanitizers to build everything with (comma-separated, e.g. address,undefined)")
+
+if(ROBOCAL_SANITIZE)
+  set(robocal_sanitize_flags -fsanitize=${ROBOCAL_SANITIZE} -fno-omit-frame-pointer)
+  if(ROBOCAL_SANITIZE MATCHES "undefined")
+    list(APPEND robocal_sanitize_flags -fno-sanitize-recover=undefined)
+  endif()
+  message(STATUS "robocal: sanitizers ${ROBOCAL_SANITIZE} (-O1 -g1)")
+  # Last on the command line, so -O1 wins over the build type's -O3.
+  add_compile_options(${robocal_sanitize_flags} -O1 -g1)
+  add_link_options(-fsanitize=${ROBOCAL_SANITIZE})
+endif()
+
+# ROBOCAL_FUZZ: also build the libFuzzer targets of fuzz/ (clang only; see
+# fuzz/CMakeLists.txt and scripts/fuzz.sh). Everything is compiled with the
+# coverage instrumentation libFuzzer steers by.
+option(ROBOCAL_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
+if(ROBOCAL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ROBOCAL_FUZZ needs clang (libFuzzer), e.g. CXX=clang++-14 CC=clang-14 "
+                        "(scripts/fuzz.sh); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
