@@ -57,3 +57,6 @@ robocal_add_fuzz_target(mesh_file
   SOURCES ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum/mesh_file.cc
   INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum
   LIBRARIES robocal_cal_util robocal_cal_geometry)
+robocal_add_fuzz_target(industrial_calibration LIBRARIES robocal_cal_interop)
+target_compile_definitions(robocal_fuzz_industrial_calibration_harness PRIVATE
+  ROBOCAL_FUZZ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

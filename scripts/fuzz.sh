@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes one reader: scripts/fuzz.sh TARGET SECONDS [libFuzzer options...]
 # (docs/testing.md "Fuzzing"). TARGET is one of fuzz/corpus/*/ (dataset,
-# robot, point_cloud, halcon_circles, aprilgrid, cad_mesh, mesh_file), or
+# robot, point_cloud, halcon_circles, aprilgrid, cad_mesh, mesh_file,
+# industrial_calibration), or
 # "list". Builds robocal_fuzz_TARGET with clang-14, libFuzzer, ASan and UBSan
 # into ${ROBOCAL_FUZZ_BUILD_DIR:-build-fuzz} (only what the target needs),
 # then runs it for SECONDS on a working copy of the seed corpus fuzz/corpus/

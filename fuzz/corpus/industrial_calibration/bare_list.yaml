@@ -1,0 +1,4 @@
+- image: images/0.png
+  pose: poses/0.yaml
+- image: images/0.png
+  pose: poses/0.yaml
