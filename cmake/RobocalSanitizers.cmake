@@ -3,8 +3,9 @@
 #   cmake -DROBOCAL_SANITIZE=address,undefined ...
 # (docs/testing.md). Empty (the default): a normal build.
 #
-# UndefinedBehaviorSanitizer does not recover (-fno-sanitize-recover): the
-# first finding ends the process with a non-zero code, so a test fails. The
+# UndefinedBehaviorSanitizer (with float-cast-overflow, also under GCC) does
+# not recover (-fno-sanitize-recover): the first finding ends the process
+# with a non-zero code, so a test fails. The
 # tree is optimised with -O1 and -g1: line numbers in the stack traces, half
 # the compile time of -O2 -g (the CI budget, docs/testing.md).
 set(ROBOCAL_SANITIZE "" CACHE STRING
@@ -13,7 +14,15 @@ set(ROBOCAL_SANITIZE "" CACHE STRING
 if(ROBOCAL_SANITIZE)
   set(robocal_sanitize_flags -fsanitize=${ROBOCAL_SANITIZE} -fno-omit-frame-pointer)
   if(ROBOCAL_SANITIZE MATCHES "undefined")
-    list(APPEND robocal_sanitize_flags -fno-sanitize-recover=undefined)
+    # GCC leaves float-cast-overflow (a double out of the range of the int it
+    # is cast to: the typical fault of a parser of numbers) out of
+    # "undefined"; clang has it in.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      list(APPEND robocal_sanitize_flags -fsanitize=float-cast-overflow
+           -fno-sanitize-recover=undefined,float-cast-overflow)
+    else()
+      list(APPEND robocal_sanitize_flags -fno-sanitize-recover=undefined)
+    endif()
   endif()
   message(STATUS "robocal: sanitizers ${ROBOCAL_SANITIZE} (-O1 -g1)")
   # Last on the command line, so -O1 wins over the build type's -O3.

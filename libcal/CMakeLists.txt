@@ -31,3 +31,8 @@ get_property(ROBOCAL_MODULE_TARGETS GLOBAL PROPERTY ROBOCAL_MODULE_TARGETS)
 add_library(cal INTERFACE)
 add_library(robocal::cal ALIAS cal)
 target_link_libraries(cal INTERFACE ${ROBOCAL_MODULE_TARGETS})
+# A sanitized libcal (ROBOCAL_SANITIZE, docs/testing.md) needs the sanitizer
+# runtime wherever it is linked, out-of-tree plugins of an install included.
+if(ROBOCAL_SANITIZE)
+  target_link_options(cal INTERFACE -fsanitize=${ROBOCAL_SANITIZE})
+endif()
