@@ -37,26 +37,29 @@ function(robocal_add_fuzz_target name)
 endfunction()
 
 set(ROBOCAL_PLUGINS_SOURCE_DIR ${PROJECT_SOURCE_DIR}/plugins)
+# The definition readers use the target_model.h types only, not sensor's code:
+# its headers without the library keep the fuzz build small.
+set(ROBOCAL_SENSOR_INCLUDE_DIR ${PROJECT_SOURCE_DIR}/libcal/sensor/include)
 robocal_add_fuzz_target(dataset LIBRARIES robocal_cal_scene)
 robocal_add_fuzz_target(robot LIBRARIES robocal_cal_kinematics)
 robocal_add_fuzz_target(point_cloud LIBRARIES robocal_cal_pointcloud)
 robocal_add_fuzz_target(halcon_circles
   SOURCES ${ROBOCAL_PLUGINS_SOURCE_DIR}/halcon_circles/circle_target.cc
-  INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/halcon_circles
-  LIBRARIES robocal_cal_util robocal_cal_sensor nlohmann_json::nlohmann_json)
+  INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/halcon_circles ${ROBOCAL_SENSOR_INCLUDE_DIR}
+  LIBRARIES robocal_cal_util Eigen3::Eigen nlohmann_json::nlohmann_json)
 robocal_add_fuzz_target(aprilgrid
   SOURCES ${ROBOCAL_PLUGINS_SOURCE_DIR}/apriltag_board/aprilgrid_definition.cc
-  INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/apriltag_board
-  LIBRARIES robocal_cal_util robocal_cal_sensor nlohmann_json::nlohmann_json)
+  INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/apriltag_board ${ROBOCAL_SENSOR_INCLUDE_DIR}
+  LIBRARIES robocal_cal_util Eigen3::Eigen nlohmann_json::nlohmann_json)
 robocal_add_fuzz_target(cad_mesh
   SOURCES ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum/cad_mesh.cc
           ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum/mesh_file.cc
   INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum
-  LIBRARIES robocal_cal_util robocal_cal_geometry nlohmann_json::nlohmann_json)
+  LIBRARIES robocal_cal_util Eigen3::Eigen nlohmann_json::nlohmann_json)
 robocal_add_fuzz_target(mesh_file
   SOURCES ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum/mesh_file.cc
   INCLUDES ${ROBOCAL_PLUGINS_SOURCE_DIR}/cad_frustum
-  LIBRARIES robocal_cal_util robocal_cal_geometry)
+  LIBRARIES Eigen3::Eigen)
 robocal_add_fuzz_target(industrial_calibration LIBRARIES robocal_cal_interop)
 target_compile_definitions(robocal_fuzz_industrial_calibration_harness PRIVATE
   ROBOCAL_FUZZ_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
