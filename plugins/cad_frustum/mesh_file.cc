@@ -322,7 +322,7 @@ std::optional<MeshFileContent> ReadPlyData(const std::vector<PlyElement>& elemen
         for (int c = 0; c < static_cast<int>(count_value); ++c) {
           double index = 0.0;
           if (!reader->Read(property.type, &index)) return Fail(truncated, error);
-          corners.push_back(static_cast<int>(index));
+          // Checked before the cast: a double beyond int's range has no int.
           if (index != std::floor(index) || index < 0.0 ||
               index >= static_cast<double>(mesh.vertices.size())) {
             return Fail(path + ": face " + std::to_string(i) + ": expected vertex indices in 0.." +
@@ -330,6 +330,7 @@ std::optional<MeshFileContent> ReadPlyData(const std::vector<PlyElement>& elemen
                             " (elements vertex before face)",
                         error);
           }
+          corners.push_back(static_cast<int>(index));
         }
         if (static_cast<int>(k) != list) continue;
         if (corners.size() < 3) {
