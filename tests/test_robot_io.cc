@@ -100,6 +100,11 @@ TEST(RobotIoTest, MalformedFilesNameFileFieldAndExpectation) {
   };
   const std::vector<Case> cases = {
       {"not_json.json", "{\"name\": ", "", "not valid JSON"},
+      // A number beyond double: nlohmann throws out_of_range, not parse_error
+      // (it escaped LoadRobotModel; fuzz/corpus/robot/ replays it too).
+      {"number_overflow.json",
+       R"({"name": "r", "joints": [{"type": "revolute", "theta_deg": 0, "d": 1e400, "a": 0, "alpha_deg": 0}]})",
+       "", "not valid JSON"},
       {"array.json", "[1, 2]", "top level", "expected a robot object"},
       {"no_name.json", "{\"joints\": [" + good_joint + "]}", "name", "expected a non-empty string"},
       {"no_joints.json", R"({"name": "r"})", "joints", "expected an array of 1 to 8 joint objects"},

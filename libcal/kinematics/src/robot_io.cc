@@ -113,17 +113,11 @@ StatusOr<RobotModel> RobotModelFromJson(const nlohmann::json& value,
 
 StatusOr<RobotModel> RobotModelFromJsonText(const std::string& text,
                                             const std::string& file_for_messages) {
-  nlohmann::json value;
-  try {
-    value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    std::string what = error.what();
-    for (char& c : what) {
-      if (c == '\n') c = ' ';
-    }
-    return Status::Error(file_for_messages + ": not valid JSON: " + what);
-  }
-  return RobotModelFromJson(value, file_for_messages, "");
+  // Every json::exception (a number beyond double, 1e400, is out_of_range,
+  // not parse_error) becomes the one-line "<file>: not valid JSON: ...".
+  const StatusOr<nlohmann::json> value = internal::ParseJson(text, file_for_messages);
+  if (!value.ok()) return value.status();
+  return RobotModelFromJson(*value, file_for_messages, "");
 }
 
 StatusOr<RobotModel> LoadRobotModel(const std::string& path) {
