@@ -7,9 +7,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   auto definition =
-      robocal::ParseCircleTarget(robocal::fuzz::AsText(data, size), "target.json");
+      robocal::circles::ParseCircleTarget(robocal::fuzz::AsText(data, size), "target.json");
   if (definition.ok()) {
-    const robocal::CirclePlate plate(std::move(*definition));
+    const robocal::circles::CirclePlate plate(std::move(*definition));
     for (const auto& point : plate.control_points()) {
       (void)plate.IdAt(plate.LatticeOf(point.id));
       (void)plate.Reflectance(point.p_w.x(), point.p_w.y());

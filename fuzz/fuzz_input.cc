@@ -29,12 +29,15 @@ std::string MakeScratchFolder() {
 }  // namespace
 
 const std::string& ScratchFolder() {
-  static const std::string folder = [] {
-    std::string made = MakeScratchFolder();
+  // Never destroyed: RemoveScratchFolder runs at exit, after the destructors
+  // of function-local statics made after its registration (ASan found the
+  // use after free of a plain static string here).
+  static const std::string* const folder = [] {
+    const std::string* made = new std::string(MakeScratchFolder());
     std::atexit(RemoveScratchFolder);
     return made;
   }();
-  return folder;
+  return *folder;
 }
 
 std::string WriteInput(const std::string& file_name, const std::uint8_t* data, std::size_t size) {
