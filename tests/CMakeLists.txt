@@ -151,6 +151,8 @@ foreach(script ${CLI_TESTS})
 endforeach()
 # Without Chromium the page test exits 77: reported as skipped, not passed.
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
+# The sanitizer run (scripts/test-sanitized.sh, docs/testing.md) leaves out
+# the tests labelled no_sanitizer; each gets its reason here. None so far.
 
 # The libcal module layering (docs/architecture.md): robocal_add_module()
 # refuses a dependency on a module at or above the own level, and a module's
