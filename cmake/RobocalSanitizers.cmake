@@ -6,8 +6,9 @@
 # UndefinedBehaviorSanitizer (with float-cast-overflow, also under GCC) does
 # not recover (-fno-sanitize-recover): the first finding ends the process
 # with a non-zero code, so a test fails. The
-# tree is optimised with -O1 and -g1: line numbers in the stack traces, half
-# the compile time of -O2 -g (the CI budget, docs/testing.md).
+# tree is optimised with -O1 and -g1: line numbers in the stack traces
+# without the compile time of -O2 and full debug information (the CI
+# budget, docs/testing.md).
 set(ROBOCAL_SANITIZE "" CACHE STRING
     "Sanitizers to build everything with (comma-separated, e.g. address,undefined)")
 
