@@ -43,8 +43,8 @@ add_library(robocal_benches STATIC
   benches/bench_scan_adjust.cc
   benches/bench_scan.cc
   benches/bench_scan_matching.cc
-  # The test scan generator, until the 3D path's scan simulator replaces it.
-  ${PROJECT_SOURCE_DIR}/tests/support/synthetic_scan.cc
+  # Random paper-3d views through the scan simulator (bench scan-matching).
+  ${PROJECT_SOURCE_DIR}/tests/support/synthetic_scan_views.cc
   benches/bench_discover.cc
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches

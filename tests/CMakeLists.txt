@@ -79,6 +79,7 @@ set(TEST_SCAN_SOURCES
 )
 set(TEST_MATCHING_SOURCES
   support/synthetic_scan.cc
+  support/synthetic_scan_views.cc
   test_scan_matching.cc
 )
 set(TEST_RENDERING_SOURCES

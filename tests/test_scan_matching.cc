@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -17,7 +18,10 @@
 #include "robocal/plugin_registry.h"
 #include "robocal/scan_matching.h"
 #include "robocal/share_files.h"
+#include "robocal/scenario_io.h"
+#include "robocal/surface_target_index.h"
 #include "support/synthetic_scan.h"
+#include "support/synthetic_scan_views.h"
 
 namespace robocal {
 namespace {
@@ -40,6 +44,17 @@ const SurfaceTarget& Frustum() {
     return std::move(created).value();
   }();
   return *target;
+}
+
+const PluginRegistry& Plugins() {
+  static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  return registry;
+}
+
+std::unique_ptr<PointSensor> Sensor(double sigma_mm) {
+  const std::string config = "{\"plugin\": \"structured_light\", \"precision\": {\"model\": "
+                             "\"isotropic\", \"sigma_mm\": " + std::to_string(sigma_mm) + "}}";
+  return Plugins().CreatePointSensor("structured_light", config).value();
 }
 
 const SurfaceMatcher& DefaultMatcher() {
@@ -158,47 +173,122 @@ TEST(ScanMatchingTest, FindsThePoseWithoutAPrediction) {
   }
 }
 
-// The statistical claim of issue 8: over many seeded scans with the object at
-// least 30 % visible, the right pose (<= 1 mm, <= 0.1 deg) in >= 99 % and
-// every wrong one rejected. Not met in full yet (docs/matching.md "Status"):
-// on these sparse test scans the global matching finds about 87 % and a
-// few accepted poses miss 0.1 deg by a little (a precision limit of about
-// 10 000 points, not a wrong pose). The test holds what is reached: no
-// grossly wrong pose (> 1 mm or > 1 deg) accepted, >= 85 % right.
-TEST(ScanMatchingTest, ManyPartialScansGiveTheRightPoseOrNone) {
-  const int scans = 100;
-  // The test scans are sparse (about 1 mm between points, 280 x 175 rays):
-  // keep every voxel.
+// Paper-3d scans (the scan simulator, random sensor poses as the scenario
+// draws them, at least 30 % of the used faces in view), every 4th ray as the
+// scenario simulates (about 100 000 points a scan).
+struct Paper3dViews {
+  Paper3dViews(double sigma_mm, int pixel_stride)
+      : scenario(LoadScenario("paper_3d", Plugins()).value()),
+        object(MakeSurfaceIndex(Frustum())),
+        sensor(Sensor(sigma_mm)),
+        views(scenario, object, *sensor) {
+    views.scan_options().geometry.pixel_stride = pixel_stride;
+    views.scan_options().outlier_fraction = 0.01;
+  }
+  Scenario scenario;
+  SurfaceIndex object;
+  std::unique_ptr<PointSensor> sensor;
+  testing::ScanViewGenerator views;
+};
+
+// The statistical claim of issue 8 on a test-sized sample (the 200-scan
+// figure at full resolution is `robocal bench scan-matching`,
+// docs/matching.md "Status"): 40 seeded paper-3d scans, 0.5 mm noise, 1 %
+// outliers. Every scan whose true pose passes the acceptance (the visible
+// faces fix the pose) is found, and every accepted pose is right: within
+// 1 mm and 0.3 deg (at every 4th ray the yaw of the square frustum is only
+// known to about 0.06 deg, 1 sigma; the 0.1 deg of the issue is met at full
+// resolution, see the bench). A scan whose true pose fails the acceptance
+// (e.g. only one side of the frustum in view: the pose slides along the
+// others) must be rejected.
+TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
+  const int scans = 40;
+  Paper3dViews paper(0.5, 4);
   SurfaceMatcherOptions options;
-  options.global_min_points_per_voxel = 1;
+  options.point_sigma_m = 0.0005;
   const SurfaceMatcher matcher(Frustum(), options);
-  int right = 0, rejected = 0, imprecise = 0, wrong_accepted = 0;
+  options.icp_max_iterations = 0;  // judges the true pose as it is
+  const SurfaceMatcher judge(Frustum(), options);
+  int right = 0, unobservable = 0, missed = 0, wrong_accepted = 0;
   for (int k = 0; k < scans; ++k) {
-    const unsigned seed = 1000 + k;
-    const Case c = RandomCase(seed, 0.0003, /*crop=*/true);
-    ASSERT_GE(c.scan.VisibleShare(), 0.3) << "seed " << seed;
-    const ScanMatch match = matcher.Match(c.scan.points_s);
+    const unsigned seed = 1 + k;
+    const testing::ScanView view = paper.views.Draw(seed);
+    ASSERT_GE(view.visible_fraction, 0.3) << "seed " << seed;
+    const bool observable = judge.Match(view.scan.points_s, view.T_s_w).found;
+    unobservable += observable ? 0 : 1;
+    const ScanMatch match = matcher.Match(view.scan.points_s);
     if (!match.found) {
-      ++rejected;
-      std::printf("seed %u: rejected (%.0f %% visible): %s\n", seed, 100 * c.scan.VisibleShare(),
+      missed += observable ? 1 : 0;
+      std::printf("seed %u: rejected (%.0f %% visible, true pose %s): %s\n", seed,
+                  100 * view.visible_fraction, observable ? "accepted" : "rejected too",
                   match.message.c_str());
       continue;
     }
-    const PoseError e = ErrorOf(match.T_s_w, c.T_s_w);
-    if (IsRight(e)) {
+    const PoseError e = ErrorOf(match.T_s_w, view.T_s_w);
+    if (e.translation_m <= 0.001 && e.rotation_deg <= 0.3) {
       ++right;
       continue;
     }
-    const bool gross = e.translation_m > 0.001 || e.rotation_deg > 1.0;
-    ++(gross ? wrong_accepted : imprecise);
-    std::printf("seed %u: %s pose accepted: %.3f mm, %.3f deg, rms %.3f mm, share %.3f\n", seed,
-                gross ? "WRONG" : "imprecise", e.translation_m * 1e3, e.rotation_deg, match.rms_m * 1e3,
+    ++wrong_accepted;
+    std::printf("seed %u: WRONG pose accepted (%.0f %% visible): %.3f mm, %.3f deg, rms %.3f mm, share %.3f\n",
+                seed, 100 * view.visible_fraction, e.translation_m * 1e3, e.rotation_deg, match.rms_m * 1e3,
                 match.inlier_share);
   }
-  std::printf("%d scans: %d right, %d rejected, %d imprecise (<= 1 mm, <= 1 deg), %d wrong accepted\n",
-              scans, right, rejected, imprecise, wrong_accepted);
+  std::printf("%d scans: %d right, %d with a true pose the acceptance refuses, %d others missed, "
+              "%d wrong accepted\n", scans, right, unobservable, missed, wrong_accepted);
   EXPECT_EQ(wrong_accepted, 0);
-  EXPECT_GE(right, static_cast<int>(std::ceil(0.85 * scans)));
+  EXPECT_EQ(missed, 0);
+  EXPECT_LE(unobservable, scans / 5);
+}
+
+// Issue 8, acceptance scaled with the sensor: at 1.5 and 2 mm noise the
+// fixed thresholds (3 mm, 2 mm RMS) refuse the right pose; told the
+// sensor's sigma, the matcher accepts it, and still refuses flipped and
+// shifted poses.
+TEST(ScanMatchingTest, AcceptanceScalesWithTheSensorSigma) {
+  for (const double sigma_mm : {1.5, 2.0}) {
+    Paper3dViews paper(sigma_mm, 4);
+    for (const unsigned seed : {3u, 5u}) {
+      const testing::ScanView view = paper.views.Draw(seed);
+      std::mt19937 random(seed);
+      const Rigid3d predicted = Perturbed(view.T_s_w, 0.005, 2.0, &random);
+      SurfaceMatcherOptions fixed;
+      const ScanMatch with_fixed = SurfaceMatcher(Frustum(), fixed).Match(view.scan.points_s, predicted);
+      EXPECT_FALSE(with_fixed.found) << sigma_mm << " mm, seed " << seed << ": the fixed thresholds "
+                                     << "were expected to refuse this noise";
+      SurfaceMatcherOptions scaled;
+      scaled.point_sigma_m = sigma_mm * 1e-3;
+      const ScanMatch match = SurfaceMatcher(Frustum(), scaled).Match(view.scan.points_s, predicted);
+      ASSERT_TRUE(match.found) << sigma_mm << " mm, seed " << seed << ": " << match.message;
+      const PoseError e = ErrorOf(match.T_s_w, view.T_s_w);
+      EXPECT_LT(e.translation_m, 0.001) << sigma_mm << " mm, seed " << seed;
+      EXPECT_LT(e.rotation_deg, 0.5) << sigma_mm << " mm, seed " << seed;
+      EXPECT_LT(match.rms_m, scaled.MaxRms());
+      scaled.icp_max_iterations = 0;
+      const SurfaceMatcher judge(Frustum(), scaled);
+      EXPECT_TRUE(judge.Match(view.scan.points_s, view.T_s_w).found) << sigma_mm << " mm, seed " << seed;
+      const Rigid3d wrongs[] = {
+          view.T_s_w * Rigid3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                               Eigen::Vector3d::Zero()),
+          view.T_s_w * Rigid3d(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                               Eigen::Vector3d::Zero()),
+          view.T_s_w * Rigid3d(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                               Eigen::Vector3d(0, 0, -0.02)),
+          view.T_s_w * Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.02, 0.0, 0.0))};
+      for (const Rigid3d& wrong : wrongs) {
+        const ScanMatch judged = judge.Match(view.scan.points_s, wrong);
+        EXPECT_FALSE(judged.found) << sigma_mm << " mm, seed " << seed << ": rms " << judged.rms_m
+                                   << " share " << judged.inlier_share;
+      }
+    }
+  }
+  SurfaceMatcherOptions options;
+  options.point_sigma_m = 0.002;
+  EXPECT_DOUBLE_EQ(options.InlierDistance(), 0.006);
+  EXPECT_DOUBLE_EQ(options.MaxRms(), 0.003);
+  options.point_sigma_m = 1e-5;  // the floors
+  EXPECT_DOUBLE_EQ(options.InlierDistance(), options.min_inlier_distance_m);
+  EXPECT_DOUBLE_EQ(options.MaxRms(), options.min_rms_threshold_m);
 }
 
 TEST(ScanMatchingTest, RejectsFlippedAndWrongPoses) {

@@ -10,6 +10,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
 #include "robocal/point_cloud_io.h"
+#include "robocal/scan_pipeline.h"
 
 namespace robocal::cli {
 namespace {
@@ -91,6 +92,27 @@ long long CheckCloudFiles(const Dataset& dataset) {
   return points;
 }
 
+// A dataset of clouds goes through the input stages of `calibrate`
+// (MatchScans, scan_pipeline.h: reading, unit check, matching): the same
+// errors, and the scans without the object named as calibrate names them.
+// Returns the number of valid points.
+long long CheckScans(const Dataset& dataset) {
+  const MatchedScans matched = ValueOrThrow(MatchScans(dataset, ScanCalibrationJob()), kExitBadInput);
+  long long points = 0;
+  int found = 0;
+  for (const ScanCaptureReport& capture : matched.captures) {
+    points += capture.cloud_points;
+    found += capture.used ? 1 : 0;
+    if (!capture.used) {
+      std::cout << capture.cloud_file << ": object not found ("
+                << (capture.message.empty() ? "no match" : capture.message) << "), left out\n";
+    }
+  }
+  std::cout << "matching: object (" << matched.target->Name() << ") found in " << found << " of "
+            << matched.captures.size() << " scans\n";
+  return points;
+}
+
 }  // namespace
 
 void AddValidateCommand(CLI::App& app) {
@@ -103,8 +125,9 @@ void AddValidateCommand(CLI::App& app) {
       "Runs every check of the loader (docs/dataset-format.md), checks that the sensor and\n"
       "target plugins are installed, reads every point-cloud file, and runs the checks\n"
       "`calibrate` makes before the adjustment (plugin definitions, ids on the target, start\n"
-      "values, calibration.fix/free). Exit code 0 when valid, 2 with one line naming the file,\n"
-      "the field and what was expected.");
+      "values, calibration.fix/free; for point clouds the unit check and the surface matching,\n"
+      "naming each scan without the object). Exit code 0 when valid, 2 with one line naming\n"
+      "the file, the field and what was expected.");
   auto dataset_path = std::make_shared<std::string>();
   auto skip_plugins = std::make_shared<bool>(false);
   command->add_option("DATASET", *dataset_path, "dataset file (docs/dataset-format.md)")
@@ -113,8 +136,9 @@ void AddValidateCommand(CLI::App& app) {
                     "do not check that the sensor and target plugins are installed");
   auto skip_clouds = std::make_shared<bool>(false);
   command->add_flag("--no-cloud-check", *skip_clouds,
-                    "do not read the point-cloud files (they are read by default, so that an "
-                    "empty or truncated cloud is reported here)");
+                    "do not read the point-cloud files (they are read and matched by default, so "
+                    "that an empty, truncated or millimetre cloud, or one without the object, is "
+                    "reported here)");
   command->callback([dataset_path, skip_plugins, skip_clouds] {
     const Dataset dataset = ValueOrThrow(LoadDataset(*dataset_path));
     if (!*skip_plugins) {
@@ -133,7 +157,10 @@ void AddValidateCommand(CLI::App& app) {
         ThrowIfError(CheckCameraCalibrationInput(dataset, CameraCalibrationJob()));
       }
     }
-    const long long cloud_points = *skip_clouds ? 0 : CheckCloudFiles(dataset);
+    long long cloud_points = 0;
+    if (!*skip_clouds) {
+      cloud_points = !*skip_plugins && IsCloudDataset(dataset) ? CheckScans(dataset) : CheckCloudFiles(dataset);
+    }
     std::cout << Summary(dataset);
     if (cloud_points > 0) std::cout << "  cloud points: " << cloud_points << " (all files read)\n";
   });

@@ -10,6 +10,7 @@ robocal_add_module(NAME matching
     src/surface_sampling.cc
     src/point_to_plane_icp.cc
     src/global_matching.cc
+    src/plane_anchored_starts.cc
     src/scan_preprocessing.cc
     src/scan_matching.cc
   DEPENDS util geometry sensor

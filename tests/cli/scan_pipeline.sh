@@ -62,6 +62,10 @@ expect_ok one_empty "$robocal" calibrate "$work/one_empty/dataset.json" -o "$wor
 expect_grep "station0_scan002.ply: object not found.*left out" "$work/one_empty.out" \
   "the scan without the object is named"
 expect_grep "object found in 14 of 15 scans" "$work/one_empty.out" "14 scans used"
+expect_ok validate_one_empty "$robocal" validate "$work/one_empty/dataset.json"
+expect_grep "station0_scan002.ply: object not found.*left out" "$work/validate_one_empty.out" \
+  "validate names the scan without the object too"
+expect_grep "found in 14 of 15 scans" "$work/validate_one_empty.out" "validate matches every scan"
 
 # Bad clouds: exit 2, one line naming the file, nothing written.
 copy_cell bad
@@ -76,20 +80,27 @@ cp "$work/sim/clouds/station0_scan001.ply" "$work/bad/clouds/station0_scan001.pl
 head -c 5000 "$work/sim/clouds/station0_scan004.ply" > "$work/bad/clouds/station0_scan004.ply"
 expect_fail 2 truncated "$robocal" calibrate "$work/bad/dataset.json" -o "$work/truncated.json"
 expect_grep "station0_scan004.ply: .*truncated" "$work/truncated.err" "truncated cloud named"
+expect_fail 2 validate_truncated "$robocal" validate "$work/bad/dataset.json"
+expect_grep "station0_scan004.ply: .*truncated" "$work/validate_truncated.err" "validate names the truncated cloud"
 [[ ! -e "$work/truncated.json" ]] || fail "a truncated cloud wrote a result"
 
 cp "$work/sim/clouds/station0_scan004.ply" "$work/bad/clouds/station0_scan004.ply"
 ply_rewrite "$work/bad/clouds/station0_scan005.ply" mm
 expect_fail 2 millimetres "$robocal" calibrate "$work/bad/dataset.json" -o "$work/mm.json"
 expect_grep "station0_scan005.ply: .*expected metres" "$work/millimetres.err" "mm cloud named"
+expect_fail 2 validate_millimetres "$robocal" validate "$work/bad/dataset.json"
+expect_grep "station0_scan005.ply: .*expected metres" "$work/validate_millimetres.err" "validate names the mm cloud"
 [[ ! -e "$work/mm.json" ]] || fail "a cloud in mm wrote a result"
 
 copy_cell none
 for file in "$work"/none/clouds/*.ply; do ply_rewrite "$file" plane; done
 expect_fail 2 no_object "$robocal" calibrate "$work/none/dataset.json" -o "$work/none.json"
 expect_grep "found in none of the 15 clouds" "$work/no_object.err" "no object anywhere"
+expect_fail 2 validate_no_object "$robocal" validate "$work/none/dataset.json"
+expect_grep "found in none of the 15 clouds" "$work/validate_no_object.err" "validate: no object anywhere"
 [[ ! -e "$work/none.json" ]] || fail "clouds without the object wrote a result"
-for label in empty truncated millimetres no_object; do
+for label in empty truncated millimetres no_object validate_empty validate_truncated \
+             validate_millimetres validate_no_object; do
   [[ "$(wc -l < "$work/$label.err")" -eq 1 ]] || fail "$label: expected one line: $(cat "$work/$label.err")"
 done
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One set of checks (docs/cli.md "validate and calibrate"): `validate` runs
 # the checks `calibrate` makes before the adjustment (the same code,
-# CheckCameraCalibrationInput), so on every fixture both give the same
+# CheckCameraCalibrationInput for cameras, MatchScans for clouds), so on every fixture both give the same
 # verdict: bad input (exit 2) for both, or for neither. Fixtures: every
 # dataset in tests/data, and bad inputs the loader alone cannot see (a target
 # definition with a negative mark diameter, a point id not on a plugin
@@ -13,11 +13,9 @@ share="$here/../../share"
 real="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
 
 cases=()
-# cloud_dataset.json is left out: its clouds hold no object, which only the
-# matching inside `calibrate` finds; `validate` reads the clouds but does not
-# match them yet (docs/scan-pipeline.md, open in issue 8).
+# cloud_dataset.json's clouds hold no object: both run the matching
+# (MatchScans, scan_pipeline.h) and refuse it.
 for file in "$data"/*.json; do
-  [[ "$(basename "$file")" == cloud_dataset.json ]] && continue
   cases+=("$file")
 done
 

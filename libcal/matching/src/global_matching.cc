@@ -80,6 +80,13 @@ void GlobalModel::ScanDeleter::operator()(Scan* scan) const { delete scan; }
 
 int GlobalModel::ScanSize(const Scan& scan) { return static_cast<int>(scan.points->size()); }
 
+std::vector<Eigen::Vector3d> GlobalModel::ScanPoints(const Scan& scan) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(scan.points->size());
+  for (const pcl::PointXYZ& p : *scan.points) points.emplace_back(p.x, p.y, p.z);
+  return points;
+}
+
 GlobalModel::GlobalModel(const SurfaceSamples& dense, const GlobalSettings& settings)
     : impl_(new Impl), settings_(settings) {
   // One sample per voxel (the first), keeping its exact face normal.

@@ -48,6 +48,8 @@ class GlobalModel {
                                     std::string* notes, double* voxel_seconds,
                                     double* table_seconds, double* feature_seconds) const;
   static int ScanSize(const Scan& scan);
+  // The scan's voxels after the table removal (sensor frame).
+  static std::vector<Eigen::Vector3d> ScanPoints(const Scan& scan);
 
   // One hypothesis T_w_s (false when the search found none).
   bool Align(const Scan& scan, unsigned seed, Rigid3d* T_w_s, double* fitness) const;

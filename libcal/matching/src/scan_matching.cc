@@ -17,6 +17,7 @@
 
 #include "face_geometry.h"
 #include "global_matching.h"
+#include "plane_anchored_starts.h"
 #include "point_to_plane_icp.h"
 #include "scan_preprocessing.h"
 #include "surface_sampling.h"
@@ -82,6 +83,7 @@ bool SurfaceMatcherOptions::IsValid(std::string* error) const {
   if (!positive(table_distance_m) || !(table_min_area_factor >= 0.0)) {
     return fail("table_distance_m must be > 0 and table_min_area_factor >= 0");
   }
+  if (plane_anchored_starts < 0) return fail("plane_anchored_starts must be >= 0");
   if (global_iterations < 1 || global_correspondence_randomness < 1 || global_attempts < 1) {
     return fail("global_iterations, global_correspondence_randomness and global_attempts must be >= 1");
   }
@@ -113,8 +115,24 @@ bool SurfaceMatcherOptions::IsValid(std::string* error) const {
   if (!positive(max_surface_distance_m) || !positive(median_factor)) {
     return fail("max_surface_distance_m and median_factor must be > 0");
   }
+  if (!(point_sigma_m >= 0.0) || !std::isfinite(point_sigma_m)) return fail("point_sigma_m must be >= 0");
+  if (!positive(inlier_sigmas) || !positive(max_rms_sigmas)) {
+    return fail("inlier_sigmas and max_rms_sigmas must be > 0");
+  }
+  if (!positive(min_inlier_distance_m) || !positive(min_rms_threshold_m)) {
+    return fail("min_inlier_distance_m and min_rms_threshold_m must be > 0");
+  }
   if (target_point_count < 0) return fail("target_point_count must be >= 0 (0 keeps all)");
   return true;
+}
+
+double SurfaceMatcherOptions::InlierDistance() const {
+  return point_sigma_m > 0.0 ? std::max(min_inlier_distance_m, inlier_sigmas * point_sigma_m)
+                             : inlier_distance_m;
+}
+
+double SurfaceMatcherOptions::MaxRms() const {
+  return point_sigma_m > 0.0 ? std::max(min_rms_threshold_m, max_rms_sigmas * point_sigma_m) : max_rms_m;
 }
 
 double ScanMatch::TotalSeconds() const {
@@ -224,7 +242,7 @@ double SurfaceMatcher::ObjectDiameter() const { return model_->geometry.Diameter
 PoseEvidence SurfaceMatcher::Model::Evaluate(const std::vector<Eigen::Vector3d>& points_s,
                                              const Rigid3d& T_w_s, Neighbourhood* near) const {
   const SurfaceMatcherOptions& o = options;
-  const double reach = std::max({o.max_surface_distance_m, o.inlier_distance_m, o.icp_min_trim_m});
+  const double reach = std::max({o.max_surface_distance_m, o.InlierDistance(), o.icp_min_trim_m});
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(reach);
   const Eigen::Vector3d near_low = geometry.box_min_w() - grow, near_high = geometry.box_max_w() + grow;
   const Eigen::Vector3d origin_w = T_w_s.translation;  // the sensor
@@ -237,7 +255,7 @@ PoseEvidence SurfaceMatcher::Model::Evaluate(const std::vector<Eigen::Vector3d>&
   for (const Eigen::Vector3d& p_s : points_s) {
     const Eigen::Vector3d p_w = T_w_s * p_s;
     if (!InsideBox(p_w, near_low, near_high)) {
-      seen_through += geometry.Hides(origin_w, p_w, o.inlier_distance_m) ? 1 : 0;
+      seen_through += geometry.Hides(origin_w, p_w, o.InlierDistance()) ? 1 : 0;
       continue;
     }
     NearestFace f = geometry.Nearest(p_w);
@@ -245,14 +263,14 @@ PoseEvidence SurfaceMatcher::Model::Evaluate(const std::vector<Eigen::Vector3d>&
     // have been measured: at this pose it contradicts the object.
     const bool back_side =
         f.face >= 0 && geometry.faces()[f.face].normal_w.dot(p_w - origin_w) >= 0.0;
-    const bool on_surface = f.face >= 0 && !back_side && f.distance_m <= o.inlier_distance_m;
+    const bool on_surface = f.face >= 0 && !back_side && f.distance_m <= o.InlierDistance();
     if (InsideBox(p_w, inner_low, inner_high)) {
       ++in_box;
       in_box_on_surface += on_surface ? 1 : 0;
-    } else if (back_side && f.distance_m <= o.inlier_distance_m) {
+    } else if (back_side && f.distance_m <= o.InlierDistance()) {
       ++seen_through;
     } else if (!on_surface) {
-      seen_through += geometry.Hides(origin_w, p_w, o.inlier_distance_m) ? 1 : 0;
+      seen_through += geometry.Hides(origin_w, p_w, o.InlierDistance()) ? 1 : 0;
     }
     if (back_side) f.face = -1;  // not a point of the object's surface
     if (on_surface) {
@@ -351,7 +369,7 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   }
   start = Clock::now();
   IcpSettings fine = icp;
-  fine.first_max_distance_m = std::max(3.0 * coarse.trim_m, o.inlier_distance_m);
+  fine.first_max_distance_m = std::max(3.0 * coarse.trim_m, o.InlierDistance());
   fine.max_iterations = std::min(o.icp_max_iterations, 10);
   const IcpResult refined =
       matching_internal::RefinePointToPlane(geometry, even_subset(o.icp_max_points), coarse.T_w_s, fine);
@@ -376,13 +394,14 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
 
   if (inliers < o.min_inlier_points) {
     match->message = "object not found: " + std::to_string(inliers) + " points within " +
-                     Number(o.inlier_distance_m * 1e3) + " mm of the surface, expected at least " +
+                     Number(o.InlierDistance() * 1e3) + " mm of the surface, expected at least " +
                      std::to_string(o.min_inlier_points) + " (min_inlier_points)";
     return;
   }
-  if (match->rms_m > o.max_rms_m) {
+  if (match->rms_m > o.MaxRms()) {
     match->message = "pose rejected: residual RMS " + Number(match->rms_m * 1e3) + " mm > " +
-                     Number(o.max_rms_m * 1e3) + " mm (max_rms_m): a wrong pose or not the object";
+                     Number(o.MaxRms() * 1e3) + " mm (" + (o.point_sigma_m > 0.0 ? "max_rms_sigmas x point_sigma_m" : "max_rms_m") +
+                     "): a wrong pose or not the object";
     return;
   }
   if (match->inlier_share < o.min_inlier_share) {
@@ -493,7 +512,54 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
     return match;
   }
   std::string first_rejection;
+  // Refines each start (a T_w_s) on the scan points in a ball around the
+  // object at it; the first accepted wins.
+  // (The half turns keep the centroid: their ball is cropped once.)
+  std::vector<Eigen::Vector3d> ball_s;
+  Eigen::Vector3d ball_centre_s = Eigen::Vector3d::Constant(1e300);
+  const auto try_starts = [&](const std::vector<Rigid3d>& starts, ScanMatch* accepted) {
+    for (const Rigid3d& start_T_w_s : starts) {
+      auto crop_start = Clock::now();
+      const Eigen::Vector3d centre_s = start_T_w_s.Inverse() * model_->centroid_w;
+      if ((centre_s - ball_centre_s).norm() > 1e-3) {
+        const double radius = model_->radius_m + o.prediction_margin_m;
+        ball_s.clear();
+        for (const Eigen::Vector3d& p : *input) {
+          if ((p - centre_s).squaredNorm() <= radius * radius) ball_s.push_back(p);
+        }
+        ball_centre_s = centre_s;
+      }
+      AddTime(&match, "crop", SecondsSince(crop_start));
+      ScanMatch attempt_match = match;
+      model_->Refine(ball_s, start_T_w_s.Inverse(), &attempt_match);
+      match.stage_times = attempt_match.stage_times;
+      if (attempt_match.found) {
+        attempt_match.message = notes;
+        *accepted = std::move(attempt_match);
+        return true;
+      }
+      match.rms_m = attempt_match.rms_m;
+      match.inlier_share = attempt_match.inlier_share;
+      match.inlier_count = attempt_match.inlier_count;
+      if (first_rejection.empty()) first_rejection = attempt_match.message;
+    }
+    return false;
+  };
   for (int attempt = 0; attempt < o.global_attempts; ++attempt) {
+    if (attempt == 1 && o.plane_anchored_starts > 0) {
+      // Second source of hypotheses (plane_anchored_starts.h).
+      start = Clock::now();
+      matching_internal::PlaneAnchorSettings anchor;
+      anchor.plane_distance_m = o.table_distance_m;
+      anchor.inlier_distance_m = std::max(o.InlierDistance(), o.global_voxel_m);
+      anchor.starts = o.plane_anchored_starts;
+      anchor.seed = o.random_seed;
+      const std::vector<Rigid3d> anchored = matching_internal::PlaneAnchoredStarts(
+          model_->geometry, GlobalModel::ScanPoints(*scan), anchor);
+      AddTime(&match, "plane_anchored", SecondsSince(start));
+      ScanMatch accepted;
+      if (try_starts(anchored, &accepted)) return accepted;
+    }
     start = Clock::now();
     Rigid3d T_w_s;
     double fitness = 0.0;
@@ -507,33 +573,10 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
       }
       continue;
     }
-    // The hypotheses below share the centroid: crop the scan once to a
-    // ball around it that holds the object's box at every one of them.
-    start = Clock::now();
-    const Eigen::Vector3d centre_s = T_w_s.Inverse() * model_->centroid_w;
-    const double radius = model_->radius_m + o.prediction_margin_m;
-    std::vector<Eigen::Vector3d> ball_s;
-    for (const Eigen::Vector3d& p : *input) {
-      if ((p - centre_s).squaredNorm() <= radius * radius) ball_s.push_back(p);
-    }
-    AddTime(&match, "crop", SecondsSince(start));
     std::vector<Rigid3d> starts = {T_w_s};
     for (const Rigid3d& turn : model_->half_turns_w) starts.push_back(turn * T_w_s);
-    ScanMatch attempt_match = match;
-    for (const Rigid3d& start_T_w_s : starts) {
-      attempt_match = match;
-      model_->Refine(ball_s, start_T_w_s.Inverse(), &attempt_match);
-      if (attempt_match.found) {
-        attempt_match.message = notes;
-        return attempt_match;
-      }
-      match.stage_times = attempt_match.stage_times;
-      if (first_rejection.empty()) first_rejection = attempt_match.message;
-    }
-    match.rms_m = attempt_match.rms_m;
-    match.inlier_share = attempt_match.inlier_share;
-    match.inlier_count = attempt_match.inlier_count;
-    if (first_rejection.empty()) first_rejection = attempt_match.message;
+    ScanMatch accepted;
+    if (try_starts(starts, &accepted)) return accepted;
   }
   match.message = first_rejection + " (" + std::to_string(o.global_attempts) + " global attempt(s))";
   return match;

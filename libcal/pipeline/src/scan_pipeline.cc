@@ -50,6 +50,22 @@ StatusOr<CalibrationResult> AdjustScans(const ScanCalibrationJob& job, ScanCalib
   return CalibrateScans(*input, options);
 }
 
+// Diameter of the used faces' bounding box (SurfaceMatcher::ObjectDiameter).
+double UsedFacesDiameter(const SurfaceTarget& target) {
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
+  for (const SurfaceFace& face : target.Faces()) {
+    if (!face.used_for_calibration) continue;
+    for (const int t : face.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d& v = target.Vertices()[target.Triangles()[t](k)];
+        low = low.cwiseMin(v);
+        high = high.cwiseMax(v);
+      }
+    }
+  }
+  return (high.array() >= low.array()).all() ? (high - low).norm() : 0.0;
+}
+
 }  // namespace
 
 int ScanCalibrationRun::NumLeftOut() const {
@@ -100,12 +116,17 @@ FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
   };
 }
 
-StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
-                                                const ScanCalibrationJob& job,
-                                                PipelineStage* stage) {
-  PipelineStage ignored;
-  if (stage == nullptr) stage = &ignored;
-  *stage = PipelineStage::kInput;
+SurfaceMatcherOptions MatchingOptionsFor(const SurfaceMatcherOptions& given, const PointSensor& sensor,
+                                         double depth_m) {
+  SurfaceMatcherOptions options = given;
+  if (options.point_sigma_m > 0.0) return options;
+  const Eigen::Matrix3d covariance = sensor.PointCovariance(Eigen::Vector3d(0.0, 0.0, depth_m));
+  const double variance = covariance.trace() / 3.0;
+  options.point_sigma_m = std::isfinite(variance) && variance > 0.0 ? std::sqrt(variance) : 0.0;
+  return options;
+}
+
+StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJob& job) {
   if (!IsCloudDataset(dataset)) {
     return Status::Error(dataset.path + ": stations: expected point-cloud captures only "
                                         "(\"cloud\") for a 3D sensor");
@@ -113,7 +134,7 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (job.global_scans_per_station < 3) {
     return Status::Error("scan pipeline: global_scans_per_station must be at least 3");
   }
-  ScanCalibrationRun run;
+  MatchedScans run;
   StatusOr<std::unique_ptr<PointSensor>> sensor = DatasetPointSensor(dataset);
   if (!sensor.ok()) return sensor.status();
   run.sensor = std::move(sensor).value();
@@ -121,16 +142,17 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (!target.ok()) return target.status();
   run.target = std::move(target).value();
   run.index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*run.target));
-  const SurfaceMatcherOptions& matching = job.matching;
   std::string error;
-  if (!matching.IsValid(&error)) return Status::Error("matching options: " + error);
-  const SurfaceMatcher matcher(*run.target, matching);
+  if (!job.matching.IsValid(&error)) return Status::Error("matching options: " + error);
+  const double object_diameter = UsedFacesDiameter(*run.target);
 
   StatusOr<SystemState> start = SensorStartState(dataset, *run.sensor);
   if (!start.ok()) return start.status();
+  run.start = std::move(start).value();
 
   // Read every cloud first: bad files are input errors, before any work.
   std::vector<CloudCapture> clouds;
+  std::vector<double> depths;
   for (size_t l = 0; l < dataset.stations.size(); ++l) {
     const Station& station = dataset.stations[l];
     for (size_t j = 0; j < station.captures.size(); ++j) {
@@ -151,27 +173,41 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
                     Status::Error("scan pipeline: " + std::to_string(job.clouds_s->size()) +
                                   " clouds given for more captures"));
       if (!points.ok()) return points.status();
-      ROBOCAL_RETURN_IF_ERROR(CheckCloudUnits(report.cloud_file, *points,
-                                              matcher.ObjectDiameter(),
-                                              matching.max_extent_factor));
+      ROBOCAL_RETURN_IF_ERROR(CheckCloudUnits(report.cloud_file, *points, object_diameter,
+                                              job.matching.max_extent_factor));
       report.read_seconds = SecondsSince(read_start);
       report.cloud_points = static_cast<int>(points->size());
       cloud.points_s = std::move(points).value();
+      const size_t stride = std::max<size_t>(1, cloud.points_s.size() / 200);
+      for (size_t i = 0; i < cloud.points_s.size(); i += stride) {
+        if (cloud.points_s[i].allFinite()) depths.push_back(cloud.points_s[i].z());
+      }
+      run.stations.push_back(cloud.station);
+      run.dataset_captures.push_back(cloud.capture);
       clouds.push_back(std::move(cloud));
       run.captures.push_back(report);
     }
   }
+  // The acceptance scales with the sensor's precision at the scans' median
+  // depth (docs/matching.md "Acceptance").
+  double depth = 0.5 * (run.sensor->MinRange() + run.sensor->MaxRange());
+  if (!depths.empty()) {
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    depth = depths[depths.size() / 2];
+  }
+  run.matching = MatchingOptionsFor(job.matching, *run.sensor, depth);
+  const SurfaceMatcher matcher(*run.target, run.matching);
 
   // Matching, station by station: global until the station's poses can be
   // initialised, then with the prediction.
-  std::vector<ScanMatch> matches(clouds.size());
+  run.matches.resize(clouds.size());
   for (size_t l = 0; l < dataset.stations.size(); ++l) {
     std::vector<SensorView> views;
     std::optional<SystemState> station_poses;
     for (size_t c = 0; c < clouds.size(); ++c) {
       if (clouds[c].station != static_cast<int>(l)) continue;
       ScanCaptureReport& report = run.captures[c];
-      const Rigid3d T_b_t = FlangePose(*start, *clouds[c].capture);
+      const Rigid3d T_b_t = FlangePose(run.start, *clouds[c].capture);
       const auto match_start = std::chrono::steady_clock::now();
       ScanMatch match;
       if (station_poses) {
@@ -185,13 +221,16 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
       report.message = match.message;
       report.used = match.found;
       report.points = match.found ? static_cast<int>(match.points_s.size()) : 0;
-      if (!match.found) continue;
+      if (!match.found) {
+        run.matches[c] = std::move(match);
+        continue;
+      }
       views.push_back({0, T_b_t, match.T_s_w});
       if (!station_poses && static_cast<int>(views.size()) >= job.global_scans_per_station) {
-        StatusOr<SystemState> poses = StationPoses(*start, views);
+        StatusOr<SystemState> poses = StationPoses(run.start, views);
         if (poses.ok()) station_poses = std::move(poses).value();
       }
-      matches[c] = std::move(match);
+      run.matches[c] = std::move(match);
     }
   }
   int used = 0;
@@ -202,21 +241,39 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
                          " clouds (first: " + run.captures.front().cloud_file + ": " +
                          run.captures.front().message + ")");
   }
+  return run;
+}
+
+StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
+                                                const ScanCalibrationJob& job,
+                                                PipelineStage* stage) {
+  PipelineStage ignored;
+  if (stage == nullptr) stage = &ignored;
+  *stage = PipelineStage::kInput;
+  StatusOr<MatchedScans> matched = MatchScans(dataset, job);
+  if (!matched.ok()) return matched.status();
+  ScanCalibrationRun run;
+  run.sensor = std::move(matched->sensor);
+  run.target = std::move(matched->target);
+  run.index = matched->index;
+  run.captures = matched->captures;
+  std::vector<ScanMatch>& matches = matched->matches;
+  const std::optional<SystemState> start = matched->start;
 
   ScanCalibrationInput& input = run.input;
   input.sensor = run.sensor.get();
   input.faces = run.target->Faces();
   input.assign_face = SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
-  for (size_t c = 0; c < clouds.size(); ++c) {
+  for (size_t c = 0; c < matches.size(); ++c) {
     if (!run.captures[c].used) continue;
     ScanObservations scan;
-    scan.station = clouds[c].station;
-    scan.joints = clouds[c].capture->joints;
-    scan.T_b_t = clouds[c].capture->T_b_t;
+    scan.station = matched->stations[c];
+    scan.joints = matched->dataset_captures[c]->joints;
+    scan.T_b_t = matched->dataset_captures[c]->T_b_t;
     scan.points_s = std::move(matches[c].points_s);
     scan.faces = std::move(matches[c].face_ids);
     scan.T_s_w = matches[c].T_s_w;
-    scan.label = clouds[c].label;
+    scan.label = run.captures[c].label;
     input.scans.push_back(std::move(scan));
   }
   input.start = *start;

@@ -64,6 +64,10 @@ struct SurfaceMatcherOptions {
   // of least spread.
   int global_attempts = 3;
   unsigned random_seed = 1;
+  // After the first FPFH hypothesis fails: this many start poses anchored on
+  // the largest plane of the scan (the object's largest used face), scored
+  // by a visibility-aware count and refined like the hypotheses (0: off).
+  int plane_anchored_starts = 4;
 
   // --- refinement: trimmed point-to-plane ICP -----------------------------
   // How far the prediction may be off: the scan is cropped to the object's
@@ -80,7 +84,7 @@ struct SurfaceMatcherOptions {
   // Trimming: after the first iteration a point is an inlier when its
   // distance to the surface is below max(icp_min_trim_m,
   // icp_trim_factor * median distance).
-  double icp_trim_factor = 3.0;
+  double icp_trim_factor = 6.0;
   double icp_min_trim_m = 0.001;
   // Points that project into a face closer than this to its border are not
   // used (points on unmodelled sides below an edge project just inside it).
@@ -90,7 +94,18 @@ struct SurfaceMatcherOptions {
   double icp_tolerance_rad = 1e-7;
 
   // --- acceptance -----------------------------------------------------------
-  // RMS of the inliers' point-to-surface distances.
+  // The sensor's stated per-point precision sigma (m; the pipeline takes it
+  // from PointSensor::PointCovariance). When > 0 the acceptance scales with
+  // it (docs/matching.md "Acceptance"):
+  //   inlier distance = max(min_inlier_distance_m, inlier_sigmas  * sigma)
+  //   RMS threshold   = max(min_rms_threshold_m,   max_rms_sigmas * sigma)
+  // When 0 (not stated) the fixed inlier_distance_m and max_rms_m are used.
+  double point_sigma_m = 0.0;
+  double inlier_sigmas = 3.0;
+  double max_rms_sigmas = 1.5;
+  double min_inlier_distance_m = 0.001;
+  double min_rms_threshold_m = 0.0005;
+  // RMS of the inliers' point-to-surface distances (fixed threshold).
   double max_rms_m = 0.002;
   // Inlier share: of the scan points inside the object's box (shrunk by
   // box_shrink_m) or behind it (a used face facing the sensor lies in front
@@ -98,7 +113,7 @@ struct SurfaceMatcherOptions {
   // face), the share that lies on a face facing the sensor, within
   // inlier_distance_m. At a wrong or flipped pose the sensor sees through
   // the object, or points lie inside the object's box off its surface.
-  double min_inlier_share = 0.98;
+  double min_inlier_share = 0.95;
   double inlier_distance_m = 0.003;
   double box_shrink_m = 0.003;
   // At least this many points on the surface, and their normals spread
@@ -118,6 +133,11 @@ struct SurfaceMatcherOptions {
   // ... then subsample to about this many points, spread over the used faces
   // (0 keeps all).
   int target_point_count = 500;
+
+  // The thresholds in force: from point_sigma_m when stated, else the
+  // fixed inlier_distance_m and max_rms_m.
+  double InlierDistance() const;
+  double MaxRms() const;
 
   bool IsValid(std::string* error) const;
 };

@@ -48,6 +48,7 @@ struct ScanCalibrationJob {
   // (the nominal model of the evaluation, as CalibrateNominalModel for cameras).
   bool nominal_kinematics = false;
   ScanCalibrationOptions options;
+  // point_sigma_m 0 (the default): taken from the sensor (MatchingOptionsFor).
   SurfaceMatcherOptions matching;
   // Matched scans per station found without a prediction before the
   // station's poses are initialised and the prediction is used (>= 3, the
@@ -86,6 +87,31 @@ struct ScanCalibrationRun {
 
   int NumLeftOut() const;
 };
+
+// The input stages of the pipeline, what `robocal validate` runs too: the
+// sensor and target from their plugins, every cloud read and unit-checked,
+// and every scan matched (global for a station's first scans, then with the
+// prediction) and preprocessed. A scan without the object is a capture with
+// used = false and its reason in `message`; no scan with the object, an
+// unreadable cloud or one in another unit is an error naming the file or
+// the dataset.
+struct MatchedScans {
+  std::unique_ptr<PointSensor> sensor;
+  std::unique_ptr<SurfaceTarget> target;
+  std::shared_ptr<const SurfaceIndex> index;
+  SystemState start;                         // SensorStartState
+  std::vector<ScanCaptureReport> captures;   // every cloud capture, dataset order
+  std::vector<int> stations;                 // station of each capture
+  std::vector<const Capture*> dataset_captures;  // into the dataset
+  std::vector<ScanMatch> matches;            // of each capture
+  SurfaceMatcherOptions matching;            // as used: point_sigma_m from the sensor
+};
+StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJob& job);
+
+// `given` with point_sigma_m from the sensor's PointCovariance at depth_m
+// on the optical axis (sqrt(trace / 3)) unless `given` states it.
+SurfaceMatcherOptions MatchingOptionsFor(const SurfaceMatcherOptions& given, const PointSensor& sensor,
+                                         double depth_m);
 
 // Runs the pipeline on `dataset` (every capture must be a cloud). On failure
 // *stage (may be null) says where: kInput for unreadable, empty or truncated
