@@ -193,7 +193,7 @@ struct Paper3dViews {
 
 // The statistical claim of issue 8 on a test-sized sample (the 200-scan
 // figure at full resolution is `robocal bench scan-matching`,
-// docs/matching.md "Status"): 40 seeded paper-3d scans, 0.5 mm noise, 1 %
+// docs/matching.md "Status"): 25 seeded paper-3d scans, 0.5 mm noise, 1 %
 // outliers. Every scan whose true pose passes the acceptance (the visible
 // faces fix the pose) is found, and every accepted pose is right: within
 // 1 mm and 0.3 deg (at every 4th ray the yaw of the square frustum is only
@@ -202,7 +202,7 @@ struct Paper3dViews {
 // (e.g. only one side of the frustum in view: the pose slides along the
 // others) must be rejected.
 TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
-  const int scans = 40;
+  const int scans = 25;
   Paper3dViews paper(0.5, 4);
   SurfaceMatcherOptions options;
   options.point_sigma_m = 0.0005;

@@ -66,7 +66,8 @@ std::string StageList(const ScanMatch& match) {
 // is "unobservable" when its true pose fails the acceptance too (judged
 // without ICP): the visible faces do not fix the pose, e.g. only one side of
 // the frustum in view.
-enum class Outcome { kRight, kRejected, kWrong, kUnobservable };
+// "off": accepted, within 1 mm and 1 deg but not right; WRONG: beyond.
+enum class Outcome { kRight, kRejected, kWrong, kUnobservable, kOff };
 
 const char* OutcomeName(Outcome outcome) {
   switch (outcome) {
@@ -74,6 +75,7 @@ const char* OutcomeName(Outcome outcome) {
     case Outcome::kRejected: return "rejected";
     case Outcome::kWrong: return "WRONG";
     case Outcome::kUnobservable: return "unobs.";
+    case Outcome::kOff: return "off";
   }
   return "";
 }
@@ -117,7 +119,7 @@ void RunBench(const BenchArguments& arguments) {
       "scan,seed,points,object_points,visible_fraction,global_s,global_outcome,global_dt_mm,global_dr_deg,"
       "predicted_s,predicted_outcome,predicted_dt_mm,predicted_dr_deg,kept_points\n";
   std::vector<double> global_times, predicted_times;
-  int counts[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+  int counts[2][5] = {{0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}};
   double worst_dt = 0.0, worst_dr = 0.0;
   for (int k = 0; k < arguments.scans; ++k) {
     const unsigned seed = static_cast<unsigned>(arguments.seed + k);
@@ -144,7 +146,8 @@ void RunBench(const BenchArguments& arguments) {
       if (!m.found) return Outcome::kRejected;
       worst_dt = std::max(worst_dt, *dt_mm);
       worst_dr = std::max(worst_dr, *dr_deg);
-      return *dt_mm <= 1.0 && *dr_deg <= 0.1 ? Outcome::kRight : Outcome::kWrong;
+      if (*dt_mm <= 1.0 && *dr_deg <= 0.1) return Outcome::kRight;
+      return *dt_mm <= 1.0 && *dr_deg <= 1.0 ? Outcome::kOff : Outcome::kWrong;
     };
     double g_dt, g_dr, p_dt, p_dr;
     Outcome g = outcome(global, &g_dt, &g_dr);
@@ -189,10 +192,10 @@ void RunBench(const BenchArguments& arguments) {
     const int* c = counts[path];
     const std::vector<double>& times = path == 0 ? global_times : predicted_times;
     std::printf("  %s right %d (%.1f %% of all, %.1f %% of the %d observable), rejected %d, "
-                "unobservable %d (true pose refused too), wrong accepted %d; median %.3f s, max %.3f s "
-                "(budget %s s at full resolution)\n",
+                "unobservable %d (true pose refused too), off %d (accepted, <= 1 mm and 1 deg but not right), "
+                "WRONG accepted %d; median %.3f s, max %.3f s (budget %s s at full resolution)\n",
                 path == 0 ? "global:   " : "predicted:", c[0], 100.0 * c[0] / n,
-                100.0 * c[0] / std::max(1, n - c[3]), n - c[3], c[1], c[3], c[2], median(times), max(times),
+                100.0 * c[0] / std::max(1, n - c[3]), n - c[3], c[1], c[3], c[4], c[2], median(times), max(times),
                 path == 0 ? "2" : "0.5");
   }
   std::printf("  worst accepted pose error %.4f mm, %.5f deg\n", worst_dt, worst_dr);

@@ -352,8 +352,13 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   icp.max_iterations = o.icp_max_iterations;
   icp.tolerance_m = o.icp_tolerance_m;
   icp.tolerance_rad = o.icp_tolerance_rad;
-  const IcpResult coarse =
-      matching_internal::RefinePointToPlane(geometry, even_subset(o.icp_coarse_points), start_T_w_s, icp);
+  // The coarse stage trims at no more than 3 x median (2 sigma): from a
+  // start some millimetres off, points on unmodelled sides and the table
+  // must not pull; the fine stage trims at icp_trim_factor (unbiased).
+  IcpSettings coarse_settings = icp;
+  coarse_settings.trim_factor = std::min(3.0, o.icp_trim_factor);
+  const IcpResult coarse = matching_internal::RefinePointToPlane(geometry, even_subset(o.icp_coarse_points),
+                                                                 start_T_w_s, coarse_settings);
   AddTime(match, "icp", SecondsSince(start));
   start = Clock::now();
   const PoseEvidence quick = Evaluate(even_subset(o.icp_coarse_points), coarse.T_w_s, nullptr);
