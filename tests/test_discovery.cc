@@ -209,6 +209,48 @@ TEST(ScoreTest, PredictsTheRefitDropAndTheEstimates) {
   }
 }
 
+TEST(ScoreTest, PredictsTheRefitDropOfATwoParameterCandidate) {
+  // The same for q = 2: lens decentering (P1, P2), part of whose signature
+  // the principal point and the hand-eye pose absorb. The score test's
+  // g~^T S^-1 g~ is the drop of v^T P v a refit with both parameters gives.
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  InjectedEffects effects;
+  effects.parameters["camera_decentering.P1"] = 3e-4;
+  effects.parameters["camera_decentering.P2"] = -2e-4;
+  Baseline baseline = FitBaseline(23, effects, 0.3);
+  StatusOr<std::vector<CandidateResult>> scores =
+      ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
+  ASSERT_TRUE(scores.ok()) << scores.message();
+  const CandidateResult* decentering = nullptr;
+  for (const CandidateResult& c : *scores) {
+    if (c.candidate.name == "camera.decentering") decentering = &c;
+  }
+  ASSERT_NE(decentering, nullptr);
+  ASSERT_EQ(decentering->test.q, 2);
+  CalibrationProblemInput extended = baseline.input;
+  ASSERT_TRUE(EnableExtensionBlock("camera_decentering", &extended.start).ok());
+  ASSERT_TRUE(SetNamedValue("camera_decentering.u0_px", kCentre.x(), &extended.start).ok());
+  ASSERT_TRUE(SetNamedValue("camera_decentering.v0_px", kCentre.y(), &extended.start).ok());
+  extended.estimated.push_back("camera_decentering.P1");
+  extended.estimated.push_back("camera_decentering.P2");
+  const StatusOr<CalibrationResult> refit = Calibrate(extended, {});
+  ASSERT_TRUE(refit.ok()) << refit.message();
+  const double omega0 = baseline.result.sigma0 * baseline.result.sigma0 * baseline.result.redundancy;
+  const double drop = omega0 - refit->sigma0 * refit->sigma0 * refit->redundancy;
+  std::printf("decentering: predicted drop %.2f, refit drop %.2f, T = %.1f, separability %.3f\n",
+              decentering->test.predicted_drop, drop, decentering->test.T,
+              decentering->test.separability);
+  EXPECT_GT(decentering->test.T, 50.0);
+  EXPECT_NEAR(decentering->test.predicted_drop, drop, 0.02 * drop);
+  for (const char* name : {"P1", "P2"}) {
+    const std::string full = std::string("camera_decentering.") + name;
+    const int k = std::string(name) == "P1" ? 0 : 1;
+    const double value = GetNamedValue(full, refit->state).value();
+    EXPECT_NEAR(decentering->test.estimates(k), value, 0.02 * std::abs(value) + 0.1 * decentering->test.sigma(k))
+        << full;
+  }
+}
+
 TEST(ScoreTest, HolmAdjustment) {
   const std::vector<double> adjusted = HolmAdjusted({0.01, 0.04, 0.03, 0.5});
   EXPECT_NEAR(adjusted[0], 0.04, 1e-15);

@@ -5,13 +5,18 @@
 // the run. Prints detection rate per lambda band, top-1 naming accuracy,
 // false-positive rate on null data, unexplained-structure reports and gap
 // closure against the oracle (the fit with the true model); writes CSV.
+#include <time.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -35,7 +40,9 @@ struct BenchArguments {
   int poses = 30;
   double noise_px = 0.5;
   std::string cases = "null,single,double,outside";
+  std::string lambdas = "9,16,25,36,64";
   std::string out = "bench-discover";
+  std::vector<double> lambda_bands;  // parsed from `lambdas`
 };
 
 // A library effect to hide: its candidate name and a direction in its parameters.
@@ -57,10 +64,38 @@ const std::vector<HiddenEffect>& SingleEffects() {
   };
   return effects;
 }
-const double kLambdaBands[] = {9, 16, 25, 36, 64};
+// Changes of parameters the baseline model already estimates (or that are
+// exactly degenerate with one it estimates): the model absorbs them entirely,
+// so the right answer is no name. Values in SI (rad, m).
+struct AbsorbedEffect {
+  std::string parameter;
+  double value;
+};
+const std::vector<AbsorbedEffect>& AbsorbedEffects() {
+  static const std::vector<AbsorbedEffect> effects = {
+      {"joint3.theta", 2e-3},    // a joint offset, estimated
+      {"hand_eye.tx", 2e-3},     // a hand-eye shift, estimated
+      {"joint6.theta", 2e-3},    // fixed, but the hand-eye rotation absorbs it: unidentifiable
+  };
+  return effects;
+}
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// What the first iteration said about the (first) true candidate: why a miss was a miss.
+struct TruthRecord {
+  bool present = false;
+  int q = 0;
+  double T = std::nan(""), p_holm = std::nan(""), separability = std::nan("");
+  bool in_range = false;
+};
 
 struct RunResult {
-  std::string type;              // null | single | double | outside
+  std::string type;              // null | single | double | outside | absorbed
   double lambda = 0.0;
   std::vector<std::string> truth;  // candidate names (or unexplained.<variable>)
   std::vector<std::string> named;
@@ -70,6 +105,9 @@ struct RunResult {
   std::string message;
   double rms_base = 0, rms_final = 0, rms_oracle = 0, closure = std::nan("");
   double seconds = 0;
+  double discover_seconds = 0, discover_cpu_seconds = 0;  // DiscoverOnDataset alone
+  TruthRecord truth_record;
+  std::string first_decision, stop_reason;
 };
 
 Eigen::Vector2d CentreOf(const SystemState& state) {
@@ -144,9 +182,15 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
     return true;
   };
   if (run.type == "single") {
-    // Band and effect drawn from the run's own generator: balanced over many runs.
+    // Bands in turn over the single runs (equal counts); the effect drawn from
+    // the run's own generator (balanced over many runs).
+    const size_t position = static_cast<size_t>(index) % types.size();
+    const long singles_per_cycle = std::count(types.begin(), types.end(), "single");
+    const long ordinal = round * singles_per_cycle +
+                         std::count(types.begin(), types.begin() + static_cast<long>(position), "single");
+    run.lambda = args.lambda_bands[static_cast<size_t>(ordinal) % args.lambda_bands.size()];
     std::mt19937_64 pick(seed * 7919 + 17);
-    run.lambda = kLambdaBands[pick() % 5];
+    (void)pick();
     const HiddenEffect& effect = SingleEffects()[pick() % SingleEffects().size()];
     if (!hide(effect, run.lambda)) return fail("no noncentrality for " + effect.candidate);
   } else if (run.type == "double") {
@@ -163,6 +207,10 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
       effects.cyclic5_rad[3] = 3e-4;
       run.truth.push_back("unexplained.joint3_angle");
     }
+  } else if (run.type == "absorbed") {
+    const AbsorbedEffect& effect = AbsorbedEffects()[static_cast<size_t>(round) % AbsorbedEffects().size()];
+    effects.parameters[effect.parameter] = effect.value;
+    run.truth.push_back(effect.parameter);
   }
   Status injected = InjectEffects(effects, **sensor, *points, centre, &*simulation);
   if (!injected.ok()) return fail(injected.message());
@@ -171,10 +219,23 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
   options.num_threads = 1;
   options.calibration.num_threads = 1;
   options.propose_fixing = false;
+  const auto discover_started = std::chrono::steady_clock::now();
+  const double discover_cpu_started = ThreadCpuSeconds();
   StatusOr<DatasetDiscovery> found =
       DiscoverOnDataset(&simulation->dataset, holdout, options, CameraCalibrationJob{}, {}, nullptr);
+  run.discover_cpu_seconds = ThreadCpuSeconds() - discover_cpu_started;
+  run.discover_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - discover_started).count();
   if (!found.ok()) return fail(found.message());
   const DiscoveryReport& report = found->report;
+  run.stop_reason = report.stop_reason;
+  if (!report.iterations.empty()) {
+    run.first_decision = report.iterations.front().decision;
+    for (const CandidateResult& c : report.iterations.front().candidates) {
+      if (run.truth.empty() || c.candidate.name != run.truth.front()) continue;
+      run.truth_record = {true, c.test.q, c.test.T, c.p_holm, c.test.separability, c.in_range};
+    }
+  }
   run.named = report.named;
   for (const UnexplainedStructure& u : report.unexplained) run.unexplained.push_back(u.name);
   run.rms_base = report.rms_holdout_baseline_px;
@@ -224,6 +285,10 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
         }
       }
     }
+  } else if (run.type == "absorbed") {
+    // Right: no name (the candidate, if it is one, may be listed unidentifiable).
+    run.top1 = !run.detected;
+    run.wrong_name = run.detected;
   } else if (run.type == "outside") {
     run.top1 = std::find(run.unexplained.begin(), run.unexplained.end(), run.truth[0]) != run.unexplained.end();
     run.wrong_name = run.detected;
@@ -247,13 +312,26 @@ void RunBench(const BenchArguments& args) {
   std::vector<std::string> types;
   std::stringstream list(args.cases);
   for (std::string item; std::getline(list, item, ',');) {
-    if (item != "null" && item != "single" && item != "double" && item != "outside") {
+    if (item != "null" && item != "single" && item != "double" && item != "outside" &&
+        item != "absorbed") {
       throw CommandError(kExitBadInput, "bench discover: --cases: unknown case \"" + item +
-                                            "\" (expected null, single, double, outside)");
+                                            "\" (expected null, single, double, outside, absorbed)");
     }
     types.push_back(item);
   }
   if (types.empty()) throw CommandError(kExitBadInput, "bench discover: --cases is empty");
+  BenchArguments parsed = args;
+  std::stringstream lambda_list(args.lambdas);
+  for (std::string item; std::getline(lambda_list, item, ',');) {
+    char* end = nullptr;
+    const double lambda = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == nullptr || *end != '\0' || !(lambda > 0.0 && lambda < 1e6)) {
+      throw CommandError(kExitBadInput, "bench discover: --lambdas: \"" + item +
+                                            "\" is not a noncentrality in (0, 1e6)");
+    }
+    parsed.lambda_bands.push_back(lambda);
+  }
+  if (parsed.lambda_bands.empty()) throw CommandError(kExitBadInput, "bench discover: --lambdas is empty");
   ThrowIfError(RegisterEffectLibrary(), kExitFailure);
   const Scenario scenario = ValueOrThrow(LoadDefaultScenario(), kExitBadInput);
   (void)GlobalPluginRegistry();
@@ -263,7 +341,7 @@ void RunBench(const BenchArguments& args) {
   const auto started = std::chrono::steady_clock::now();
   const auto worker = [&] {
     for (int r = next++; r < args.runs; r = next++) {
-      results[static_cast<size_t>(r)] = OneRun(scenario, args, r, types);
+      results[static_cast<size_t>(r)] = OneRun(scenario, parsed, r, types);
       const RunResult& run = results[static_cast<size_t>(r)];
       std::lock_guard<std::mutex> lock(print);
       std::fprintf(stderr, "run %3d %-7s lambda %4.0f truth %-40s named %-40s %s %.1f s\n", r,
@@ -278,14 +356,19 @@ void RunBench(const BenchArguments& args) {
 
   std::ostringstream csv;
   csv << "run,type,lambda,truth,named,unexplained,detected,top1,all_named,wrong_name,failed,"
-         "rms_holdout_baseline_px,rms_holdout_final_px,rms_holdout_oracle_px,gap_closure,seconds\n";
+         "rms_holdout_baseline_px,rms_holdout_final_px,rms_holdout_oracle_px,gap_closure,seconds,"
+         "discover_seconds,discover_cpu_seconds,truth_q,truth_T,truth_p_holm,truth_separability,"
+         "truth_in_range,first_decision,stop_reason\n";
   for (size_t r = 0; r < results.size(); ++r) {
     const RunResult& run = results[r];
     csv << r << "," << run.type << "," << run.lambda << "," << Join(run.truth) << ","
         << Join(run.named) << "," << Join(run.unexplained) << "," << run.detected << "," << run.top1
         << "," << run.all_named << "," << run.wrong_name << "," << run.failed << "," << run.rms_base
         << "," << run.rms_final << "," << run.rms_oracle << "," << run.closure << "," << run.seconds
-        << "\n";
+        << "," << run.discover_seconds << "," << run.discover_cpu_seconds << ","
+        << run.truth_record.q << "," << run.truth_record.T << "," << run.truth_record.p_holm << ","
+        << run.truth_record.separability << "," << run.truth_record.in_range << ",\""
+        << run.first_decision << "\",\"" << run.stop_reason << "\"\n";
   }
   std::printf("robocal bench discover: %d runs, seed %llu, %d poses, noise %.2f px, %d jobs, %.0f s\n",
               args.runs, static_cast<unsigned long long>(args.seed), args.poses, args.noise_px,
@@ -303,11 +386,15 @@ void RunBench(const BenchArguments& args) {
     std::printf("null data: a false effect named in %d of %d runs (%.1f %%)\n", null_fp, null_runs,
                 100.0 * null_fp / null_runs);
   }
-  std::printf("%-8s %6s %5s %9s %9s %9s %12s %14s\n", "case", "lambda", "runs", "detected",
-              "top1|det", "all", "closure(med)", "final/oracle");
+  std::printf("%-8s %6s %5s %9s %9s %9s %12s %14s %12s %13s\n", "case", "lambda", "runs", "detected",
+              "top1|det", "all", "closure(med)", "final/oracle", "closure>=0.9", "ratio<=1.05");
   for (const std::string type : {"single", "double"}) {
-    for (double lambda : kLambdaBands) {
-      int n = 0, detected = 0, top1 = 0, all_named = 0;
+    std::set<double> bands;  // the bands this type was run at
+    for (const RunResult& run : results) {
+      if (!run.failed && run.type == type) bands.insert(run.lambda);
+    }
+    for (double lambda : bands) {
+      int n = 0, detected = 0, top1 = 0, all_named = 0, closed = 0, near_oracle = 0;
       std::vector<double> closures, ratios;
       for (const RunResult& run : results) {
         if (run.failed || run.type != type || run.lambda != lambda) continue;
@@ -317,15 +404,21 @@ void RunBench(const BenchArguments& args) {
         all_named += run.all_named;
         if (run.detected && std::isfinite(run.closure)) closures.push_back(run.closure);
         if (run.rms_oracle > 0) ratios.push_back(run.rms_final / run.rms_oracle);
+        // Of the detected runs: the gap closed to 0.9, the held-out RMS within 5 % of the oracle's.
+        if (run.detected) {
+          closed += std::isfinite(run.closure) && run.closure >= 0.9;
+          near_oracle += run.rms_oracle > 0 && run.rms_final <= 1.05 * run.rms_oracle;
+        }
       }
       if (n == 0) continue;
       std::sort(closures.begin(), closures.end());
       std::sort(ratios.begin(), ratios.end());
       const double closure = closures.empty() ? std::nan("") : closures[closures.size() / 2];
       const double ratio = ratios.empty() ? std::nan("") : ratios[ratios.size() / 2];
-      std::printf("%-8s %6.0f %5d %8.0f%% %8.0f%% %8.0f%% %12.2f %14.3f\n", type.c_str(), lambda, n,
-                  100.0 * detected / n, detected ? 100.0 * top1 / detected : 0.0,
-                  100.0 * all_named / n, closure, ratio);
+      const auto share = [&](int k) { return detected ? 100.0 * k / detected : 0.0; };
+      std::printf("%-8s %6.0f %5d %8.0f%% %8.0f%% %8.0f%% %12.2f %14.3f %11.0f%% %12.0f%%\n",
+                  type.c_str(), lambda, n, 100.0 * detected / n, share(top1),
+                  100.0 * all_named / n, closure, ratio, share(closed), share(near_oracle));
     }
   }
   int outside = 0, outside_right = 0, outside_wrong = 0;
@@ -340,6 +433,29 @@ void RunBench(const BenchArguments& args) {
                 "a name given in %d (%.0f %%)\n",
                 outside_right, outside, 100.0 * outside_right / outside, outside_wrong,
                 100.0 * outside_wrong / outside);
+  }
+  int absorbed = 0, absorbed_right = 0;
+  for (const RunResult& run : results) {
+    if (run.failed || run.type != "absorbed") continue;
+    ++absorbed;
+    absorbed_right += run.top1;
+  }
+  if (absorbed > 0) {
+    std::printf("absorbed by the model's own parameters: no name in %d of %d runs (%.0f %%)\n",
+                absorbed_right, absorbed, 100.0 * absorbed_right / absorbed);
+  }
+  std::vector<double> walls, cpus;
+  for (const RunResult& run : results) {
+    if (run.failed) continue;
+    walls.push_back(run.discover_seconds);
+    cpus.push_back(run.discover_cpu_seconds);
+  }
+  if (!walls.empty()) {
+    std::sort(walls.begin(), walls.end());
+    std::sort(cpus.begin(), cpus.end());
+    std::printf("discover alone (split, baseline, loop; per run, 1 thread): median %.2f s wall "
+                "(max %.2f), median %.2f s CPU (max %.2f)\n",
+                walls[walls.size() / 2], walls.back(), cpus[cpus.size() / 2], cpus.back());
   }
   ThrowIfError(EnsureDirectory(args.out));
   ThrowIfError(WriteFileAtomically(csv_path, csv.str()));
@@ -361,7 +477,10 @@ void AddBenchDiscoverCommand(CLI::App& bench) {
   command->add_option("--poses", args->poses, "captures per run")->check(CLI::Range(6, 1000))->capture_default_str();
   command->add_option("--noise", args->noise_px, "pixel noise (px)")->check(CLI::Range(0.01, 10.0))->capture_default_str();
   command->add_option("--cases", args->cases,
-                      "comma-separated cycle of run types: null, single, double, outside")
+                      "comma-separated cycle of run types: null, single, double, outside, absorbed")
+      ->capture_default_str();
+  command->add_option("--lambdas", args->lambdas,
+                      "comma-separated noncentrality bands of the single-effect runs")
       ->capture_default_str();
   command->add_option("--out", args->out, "folder for discover.csv")->capture_default_str();
   command->callback([args] { RunBench(*args); });

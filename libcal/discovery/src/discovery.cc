@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <set>
 
@@ -195,6 +196,53 @@ bool DiscoveryOptions::IsValid(std::string* error) const {
   return calibration.IsValid(error);
 }
 
+StatusOr<Eigen::VectorXd> PredictionResiduals(const CalibrationProblemInput& like,
+                                              const std::vector<CaptureObservations>& captures,
+                                              const SystemState& state) {
+  if (captures.empty()) return Eigen::VectorXd();
+  SystemState copy = state;
+  CalibrationProblemInput input = like;
+  input.start = copy;
+  input.captures = captures;
+  input.estimated.clear();
+  AdjustmentProblem problem(&copy);
+  std::vector<std::string> notes;
+  Status status = AddReprojectionTerms(input, &problem, &notes);
+  if (!status.ok()) return status;
+  status = problem.Finalize();
+  if (!status.ok()) return status;
+  const Linearization lin = problem.Linearize(1, false);
+  if (problem.NumObservationRows() == 0) return Status::Error("no held-out point projects into the camera");
+  Eigen::VectorXd residuals(problem.NumObservationRows());
+  int row = 0;
+  for (const Eigen::VectorXd& term : lin.residuals) {
+    residuals.segment(row, term.size()) = term;
+    row += static_cast<int>(term.size());
+  }
+  return residuals;
+}
+
+HoldoutComparison CompareHoldout(const Eigen::VectorXd& before, const Eigen::VectorXd& after,
+                                 double sigma0) {
+  HoldoutComparison comparison;
+  const double points = 0.5 * static_cast<double>(before.size());
+  comparison.rms_before_px = points > 0 ? std::sqrt(before.squaredNorm() / points) : 0.0;
+  comparison.rms_after_px =
+      after.size() > 0 ? std::sqrt(after.squaredNorm() / (0.5 * static_cast<double>(after.size()))) : 0.0;
+  if (before.size() == 0 || after.size() != before.size() || !(sigma0 > 0.0)) {
+    // Different points project (or nothing held out): the plain comparison.
+    comparison.worse = before.size() > 0 && !(comparison.rms_after_px < comparison.rms_before_px);
+    comparison.z = comparison.worse ? std::numeric_limits<double>::infinity() : 0.0;
+    comparison.p = comparison.worse ? 0.0 : 1.0;
+    return comparison;
+  }
+  const double rise = after.squaredNorm() - before.squaredNorm();
+  const double change = (after - before).norm();
+  comparison.z = change > 0.0 ? rise / (2.0 * sigma0 * change) : 0.0;
+  comparison.p = 0.5 * std::erfc(comparison.z / std::sqrt(2.0));
+  return comparison;
+}
+
 StatusOr<double> PredictionRms(const CalibrationProblemInput& like,
                                const std::vector<CaptureObservations>& captures,
                                const SystemState& state) {
@@ -247,8 +295,10 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
   StatusOr<CalibrationResult> current = Calibrate(model, options.calibration);
   if (!current.ok()) return Status::Error("baseline fit: " + current.message());
   model.start = current->state;
-  StatusOr<double> holdout_rms = PredictionRms(model, holdout, current->state);
-  if (!holdout_rms.ok()) return holdout_rms.status();
+  StatusOr<Eigen::VectorXd> holdout_residuals = PredictionResiduals(model, holdout, current->state);
+  if (!holdout_residuals.ok()) return holdout_residuals.status();
+  StatusOr<double> holdout_rms =
+      CompareHoldout(*holdout_residuals, *holdout_residuals, current->sigma0).rms_before_px;
   report.rms_fit_baseline_px = RmsOf(*current);
   report.diagnostics_baseline = ResidualDiagnostics(model, *current, image_centre_px);
   report.rms_holdout_baseline_px = *holdout_rms;
@@ -380,8 +430,10 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
       report.iterations.push_back(std::move(step));
       continue;
     }
-    StatusOr<double> after = PredictionRms(extended, holdout, refit->state);
-    if (!after.ok()) return after.status();
+    StatusOr<Eigen::VectorXd> residuals_after = PredictionResiduals(extended, holdout, refit->state);
+    if (!residuals_after.ok()) return residuals_after.status();
+    const HoldoutComparison holdout_test = CompareHoldout(*holdout_residuals, *residuals_after, refit->sigma0);
+    const StatusOr<double> after = holdout_test.rms_after_px;
     for (const std::string& name : winner->candidate.parameters) {
       const ParameterEstimate* estimate = FindEstimate(*refit, name);
       if (estimate == nullptr) continue;
@@ -396,8 +448,13 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
         Format(" T = %.1f, p_holm = %.2g, separability %.2f", winner->test.T, winner->p_holm,
                winner->test.separability) +
         Format("; held-out RMS %.4f -> %.4f px", *holdout_rms, *after));
-    if (!(*after < *holdout_rms) && !holdout.empty()) {
-      step.decision = "not added: held-out RMS did not improve";
+    step.holdout_z = holdout_test.z;
+    step.holdout_p = holdout_test.p;
+    // Refused only when the held-out residuals say the extended model predicts
+    // worse beyond their own noise (one-sided test at alpha, docs "The loop").
+    if (!holdout.empty() && (holdout_test.worse || holdout_test.p < options.alpha)) {
+      step.decision = "not added: held-out RMS rose significantly" +
+                      Format(" (z = %.2f, p = %.2g)", holdout_test.z, holdout_test.p);
       report.stop_reason = "held-out RMS stopped improving";
       report.iterations.push_back(std::move(step));
       break;
@@ -408,6 +465,7 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
     model.start = refit->state;
     current = std::move(refit);
     holdout_rms = after;
+    holdout_residuals = std::move(residuals_after);
     report.iterations.push_back(std::move(step));
   }
   // The other way: insignificant parameters proposed for fixing.

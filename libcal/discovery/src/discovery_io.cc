@@ -82,6 +82,8 @@ std::string DiscoveryJson(const DiscoveryReport& report, const DiscoveryRunInfo&
                           {"added", added},
                           {"refit_drop", Number(step.refit_drop)},
                           {"sigma0_after", Number(step.sigma0_after)},
+                          {"holdout_z", Number(step.holdout_z)},
+                          {"holdout_p", Number(step.holdout_p)},
                           {"rms_fit_after_px", Number(step.rms_fit_after_px)},
                           {"rms_holdout_after_px", Number(step.rms_holdout_after_px)},
                           {"classes", classes},

@@ -12,7 +12,8 @@
 //      the generic basis of its diagnostic variable over it is not
 //      significant (else unexplained.<variable> is reported);
 //   3. add it, refit, Gruen's test on its parameters, held-out RMS before and
-//      after; keep it only when the held-out RMS improves;
+//      after; keep it unless the held-out RMS rises beyond its own noise
+//      (CompareHoldout, one-sided at alpha);
 //   4. repeat until no candidate is significant, held-out RMS stops
 //      improving, or max_iterations.
 // Then the other way: estimated parameters whose Gruen test is not
@@ -76,6 +77,8 @@ struct DiscoveryIteration {
   std::vector<AddedParameter> added;
   double rms_fit_after_px = 0.0, rms_holdout_after_px = 0.0, sigma0_after = 0.0;
   double refit_drop = 0.0;        // actual drop of v^T P v by the refit
+  // The held-out test of the refit (HoldoutComparison): z and its one-sided p.
+  double holdout_z = 0.0, holdout_p = 1.0;
   std::string decision;           // one line
 };
 
@@ -120,6 +123,30 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
                                             const Eigen::Vector2d& image_centre_px,
                                             const DiscoveryOptions& options,
                                             const DiscoveryProgress& progress = {});
+
+// Whitened residuals f(x) - l of `captures` at `state` (rows (dx, dy) per point).
+StatusOr<Eigen::VectorXd> PredictionResiduals(const CalibrationProblemInput& like,
+                                              const std::vector<CaptureObservations>& captures,
+                                              const SystemState& state);
+
+// Does the extended model predict the held-out captures worse than the
+// current one, beyond the noise of those captures? With the whitened
+// held-out residuals e_b (before) and e_a (after) and the change d = e_a - e_b
+// of the predictions (a function of the fit captures only):
+//   rise = |e_a|^2 - |e_b|^2 = 2 e_b^T d + |d|^2,  sd(rise | d) = 2 sigma0 |d|
+// (the held-out noise enters as 2 eps^T d), so z = rise / (2 sigma0 |d|) and
+// p = P(N(0,1) > z). A real effect makes rise about -|m|^2 (m its signature on
+// the held-out captures): refused with probability < alpha, where the plain
+// "RMS must fall" rule refuses it with P(N > |m| / (2 sigma)), several per
+// cent at lambda = 36. `worse` without z: the two residual sets differ in
+// size (points that project in one model only); then RMS must fall.
+struct HoldoutComparison {
+  double rms_before_px = 0.0, rms_after_px = 0.0;
+  double z = 0.0, p = 1.0;
+  bool worse = false;
+};
+HoldoutComparison CompareHoldout(const Eigen::VectorXd& before, const Eigen::VectorXd& after,
+                                 double sigma0);
 
 // RMS of f(x) - l over the points of `captures` at `state` (weighted, px).
 StatusOr<double> PredictionRms(const CalibrationProblemInput& like,
