@@ -215,8 +215,8 @@ TEST(ScoreTest, PredictsTheRefitDropOfATwoParameterCandidate) {
   // g~^T S^-1 g~ is the drop of v^T P v a refit with both parameters gives.
   ASSERT_TRUE(RegisterEffectLibrary().ok());
   InjectedEffects effects;
-  effects.parameters["camera_decentering.P1"] = 3e-4;
-  effects.parameters["camera_decentering.P2"] = -2e-4;
+  effects.parameters["camera_decentering.P1"] = 9e-4;
+  effects.parameters["camera_decentering.P2"] = -6e-4;
   Baseline baseline = FitBaseline(23, effects, 0.3);
   StatusOr<std::vector<CandidateResult>> scores =
       ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
@@ -284,6 +284,53 @@ TEST(ScoreTest, NullStatisticFollowsItsDistributionOverSeeds) {
   EXPECT_GT(mean_T, 0.4);
   EXPECT_LT(mean_T, 1.8);
   EXPECT_LE(below, 11);  // binomial(40, 0.1): mean 4, P(> 11) < 1e-3
+}
+
+TEST(HoldoutComparison, ZIsStandardNormalWhenTheExtensionNeitherHelpsNorHarms) {
+  // e_b = m + eps (model error m, noise eps), e_a = e_b + d. With 2 m^T d = -|d|^2
+  // the extension leaves the expected held-out sum of squares unchanged, and
+  // z = rise / (2 sigma |d|) must be N(0, 1) over noise draws.
+  constexpr int kRows = 400, kDraws = 2000;
+  const double sigma = 0.7;
+  std::mt19937_64 random(5);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd d(kRows);
+  for (int k = 0; k < kRows; ++k) d(k) = 0.05 * normal(random);
+  const Eigen::VectorXd m = -0.5 * d;
+  double sum = 0.0, square_sum = 0.0;
+  int below = 0;
+  for (int draw = 0; draw < kDraws; ++draw) {
+    Eigen::VectorXd before(kRows);
+    for (int k = 0; k < kRows; ++k) before(k) = m(k) + sigma * normal(random);
+    const HoldoutComparison c = CompareHoldout(before, before + d, sigma);
+    sum += c.z;
+    square_sum += c.z * c.z;
+    below += c.p < 0.05 ? 1 : 0;
+  }
+  const double mean = sum / kDraws, sd = std::sqrt(square_sum / kDraws - mean * mean);
+  std::printf("held-out z under H0: mean %.3f, sd %.3f, p < 0.05 in %d of %d\n", mean, sd, below, kDraws);
+  EXPECT_NEAR(mean, 0.0, 0.1);      // se 0.022
+  EXPECT_NEAR(sd, 1.0, 0.08);       // se 0.016
+  EXPECT_GT(below, 70);             // binomial(2000, 0.05): mean 100, sd 9.7
+  EXPECT_LT(below, 130);
+  // A real effect of held-out signature |m|^2 = 16 sigma^2 that the refit
+  // captures (d = -m): almost never refused at alpha = 0.01, while the plain
+  // "RMS must fall" rule would refuse it when 2 eps^T d > |d|^2 (2.3 %).
+  const Eigen::VectorXd effect = d * (4.0 * sigma / d.norm());
+  int refused = 0, rms_rose = 0;
+  for (int draw = 0; draw < kDraws; ++draw) {
+    Eigen::VectorXd before(kRows);
+    for (int k = 0; k < kRows; ++k) before(k) = effect(k) + sigma * normal(random);
+    const HoldoutComparison c = CompareHoldout(before, before - effect, sigma);
+    refused += c.p < 0.01 ? 1 : 0;
+    rms_rose += c.rms_after_px >= c.rms_before_px ? 1 : 0;
+  }
+  std::printf("real effect: refused %d, RMS rose %d of %d\n", refused, rms_rose, kDraws);
+  EXPECT_LE(refused, 2);  // z = -2 + N(0, 1): P(z > 2.33) = 7e-6 per draw
+  EXPECT_GT(rms_rose, 15);
+  // Residual sets of different sizes: the plain comparison.
+  const HoldoutComparison mismatch = CompareHoldout(Eigen::VectorXd::Ones(4), Eigen::VectorXd::Ones(6), 1.0);
+  EXPECT_TRUE(mismatch.worse);
 }
 
 TEST(Discovery, NamesAHiddenElasticJointAndTheHeldOutGapShrinks) {
