@@ -6,6 +6,7 @@ include(GoogleTest)
 # Shared helpers (tests/support/): gradient checks; cli_preamble.sh for tests/cli.
 set(TEST_SUPPORT_SOURCES
   support/gradient_check.cc
+  support/parameter_errors.cc
 )
 set(TEST_CORE_SOURCES
   test_rigid3.cc
@@ -57,6 +58,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_scan_plane_cost.cc
   test_scan_calibration.cc
   test_scan_calibration_statistics.cc
+  test_scan_point_selection.cc
   test_discovery.cc
 )
 set(TEST_SIMULATION_SOURCES

@@ -6,25 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/parameter_errors.h"
 #include "support/synthetic_scene.h"
 
 namespace robocal {
 namespace {
 
-// Largest |estimate - truth| over the estimated parameters, SI.
-double MaxParameterError(const CalibrationResult& result, const SystemState& truth,
-                         std::string* worst) {
-  double largest = 0.0;
-  for (const ParameterEstimate& p : result.parameters) {
-    if (!p.estimated) continue;
-    const double error = std::abs(p.value - GetNamedValue(p.name, truth).value());
-    if (error > largest) {
-      largest = error;
-      *worst = p.name;
-    }
-  }
-  return largest;
-}
+using testing::MaxParameterError;
 
 TEST(Calibration, NoiseFreeRecoversTruth) {
   for (std::uint64_t seed : {1u, 2u}) {

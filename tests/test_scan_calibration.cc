@@ -14,24 +14,13 @@
 #include "robocal/result_io.h"
 #include "robocal/kinematics.h"
 #include "robocal/scan_plane_cost.h"
+#include "support/parameter_errors.h"
 #include "support/synthetic_scan_scene.h"
 
 namespace robocal {
 namespace {
 
-double MaxParameterError(const CalibrationResult& result, const SystemState& truth,
-                         std::string* worst) {
-  double largest = 0.0;
-  for (const ParameterEstimate& p : result.parameters) {
-    if (!p.estimated) continue;
-    const double error = std::abs(p.value - GetNamedValue(p.name, truth).value());
-    if (error > largest) {
-      largest = error;
-      *worst = p.name;
-    }
-  }
-  return largest;
-}
+using testing::MaxParameterError;
 
 void PrintSummary(const char* what, const CalibrationResult& result, double error,
                   const std::string& worst) {

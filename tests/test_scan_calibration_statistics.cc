@@ -11,13 +11,13 @@
 // 0.3 of it) with the full per-point Q_ll.
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <random>
 
 #include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include "robocal/scan_calibration.h"
+#include "support/parameter_errors.h"
 #include "support/synthetic_scan_scene.h"
 
 namespace robocal {
@@ -38,7 +38,7 @@ void RunSeeds(double sigma_m, bool along_ray) {
     return design;
   }());
   scene.sensor = &testing::StructuredLightSensor(sigma_m, along_ray);
-  std::map<std::string, double> error_square, variance;
+  testing::ParameterErrorSums sums;
   int failures = 0;
   double worst_sigma0 = 0.0;
   for (int seed = 0; seed < kSeeds; ++seed) {
@@ -65,24 +65,19 @@ void RunSeeds(double sigma_m, bool along_ray) {
     worst_sigma0 = std::max(worst_sigma0, deviation);
     EXPECT_LT(deviation, 0.05) << "seed " << seed << ": sigma0 " << result->sigma0 << " m, injected "
                                << sigma_ref << " m";
-    for (const ParameterEstimate& p : result->parameters) {
-      if (!p.estimated) continue;
-      const double error = p.value - GetNamedValue(p.name, scene.truth).value();
-      error_square[p.name] += error * error;
-      variance[p.name] += p.std * p.std;
-    }
+    sums.Add(*result, scene.truth);
   }
   std::printf("%s noise: largest |sigma0 / sigma_ref - 1| over %d seeds: %.3f\n",
               along_ray ? "along-ray" : "isotropic", kSeeds, worst_sigma0);
   double lowest = 1e9, highest = 0.0;
-  for (const auto& [name, sum] : error_square) {
-    const double ratio = std::sqrt(sum / variance[name]);
+  for (const auto& [name, sum] : sums.error_square) {
+    const double ratio = sums.Ratio(name);
     lowest = std::min(lowest, ratio);
     highest = std::max(highest, ratio);
     EXPECT_GT(ratio, 0.8) << name;
     EXPECT_LT(ratio, 1.25) << name;
   }
-  std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f\n", error_square.size(),
+  std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f\n", sums.error_square.size(),
               lowest, highest);
 }
 

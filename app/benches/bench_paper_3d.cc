@@ -5,13 +5,26 @@
 // nominal and the calibrated model (E_RMS eq. 42, E_T, E_R; evaluate_scans).
 // The table and CSV are those of paper-camera (paper_bench_table.h) in mm,
 // plus the matching time per scan.
+//
+// robocal bench scan-statistics (docs/scan-pipeline.md "Point selection"):
+// the statistical claims of the whole 3D pipeline (simulate -> matching ->
+// point selection -> Gauss-Helmert) over many seeds of the paper-3d cell:
+// per estimated parameter RMS(actual error) / RMS(reported sigma), and per
+// seed sigma0 / sigma_ref (sigma_ref^2 = mean trace(C_k) / 3 of the sensor).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "bench_commands.h"
 #include "cli_common.h"
+#include "curve_charts.h"
+#include "offscreen_display.h"
 #include "paper_bench_table.h"
+#include "robocal/file_io.h"
 #include "robocal/plugin_context.h"
 #include "robocal/scan_pipeline.h"
 #include "robocal/share_files.h"
@@ -89,6 +102,62 @@ bool RunOnce3d(const Scenario& scenario, const BenchLevel& level, std::uint64_t 
   return true;
 }
 
+// experiment<N>.png beside experiments.csv, as for paper-camera: mean
+// |error| and mean sigma of the estimated joint lengths and angles, and mean
+// E_RMS [mm] of the nominal and the calibrated model, against the
+// experiment's variable. No X display: a note, the CSV stays.
+void WriteExperimentCurves3d(const std::vector<BenchLevelResult>& results,
+                             const std::string& out_dir) {
+  report::OffscreenDisplay display;
+  const Status acquired = display.Acquire();
+  if (!acquired.ok()) {
+    std::fprintf(stderr, "bench paper-3d: no curves drawn: %s\n", acquired.message().c_str());
+    return;
+  }
+  constexpr double kDeg = M_PI / 180.0;
+  std::map<int, std::vector<const BenchLevelResult*>> by_experiment;
+  for (const BenchLevelResult& result : results) by_experiment[result.level.experiment].push_back(&result);
+  for (const auto& [experiment, levels] : by_experiment) {
+    const bool noise = experiment == 1 || experiment == 3;
+    const std::string x_title = noise ? "noise [mm]" : "error factor";
+    report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
+    report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+    report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
+    report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+    report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
+    report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
+    for (const BenchLevelResult* r : levels) {
+      if (r->runs == 0) continue;  // every repeat failed: no point
+      const double x = noise ? r->level.noise : r->level.error_factor;
+      for (report::CurveSeries* series :
+           {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
+        series->xs.push_back(x);
+      }
+      length_error.ys.push_back(r->joint_length_error * 1e3);
+      length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
+      angle_error.ys.push_back(r->joint_angle_error / kDeg);
+      angle_sigma.ys.push_back(r->joint_angle_sigma / kDeg);
+      nominal.ys.push_back(r->nominal_E_RMS);
+      calibrated.ys.push_back(r->calibrated_E_RMS);
+    }
+    const std::vector<report::CurvePanel> panels = {
+        {"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
+        {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
+        {"evaluation", x_title, "mean E_RMS [mm]", {nominal, calibrated}}};
+    const std::string title =
+        "3D experiment " + std::to_string(experiment) + " (parameters not estimated fixed at " +
+        FixedAtName(levels.front()->level.fixed_at) + "), " +
+        std::to_string(levels.front()->runs + levels.front()->failed) + " repeats per point";
+    const std::string path = out_dir + "/experiment" + std::to_string(experiment) + ".png";
+    const Status drawn = report::RenderCurvePanels(title, panels, path);
+    if (drawn.ok()) {
+      std::printf("wrote %s\n", path.c_str());
+    } else {
+      std::fprintf(stderr, "bench paper-3d: %s\n", drawn.message().c_str());
+    }
+  }
+}
+
 void RunBench3d(const Bench3dArguments& arguments) {
   const std::string file = ValueOrThrow(FindShareFile("scenarios/paper_3d.json"), kExitBadInput);
   const Scenario scenario = ValueOrThrow(LoadScenario(file), kExitBadInput);
@@ -114,18 +183,149 @@ void RunBench3d(const Bench3dArguments& arguments) {
   BenchUnits units;
   units.observation = "mm";
   units.matching_time = true;
+  std::vector<BenchLevelResult> results;
+  const auto bench_start = std::chrono::steady_clock::now();
   const std::string csv = RunBenchLevels(
       title, levels, arguments.repeats, units,
       [&](const BenchLevel& level, std::uint64_t seed, BenchLevelResult* sums, std::string* message) {
         return RunOnce3d(scenario, level, seed, arguments, sums, message);
-      });
+      },
+      &results);
   ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
-  std::printf("wrote %s/experiments.csv\n", arguments.out.c_str());
+  std::printf("wrote %s/experiments.csv (%.0f s)\n", arguments.out.c_str(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count());
+  WriteExperimentCurves3d(results, arguments.out);
+}
+
+struct StatisticsArguments {
+  int seeds = 100;
+  double noise_mm = 0.5;
+  int poses = 0;         // 0: the scenario's (15)
+  int cloud_stride = 8;
+  std::string selection = "gaussian";
+  double sigma_factor = 3.0;
+  std::string out = "bench-scan-statistics";
+};
+
+void RunScanStatistics(const StatisticsArguments& arguments) {
+  const std::string file = ValueOrThrow(FindShareFile("scenarios/paper_3d.json"), kExitBadInput);
+  const Scenario scenario = ValueOrThrow(LoadScenario(file), kExitBadInput);
+  CheckOutput(arguments.out, {}, OutputKind::kFolder);
+  ScanCalibrationJob job;
+  if (!ParseScanPointRule(arguments.selection, &job.options.selection.rule)) {
+    throw CommandError(kExitBadInput, "bench scan-statistics: --selection: expected paper or "
+                                      "gaussian, got \"" + arguments.selection + "\"");
+  }
+  job.options.selection.sigma_factor = arguments.sigma_factor;
+  ThrowIfError(EnsureDirectory(arguments.out));
+  std::printf("scan pipeline statistics (%s): %d seeds, %.2f mm noise, %s point selection "
+              "(k = %g), every %d-th ray\n",
+              scenario.name.c_str(), arguments.seeds, arguments.noise_mm,
+              arguments.selection.c_str(), arguments.sigma_factor, arguments.cloud_stride);
+  std::map<std::string, double> error_square, variance;
+  std::string csv = "seed,scans,points,sigma0_mm,sigma_ref_mm,ratio,outer_iterations,seconds\n";
+  double lowest = 1e9, highest = 0.0;
+  int failed = 0, runs = 0;
+  const auto bench_start = std::chrono::steady_clock::now();
+  for (int seed = 1; seed <= arguments.seeds; ++seed) {
+    const auto start = std::chrono::steady_clock::now();
+    SimulationOptions options;
+    options.seed = static_cast<std::uint64_t>(seed);
+    options.noise_m = arguments.noise_mm * 1e-3;
+    if (arguments.poses > 0) options.poses = arguments.poses;
+    options.pixel_stride = arguments.cloud_stride;
+    StatusOr<Simulation> simulation = Simulate(scenario, options);
+    std::vector<std::vector<Eigen::Vector3d>> clouds;
+    if (simulation.ok()) {
+      for (const SimulatedCapture& capture : simulation->captures) clouds.push_back(capture.cloud_s);
+    }
+    job.clouds_s = &clouds;
+    StatusOr<ScanCalibrationRun> run =
+        simulation.ok() ? RunScanCalibration(simulation->dataset, job)
+                        : StatusOr<ScanCalibrationRun>(simulation.status());
+    if (!run.ok()) {
+      ++failed;
+      std::fprintf(stderr, "  seed %d failed: %s\n", seed, run.message().c_str());
+      continue;
+    }
+    ++runs;
+    const CalibrationResult& result = run->result;
+    for (const ParameterEstimate& p : result.parameters) {
+      if (!p.estimated) continue;
+      const double error = p.value - GetNamedValue(p.name, simulation->truth).value();
+      error_square[p.name] += error * error;
+      variance[p.name] += p.std * p.std;
+    }
+    const double sigma_ref = std::sqrt(ReferenceVariance(run->input, true));
+    const double ratio = result.sigma0 / sigma_ref;
+    lowest = std::min(lowest, ratio);
+    highest = std::max(highest, ratio);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::ostringstream row;
+    row << seed << "," << run->input.scans.size() << "," << result.num_observations << ","
+        << result.sigma0 * 1e3 << "," << sigma_ref * 1e3 << "," << ratio << ","
+        << result.outer_iterations << "," << seconds << "\n";
+    csv += row.str();
+  }
+  std::printf("runs %d, failed %d; sigma0 / sigma_ref over the seeds: %.4f .. %.4f "
+              "(acceptance: within 0.95 .. 1.05 in every seed)\n",
+              runs, failed, lowest, highest);
+  std::printf("%-24s %s\n", "parameter", "RMS error / RMS sigma (acceptance 0.8 .. 1.25)");
+  std::string parameter_csv = "parameter,rms_error,rms_sigma,ratio\n";
+  double worst_low = 1e9, worst_high = 0.0;
+  for (const auto& [name, sum] : error_square) {
+    const double ratio = std::sqrt(sum / variance[name]);
+    worst_low = std::min(worst_low, ratio);
+    worst_high = std::max(worst_high, ratio);
+    std::printf("%-24s %.3f\n", name.c_str(), ratio);
+    std::ostringstream row;
+    row << name << "," << std::sqrt(sum / std::max(runs, 1)) << ","
+        << std::sqrt(variance[name] / std::max(runs, 1)) << "," << ratio << "\n";
+    parameter_csv += row.str();
+  }
+  std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f; %.0f s\n",
+              error_square.size(), worst_low, worst_high,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count());
+  ThrowIfError(WriteFileAtomically(arguments.out + "/seeds.csv", csv), kExitFailure);
+  ThrowIfError(WriteFileAtomically(arguments.out + "/parameters.csv", parameter_csv), kExitFailure);
+  std::printf("wrote %s/seeds.csv, %s/parameters.csv\n", arguments.out.c_str(),
+              arguments.out.c_str());
+}
+
+void AddBenchScanStatisticsCommand(CLI::App& bench) {
+  auto arguments = std::make_shared<StatisticsArguments>();
+  CLI::App* command = bench.add_subcommand(
+      "scan-statistics",
+      "Statistics of the whole 3D pipeline over many seeds of the paper-3d cell: RMS error / RMS "
+      "sigma per parameter, sigma0 / sigma_ref per seed");
+  command->add_option("--seeds", arguments->seeds, "seeds 1..N")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  command->add_option("--noise-mm", arguments->noise_mm, "isotropic point noise, mm")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--poses", arguments->poses, "scans per run (default: the scenario's, 15)")
+      ->check(CLI::Range(3, 200));
+  command->add_option("--cloud-stride", arguments->cloud_stride,
+                      "cast every n-th sensor row and column")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  command->add_option("--selection", arguments->selection,
+                      "point selection: gaussian (k sigma, default) or paper (2 x median)")
+      ->capture_default_str();
+  command->add_option("--sigma-factor", arguments->sigma_factor, "k of the gaussian selection")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--out", arguments->out, "output folder for seeds.csv, parameters.csv")
+      ->capture_default_str();
+  command->callback([arguments] { RunScanStatistics(*arguments); });
 }
 
 }  // namespace
 
 void AddBenchPaper3dCommand(CLI::App& bench) {
+  AddBenchScanStatisticsCommand(bench);
   auto arguments = std::make_shared<Bench3dArguments>();
   CLI::App* command = bench.add_subcommand(
       "paper-3d",

@@ -136,7 +136,8 @@ void AddParameterErrors(const CalibrationResult& result, const SystemState& trut
 }
 
 std::string RunBenchLevels(const std::string& title, const std::vector<BenchLevel>& levels,
-                           int repeats, const BenchUnits& units, const BenchRepeat& repeat) {
+                           int repeats, const BenchUnits& units, const BenchRepeat& repeat,
+                           std::vector<BenchLevelResult>* results) {
   std::string csv = CsvHeader(units);
   if (levels.empty()) return csv;
   std::printf("%s\n", title.c_str());
@@ -159,6 +160,7 @@ std::string RunBenchLevels(const std::string& title, const std::vector<BenchLeve
     Average(&result);
     PrintRow(result, units);
     csv += CsvRow(result, units);
+    if (results != nullptr) results->push_back(result);
   }
   return csv;
 }

@@ -62,8 +62,9 @@ using BenchRepeat = std::function<bool(const BenchLevel& level, std::uint64_t se
 
 // Runs `repeats` repeats (seeds 1..repeats) of every level, prints the table
 // header once (`title` above it) and a row per level, and returns the CSV
-// text (header and rows).
+// text (header and rows); *results (may be null) gets the averaged rows.
 std::string RunBenchLevels(const std::string& title, const std::vector<BenchLevel>& levels,
-                           int repeats, const BenchUnits& units, const BenchRepeat& repeat);
+                           int repeats, const BenchUnits& units, const BenchRepeat& repeat,
+                           std::vector<BenchLevelResult>* results = nullptr);
 
 }  // namespace robocal::cli

@@ -47,6 +47,7 @@ struct CalibrateArguments {
   double sigma0_warning_factor = 3.0;
   bool quiet = false;
   std::string report_dir;  // --report DIR: also write the report (docs/report.md)
+  std::string point_selection = "gaussian";  // 3D: scan_point_selection.h
 };
 
 // Value in display units: m -> mm, rad -> deg, else SI.
@@ -100,6 +101,7 @@ void RunCalibrateScans(const CalibrateArguments& args, const Dataset& dataset) {
   job.fix = args.fix;
   job.free = args.free;
   job.options.adjustment.max_iterations = args.max_iterations;
+  ParseScanPointRule(args.point_selection, &job.options.selection.rule);  // checked by CLI11
   PipelineStage stage = PipelineStage::kInput;
   StatusOr<ScanCalibrationRun> run = RunScanCalibration(dataset, job, &stage);
   if (!run.ok()) {
@@ -225,6 +227,12 @@ void AddCalibrateCommand(CLI::App& app) {
   command->add_option("--max-iterations", args->max_iterations,
                       "iteration limit of the adjustment (3D: of each outer iteration)")
       ->check(CLI::PositiveNumber);
+  command->add_option("--point-selection", args->point_selection,
+                      "3D: the points of the final adjustment: gaussian (within 3 robust sigma "
+                      "of the 10 mm band, unbiased sigma0) or paper (twice the median distance, "
+                      "Section 6.5); docs/scan-pipeline.md \"Point selection\"")
+      ->check(CLI::IsMember({"gaussian", "paper"}))
+      ->capture_default_str();
   command->add_option("--sigma-step-tolerance", args->sigma_step_tolerance,
                       "converged when every parameter's last update is below this fraction of "
                       "its standard deviation (docs/adjustment.md \"Convergence\"); 0: only "

@@ -10,6 +10,7 @@ robocal_add_module(NAME adjustment
     src/gross_errors.cc
     src/scan_plane_cost.cc
     src/scan_correspondence.cc
+    src/scan_point_selection.cc
     src/gauss_helmert.cc
   DEPENDS util geometry kinematics sensor scene estimation
   PUBLIC_LIBRARIES Ceres::ceres

@@ -1,10 +1,11 @@
 // CalibrateScans(): the Gauss-Helmert adjustment of paper Section 6.3 on the
 // shared adjustment core (scan_calibration.h explains the mapping).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
+#include "adjustment_helpers.h"
 #include "robocal/adjustment_problem.h"
 #include "robocal/adjustment_statistics.h"
 #include "robocal/kinematics.h"
@@ -14,26 +15,27 @@
 namespace robocal {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using adjustment_internal::Clock;
+using adjustment_internal::SecondsSince;
 
 std::string ScanLabel(const ScanObservations& scan, size_t j) {
-  return scan.label.empty() ? "scan " + std::to_string(j) : scan.label;
+  return adjustment_internal::ObservationLabel(scan.label, "scan", j);
 }
 
-// Per scan and point: the assigned face (-1: left out), the cofactor
-// Q_ll,k (normalised covariance), the linearisation point l^_k (the
-// corrected observation, m_k at the start), B_k there and the weight
-// w_k = 1 / (B Q B^T).
+// Per scan and point: the assigned face (-1: left out), whether the point
+// is selected (scan_point_selection.h), the cofactor Q_ll,k (normalised
+// covariance), the linearisation point l^_k (the corrected observation, m_k
+// at the start), B_k there and the weight w_k = 1 / (B Q B^T). A point is
+// in the adjustment when it has a face and is selected.
 struct PointState {
   std::vector<std::vector<int>> face;
+  std::vector<std::vector<bool>> selected;
   std::vector<std::vector<Eigen::Matrix3d>> cofactor;
   std::vector<std::vector<Eigen::Vector3d>> corrected;
   std::vector<std::vector<Eigen::RowVector3d>> B;
   std::vector<std::vector<double>> weight;
+
+  bool Used(size_t j, size_t k) const { return face[j][k] >= 0 && selected[j][k]; }
 };
 
 Rigid3d FlangePose(const ScanObservations& scan, const SystemState& state) {
@@ -93,6 +95,45 @@ double UpdateWeights(const ScanCalibrationInput& input, const SystemState& state
   return change;
 }
 
+// The whitened condition at the measured point, r_k = sqrt(w_k) f_k(x, m_k).
+double WhitenedDistance(const ScanCalibrationInput& input, const SystemState& state,
+                        const Rigid3d& T_s_w, const PointState& points, size_t j, size_t k) {
+  const SurfaceFace& face = input.faces[static_cast<size_t>(points.face[j][k])];
+  const Eigen::Vector3d normal_s = T_s_w.rotation * face.normal_w;
+  const double offset_s = face.offset_m + normal_s.dot(T_s_w.translation);
+  Eigen::Vector3d p_s;
+  input.sensor->CorrectPoint(IntrinsicsOf(state), input.scans[j].points_s[k], &p_s, nullptr, nullptr);
+  return std::sqrt(points.weight[j][k]) * (normal_s.dot(p_s) - offset_s);
+}
+
+// The Gaussian-consistent selection (scan_point_selection.h) over every
+// point with a face at `state`; returns how many changed, *scale gets s.
+int SelectPoints(const ScanCalibrationInput& input, const SystemState& state,
+                 const ScanPointSelection& selection, PointState* points, double* scale) {
+  std::vector<double> whitened;
+  std::vector<std::pair<size_t, size_t>> where;
+  for (size_t j = 0; j < input.scans.size(); ++j) {
+    const ScanObservations& scan = input.scans[j];
+    const Rigid3d T_s_w =
+        SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station));
+    for (size_t k = 0; k < scan.points_s.size(); ++k) {
+      if (points->face[j][k] < 0) continue;
+      whitened.push_back(WhitenedDistance(input, state, T_s_w, *points, j, k));
+      where.emplace_back(j, k);
+    }
+  }
+  const std::vector<bool> keep = WithinSigmaFactor(whitened, selection, scale);
+  int changed = 0;
+  for (size_t i = 0; i < where.size(); ++i) {
+    const auto [j, k] = where[i];
+    if (points->selected[j][k] == keep[i]) continue;
+    ++changed;
+    points->selected[j][k] = keep[i];
+    if (keep[i]) points->corrected[j][k] = input.scans[j].points_s[k];  // linearise afresh at m
+  }
+  return changed;
+}
+
 // The linearised condition at x: f(x, l^) + B (m - l^) (B frozen).
 double LinearisedCondition(const ScanCalibrationInput& input, const SystemState& state,
                            const Rigid3d& T_s_w, const PointState& points, size_t j, size_t k) {
@@ -115,7 +156,7 @@ double UpdateCorrections(const ScanCalibrationInput& input, const SystemState& s
     const Rigid3d T_s_w =
         SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station));
     for (size_t k = 0; k < scan.points_s.size(); ++k) {
-      if (points->face[j][k] < 0) continue;
+      if (!points->Used(j, k)) continue;
       const double lagrange =
           -points->weight[j][k] * LinearisedCondition(input, state, T_s_w, *points, j, k);
       const Eigen::Vector3d v = points->cofactor[j][k] * points->B[j][k].transpose() * lagrange;
@@ -147,7 +188,7 @@ void AddScanTerms(const ScanCalibrationInput& input, const PointState& points,
     term.capture = static_cast<int>(j);
     term.rows_per_observation = 1;
     for (size_t k = 0; k < scan.points_s.size(); ++k) {
-      if (points.face[j][k] < 0) continue;
+      if (!points.Used(j, k)) continue;
       measured.push_back(points.corrected[j][k]);
       constant_terms.push_back(points.B[j][k].dot(scan.points_s[k] - points.corrected[j][k]));
       face.push_back(points.face[j][k]);
@@ -183,7 +224,7 @@ bool ScanCalibrationOptions::IsValid(std::string* error) const {
     *error = "weight_tolerance and correction_tolerance_m must be positive";
     return false;
   }
-  return true;
+  return selection.IsValid(error);
 }
 
 Status ValidateScanCalibrationInput(const ScanCalibrationInput& input) {
@@ -244,6 +285,11 @@ Status ValidateScanCalibrationInput(const ScanCalibrationInput& input) {
     for (const Eigen::Vector3d& m : scan.points_s) {
       if (!m.allFinite()) return Status::Error(where + ": points: expected finite coordinates");
     }
+    if (!scan.selected.empty() && scan.selected.size() != scan.points_s.size()) {
+      return Status::Error(where + ": " + std::to_string(scan.selected.size()) +
+                           " selection flags for " + std::to_string(scan.points_s.size()) +
+                           " points");
+    }
     if (!scan.faces.empty()) {
       if (scan.faces.size() != scan.points_s.size()) {
         return Status::Error(where + ": " + std::to_string(scan.faces.size()) + " faces for " +
@@ -300,6 +346,8 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
   for (const ScanObservations& scan : input.scans) {
     points.face.push_back(scan.faces.empty() ? std::vector<int>(scan.points_s.size(), -1)
                                              : scan.faces);
+    points.selected.push_back(scan.selected.empty() ? std::vector<bool>(scan.points_s.size(), true)
+                                                    : scan.selected);
     std::vector<Eigen::Matrix3d> cofactor;
     for (const Eigen::Vector3d& m : scan.points_s) {
       cofactor.push_back(options.sensor_covariance
@@ -322,6 +370,7 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
   std::vector<std::vector<int>> term_points;
   bool outer_converged = false;
   int outer = 0;
+  double selection_scale = 0.0;
   for (; outer < options.max_outer_iterations && !outer_converged; ++outer) {
     problem = std::make_unique<AdjustmentProblem>(&state);
     ROBOCAL_RETURN_IF_ERROR(problem->SetEstimated(input.estimated).WithPrefix("scan calibration: "));
@@ -365,13 +414,21 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     const bool reassign = any_assigned && outer < options.max_reassignments;
     const int changed = reassign ? AssignFaces(input, state, options.reassign_given, &points) : 0;
     if (reassign) result.correspondence_changes.push_back(changed);
+    // The Gaussian-consistent point selection, iterated with the refit and
+    // kept, as the faces, after max_reassignments outer iterations.
+    int selection_changed = 0;
+    if (options.selection.rule == ScanPointRule::kGaussian && outer < options.max_reassignments) {
+      UpdateWeights(input, state, &points);
+      selection_changed = SelectPoints(input, state, options.selection, &points, &selection_scale);
+    }
     if (any_assigned && outer + 1 == options.max_reassignments && changed > 0) {
       result.notes.push_back("faces kept after " + std::to_string(options.max_reassignments) +
                              " re-assignments; " + std::to_string(changed) +
                              " point(s) changed face in the last one (near face edges)");
     }
     const double weight_change = UpdateWeights(input, state, &points);
-    outer_converged = changed == 0 && weight_change < options.weight_tolerance &&
+    outer_converged = changed == 0 && selection_changed == 0 &&
+                      weight_change < options.weight_tolerance &&
                       correction_change < options.correction_tolerance_m;
   }
   result.outer_iterations = outer;
@@ -389,9 +446,12 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
   const Clock::time_point covariance_start = Clock::now();
   const Linearization linearization = problem->Linearize(options.adjustment.num_threads, false);
   double square_sum = 0.0;
-  int left_out = 0;
-  for (const std::vector<int>& faces : points.face) {
-    left_out += static_cast<int>(std::count(faces.begin(), faces.end(), -1));
+  int left_out = 0, not_selected = 0;
+  for (size_t j = 0; j < points.face.size(); ++j) {
+    for (size_t k = 0; k < points.face[j].size(); ++k) {
+      left_out += points.face[j][k] < 0 ? 1 : 0;
+      not_selected += points.face[j][k] >= 0 && !points.selected[j][k] ? 1 : 0;
+    }
   }
   for (size_t t = 0; t < problem->Terms().size(); ++t) {
     const ResidualTerm& term = problem->Terms()[t];
@@ -425,6 +485,19 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
   if (left_out > 0) {
     result.notes.push_back(std::to_string(left_out) +
                            " point(s) are not near any face used for calibration and were left out");
+  }
+  if (not_selected > 0 || selection_scale > 0.0) {
+    char text[200];
+    if (options.selection.rule == ScanPointRule::kGaussian) {
+      std::snprintf(text, sizeof(text),
+                    "point selection (gaussian): %d point(s) beyond %g x the robust scale %.4g mm "
+                    "left out",
+                    not_selected, options.selection.sigma_factor, selection_scale * 1e3);
+    } else {
+      std::snprintf(text, sizeof(text), "point selection (paper): %d point(s) left out as given",
+                    not_selected);
+    }
+    result.notes.push_back(text);
   }
   const StatusOr<EstimationStatistics> statistics =
       EstimateStatistics(linearization.N, linearization.weighted_square_sum, result.redundancy,

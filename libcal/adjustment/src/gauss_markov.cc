@@ -7,12 +7,12 @@
 // eqs. (26)-(27) come from the problem's own linearisation at x^
 // (EstimateStatistics, adjustment_statistics.h).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 
 #include <ceres/loss_function.h>
 
+#include "adjustment_helpers.h"
 #include "robocal/adjustment_problem.h"
 #include "robocal/adjustment_statistics.h"
 #include "robocal/calibration.h"
@@ -22,14 +22,11 @@
 namespace robocal {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using adjustment_internal::Clock;
+using adjustment_internal::SecondsSince;
 
 std::string CaptureLabel(const CaptureObservations& capture, size_t j) {
-  return capture.label.empty() ? "capture " + std::to_string(j) : capture.label;
+  return adjustment_internal::ObservationLabel(capture.label, "capture", j);
 }
 
 // Block indices of the problem that the camera terms use.

@@ -1,22 +1,17 @@
 #include "robocal/reprojection_cost.h"
 
-#include <ceres/jet.h>
-
+#include "pose_jets.h"
 #include "robocal/kinematics.h"
 #include "robocal/status.h"
 
 namespace robocal {
 namespace {
 
-using PoseJet = ceres::Jet<double, kPoseJetSize>;
-constexpr int kHandEyeSlot = 0;
-constexpr int kWorldBaseSlot = kPoseSize;
-constexpr int kOffsetSlot = 2 * kPoseSize;
-
-// Seeds Jets with value values[k] and derivative slot first_slot + k.
-void SeedJets(const double* values, int count, int first_slot, PoseJet* jets) {
-  for (int k = 0; k < count; ++k) jets[k] = PoseJet(values[k], first_slot + k);
-}
+using cost_internal::kHandEyeSlot;
+using cost_internal::kOffsetSlot;
+using cost_internal::kWorldBaseSlot;
+using cost_internal::PoseJet;
+using cost_internal::SeedJets;
 
 }  // namespace
 
@@ -32,10 +27,7 @@ CaptureReprojectionCost::CaptureReprojectionCost(const ProjectiveSensor* sensor,
       points_w_(std::move(points_w)),
       observed_px_(std::move(observed_px)),
       sqrt_weights_(std::move(sqrt_weights)) {
-  ROBOCAL_CHECK(robot_ != nullptr, "null robot");
-  ROBOCAL_CHECK(robot_->NumJoints() <= kMaxJoints, robot_->NumJoints() << " joints");
-  ROBOCAL_CHECK(static_cast<int>(joints_.size()) == robot_->NumJoints(),
-                joints_.size() << " readings for " << robot_->NumJoints() << " joints");
+  cost_internal::CheckKinematicInputs(robot_, joints_);
   SetBlockSizes();
 }
 

@@ -1,7 +1,6 @@
 #include "robocal/scan_plane_cost.h"
 
-#include <ceres/jet.h>
-
+#include "pose_jets.h"
 #include "robocal/kinematics.h"
 #include "robocal/reprojection_cost.h"  // kPoseJetSize
 #include "robocal/status.h"
@@ -9,14 +8,11 @@
 namespace robocal {
 namespace {
 
-using PoseJet = ceres::Jet<double, kPoseJetSize>;
-constexpr int kHandEyeSlot = 0;
-constexpr int kWorldBaseSlot = kPoseSize;
-constexpr int kOffsetSlot = 2 * kPoseSize;
-
-void SeedJets(const double* values, int count, int first_slot, PoseJet* jets) {
-  for (int k = 0; k < count; ++k) jets[k] = PoseJet(values[k], first_slot + k);
-}
+using cost_internal::kHandEyeSlot;
+using cost_internal::kOffsetSlot;
+using cost_internal::kWorldBaseSlot;
+using cost_internal::PoseJet;
+using cost_internal::SeedJets;
 
 }  // namespace
 
@@ -40,10 +36,7 @@ ScanPlaneCost::ScanPlaneCost(const PointSensor* sensor, const RobotModel* robot,
       measured_s_(std::move(measured_s)),
       face_(std::move(face)),
       sqrt_weights_(std::move(sqrt_weights)) {
-  ROBOCAL_CHECK(robot_ != nullptr, "null robot");
-  ROBOCAL_CHECK(robot_->NumJoints() <= kMaxJoints, robot_->NumJoints() << " joints");
-  ROBOCAL_CHECK(static_cast<int>(joints_.size()) == robot_->NumJoints(),
-                joints_.size() << " readings for " << robot_->NumJoints() << " joints");
+  cost_internal::CheckKinematicInputs(robot_, joints_);
   SetBlockSizes();
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "robocal/initialization.h"
@@ -40,6 +41,27 @@ StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<S
   for (SensorView& view : local) view.station = 0;
   ROBOCAL_RETURN_IF_ERROR(PosesFromViews(local, HandEyeMethod::kDaniilidis, "scans", &station));
   return station;
+}
+
+// A median factor so large that the matcher's median filter keeps every point.
+constexpr double kNoMedianFilter = 1e300;
+
+// d_k = n_s . m_k - o_s of each point against its face at T_s_w (unit
+// interior parameters: the matcher's distances).
+std::vector<double> DistancesAtPose(const std::vector<SurfaceFace>& faces, const Rigid3d& T_s_w,
+                                    const std::vector<Eigen::Vector3d>& points_s,
+                                    const std::vector<int>& face_of) {
+  std::vector<double> distances(points_s.size(), 0.0);
+  for (size_t k = 0; k < points_s.size(); ++k) {
+    if (face_of[k] < 0 || face_of[k] >= static_cast<int>(faces.size())) {
+      distances[k] = std::numeric_limits<double>::infinity();  // no face: never selected
+      continue;
+    }
+    const SurfaceFace& face = faces[static_cast<size_t>(face_of[k])];
+    const Eigen::Vector3d normal_s = T_s_w.rotation * face.normal_w;
+    distances[k] = normal_s.dot(points_s[k]) - face.offset_m - normal_s.dot(T_s_w.translation);
+  }
+  return distances;
 }
 
 // CalibrateScans with re-assigned faces (the matcher's are the first
@@ -121,9 +143,14 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (!target.ok()) return target.status();
   run.target = std::move(target).value();
   run.index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*run.target));
-  const SurfaceMatcherOptions& matching = job.matching;
+  // With the Gaussian-consistent point selection the matcher keeps every
+  // point within max_surface_distance_m; the paper's median filter is then
+  // applied here, at the matched pose, for the first outer iteration only.
+  const bool gaussian_selection = job.options.selection.rule == ScanPointRule::kGaussian;
+  SurfaceMatcherOptions matching = job.matching;
   std::string error;
   if (!matching.IsValid(&error)) return Status::Error("matching options: " + error);
+  if (gaussian_selection) matching.median_factor = kNoMedianFilter;
   const SurfaceMatcher matcher(*run.target, matching);
 
   StatusOr<SystemState> start = SensorStartState(dataset, *run.sensor);
@@ -216,6 +243,11 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
     scan.points_s = std::move(matches[c].points_s);
     scan.faces = std::move(matches[c].face_ids);
     scan.T_s_w = matches[c].T_s_w;
+    if (gaussian_selection) {
+      scan.selected = WithinMedianFactor(
+          DistancesAtPose(input.faces, scan.T_s_w.value(), scan.points_s, scan.faces),
+          job.matching.median_factor);
+    }
     scan.label = clouds[c].label;
     input.scans.push_back(std::move(scan));
   }

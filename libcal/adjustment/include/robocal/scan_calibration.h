@@ -43,6 +43,7 @@
 #include "robocal/calibration.h"
 #include "robocal/rigid3.h"
 #include "robocal/scan_correspondence.h"
+#include "robocal/scan_point_selection.h"
 #include "robocal/sensor_model.h"
 #include "robocal/status.h"
 #include "robocal/system_state.h"
@@ -60,6 +61,9 @@ struct ScanObservations {
   // Given correspondences: face index (into ScanCalibrationInput::faces) per
   // point; empty = assigned by ScanCalibrationInput::assign_face.
   std::vector<int> faces;
+  // The points of the first outer iteration (scan_point_selection.h; e.g.
+  // the paper's median filter at the matched pose); empty = all.
+  std::vector<bool> selected;
   // The object pose from the matching, for the initialisation (initialization.h).
   std::optional<Rigid3d> T_s_w;
   std::string label;  // for messages, e.g. "stations[0].scans[3]"
@@ -82,7 +86,7 @@ struct ScanCalibrationOptions {
   AdjustmentOptions adjustment;
   // Outer iterations: re-evaluate B (weights) and re-assign faces at x^.
   int max_outer_iterations = 20;
-  // Stop when no face changed, max_k |w_k / w_k,previous - 1| is below
+  // Stop when no face and no point selection changed, max_k |w_k / w_k,previous - 1| is below
   // weight_tolerance and the corrected observations moved less than
   // correction_tolerance_m.
   double weight_tolerance = 1e-10;
@@ -95,6 +99,9 @@ struct ScanCalibrationOptions {
   // them: with noise a few points near face edges can flip back and forth
   // (each flip moves x^ a little); the note says how many changed last.
   int max_reassignments = 6;
+  // Which points enter the adjustment after the first outer iteration
+  // (scan_point_selection.h); re-selected with the faces.
+  ScanPointSelection selection;
 
   bool IsValid(std::string* error) const;
 };

@@ -1,0 +1,59 @@
+// Which measured points of the scans enter the Gauss-Helmert adjustment
+// (docs/scan-pipeline.md "Point selection").
+//
+// The paper (Section 6.5) drops, per scan, the points beyond twice the median
+// point-to-surface distance. For Gaussian noise that keeps |d| < 2 * 0.674
+// sigma = 1.35 sigma, about 82 % of the points, whose spread is 0.69 sigma:
+// sigma0 (eq. 37) then measures the filter, not the sensor, and the reported
+// C_xx is too small by the same factor. kGaussian keeps that filter for the
+// first outer iteration only (robust start) and then selects, at every
+// re-assignment, from all points within the preprocessing's 10 mm band those
+// consistent with a normal distribution:
+//   r_k = sqrt(w_k) f_k(x^, m_k)                  (whitened condition, metres)
+//   s   = max(1.4826 median_k |r_k|, min_scale_m)  (robust scale: MAD)
+//   keep k  <=>  |r_k| <= sigma_factor * s
+// A normal distribution cut at +-k sigma keeps 2 Phi(k) - 1 of the points
+// (99.73 % at k = 3) and has the spread
+//   sigma sqrt(1 - 2 k phi(k) / (2 Phi(k) - 1))   (0.987 sigma at k = 3),
+// so sigma0 is unbiased to 1.3 % while outliers beyond 3 s are left out.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace robocal {
+
+enum class ScanPointRule {
+  kKeep,      // the given selection throughout (the paper's behaviour)
+  kGaussian,  // re-selected at x^ by |r_k| <= sigma_factor * robust scale
+};
+
+struct ScanPointSelection {
+  ScanPointRule rule = ScanPointRule::kGaussian;
+  // k of the Gaussian-consistent rule.
+  double sigma_factor = 3.0;
+  // Floor of the robust scale s: noise-free data (s ~ 1e-16 m) keeps the
+  // points within sigma_factor * min_scale_m.
+  double min_scale_m = 1e-9;
+
+  bool IsValid(std::string* error) const;
+};
+
+// "paper" -> kKeep, "gaussian" -> kGaussian; false for anything else.
+bool ParseScanPointRule(const std::string& text, ScanPointRule* rule);
+const char* ScanPointRuleName(ScanPointRule rule);
+
+// 1.4826 * median_k |values_k|, a consistent estimate of sigma for normal
+// values with a few outliers; 0 when empty.
+double RobustScale(std::vector<double> values);
+
+// The paper's filter (Section 6.5): keep[k] = |distances_k| <= factor *
+// median_k |distances_k|.
+std::vector<bool> WithinMedianFactor(const std::vector<double>& distances, double factor);
+
+// The Gaussian-consistent rule above on whitened conditions r_k; *scale
+// (may be null) receives s.
+std::vector<bool> WithinSigmaFactor(const std::vector<double>& whitened,
+                                    const ScanPointSelection& selection, double* scale);
+
+}  // namespace robocal
