@@ -6,6 +6,7 @@
 // true pose as the first selection.
 #include "robocal/scan_point_selection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>

@@ -114,36 +114,16 @@ void WriteExperimentCurves3d(const std::vector<BenchLevelResult>& results,
     std::fprintf(stderr, "bench paper-3d: no curves drawn: %s\n", acquired.message().c_str());
     return;
   }
-  constexpr double kDeg = M_PI / 180.0;
   std::map<int, std::vector<const BenchLevelResult*>> by_experiment;
   for (const BenchLevelResult& result : results) by_experiment[result.level.experiment].push_back(&result);
   for (const auto& [experiment, levels] : by_experiment) {
     const bool noise = experiment == 1 || experiment == 3;
     const std::string x_title = noise ? "noise [mm]" : "error factor";
-    report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
-    report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
-    report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
-    report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
-    report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
-    report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
-    for (const BenchLevelResult* r : levels) {
-      if (r->runs == 0) continue;  // every repeat failed: no point
-      const double x = noise ? r->level.noise : r->level.error_factor;
-      for (report::CurveSeries* series :
-           {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
-        series->xs.push_back(x);
-      }
-      length_error.ys.push_back(r->joint_length_error * 1e3);
-      length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
-      angle_error.ys.push_back(r->joint_angle_error / kDeg);
-      angle_sigma.ys.push_back(r->joint_angle_sigma / kDeg);
-      nominal.ys.push_back(r->nominal_E_RMS);
-      calibrated.ys.push_back(r->calibrated_E_RMS);
-    }
-    const std::vector<report::CurvePanel> panels = {
-        {"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
-        {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
-        {"evaluation", x_title, "mean E_RMS [mm]", {nominal, calibrated}}};
+    const auto x_of = [noise](const BenchLevelResult& r) {
+      return noise ? r.level.noise : r.level.error_factor;
+    };
+    const std::vector<report::CurvePanel> panels =
+        ExperimentCurvePanels(levels, x_of, x_title, "mean E_RMS [mm]");
     const std::string title =
         "3D experiment " + std::to_string(experiment) + " (parameters not estimated fixed at " +
         FixedAtName(levels.front()->level.fixed_at) + "), " +

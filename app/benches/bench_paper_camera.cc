@@ -15,6 +15,7 @@
 #include "progress.h"
 #include "curve_charts.h"
 #include "offscreen_display.h"
+#include "paper_bench_table.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
@@ -304,33 +305,11 @@ void WriteExperimentCurves(const std::vector<LevelResult>& results, const std::s
     const bool noise = experiment == 1 || experiment == 3;
     const bool factor = experiment == 2 || experiment == 4;
     const std::string x_title = noise ? "noise [px]" : factor ? "error factor" : "number of poses";
-    auto x_of = [&](const LevelResult* r) {
-      return noise ? r->level.noise_px : factor ? r->level.error_factor : r->level.poses;
+    auto x_of = [&](const LevelResult& r) {
+      return noise ? r.level.noise_px : factor ? r.level.error_factor : static_cast<double>(r.level.poses);
     };
-    report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
-    report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
-    report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
-    report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
-    report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
-    report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
-    for (const LevelResult* r : levels) {
-      if (r->runs == 0) continue;
-      const double x = x_of(r);
-      for (report::CurveSeries* series :
-           {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
-        series->xs.push_back(x);
-      }
-      length_error.ys.push_back(r->joint_length_error * 1e3);
-      length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
-      angle_error.ys.push_back(r->joint_angle_error / kDeg);
-      angle_sigma.ys.push_back(r->joint_angle_sigma / kDeg);
-      nominal.ys.push_back(r->nominal_E_RMS);
-      calibrated.ys.push_back(r->calibrated_E_RMS);
-    }
-    const std::vector<report::CurvePanel> panels = {
-        {"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
-        {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
-        {"evaluation", x_title, "mean E_RMS [px]", {nominal, calibrated}}};
+    const std::vector<report::CurvePanel> panels =
+        ExperimentCurvePanels(levels, x_of, x_title, "mean E_RMS [px]");
     const std::string title = "experiment " + std::to_string(experiment) +
                               " (parameters not estimated fixed at " + FixedAtName(first.fixed_at) +
                               "), " + std::to_string(levels.front()->runs + levels.front()->failed) +

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <sstream>
 
@@ -120,17 +121,25 @@ ScanObservations SampleScan(const Cell& cell, const Rigid3d& T_s_w, int points, 
   return scan;
 }
 
+// CPU seconds of the whole process (every thread): on a machine shared with
+// other jobs the wall-clock time measures the queue, this the work.
+double ProcessCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
 void RunScanBench(const ScanBenchArguments& arguments) {
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
   ThrowIfError(EnsureDirectory(arguments.out));
   std::string csv =
       "repeat,correspondences,scans,points,unknowns,outer_iterations,iterations,total_s,"
-      "jacobian_s,solve_s,covariance_s,sigma0_mm\n";
+      "jacobian_s,solve_s,covariance_s,cpu_s,sigma0_mm\n";
   std::printf("Gauss-Helmert scan adjustment: %d stations x %d scans x %d points, %.2f mm noise\n",
               arguments.stations, arguments.scans, arguments.points, arguments.noise_mm);
   std::printf("repeat correspondences  points  n_x outer iter  total[s] jacobian[s] solve[s] "
-              "covariance[s] sigma0[mm]\n");
-  double worst = 0.0;
+              "covariance[s] cpu[s] sigma0[mm]\n");
+  double worst = 0.0, worst_cpu = 0.0;
   for (int repeat = 1; repeat <= arguments.repeats; ++repeat) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(repeat));
     const Cell cell = MakeCell(arguments, &rng);
@@ -172,14 +181,17 @@ void RunScanBench(const ScanBenchArguments& arguments) {
         for (ScanObservations& scan : run.scans) scan.faces.clear();
         run.assign_face = NearestFaceAssignment(*cell.target, 0.01);
       }
+      const double cpu_start = ProcessCpuSeconds();
       const CalibrationResult result =
           ValueOrThrow(CalibrateScans(run, ScanCalibrationOptions()), kExitFailure);
+      const double cpu_s = ProcessCpuSeconds() - cpu_start;
       const char* kind = exact ? "given" : "re-assigned";
-      std::printf("%6d %-15s %7d %4d %5d %4d %9.3f %11.3f %8.3f %13.3f %10.4f\n", repeat, kind,
-                  points, result.num_unknowns, result.outer_iterations,
+      std::printf("%6d %-15s %7d %4d %5d %4d %9.3f %11.3f %8.3f %13.3f %6.3f %10.4f\n", repeat,
+                  kind, points, result.num_unknowns, result.outer_iterations,
                   result.iterations, result.timings.total_s, result.timings.jacobian_s,
-                  result.timings.solve_s, result.timings.covariance_s, result.sigma0 * 1e3);
+                  result.timings.solve_s, result.timings.covariance_s, cpu_s, result.sigma0 * 1e3);
       if (exact) worst = std::max(worst, result.timings.total_s);
+      worst_cpu = std::max(worst_cpu, cpu_s);
       if (!exact) {
         std::printf("       faces changed per outer iteration:");
         for (int changed : result.correspondence_changes) std::printf(" %d", changed);
@@ -189,13 +201,14 @@ void RunScanBench(const ScanBenchArguments& arguments) {
       row << repeat << "," << kind << "," << run.scans.size() << "," << points << ","
           << result.num_unknowns << "," << result.outer_iterations << ","
           << result.iterations << "," << result.timings.total_s << "," << result.timings.jacobian_s
-          << "," << result.timings.solve_s << "," << result.timings.covariance_s << ","
-          << result.sigma0 * 1e3 << "\n";
+          << "," << result.timings.solve_s << "," << result.timings.covariance_s << "," << cpu_s
+          << "," << result.sigma0 * 1e3 << "\n";
       csv += row.str();
     }
   }
-  std::printf("slowest adjustment with covariance (given correspondences): %.3f s (target <= 0.5 s)\n",
-              worst);
+  std::printf("slowest adjustment with covariance (given correspondences): %.3f s wall-clock "
+              "(target <= 0.5 s); largest CPU time of any run %.3f s (all threads)\n",
+              worst, worst_cpu);
   ThrowIfError(WriteFileAtomically(arguments.out + "/scan_adjust.csv", csv), kExitFailure);
   std::printf("wrote %s/scan_adjust.csv\n", arguments.out.c_str());
 }

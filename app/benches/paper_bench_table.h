@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "curve_charts.h"
 #include "robocal/calibration.h"
 #include "robocal/simulator.h"
 #include "robocal/system_state.h"
@@ -66,5 +67,40 @@ using BenchRepeat = std::function<bool(const BenchLevel& level, std::uint64_t se
 std::string RunBenchLevels(const std::string& title, const std::vector<BenchLevel>& levels,
                            int repeats, const BenchUnits& units, const BenchRepeat& repeat,
                            std::vector<BenchLevelResult>* results = nullptr);
+
+// The three panels of one experiment's paper-style curves (Figs. 9-12):
+// mean |error| and mean sigma of the estimated joint lengths [mm] and
+// angles [deg], and mean E_RMS of the nominal and the calibrated model,
+// against x_of(level). Result: LevelResult of paper-camera or
+// BenchLevelResult (the same field names); levels without a run are skipped.
+template <typename Result, typename XOf>
+std::vector<report::CurvePanel> ExperimentCurvePanels(const std::vector<const Result*>& levels,
+                                                      const XOf& x_of, const std::string& x_title,
+                                                      const std::string& E_RMS_title) {
+  constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+  report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
+  report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+  report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
+  report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
+  report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
+  report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
+  for (const Result* r : levels) {
+    if (r->runs == 0) continue;
+    const double x = x_of(*r);
+    for (report::CurveSeries* series :
+         {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
+      series->xs.push_back(x);
+    }
+    length_error.ys.push_back(r->joint_length_error * 1e3);
+    length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
+    angle_error.ys.push_back(r->joint_angle_error * kRadToDeg);
+    angle_sigma.ys.push_back(r->joint_angle_sigma * kRadToDeg);
+    nominal.ys.push_back(r->nominal_E_RMS);
+    calibrated.ys.push_back(r->calibrated_E_RMS);
+  }
+  return {{"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
+          {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
+          {"evaluation", x_title, E_RMS_title, {nominal, calibrated}}};
+}
 
 }  // namespace robocal::cli

@@ -95,15 +95,23 @@ double UpdateWeights(const ScanCalibrationInput& input, const SystemState& state
   return change;
 }
 
-// The whitened condition at the measured point, r_k = sqrt(w_k) f_k(x, m_k).
-double WhitenedDistance(const ScanCalibrationInput& input, const SystemState& state,
-                        const Rigid3d& T_s_w, const PointState& points, size_t j, size_t k) {
-  const SurfaceFace& face = input.faces[static_cast<size_t>(points.face[j][k])];
+// f(x, l) = n_s . g(l, i) - o_s of observation l against its face (eq. 28),
+// the face's plane moved into s by T_s_w.
+double FaceCondition(const ScanCalibrationInput& input, const SystemState& state,
+                     const Rigid3d& T_s_w, int face_index, const Eigen::Vector3d& l) {
+  const SurfaceFace& face = input.faces[static_cast<size_t>(face_index)];
   const Eigen::Vector3d normal_s = T_s_w.rotation * face.normal_w;
   const double offset_s = face.offset_m + normal_s.dot(T_s_w.translation);
   Eigen::Vector3d p_s;
-  input.sensor->CorrectPoint(IntrinsicsOf(state), input.scans[j].points_s[k], &p_s, nullptr, nullptr);
-  return std::sqrt(points.weight[j][k]) * (normal_s.dot(p_s) - offset_s);
+  input.sensor->CorrectPoint(IntrinsicsOf(state), l, &p_s, nullptr, nullptr);
+  return normal_s.dot(p_s) - offset_s;
+}
+
+// The whitened condition at the measured point, r_k = sqrt(w_k) f_k(x, m_k).
+double WhitenedDistance(const ScanCalibrationInput& input, const SystemState& state,
+                        const Rigid3d& T_s_w, const PointState& points, size_t j, size_t k) {
+  return std::sqrt(points.weight[j][k]) *
+         FaceCondition(input, state, T_s_w, points.face[j][k], input.scans[j].points_s[k]);
 }
 
 // The Gaussian-consistent selection (scan_point_selection.h) over every
@@ -137,12 +145,7 @@ int SelectPoints(const ScanCalibrationInput& input, const SystemState& state,
 // The linearised condition at x: f(x, l^) + B (m - l^) (B frozen).
 double LinearisedCondition(const ScanCalibrationInput& input, const SystemState& state,
                            const Rigid3d& T_s_w, const PointState& points, size_t j, size_t k) {
-  const SurfaceFace& face = input.faces[static_cast<size_t>(points.face[j][k])];
-  const Eigen::Vector3d normal_s = T_s_w.rotation * face.normal_w;
-  const double offset_s = face.offset_m + normal_s.dot(T_s_w.translation);
-  Eigen::Vector3d p_s;
-  input.sensor->CorrectPoint(IntrinsicsOf(state), points.corrected[j][k], &p_s, nullptr, nullptr);
-  return normal_s.dot(p_s) - offset_s +
+  return FaceCondition(input, state, T_s_w, points.face[j][k], points.corrected[j][k]) +
          points.B[j][k].dot(input.scans[j].points_s[k] - points.corrected[j][k]);
 }
 
@@ -467,13 +470,7 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
       r.point = static_cast<int>(k);
       r.face = points.face[j][k];
       // d = f(x^, m) of the measured point (eq. 28); v = l^ - m at convergence (eqs. 38-39).
-      const Eigen::Vector3d normal_s =
-          T_s_w.rotation * input.faces[static_cast<size_t>(r.face)].normal_w;
-      const double offset_s =
-          input.faces[static_cast<size_t>(r.face)].offset_m + normal_s.dot(T_s_w.translation);
-      Eigen::Vector3d p_s;
-      input.sensor->CorrectPoint(IntrinsicsOf(state), scan.points_s[k], &p_s, nullptr, nullptr);
-      r.distance_m = normal_s.dot(p_s) - offset_s;
+      r.distance_m = FaceCondition(input, state, T_s_w, r.face, scan.points_s[k]);
       const double lagrange =
           -points.weight[j][k] * linearization.residuals[t](i) / term.sqrt_weights[static_cast<size_t>(i)];
       r.correction_m = points.cofactor[j][k] * points.B[j][k].transpose() * lagrange;
