@@ -232,7 +232,8 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
     const CalibrationResult& result = run->result;
     for (const ParameterEstimate& p : result.parameters) {
       if (!p.estimated) continue;
-      const double error = p.value - GetNamedValue(p.name, simulation->truth).value();
+      double error = p.value - GetNamedValue(p.name, simulation->truth).value();
+      if (p.unit == "rad") error = std::remainder(error, 2.0 * M_PI);  // 355 deg = -5 deg
       error_square[p.name] += error * error;
       variance[p.name] += p.std * p.std;
     }
