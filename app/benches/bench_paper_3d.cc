@@ -249,6 +249,10 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
         << result.outer_iterations << "," << seconds << "\n";
     csv += row.str();
   }
+  if (runs == 0) {
+    throw CommandError(kExitFailure, "bench scan-statistics: every one of the " +
+                                         std::to_string(failed) + " seeds failed (see above)");
+  }
   std::printf("runs %d, failed %d; sigma0 / sigma_ref over the seeds: %.4f .. %.4f "
               "(acceptance: within 0.95 .. 1.05 in every seed)\n",
               runs, failed, lowest, highest);
