@@ -47,7 +47,7 @@ struct CalibrateArguments {
   double sigma0_warning_factor = 3.0;
   bool quiet = false;
   std::string report_dir;  // --report DIR: also write the report (docs/report.md)
-  std::string point_selection = "gaussian";  // 3D: scan_point_selection.h
+  std::string point_selection = "paper";  // 3D: scan_point_selection.h
 };
 
 // Value in display units: m -> mm, rad -> deg, else SI.
@@ -228,9 +228,10 @@ void AddCalibrateCommand(CLI::App& app) {
                       "iteration limit of the adjustment (3D: of each outer iteration)")
       ->check(CLI::PositiveNumber);
   command->add_option("--point-selection", args->point_selection,
-                      "3D: the points of the final adjustment: gaussian (within 3 robust sigma "
-                      "of the 10 mm band, unbiased sigma0) or paper (twice the median distance, "
-                      "Section 6.5); docs/scan-pipeline.md \"Point selection\"")
+                      "3D: the points of the adjustment: paper (twice the median distance, "
+                      "Section 6.5) or gaussian (within 3 robust sigma of the 10 mm band after "
+                      "the first outer iteration; experimental); docs/scan-pipeline.md "
+                      "\"Point selection\"")
       ->check(CLI::IsMember({"gaussian", "paper"}))
       ->capture_default_str();
   command->add_option("--sigma-step-tolerance", args->sigma_step_tolerance,

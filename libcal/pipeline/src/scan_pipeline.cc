@@ -43,10 +43,6 @@ StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<S
   return station;
 }
 
-// How far (m) the nearest point of a face may be farther than its plane for
-// a point to count as projecting onto the face.
-constexpr double kProjectionTolerance_m = 1e-6;
-
 // A median factor so large that the matcher's median filter keeps every point.
 constexpr double kNoMedianFilter = 1e300;
 
@@ -122,12 +118,7 @@ FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
   options.max_distance = max_distance_m;
   return [index = std::move(index), options](const Eigen::Vector3d& p_w) {
     const std::optional<SurfaceIndex::ClosestHit> hit = index->Closest(p_w, options);
-    if (!hit) return -1;
-    // Only points whose orthogonal projection falls onto the face: beyond a
-    // face's border the nearest point is on the border, and the point lies on
-    // an unmodelled surface (the table, the wedge's sides), not on the face.
-    if (hit->distance - std::abs(hit->plane_distance) > kProjectionTolerance_m) return -1;
-    return hit->face;
+    return hit ? hit->face : -1;
   };
 }
 

@@ -29,7 +29,10 @@ enum class ScanPointRule {
 };
 
 struct ScanPointSelection {
-  ScanPointRule rule = ScanPointRule::kGaussian;
+  // kKeep by default: kGaussian gives sigma0 ~5 % high and, on the paper-3d
+  // cell, a worse calibrated E_RMS through the ray-cast pipeline (docs/
+  // scan-pipeline.md "Statistics"); it is an option until that is understood.
+  ScanPointRule rule = ScanPointRule::kKeep;
   // k of the Gaussian-consistent rule.
   double sigma_factor = 3.0;
   // Floor of the robust scale s: noise-free data (s ~ 1e-16 m) keeps the

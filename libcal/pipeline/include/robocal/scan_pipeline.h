@@ -110,9 +110,7 @@ bool IsCloudDataset(const Dataset& dataset);
 Status CheckCloudUnits(const std::string& file, const std::vector<Eigen::Vector3d>& points,
                        double object_diameter_m, double max_extent_factor);
 
-// FaceAssignment through `index`: the nearest used face within max_distance_m
-// onto which the point projects orthogonally (a point beyond the border of
-// every used face, e.g. on the table, is left out: -1).
+// FaceAssignment through `index`: the nearest used face within max_distance_m.
 FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
                                       double max_distance_m);
 
