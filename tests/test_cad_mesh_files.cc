@@ -172,7 +172,7 @@ TEST_F(CadMeshFileTest, BinaryStlObjAndPlyInMillimetresGiveTheSameFaces) {
     auto target = FromFile(file);
     ASSERT_TRUE(target.ok()) << target.message();
     EXPECT_EQ((*target)->Vertices().size(), 12u);
-    // float32 in binary STL: 29.464285714 mm is stored to ~1e-9 m.
+    // float32 in binary STL: 29.4643 mm is stored to ~1e-9 m.
     ExpectSameFaces(**reference, **target, file == "wedge.stl" ? 1e-6 : 1e-12);
   }
   // The same file read as metres is 1000 times larger.
