@@ -79,6 +79,7 @@ class CadMeshFileTest : public ::testing::Test {
   }
   std::string Obj() const {
     std::ostringstream obj;
+    obj.precision(17);  // the definition's vertices to the last digit
     obj << "# frustum wedge\no wedge\n";
     for (const auto& v : VerticesMm()) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
     for (const auto& t : Triangles()) {

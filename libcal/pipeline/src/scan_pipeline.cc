@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "robocal/initialization.h"
@@ -40,6 +41,27 @@ StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<S
   for (SensorView& view : local) view.station = 0;
   ROBOCAL_RETURN_IF_ERROR(PosesFromViews(local, HandEyeMethod::kDaniilidis, "scans", &station));
   return station;
+}
+
+// A median factor so large that the matcher's median filter keeps every point.
+constexpr double kNoMedianFilter = 1e300;
+
+// d_k = n_s . m_k - o_s of each point against its face at T_s_w (unit
+// interior parameters: the matcher's distances).
+std::vector<double> DistancesAtPose(const std::vector<SurfaceFace>& faces, const Rigid3d& T_s_w,
+                                    const std::vector<Eigen::Vector3d>& points_s,
+                                    const std::vector<int>& face_of) {
+  std::vector<double> distances(points_s.size(), 0.0);
+  for (size_t k = 0; k < points_s.size(); ++k) {
+    if (face_of[k] < 0 || face_of[k] >= static_cast<int>(faces.size())) {
+      distances[k] = std::numeric_limits<double>::infinity();  // no face: never selected
+      continue;
+    }
+    const SurfaceFace& face = faces[static_cast<size_t>(face_of[k])];
+    const Eigen::Vector3d normal_s = T_s_w.rotation * face.normal_w;
+    distances[k] = normal_s.dot(points_s[k]) - face.offset_m - normal_s.dot(T_s_w.translation);
+  }
+  return distances;
 }
 
 // CalibrateScans with re-assigned faces (the matcher's are the first
@@ -196,6 +218,13 @@ StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJ
     depth = depths[depths.size() / 2];
   }
   run.matching = MatchingOptionsFor(job.matching, *run.sensor, depth);
+  // With the Gaussian-consistent point selection the matcher keeps every
+  // point within max_surface_distance_m; the paper's median filter is then
+  // applied in RunScanCalibration, at the matched pose, for the first outer
+  // iteration only.
+  if (job.options.selection.rule == ScanPointRule::kGaussian) {
+    run.matching.median_factor = kNoMedianFilter;
+  }
   const SurfaceMatcher matcher(*run.target, run.matching);
 
   // Matching, station by station: global until the station's poses can be
@@ -264,6 +293,7 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   input.sensor = run.sensor.get();
   input.faces = run.target->Faces();
   input.assign_face = SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
+  const bool gaussian_selection = job.options.selection.rule == ScanPointRule::kGaussian;
   for (size_t c = 0; c < matches.size(); ++c) {
     if (!run.captures[c].used) continue;
     ScanObservations scan;
@@ -273,6 +303,11 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
     scan.points_s = std::move(matches[c].points_s);
     scan.faces = std::move(matches[c].face_ids);
     scan.T_s_w = matches[c].T_s_w;
+    if (gaussian_selection) {
+      scan.selected = WithinMedianFactor(
+          DistancesAtPose(input.faces, scan.T_s_w.value(), scan.points_s, scan.faces),
+          job.matching.median_factor);
+    }
     scan.label = run.captures[c].label;
     input.scans.push_back(std::move(scan));
   }
