@@ -30,6 +30,7 @@ set(TEST_PLUGIN_SOURCES
   test_cad_frustum_plugin.cc
   test_report_render.cc
   test_report_figures.cc
+  test_discovery_figures.cc
   test_progress.cc
 )
 set(TEST_DATASET_SOURCES
@@ -58,6 +59,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_scan_calibration.cc
   test_scan_calibration_statistics.cc
   test_discovery.cc
+  test_discovery_effects.cc
 )
 set(TEST_SIMULATION_SOURCES
   simulation_test_util.cc

@@ -7,15 +7,18 @@
 //   3. the baseline: the camera-calibration pipeline on the fit captures;
 //   4. the discovery loop (libcal discovery.h): score tests of the
 //      candidate-effect library, Holm, add the winner, refit, held-out RMS;
-//   5. DIR/discovery.json and DIR/result.json (the extended model, which
-//      evaluate and report read), both written atomically once computed.
+//   5. the figures (app/report/discovery_figures.h) into DIR, then
+//      DIR/discovery.json (listing them) and DIR/result.json (the extended
+//      model, which evaluate and report read), written atomically once computed.
 // Progress lines go to stderr.
 #include <cstdio>
+#include <map>
 #include <iostream>
 #include <memory>
 #include <set>
 
 #include "cli_common.h"
+#include "discovery_figures.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
 #include "robocal/dataset_discovery.h"
@@ -26,6 +29,7 @@
 #include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
+#include "robocal/residual_diagnostics.h"
 #include "robocal/result_io.h"
 
 namespace robocal::cli {
@@ -46,6 +50,27 @@ struct DiscoverArguments {
   bool quiet = false;
 };
 
+// Residual rows for the figures: `residuals` on `captures`, with the observed positions.
+std::vector<report::ResidualRow> RowsOf(const std::vector<ObservationResidual>& residuals,
+                                        const std::vector<CaptureObservations>& captures) {
+  std::map<std::pair<int, int>, Eigen::Vector2d> observed;
+  for (size_t j = 0; j < captures.size(); ++j) {
+    for (const ImagePoint& point : captures[j].points) observed[{static_cast<int>(j), point.id}] = point.p_i;
+  }
+  std::vector<report::ResidualRow> rows;
+  for (const ObservationResidual& r : residuals) {
+    report::ResidualRow row;
+    row.capture = r.capture;
+    row.station = r.station;
+    row.point_id = r.point_id;
+    row.v_px = Eigen::Vector2d(r.dx_px, r.dy_px);
+    const auto at = observed.find({r.capture, r.point_id});
+    if (at != observed.end()) row.p_px = at->second;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 void RunDiscover(const DiscoverArguments& args) {
   const std::string discovery_path = args.output + "/discovery.json";
   const std::string result_path = args.output + "/result.json";
@@ -65,6 +90,9 @@ void RunDiscover(const DiscoverArguments& args) {
   CheckOutput(args.output, inputs, OutputKind::kFolder);
   CheckOutput(discovery_path, inputs);
   CheckOutput(result_path, inputs);
+  for (const std::string& figure : report::DiscoveryFigureFiles()) {
+    CheckOutput(args.output + "/" + figure, inputs);
+  }
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
   if (!sensor->IsProjective()) {
     throw CommandError(kExitNotImplemented,
@@ -85,6 +113,17 @@ void RunDiscover(const DiscoverArguments& args) {
   }
   const DiscoveryReport* report = &run->report;
   ThrowIfError(EnsureDirectory(args.output));
+  report::DiscoveryFigureInput figures;
+  figures.report = report;
+  figures.alpha = args.alpha;
+  figures.baseline_residuals = RowsOf(ResidualsAt(run->fit, run->fit.start), run->fit.captures);
+  figures.final_residuals = RowsOf(report->final_result.residuals, run->fit.captures);
+  figures.image_width_px = run->sensor->ImageWidth();
+  figures.image_height_px = run->sensor->ImageHeight();
+  const Status rendered =
+      report::RenderDiscoveryFigures(figures, args.output, &run->info.figures, &run->info.figure_notes);
+  if (!rendered.ok()) run->info.figure_notes.push_back("no figures: " + rendered.message());
+  for (const std::string& note : run->info.figure_notes) say("figure left out: " + note);
   ThrowIfError(WriteFileAtomically(discovery_path, DiscoveryJson(*report, run->info)));
   ThrowIfError(WriteCalibrationResult(report->final_result, dataset.path, result_path));
   if (!args.quiet) {
@@ -97,9 +136,10 @@ void RunDiscover(const DiscoverArguments& args) {
     for (const FixProposal& f : report->fix_proposals) {
       if (f.proposed) std::printf("proposed for fixing: %s (Gruen T = %.2f)\n", f.parameter.c_str(), f.T);
     }
-    std::printf("held-out RMS %.4f -> %.4f px; stop: %s\nwrote %s and %s\n",
+    std::printf("held-out RMS %.4f -> %.4f px; stop: %s\nwrote %s and %s (%zu figures)\n",
                 report->rms_holdout_baseline_px, report->rms_holdout_final_px,
-                report->stop_reason.c_str(), discovery_path.c_str(), result_path.c_str());
+                report->stop_reason.c_str(), discovery_path.c_str(), result_path.c_str(),
+                run->info.figures.size());
   }
 }
 

@@ -11,7 +11,9 @@
 #include "cmd_simulate_capture.h"
 #include "robocal/dataset.h"
 #include "robocal/effect_injection.h"
+#include "robocal/effect_rendering.h"
 #include "robocal/image_renderer.h"
+#include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
 #include "robocal/file_io.h"
 #include "robocal/scenario_io.h"
@@ -40,9 +42,11 @@ struct SimulateArguments {
 
 // Renders one PNG per capture from the true camera pose (image_renderer.h)
 // and returns the image-level dataset: the same captures with `image`
-// instead of `points`, so that calibrate runs the detection itself.
+// instead of `points`, so that calibrate runs the detection itself. With
+// injected effects (`injected` not null) the images are rendered from the
+// perturbed model (effect_rendering.h).
 Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
-                     const SimulateArguments& arguments) {
+                     const SimulateArguments& arguments, InjectedImageModel* injected) {
   const std::string& dir = arguments.out;
   if (!scenario.target_from_plugin) {
     throw CommandError(kExitNotImplemented,
@@ -72,12 +76,25 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
     }
   }
   std::vector<size_t> next_in_station(image_dataset.stations.size(), 0);
+  std::vector<size_t> first_in_station(image_dataset.stations.size(), 0);
+  for (size_t l = 1; l < image_dataset.stations.size(); ++l) {
+    first_in_station[l] = first_in_station[l - 1] + image_dataset.stations[l - 1].captures.size();
+  }
+  const std::vector<double> times = CaptureTimes(simulation.dataset);
+  const PointTarget& rendered_target = injected != nullptr ? injected->Target(*target) : *target;
+  const ProjectiveSensor& rendered_sensor = injected != nullptr ? injected->Sensor() : *sensor;
   for (size_t k = 0; k < simulation.captures.size(); ++k) {
     options.noise_seed = simulation.seed * 1000003ULL + k;
     const SimulatedCapture& capture = simulation.captures[k];
+    Rigid3d T_s_w = capture.T_s_w;
+    if (injected != nullptr) {
+      const size_t order = first_in_station[capture.station] + next_in_station[capture.station];
+      T_s_w = ValueOrThrow(injected->SensorFromWorld(capture.station, capture.joints, times.at(order)),
+                           kExitFailure);
+    }
     GrayImage image =
-        ValueOrThrow(RenderTargetImage(*target, *sensor, simulation.truth.intrinsics,
-                                       capture.T_s_w, options, &cache),
+        ValueOrThrow(RenderTargetImage(rendered_target, rendered_sensor, simulation.truth.intrinsics,
+                                       T_s_w, options, &cache),
                      kExitFailure);
     char name[64];
     std::snprintf(name, sizeof(name), "/images/station%d_capture%03zu.png", capture.station, k);
@@ -155,24 +172,25 @@ void RunSimulate(const SimulateArguments& arguments) {
     return;
   }
   Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  const SystemState truth_without_effects = simulation.truth;
+  std::unique_ptr<ProjectiveSensor> sensor;  // outlives `injected`, which renders through it
+  std::unique_ptr<InjectedImageModel> injected;
   if (!arguments.inject.empty()) {
-    if (arguments.images) {
-      throw CommandError(kExitNotImplemented,
-                         "simulate: --inject with --images: rendered images cannot show injected "
-                         "effects yet (docs/discovery.md)");
-    }
     InjectedEffects effects;
     for (const std::string& item : arguments.inject) {
       ThrowIfError(ParseInjection(item, simulation.truth, &effects), kExitBadInput);
     }
-    const std::unique_ptr<ProjectiveSensor> sensor =
-        ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
+    sensor = ValueOrThrow(CreateScenarioSensor(scenario), kExitBadInput);
     Eigen::Vector2d centre(0.5 * (sensor->ImageWidth() - 1), 0.5 * (sensor->ImageHeight() - 1));
     for (size_t k = 0; k < simulation.truth.intrinsic_names.size(); ++k) {
       if (simulation.truth.intrinsic_names[k] == "cx") centre.x() = simulation.truth.intrinsics[k];
       if (simulation.truth.intrinsic_names[k] == "cy") centre.y() = simulation.truth.intrinsics[k];
     }
     effects.lens_bump_centre_px = centre;
+    if (arguments.images) {
+      injected = ValueOrThrow(
+          InjectedImageModel::Make(effects, truth_without_effects, *sensor, centre), kExitBadInput);
+    }
     ThrowIfError(InjectEffects(effects, *sensor, scenario.control_points, centre, &simulation),
                  kExitFailure);
   }
@@ -184,7 +202,7 @@ void RunSimulate(const SimulateArguments& arguments) {
   std::vector<std::string> fingerprints = {DatasetFingerprint(
       ValueOrThrow(LoadDataset(arguments.out + "/dataset.json"), kExitFailure))};
   if (arguments.images) {
-    const Dataset image_dataset = RenderImages(scenario, simulation, arguments);
+    const Dataset image_dataset = RenderImages(scenario, simulation, arguments, injected.get());
     ThrowIfError(SaveDataset(image_dataset, arguments.out + "/dataset_images.json"), kExitFailure);
     fingerprints.push_back(DatasetFingerprint(
         ValueOrThrow(LoadDataset(arguments.out + "/dataset_images.json"), kExitFailure)));

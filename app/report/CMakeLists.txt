@@ -21,6 +21,7 @@ add_library(robocal_report STATIC
   correlation_heatmap.cc
   evaluation_bars.cc
   curve_charts.cc
+  discovery_figures.cc
   report_html.cc
   report_renderer.cc
 )

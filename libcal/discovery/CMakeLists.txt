@@ -11,5 +11,6 @@ robocal_add_module(NAME discovery
     src/discovery_io.cc
     src/dataset_discovery.cc
     src/residual_diagnostics.cc
+    src/effect_rendering.cc
   DEPENDS util geometry kinematics sensor scene estimation adjustment detection simulation evaluation pipeline
   PRIVATE_LIBRARIES nlohmann_json::nlohmann_json)

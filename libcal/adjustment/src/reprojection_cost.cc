@@ -82,9 +82,10 @@ void CaptureReprojectionCost::AddEffect(const Effect& effect) {
   SetBlockSizes();
 }
 
-void CaptureReprojectionCost::SetContext(int station, int capture) {
+void CaptureReprojectionCost::SetContext(int station, int capture, double time_s) {
   station_ = station;
   capture_ = capture;
+  time_s_ = time_s;
 }
 
 EffectContext CaptureReprojectionCost::Context() const {
@@ -94,6 +95,7 @@ EffectContext CaptureReprojectionCost::Context() const {
   context.station = station_;
   context.capture = capture_;
   context.robot = robot_;
+  context.time_s = time_s_;
   return context;
 }
 

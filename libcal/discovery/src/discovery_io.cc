@@ -47,7 +47,20 @@ ojson DiagnosticsJson(const std::vector<ResidualDiagnostic>& diagnostics) {
                       {"lower_px", Number(b.lower)},
                       {"upper_px", Number(b.upper)}});
     }
-    list.push_back({{"variable", d.variable}, {"statistic", d.statistic}, {"unit", d.unit}, {"bins", bins}});
+    ojson entry = {{"variable", d.variable}, {"statistic", d.statistic}, {"unit", d.unit}, {"bins", bins}};
+    if (!d.periodogram.empty()) {
+      ojson lines = ojson::array();
+      for (const PeriodogramLine& line : d.periodogram) {
+        lines.push_back({{"k", line.k},
+                         {"amplitude_px", Number(line.amplitude_px)},
+                         {"threshold_px", Number(line.threshold_px)},
+                         {"T", Number(line.T)},
+                         {"p", Number(line.p)},
+                         {"significant", line.significant}});
+      }
+      entry["periodogram"] = lines;
+    }
+    list.push_back(std::move(entry));
   }
   return list;
 }
@@ -130,6 +143,8 @@ std::string DiscoveryJson(const DiscoveryReport& report, const DiscoveryRunInfo&
       {"diagnostics", {{"baseline", DiagnosticsJson(report.diagnostics_baseline)},
                        {"final", DiagnosticsJson(report.diagnostics_final)}}},
       {"iterations", iterations}};
+  root["figures"] = info.figures;
+  if (!info.figure_notes.empty()) root["figure_notes"] = info.figure_notes;
   if (info.holdout.folds > 1) {
     root["cross_validation"] = {{"folds", info.holdout.folds},
                                 {"rms_baseline_px", Number(info.cv_rms_baseline_px)},

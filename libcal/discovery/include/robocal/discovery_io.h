@@ -18,6 +18,9 @@ struct DiscoveryRunInfo {
   DiscoveryOptions options;
   // k-fold cross-validated RMS of the baseline and the final model (folds > 1).
   double cv_rms_baseline_px = 0.0, cv_rms_final_px = 0.0;
+  // Figures written beside discovery.json (file names), and those left out with why.
+  std::vector<std::string> figures;
+  std::vector<std::string> figure_notes;
 };
 
 // The discovery.json text (pretty-printed JSON).

@@ -1,0 +1,303 @@
+// Discovery's time effects, residual diagnostics and image injection
+// (docs/discovery.md): capture times and their fallback to capture order,
+// the Jacobians of the time-dependent kinds against central differences, a
+// hidden joint drift named, the periodogram's false-alarm rate over seeds and
+// its power, the model-based diagnostics on data with and without a hidden
+// elasticity, and the sensor / target / pose models that render injected
+// effects into images.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "robocal/calibration.h"
+#include "robocal/dataset.h"
+#include "robocal/discovery.h"
+#include "robocal/effect_injection.h"
+#include "robocal/effect_library.h"
+#include "robocal/effect_rendering.h"
+#include "robocal/nominal_model.h"
+#include "robocal/reprojection_cost.h"
+#include "robocal/residual_diagnostics.h"
+#include "support/gradient_check.h"
+#include "support/synthetic_scene.h"
+
+namespace robocal {
+namespace {
+
+const Eigen::Vector2d kCentre(640.0, 512.0);
+
+TEST(CaptureTimes, RelativeToTheFirstCaptureElseCaptureOrder) {
+  Dataset dataset;
+  dataset.stations.resize(2);
+  dataset.stations[0].captures.resize(2);
+  dataset.stations[1].captures.resize(1);
+  dataset.stations[0].captures[0].time_s = 100.0;
+  dataset.stations[0].captures[1].time_s = 160.0;
+  dataset.stations[1].captures[0].time_s = 130.0;
+  EXPECT_EQ(CaptureTimes(dataset), (std::vector<double>{0.0, 60.0, 30.0}));
+  dataset.stations[1].captures[0].time_s.reset();  // one capture without a time: order
+  EXPECT_EQ(CaptureTimes(dataset), (std::vector<double>{0.0, 1.0, 2.0}));
+}
+
+TEST(TimeEffects, JacobiansMatchCentralDifferencesAtALaterCaptureTime) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  options.seed = 6;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  SystemState state = scene.truth;
+  ASSERT_TRUE(EnableEffectLibrary(kCentre, &state).ok());
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (double& value : state.extensions.at("joint_drift")) value = 1e-6 * unit(rng);
+  for (double& value : state.extensions.at("generic_time")) value = 1e-4 * unit(rng);
+  const CaptureObservations& capture = scene.captures[3];
+  std::map<int, Eigen::Vector3d> p_w;
+  for (const ControlPoint& point : scene.control_points) p_w[point.id] = point.p_w;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> observed;
+  for (const ImagePoint& point : capture.points) {
+    points.push_back(p_w.at(point.id));
+    observed.push_back(point.p_i);
+  }
+  CaptureReprojectionCost cost(&scene.camera, &state.robot, *capture.joints, points, observed,
+                               std::vector<double>(points.size(), 1.0));
+  cost.SetContext(0, 3, 5400.0);  // 1.5 h after the first capture
+  testing::ParameterBlocks blocks = {{state.hand_eye.data(), state.hand_eye.data() + 6},
+                                     {state.world_base[0].data(), state.world_base[0].data() + 6},
+                                     state.offsets,
+                                     state.intrinsics};
+  for (const std::string kind : {"joint_drift", "generic_time"}) {
+    const ParameterBlockKind* k = ParameterBlockRegistry::Global().Find(kind);
+    ASSERT_NE(k, nullptr);
+    ASSERT_NE(k->JointEffect(), nullptr);
+    const std::vector<double>& values = state.extensions.at(kind);
+    cost.AddEffect({k->JointEffect(), nullptr, nullptr, static_cast<int>(values.size())});
+    blocks.push_back(values);
+  }
+  const testing::StepRule slope = testing::SlopeStep();
+  const testing::StepRule step = [&](int block, int column, double value, double largest) {
+    if (block < 4) return slope(block, column, value, largest);
+    return block == 4 ? 1e-8 : 1e-5;  // rad/s over 5400 s: 5e-5 rad; rad per tau^m
+  };
+  const testing::GradientCheckResult check = testing::CheckCostFunctionJacobians(cost, blocks, step);
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 5e-5;
+  tolerance.absolute = 1e-7;
+  tolerance.roundoff = 1e-12;
+  EXPECT_TRUE(check.Within(tolerance));
+}
+
+// The baseline fit of a synthetic scene with injected effects.
+struct Baseline {
+  testing::SyntheticScene scene;
+  CalibrationProblemInput input;
+  CalibrationResult result;
+};
+
+Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px, int poses,
+                     double seconds_per_capture = 0.0) {
+  testing::SceneOptions options;
+  options.seed = seed;
+  options.poses_per_station = poses;
+  options.noise_px = noise_px;
+  Baseline baseline{testing::MakeSyntheticScene(options), {}, {}};
+  if (seconds_per_capture > 0.0) {
+    for (size_t j = 0; j < baseline.scene.captures.size(); ++j) {
+      baseline.scene.captures[j].time_s = seconds_per_capture * static_cast<double>(j);
+    }
+  }
+  EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
+                            baseline.scene.control_points, kCentre, &baseline.scene.captures)
+                  .ok());
+  baseline.input = testing::InputFor(baseline.scene, baseline.scene.truth);
+  StatusOr<CalibrationResult> result = Calibrate(baseline.input, {});
+  EXPECT_TRUE(result.ok()) << result.message();
+  baseline.result = std::move(result).value();
+  baseline.input.start = baseline.result.state;
+  return baseline;
+}
+
+TEST(TimeEffects, NamesAHiddenJointDrift) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  InjectedEffects effects;
+  // 2e-7 rad/s over 24 captures a minute apart: 2.8e-4 rad of drift.
+  effects.parameters["joint_drift.j3.theta"] = 2e-7;
+  Baseline baseline = FitBaseline(41, effects, 0.3, 24, 60.0);
+  CalibrationProblemInput fit = baseline.input;
+  std::vector<CaptureObservations> holdout;
+  fit.captures.clear();
+  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
+  }
+  DiscoveryOptions options;
+  options.propose_fixing = false;
+  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
+  ASSERT_TRUE(report.ok()) << report.message();
+  ASSERT_FALSE(report->named.empty());
+  EXPECT_EQ(report->named[0], "joint3.drift.theta");
+  std::printf("drift: held-out RMS %.4f -> %.4f px\n", report->rms_holdout_baseline_px,
+              report->rms_holdout_final_px);
+  EXPECT_LT(report->rms_holdout_final_px, 0.8 * report->rms_holdout_baseline_px);
+  ASSERT_FALSE(report->iterations.front().added.empty());
+  const AddedParameter& added = report->iterations.front().added[0];
+  EXPECT_NEAR(added.value, 2e-7, 4.0 * added.std);
+}
+
+TEST(Periodogram, FalseAlarmRateOverSeedsIsAtMostItsLevel) {
+  // No structure: y ~ N(0, 0.4^2) at uniform angles. Family-wise level 5 %
+  // over k = 1..6: over 400 seeds, the count of families with a significant
+  // line is binomial(400, <= 0.05): mean <= 20, P(count > 34) < 1e-3.
+  int alarms = 0;
+  constexpr int kSeeds = 400;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+    std::uniform_real_distribution<double> angle(-3.0, 3.0);
+    std::normal_distribution<double> noise(0.0, 0.4);
+    std::vector<double> q, y;
+    for (int m = 0; m < 300; ++m) q.push_back(angle(rng)), y.push_back(noise(rng) + 0.1);
+    const std::vector<PeriodogramLine> lines = AnglePeriodogram(q, y);
+    ASSERT_EQ(lines.size(), 6u);
+    bool any = false;
+    for (const PeriodogramLine& line : lines) any |= line.significant;
+    alarms += any ? 1 : 0;
+  }
+  std::printf("periodogram false alarms: %d of %d\n", alarms, kSeeds);
+  EXPECT_LE(alarms, 34);
+  EXPECT_GE(alarms, 5);  // the threshold is not absurdly conservative either
+}
+
+TEST(Periodogram, FindsTheFrequencyAndAmplitudeOfAPlantedSinusoid) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  std::normal_distribution<double> noise(0.0, 0.4);
+  std::vector<double> q, y;
+  for (int m = 0; m < 2000; ++m) {
+    q.push_back(angle(rng));
+    y.push_back(0.15 * std::sin(2.0 * q.back() + 0.4) + noise(rng));
+  }
+  const std::vector<PeriodogramLine> lines = AnglePeriodogram(q, y);
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[1].k, 2);
+  EXPECT_TRUE(lines[1].significant);
+  EXPECT_NEAR(lines[1].amplitude_px, 0.15, 0.04);  // sd of A: 0.4 sqrt(2 / 2000) = 0.013
+  EXPECT_GT(lines[1].amplitude_px, lines[1].threshold_px);
+  for (const PeriodogramLine& line : lines) {
+    if (line.k != 2) EXPECT_LT(line.amplitude_px, 0.06) << "k = " << line.k;
+  }
+}
+
+// Bins of `diagnostic` whose 95 % band excludes 0.
+int BinsAwayFromZero(const ResidualDiagnostic& diagnostic) {
+  int away = 0;
+  for (const DiagnosticBin& bin : diagnostic.bins) away += (bin.lower > 0.0 || bin.upper < 0.0) ? 1 : 0;
+  return away;
+}
+
+const ResidualDiagnostic* Find(const std::vector<ResidualDiagnostic>& list, const std::string& name) {
+  for (const ResidualDiagnostic& d : list) {
+    if (d.variable == name) return &d;
+  }
+  return nullptr;
+}
+
+TEST(ResidualDiagnostics, GravityTorqueProfileShowsAHiddenElasticityAndNotNullData) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  InjectedEffects effects;
+  effects.parameters["joint_elastic.j2"] = 2e-4;
+  const Baseline elastic = FitBaseline(31, effects, 0.3, 24);
+  const Baseline null = FitBaseline(31, {}, 0.3, 24);
+  const std::vector<ResidualDiagnostic> with = ResidualDiagnostics(elastic.input, elastic.result, kCentre);
+  const std::vector<ResidualDiagnostic> without = ResidualDiagnostics(null.input, null.result, kCentre);
+  for (const char* name : {"joint2_direction", "joint2_gravity_torque", "capture_time", "target_tilt",
+                           "target_distance", "target_x", "target_y"}) {
+    ASSERT_NE(Find(with, name), nullptr) << name;
+    EXPECT_FALSE(Find(with, name)->bins.empty()) << name;
+  }
+  EXPECT_EQ(Find(with, "joint2_direction")->periodogram.size(), 6u);
+  const int away_with = BinsAwayFromZero(*Find(with, "joint2_gravity_torque"));
+  const int away_without = BinsAwayFromZero(*Find(without, "joint2_gravity_torque"));
+  std::printf("joint2_gravity_torque bins away from 0: %d with elasticity, %d without\n", away_with,
+              away_without);
+  EXPECT_GE(away_with, 3);
+  EXPECT_LE(away_without, 2);
+  // The residuals at the solution equal the fit's own.
+  const std::vector<ObservationResidual> again = ResidualsAt(elastic.input, elastic.result.state);
+  ASSERT_EQ(again.size(), elastic.result.residuals.size());
+  for (size_t k = 0; k < again.size(); k += 97) {
+    EXPECT_NEAR(again[k].dx_px, elastic.result.residuals[k].dx_px, 1e-6);
+    EXPECT_NEAR(again[k].dy_px, elastic.result.residuals[k].dy_px, 1e-6);
+  }
+}
+
+TEST(EffectRendering, PixelSensorUnprojectInvertsProjectWithTheDisplacement) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  InjectedEffects effects;
+  effects.parameters["camera_decentering.P1"] = 2e-4;
+  effects.lens_bump_px = 1.5;
+  effects.lens_bump_centre_px = kCentre + Eigen::Vector2d(100, -50);
+  StatusOr<std::unique_ptr<InjectedImageModel>> model =
+      InjectedImageModel::Make(effects, scene.truth, scene.camera, kCentre);
+  ASSERT_TRUE(model.ok()) << model.message();
+  const ProjectiveSensor& sensor = (*model)->Sensor();
+  ASSERT_TRUE((*model)->HasPixelEffect());
+  const double* intrinsics = scene.truth.intrinsics.data();
+  double largest_shift = 0.0;
+  for (double u = 20; u < 1280; u += 97) {
+    for (double v = 20; v < 1024; v += 83) {
+      Eigen::Vector3d ray;
+      ASSERT_TRUE(sensor.Unproject(intrinsics, Eigen::Vector2d(u, v), &ray));
+      Eigen::Vector2d pixel, plain;
+      ASSERT_TRUE(sensor.Project(intrinsics, 0.7 * ray, &pixel, nullptr, nullptr));
+      EXPECT_NEAR((pixel - Eigen::Vector2d(u, v)).norm(), 0.0, 1e-6);
+      ASSERT_TRUE(scene.camera.Project(intrinsics, 0.7 * ray, &plain, nullptr, nullptr));
+      largest_shift = std::max(largest_shift, (pixel - plain).norm());
+    }
+  }
+  EXPECT_GT(largest_shift, 1.0);  // the effect is there: P1 2e-4 moves far points > 1 px
+}
+
+TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  const std::vector<double>& q = *scene.captures[1].joints;
+  const Rigid3d truth = SensorFromWorld(RigidFromPose(scene.truth.hand_eye.data()),
+                                        ForwardKinematics<double>(scene.truth.robot, q.data(),
+                                                                  scene.truth.offsets.data()),
+                                        RigidFromPose(scene.truth.world_base[0].data()));
+  StatusOr<std::unique_ptr<InjectedImageModel>> none =
+      InjectedImageModel::Make({}, scene.truth, scene.camera, kCentre);
+  ASSERT_TRUE(none.ok());
+  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q, 0.0);
+  ASSERT_TRUE(same.ok());
+  EXPECT_LT((same->translation - truth.translation).norm(), 1e-12);
+  InjectedEffects effects;
+  effects.parameters["joint_elastic.j2"] = 2e-4;
+  StatusOr<std::unique_ptr<InjectedImageModel>> elastic =
+      InjectedImageModel::Make(effects, scene.truth, scene.camera, kCentre);
+  ASSERT_TRUE(elastic.ok());
+  std::vector<double> moved = q;
+  moved[1] += 2e-4 * GravityTorqueProxy(scene.truth.robot, q.data(), 1);
+  const Rigid3d expected = SensorFromWorld(RigidFromPose(scene.truth.hand_eye.data()),
+                                           ForwardKinematics<double>(scene.truth.robot, moved.data(),
+                                                                     scene.truth.offsets.data()),
+                                           RigidFromPose(scene.truth.world_base[0].data()));
+  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q, 0.0);
+  ASSERT_TRUE(pose.ok());
+  EXPECT_LT((pose->translation - expected.translation).norm(), 1e-12);
+  EXPECT_GT((pose->translation - truth.translation).norm(), 1e-5);
+  // Out of the plate's plane: refused with a message.
+  InjectedEffects bow;
+  bow.parameters["target_bow.b"] = 0.1;
+  const auto refused = InjectedImageModel::Make(bow, scene.truth, scene.camera, kCentre);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("target_bow"), std::string::npos) << refused.message();
+}
+
+}  // namespace
+}  // namespace robocal
