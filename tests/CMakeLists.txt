@@ -142,6 +142,7 @@ set(CLI_TESTS
   fingerprints.sh
   validate_agrees.sh
   discover_flow.sh
+  discover_images.sh
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
 )

@@ -18,6 +18,7 @@
 #include "robocal/effect_injection.h"
 #include "robocal/effect_library.h"
 #include "robocal/effect_rendering.h"
+#include "robocal/kinematics.h"
 #include "robocal/nominal_model.h"
 #include "robocal/reprojection_cost.h"
 #include "robocal/residual_diagnostics.h"

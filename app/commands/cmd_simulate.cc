@@ -245,9 +245,10 @@ void AddSimulateCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--seed", arguments->seed, "random seed")->capture_default_str();
   command->add_option("--inject", arguments->inject,
-                      "hide a model effect in the points, NAME=VALUE (SI), e.g. "
-                      "joint2.elastic=2e-4, camera_decentering.P1=1e-4, lens_bump=2, "
-                      "joint3.cyclic5=3e-4 (repeatable; docs/discovery.md)");
+                      "hide a model effect in the points (and, with --images, in the rendered "
+                      "images), NAME=VALUE (SI), e.g. joint2.elastic=2e-4, "
+                      "camera_decentering.P1=1e-4, lens_bump=2, joint3.cyclic5=3e-4 "
+                      "(repeatable; docs/discovery.md)");
   command->add_option("--noise-px", arguments->noise_px,
                       "sigma of the Gaussian pixel noise (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <vtkAxis.h>
@@ -16,6 +18,7 @@
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotBar.h>
+#include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
@@ -36,9 +39,9 @@ constexpr double kMaxScore = 50.0;  // -log10 p_holm is drawn up to this
 double Score(double p_holm) { return std::min(kMaxScore, -std::log10(std::max(p_holm, 1e-300))); }
 
 // A table with x and y columns.
-vtkNew<vtkTable> PointTable(const std::vector<double>& xs, const std::vector<double>& ys,
-                            const std::string& name) {
-  vtkNew<vtkTable> table;
+vtkSmartPointer<vtkTable> PointTable(const std::vector<double>& xs, const std::vector<double>& ys,
+                                     const std::string& name) {
+  vtkSmartPointer<vtkTable> table = vtkSmartPointer<vtkTable>::New();
   vtkNew<vtkDoubleArray> x;
   x->SetName("x");
   vtkNew<vtkDoubleArray> y;
@@ -56,7 +59,7 @@ vtkNew<vtkTable> PointTable(const std::vector<double>& xs, const std::vector<dou
 void AddBars(vtkChartXY* chart, const std::vector<double>& xs, const std::vector<double>& ys,
              const std::string& label, const Rgb& rgb) {
   if (xs.empty()) return;
-  vtkNew<vtkTable> table = PointTable(xs, ys, label);
+  vtkSmartPointer<vtkTable> table = PointTable(xs, ys, label);
   auto* bars = vtkPlotBar::SafeDownCast(chart->AddPlot(vtkChart::BAR));
   bars->SetInputData(table, 0, 1);
   bars->SetColor(rgb[0], rgb[1], rgb[2], 255);
@@ -66,7 +69,7 @@ void AddBars(vtkChartXY* chart, const std::vector<double>& xs, const std::vector
 
 void AddLine(vtkChartXY* chart, const std::vector<double>& xs, const std::vector<double>& ys,
              const std::string& label, const Rgb& rgb, bool dashed) {
-  vtkNew<vtkTable> table = PointTable(xs, ys, label);
+  vtkSmartPointer<vtkTable> table = PointTable(xs, ys, label);
   vtkPlot* line = chart->AddPlot(vtkChart::LINE);
   line->SetInputData(table, 0, 1);
   line->SetColor(rgb[0], rgb[1], rgb[2], 255);
@@ -277,16 +280,16 @@ Status RenderDiscoveryFigures(const DiscoveryFigureInput& input, const std::stri
   keep("discovery_scores.png", RenderDiscoveryScores(report, input.alpha, dir + "/discovery_scores.png"));
   keep("discovery_holdout_rms.png", RenderDiscoveryHoldoutRms(report, dir + "/discovery_holdout_rms.png"));
   keep("discovery_profiles.png", RenderDiscoveryProfiles(report, dir + "/discovery_profiles.png"));
-  for (const auto& [name, rows, what] :
-       {std::tuple{"discovery_field_baseline.png", &input.baseline_residuals, "baseline"},
-        std::tuple{"discovery_field_final.png", &input.final_residuals, "final"}}) {
+  const std::pair<std::string, const std::vector<ResidualRow>*> fields[2] = {
+      {"discovery_field_baseline.png", &input.baseline_residuals},
+      {"discovery_field_final.png", &input.final_residuals}};
+  for (const auto& [name, rows] : fields) {
     ReportInput field;
     field.residuals = *rows;
     field.camera.width_px = input.image_width_px;
     field.camera.height_px = input.image_height_px;
     nlohmann::json summary;
     keep(name, RenderResidualField(field, dir + "/" + name, &summary));
-    (void)what;
   }
   return Status::Ok();
 }

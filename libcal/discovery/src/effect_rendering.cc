@@ -161,7 +161,7 @@ StatusOr<std::unique_ptr<InjectedImageModel>> InjectedImageModel::Make(
       return Eigen::Vector2d(total.x(), total.y());
     };
   }
-  return model;
+  return StatusOr<std::unique_ptr<InjectedImageModel>>(std::move(model));
 }
 
 StatusOr<Rigid3d> InjectedImageModel::SensorFromWorld(int station, const std::vector<double>& joints,

@@ -20,7 +20,7 @@ struct Sample {
 
 ResidualDiagnostic Bin(const std::string& variable, const std::string& statistic,
                        const std::string& unit, std::vector<Sample> samples, int bins) {
-  ResidualDiagnostic diagnostic{variable, statistic, unit, {}};
+  ResidualDiagnostic diagnostic{variable, statistic, unit, {}, {}};
   if (samples.empty() || bins < 1) return diagnostic;
   double lo = samples[0].x, hi = samples[0].x;
   for (const Sample& s : samples) lo = std::min(lo, s.x), hi = std::max(hi, s.x);
