@@ -1,7 +1,5 @@
-// Discovery's time effects, residual diagnostics and image injection
-// (docs/discovery.md): capture times and their fallback to capture order,
-// the Jacobians of the time-dependent kinds against central differences, a
-// hidden joint drift named, the periodogram's false-alarm rate over seeds and
+// Discovery's residual diagnostics and image injection (docs/discovery.md):
+// the periodogram's false-alarm rate over seeds and
 // its power, the model-based diagnostics on data with and without a hidden
 // elasticity, and the sensor / target / pose models that render injected
 // effects into images.
@@ -13,13 +11,11 @@
 #include <gtest/gtest.h>
 
 #include "robocal/calibration.h"
-#include "robocal/dataset.h"
 #include "robocal/discovery.h"
 #include "robocal/effect_injection.h"
 #include "robocal/effect_library.h"
 #include "robocal/effect_rendering.h"
 #include "robocal/kinematics.h"
-#include "robocal/nominal_model.h"
 #include "robocal/reprojection_cost.h"
 #include "robocal/residual_diagnostics.h"
 #include "support/gradient_check.h"
@@ -30,67 +26,6 @@ namespace {
 
 const Eigen::Vector2d kCentre(640.0, 512.0);
 
-TEST(CaptureTimes, RelativeToTheFirstCaptureElseCaptureOrder) {
-  Dataset dataset;
-  dataset.stations.resize(2);
-  dataset.stations[0].captures.resize(2);
-  dataset.stations[1].captures.resize(1);
-  dataset.stations[0].captures[0].time_s = 100.0;
-  dataset.stations[0].captures[1].time_s = 160.0;
-  dataset.stations[1].captures[0].time_s = 130.0;
-  EXPECT_EQ(CaptureTimes(dataset), (std::vector<double>{0.0, 60.0, 30.0}));
-  dataset.stations[1].captures[0].time_s.reset();  // one capture without a time: order
-  EXPECT_EQ(CaptureTimes(dataset), (std::vector<double>{0.0, 1.0, 2.0}));
-}
-
-TEST(TimeEffects, JacobiansMatchCentralDifferencesAtALaterCaptureTime) {
-  ASSERT_TRUE(RegisterEffectLibrary().ok());
-  testing::SceneOptions options;
-  options.seed = 6;
-  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
-  SystemState state = scene.truth;
-  ASSERT_TRUE(EnableEffectLibrary(kCentre, &state).ok());
-  std::mt19937_64 rng(8);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (double& value : state.extensions.at("joint_drift")) value = 1e-6 * unit(rng);
-  for (double& value : state.extensions.at("generic_time")) value = 1e-4 * unit(rng);
-  const CaptureObservations& capture = scene.captures[3];
-  std::map<int, Eigen::Vector3d> p_w;
-  for (const ControlPoint& point : scene.control_points) p_w[point.id] = point.p_w;
-  std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector2d> observed;
-  for (const ImagePoint& point : capture.points) {
-    points.push_back(p_w.at(point.id));
-    observed.push_back(point.p_i);
-  }
-  CaptureReprojectionCost cost(&scene.camera, &state.robot, *capture.joints, points, observed,
-                               std::vector<double>(points.size(), 1.0));
-  cost.SetContext(0, 3, 5400.0);  // 1.5 h after the first capture
-  testing::ParameterBlocks blocks = {{state.hand_eye.data(), state.hand_eye.data() + 6},
-                                     {state.world_base[0].data(), state.world_base[0].data() + 6},
-                                     state.offsets,
-                                     state.intrinsics};
-  for (const std::string kind : {"joint_drift", "generic_time"}) {
-    const ParameterBlockKind* k = ParameterBlockRegistry::Global().Find(kind);
-    ASSERT_NE(k, nullptr);
-    ASSERT_NE(k->JointEffect(), nullptr);
-    const std::vector<double>& values = state.extensions.at(kind);
-    cost.AddEffect({k->JointEffect(), nullptr, nullptr, static_cast<int>(values.size())});
-    blocks.push_back(values);
-  }
-  const testing::StepRule slope = testing::SlopeStep();
-  const testing::StepRule step = [&](int block, int column, double value, double largest) {
-    if (block < 4) return slope(block, column, value, largest);
-    return block == 4 ? 1e-8 : 1e-5;  // rad/s over 5400 s: 5e-5 rad; rad per tau^m
-  };
-  const testing::GradientCheckResult check = testing::CheckCostFunctionJacobians(cost, blocks, step);
-  testing::GradientTolerance tolerance;
-  tolerance.relative = 5e-5;
-  tolerance.absolute = 1e-7;
-  tolerance.roundoff = 1e-12;
-  EXPECT_TRUE(check.Within(tolerance));
-}
-
 // The baseline fit of a synthetic scene with injected effects.
 struct Baseline {
   testing::SyntheticScene scene;
@@ -98,18 +33,12 @@ struct Baseline {
   CalibrationResult result;
 };
 
-Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px, int poses,
-                     double seconds_per_capture = 0.0) {
+Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px, int poses) {
   testing::SceneOptions options;
   options.seed = seed;
   options.poses_per_station = poses;
   options.noise_px = noise_px;
   Baseline baseline{testing::MakeSyntheticScene(options), {}, {}};
-  if (seconds_per_capture > 0.0) {
-    for (size_t j = 0; j < baseline.scene.captures.size(); ++j) {
-      baseline.scene.captures[j].time_s = seconds_per_capture * static_cast<double>(j);
-    }
-  }
   EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
                             baseline.scene.control_points, kCentre, &baseline.scene.captures)
                   .ok());
@@ -119,32 +48,6 @@ Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double 
   baseline.result = std::move(result).value();
   baseline.input.start = baseline.result.state;
   return baseline;
-}
-
-TEST(TimeEffects, NamesAHiddenJointDrift) {
-  ASSERT_TRUE(RegisterEffectLibrary().ok());
-  InjectedEffects effects;
-  // 2e-7 rad/s over 24 captures a minute apart: 2.8e-4 rad of drift.
-  effects.parameters["joint_drift.j3.theta"] = 2e-7;
-  Baseline baseline = FitBaseline(41, effects, 0.3, 24, 60.0);
-  CalibrationProblemInput fit = baseline.input;
-  std::vector<CaptureObservations> holdout;
-  fit.captures.clear();
-  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
-    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
-  }
-  DiscoveryOptions options;
-  options.propose_fixing = false;
-  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
-  ASSERT_TRUE(report.ok()) << report.message();
-  ASSERT_FALSE(report->named.empty());
-  EXPECT_EQ(report->named[0], "joint3.drift.theta");
-  std::printf("drift: held-out RMS %.4f -> %.4f px\n", report->rms_holdout_baseline_px,
-              report->rms_holdout_final_px);
-  EXPECT_LT(report->rms_holdout_final_px, 0.8 * report->rms_holdout_baseline_px);
-  ASSERT_FALSE(report->iterations.front().added.empty());
-  const AddedParameter& added = report->iterations.front().added[0];
-  EXPECT_NEAR(added.value, 2e-7, 4.0 * added.std);
 }
 
 TEST(Periodogram, FalseAlarmRateOverSeedsIsAtMostItsLevel) {
@@ -212,7 +115,7 @@ TEST(ResidualDiagnostics, GravityTorqueProfileShowsAHiddenElasticityAndNotNullDa
   const Baseline null = FitBaseline(31, {}, 0.3, 24);
   const std::vector<ResidualDiagnostic> with = ResidualDiagnostics(elastic.input, elastic.result, kCentre);
   const std::vector<ResidualDiagnostic> without = ResidualDiagnostics(null.input, null.result, kCentre);
-  for (const char* name : {"joint2_direction", "joint2_gravity_torque", "capture_time", "target_tilt",
+  for (const char* name : {"joint2_direction", "joint2_gravity_torque", "target_tilt",
                            "target_distance", "target_x", "target_y"}) {
     ASSERT_NE(Find(with, name), nullptr) << name;
     EXPECT_FALSE(Find(with, name)->bins.empty()) << name;
@@ -274,7 +177,7 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
   StatusOr<std::unique_ptr<InjectedImageModel>> none =
       InjectedImageModel::Make({}, scene.truth, scene.camera, kCentre);
   ASSERT_TRUE(none.ok());
-  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q, 0.0);
+  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q);
   ASSERT_TRUE(same.ok());
   EXPECT_LT((same->translation - truth.translation).norm(), 1e-12);
   InjectedEffects effects;
@@ -288,7 +191,7 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
                                            ForwardKinematics<double>(scene.truth.robot, moved.data(),
                                                                      scene.truth.offsets.data()),
                                            RigidFromPose(scene.truth.world_base[0].data()));
-  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q, 0.0);
+  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q);
   ASSERT_TRUE(pose.ok());
   EXPECT_LT((pose->translation - expected.translation).norm(), 1e-12);
   EXPECT_GT((pose->translation - truth.translation).norm(), 1e-5);

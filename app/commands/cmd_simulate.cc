@@ -13,7 +13,6 @@
 #include "robocal/effect_injection.h"
 #include "robocal/effect_rendering.h"
 #include "robocal/image_renderer.h"
-#include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
 #include "robocal/file_io.h"
 #include "robocal/scenario_io.h"
@@ -76,11 +75,6 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
     }
   }
   std::vector<size_t> next_in_station(image_dataset.stations.size(), 0);
-  std::vector<size_t> first_in_station(image_dataset.stations.size(), 0);
-  for (size_t l = 1; l < image_dataset.stations.size(); ++l) {
-    first_in_station[l] = first_in_station[l - 1] + image_dataset.stations[l - 1].captures.size();
-  }
-  const std::vector<double> times = CaptureTimes(simulation.dataset);
   const PointTarget& rendered_target = injected != nullptr ? injected->Target(*target) : *target;
   const ProjectiveSensor& rendered_sensor = injected != nullptr ? injected->Sensor() : *sensor;
   for (size_t k = 0; k < simulation.captures.size(); ++k) {
@@ -88,9 +82,7 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
     const SimulatedCapture& capture = simulation.captures[k];
     Rigid3d T_s_w = capture.T_s_w;
     if (injected != nullptr) {
-      const size_t order = first_in_station[capture.station] + next_in_station[capture.station];
-      T_s_w = ValueOrThrow(injected->SensorFromWorld(capture.station, capture.joints, times.at(order)),
-                           kExitFailure);
+      T_s_w = ValueOrThrow(injected->SensorFromWorld(capture.station, capture.joints), kExitFailure);
     }
     GrayImage image =
         ValueOrThrow(RenderTargetImage(rendered_target, rendered_sensor, simulation.truth.intrinsics,

@@ -126,8 +126,7 @@ Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks&
             : new CaptureReprojectionCost(input.sensor, &state.robot, *capture.joints,
                                           std::move(points_w), std::move(observed),
                                           term.sqrt_weights);
-    cost->SetContext(capture.station, static_cast<int>(j),
-                     capture.time_s.value_or(static_cast<double>(j)));
+    cost->SetContext(capture.station, static_cast<int>(j));
     for (const CaptureReprojectionCost::Effect& hook : blocks.effect_hooks) cost->AddEffect(hook);
     term.cost = cost;
     term.blocks = {blocks.hand_eye, blocks.world_base[static_cast<size_t>(capture.station)]};

@@ -82,10 +82,9 @@ void CaptureReprojectionCost::AddEffect(const Effect& effect) {
   SetBlockSizes();
 }
 
-void CaptureReprojectionCost::SetContext(int station, int capture, double time_s) {
+void CaptureReprojectionCost::SetContext(int station, int capture) {
   station_ = station;
   capture_ = capture;
-  time_s_ = time_s;
 }
 
 EffectContext CaptureReprojectionCost::Context() const {
@@ -95,7 +94,6 @@ EffectContext CaptureReprojectionCost::Context() const {
   context.station = station_;
   context.capture = capture_;
   context.robot = robot_;
-  context.time_s = time_s_;
   return context;
 }
 

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "robocal/effect_library.h"
-#include "robocal/nominal_model.h"
 #include "robocal/parameter_blocks.h"
 #include "robocal/reprojection_cost.h"
 
@@ -23,7 +22,7 @@ std::vector<Eigen::Vector2d> Predict(const SystemState& state, const ProjectiveS
                                                                  *capture.joints, points, zero, ones)
                      : std::make_unique<CaptureReprojectionCost>(&sensor, *capture.T_b_t, points,
                                                                  zero, ones);
-  cost->SetContext(capture.station, index, capture.time_s.value_or(static_cast<double>(index)));
+  cost->SetContext(capture.station, index);
   std::vector<std::vector<double>> blocks;
   blocks.emplace_back(state.hand_eye.data(), state.hand_eye.data() + kPoseSize);
   const Pose6d& world_base = state.world_base.at(static_cast<size_t>(capture.station));
@@ -155,11 +154,9 @@ Status InjectEffects(const InjectedEffects& effects, const ProjectiveSensor& sen
                      const std::vector<ControlPoint>& points,
                      const Eigen::Vector2d& image_centre_px, Simulation* simulation) {
   std::vector<CaptureObservations> captures;
-  const std::vector<double> times = CaptureTimes(simulation->dataset);
   for (size_t l = 0; l < simulation->dataset.stations.size(); ++l) {
     for (const Capture& capture : simulation->dataset.stations[l].captures) {
       CaptureObservations observations;
-      observations.time_s = times[captures.size()];
       observations.station = static_cast<int>(l);
       observations.joints = capture.joints;
       observations.T_b_t = capture.T_b_t;

@@ -19,10 +19,6 @@ constexpr int kGenericFourierOrder = 6;    // unexplained.joint<i>_angle: sin/co
 constexpr int kGenericImageMinDegree = 2;  // unexplained.image_position: x^a y^b, 2 <= a+b <= 5
 constexpr int kGenericImageMaxDegree = 5;
 constexpr double kGravity = 9.81;  // m/s^2, along -z of the base
-constexpr int kGenericTimeDegree = 3;      // unexplained.time: t, t^2, t^3 per joint
-// unexplained.time works on tau = t / kGenericTimeScale (hours) so that the
-// powers stay near 1 for datasets of minutes to days.
-constexpr double kGenericTimeScale = 3600.0;  // s
 
 std::string JointComponent(int joint) { return "j" + std::to_string(joint + 1); }
 
@@ -303,12 +299,6 @@ std::vector<std::string> GenericJointTerms() {
   return terms;
 }
 
-std::vector<std::string> GenericTimeTerms() {
-  std::vector<std::string> terms;
-  for (int m = 1; m <= kGenericTimeDegree; ++m) terms.push_back("t" + std::to_string(m));
-  return terms;
-}
-
 double FourierTerm(int term, double q) {
   const int k = term / 2 + 1;
   return term % 2 == 0 ? std::sin(k * q) : std::cos(k * q);
@@ -353,18 +343,6 @@ std::vector<std::unique_ptr<ExtensionBlockKind>> MakeLibraryKinds() {
         const double q = c.joints[joint];
         if (term < 3) return std::pow(q, term + 1);
         return FourierTerm(term - 3, q);
-      }));
-  kinds.push_back(std::make_unique<JointBasisKind>(
-      "joint_drift",
-      "joint<i>.drift.theta: linear drift of the joint offset in capture time, "
-      "delta_i = w_i t (t in s after the first capture, or the capture order)",
-      std::vector<std::string>{"theta"}, "rad/s", 1e-4,
-      [](int, int, const EffectContext& c) { return c.time_s; }));
-  kinds.push_back(std::make_unique<JointBasisKind>(
-      "generic_time",
-      "unexplained.time: delta_i = sum_m c_im tau^m, m = 1..3, tau = t / 3600 s, every joint",
-      GenericTimeTerms(), "rad", 1.0, [](int, int term, const EffectContext& c) {
-        return std::pow(c.time_s / kGenericTimeScale, term + 1);
       }));
   kinds.push_back(std::make_unique<TargetBasisKind>(
       "target_scale", "target.scale: anisotropic scale of the plate, dp = (sx x, sy y, 0)",
@@ -491,18 +469,6 @@ std::vector<Candidate> LibraryCandidates(const SystemState& state,
     for (const std::string& term : GenericJointTerms()) generic.push_back("generic_joint." + j + "." + term);
     candidates.push_back({"unexplained." + angle, "generic_joint", generic, angle, true,
                           "q, q^2, q^3, sin/cos k q (k <= 6)"});
-    candidates.push_back({joint + ".drift.theta", "joint_drift", {"joint_drift." + j + ".theta"},
-                          "time", false, "delta = w t, rad/s (t: capture time)"});
-  }
-  if (kinematic) {
-    std::vector<std::string> generic;
-    for (int i = 0; i < state.robot.NumJoints(); ++i) {
-      for (const std::string& term : GenericTimeTerms()) {
-        generic.push_back("generic_time." + JointComponent(i) + "." + term);
-      }
-    }
-    candidates.push_back({"unexplained.time", "generic_time", generic, "time", true,
-                          "every joint: tau, tau^2, tau^3, tau = t / 3600 s"});
   }
   candidates.push_back({"target.scale", "target_scale", {"target_scale.sx", "target_scale.sy"},
                         "target_position", false, "dp = (sx x, sy y, 0)"});

@@ -164,8 +164,8 @@ StatusOr<std::unique_ptr<InjectedImageModel>> InjectedImageModel::Make(
   return StatusOr<std::unique_ptr<InjectedImageModel>>(std::move(model));
 }
 
-StatusOr<Rigid3d> InjectedImageModel::SensorFromWorld(int station, const std::vector<double>& joints,
-                                                      double time_s) const {
+StatusOr<Rigid3d> InjectedImageModel::SensorFromWorld(int station,
+                                                      const std::vector<double>& joints) const {
   if (station < 0 || station >= static_cast<int>(with_.world_base.size())) {
     return Status::Error("inject: no station " + std::to_string(station));
   }
@@ -176,7 +176,7 @@ StatusOr<Rigid3d> InjectedImageModel::SensorFromWorld(int station, const std::ve
   }
   const std::vector<Eigen::Vector3d> point = {Eigen::Vector3d::Zero()};
   CaptureReprojectionCost cost(sensor_, &with_.robot, q, point, {Eigen::Vector2d::Zero()}, {1.0});
-  cost.SetContext(station, 0, time_s);
+  cost.SetContext(station, 0);
   std::vector<const double*> blocks = {with_.hand_eye.data(),
                                        with_.world_base[static_cast<size_t>(station)].data(),
                                        with_.offsets.data(), with_.intrinsics.data()};

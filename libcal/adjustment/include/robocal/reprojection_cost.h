@@ -68,8 +68,8 @@ class CaptureReprojectionCost : public ceres::CostFunction {
     int size = 0;
   };
   void AddEffect(const Effect& effect);
-  // Passed to the effects (EffectContext).
-  void SetContext(int station, int capture, double time_s = 0.0);
+  // Passed to the effects.
+  void SetContext(int station, int capture);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -108,7 +108,6 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   std::vector<Effect> effects_;
   bool has_joint_effect_ = false, has_target_effect_ = false, has_pixel_effect_ = false;
   int station_ = 0, capture_ = 0;
-  double time_s_ = 0.0;
 };
 
 }  // namespace robocal

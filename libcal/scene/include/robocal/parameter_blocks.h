@@ -62,10 +62,6 @@ struct EffectContext {
   int station = 0;
   int capture = 0;
   const RobotModel* robot = nullptr;  // nominal model (null in hand-eye-only mode)
-  // Capture time t, s after the dataset's first capture (its time_s, or the
-  // capture's index in dataset order when the dataset has no times;
-  // CaptureObservations::time_s).
-  double time_s = 0.0;
 };
 
 // Hook 1, joint space: q -> q + delta(q; p). d_delta_d_p is num_joints x
