@@ -177,9 +177,9 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
   StatusOr<std::unique_ptr<InjectedImageModel>> none =
       InjectedImageModel::Make({}, scene.truth, scene.camera, kCentre);
   ASSERT_TRUE(none.ok());
-  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q);
+  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q, truth);
   ASSERT_TRUE(same.ok());
-  EXPECT_LT((same->translation - truth.translation).norm(), 1e-12);
+  EXPECT_LT((same->translation - truth.translation).norm(), 1e-10);
   InjectedEffects effects;
   effects.parameters["joint_elastic.j2"] = 2e-4;
   StatusOr<std::unique_ptr<InjectedImageModel>> elastic =
@@ -191,9 +191,9 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
                                            ForwardKinematics<double>(scene.truth.robot, moved.data(),
                                                                      scene.truth.offsets.data()),
                                            RigidFromPose(scene.truth.world_base[0].data()));
-  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q);
+  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q, truth);
   ASSERT_TRUE(pose.ok());
-  EXPECT_LT((pose->translation - expected.translation).norm(), 1e-12);
+  EXPECT_LT((pose->translation - expected.translation).norm(), 1e-10);
   EXPECT_GT((pose->translation - truth.translation).norm(), 1e-5);
   // Out of the plate's plane: refused with a message.
   InjectedEffects bow;

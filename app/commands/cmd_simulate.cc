@@ -82,7 +82,8 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
     const SimulatedCapture& capture = simulation.captures[k];
     Rigid3d T_s_w = capture.T_s_w;
     if (injected != nullptr) {
-      T_s_w = ValueOrThrow(injected->SensorFromWorld(capture.station, capture.joints), kExitFailure);
+      T_s_w = ValueOrThrow(injected->SensorFromWorld(capture.station, capture.joints, capture.T_s_w),
+                           kExitFailure);
     }
     GrayImage image =
         ValueOrThrow(RenderTargetImage(rendered_target, rendered_sensor, simulation.truth.intrinsics,

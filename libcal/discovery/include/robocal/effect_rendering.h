@@ -91,9 +91,14 @@ class InjectedImageModel {
                                                             const ProjectiveSensor& sensor,
                                                             const Eigen::Vector2d& image_centre_px);
 
-  // T_s_w the image is rendered from: the true chain at the effective joints
-  // q' (joint-space effects; cyclic5), station `station`.
-  StatusOr<Rigid3d> SensorFromWorld(int station, const std::vector<double>& joints) const;
+  // T_s_w the image is rendered from: the chain at the effective joints q'
+  // (joint-space effects; cyclic5) of station `station`, relative to the
+  // capture's true pose T_s_w(q) (the simulator's, which may fold fixed
+  // parameters into its robot), so that only the effect's change enters:
+  //   T_s_w' = T^(q') * T^(q)^-1 * T_s_w(q),  T^ the chain at `truth`
+  // (like InjectEffects, which moves the points by pi(with) - pi(without)).
+  StatusOr<Rigid3d> SensorFromWorld(int station, const std::vector<double>& joints,
+                                    const Rigid3d& T_s_w_true) const;
   // The sensor to render through (the given one when no pixel effect is injected).
   const ProjectiveSensor& Sensor() const;
   // The target to render (`target` itself when no target effect is injected);
