@@ -10,6 +10,8 @@
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartMatrix.h>
+#include <vtkColor.h>
+#include <vtkColorSeries.h>
 #include <vtkChartXY.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
@@ -18,6 +20,8 @@
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotBar.h>
+#include <vtkPlotLine.h>
+#include <vtkPlotPoints.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
 #include <vtkTable.h>
@@ -54,17 +58,6 @@ vtkSmartPointer<vtkTable> PointTable(const std::vector<double>& xs, const std::v
     table->SetValue(static_cast<vtkIdType>(k), 1, ys[k]);
   }
   return table;
-}
-
-void AddBars(vtkChartXY* chart, const std::vector<double>& xs, const std::vector<double>& ys,
-             const std::string& label, const Rgb& rgb) {
-  if (xs.empty()) return;
-  vtkSmartPointer<vtkTable> table = PointTable(xs, ys, label);
-  auto* bars = vtkPlotBar::SafeDownCast(chart->AddPlot(vtkChart::BAR));
-  bars->SetInputData(table, 0, 1);
-  bars->SetColor(rgb[0], rgb[1], rgb[2], 255);
-  bars->SetLabel(label);
-  bars->SetWidth(0.8f);
 }
 
 void AddLine(vtkChartXY* chart, const std::vector<double>& xs, const std::vector<double>& ys,
@@ -138,7 +131,16 @@ Status RenderDiscoveryScores(const DiscoveryReport& report, double alpha, const 
     });
     if (order.size() > kBarsPerIteration) order.resize(kBarsPerIteration);
     auto* chart = vtkChartXY::SafeDownCast(matrix->GetChart(vtkVector2i(k, 0)));
-    std::vector<double> winner_x, winner_y, named_x, named_y, generic_x, generic_y;
+    // One bar plot with three stacked series (named, generic, winner), each
+    // bar non-zero in exactly one: VTK would place separate bar plots side by side.
+    vtkNew<vtkTable> table;
+    const char* columns[4] = {"x", "named effect", "generic basis", "winner"};
+    for (const char* column : columns) {
+      vtkNew<vtkDoubleArray> array;
+      array->SetName(column);
+      table->AddColumn(array);
+    }
+    table->SetNumberOfRows(static_cast<vtkIdType>(order.size()));
     vtkNew<vtkDoubleArray> ticks;
     vtkNew<vtkStringArray> labels;
     double top = threshold;
@@ -146,19 +148,29 @@ Status RenderDiscoveryScores(const DiscoveryReport& report, double alpha, const 
       const CandidateResult& c = *order[b];
       const double x = static_cast<double>(b + 1), y = Score(c.p_holm);
       top = std::max(top, y);
-      if (c.candidate.name == iteration.winner) {
-        winner_x.push_back(x), winner_y.push_back(y);
-      } else if (c.candidate.generic) {
-        generic_x.push_back(x), generic_y.push_back(y);
-      } else {
-        named_x.push_back(x), named_y.push_back(y);
-      }
+      const int series = c.candidate.name == iteration.winner ? 3 : c.candidate.generic ? 2 : 1;
+      const vtkIdType row = static_cast<vtkIdType>(b);
+      table->SetValue(row, 0, x);
+      for (int column = 1; column <= 3; ++column) table->SetValue(row, column, column == series ? y : 0.0);
       ticks->InsertNextValue(x);
       labels->InsertNextValue(c.candidate.name);
     }
-    AddBars(chart, named_x, named_y, "named effect", kNamedBlue);
-    AddBars(chart, generic_x, generic_y, "generic basis", kGenericGrey);
-    AddBars(chart, winner_x, winner_y, "winner", kWinnerGreen);
+    if (!order.empty()) {
+      auto* bars = vtkPlotBar::SafeDownCast(chart->AddPlot(vtkChart::BAR));
+      bars->SetInputData(table, 0, 1);
+      bars->SetInputArray(2, "generic basis");
+      bars->SetInputArray(3, "winner");
+      vtkNew<vtkColorSeries> colours;
+      colours->ClearColors();
+      for (const Rgb& rgb : {kNamedBlue, kGenericGrey, kWinnerGreen}) {
+        colours->AddColor(vtkColor3ub(rgb[0], rgb[1], rgb[2]));
+      }
+      bars->SetColorSeries(colours);
+      vtkNew<vtkStringArray> names;
+      for (int column = 1; column <= 3; ++column) names->InsertNextValue(columns[column]);
+      bars->SetLabels(names);
+      bars->SetWidth(0.8f);
+    }
     AddLine(chart, {0.3, order.size() + 0.7}, {threshold, threshold},
             "Holm threshold -log10 alpha", kThresholdRed, false);
     vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
@@ -206,11 +218,51 @@ Status RenderDiscoveryHoldoutRms(const DiscoveryReport& report, const std::strin
   }
   std::string named;
   for (const std::string& name : report.named) named += (named.empty() ? "" : ", ") + name;
-  CurvePanel panel{"RMS " + FixedText(report.rms_holdout_baseline_px, 4) + " -> " +
-                       FixedText(report.rms_holdout_final_px, 4) + " px on held-out captures",
-                   "effects added", "RMS [px]", {holdout, fit}};
-  return RenderCurvePanels("held-out RMS per iteration; named: " + (named.empty() ? "none" : named),
-                           {panel}, png_path);
+  const int height = 560;
+  vtkNew<vtkContextView> view;
+  SetUpContextView(view, 1280, height);
+  vtkNew<vtkChartMatrix> matrix;
+  view->GetScene()->AddItem(matrix);
+  matrix->SetSize(vtkVector2i(1, 1));
+  matrix->SetBorders(60, 50, 20, 70);
+  auto* chart = vtkChartXY::SafeDownCast(matrix->GetChart(vtkVector2i(0, 0)));
+  for (const CurveSeries* series : {&holdout, &fit}) {
+    vtkSmartPointer<vtkTable> table = PointTable(series->xs, series->ys, series->name);
+    auto* line = vtkPlotLine::SafeDownCast(chart->AddPlot(vtkChart::LINE));
+    line->SetInputData(table, 0, 1);
+    line->SetColor(series->colour[0], series->colour[1], series->colour[2], 255);
+    line->SetWidth(2.5f);
+    line->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+    line->SetMarkerSize(9.0f);
+    line->SetLabel(series->name);
+  }
+  vtkNew<vtkDoubleArray> ticks;
+  vtkNew<vtkStringArray> labels;
+  double low = holdout.ys[0], high = holdout.ys[0];
+  for (size_t k = 0; k < holdout.xs.size(); ++k) {
+    ticks->InsertNextValue(holdout.xs[k]);
+    labels->InsertNextValue(k == 0 ? "0 (baseline)" : std::to_string(static_cast<int>(holdout.xs[k])));
+    low = std::min({low, holdout.ys[k], fit.ys[k]});
+    high = std::max({high, holdout.ys[k], fit.ys[k]});
+  }
+  vtkAxis* bottom = chart->GetAxis(vtkAxis::BOTTOM);
+  bottom->SetCustomTickPositions(ticks, labels);
+  bottom->SetBehavior(vtkAxis::FIXED);
+  bottom->SetRange(-0.2, holdout.xs.back() + 0.2);
+  bottom->SetTitle("effects added");
+  vtkAxis* left = chart->GetAxis(vtkAxis::LEFT);
+  left->SetBehavior(vtkAxis::FIXED);
+  const double margin = 0.1 * std::max(high - low, 1e-3);
+  left->SetRange(std::max(0.0, low - margin), high + margin);
+  left->SetTitle("RMS [px]");
+  chart->SetTitle("RMS " + FixedText(report.rms_holdout_baseline_px, 4) + " -> " +
+                  FixedText(report.rms_holdout_final_px, 4) + " px on the held-out captures");
+  chart->GetTitleProperties()->SetFontSize(15);
+  chart->SetShowLegend(true);
+  chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+  chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+  AddViewTitle(view, "held-out RMS per iteration; named: " + (named.empty() ? "none" : named), height);
+  return WriteViewPng(view, png_path);
 }
 
 Status RenderDiscoveryProfiles(const DiscoveryReport& report, const std::string& png_path) {
