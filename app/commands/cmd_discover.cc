@@ -157,7 +157,7 @@ void AddDiscoverCommand(CLI::App& app) {
   command->add_option("dataset", args->dataset, "camera dataset (docs/dataset-format.md)")
       ->required();
   command->add_option("-o,--output", args->output,
-                      "folder to write discovery.json and result.json into")
+                      "folder to write discovery.json, result.json and the figures discovery_*.png into")
       ->required();
   command->add_option("--holdout", args->holdout,
                       "share of each station's captures held out of every fit, [0, 1)")
@@ -183,7 +183,8 @@ void AddDiscoverCommand(CLI::App& app) {
       "Example: robocal discover cell/dataset.json -o cell/discovery\n"
       "Writes discovery.json (every candidate per iteration with T, p, p_holm, estimates, "
       "sigma, separability, class; what was added; held-out RMS; stop reason; unexplained "
-      "structure) and result.json of the extended model. Exit 0 on success, 1 when a fit "
+      "structure) and result.json of the extended model, and the figures discovery_*.png "
+      "(score bars, held-out RMS, residual profiles and fields). Exit 0 on success, 1 when a fit "
       "fails, 2 on bad input.");
   command->callback([args] { RunDiscover(*args); });
 }
