@@ -89,7 +89,9 @@ TEST(Periodogram, FindsTheFrequencyAndAmplitudeOfAPlantedSinusoid) {
   EXPECT_NEAR(lines[1].amplitude_px, 0.15, 0.04);  // sd of A: 0.4 sqrt(2 / 2000) = 0.013
   EXPECT_GT(lines[1].amplitude_px, lines[1].threshold_px);
   for (const PeriodogramLine& line : lines) {
-    if (line.k != 2) EXPECT_LT(line.amplitude_px, 0.06) << "k = " << line.k;
+    if (line.k != 2) {
+      EXPECT_LT(line.amplitude_px, 0.06) << "k = " << line.k;
+    }
   }
 }
 
