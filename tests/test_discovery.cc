@@ -319,7 +319,7 @@ TEST(ResidualDiagnostics, BinsFollowAPatternWithinTheirBands) {
     input.captures.push_back(capture);
   }
   const std::vector<ResidualDiagnostic> diagnostics = ResidualDiagnostics(input, result, kCentre, 8);
-  ASSERT_EQ(diagnostics.size(), 4u + 6u);  // no model (sensor): no model-based variables
+  ASSERT_EQ(diagnostics.size(), 4u + 6u);
   const ResidualDiagnostic& x = diagnostics[1];
   EXPECT_EQ(x.variable, "image_x");
   ASSERT_EQ(x.bins.size(), 8u);
