@@ -31,6 +31,7 @@ set(TEST_PLUGIN_SOURCES
   test_cad_frustum_plugin.cc
   test_report_render.cc
   test_report_figures.cc
+  test_discovery_figures.cc
   test_progress.cc
 )
 set(TEST_DATASET_SOURCES
@@ -60,6 +61,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_scan_calibration_statistics.cc
   test_scan_point_selection.cc
   test_discovery.cc
+  test_discovery_effects.cc
 )
 set(TEST_SIMULATION_SOURCES
   simulation_test_util.cc
@@ -145,6 +147,7 @@ set(CLI_TESTS
   fingerprints.sh
   validate_agrees.sh
   discover_flow.sh
+  discover_images.sh
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
 )
