@@ -40,6 +40,7 @@ add_library(robocal_benches STATIC
   benches/bench_paper_3d.cc
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc
+  benches/bench_detect_apriltag_range.cc
   benches/bench_scan_adjust.cc
   benches/bench_scan.cc
   benches/bench_scan_matching.cc
@@ -49,7 +50,8 @@ add_library(robocal_benches STATIC
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches
                            ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(robocal_benches PRIVATE robocal_cli robocal_report ${OpenCV_LIBS})
+# opencv_aruco (OpenCV's ArUco detector, libopencv-contrib-dev): the AprilTag range bench.
+target_link_libraries(robocal_benches PRIVATE robocal_cli robocal_report ${OpenCV_LIBS} opencv_aruco)
 robocal_enable_warnings(robocal_benches)
 
 add_executable(robocal robocal_main.cc)

@@ -84,6 +84,7 @@ set(TEST_MATCHING_SOURCES
 set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
   test_apriltag_board.cc
+  test_apriltag_range.cc  # beside OpenCV's ArUco detector: opencv_aruco below
 )
 
 add_executable(robocal_tests
@@ -102,7 +103,7 @@ add_executable(robocal_tests
   ${TEST_MATCHING_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
-                      ${OpenCV_LIBS} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(robocal_tests PRIVATE
   ROBOCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ROBOCAL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

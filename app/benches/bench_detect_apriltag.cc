@@ -16,6 +16,7 @@
 // (no perspective bias as for circle centres), so raw = corrected.
 // Speed: thread CPU time of Detect at 1280 x 1024 and 2448 x 2440.
 #include "bench_detect_apriltag.h"
+#include "bench_detect_apriltag_range.h"
 
 #include <algorithm>
 #include <array>
@@ -248,6 +249,8 @@ void RunAprilTagBench(const std::string& out_dir, bool quick) {
       {"accuracy", json_rows},
       {"speed", json_speed}};
   WriteBenchFiles(out_dir, "bench_detect_apriltag", csv.str(), json);
+
+  RunAprilTagRangeBench(out_dir, quick);
 }
 
 }  // namespace robocal::cli

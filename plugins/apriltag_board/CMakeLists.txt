@@ -5,6 +5,7 @@ set(APRILTAG_BOARD_SOURCES
   aprilgrid_definition.cc
   aprilgrid_layout.cc
   tag_corner_refinement.cc
+  board_consistency.cc
   apriltag_board_target.cc
   apriltag_board_plugin.cc
 )

@@ -7,9 +7,12 @@
 #include <map>
 #include <sstream>
 
+#include <Eigen/Dense>
+
 #include <apriltag/apriltag.h>
 #include <apriltag/tag36h11.h>
 
+#include "board_consistency.h"
 #include "tag_corner_refinement.h"
 
 namespace robocal::apriltag_board {
@@ -40,6 +43,65 @@ std::vector<std::uint8_t> Dilate3x3(const GrayImage& image) {
     for (int x = 0; x < w; ++x) o[x] = std::max({up[x], mid[x], down[x]});
   }
   return out;
+}
+
+// Bilinear upsampling by an integer factor n, pixel centres aligned:
+// output pixel (X, Y) samples the input at ((X + 1/2) / n - 1/2, ...).
+GrayImage UpsampleBilinear(const GrayImage& image, int n) {
+  GrayImage out;
+  out.width = image.width * n;
+  out.height = image.height * n;
+  out.pixels.resize(static_cast<size_t>(out.width) * out.height);
+  const int w = image.width, h = image.height;
+  for (int Y = 0; Y < out.height; ++Y) {
+    const double y = std::clamp((Y + 0.5) / n - 0.5, 0.0, h - 1.0);
+    const int y0 = std::min(static_cast<int>(y), h - 2 < 0 ? 0 : h - 2);
+    const double fy = y - y0;
+    const std::uint8_t* r0 = &image.pixels[static_cast<size_t>(y0) * w];
+    const std::uint8_t* r1 = &image.pixels[static_cast<size_t>(std::min(y0 + 1, h - 1)) * w];
+    std::uint8_t* o = &out.pixels[static_cast<size_t>(Y) * out.width];
+    for (int X = 0; X < out.width; ++X) {
+      const double x = std::clamp((X + 0.5) / n - 0.5, 0.0, w - 1.0);
+      const int x0 = std::min(static_cast<int>(x), w - 2 < 0 ? 0 : w - 2);
+      const int x1 = std::min(x0 + 1, w - 1);
+      const double fx = x - x0;
+      const double top = r0[x0] + fx * (r0[x1] - r0[x0]);
+      const double bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
+      o[X] = static_cast<std::uint8_t>(std::lround(top + fy * (bottom - top)));
+    }
+  }
+  return out;
+}
+
+// Least-squares homography x_i ~ H [x_w, y_w, 1]^T (DLT with normalised
+// board coordinates, h33 = 1) through >= 4 pairs; false when degenerate.
+bool FitHomography(const std::vector<Eigen::Vector2d>& xy, const std::vector<Eigen::Vector2d>& uv,
+                   Eigen::Matrix3d* H) {
+  const int n = static_cast<int>(xy.size());
+  if (n < 4) return false;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : xy) mean += p / n;
+  double scale = 0.0;
+  for (const auto& p : xy) scale += (p - mean).norm() / n;
+  if (!(scale > 0.0)) return false;
+  Eigen::Matrix3d N;
+  N << 1.0 / scale, 0.0, -mean.x() / scale, 0.0, 1.0 / scale, -mean.y() / scale, 0.0, 0.0, 1.0;
+  Eigen::MatrixXd A(2 * n, 8);
+  Eigen::VectorXd b(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = N * Eigen::Vector3d(xy[i].x(), xy[i].y(), 1.0);
+    const double x = q.x(), y = q.y(), u = uv[i].x(), v = uv[i].y();
+    A.row(2 * i) << x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y;
+    A.row(2 * i + 1) << 0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y;
+    b(2 * i) = u;
+    b(2 * i + 1) = v;
+  }
+  const Eigen::VectorXd h = A.colPivHouseholderQr().solve(b);
+  if (!h.allFinite()) return false;
+  Eigen::Matrix3d Hn;
+  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
+  *H = Hn * N;
+  return H->allFinite();
 }
 
 }  // namespace
@@ -78,6 +140,67 @@ void AprilTagBoardTarget::ReleaseDetector(Detector* detector) const {
   idle_detectors_.push_back(detector);
 }
 
+std::vector<AprilTagBoardTarget::Candidate> AprilTagBoardTarget::DecodeTags(const GrayImage& image,
+                                                                           int upsampling, int* foreign) const {
+  const GrayImage scaled = upsampling > 1 ? UpsampleBilinear(image, upsampling) : GrayImage();
+  const GrayImage& source = upsampling > 1 ? scaled : image;
+  std::vector<std::uint8_t> opened = Dilate3x3(source);
+  image_u8_t im{source.width, source.height, source.width, opened.data()};
+  Detector* detector = AcquireDetector();
+  zarray_t* detections = apriltag_detector_detect(detector->detector, &im);
+  ReleaseDetector(detector);
+  std::vector<Candidate> candidates;
+  for (int i = 0; i < zarray_size(detections); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(detections, i, &det);
+    const int k = layout_.BoardIndex(det->id);
+    if (k < 0 || det->hamming > kMaxHamming) {
+      ++*foreign;
+      continue;
+    }
+    // libapriltag's p[0..3] wrap counter-clockwise in the image starting at
+    // the tag's bottom-left: exactly the board corners 0..3 (aprilgrid_layout.h).
+    // Pixel centres: x = (x_up + 1/2) / n - 1/2 (both with centres at integers).
+    Candidate c;
+    c.board_index = k;
+    for (int j = 0; j < 4; ++j) {
+      c.corners[j] = (Eigen::Vector2d(det->p[j][0], det->p[j][1]) + Eigen::Vector2d::Constant(0.5)) / upsampling -
+                     Eigen::Vector2d::Constant(0.5);
+    }
+    candidates.push_back(c);
+  }
+  apriltag_detections_destroy(detections);
+  return candidates;
+}
+
+bool AprilTagBoardTarget::MissesVisibleTags(const GrayImage& image,
+                                            const std::map<int, std::array<Eigen::Vector2d, 4>>& tags) const {
+  if (tags.empty()) return true;
+  // Least-squares homography through every corner found (DLT, board
+  // coordinates normalised); the board tags it puts inside the image.
+  std::vector<Eigen::Vector2d> xy, uv;
+  for (const auto& [k, corners] : tags) {
+    for (int c = 0; c < 4; ++c) {
+      xy.push_back(layout_.TagCorner(k, c).head<2>());
+      uv.push_back(corners[c]);
+    }
+  }
+  Eigen::Matrix3d H;
+  if (!FitHomography(xy, uv, &H)) return true;
+  for (int k = 0; k < layout_.Definition().NumTags(); ++k) {
+    if (tags.count(k)) continue;
+    bool inside = true;
+    for (int c = 0; c < 4 && inside; ++c) {
+      const Eigen::Vector3d w = layout_.TagCorner(k, c);
+      const Eigen::Vector3d q = H * Eigen::Vector3d(w.x(), w.y(), 1.0);
+      const Eigen::Vector2d p = q.head<2>() / q.z();
+      inside = q.z() > 0.0 && p.x() >= 3.0 && p.y() >= 3.0 && p.x() <= image.width - 4.0 && p.y() <= image.height - 4.0;
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
 Detection AprilTagBoardTarget::Detect(const GrayImage& image) const {
   Detection result;
   if (image.width < 8 || image.height < 8 ||
@@ -85,52 +208,49 @@ Detection AprilTagBoardTarget::Detect(const GrayImage& image) const {
     result.message = "image is empty or inconsistent";
     return result;
   }
-  std::vector<std::uint8_t> opened = Dilate3x3(image);
-  image_u8_t im{image.width, image.height, image.width, opened.data()};
-  Detector* detector = AcquireDetector();
-  zarray_t* detections = apriltag_detector_detect(detector->detector, &im);
-  ReleaseDetector(detector);
-
-  // Board index -> libapriltag corners; ids seen twice are ambiguous.
-  std::map<int, std::array<Eigen::Vector2d, 4>> tags;
-  std::map<int, int> seen;
-  int foreign = 0;
-  for (int i = 0; i < zarray_size(detections); ++i) {
-    apriltag_detection_t* det = nullptr;
-    zarray_get(detections, i, &det);
-    const int k = layout_.BoardIndex(det->id);
-    if (k < 0 || det->hamming > kMaxHamming) {
-      ++foreign;
-      continue;
-    }
-    ++seen[k];
-    // libapriltag's p[0..3] wrap counter-clockwise in the image starting at
-    // the tag's bottom-left: exactly the board corners 0..3 (aprilgrid_layout.h).
-    std::array<Eigen::Vector2d, 4> corners;
-    for (int c = 0; c < 4; ++c) corners[c] = Eigen::Vector2d(det->p[c][0], det->p[c][1]);
-    tags[k] = corners;
-  }
-  apriltag_detections_destroy(detections);
-
   CornerRefinementOptions refinement;
   refinement.cells_across = layout_.CellsAcross();
   refinement.gap_cells = layout_.Definition().tag_spacing * layout_.CellsAcross();
-  int ambiguous = 0, unrefined = 0;
-  for (const auto& [k, corners] : tags) {
-    if (seen[k] > 1) {
-      ++ambiguous;
-      continue;
+
+  // Pass 1 on the image itself; pass 2 on the image upsampled 2x, for the
+  // tags pass 1 left out (small tags, whose cells the dilation erodes), only
+  // when the tags found let board tags inside the image unexplained.
+  int foreign = 0, ambiguous = 0, unrefined = 0;
+  std::map<int, std::array<Eigen::Vector2d, 4>> refined_tags;
+  std::map<int, int> seen_in_pass;  // board index -> decodes in the pass that gave it
+  for (const int upsampling : {1, 2}) {
+    if (upsampling > 1 && !MissesVisibleTags(image, refined_tags)) break;
+    int pass_foreign = 0;
+    const std::vector<Candidate> candidates = DecodeTags(image, upsampling, &pass_foreign);
+    if (upsampling == 1) foreign = pass_foreign;
+    std::map<int, int> seen;
+    for (const Candidate& c : candidates) ++seen[c.board_index];
+    for (const Candidate& c : candidates) {
+      if (refined_tags.count(c.board_index) || seen_in_pass.count(c.board_index)) continue;
+      if (seen[c.board_index] > 1) {
+        ++ambiguous;
+        seen_in_pass[c.board_index] = seen[c.board_index];
+        continue;
+      }
+      seen_in_pass[c.board_index] = 1;
+      const auto refined = RefineTagCorners(image, c.corners, refinement);
+      if (!refined) {
+        ++unrefined;
+        continue;
+      }
+      refined_tags[c.board_index] = *refined;
     }
-    const auto refined = RefineTagCorners(image, corners, refinement);
-    if (!refined) {
-      ++unrefined;
-      continue;
-    }
+  }
+  // Gross-error check: a tag whose place contradicts its neighbours' is dropped.
+  const std::vector<int> contradicting = TagsContradictingTheBoard(layout_, refined_tags);
+  for (const int k : contradicting) refined_tags.erase(k);
+
+  for (const auto& [k, refined] : refined_tags) {
     const int tag_id = k + layout_.Definition().code_offset;
     std::vector<Eigen::Vector2d> outline;
     for (int c = 0; c < 4; ++c) {
-      result.points.push_back(ImagePoint{4 * tag_id + c, (*refined)[c]});
-      outline.push_back((*refined)[c]);
+      result.points.push_back(ImagePoint{4 * tag_id + c, refined[c]});
+      outline.push_back(refined[c]);
     }
     result.outlines.push_back(outline);
     result.outline_ids.push_back(tag_id);
@@ -145,6 +265,8 @@ Detection AprilTagBoardTarget::Detect(const GrayImage& image) const {
   if (foreign > 0) m << "; " << foreign << " tag(s) with ids not on this board ignored";
   if (ambiguous > 0) m << "; " << ambiguous << " id(s) seen twice dropped";
   if (unrefined > 0) m << "; " << unrefined << " tag(s) dropped: edges could not be fitted";
+  if (!contradicting.empty())
+    m << "; " << contradicting.size() << " tag(s) dropped: place contradicts the board's other tags";
   result.message = m.str();
   return result;
 }

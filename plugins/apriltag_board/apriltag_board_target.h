@@ -2,6 +2,8 @@
 // libapriltag and refined by edge fits (docs/targets-apriltag.md).
 #pragma once
 
+#include <array>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -40,6 +42,18 @@ class AprilTagBoardTarget : public PointTarget {
     apriltag_family* family = nullptr;
   };
   Detector* AcquireDetector() const;
+  // A tag decoded by libapriltag: board index and corners (board order) in
+  // the pixels of the original image.
+  struct Candidate {
+    int board_index = -1;
+    std::array<Eigen::Vector2d, 4> corners;
+  };
+  // libapriltag on the 3 x 3-dilated image, upsampled by `upsampling` first
+  // when > 1; ids not on the board counted in *foreign.
+  std::vector<Candidate> DecodeTags(const GrayImage& image, int upsampling, int* foreign) const;
+  // True when no tag was found, or the homography of the tags found puts a
+  // board tag that was not found wholly inside the image.
+  bool MissesVisibleTags(const GrayImage& image, const std::map<int, std::array<Eigen::Vector2d, 4>>& tags) const;
   void ReleaseDetector(Detector* detector) const;
 
   AprilGridLayout layout_;
