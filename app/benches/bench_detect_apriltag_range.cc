@@ -18,7 +18,7 @@
 // the band is the mean projected edge of its black square: "~30" (< 36 px),
 // "36-55", ">=55". A detected tag is correct when its id is on the board and
 // every corner is within 3 px of the projected true corner of that id
-// (OpenCV: for the best of the 4 cyclic corner orders); otherwise it counts
+// (OpenCV: for the best of its 8 possible corner orders); otherwise it counts
 // as a wrong id. Errors = corner - truth over the correct tags. Time: thread
 // CPU time of the detector call per image, OpenCV held to one thread.
 #include "bench_detect_apriltag_range.h"
@@ -124,7 +124,7 @@ std::map<int, TruthTag> ProjectTags(const PointTarget& board, const ProjectiveSe
     bool projected = true, inside = true;
     for (int c = 0; c < 4; ++c) {
       Eigen::Vector2d& p = tag.corners[c];
-      projected = projected && camera.Project(kPaperCamera.data(), T_s_w * points[4 * k + c].p_w, &p, nullptr);
+      projected = projected && camera.Project(kPaperCamera.data(), T_s_w * points[4 * k + c].p_w, &p, nullptr, nullptr);
       inside = inside && p.x() >= kInsidePx && p.y() >= kInsidePx && p.x() <= kWidth - 1 - kInsidePx &&
                p.y() <= kHeight - 1 - kInsidePx;
     }
@@ -138,19 +138,23 @@ std::map<int, TruthTag> ProjectTags(const PointTarget& board, const ProjectiveSe
   return tags;
 }
 
-// Scores one detected tag (corners in the detector's order; `cyclic`: try
-// the 4 cyclic orders, for OpenCV whose first corner is the marker's own
-// top-left) against the truth of its id.
-void Score(int tag_id, const std::array<Eigen::Vector2d, 4>& corners, bool cyclic,
+// Index of the detected corner that order `order` (0..7: 4 cyclic shifts,
+// both directions) pairs with board corner c.
+int CornerIndex(int order, int c) { return order < 4 ? (c + order) % 4 : (order - c + 8) % 4; }
+
+// Scores one detected tag (corners in the detector's order; `any_order`:
+// the best of the 8 corner orders, for OpenCV's, which start at the marker's
+// own top-left and run the other way round) against the truth of its id.
+void Score(int tag_id, const std::array<Eigen::Vector2d, 4>& corners, bool any_order,
            const std::map<int, TruthTag>& truth, DetectorStats* band_stats, DetectorStats* all_stats){
   const auto it = truth.find(tag_id);
   int best_shift = -1;
   double best_max = 1e300;
   if (it != truth.end()) {
-    for (int shift = 0; shift < (cyclic ? 4 : 1); ++shift) {
+    for (int order = 0; order < (any_order ? 8 : 1); ++order) {
       double max = 0.0;
-      for (int c = 0; c < 4; ++c) max = std::max(max, (corners[(c + shift) % 4] - it->second.corners[c]).norm());
-      if (max < best_max) best_max = max, best_shift = shift;
+      for (int c = 0; c < 4; ++c) max = std::max(max, (corners[CornerIndex(order, c)] - it->second.corners[c]).norm());
+      if (max < best_max) best_max = max, best_shift = order;
     }
   }
   if (best_shift < 0 || best_max > kCorrectPx) {
@@ -161,7 +165,7 @@ void Score(int tag_id, const std::array<Eigen::Vector2d, 4>& corners, bool cycli
   if (!it->second.counted) return;  // correct, but cut by the border: not scored
   for (DetectorStats* s : {band_stats, all_stats}) {
     ++s->tags_found;
-    for (int c = 0; c < 4; ++c) s->errors.Add(corners[(c + best_shift) % 4] - it->second.corners[c]);
+    for (int c = 0; c < 4; ++c) s->errors.Add(corners[CornerIndex(best_shift, c)] - it->second.corners[c]);
   }
 }
 

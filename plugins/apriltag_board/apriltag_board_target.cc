@@ -104,6 +104,31 @@ bool FitHomography(const std::vector<Eigen::Vector2d>& xy, const std::vector<Eig
   return H->allFinite();
 }
 
+// The quad with every edge line moved outward by `d` px (corners = the
+// intersections of adjacent moved lines). libapriltag runs on the dilated
+// image, where black squares are 1 px (in that image's pixels) smaller on
+// every side: its quads sit inside the printed square by about that much.
+std::array<Eigen::Vector2d, 4> GrowQuad(const std::array<Eigen::Vector2d, 4>& q, double d) {
+  const Eigen::Vector2d centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+  std::array<Eigen::Vector2d, 4> point, dir;  // edge k: point + s dir, moved out
+  for (int k = 0; k < 4; ++k) {
+    dir[k] = (q[(k + 1) % 4] - q[k]).normalized();
+    Eigen::Vector2d n(-dir[k].y(), dir[k].x());
+    if (n.dot(q[k] - centre) < 0.0) n = -n;
+    point[k] = q[k] + d * n;
+  }
+  std::array<Eigen::Vector2d, 4> grown = q;
+  for (int k = 0; k < 4; ++k) {
+    const int a = (k + 3) % 4;  // edge a ends at corner k, edge k starts there
+    Eigen::Matrix2d A;
+    A << dir[a], -dir[k];
+    if (std::abs(A.determinant()) < 1e-6) continue;
+    const Eigen::Vector2d st = A.inverse() * (point[k] - point[a]);
+    grown[k] = point[a] + st(0) * dir[a];
+  }
+  return grown;
+}
+
 }  // namespace
 
 AprilTagBoardTarget::AprilTagBoardTarget(const AprilGridDefinition& definition)
@@ -222,7 +247,7 @@ Detection AprilTagBoardTarget::Detect(const GrayImage& image) const {
     if (upsampling > 1 && !MissesVisibleTags(image, refined_tags)) break;
     int pass_foreign = 0;
     const std::vector<Candidate> candidates = DecodeTags(image, upsampling, &pass_foreign);
-    if (upsampling == 1) foreign = pass_foreign;
+    foreign = std::max(foreign, pass_foreign);  // the same foreign tags, seen again
     std::map<int, int> seen;
     for (const Candidate& c : candidates) ++seen[c.board_index];
     for (const Candidate& c : candidates) {
@@ -233,7 +258,7 @@ Detection AprilTagBoardTarget::Detect(const GrayImage& image) const {
         continue;
       }
       seen_in_pass[c.board_index] = 1;
-      const auto refined = RefineTagCorners(image, c.corners, refinement);
+      const auto refined = RefineTagCorners(image, GrowQuad(c.corners, 1.0 / upsampling), refinement);
       if (!refined) {
         ++unrefined;
         continue;
