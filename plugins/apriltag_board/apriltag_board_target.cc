@@ -1,9 +1,12 @@
-// Detection of an AprilGrid: libapriltag finds and decodes the tags, the
-// board keeps the tags whose ids it owns, and the corners are refined by edge
-// fits (tag_corner_refinement.h).
+// Detection of an AprilGrid: libapriltag finds and decodes the tags (a
+// second pass on the image upsampled 2x when tags the board should show are
+// missing), the board keeps the tags whose ids it owns, the corners are
+// refined by edge fits (tag_corner_refinement.h), and tags whose place
+// contradicts their neighbours' are dropped (board_consistency.h).
 #include "apriltag_board_target.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -73,36 +76,6 @@ GrayImage UpsampleBilinear(const GrayImage& image, int n) {
   return out;
 }
 
-// Least-squares homography x_i ~ H [x_w, y_w, 1]^T (DLT with normalised
-// board coordinates, h33 = 1) through >= 4 pairs; false when degenerate.
-bool FitHomography(const std::vector<Eigen::Vector2d>& xy, const std::vector<Eigen::Vector2d>& uv,
-                   Eigen::Matrix3d* H) {
-  const int n = static_cast<int>(xy.size());
-  if (n < 4) return false;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : xy) mean += p / n;
-  double scale = 0.0;
-  for (const auto& p : xy) scale += (p - mean).norm() / n;
-  if (!(scale > 0.0)) return false;
-  Eigen::Matrix3d N;
-  N << 1.0 / scale, 0.0, -mean.x() / scale, 0.0, 1.0 / scale, -mean.y() / scale, 0.0, 0.0, 1.0;
-  Eigen::MatrixXd A(2 * n, 8);
-  Eigen::VectorXd b(2 * n);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d q = N * Eigen::Vector3d(xy[i].x(), xy[i].y(), 1.0);
-    const double x = q.x(), y = q.y(), u = uv[i].x(), v = uv[i].y();
-    A.row(2 * i) << x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y;
-    A.row(2 * i + 1) << 0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y;
-    b(2 * i) = u;
-    b(2 * i + 1) = v;
-  }
-  const Eigen::VectorXd h = A.colPivHouseholderQr().solve(b);
-  if (!h.allFinite()) return false;
-  Eigen::Matrix3d Hn;
-  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
-  *H = Hn * N;
-  return H->allFinite();
-}
 
 // The quad with every edge line moved outward by `d` px (corners = the
 // intersections of adjacent moved lines). libapriltag runs on the dilated

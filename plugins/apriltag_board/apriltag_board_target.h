@@ -1,5 +1,6 @@
 // The apriltag_board target: an AprilGrid of tag36h11 tags, detected with
-// libapriltag and refined by edge fits (docs/targets-apriltag.md).
+// libapriltag (two passes), refined by edge fits and checked against the
+// board's geometry (docs/targets-apriltag.md).
 #pragma once
 
 #include <array>

@@ -14,36 +14,37 @@ namespace robocal::apriltag_board {
 // Direct linear solution with h33 = 1: for each pair (x, y) -> (u, v)
 //   u = (h11 x + h12 y + h13) / (h31 x + h32 y + 1)
 //   v = (h21 x + h22 y + h23) / (h31 x + h32 y + 1),
-// i.e. two linear equations in the 8 unknowns. The board coordinates are
-// centred and scaled first (the system is then well conditioned).
-bool HomographyFromFourPoints(const std::array<Eigen::Vector2d, 4>& board_xy,
-                              const std::array<Eigen::Vector2d, 4>& image, Eigen::Matrix3d* H) {
+// i.e. two linear equations in the 8 unknowns, solved in the least-squares
+// sense; the board coordinates are centred and scaled first (the system is
+// then well conditioned).
+bool FitHomography(const std::vector<Eigen::Vector2d>& xy, const std::vector<Eigen::Vector2d>& uv,
+                   Eigen::Matrix3d* H) {
+  const int n = static_cast<int>(xy.size());
+  if (n < 4 || uv.size() != xy.size()) return false;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : board_xy) mean += 0.25 * p;
+  for (const auto& p : xy) mean += p / n;
   double scale = 0.0;
-  for (const auto& p : board_xy) scale += 0.25 * (p - mean).norm();
+  for (const auto& p : xy) scale += (p - mean).norm() / n;
   if (!(scale > 0.0)) return false;
   Eigen::Matrix3d N;  // normalised = N [x, y, 1]
   N << 1.0 / scale, 0.0, -mean.x() / scale, 0.0, 1.0 / scale, -mean.y() / scale, 0.0, 0.0, 1.0;
-  Eigen::Matrix<double, 8, 8> A;
-  Eigen::Matrix<double, 8, 1> b;
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d q = N * Eigen::Vector3d(board_xy[i].x(), board_xy[i].y(), 1.0);
-    const double x = q.x(), y = q.y(), u = image[i].x(), v = image[i].y();
+  Eigen::MatrixXd A(2 * n, 8);
+  Eigen::VectorXd b(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = N * Eigen::Vector3d(xy[i].x(), xy[i].y(), 1.0);
+    const double x = q.x(), y = q.y(), u = uv[i].x(), v = uv[i].y();
     A.row(2 * i) << x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y;
     A.row(2 * i + 1) << 0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y;
     b(2 * i) = u;
     b(2 * i + 1) = v;
   }
-  const Eigen::FullPivLU<Eigen::Matrix<double, 8, 8>> lu(A);
-  if (!lu.isInvertible()) return false;
-  const Eigen::Matrix<double, 8, 1> h = lu.solve(b);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+  if (qr.rank() < 8) return false;
+  const Eigen::VectorXd h = qr.solve(b);
   Eigen::Matrix3d Hn;
   Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
   *H = Hn * N;
-  if (!H->allFinite() || std::abs((*H)(2, 2)) < 1e-300) return false;
-  *H /= (*H)(2, 2);
-  return true;
+  return H->allFinite();
 }
 
 namespace {
@@ -76,8 +77,9 @@ std::vector<int> TagsContradictingTheBoard(const AprilGridLayout& layout,
   const int cols = layout.Definition().tag_cols;
   std::map<int, Eigen::Matrix3d> homographies;  // tags whose own H is defined
   for (const auto& [k, corners] : tags) {
+    const auto xy = BoardXy(layout, k);
     Eigen::Matrix3d H;
-    if (HomographyFromFourPoints(BoardXy(layout, k), corners, &H)) homographies[k] = H;
+    if (FitHomography({xy.begin(), xy.end()}, {corners.begin(), corners.end()}, &H)) homographies[k] = H;
   }
   for (const auto& [i, corners] : tags) {
     double edge_px = 0.0;

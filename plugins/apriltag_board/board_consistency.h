@@ -18,6 +18,7 @@
 
 #include <array>
 #include <map>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -36,9 +37,10 @@ std::vector<int> TagsContradictingTheBoard(const AprilGridLayout& layout,
                                            const std::map<int, std::array<Eigen::Vector2d, 4>>& tags,
                                            const ConsistencyOptions& options = ConsistencyOptions());
 
-// The homography H (3 x 3, H(2,2) = 1) with x_i ~ H [x_w, y_w, 1]^T through
-// four point pairs, no three collinear; false when degenerate.
-bool HomographyFromFourPoints(const std::array<Eigen::Vector2d, 4>& board_xy,
-                              const std::array<Eigen::Vector2d, 4>& image, Eigen::Matrix3d* H);
+// The least-squares homography H (3 x 3, H(2,2) = 1) with
+// uv_i ~ H [x_i, y_i, 1]^T through >= 4 pairs (xy on the board, uv in the
+// image); false when degenerate (fewer than 4 pairs, collinear points).
+bool FitHomography(const std::vector<Eigen::Vector2d>& xy, const std::vector<Eigen::Vector2d>& uv,
+                   Eigen::Matrix3d* H);
 
 }  // namespace robocal::apriltag_board
