@@ -9,7 +9,8 @@
 //   corrected: raw - CircleCentreBias(...)                (robocal/circle_bias.h)
 //   opencv:    cv::findCirclesGrid (rect grid only; it needs the whole grid in view)
 // and the images per second at 1280 x 1024 and 2448 x 2440 on one thread.
-// The AprilTag board part is in bench_detect_apriltag.cc.
+// The AprilTag board part is in bench_detect_apriltag.cc (its range part,
+// beside OpenCV's ArUco detector, in bench_detect_apriltag_range.cc).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -254,8 +255,8 @@ void RunBench(const BenchOptions& options) {
 void AddBenchDetectCommand(CLI::App& bench) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = bench.add_subcommand(
-      "detect", "circle and AprilTag detection accuracy (tilt 0-60 deg, mark/tag sizes, vs OpenCV) and speed");
-  command->add_option("--out", options->out_dir, "folder for bench_detect[_apriltag].csv / .json (default: bench_detect)");
+      "detect", "circle and AprilTag detection accuracy (tilt 0-60 deg, mark/tag sizes, vs OpenCV incl. its ArUco detector) and speed");
+  command->add_option("--out", options->out_dir, "folder for bench_detect[_apriltag[_range]].csv / .json (default: bench_detect)");
   command->add_flag("--quick", options->quick, "a small sweep (2 tilts, 1 size, 1 view)");
   command->add_option("--part", options->part, "which targets: all (default), circles, apriltag")
       ->check(CLI::IsMember({"all", "circles", "apriltag"}));
