@@ -37,6 +37,7 @@ add_library(robocal_benches STATIC
   benches/cmd_bench.cc
   benches/bench_paper_camera.cc
   benches/paper_bench_table.cc
+  benches/paper_bench_curves.cc
   benches/bench_paper_3d.cc
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc

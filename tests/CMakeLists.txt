@@ -30,6 +30,7 @@ set(TEST_PLUGIN_SOURCES
   test_cad_frustum_plugin.cc
   test_report_render.cc
   test_report_figures.cc
+  test_report_scans.cc
   test_progress.cc
 )
 set(TEST_DATASET_SOURCES
@@ -124,6 +125,7 @@ set(CLI_TESTS
   report_render.sh
   report_page.sh
   report_parallel.sh
+  report_scans.sh
   detect_images.sh
   calibrate_run.sh
   image_pipeline.sh

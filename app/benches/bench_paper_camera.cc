@@ -1,9 +1,9 @@
 // robocal bench paper-camera (docs/evaluation.md "Benchmark"): the paper's
 // camera experiments 1-5 (Section 7.3, Table 2) on the default scenario, and
-// the speed case of the paper's real size. Prints a table, writes CSV.
+// the speed case of the paper's real size. The table, CSV, progress and
+// curves are those of paper-3d (paper_bench_table.h, paper_bench_curves.h),
+// in px.
 #include <chrono>
-#include <map>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -12,9 +12,8 @@
 
 #include "bench_commands.h"
 #include "cli_common.h"
-#include "progress.h"
-#include "curve_charts.h"
-#include "offscreen_display.h"
+#include "paper_bench_curves.h"
+#include "paper_bench_table.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
@@ -25,8 +24,6 @@
 namespace robocal::cli {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 struct BenchArguments {
   int repeats = 20;
   std::string experiments = "1,2,3,4,5,speed";
@@ -36,35 +33,11 @@ struct BenchArguments {
   bool quiet = false;  // no progress bar or progress lines
 };
 
-// One setting of the simulation (a point on an experiment's x axis).
-struct Level {
-  int experiment = 0;
-  FixedAt fixed_at = FixedAt::kTruth;
-  double noise_px = 1.0;
-  double error_factor = 1.0;
-  int poses = 15;
-};
-
-// Means over the repeats of one level.
-struct LevelResult {
-  Level level;
-  int runs = 0;
-  int failed = 0;
-  // Mean |Delta^ - Delta| over the estimated offsets (comparable with the
-  // sigmas) and over the fixed ones (non-zero only with fixed_at = nominal).
-  double joint_length_error = 0, joint_angle_error = 0;
-  double fixed_length_error = 0, fixed_angle_error = 0;
-  double hand_eye_translation_error = 0, hand_eye_rotation_error = 0;
-  double joint_length_sigma = 0, joint_angle_sigma = 0;  // mean reported sigma (estimated ones)
-  double hand_eye_translation_sigma = 0, hand_eye_rotation_sigma = 0;  // |(s_x, s_y, s_z)|
-  double sigma0 = 0;
-  double nominal_E_RMS = 0, nominal_E_T = 0, nominal_E_R = 0;
-  double calibrated_E_RMS = 0, calibrated_E_T = 0, calibrated_E_R = 0;
-  double seconds = 0;
-};
-
-std::vector<Level> LevelsOf(int experiment) {
-  std::vector<Level> levels;
+// Experiments 1, 3: noise 0-4 px at error factor 1; 2, 4: error factor 0-4
+// at 1 px; 1, 2, 5 with the fixed parameters at the truth, 3, 4 at nominal;
+// 5: 6-30 poses.
+std::vector<BenchLevel> LevelsOf(int experiment) {
+  std::vector<BenchLevel> levels;
   const FixedAt fixed = (experiment == 3 || experiment == 4) ? FixedAt::kNominal : FixedAt::kTruth;
   if (experiment == 1 || experiment == 3) {
     for (double noise : {0.0, 1.0, 2.0, 3.0, 4.0}) levels.push_back({experiment, fixed, noise, 1.0, 15});
@@ -76,17 +49,13 @@ std::vector<Level> LevelsOf(int experiment) {
   return levels;
 }
 
-bool IsLength(const std::string& name) {
-  const std::string suffix = name.substr(name.find('.') + 1);
-  return suffix == "d" || suffix == "a";
-}
-
-// Runs one repeat; false (with a message) when a step failed.
-bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
-             const BenchArguments& arguments, LevelResult* sums, std::string* message) {
+// One repeat: simulate -> calibrate -> nominal model -> evaluation; false
+// (with a message) when a step failed.
+bool RunOnce(const Scenario& scenario, const BenchLevel& level, std::uint64_t seed,
+             const BenchArguments& arguments, BenchLevelResult* sums, std::string* message) {
   SimulationOptions options;
   options.seed = seed;
-  options.noise_px = level.noise_px;
+  options.noise_px = level.noise;
   options.error_factor = level.error_factor;
   options.poses = level.poses;
   options.fixed_at = level.fixed_at;
@@ -95,9 +64,9 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   StatusOr<CameraCalibrationRun> run =
       RunCameraCalibration(&simulation->dataset, CameraCalibrationJob());
   if (!run.ok()) { *message = run.message(); return false; }
-  const CalibrationResult* result = &run->result;
+  const CalibrationResult& result = run->result;
   StatusOr<CalibrationResult> nominal_fit =
-      CalibrateNominalModel(simulation->dataset, *run->sensor, scenario.control_points, result->state);
+      CalibrateNominalModel(simulation->dataset, *run->sensor, scenario.control_points, result.state);
   if (!nominal_fit.ok()) { *message = nominal_fit.message(); return false; }
 
   EvaluationOptions evaluation;
@@ -113,54 +82,13 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   StatusOr<ModelEvaluation> nominal = EvaluateModel("nominal", truth, nominal_fit->state, *run->sensor,
                                                     scenario.control_points, *poses, evaluation);
   StatusOr<ModelEvaluation> calibrated = EvaluateModel(
-      "calibrated", truth, result->state, *run->sensor, scenario.control_points, *poses, evaluation);
+      "calibrated", truth, result.state, *run->sensor, scenario.control_points, *poses, evaluation);
   if (!nominal.ok() || !calibrated.ok()) {
     *message = nominal.ok() ? calibrated.message() : nominal.message();
     return false;
   }
 
-  // Parameter errors against the truth (all offsets, estimated or fixed).
-  // Index 0: estimated, 1: fixed.
-  double length_error[2] = {0, 0}, angle_error[2] = {0, 0}, length_sigma = 0, angle_sigma = 0;
-  int lengths[2] = {0, 0}, angles[2] = {0, 0};
-  Eigen::Vector3d hand_eye_sigma = Eigen::Vector3d::Zero(), hand_eye_angle_sigma = Eigen::Vector3d::Zero();
-  for (const ParameterEstimate& estimate : result->parameters) {
-    if (estimate.name.rfind("joint", 0) == 0) {
-      SystemState copy = truth;
-      const double error = std::abs(estimate.value - *FindNamedValue(estimate.name, &copy));
-      const int kind = estimate.estimated ? 0 : 1;
-      if (IsLength(estimate.name)) {
-        length_error[kind] += error;
-        ++lengths[kind];
-        if (estimate.estimated) length_sigma += estimate.std;
-      } else {
-        angle_error[kind] += error;
-        ++angles[kind];
-        if (estimate.estimated) angle_sigma += estimate.std;
-      }
-    } else if (estimate.name.rfind("hand_eye.", 0) == 0) {
-      static const std::vector<std::string> kComponents = {"tx", "ty", "tz", "alpha", "beta", "gamma"};
-      for (int k = 0; k < 6; ++k) {
-        if (estimate.name == "hand_eye." + kComponents[k]) {
-          (k < 3 ? hand_eye_sigma : hand_eye_angle_sigma)(k % 3) = estimate.std;
-        }
-      }
-    }
-  }
-  const Rigid3d estimated_T_s_t = result->state.T_s_t(), true_T_s_t = truth.T_s_t();
-  sums->joint_length_error += length_error[0] / std::max(1, lengths[0]);
-  sums->joint_angle_error += angle_error[0] / std::max(1, angles[0]);
-  sums->fixed_length_error += length_error[1] / std::max(1, lengths[1]);
-  sums->fixed_angle_error += angle_error[1] / std::max(1, angles[1]);
-  sums->joint_length_sigma += length_sigma / std::max(1, lengths[0]);
-  sums->joint_angle_sigma += angle_sigma / std::max(1, angles[0]);
-  sums->hand_eye_translation_error +=
-      (estimated_T_s_t.translation - true_T_s_t.translation).norm();
-  sums->hand_eye_rotation_error +=
-      RotationAngleBetween(estimated_T_s_t.rotation, true_T_s_t.rotation);
-  sums->hand_eye_translation_sigma += hand_eye_sigma.norm();
-  sums->hand_eye_rotation_sigma += hand_eye_angle_sigma.norm();
-  sums->sigma0 += result->sigma0;
+  AddParameterErrors(result, truth, 1.0, sums);  // sigma0 in px
   sums->nominal_E_RMS += nominal->mean_E_RMS_px;
   sums->nominal_E_T += nominal->mean_E_T_m;
   sums->nominal_E_R += nominal->mean_E_R_rad;
@@ -168,58 +96,6 @@ bool RunOnce(const Scenario& scenario, const Level& level, std::uint64_t seed,
   sums->calibrated_E_T += calibrated->mean_E_T_m;
   sums->calibrated_E_R += calibrated->mean_E_R_rad;
   return true;
-}
-
-void Average(LevelResult* result) {
-  const double n = std::max(1, result->runs);
-  for (double* value :
-       {&result->joint_length_error, &result->joint_angle_error, &result->fixed_length_error,
-        &result->fixed_angle_error, &result->hand_eye_translation_error,
-        &result->hand_eye_rotation_error, &result->joint_length_sigma, &result->joint_angle_sigma,
-        &result->hand_eye_translation_sigma, &result->hand_eye_rotation_sigma, &result->sigma0,
-        &result->nominal_E_RMS, &result->nominal_E_T, &result->nominal_E_R,
-        &result->calibrated_E_RMS, &result->calibrated_E_T, &result->calibrated_E_R}) {
-    *value /= n;
-  }
-}
-
-std::string CsvHeader() {
-  return "experiment,fixed_at,noise_px,error_factor,poses,runs,failed,"
-         "joint_length_mae_m,joint_angle_mae_rad,fixed_length_mae_m,fixed_angle_mae_rad,"
-         "hand_eye_translation_error_m,"
-         "hand_eye_rotation_error_rad,joint_length_sigma_m,joint_angle_sigma_rad,"
-         "hand_eye_translation_sigma_m,hand_eye_rotation_sigma_rad,sigma0_px,"
-         "nominal_E_RMS_px,nominal_E_T_m,nominal_E_R_rad,calibrated_E_RMS_px,"
-         "calibrated_E_T_m,calibrated_E_R_rad,seconds\n";
-}
-
-std::string CsvRow(const LevelResult& r) {
-  char line[1024];
-  std::snprintf(line, sizeof(line),
-                "%d,%s,%g,%g,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                "%.6g,%.6g,%.6g,%.6g,%.6g,%.3f\n",
-                r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise_px,
-                r.level.error_factor, r.level.poses, r.runs, r.failed, r.joint_length_error,
-                r.joint_angle_error, r.fixed_length_error, r.fixed_angle_error,
-                r.hand_eye_translation_error, r.hand_eye_rotation_error,
-                r.joint_length_sigma, r.joint_angle_sigma, r.hand_eye_translation_sigma,
-                r.hand_eye_rotation_sigma, r.sigma0, r.nominal_E_RMS, r.nominal_E_T,
-                r.nominal_E_R, r.calibrated_E_RMS, r.calibrated_E_T, r.calibrated_E_R, r.seconds);
-  return line;
-}
-
-std::string RowText(const LevelResult& r) {
-  char row[512];
-  std::snprintf(row, sizeof(row), "%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
-              " | %7.3f %6.3f %6.4f",
-              r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise_px,
-              r.level.error_factor, r.level.poses, r.runs, r.joint_length_error * 1e3,
-              r.joint_angle_error / kDeg, r.hand_eye_translation_error * 1e3,
-              r.hand_eye_rotation_error / kDeg, r.joint_length_sigma * 1e3,
-              r.joint_angle_sigma / kDeg, r.nominal_E_RMS, r.nominal_E_T * 1e3,
-              r.nominal_E_R / kDeg, r.calibrated_E_RMS, r.calibrated_E_T * 1e3,
-              r.calibrated_E_R / kDeg);
-  return row;
 }
 
 // The paper's real size (Section 7.4 camera robot): 3 stations x 30 images,
@@ -286,124 +162,43 @@ void RunSpeedCase(const std::string& out_dir) {
   ThrowIfError(WriteFileAtomically(out_dir + "/speed.csv", csv), kExitFailure);
 }
 
-// experiment<N>.png beside experiments.csv: the paper-style curves of one
-// experiment (Figs. 9-12): mean parameter error and mean reported sigma of
-// the estimated joint lengths and angles, and mean E_RMS of the nominal and
-// the calibrated model, against the experiment's variable.
-void WriteExperimentCurves(const std::vector<LevelResult>& results, const std::string& out_dir) {
-  report::OffscreenDisplay display;
-  const Status acquired = display.Acquire();
-  if (!acquired.ok()) {
-    std::fprintf(stderr, "bench paper-camera: no curves drawn: %s\n", acquired.message().c_str());
-    return;
-  }
-  std::map<int, std::vector<const LevelResult*>> by_experiment;
-  for (const LevelResult& result : results) by_experiment[result.level.experiment].push_back(&result);
-  for (const auto& [experiment, levels] : by_experiment) {
-    const Level& first = levels.front()->level;
-    const bool noise = experiment == 1 || experiment == 3;
-    const bool factor = experiment == 2 || experiment == 4;
-    const std::string x_title = noise ? "noise [px]" : factor ? "error factor" : "number of poses";
-    auto x_of = [&](const LevelResult* r) {
-      return noise ? r->level.noise_px : factor ? r->level.error_factor : r->level.poses;
-    };
-    report::CurveSeries length_error{"mean |error|", {}, {}, {214, 39, 40}};
-    report::CurveSeries length_sigma{"mean sigma", {}, {}, {31, 119, 180}};
-    report::CurveSeries angle_error{"mean |error|", {}, {}, {214, 39, 40}};
-    report::CurveSeries angle_sigma{"mean sigma", {}, {}, {31, 119, 180}};
-    report::CurveSeries nominal{"nominal", {}, {}, {127, 127, 127}};
-    report::CurveSeries calibrated{"calibrated", {}, {}, {44, 160, 44}};
-    for (const LevelResult* r : levels) {
-      if (r->runs == 0) continue;
-      const double x = x_of(r);
-      for (report::CurveSeries* series :
-           {&length_error, &length_sigma, &angle_error, &angle_sigma, &nominal, &calibrated}) {
-        series->xs.push_back(x);
-      }
-      length_error.ys.push_back(r->joint_length_error * 1e3);
-      length_sigma.ys.push_back(r->joint_length_sigma * 1e3);
-      angle_error.ys.push_back(r->joint_angle_error / kDeg);
-      angle_sigma.ys.push_back(r->joint_angle_sigma / kDeg);
-      nominal.ys.push_back(r->nominal_E_RMS);
-      calibrated.ys.push_back(r->calibrated_E_RMS);
-    }
-    const std::vector<report::CurvePanel> panels = {
-        {"joint lengths (estimated)", x_title, "mean over parameters [mm]", {length_error, length_sigma}},
-        {"joint angles (estimated)", x_title, "mean over parameters [deg]", {angle_error, angle_sigma}},
-        {"evaluation", x_title, "mean E_RMS [px]", {nominal, calibrated}}};
-    const std::string title = "experiment " + std::to_string(experiment) +
-                              " (parameters not estimated fixed at " + FixedAtName(first.fixed_at) +
-                              "), " + std::to_string(levels.front()->runs + levels.front()->failed) +
-                              " repeats per point";
-    const std::string path = out_dir + "/experiment" + std::to_string(experiment) + ".png";
-    const Status drawn = report::RenderCurvePanels(title, panels, path);
-    if (drawn.ok()) {
-      std::printf("wrote %s\n", path.c_str());
-    } else {
-      std::fprintf(stderr, "bench paper-camera: %s\n", drawn.message().c_str());
-    }
-  }
-}
-
 void RunBench(const BenchArguments& arguments) {
   const Scenario scenario = ValueOrThrow(LoadDefaultScenario(), kExitBadInput);
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
   ThrowIfError(EnsureDirectory(arguments.out));
-  std::vector<int> experiments;
+  std::vector<BenchLevel> levels;
   bool speed = false;
   std::stringstream list(arguments.experiments);
   for (std::string item; std::getline(list, item, ',');) {
     if (item == "speed") { speed = true; continue; }
     if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos ||
-        LevelsOf(std::stoi(item)).empty()) {
+        item.size() > 2 || LevelsOf(std::stoi(item)).empty()) {
       throw CommandError(kExitBadInput, "bench paper-camera: --experiments: expected a list of "
                                         "1..5 and \"speed\", got \"" + item + "\"");
     }
-    experiments.push_back(std::stoi(item));
+    for (const BenchLevel& level : LevelsOf(std::stoi(item))) levels.push_back(level);
   }
-  if (!experiments.empty()) {
-    std::printf("paper camera experiments, %d repeats (seeds 1..%d), evaluation: %d poses, d = "
-                "%.2f m, %.1f px noise on the evaluation images\n",
-                arguments.repeats, arguments.repeats, arguments.evaluation_poses,
-                scenario.evaluation_distance, arguments.evaluation_noise_px);
-    std::printf("exp fixed   noise factor poses runs | mean abs error (estimated): len[mm] ang[deg] HEt[mm] "
-                "HEr[deg] | sigma: len[mm] ang[deg] | nominal E_RMS[px] E_T[mm] E_R[deg] | "
-                "calibrated E_RMS E_T E_R\n");
-  }
-  std::string csv = CsvHeader();
-  int runs = 0;
-  for (int experiment : experiments) runs += static_cast<int>(LevelsOf(experiment).size()) * arguments.repeats;
-  Progress progress("bench paper-camera", runs, arguments.quiet);
-  std::vector<LevelResult> results;
-  for (int experiment : experiments) {
-    for (const Level& level : LevelsOf(experiment)) {
-      LevelResult result;
-      result.level = level;
-      const auto start = std::chrono::steady_clock::now();
-      for (int repeat = 0; repeat < arguments.repeats; ++repeat) {
-        std::string message;
-        if (RunOnce(scenario, level, static_cast<std::uint64_t>(repeat + 1), arguments, &result,
-                    &message)) {
-          progress.Step();
-          ++result.runs;
-        } else {
-          progress.Step();
-          ++result.failed;
-          std::fprintf(stderr, "  experiment %d seed %d failed: %s\n", experiment, repeat + 1,
-                       message.c_str());
-        }
-      }
-      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      Average(&result);
-      progress.Line(RowText(result));
-      csv += CsvRow(result);
-      results.push_back(result);
-    }
-  }
-  if (!experiments.empty()) {
+  if (!levels.empty()) {
+    char title[256];
+    std::snprintf(title, sizeof(title),
+                  "paper camera experiments, %d repeats (seeds 1..%d), evaluation: %d poses, d = "
+                  "%.2f m, %.1f px noise on the evaluation images",
+                  arguments.repeats, arguments.repeats, arguments.evaluation_poses,
+                  scenario.evaluation_distance, arguments.evaluation_noise_px);
+    const BenchUnits units;  // px
+    BenchRunOptions run_options;
+    run_options.label = "bench paper-camera";
+    run_options.quiet = arguments.quiet;
+    std::vector<BenchLevelResult> results;
+    run_options.results = &results;
+    const std::string csv = RunBenchLevels(
+        title, levels, arguments.repeats, units,
+        [&](const BenchLevel& level, std::uint64_t seed, BenchLevelResult* sums,
+            std::string* message) { return RunOnce(scenario, level, seed, arguments, sums, message); },
+        run_options);
     ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
     std::printf("wrote %s/experiments.csv\n", arguments.out.c_str());
-    WriteExperimentCurves(results, arguments.out);
+    WriteBenchCurves("bench paper-camera", results, units, arguments.out);
   }
   if (speed) RunSpeedCase(arguments.out);
 }

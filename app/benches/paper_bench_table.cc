@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "progress.h"
 #include "robocal/rigid3.h"
 
 namespace robocal::cli {
@@ -72,19 +73,24 @@ void PrintHeader(const BenchUnits& units) {
               u.c_str(), units.matching_time ? " | match[s/scan]" : "");
 }
 
-void PrintRow(const BenchLevelResult& r, const BenchUnits& units) {
-  std::printf("%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f %6.3f %6.4f"
-              " | %7.3f %6.3f %6.4f",
-              r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise,
-              r.level.error_factor, r.level.poses, r.runs, r.joint_length_error * 1e3,
-              r.joint_angle_error / kDeg, r.hand_eye_translation_error * 1e3,
-              r.hand_eye_rotation_error / kDeg, r.joint_length_sigma * 1e3,
-              r.joint_angle_sigma / kDeg, r.nominal_E_RMS, r.nominal_E_T * 1e3,
-              r.nominal_E_R / kDeg, r.calibrated_E_RMS, r.calibrated_E_T * 1e3,
-              r.calibrated_E_R / kDeg);
-  if (units.matching_time) std::printf(" | %6.3f", r.matching_seconds_per_scan);
-  std::printf("\n");
-  std::fflush(stdout);
+std::string RowText(const BenchLevelResult& r, const BenchUnits& units) {
+  char row[512];
+  std::snprintf(row, sizeof(row),
+                "%3d %-7s %5.1f %5.1f %4d %4d | %7.4f %7.4f %7.4f %7.4f | %7.4f %7.4f | %7.3f "
+                "%6.3f %6.4f | %7.3f %6.3f %6.4f",
+                r.level.experiment, FixedAtName(r.level.fixed_at), r.level.noise,
+                r.level.error_factor, r.level.poses, r.runs, r.joint_length_error * 1e3,
+                r.joint_angle_error / kDeg, r.hand_eye_translation_error * 1e3,
+                r.hand_eye_rotation_error / kDeg, r.joint_length_sigma * 1e3,
+                r.joint_angle_sigma / kDeg, r.nominal_E_RMS, r.nominal_E_T * 1e3,
+                r.nominal_E_R / kDeg, r.calibrated_E_RMS, r.calibrated_E_T * 1e3,
+                r.calibrated_E_R / kDeg);
+  std::string text = row;
+  if (units.matching_time) {
+    std::snprintf(row, sizeof(row), " | %6.3f", r.matching_seconds_per_scan);
+    text += row;
+  }
+  return text;
 }
 
 }  // namespace
@@ -136,11 +142,14 @@ void AddParameterErrors(const CalibrationResult& result, const SystemState& trut
 }
 
 std::string RunBenchLevels(const std::string& title, const std::vector<BenchLevel>& levels,
-                           int repeats, const BenchUnits& units, const BenchRepeat& repeat) {
+                           int repeats, const BenchUnits& units, const BenchRepeat& repeat,
+                           const BenchRunOptions& options) {
   std::string csv = CsvHeader(units);
   if (levels.empty()) return csv;
   std::printf("%s\n", title.c_str());
   PrintHeader(units);
+  std::fflush(stdout);
+  Progress progress(options.label, static_cast<int>(levels.size()) * repeats, options.quiet);
   for (const BenchLevel& level : levels) {
     BenchLevelResult result;
     result.level = level;
@@ -154,11 +163,13 @@ std::string RunBenchLevels(const std::string& title, const std::vector<BenchLeve
         std::fprintf(stderr, "  experiment %d seed %d failed: %s\n", level.experiment, k + 1,
                      message.c_str());
       }
+      progress.Step();
     }
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Average(&result);
-    PrintRow(result, units);
+    progress.Line(RowText(result, units));
     csv += CsvRow(result, units);
+    if (options.results != nullptr) options.results->push_back(result);
   }
   return csv;
 }

@@ -60,10 +60,18 @@ void AddParameterErrors(const CalibrationResult& result, const SystemState& trut
 using BenchRepeat = std::function<bool(const BenchLevel& level, std::uint64_t seed,
                                        BenchLevelResult* sums, std::string* message)>;
 
+struct BenchRunOptions {
+  std::string label = "bench";  // of the progress bar, e.g. "bench paper-camera"
+  bool quiet = false;           // no progress bar, progress lines or table rows
+  std::vector<BenchLevelResult>* results = nullptr;  // when set: every level's means
+};
+
 // Runs `repeats` repeats (seeds 1..repeats) of every level, prints the table
-// header once (`title` above it) and a row per level, and returns the CSV
-// text (header and rows).
+// header once (`title` above it) and a row per level (through one Progress
+// over all runs: a bar on a terminal, plain lines otherwise), and returns
+// the CSV text (header and rows).
 std::string RunBenchLevels(const std::string& title, const std::vector<BenchLevel>& levels,
-                           int repeats, const BenchUnits& units, const BenchRepeat& repeat);
+                           int repeats, const BenchUnits& units, const BenchRepeat& repeat,
+                           const BenchRunOptions& options = {});
 
 }  // namespace robocal::cli

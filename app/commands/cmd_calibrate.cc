@@ -127,6 +127,9 @@ void RunCalibrateScans(const CalibrateArguments& args, const Dataset& dataset) {
   }
   ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
   if (!args.quiet) std::cout << "wrote " << args.output << "\n";
+  if (!args.report_dir.empty()) {
+    WriteReport({args.output, args.report_dir, dataset.path, "", args.quiet, false});
+  }
   if (!result.converged) {
     throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
                                          std::to_string(result.iterations) +

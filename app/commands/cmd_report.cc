@@ -70,7 +70,8 @@ void AddReportCommand(CLI::App& app) {
       "Render a calibration report from result.json: index.html (key numbers, parameter table, "
       "warnings, every figure), the 3D robot cell, residual plots, residual profiles, the "
       "correlation matrix and, with an evaluation.json, nominal vs calibrated errors, as PNG "
-      "images plus report.json. Renders offscreen (starts its own Xvfb when no X display is "
+      "images plus report.json; for 3D sensors the CAD object and a scan in the cell and the "
+      "scans coloured by their point-to-plane residual instead of the image residuals. Renders offscreen (starts its own Xvfb when no X display is "
       "reachable).");
   command->add_option("result", request->result_file, "result.json of `robocal calibrate`")
       ->required();

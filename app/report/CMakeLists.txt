@@ -4,7 +4,7 @@
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingContextOpenGL2
-  InteractionStyle IOImage ChartsCore ViewsContext2D FiltersCore)
+  InteractionStyle IOImage RenderingAnnotation ChartsCore ViewsContext2D FiltersCore)
 
 add_library(robocal_report STATIC
   report_input.cc
@@ -14,7 +14,9 @@ add_library(robocal_report STATIC
   residual_profiles.cc
   cell_geometry.cc
   scene_primitives.cc
+  scan_scene.cc
   scene_view.cc
+  scan_residual_view.cc
   chart_helpers.cc
   residual_plots.cc
   profile_charts.cc

@@ -56,9 +56,7 @@ void AddProfile(vtkChartXY* chart, const std::vector<ProfileBin>& bins, const st
 }
 
 void SetUpContextView(vtkContextView* view, int width, int height) {
-  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
-  view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(width, height);
+  UseFigureWindow(view, width, height);
 }
 
 void AddViewTitle(vtkContextView* view, const std::string& title, int height) {

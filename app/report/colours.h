@@ -12,3 +12,10 @@ using Rgb = std::array<unsigned char, 3>;
 Rgb StationColour(int station);
 
 }  // namespace robocal::report
+
+namespace robocal::report {
+
+// The scan drawn in the 3D cell (3D sensors).
+constexpr Rgb kScanMagenta = {200, 30, 180};
+
+}  // namespace robocal::report

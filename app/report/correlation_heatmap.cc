@@ -143,9 +143,7 @@ Status RenderCorrelationHeatmap(const ReportInput& input, const std::string& png
                 "written in the cell (" + std::to_string(strong) + " pair(s))",
                 {25, 25, 25}, 19);
 
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(kWidth, height);
+  const vtkSmartPointer<vtkRenderWindow> window = FigureWindow(kWidth, height);
   window->AddRenderer(renderer);
   ROBOCAL_RETURN_IF_ERROR(WriteWindowPng(window, png_path));
   (*summary)["parameters"] = n;

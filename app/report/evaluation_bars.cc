@@ -62,7 +62,7 @@ Status RenderEvaluationBars(const ReportInput& input, const std::string& png_pat
     double scale;
     double EvaluationRow::*field;
   };
-  const Metric metrics[3] = {{"E_RMS", "px", 1.0, &EvaluationRow::E_RMS_px},
+  const Metric metrics[3] = {{"E_RMS", calibrated->E_RMS_unit.c_str(), 1.0, &EvaluationRow::E_RMS},
                              {"E_T", "mm", 1e3, &EvaluationRow::E_T_m},
                              {"E_R", "deg", 180.0 / M_PI, &EvaluationRow::E_R_rad}};
   const int height = 600;

@@ -1,6 +1,7 @@
 #include "offscreen_display.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -9,25 +10,41 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <thread>
 
 namespace robocal::report {
 namespace {
 
-constexpr int kFirstDisplayNumber = 99;
-constexpr int kLastDisplayNumber = 199;
-constexpr auto kStartTimeout = std::chrono::seconds(10);
+constexpr auto kStartTimeout = std::chrono::milliseconds(10000);
+constexpr int kReadyFd = 3;  // Xvfb's -displayfd in the child
 
 std::string SocketPath(int number) { return "/tmp/.X11-unix/X" + std::to_string(number); }
-std::string LockPath(int number) { return "/tmp/.X" + std::to_string(number) + "-lock"; }
 
-bool Exists(const std::string& path) {
-  struct stat info;
-  return ::stat(path.c_str(), &info) == 0;
+// The display number Xvfb writes to `fd` when it is ready ("99\n"), or ""
+// when the pipe closes first (the server exited) or `timeout` passes.
+std::string ReadDisplayNumber(int fd, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::string text;
+  while (text.find('\n') == std::string::npos) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return "";
+    pollfd wait_for{fd, POLLIN, 0};
+    const int polled = ::poll(&wait_for, 1, static_cast<int>(left.count()));
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled <= 0) return "";
+    char buffer[32];
+    const ssize_t got = ::read(fd, buffer, sizeof(buffer));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return "";
+    text.append(buffer, static_cast<size_t>(got));
+  }
+  text.resize(text.find('\n'));
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return "";
+  return text;
 }
 
 // True when a server accepts connections on the local socket of `number`.
@@ -41,14 +58,6 @@ bool SocketAnswers(int number) {
   const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0;
   ::close(fd);
   return ok;
-}
-
-// The pid written by the X server into its lock file, or -1.
-pid_t LockOwner(int number) {
-  std::ifstream lock(LockPath(number));
-  long pid = -1;
-  if (!(lock >> pid)) return -1;
-  return static_cast<pid_t>(pid);
 }
 
 // The display number of a local DISPLAY (":N" or ":N.S" or "unix:N"), or -1.
@@ -80,60 +89,63 @@ Status OffscreenDisplay::Acquire() {
       return Status::Ok();
     }
   }
-  for (int number = kFirstDisplayNumber; number <= kLastDisplayNumber; ++number) {
-    if (Exists(SocketPath(number)) || Exists(LockPath(number))) continue;
-    const std::string display = ":" + std::to_string(number);
-    const pid_t pid = ::fork();
-    if (pid < 0) return Status::Error("report: cannot start Xvfb: fork failed");
-    if (pid == 0) {
-      // The server dies with its parent even if the parent is killed.
-      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-      const int null_fd = ::open("/dev/null", O_RDWR);
-      if (null_fd >= 0) {
-        ::dup2(null_fd, STDIN_FILENO);
-        ::dup2(null_fd, STDOUT_FILENO);
-        ::dup2(null_fd, STDERR_FILENO);
-      }
-      // -noreset: without it the server resets whenever its last client
-      // disconnects, and a window opened during the reset gets no display
-      // (VTK then crashes in XSync) - which happens between two renders.
-      ::execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1280x1024x24", "-nolisten",
-               "tcp", "-noreset", static_cast<char*>(nullptr));
-      ::_exit(127);
+  // Xvfb picks a free display number itself and writes it to the pipe once
+  // it accepts connections (-displayfd): no number guessed, no polling, and
+  // two reports started at once take two numbers (the server's lock file
+  // decides).
+  int ready[2];
+  if (::pipe2(ready, O_CLOEXEC) != 0) return Status::Error("report: cannot start Xvfb: pipe failed");
+  const std::string ready_fd = std::to_string(kReadyFd);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(ready[0]);
+    ::close(ready[1]);
+    return Status::Error("report: cannot start Xvfb: fork failed");
+  }
+  if (pid == 0) {
+    // The server dies with its parent even if the parent is killed.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    const int null_fd = ::open("/dev/null", O_RDWR);
+    if (null_fd >= 0) {
+      ::dup2(null_fd, STDIN_FILENO);
+      ::dup2(null_fd, STDOUT_FILENO);
+      ::dup2(null_fd, STDERR_FILENO);
     }
-    const auto deadline = std::chrono::steady_clock::now() + kStartTimeout;
-    bool exited = false;
+    if (ready[1] == kReadyFd) {
+      ::fcntl(kReadyFd, F_SETFD, 0);  // keep it open across exec
+    } else {
+      ::dup2(ready[1], kReadyFd);  // dup2 clears close-on-exec on the copy
+    }
+    // -noreset: without it the server resets whenever its last client
+    // disconnects, and a window opened during the reset gets no display
+    // (VTK then crashes in XSync) - which happens between two renders.
+    ::execlp("Xvfb", "Xvfb", "-displayfd", ready_fd.c_str(), "-screen", "0",
+             "1280x1024x24", "-nolisten", "tcp", "-noreset", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(ready[1]);
+  const std::string number = ReadDisplayNumber(ready[0], kStartTimeout);
+  ::close(ready[0]);
+  if (number.empty()) {
     int exit_status = 0;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (::waitpid(pid, &exit_status, WNOHANG) == pid) {
-        exited = true;
-        break;
-      }
-      // Ours only when the lock file names our child: another robocal may
-      // have started a server on the same number at the same moment.
-      if (SocketAnswers(number) && LockOwner(number) == pid) {
-        xvfb_pid_ = pid;
-        display_ = display;
-        ::setenv("DISPLAY", display_.c_str(), 1);
-        return Status::Ok();
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    const bool exited = ::waitpid(pid, &exit_status, WNOHANG) == pid;
     if (!exited) {
       ::kill(pid, SIGKILL);
       ::waitpid(pid, nullptr, 0);
-      return Status::Error("report: Xvfb " + display + " did not open its socket within 10 s");
+      return Status::Error("report: Xvfb did not accept connections within 10 s");
     }
     if (WIFEXITED(exit_status) && WEXITSTATUS(exit_status) == 127) {
       return Status::Error(
           "report: no X display: DISPLAY is not set or not reachable and Xvfb could not be "
           "started (install the Debian package xvfb)");
     }
-    // Another server took this number meanwhile: try the next one.
+    return Status::Error("report: Xvfb exited before accepting connections (status " +
+                         std::to_string(exit_status) + ")");
   }
-  return Status::Error("report: no free X display number in :" +
-                       std::to_string(kFirstDisplayNumber) + "..:" +
-                       std::to_string(kLastDisplayNumber) + " for Xvfb");
+  xvfb_pid_ = pid;
+  display_ = ":" + number;
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  return Status::Ok();
 }
 
 void OffscreenDisplay::Stop() {

@@ -1,8 +1,9 @@
 // An X display for VTK's offscreen rendering. Debian's VTK 9.1 renders
 // through GLX even offscreen, so it needs an X server: when DISPLAY does not
-// name a reachable server, OffscreenDisplay starts its own Xvfb on a free
-// display number, waits for its socket, sets DISPLAY and stops the server
-// (and restores DISPLAY) when it goes out of scope.
+// name a reachable server, OffscreenDisplay starts its own Xvfb, which picks
+// a free display number and reports it once it accepts connections
+// (-displayfd: no polling), sets DISPLAY and stops the server (and restores
+// DISPLAY) when it goes out of scope.
 #pragma once
 
 #include <string>

@@ -84,12 +84,20 @@ void KeyNumbers(const json& report, std::ostringstream& page) {
   if (converged.is_boolean() && !converged.get<bool>()) {
     converged_cell = "<span class=\"bad\">" + converged_cell + "</span>";
   }
+  // 3D sensors: sigma0 in its unit (m) and the RMS point-to-plane distance.
+  const bool scans = At(report, "summary.rms_distance_mm").is_number();
+  const json& sigma0_unit = At(report, "summary.sigma0_unit");
   row("σ̂<sub>0</sub> (a posteriori standard deviation of unit weight)",
-      Value(report, "summary.sigma0"));
+      Value(report, "summary.sigma0", 1.0,
+            sigma0_unit.is_string() ? sigma0_unit.get<std::string>() : ""));
   row("redundancy r = n<sub>l</sub> − n<sub>x</sub>", Value(report, "summary.redundancy"));
   row("observations n<sub>l</sub>", Value(report, "summary.num_observations"));
-  row("RMS residual", Value(report, "summary.rms_px", 1.0, "px"));
-  row("largest residual", Value(report, "summary.max_residual_px", 1.0, "px"));
+  if (scans) {
+    row("RMS point-to-plane distance", Value(report, "summary.rms_distance_mm", 1.0, "mm"));
+  } else {
+    row("RMS residual", Value(report, "summary.rms_px", 1.0, "px"));
+    row("largest residual", Value(report, "summary.max_residual_px", 1.0, "px"));
+  }
   row("converged", converged_cell);
   row("iterations", Value(report, "summary.iterations"));
   row("parameters estimated / in the table",
@@ -100,7 +108,10 @@ void KeyNumbers(const json& report, std::ostringstream& page) {
   page << "<h3>Evaluation: nominal vs calibrated (paper Section 7.1)</h3>\n"
        << "<table class=\"evaluation\"><tr><th class=\"name\">metric</th><th>nominal</th>"
        << "<th>calibrated</th></tr>\n";
-  const char* metrics[3][2] = {{"E_RMS_px", "E<sub>RMS</sub> [px]"},
+  // E_RMS in px (cameras) or mm (3D sensors), whichever report.json holds.
+  const bool rms_in_mm = At(report, "evaluation.calibrated.E_RMS_mm").is_number();
+  const char* metrics[3][2] = {{rms_in_mm ? "E_RMS_mm" : "E_RMS_px",
+                                rms_in_mm ? "E<sub>RMS</sub> [mm]" : "E<sub>RMS</sub> [px]"},
                                {"E_T_mm", "E<sub>T</sub> [mm]"},
                                {"E_R_deg", "E<sub>R</sub> [deg]"}};
   for (const auto& metric : metrics) {

@@ -8,11 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "json_node.h"
+#include "scan_scene.h"
 
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
 #include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
+#include "robocal/scan_pipeline.h"
 #include "robocal/system_state.h"
 
 namespace robocal::report {
@@ -221,14 +223,19 @@ Status ReadEvaluation(const std::string& evaluation_file, ReportInput* input) {
     const JsonNode entry = models.Field(model);
     EvaluationRow row;
     row.model = model;
-    const std::optional<double> rms = NumberField(entry, {"E_RMS_px"});
+    // Cameras: E_RMS_px; 3D sensors: E_RMS_m (shown in mm).
+    std::optional<double> rms = NumberField(entry, {"E_RMS_px"});
+    if (const std::optional<double> rms_m = NumberField(entry, {"E_RMS_m"}); !rms && rms_m) {
+      rms = *rms_m * 1e3;
+      row.E_RMS_unit = "mm";
+    }
     const std::optional<double> translation = NumberField(entry, {"E_T_m"});
     const std::optional<double> rotation = NumberField(entry, {"E_R_rad"});
     if (!rms || !translation || !rotation) {
       return Status::Error(evaluation_file + ": \"models." + model +
-                           "\": expected numbers E_RMS_px, E_T_m, E_R_rad");
+                           "\": expected numbers E_RMS_px (or E_RMS_m), E_T_m, E_R_rad");
     }
-    row.E_RMS_px = *rms;
+    row.E_RMS = *rms;
     row.E_T_m = *translation;
     row.E_R_rad = *rotation;
     row.poses = IntField(entry, {"poses_evaluated"}).value_or(0);
@@ -387,8 +394,12 @@ void AddDataset(const std::string& dataset_file, ReportInput* input) {
     input->camera.width_px = dataset->sensor.image_width;
     input->camera.height_px = dataset->sensor.image_height;
   }
-  AddTargetGeometry(*dataset, input);
   AddCapturePoses(*dataset, input);
+  if (IsCloudDataset(*dataset)) {
+    AddScanScene(*dataset, input);  // a surface target: no plate, no image points
+    return;
+  }
+  AddTargetGeometry(*dataset, input);
   AddObservedPositions(*dataset, input);
 }
 
@@ -414,6 +425,8 @@ StatusOr<ReportInput> LoadReportInput(const std::string& result_file,
   }
   input.rms_px = NumberField(root, {"rms_px"});
   input.num_observations = IntField(root, {"num_observations"});
+  (void)root.Field("sigma0_unit").ReadText(&input.sigma0_unit);
+  input.rms_distance_m = NumberField(root, {"rms_distance_m"});
   ReadResiduals(root, &input);
   ReadDiagnostics(root, &input);
   ReadSceneFromResult(root, &input);

@@ -54,10 +54,11 @@ struct RejectedRow {
 // Mean errors of one model over the evaluation poses (paper Section 7.1).
 struct EvaluationRow {
   std::string model;  // "nominal" | "calibrated"
-  double E_RMS_px = 0.0;
+  double E_RMS = 0.0;  // in E_RMS_unit: px (cameras) or mm (3D sensors, eq. 42)
   double E_T_m = 0.0;
   double E_R_rad = 0.0;
   int poses = 0;
+  std::string E_RMS_unit = "px";
 };
 
 struct ResidualRow {
@@ -90,6 +91,33 @@ struct CameraShape {
   std::optional<double> half_fov_y;
 };
 
+// A point of a scan in the object frame and its signed point-to-plane
+// residual under the calibrated model (scan_scene.h).
+struct ScanResidualPoint {
+  int capture = 0;  // index in dataset order
+  int station = 0;
+  int face = 0;
+  Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
+  double distance_m = 0.0;  // n_w . p_w - offset of the nearest used face (eq. 28), signed
+};
+
+// 3D sensors (a dataset of point clouds): the CAD object, one scan in the
+// cell and every scan's residuals (scan_scene.h).
+struct ScanScene {
+  std::string target;  // plugin name, e.g. "cad_frustum"
+  std::vector<Eigen::Vector3d> vertices_w;
+  std::vector<Eigen::Vector3i> triangles;
+  std::vector<bool> triangle_used;  // on a face the point-to-plane conditions use
+  int drawn_capture = -1;           // index into ReportInput::captures, -1: none read
+  std::vector<Eigen::Vector3d> drawn_scan_b;  // its points in b (subsampled)
+  std::vector<ScanResidualPoint> residual_points;  // all scans, subsampled
+  int scans_read = 0;
+  int cloud_points = 0;  // points read over all scans
+  double max_distance_m = 0.01;  // points farther from every used face are not residuals
+  // Frustum of the sensor, from the extent of the drawn scan in s.
+  double half_fov_x = 0.0, half_fov_y = 0.0, depth_m = 0.0;
+};
+
 struct ReportInput {
   std::string result_file;
   std::vector<ParameterRow> parameters;
@@ -99,6 +127,10 @@ struct ReportInput {
   std::optional<bool> converged;
   std::optional<double> rms_px;
   std::optional<int> num_observations;
+  // 3D sensors (Gauss-Helmert): sigma0 is in sigma0_unit ("m"), and the RMS
+  // of the point-to-plane distances d at x^.
+  std::string sigma0_unit;
+  std::optional<double> rms_distance_m;
   std::vector<ResidualRow> residuals;
   std::vector<std::string> result_notes;  // the calibration's own notes and warnings
   std::vector<RejectedRow> rejected;
@@ -119,6 +151,7 @@ struct ReportInput {
   std::vector<StationScene> stations;
   std::vector<CaptureScene> captures;
   CameraShape camera;
+  std::optional<ScanScene> scans;  // 3D sensors only
 
   std::vector<std::string> notes;  // what could not be shown, and why
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <set>
 #include <system_error>
 
@@ -17,6 +18,8 @@
 #include "residual_plots.h"
 #include "residual_statistics.h"
 #include "robocal/file_io.h"
+#include "scan_residual_view.h"
+#include "vtk_output.h"
 #include "scene_view.h"
 
 namespace robocal::report {
@@ -39,19 +42,57 @@ std::set<int> StationsWithResiduals(const ReportInput& input) {
   return stations;
 }
 
+const Figure kSceneFigure = {
+    "scene.png", "The robot cell",
+    "The robot drawn from its forward kinematics with the estimated offsets at one capture "
+    "pose (links between successive joint frames, joint axes as cylinders), the flange frame "
+    "t and the sensor frame s = the flange pose times the inverse hand-eye pose, a sensor "
+    "frustum at every capture pose coloured by station, and the calibration object at each "
+    "estimated station pose (base frame b: x red, y green, z blue).",
+    &RenderScene};
+const Figure kSceneTopFigure = {
+    "scene_top.png", "The robot cell from above",
+    "The same cell seen along -z of the base frame (x to the right, y up); plates drawn as "
+    "outlines so that they hide nothing.",
+    &RenderSceneTop};
+const Figure kCorrelationFigure = {
+    "correlation.png", "Correlation of the estimated parameters",
+    "rho_ij = C_xx(i,j) / sqrt(C_xx(i,i) C_xx(j,j)), blue -1, white 0, red +1; pairs with "
+    "|rho| > 0.9 carry their value: such parameters are hard to tell apart with these poses.",
+    &RenderCorrelationHeatmap};
+const Figure kEvaluationFigure = {
+    "evaluation.png", "Evaluation: nominal vs calibrated",
+    "Mean E_RMS, E_T and E_R (paper Section 7.1) of the nominal and the calibrated model on "
+    "the evaluation poses of `robocal evaluate`.",
+    &RenderEvaluationBars};
+
+// 3D sensors: no image residuals; the CAD object and a scan in the cell, and
+// the scans coloured by their point-to-plane residuals.
+std::vector<Figure> ScanFigures() {
+  const Figure scene = {
+      "scene.png", "The robot cell with the 3D sensor",
+      "The robot from its forward kinematics with the estimated offsets at one capture pose, "
+      "its flange and sensor frames, a sensor frustum at every capture pose coloured by "
+      "station (its opening spanning the drawn scan), the CAD object at each "
+      "estimated station pose (faces used by the calibration in the station colour, the others "
+      "grey) and the scan of the robot's capture transformed by the calibrated chain "
+      "p_b = T_b_t(q) T_s_t^-1 p_s (magenta).",
+      &RenderScene};
+  const Figure residuals = {
+      "scan_residuals.png", "Scans coloured by their point-to-plane residual",
+      "The points of every scan in the object frame through the calibrated chain, each "
+      "coloured by its signed distance d = n.p - offset to the nearest face used by the "
+      "calibration (eq. 28): blue behind, red in front of the face. Noise gives speckle; a "
+      "face all red or all blue, or a colour gradient across a face, is a pose or kinematic "
+      "error the model does not explain.",
+      &RenderScanResiduals};
+  return {scene, kSceneTopFigure, residuals, kCorrelationFigure, kEvaluationFigure};
+}
+
 std::vector<Figure> Figures(const ReportInput& input) {
+  if (input.scans) return ScanFigures();
   std::vector<Figure> figures = {
-      {"scene.png", "The robot cell",
-       "The robot drawn from its forward kinematics with the estimated offsets at one capture "
-       "pose (links between successive joint frames, joint axes as cylinders), the flange frame "
-       "t and the sensor frame s = the flange pose times the inverse hand-eye pose, a camera "
-       "frustum at every capture pose coloured by station, and the calibration object at each "
-       "estimated station pose (base frame b: x red, y green, z blue).",
-       &RenderScene},
-      {"scene_top.png", "The robot cell from above",
-       "The same cell seen along -z of the base frame (x to the right, y up); the plates "
-       "drawn as outlines so that they hide nothing.",
-       &RenderSceneTop},
+      kSceneFigure, kSceneTopFigure,
       {"residuals_per_image.png", "RMS residual per image",
        "sqrt(sum |v|^2 / points) of every image; an image far above the others holds a gross "
        "error or a bad joint reading.",
@@ -90,16 +131,8 @@ std::vector<Figure> Figures(const ReportInput& input) {
        "of +-2 standard errors of the mean: a trend against one joint is a kinematic effect "
        "the model misses (e.g. joint elasticity or a gear error).",
        &RenderJointResiduals});
-  figures.push_back(
-      {"correlation.png", "Correlation of the estimated parameters",
-       "rho_ij = C_xx(i,j) / sqrt(C_xx(i,i) C_xx(j,j)), blue -1, white 0, red +1; pairs with "
-       "|rho| > 0.9 carry their value: such parameters are hard to tell apart with these poses.",
-       &RenderCorrelationHeatmap});
-  figures.push_back(
-      {"evaluation.png", "Evaluation: nominal vs calibrated",
-       "Mean E_RMS, E_T and E_R (paper Section 7.1) of the nominal and the calibrated model on "
-       "the evaluation poses of `robocal evaluate`.",
-       &RenderEvaluationBars});
+  figures.push_back(kCorrelationFigure);
+  figures.push_back(kEvaluationFigure);
   return figures;
 }
 
@@ -122,6 +155,10 @@ nlohmann::json SummaryJson(const ReportInput& input) {
   for (const ParameterRow& row : input.parameters) estimated += row.estimated ? 1 : 0;
   summary["num_parameters"] = input.parameters.size();
   summary["num_estimated"] = estimated;
+  if (input.rms_distance_m) {
+    summary["sigma0_unit"] = input.sigma0_unit;
+    summary["rms_distance_mm"] = *input.rms_distance_m * 1e3;
+  }
   summary["F_threshold"] = {{"alpha_0.01", OptionalJson(input.F_threshold_01)},
                             {"alpha_0.001", OptionalJson(input.F_threshold_001)}};
   return summary;
@@ -159,7 +196,7 @@ nlohmann::json EvaluationJson(const ReportInput& input) {
   if (input.evaluation.empty()) return nullptr;
   nlohmann::json evaluation = {{"file", input.evaluation_file}};
   for (const EvaluationRow& row : input.evaluation) {
-    evaluation[row.model] = {{"E_RMS_px", row.E_RMS_px},
+    evaluation[row.model] = {{"E_RMS_" + row.E_RMS_unit, row.E_RMS},
                              {"E_T_mm", row.E_T_m * 1e3},
                              {"E_R_deg", row.E_R_rad * 180.0 / M_PI}};
     evaluation["poses"] = row.poses;
@@ -190,6 +227,9 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
   OffscreenDisplay display;
   ROBOCAL_RETURN_IF_ERROR(display.Acquire());
   nlohmann::json timings = {{"display", seconds_since(start)}};
+  // Every figure renders into one window (vtk_output.h), closed before the display.
+  std::optional<FigureWindowScope> shared_window;
+  shared_window.emplace();
   nlohmann::json figure_timings = nlohmann::json::object();
 
   nlohmann::json report;
@@ -219,6 +259,7 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
       notes.push_back(figure.file + " not rendered: " + rendered.message());
     }
   }
+  shared_window.reset();
   if (images.empty()) return Status::Error(out_dir + ": no image could be rendered");
   report["images"] = images;
   report["figures"] = figures;

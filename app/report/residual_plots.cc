@@ -72,9 +72,7 @@ Status RenderRmsPerImage(const ReportInput& input, const std::string& png_path,
   }
 
   vtkNew<vtkContextView> view;
-  view->GetRenderer()->SetBackground(1.0, 1.0, 1.0);
-  view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(kChartWidth, kChartHeight);
+  UseFigureWindow(view, kChartWidth, kChartHeight);
   vtkNew<vtkChartXY> chart;
   view->GetScene()->AddItem(chart);
   vtkPlot* bars = chart->AddPlot(vtkChart::BAR);
@@ -194,9 +192,7 @@ Status DrawArrowImage(const std::vector<Arrow>& arrows, double width, double hei
   caption->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
   renderer->AddActor2D(caption);
 
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(kVectorWidth, kVectorHeight);
+  const vtkSmartPointer<vtkRenderWindow> window = FigureWindow(kVectorWidth, kVectorHeight);
   window->AddRenderer(renderer);
   return WriteWindowPng(window, png_path);
 }

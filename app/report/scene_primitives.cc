@@ -71,7 +71,7 @@ void Polygons::Add(const std::vector<Eigen::Vector3d>& corners, const Rgb& rgb) 
   colours_->InsertNextTypedTuple(rgb.data());
 }
 
-vtkSmartPointer<vtkActor> Polygons::MakeActor() {
+vtkSmartPointer<vtkActor> Polygons::MakeActor(bool lit) {
   vtkNew<vtkPolyData> data;
   data->SetPoints(points_);
   data->SetPolys(cells_);
@@ -80,6 +80,33 @@ vtkSmartPointer<vtkActor> Polygons::MakeActor() {
   mapper->SetInputData(data);
   auto actor = vtkSmartPointer<vtkActor>::New();
   actor->SetMapper(mapper);
+  if (lit) {
+    actor->GetProperty()->SetAmbient(0.5);
+    actor->GetProperty()->SetDiffuse(0.5);
+  } else {
+    actor->GetProperty()->LightingOff();
+  }
+  return actor;
+}
+
+PointSet::PointSet() { colours_->SetNumberOfComponents(3); }
+
+void PointSet::Add(const Eigen::Vector3d& p, const Rgb& rgb) {
+  const vtkIdType id = points_->InsertNextPoint(p.data());
+  cells_->InsertNextCell(1, &id);
+  colours_->InsertNextTypedTuple(rgb.data());
+}
+
+vtkSmartPointer<vtkActor> PointSet::MakeActor(double size) {
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points_);
+  data->SetVerts(cells_);
+  data->GetCellData()->SetScalars(colours_);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(data);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetPointSize(static_cast<float>(size));
   actor->GetProperty()->LightingOff();
   return actor;
 }

@@ -48,7 +48,23 @@ class Polygons {
  public:
   Polygons();
   void Add(const std::vector<Eigen::Vector3d>& corners, const Rgb& rgb);
-  vtkSmartPointer<vtkActor> MakeActor();
+  // `lit`: shaded by the view's light (a solid such as a CAD mesh), else the
+  // exact colours (plates).
+  vtkSmartPointer<vtkActor> MakeActor(bool lit = false);
+
+ private:
+  vtkNew<vtkPoints> points_;
+  vtkNew<vtkCellArray> cells_;
+  vtkNew<vtkUnsignedCharArray> colours_;
+};
+
+// Points drawn as squares of `size` px, one colour each (a scan).
+class PointSet {
+ public:
+  PointSet();
+  void Add(const Eigen::Vector3d& p, const Rgb& rgb);
+  vtkSmartPointer<vtkActor> MakeActor(double size);
+  int size() const { return static_cast<int>(points_->GetNumberOfPoints()); }
 
  private:
   vtkNew<vtkPoints> points_;

@@ -27,6 +27,7 @@ constexpr double kDefaultHalfFov = 0.4;  // rad
 constexpr Rgb kLinkGrey = {150, 155, 165};
 constexpr Rgb kJointCyan = {23, 190, 207};
 constexpr Rgb kTextGrey = {25, 25, 25};
+constexpr Rgb kUnusedFaceGrey = {205, 205, 205};
 
 // Size of the scene (m): largest distance of any drawn point from the base.
 double SceneRadius(const ReportInput& input) {
@@ -54,7 +55,36 @@ struct CellCounts {
   int robot_joints = 0;  // 0: robot not drawn
   int robot_capture = -1;
   bool fov_known = false;
+  int mesh_triangles = 0;  // 3D sensors: CAD triangles drawn per station
+  int scan_points = 0;     // 3D sensors: points of the drawn scan
+  int scan_capture = -1;
 };
+
+// 3D sensors: the CAD object at every calibrated station pose, p_b = T_b_w,l
+// p_w (the faces the conditions use in the station colour, the others grey),
+// and one scan, p_b = T_b_s,j p_s (kScanMagenta).
+void AddScanObjects(const ReportInput& input, vtkRenderer* renderer, CellCounts* counts) {
+  const ScanScene& scans = *input.scans;
+  Polygons mesh;
+  for (size_t l = 0; l < input.stations.size(); ++l) {
+    const Rigid3d& T_b_w = input.stations[l].T_b_w;
+    const Rgb used = Lighter(StationColour(static_cast<int>(l)), 0.3);
+    for (size_t k = 0; k < scans.triangles.size(); ++k) {
+      const Eigen::Vector3i& t = scans.triangles[k];
+      mesh.Add({T_b_w * scans.vertices_w[t[0]], T_b_w * scans.vertices_w[t[1]],
+                T_b_w * scans.vertices_w[t[2]]},
+               scans.triangle_used[k] ? used : kUnusedFaceGrey);
+    }
+  }
+  counts->mesh_triangles = static_cast<int>(scans.triangles.size());
+  renderer->AddActor(mesh.MakeActor(/*lit=*/true));
+  if (scans.drawn_capture < 0) return;
+  PointSet scan;
+  for (const Eigen::Vector3d& p_b : scans.drawn_scan_b) scan.Add(p_b, kScanMagenta);
+  counts->scan_points = scan.size();
+  counts->scan_capture = input.captures[scans.drawn_capture].index;
+  renderer->AddActor(scan.MakeActor(1.5));
+}
 
 // The robot at capture `capture`: links o_{i-1} -> o_i as tubes, joint axis
 // i as a cylinder along z_{i-1} centred at o_{i-1}, flange and sensor frames.
@@ -127,13 +157,20 @@ CellCounts BuildCell(const ReportInput& input, bool fill_plates, vtkRenderer* re
     }
   }
   counts.stations = static_cast<int>(input.stations.size());
+  if (input.scans) AddScanObjects(input, renderer, &counts);
 
   // Frustum of capture j: apex at the projection centre, edges to the image
   // corners at depth d in s: p_s = (+-tan(hx) d, +-tan(hy) d, d).
+  // A 3D sensor's frustum spans its drawn scan (a point sensor has no focal length).
   counts.fov_known = input.camera.half_fov_x && input.camera.half_fov_y;
-  const double tan_x = std::tan(counts.fov_known ? *input.camera.half_fov_x : kDefaultHalfFov);
-  const double tan_y = std::tan(counts.fov_known ? *input.camera.half_fov_y : kDefaultHalfFov * 0.8);
-  const double depth = 0.12 * radius;
+  double tan_x = std::tan(counts.fov_known ? *input.camera.half_fov_x : kDefaultHalfFov);
+  double tan_y = std::tan(counts.fov_known ? *input.camera.half_fov_y : kDefaultHalfFov * 0.8);
+  double depth = 0.12 * radius;
+  if (input.scans && input.scans->depth_m > 0.0) {
+    counts.fov_known = true;
+    tan_x = std::tan(input.scans->half_fov_x);
+    tan_y = std::tan(input.scans->half_fov_y);
+  }
   for (const CaptureScene& capture : input.captures) {
     const Rgb colour = StationColour(capture.station);
     const Eigen::Vector3d apex = capture.T_b_s.translation;
@@ -167,13 +204,23 @@ CellCounts BuildCell(const ReportInput& input, bool fill_plates, vtkRenderer* re
   if (control_marks.size() > 0) renderer->AddActor(control_marks.MakeActor(1.0));
 
   // Legend: one line per station in its colour, then what the colours mean.
+  const std::string sensor = input.scans ? "sensor" : "camera";
   int y = 20;
+  if (counts.scan_points > 0) {
+    AddScreenText(renderer, 14, y,
+                  "scan of capture " + std::to_string(counts.scan_capture) + " (" +
+                      std::to_string(counts.scan_points) +
+                      " points, magenta) through the calibrated chain; object faces used by "
+                      "the calibration in the station colour, the others grey",
+                  kTextGrey, 17);
+    y += 24;
+  }
   for (int l = counts.stations - 1; l >= 0; --l) {
     int poses = 0;
     for (const CaptureScene& capture : input.captures) poses += capture.station == l ? 1 : 0;
     AddScreenText(renderer, 14, y,
                   "station " + std::to_string(l) + ": object w" + std::to_string(l) + " and " +
-                      std::to_string(poses) + " camera frusta",
+                      std::to_string(poses) + " " + sensor + " frusta",
                   StationColour(l), 17);
     y += 24;
   }
@@ -196,6 +243,11 @@ void SetSummary(const CellCounts& counts, nlohmann::json* summary) {
   (*summary)["field_of_view_known"] = counts.fov_known;
   (*summary)["robot_joints"] = counts.robot_joints;
   (*summary)["robot_capture"] = counts.robot_capture;
+  if (counts.mesh_triangles > 0) {
+    (*summary)["mesh_triangles"] = counts.mesh_triangles;
+    (*summary)["scan_capture"] = counts.scan_capture;
+    (*summary)["scan_points"] = counts.scan_points;
+  }
 }
 
 enum class View { kFrontRight, kTop };
@@ -204,15 +256,14 @@ Status RenderCell(const ReportInput& input, View view, const std::string& png_pa
                   nlohmann::json* summary) {
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1.0, 1.0, 1.0);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(kWidth, kHeight);
+  const vtkSmartPointer<vtkRenderWindow> window = FigureWindow(kWidth, kHeight);
   window->AddRenderer(renderer);
 
   const CellCounts counts = BuildCell(input, view != View::kTop, renderer);
   std::ostringstream title;
   title << "robot cell" << (view == View::kTop ? " from above (plates as outlines)" : "") << ": "
-        << counts.stations << " object placement(s), " << counts.camera_poses << " camera pose(s)";
+        << counts.stations << " object placement(s), " << counts.camera_poses
+        << (input.scans ? " sensor" : " camera") << " pose(s)";
   if (!counts.fov_known && counts.camera_poses > 0) title << " [field of view unknown: frusta nominal]";
   AddScreenText(renderer, 12, kHeight - 34, title.str(), kTextGrey, 20);
 
