@@ -153,6 +153,8 @@ foreach(script ${CLI_TESTS})
 endforeach()
 # Without Chromium the page test exits 77: reported as skipped, not passed.
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
+# 20 rounds of two reports at once (issue 10): about 1 min of CPU.
+set_tests_properties(cli.report_parallel PROPERTIES LABELS slow)
 
 # The libcal module layering (docs/architecture.md): robocal_add_module()
 # refuses a dependency on a module at or above the own level, and a module's

@@ -3,6 +3,7 @@
 // calibrated chain (scan_scene.h) against residuals put into synthetic
 // clouds, and the figures that show them (the cell with the CAD object and
 // a scan, the scans coloured by residual): size, not blank, key colours.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -62,7 +63,7 @@ struct PlantedPoint {
 // at one station, two scans seen from two sensor poses; each scan holds
 // points inside the used faces (centroid-near barycentric samples), moved
 // along the face normal by d ~ N(0, 0.4 mm) (seed 7), in s.
-class ScanCell : public testing::Test {
+class ReportScans : public testing::Test {
  protected:
   void SetUp() override {
     folder_ = TempFolder("report_scans");
@@ -132,27 +133,33 @@ class ScanCell : public testing::Test {
   std::vector<PlantedPoint> planted_;
 };
 
-TEST_F(ScanCell, ResidualsThroughTheCalibratedChainAreThePlantedDistances) {
+TEST_F(ReportScans, ResidualsThroughTheCalibratedChainAreThePlantedDistances) {
   AddScanScene(dataset_, &input_);
   ASSERT_TRUE(input_.scans.has_value());
   const ScanScene& scans = *input_.scans;
   EXPECT_EQ(scans.scans_read, 2);
   EXPECT_GT(scans.triangles.size(), 4u);
   ASSERT_EQ(scans.residual_points.size(), planted_.size());
+  // 1 um: the clouds go through PLY and the face planes through the
+  // surface index; a wrong frame in the chain is off by millimetres.
   int matched = 0;
+  double largest_error = 0.0;
   for (size_t k = 0; k < planted_.size(); ++k) {
     const ScanResidualPoint& point = scans.residual_points[k];
-    EXPECT_LT((point.p_w - planted_[k].p_w).norm(), 1e-9);
-    matched += std::abs(point.distance_m - planted_[k].distance_m) < 1e-9 ? 1 : 0;
+    EXPECT_LT((point.p_w - planted_[k].p_w).norm(), 1e-6);
+    const double error = std::abs(point.distance_m - planted_[k].distance_m);
+    largest_error = std::max(largest_error, error);
+    matched += error < 1e-6 ? 1 : 0;
   }
   // Every point lies near its face's centroid: its own face is the nearest.
+  std::printf("largest |d - planted d| = %.3g m\n", largest_error);
   EXPECT_EQ(matched, static_cast<int>(planted_.size()));
   EXPECT_EQ(scans.drawn_capture, 0);
   EXPECT_EQ(scans.drawn_scan_b.size(), planted_.size() / 2);
   EXPECT_NEAR(scans.depth_m, 0.35, 0.05);
 }
 
-TEST_F(ScanCell, AWrongStationPoseShiftsTheResiduals) {
+TEST_F(ReportScans, AWrongStationPoseShiftsTheResiduals) {
   // The object 2 mm lower in b than the scans say: the points end up above
   // the top faces, mean d clearly positive on the faces that face up.
   input_.stations[0].T_b_w.translation.z() -= 2e-3;
@@ -162,7 +169,7 @@ TEST_F(ScanCell, AWrongStationPoseShiftsTheResiduals) {
   EXPECT_GT(sum / input_.scans->residual_points.size(), 5e-4);
 }
 
-TEST_F(ScanCell, FiguresShowTheObjectTheScanAndBothSignsOfResidual) {
+TEST_F(ReportScans, FiguresShowTheObjectTheScanAndBothSignsOfResidual) {
   AddScanScene(dataset_, &input_);
   OffscreenDisplay display;
   ASSERT_TRUE(display.Acquire().ok());

@@ -87,9 +87,8 @@ Rgb ResidualColour(double distance_m, double range_m) {
 Status RenderScanResiduals(const ReportInput& input, const std::string& png_path,
                            nlohmann::json* summary) {
   if (!input.scans || input.scans->residual_points.empty()) {
-    return Status::Error(png_path + ": no scan point lies within " +
-                         (input.scans ? std::to_string(input.scans->max_distance_m * 1e3) : "10") +
-                         " mm of a used face of the object under the calibrated model");
+    return Status::Error(png_path + ": no scan point lies on a face of the object used by the "
+                         "calibration (within 10 mm) under the calibrated model");
   }
   const ScanScene& scans = *input.scans;
   vtkNew<vtkRenderer> renderer;

@@ -22,7 +22,8 @@ vtkSmartPointer<vtkRenderWindow>& SharedWindow() {
   static vtkSmartPointer<vtkRenderWindow> window;
   return window;
 }
-// zlib level of the PNGs: VTK's default, 5 (measured against 1 below in docs/report.md).
+// zlib level of the PNGs: VTK's default, 5 (PNG encoding is about 14 % of a
+// report's CPU time, docs/report.md "Determinism and speed").
 constexpr int kPngCompressionLevel = 5;
 
 bool& ScopeAlive() {
