@@ -32,6 +32,7 @@ set(TEST_PLUGIN_SOURCES
   test_report_render.cc
   test_report_figures.cc
   test_discovery_figures.cc
+  test_report_scans.cc
   test_progress.cc
 )
 set(TEST_DATASET_SOURCES
@@ -132,6 +133,7 @@ set(CLI_TESTS
   report_render.sh
   report_page.sh
   report_parallel.sh
+  report_scans.sh
   detect_images.sh
   calibrate_run.sh
   image_pipeline.sh
@@ -160,6 +162,8 @@ foreach(script ${CLI_TESTS})
 endforeach()
 # Without Chromium the page test exits 77: reported as skipped, not passed.
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
+# 20 rounds of two reports at once (issue 10): about 1 min of CPU.
+set_tests_properties(cli.report_parallel PROPERTIES LABELS slow)
 # The sanitizer run (scripts/test-sanitized.sh, docs/testing.md) leaves out
 # the tests labelled no_sanitizer; each gets its reason here. None so far.
 

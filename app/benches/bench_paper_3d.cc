@@ -21,8 +21,7 @@
 
 #include "bench_commands.h"
 #include "cli_common.h"
-#include "curve_charts.h"
-#include "offscreen_display.h"
+#include "paper_bench_curves.h"
 #include "paper_bench_table.h"
 #include "robocal/file_io.h"
 #include "robocal/plugin_context.h"
@@ -102,42 +101,6 @@ bool RunOnce3d(const Scenario& scenario, const BenchLevel& level, std::uint64_t 
   return true;
 }
 
-// experiment<N>.png beside experiments.csv, as for paper-camera: mean
-// |error| and mean sigma of the estimated joint lengths and angles, and mean
-// E_RMS [mm] of the nominal and the calibrated model, against the
-// experiment's variable. No X display: a note, the CSV stays.
-void WriteExperimentCurves3d(const std::vector<BenchLevelResult>& results,
-                             const std::string& out_dir) {
-  report::OffscreenDisplay display;
-  const Status acquired = display.Acquire();
-  if (!acquired.ok()) {
-    std::fprintf(stderr, "bench paper-3d: no curves drawn: %s\n", acquired.message().c_str());
-    return;
-  }
-  std::map<int, std::vector<const BenchLevelResult*>> by_experiment;
-  for (const BenchLevelResult& result : results) by_experiment[result.level.experiment].push_back(&result);
-  for (const auto& [experiment, levels] : by_experiment) {
-    const bool noise = experiment == 1 || experiment == 3;
-    const std::string x_title = noise ? "noise [mm]" : "error factor";
-    const auto x_of = [noise](const BenchLevelResult& r) {
-      return noise ? r.level.noise : r.level.error_factor;
-    };
-    const std::vector<report::CurvePanel> panels =
-        ExperimentCurvePanels(levels, x_of, x_title, "mean E_RMS [mm]");
-    const std::string title =
-        "3D experiment " + std::to_string(experiment) + " (parameters not estimated fixed at " +
-        FixedAtName(levels.front()->level.fixed_at) + "), " +
-        std::to_string(levels.front()->runs + levels.front()->failed) + " repeats per point";
-    const std::string path = out_dir + "/experiment" + std::to_string(experiment) + ".png";
-    const Status drawn = report::RenderCurvePanels(title, panels, path);
-    if (drawn.ok()) {
-      std::printf("wrote %s\n", path.c_str());
-    } else {
-      std::fprintf(stderr, "bench paper-3d: %s\n", drawn.message().c_str());
-    }
-  }
-}
-
 void RunBench3d(const Bench3dArguments& arguments) {
   const std::string file = ValueOrThrow(FindShareFile("scenarios/paper_3d.json"), kExitBadInput);
   const Scenario scenario = ValueOrThrow(LoadScenario(file), kExitBadInput);
@@ -164,17 +127,20 @@ void RunBench3d(const Bench3dArguments& arguments) {
   units.observation = "mm";
   units.matching_time = true;
   std::vector<BenchLevelResult> results;
+  BenchRunOptions run_options;
+  run_options.label = "bench paper-3d";
+  run_options.results = &results;
   const auto bench_start = std::chrono::steady_clock::now();
   const std::string csv = RunBenchLevels(
       title, levels, arguments.repeats, units,
       [&](const BenchLevel& level, std::uint64_t seed, BenchLevelResult* sums, std::string* message) {
         return RunOnce3d(scenario, level, seed, arguments, sums, message);
       },
-      &results);
+      run_options);
   ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
   std::printf("wrote %s/experiments.csv (%.0f s)\n", arguments.out.c_str(),
               std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count());
-  WriteExperimentCurves3d(results, arguments.out);
+  WriteBenchCurves("bench paper-3d", results, units, arguments.out);
 }
 
 struct StatisticsArguments {
