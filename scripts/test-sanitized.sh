@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer
-# (docs/testing.md "Sanitizers"), the second half of .ci/run: builds a second
+# (docs/testing.md "Sanitizers"), run by hand until it joins .ci/run: builds a second
 # tree ${ROBOCAL_SANITIZE_BUILD_DIR:-build-asan} with
 # -DROBOCAL_SANITIZE=address,undefined (-O1 -g1) and runs the whole ctest
 # suite there, except the tests labelled no_sanitizer (tests/CMakeLists.txt

@@ -7,6 +7,7 @@ include(GoogleTest)
 set(TEST_SUPPORT_SOURCES
   support/gradient_check.cc
   support/parameter_errors.cc
+  test_paths.cc
 )
 set(TEST_CORE_SOURCES
   test_rigid3.cc
@@ -112,10 +113,11 @@ add_executable(robocal_tests
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
                       ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-target_compile_definitions(robocal_tests PRIVATE
-  ROBOCAL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  ROBOCAL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-  ROBOCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The absolute folders of this checkout go into test_paths.cc only: every other
+# test source then compiles identically in every clone (ccache hits).
+set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+set_source_files_properties(test_paths.cc PROPERTIES COMPILE_DEFINITIONS
+  "ROBOCAL_TEST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\";ROBOCAL_SHARED_DIR=\"${PROJECT_SOURCE_DIR}/../shared\";ROBOCAL_BINARY_DIR=\"${PROJECT_BINARY_DIR}\";ROBOCAL_TEST_PLUGIN_DIR=\"${ROBOCAL_TEST_PLUGIN_DIR}\"")
 robocal_enable_warnings(robocal_tests)
 # The plugins must be built before the tests that load them.
 add_dependencies(robocal_tests robocal_plugin_camera robocal_plugin_structured_light
@@ -185,13 +187,11 @@ add_test(NAME cli.module_layering
 
 # Test-only plugins that the host must refuse (tests/test_plugin_registry.cc);
 # kept out of the plugin folder so that `robocal plugins` never sees them.
-set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 foreach(test_plugin bad_abi old_abi bad_build_tag misnamed)
   robocal_add_plugin(${test_plugin} SOURCES plugins/${test_plugin}_plugin.cc
                      OUTPUT_DIRECTORY ${ROBOCAL_TEST_PLUGIN_DIR} NO_INSTALL)
   add_dependencies(robocal_tests robocal_plugin_${test_plugin})
 endforeach()
-target_compile_definitions(robocal_tests PRIVATE ROBOCAL_TEST_PLUGIN_DIR="${ROBOCAL_TEST_PLUGIN_DIR}")
 # A plugin that crashes in its entry point, in a folder of its own
 # (tests/cli/plugins_on_demand.sh puts it on ROBOCAL_PLUGIN_PATH).
 robocal_add_plugin(crashing SOURCES plugins/crashing_plugin.cc

@@ -8,11 +8,12 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include "test_paths.h"
 
 namespace robocal::dataset_test {
 
 inline std::string TestDataFile(const std::string& name) {
-  return std::string(ROBOCAL_TEST_DATA_DIR) + "/" + name;
+  return std::string(robocal::test_paths::DataDir()) + "/" + name;
 }
 
 inline nlohmann::json ReadJsonFile(const std::string& path) {

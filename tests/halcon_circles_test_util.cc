@@ -12,6 +12,7 @@
 #include "robocal/file_io.h"
 #include "robocal/homography_renderer.h"
 #include "robocal/pinhole_sensor.h"
+#include "test_paths.h"
 
 namespace robocal::circle_test {
 
@@ -31,7 +32,7 @@ std::unique_ptr<PointTarget> LoadTarget(const std::string& file) {
   const PluginInfo* info = testing::LoadBuiltPlugin("halcon_circles", &error);
   if (info == nullptr) ADD_FAILURE() << error;
   if (info == nullptr) return nullptr;
-  StatusOr<std::string> text = ReadTextFile(std::string(ROBOCAL_TEST_DATA_DIR) + "/../../share/targets/" + file);
+  StatusOr<std::string> text = ReadTextFile(std::string(robocal::test_paths::DataDir()) + "/../../share/targets/" + file);
   if (!text.ok()) ADD_FAILURE() << text.message();
   if (!text.ok()) return nullptr;
   std::unique_ptr<TargetModel> created(info->create_target(*text, "", &error));

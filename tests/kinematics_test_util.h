@@ -10,11 +10,12 @@
 
 #include "robocal/robot_io.h"
 #include "robocal/robot_model.h"
+#include "test_paths.h"
 
 namespace robocal::kinematics_test {
 
 inline std::string RobotFile(const std::string& name) {
-  return std::string(ROBOCAL_TEST_DATA_DIR) + "/../../share/robots/" + name + ".json";
+  return std::string(robocal::test_paths::DataDir()) + "/../../share/robots/" + name + ".json";
 }
 
 inline RobotModel LoadTestRobot(const std::string& name) {

@@ -12,12 +12,13 @@
 #include <string>
 
 #include "robocal/plugin_abi.h"
+#include "test_paths.h"
 
 namespace robocal::testing {
 
 // <build>/plugins/librobocal_<name>.so
 inline std::string BuiltPluginFile(const std::string& name) {
-  return std::string(ROBOCAL_BINARY_DIR) + "/plugins/librobocal_" + name + ".so";
+  return std::string(robocal::test_paths::BinaryDir()) + "/plugins/librobocal_" + name + ".so";
 }
 
 // The PluginInfo of the built plugin `name`, or null with *error set.

@@ -13,12 +13,13 @@
 #include "plugin_test_util.h"
 #include "render_test_util.h"
 #include "robocal/image_renderer.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
 
 // The source tree's share/targets (tests/data/../../share/targets).
-const char* const kShareTargets = ROBOCAL_TEST_DATA_DIR "/../../share/targets";
+const std::string kShareTargets = std::string(robocal::test_paths::DataDir()) + "/../../share/targets";
 
 std::string ReadShareTarget(const std::string& name) {
   std::ifstream file(std::string(kShareTargets) + "/" + name);

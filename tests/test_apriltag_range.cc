@@ -14,11 +14,12 @@
 
 #include "plugin_test_util.h"
 #include "robocal/image_renderer.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
 
-const char* const kShareTargets = ROBOCAL_TEST_DATA_DIR "/../../share/targets";
+const std::string kShareTargets = std::string(robocal::test_paths::DataDir()) + "/../../share/targets";
 const std::vector<double> kPaperCamera = {0.00843, 2000.0, 5.21e-6, 5.2e-6, 645.0, 502.0};
 constexpr double kTagSize = 0.04, kPitch = 0.04 * 1.3;
 constexpr int kCols = 10;

@@ -12,6 +12,7 @@
 
 #include "robocal/plugin_registry.h"
 #include "robocal/share_files.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
@@ -24,7 +25,7 @@ std::string ReadText(const std::string& path) {
 }
 
 const PluginRegistry& BuiltPlugins() {
-  static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  static const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
   return registry;
 }
 

@@ -19,6 +19,7 @@
 #include "plugin_test_util.h"
 #include "robocal/plugin_registry.h"
 #include "support/gradient_check.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
@@ -515,7 +516,7 @@ TEST(CameraModelTest, RejectsANonPhysicalInteriorOrientation) {
 
 // The structured_light plugin from the build tree, as a point sensor.
 std::unique_ptr<PointSensor> CreatePointSensor(const std::string& config, std::string* error) {
-  const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
   StatusOr<std::unique_ptr<PointSensor>> sensor =
       registry.CreatePointSensor("structured_light", config);
   if (!sensor.ok()) {
@@ -580,7 +581,7 @@ TEST(StructuredLightPluginTest, IsAPointSensorWithDepthScaleAndOffset) {
   // Default precision: isotropic 0.1 mm.
   EXPECT_LT((sensor->PointCovariance(m) - 1e-8 * Eigen::Matrix3d::Identity()).norm(), 1e-20);
   // Not a camera.
-  const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
   const auto camera = registry.CreateCamera("structured_light", R"({"plugin": "structured_light"})");
   ASSERT_FALSE(camera.ok());
   EXPECT_NE(camera.message().find("is a 3D (point) sensor"), std::string::npos) << camera.message();

@@ -26,6 +26,7 @@
 #include "robocal/image_renderer.h"
 #include "robocal/pinhole_sensor.h"
 #include "robocal/rigid3.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
@@ -247,7 +248,7 @@ TEST(HalconCirclesDetect, SymmetricFinderWithAnotherIsIdentified) {
 TEST(HalconCirclesDetect, SimulatorImageWithTwoFinders) {
   const auto target = LoadTarget("halcon_640x500.json");
   ASSERT_TRUE(target);
-  const std::string folder = std::string(ROBOCAL_TEST_DATA_DIR) + "/circles/";
+  const std::string folder = std::string(robocal::test_paths::DataDir()) + "/circles/";
   const cv::Mat gray = cv::imread(folder + "sim_two_finders.png", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(gray.empty());
   GrayImage image;
@@ -297,7 +298,7 @@ TEST(HalconCirclesDetect, RealRosIndustrialImage) {
   const auto target = LoadTarget("ros_circle_grid_10x10.json");
   ASSERT_TRUE(target);
   const std::string file =
-      std::string(ROBOCAL_SHARED_DIR) + "/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png";
+      std::string(robocal::test_paths::SharedDir()) + "/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png";
   const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(gray.empty()) << file;
   GrayImage image;

@@ -34,6 +34,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
@@ -142,7 +143,7 @@ void MakeCell(int poses, Cell* cell) {
 }
 
 std::string TempDir(const std::string& name) {
-  const std::string dir = std::string(ROBOCAL_BINARY_DIR) + "/test_tmp/" + name;
+  const std::string dir = std::string(robocal::test_paths::BinaryDir()) + "/test_tmp/" + name;
   std::filesystem::create_directories(dir);
   return dir;
 }

@@ -30,16 +30,17 @@
 #include "robocal/plugin_registry.h"
 #include "robocal/simulator.h"
 #include "robocal/system_state.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCellDir = std::string(ROBOCAL_TEST_DATA_DIR) + "/industrial_calibration";
+const std::string kCellDir = std::string(robocal::test_paths::DataDir()) + "/industrial_calibration";
 
 std::string TempDir(const std::string& name) {
-  const std::string dir = std::string(ROBOCAL_BINARY_DIR) + "/test_tmp/industrial_calibration/" + name;
+  const std::string dir = std::string(robocal::test_paths::BinaryDir()) + "/test_tmp/industrial_calibration/" + name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

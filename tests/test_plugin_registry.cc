@@ -13,12 +13,13 @@
 #include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
 #include "robocal/share_files.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
 
-const std::string kBuildPluginDir = std::string(ROBOCAL_BINARY_DIR) + "/plugins";
-const std::string kTestPluginDir = ROBOCAL_TEST_PLUGIN_DIR;
+const std::string kBuildPluginDir = std::string(robocal::test_paths::BinaryDir()) + "/plugins";
+const std::string kTestPluginDir = robocal::test_paths::TestPluginDir();
 
 std::string TestPlugin(const std::string& name) {
   return kTestPluginDir + "/librobocal_" + name + ".so";

@@ -22,6 +22,7 @@
 #include "robocal/surface_target_index.h"
 #include "support/synthetic_scan.h"
 #include "support/synthetic_scan_views.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
@@ -33,7 +34,7 @@ using testing::SyntheticScanOptions;
 
 const SurfaceTarget& Frustum() {
   static const std::unique_ptr<SurfaceTarget> target = [] {
-    static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+    static const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
     const StatusOr<std::string> file = FindShareFile("targets/frustum_wedge.json");
     if (!file.ok()) throw std::runtime_error(file.message());
     std::ifstream in(*file);
@@ -47,7 +48,7 @@ const SurfaceTarget& Frustum() {
 }
 
 const PluginRegistry& Plugins() {
-  static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  static const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
   return registry;
 }
 

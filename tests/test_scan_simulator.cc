@@ -14,12 +14,13 @@
 #include "robocal/scenario_io.h"
 #include "robocal/share_files.h"
 #include "robocal/surface_target_index.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
 
 const PluginRegistry& BuiltPlugins() {
-  static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  static const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
   return registry;
 }
 

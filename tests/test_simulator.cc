@@ -13,6 +13,7 @@
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
+#include "test_paths.h"
 
 namespace robocal {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 std::string TempDir(const std::string& name) {
-  const std::string dir = std::string(ROBOCAL_BINARY_DIR) + "/test_tmp/" + name;
+  const std::string dir = std::string(robocal::test_paths::BinaryDir()) + "/test_tmp/" + name;
   std::filesystem::create_directories(dir);
   return dir;
 }

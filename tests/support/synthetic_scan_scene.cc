@@ -15,6 +15,7 @@
 #include "robocal/plugin_registry.h"
 #include "robocal/share_files.h"
 #include "robocal/file_io.h"
+#include "../test_paths.h"
 
 namespace robocal::testing {
 namespace {
@@ -22,7 +23,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 const PluginRegistry& BuiltPlugins() {
-  static const PluginRegistry registry({std::string(ROBOCAL_BINARY_DIR) + "/plugins"});
+  static const PluginRegistry registry({std::string(robocal::test_paths::BinaryDir()) + "/plugins"});
   return registry;
 }
 
