@@ -66,7 +66,9 @@ struct PlantedPoint {
 class ReportScans : public testing::Test {
  protected:
   void SetUp() override {
-    folder_ = TempFolder("report_scans");
+    // One folder per test: ctest -j runs the tests of this fixture at once.
+    folder_ = TempFolder(std::string("report_scans_") +
+                         testing::UnitTest::GetInstance()->current_test_info()->name());
     const std::string definition =
         fs::absolute(dataset_test::TestDataFile("../../share/targets/frustum_wedge.json")).string();
     nlohmann::json dataset = {
