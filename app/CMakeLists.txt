@@ -48,6 +48,7 @@ add_library(robocal_benches STATIC
   # Random paper-3d views through the scan simulator (bench scan-matching).
   ${PROJECT_SOURCE_DIR}/tests/support/synthetic_scan_views.cc
   benches/bench_discover.cc
+  benches/bench_discover_summary.cc
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches
                            ${PROJECT_SOURCE_DIR}/tests)

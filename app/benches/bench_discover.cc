@@ -11,7 +11,9 @@
 #include <chrono>
 #include <cmath>
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -21,6 +23,7 @@
 #include <thread>
 
 #include "bench_commands.h"
+#include "bench_discover_summary.h"
 #include "cli_common.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset_discovery.h"
@@ -42,6 +45,7 @@ struct BenchArguments {
   std::string cases = "null,single,double,outside";
   std::string lambdas = "9,16,25,36,64";
   std::string out = "bench-discover";
+  std::string summarize;  // --summarize CSV: table only
   std::vector<double> lambda_bands;  // parsed from `lambdas`
 };
 
@@ -86,30 +90,6 @@ double ThreadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// What the first iteration said about the (first) true candidate: why a miss was a miss.
-struct TruthRecord {
-  bool present = false;
-  int q = 0;
-  double T = std::nan(""), p_holm = std::nan(""), separability = std::nan("");
-  bool in_range = false;
-};
-
-struct RunResult {
-  std::string type;              // null | single | double | outside | absorbed
-  double lambda = 0.0;
-  std::vector<std::string> truth;  // candidate names (or unexplained.<variable>)
-  std::vector<std::string> named;
-  std::vector<std::string> unexplained;
-  bool detected = false, top1 = false, all_named = false, wrong_name = false;
-  bool failed = false;
-  std::string message;
-  double rms_base = 0, rms_final = 0, rms_oracle = 0, closure = std::nan("");
-  double seconds = 0;
-  double discover_seconds = 0, discover_cpu_seconds = 0;  // DiscoverOnDataset alone
-  TruthRecord truth_record;
-  std::string first_decision, stop_reason;
-};
-
 Eigen::Vector2d CentreOf(const SystemState& state) {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (size_t k = 0; k < state.intrinsic_names.size(); ++k) {
@@ -136,6 +116,7 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
                  const std::vector<std::string>& types) {
   const auto started = std::chrono::steady_clock::now();
   RunResult run;
+  run.index = index;
   run.type = types[static_cast<size_t>(index) % types.size()];
   const int round = index / static_cast<int>(types.size());
   const std::uint64_t seed = args.seed + static_cast<std::uint64_t>(index);
@@ -305,6 +286,17 @@ std::string Join(const std::vector<std::string>& items) {
   return text.empty() ? "-" : text;
 }
 
+// --summarize: the table of a whole or partial discover.csv, no runs.
+void SummarizeCsv(const std::string& path) {
+  const BenchDiscoverCsv csv = ValueOrThrow(ReadBenchDiscoverCsv(path), kExitBadInput);
+  std::printf("robocal bench discover --summarize %s\n", path.c_str());
+  if (csv.skipped_lines > 0) {
+    std::printf("skipped %d incomplete or malformed line(s) (a stopped run leaves at most one)\n",
+                csv.skipped_lines);
+  }
+  PrintBenchDiscoverSummary(csv.runs);
+}
+
 void RunBench(const BenchArguments& args) {
   const std::string csv_path = args.out + "/discover.csv";
   CheckOutput(args.out, {}, OutputKind::kFolder);
@@ -335,6 +327,14 @@ void RunBench(const BenchArguments& args) {
   ThrowIfError(RegisterEffectLibrary(), kExitFailure);
   const Scenario scenario = ValueOrThrow(LoadDefaultScenario(), kExitBadInput);
   (void)GlobalPluginRegistry();
+  // One CSV line per finished run, appended and flushed as it ends: a stopped
+  // bench keeps every run that finished (--summarize reads it).
+  ThrowIfError(EnsureDirectory(args.out));
+  std::FILE* csv = std::fopen(csv_path.c_str(), "w");
+  if (csv == nullptr) {
+    throw CommandError(kExitFailure, csv_path + ": cannot open for writing: " + std::strerror(errno));
+  }
+  bool write_failed = std::fputs(BenchDiscoverCsvHeader().c_str(), csv) < 0 || std::fflush(csv) != 0;
   std::vector<RunResult> results(static_cast<size_t>(args.runs));
   std::atomic<int> next{0};
   std::mutex print;
@@ -344,6 +344,7 @@ void RunBench(const BenchArguments& args) {
       results[static_cast<size_t>(r)] = OneRun(scenario, parsed, r, types);
       const RunResult& run = results[static_cast<size_t>(r)];
       std::lock_guard<std::mutex> lock(print);
+      write_failed |= std::fputs(BenchDiscoverCsvRow(run).c_str(), csv) < 0 || std::fflush(csv) != 0;
       std::fprintf(stderr, "run %3d %-7s lambda %4.0f truth %-40s named %-40s %s %.1f s\n", r,
                    run.type.c_str(), run.lambda, Join(run.truth).c_str(), Join(run.named).c_str(),
                    run.failed ? ("FAILED: " + run.message).c_str() : "", run.seconds);
@@ -352,113 +353,13 @@ void RunBench(const BenchArguments& args) {
   std::vector<std::thread> threads;
   for (int t = 0; t < std::max(1, args.jobs); ++t) threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
+  write_failed |= std::fclose(csv) != 0;
+  if (write_failed) throw CommandError(kExitFailure, csv_path + ": write failed");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-
-  std::ostringstream csv;
-  csv << "run,type,lambda,truth,named,unexplained,detected,top1,all_named,wrong_name,failed,"
-         "rms_holdout_baseline_px,rms_holdout_final_px,rms_holdout_oracle_px,gap_closure,seconds,"
-         "discover_seconds,discover_cpu_seconds,truth_q,truth_T,truth_p_holm,truth_separability,"
-         "truth_in_range,first_decision,stop_reason\n";
-  for (size_t r = 0; r < results.size(); ++r) {
-    const RunResult& run = results[r];
-    csv << r << "," << run.type << "," << run.lambda << "," << Join(run.truth) << ","
-        << Join(run.named) << "," << Join(run.unexplained) << "," << run.detected << "," << run.top1
-        << "," << run.all_named << "," << run.wrong_name << "," << run.failed << "," << run.rms_base
-        << "," << run.rms_final << "," << run.rms_oracle << "," << run.closure << "," << run.seconds
-        << "," << run.discover_seconds << "," << run.discover_cpu_seconds << ","
-        << run.truth_record.q << "," << run.truth_record.T << "," << run.truth_record.p_holm << ","
-        << run.truth_record.separability << "," << run.truth_record.in_range << ",\""
-        << run.first_decision << "\",\"" << run.stop_reason << "\"\n";
-  }
   std::printf("robocal bench discover: %d runs, seed %llu, %d poses, noise %.2f px, %d jobs, %.0f s\n",
               args.runs, static_cast<unsigned long long>(args.seed), args.poses, args.noise_px,
               args.jobs, wall);
-  // Null data.
-  int null_runs = 0, null_fp = 0, failed = 0;
-  for (const RunResult& run : results) {
-    failed += run.failed;
-    if (run.failed || run.type != "null") continue;
-    ++null_runs;
-    null_fp += run.wrong_name;
-  }
-  std::printf("failed runs: %d\n", failed);
-  if (null_runs > 0) {
-    std::printf("null data: a false effect named in %d of %d runs (%.1f %%)\n", null_fp, null_runs,
-                100.0 * null_fp / null_runs);
-  }
-  std::printf("%-8s %6s %5s %9s %9s %9s %12s %14s %12s %13s\n", "case", "lambda", "runs", "detected",
-              "top1|det", "all", "closure(med)", "final/oracle", "closure>=0.9", "ratio<=1.05");
-  for (const std::string type : {"single", "double"}) {
-    std::set<double> bands;  // the bands this type was run at
-    for (const RunResult& run : results) {
-      if (!run.failed && run.type == type) bands.insert(run.lambda);
-    }
-    for (double lambda : bands) {
-      int n = 0, detected = 0, top1 = 0, all_named = 0, closed = 0, near_oracle = 0;
-      std::vector<double> closures, ratios;
-      for (const RunResult& run : results) {
-        if (run.failed || run.type != type || run.lambda != lambda) continue;
-        ++n;
-        detected += run.detected;
-        top1 += run.top1;
-        all_named += run.all_named;
-        if (run.detected && std::isfinite(run.closure)) closures.push_back(run.closure);
-        if (run.rms_oracle > 0) ratios.push_back(run.rms_final / run.rms_oracle);
-        // Of the detected runs: the gap closed to 0.9, the held-out RMS within 5 % of the oracle's.
-        if (run.detected) {
-          closed += std::isfinite(run.closure) && run.closure >= 0.9;
-          near_oracle += run.rms_oracle > 0 && run.rms_final <= 1.05 * run.rms_oracle;
-        }
-      }
-      if (n == 0) continue;
-      std::sort(closures.begin(), closures.end());
-      std::sort(ratios.begin(), ratios.end());
-      const double closure = closures.empty() ? std::nan("") : closures[closures.size() / 2];
-      const double ratio = ratios.empty() ? std::nan("") : ratios[ratios.size() / 2];
-      const auto share = [&](int k) { return detected ? 100.0 * k / detected : 0.0; };
-      std::printf("%-8s %6.0f %5d %8.0f%% %8.0f%% %8.0f%% %12.2f %14.3f %11.0f%% %12.0f%%\n",
-                  type.c_str(), lambda, n, 100.0 * detected / n, share(top1),
-                  100.0 * all_named / n, closure, ratio, share(closed), share(near_oracle));
-    }
-  }
-  int outside = 0, outside_right = 0, outside_wrong = 0;
-  for (const RunResult& run : results) {
-    if (run.failed || run.type != "outside") continue;
-    ++outside;
-    outside_right += run.top1;
-    outside_wrong += run.wrong_name;
-  }
-  if (outside > 0) {
-    std::printf("outside the library: unexplained.<right variable> in %d of %d runs (%.0f %%), "
-                "a name given in %d (%.0f %%)\n",
-                outside_right, outside, 100.0 * outside_right / outside, outside_wrong,
-                100.0 * outside_wrong / outside);
-  }
-  int absorbed = 0, absorbed_right = 0;
-  for (const RunResult& run : results) {
-    if (run.failed || run.type != "absorbed") continue;
-    ++absorbed;
-    absorbed_right += run.top1;
-  }
-  if (absorbed > 0) {
-    std::printf("absorbed by the model's own parameters: no name in %d of %d runs (%.0f %%)\n",
-                absorbed_right, absorbed, 100.0 * absorbed_right / absorbed);
-  }
-  std::vector<double> walls, cpus;
-  for (const RunResult& run : results) {
-    if (run.failed) continue;
-    walls.push_back(run.discover_seconds);
-    cpus.push_back(run.discover_cpu_seconds);
-  }
-  if (!walls.empty()) {
-    std::sort(walls.begin(), walls.end());
-    std::sort(cpus.begin(), cpus.end());
-    std::printf("discover alone (split, baseline, loop; per run, 1 thread): median %.2f s wall "
-                "(max %.2f), median %.2f s CPU (max %.2f)\n",
-                walls[walls.size() / 2], walls.back(), cpus[cpus.size() / 2], cpus.back());
-  }
-  ThrowIfError(EnsureDirectory(args.out));
-  ThrowIfError(WriteFileAtomically(csv_path, csv.str()));
+  PrintBenchDiscoverSummary(results);
   std::printf("wrote %s\n", csv_path.c_str());
 }
 
@@ -482,8 +383,19 @@ void AddBenchDiscoverCommand(CLI::App& bench) {
   command->add_option("--lambdas", args->lambdas,
                       "comma-separated noncentrality bands of the single-effect runs")
       ->capture_default_str();
-  command->add_option("--out", args->out, "folder for discover.csv")->capture_default_str();
-  command->callback([args] { RunBench(*args); });
+  command->add_option("--out", args->out,
+                      "folder for discover.csv (one line per run, appended as each run finishes)")
+      ->capture_default_str();
+  command->add_option("--summarize", args->summarize,
+                      "print the table of an existing discover.csv (also of a stopped run) and exit; "
+                      "no runs");
+  command->callback([args] {
+    if (!args->summarize.empty()) {
+      SummarizeCsv(args->summarize);
+    } else {
+      RunBench(*args);
+    }
+  });
 }
 
 }  // namespace robocal::cli
