@@ -123,6 +123,13 @@ StatusOr<Scored> ScoreAll(const CalibrationProblemInput& fit, const SystemState&
       const double rho = scored.tester->SignatureCorrelation(
           scored.candidates[named[a]].candidate.parameters,
           scored.candidates[named[b]].candidate.parameters);
+      for (const auto& [self, other] : {std::pair(named[a], named[b]), std::pair(named[b], named[a])}) {
+        CandidateResult& c = scored.candidates[self];
+        if (rho > c.nearest_correlation) {
+          c.nearest_correlation = rho;
+          c.nearest = scored.candidates[other].candidate.name;
+        }
+      }
       if (rho > kEquivalenceCorrelation) {
         parent[root(named[a])] = root(named[b]);
         correlation[{named[a], named[b]}] = rho;
@@ -243,25 +250,14 @@ HoldoutComparison CompareHoldout(const Eigen::VectorXd& before, const Eigen::Vec
   return comparison;
 }
 
+// RMS = sqrt(|e|^2 / n_points), e the whitened residuals of PredictionResiduals.
 StatusOr<double> PredictionRms(const CalibrationProblemInput& like,
                                const std::vector<CaptureObservations>& captures,
                                const SystemState& state) {
-  if (captures.empty()) return 0.0;
-  SystemState copy = state;
-  CalibrationProblemInput input = like;
-  input.start = copy;
-  input.captures = captures;
-  input.estimated.clear();
-  AdjustmentProblem problem(&copy);
-  std::vector<std::string> notes;
-  Status status = AddReprojectionTerms(input, &problem, &notes);
-  if (!status.ok()) return status;
-  status = problem.Finalize();
-  if (!status.ok()) return status;
-  const Linearization lin = problem.Linearize(1, false);
-  const int points = problem.NumObservationRows() / 2;
-  if (points == 0) return Status::Error("no held-out point projects into the camera");
-  return std::sqrt(lin.weighted_square_sum / points);
+  StatusOr<Eigen::VectorXd> residuals = PredictionResiduals(like, captures, state);
+  if (!residuals.ok()) return residuals.status();
+  if (residuals->size() == 0) return 0.0;
+  return std::sqrt(residuals->squaredNorm() / (0.5 * static_cast<double>(residuals->size())));
 }
 
 StatusOr<std::vector<CandidateResult>> ScoreCandidates(const CalibrationProblemInput& fit,
