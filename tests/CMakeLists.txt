@@ -45,6 +45,7 @@ set(TEST_DATASET_SOURCES
 )
 set(TEST_ADJUSTMENT_SOURCES
   support/synthetic_scene.cc
+  support/discovery_baseline.cc
   test_f_distribution.cc
   test_reprojection_cost.cc
   test_calibration.cc

@@ -20,6 +20,7 @@
 #include "robocal/reprojection_cost.h"
 #include "robocal/residual_diagnostics.h"
 #include "robocal/score_test.h"
+#include "support/discovery_baseline.h"
 #include "support/gradient_check.h"
 #include "support/synthetic_scene.h"
 
@@ -142,30 +143,7 @@ TEST(EffectLibrary, HookJacobiansMatchCentralDifferences) {
   EXPECT_TRUE(check.Within(tolerance));
 }
 
-// A scene with an injected effect, its baseline fit and the fit input.
-struct Baseline {
-  testing::SyntheticScene scene;
-  CalibrationProblemInput input;
-  CalibrationResult result;
-};
-
-Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px,
-                     int poses = 20) {
-  testing::SceneOptions options;
-  options.seed = seed;
-  options.poses_per_station = poses;
-  options.noise_px = noise_px;
-  Baseline baseline{testing::MakeSyntheticScene(options), {}, {}};
-  EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
-                            baseline.scene.control_points, kCentre, &baseline.scene.captures)
-                  .ok());
-  baseline.input = testing::InputFor(baseline.scene, baseline.scene.truth);
-  StatusOr<CalibrationResult> result = Calibrate(baseline.input, {});
-  EXPECT_TRUE(result.ok()) << result.message();
-  baseline.result = std::move(result).value();
-  baseline.input.start = baseline.result.state;
-  return baseline;
-}
+using Baseline = testing::DiscoveryBaseline;  // tests/support/discovery_baseline.h
 
 TEST(ScoreTest, PredictsTheRefitDropAndTheEstimates) {
   // A gear-ratio error of joint 2 that the offsets cannot absorb: the score
@@ -176,7 +154,7 @@ TEST(ScoreTest, PredictsTheRefitDropAndTheEstimates) {
   for (double scale : {-3e-3, 4e-3}) {
     InjectedEffects effects;
     effects.parameters["joint_scale.j2"] = scale;
-    Baseline baseline = FitBaseline(21, effects, 0.3);
+    Baseline baseline = testing::FitDiscoveryBaseline(21, effects, 0.3);
     double sigma0 = 0.0;
     StatusOr<std::vector<CandidateResult>> scores =
         ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, &sigma0, nullptr);
@@ -217,7 +195,7 @@ TEST(ScoreTest, PredictsTheRefitDropOfATwoParameterCandidate) {
   InjectedEffects effects;
   effects.parameters["camera_decentering.P1"] = 9e-4;
   effects.parameters["camera_decentering.P2"] = -6e-4;
-  Baseline baseline = FitBaseline(23, effects, 0.3);
+  Baseline baseline = testing::FitDiscoveryBaseline(23, effects, 0.3);
   StatusOr<std::vector<CandidateResult>> scores =
       ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
   ASSERT_TRUE(scores.ok()) << scores.message();
@@ -267,7 +245,7 @@ TEST(ScoreTest, NullStatisticFollowsItsDistributionOverSeeds) {
   double sum_T = 0.0;
   int below = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    Baseline baseline = FitBaseline(500 + seed, {}, 0.5, 10);
+    Baseline baseline = testing::FitDiscoveryBaseline(500 + seed, {}, 0.5, 10);
     StatusOr<std::vector<CandidateResult>> scores =
         ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
     ASSERT_TRUE(scores.ok()) << scores.message();
@@ -337,7 +315,7 @@ TEST(Discovery, NamesAHiddenElasticJointAndTheHeldOutGapShrinks) {
   ASSERT_TRUE(RegisterEffectLibrary().ok());
   InjectedEffects effects;
   effects.parameters["joint_elastic.j2"] = 2e-4;  // rad per N m
-  Baseline baseline = FitBaseline(31, effects, 0.3, 24);
+  Baseline baseline = testing::FitDiscoveryBaseline(31, effects, 0.3, 24);
   // Held out: every fourth capture.
   CalibrationProblemInput fit = baseline.input;
   std::vector<CaptureObservations> holdout;
@@ -366,7 +344,7 @@ TEST(Discovery, NullDataNamesNothing) {
   ASSERT_TRUE(RegisterEffectLibrary().ok());
   int named = 0;
   for (int seed = 1; seed <= 4; ++seed) {
-    Baseline baseline = FitBaseline(700 + seed, {}, 0.5, 16);
+    Baseline baseline = testing::FitDiscoveryBaseline(700 + seed, {}, 0.5, 16);
     CalibrationProblemInput fit = baseline.input;
     std::vector<CaptureObservations> holdout;
     fit.captures.clear();

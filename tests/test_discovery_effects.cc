@@ -18,6 +18,7 @@
 #include "robocal/kinematics.h"
 #include "robocal/reprojection_cost.h"
 #include "robocal/residual_diagnostics.h"
+#include "support/discovery_baseline.h"
 #include "support/gradient_check.h"
 #include "support/synthetic_scene.h"
 
@@ -26,29 +27,7 @@ namespace {
 
 const Eigen::Vector2d kCentre(640.0, 512.0);
 
-// The baseline fit of a synthetic scene with injected effects.
-struct Baseline {
-  testing::SyntheticScene scene;
-  CalibrationProblemInput input;
-  CalibrationResult result;
-};
-
-Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px, int poses) {
-  testing::SceneOptions options;
-  options.seed = seed;
-  options.poses_per_station = poses;
-  options.noise_px = noise_px;
-  Baseline baseline{testing::MakeSyntheticScene(options), {}, {}};
-  EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
-                            baseline.scene.control_points, kCentre, &baseline.scene.captures)
-                  .ok());
-  baseline.input = testing::InputFor(baseline.scene, baseline.scene.truth);
-  StatusOr<CalibrationResult> result = Calibrate(baseline.input, {});
-  EXPECT_TRUE(result.ok()) << result.message();
-  baseline.result = std::move(result).value();
-  baseline.input.start = baseline.result.state;
-  return baseline;
-}
+using Baseline = testing::DiscoveryBaseline;  // tests/support/discovery_baseline.h
 
 TEST(Periodogram, FalseAlarmRateOverSeedsIsAtMostItsLevel) {
   // No structure: y ~ N(0, 0.4^2) at uniform angles. Family-wise level 5 %
@@ -113,8 +92,8 @@ TEST(ResidualDiagnostics, GravityTorqueProfileShowsAHiddenElasticityAndNotNullDa
   ASSERT_TRUE(RegisterEffectLibrary().ok());
   InjectedEffects effects;
   effects.parameters["joint_elastic.j2"] = 2e-4;
-  const Baseline elastic = FitBaseline(31, effects, 0.3, 24);
-  const Baseline null = FitBaseline(31, {}, 0.3, 24);
+  const Baseline elastic = testing::FitDiscoveryBaseline(31, effects, 0.3, 24);
+  const Baseline null = testing::FitDiscoveryBaseline(31, {}, 0.3, 24);
   const std::vector<ResidualDiagnostic> with = ResidualDiagnostics(elastic.input, elastic.result, kCentre);
   const std::vector<ResidualDiagnostic> without = ResidualDiagnostics(null.input, null.result, kCentre);
   for (const char* name : {"joint2_direction", "joint2_gravity_torque", "target_tilt",

@@ -1,0 +1,28 @@
+#include "discovery_baseline.h"
+
+#include <utility>
+
+#include <gtest/gtest.h>
+
+namespace robocal::testing {
+
+DiscoveryBaseline FitDiscoveryBaseline(std::uint64_t seed, const InjectedEffects& effects,
+                                       double noise_px, int poses_per_station) {
+  SceneOptions options;
+  options.seed = seed;
+  options.poses_per_station = poses_per_station;
+  options.noise_px = noise_px;
+  DiscoveryBaseline baseline{MakeSyntheticScene(options), {}, {}};
+  EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
+                            baseline.scene.control_points, kDiscoveryImageCentre,
+                            &baseline.scene.captures)
+                  .ok());
+  baseline.input = InputFor(baseline.scene, baseline.scene.truth);
+  StatusOr<CalibrationResult> result = Calibrate(baseline.input, {});
+  EXPECT_TRUE(result.ok()) << result.message();
+  if (result.ok()) baseline.result = std::move(result).value();
+  baseline.input.start = baseline.result.state;
+  return baseline;
+}
+
+}  // namespace robocal::testing
