@@ -38,6 +38,7 @@ namespace {
 
 struct BenchArguments {
   int runs = 50;
+  int first_run = 0;  // runs first_run .. first_run + runs - 1 (seed + r, case of r)
   std::uint64_t seed = 1;
   int jobs = 2;
   int poses = 30;
@@ -214,7 +215,8 @@ RunResult OneRun(const Scenario& scenario, const BenchArguments& args, int index
     run.first_decision = report.iterations.front().decision;
     for (const CandidateResult& c : report.iterations.front().candidates) {
       if (run.truth.empty() || c.candidate.name != run.truth.front()) continue;
-      run.truth_record = {true, c.test.q, c.test.T, c.p_holm, c.test.separability, c.in_range};
+      run.truth_record = {true,         c.test.q,  c.test.T,  c.p_holm, c.test.separability,
+                          c.in_range,   c.nearest, c.nearest_correlation};
     }
   }
   run.named = report.named;
@@ -341,11 +343,11 @@ void RunBench(const BenchArguments& args) {
   const auto started = std::chrono::steady_clock::now();
   const auto worker = [&] {
     for (int r = next++; r < args.runs; r = next++) {
-      results[static_cast<size_t>(r)] = OneRun(scenario, parsed, r, types);
+      results[static_cast<size_t>(r)] = OneRun(scenario, parsed, args.first_run + r, types);
       const RunResult& run = results[static_cast<size_t>(r)];
       std::lock_guard<std::mutex> lock(print);
       write_failed |= std::fputs(BenchDiscoverCsvRow(run).c_str(), csv) < 0 || std::fflush(csv) != 0;
-      std::fprintf(stderr, "run %3d %-7s lambda %4.0f truth %-40s named %-40s %s %.1f s\n", r,
+      std::fprintf(stderr, "run %3d %-7s lambda %4.0f truth %-40s named %-40s %s %.1f s\n", run.index,
                    run.type.c_str(), run.lambda, Join(run.truth).c_str(), Join(run.named).c_str(),
                    run.failed ? ("FAILED: " + run.message).c_str() : "", run.seconds);
     }
@@ -374,6 +376,11 @@ void AddBenchDiscoverCommand(CLI::App& bench) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   command->add_option("--seed", args->seed, "seed of run 0 (run r uses seed + r)")->capture_default_str();
+  command->add_option("--first-run", args->first_run,
+                      "index of the first run (runs first-run .. first-run + runs - 1, each with the "
+                      "seed, case and lambda it has in a full bench): repeats one run of a bench")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   command->add_option("--jobs", args->jobs, "runs in parallel")->check(CLI::Range(1, 64))->capture_default_str();
   command->add_option("--poses", args->poses, "captures per run")->check(CLI::Range(6, 1000))->capture_default_str();
   command->add_option("--noise", args->noise_px, "pixel noise (px)")->check(CLI::Range(0.01, 10.0))->capture_default_str();

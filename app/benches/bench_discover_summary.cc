@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iomanip>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -14,12 +15,18 @@
 namespace robocal::cli {
 namespace {
 
-constexpr const char* kHeader =
-    "run,type,lambda,truth,named,unexplained,detected,top1,all_named,wrong_name,failed,"
-    "rms_holdout_baseline_px,rms_holdout_final_px,rms_holdout_oracle_px,gap_closure,seconds,"
-    "discover_seconds,discover_cpu_seconds,truth_q,truth_T,truth_p_holm,truth_separability,"
-    "truth_in_range,first_decision,stop_reason,message";
-constexpr size_t kFields = 26;
+// The columns of discover.csv, in order. Files of earlier versions lack the
+// last ones (kOptionalColumns); the reader takes columns by name.
+const std::vector<std::string>& Columns() {
+  static const std::vector<std::string> columns = {
+      "run", "type", "lambda", "truth", "named", "unexplained", "detected", "top1", "all_named",
+      "wrong_name", "failed", "rms_holdout_baseline_px", "rms_holdout_final_px",
+      "rms_holdout_oracle_px", "gap_closure", "seconds", "discover_seconds", "discover_cpu_seconds",
+      "truth_q", "truth_T", "truth_p_holm", "truth_separability", "truth_in_range",
+      "first_decision", "stop_reason", "message", "truth_nearest", "truth_nearest_correlation"};
+  return columns;
+}
+constexpr size_t kOptionalColumns = 2;
 
 std::string Join(const std::vector<std::string>& items) {
   std::string text;
@@ -81,40 +88,53 @@ bool ParseNumber(const std::string& text, double* value) {
   return end != nullptr && *end == '\0';
 }
 
-// The run of one CSV line; false when a numeric field is not a number.
-bool ParseRow(const std::vector<std::string>& f, RunResult* run) {
-  double v[kFields] = {};
-  for (size_t k : {0, 2, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22}) {
-    if (!ParseNumber(f[k], &v[k])) return false;
+// The run of one CSV line (fields by column name, `column` from the
+// header); false when a numeric field is not a number.
+bool ParseRow(const std::vector<std::string>& f, const std::map<std::string, size_t>& column,
+              RunResult* run) {
+  bool ok = true;
+  const auto text = [&](const std::string& name) -> std::string {
+    const auto it = column.find(name);
+    return it == column.end() ? std::string() : f[it->second];
+  };
+  const auto number = [&](const std::string& name) {
+    double value = std::nan("");
+    if (column.count(name)) ok &= ParseNumber(text(name), &value);
+    return value;
+  };
+  const auto flag = [&](const std::string& name) { return number(name) != 0; };
+  run->index = static_cast<int>(number("run"));
+  run->type = text("type");
+  run->lambda = number("lambda");
+  run->truth = Split(text("truth"));
+  run->named = Split(text("named"));
+  run->unexplained = Split(text("unexplained"));
+  run->detected = flag("detected");
+  run->top1 = flag("top1");
+  run->all_named = flag("all_named");
+  run->wrong_name = flag("wrong_name");
+  run->failed = flag("failed");
+  run->rms_base = number("rms_holdout_baseline_px");
+  run->rms_final = number("rms_holdout_final_px");
+  run->rms_oracle = number("rms_holdout_oracle_px");
+  run->closure = number("gap_closure");
+  run->seconds = number("seconds");
+  run->discover_seconds = number("discover_seconds");
+  run->discover_cpu_seconds = number("discover_cpu_seconds");
+  run->truth_record.q = static_cast<int>(number("truth_q"));
+  run->truth_record.T = number("truth_T");
+  run->truth_record.p_holm = number("truth_p_holm");
+  run->truth_record.separability = number("truth_separability");
+  run->truth_record.in_range = flag("truth_in_range");
+  run->truth_record.present = std::isfinite(run->truth_record.T);
+  run->first_decision = text("first_decision");
+  run->stop_reason = text("stop_reason");
+  run->message = text("message");
+  run->truth_record.nearest = text("truth_nearest");
+  if (column.count("truth_nearest_correlation")) {
+    run->truth_record.nearest_correlation = number("truth_nearest_correlation");
   }
-  run->index = static_cast<int>(v[0]);
-  run->type = f[1];
-  run->lambda = v[2];
-  run->truth = Split(f[3]);
-  run->named = Split(f[4]);
-  run->unexplained = Split(f[5]);
-  run->detected = v[6] != 0;
-  run->top1 = v[7] != 0;
-  run->all_named = v[8] != 0;
-  run->wrong_name = v[9] != 0;
-  run->failed = v[10] != 0;
-  run->rms_base = v[11];
-  run->rms_final = v[12];
-  run->rms_oracle = v[13];
-  run->closure = v[14];
-  run->seconds = v[15];
-  run->discover_seconds = v[16];
-  run->discover_cpu_seconds = v[17];
-  run->truth_record.q = static_cast<int>(v[18]);
-  run->truth_record.T = v[19];
-  run->truth_record.p_holm = v[20];
-  run->truth_record.separability = v[21];
-  run->truth_record.in_range = v[22] != 0;
-  run->truth_record.present = std::isfinite(v[19]);
-  run->first_decision = f[23];
-  run->stop_reason = f[24];
-  run->message = f[25];
-  return true;
+  return ok;
 }
 
 // log P(X = j) for X ~ Binomial(n, p), 0 < p < 1.
@@ -166,7 +186,11 @@ double Median(std::vector<double> values) {
 
 }  // namespace
 
-std::string BenchDiscoverCsvHeader() { return std::string(kHeader) + "\n"; }
+std::string BenchDiscoverCsvHeader() {
+  std::string header;
+  for (const std::string& column : Columns()) header += (header.empty() ? "" : ",") + column;
+  return header + "\n";
+}
 
 std::string BenchDiscoverCsvRow(const RunResult& run) {
   std::ostringstream csv;
@@ -179,7 +203,7 @@ std::string BenchDiscoverCsvRow(const RunResult& run) {
       << run.truth_record.q << "," << run.truth_record.T << "," << run.truth_record.p_holm << ","
       << run.truth_record.separability << "," << run.truth_record.in_range << ","
       << Quoted(run.first_decision) << "," << Quoted(run.stop_reason) << "," << Quoted(run.message)
-      << "\n";
+      << "," << run.truth_record.nearest << "," << run.truth_record.nearest_correlation << "\n";
   return csv.str();
 }
 
@@ -189,9 +213,15 @@ StatusOr<BenchDiscoverCsv> ReadBenchDiscoverCsv(const std::string& path) {
   BenchDiscoverCsv csv;
   std::stringstream lines(*text);
   std::string line;
-  if (!std::getline(lines, line) || line != kHeader) {
-    return Status::Error(path + ": line 1: expected the header of a bench discover CSV (\"" +
-                         std::string(kHeader).substr(0, 40) + "...\")");
+  std::getline(lines, line);
+  const std::vector<std::string> header = Fields(line);
+  std::map<std::string, size_t> column;
+  for (size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
+  for (size_t k = 0; k + kOptionalColumns < Columns().size(); ++k) {
+    if (!column.count(Columns()[k])) {
+      return Status::Error(path + ": line 1: expected the header of a bench discover CSV, "
+                                  "with the column \"" + Columns()[k] + "\"");
+    }
   }
   const bool complete_last_line = !text->empty() && text->back() == '\n';
   while (std::getline(lines, line)) {
@@ -199,7 +229,8 @@ StatusOr<BenchDiscoverCsv> ReadBenchDiscoverCsv(const std::string& path) {
     if (line.empty()) continue;
     RunResult run;
     const std::vector<std::string> fields = Fields(line);
-    if ((last && !complete_last_line) || fields.size() != kFields || !ParseRow(fields, &run)) {
+    if ((last && !complete_last_line) || fields.size() != header.size() ||
+        !ParseRow(fields, column, &run)) {
       ++csv.skipped_lines;
       continue;
     }
@@ -244,6 +275,7 @@ void PrintBenchDiscoverSummary(const std::vector<RunResult>& results) {
     int all_detected = 0, all_top1 = 0;
     for (double lambda : bands) {
       int n = 0, detected = 0, top1 = 0, all_named = 0, closed = 0, near_oracle = 0;
+      int with_gap = 0;  // detected runs whose oracle predicts the held-out captures better
       std::vector<double> closures, ratios;
       for (const RunResult& run : results) {
         if (run.failed || run.type != type || run.lambda != lambda) continue;
@@ -255,6 +287,7 @@ void PrintBenchDiscoverSummary(const std::vector<RunResult>& results) {
         if (run.detected && run.rms_oracle > 0) ratios.push_back(run.rms_final / run.rms_oracle);
         // Of the detected runs: the gap closed to 0.9, the held-out RMS within 5 % of the oracle's.
         if (run.detected) {
+          with_gap += std::isfinite(run.closure);
           closed += std::isfinite(run.closure) && run.closure >= 0.9;
           near_oracle += run.rms_oracle > 0 && run.rms_final <= 1.05 * run.rms_oracle;
         }
@@ -266,8 +299,11 @@ void PrintBenchDiscoverSummary(const std::vector<RunResult>& results) {
       std::printf("  detected (a name given)          %s\n", Rate(detected, n).c_str());
       std::printf("  top-1 right (or its class) | det %s\n", Rate(top1, detected).c_str());
       std::printf("  all true effects named           %s\n", Rate(all_named, n).c_str());
-      std::printf("  gap closure >= 0.9 | det         %s (median %.3f)\n",
-                  Rate(closed, detected).c_str(), Median(closures));
+      // Closure is undefined when the oracle does not beat the baseline on the
+      // held-out captures (the effect is below their noise there).
+      std::printf("  gap closure >= 0.9 | det, gap>0  %s (median %.3f; %d detected without a "
+                  "held-out gap)\n",
+                  Rate(closed, with_gap).c_str(), Median(closures), detected - with_gap);
       std::printf("  final <= 1.05 x oracle RMS | det %s (median ratio %.4f, max %.4f)\n",
                   Rate(near_oracle, detected).c_str(), Median(ratios),
                   ratios.empty() ? std::nan("") : *std::max_element(ratios.begin(), ratios.end()));

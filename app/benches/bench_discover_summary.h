@@ -19,6 +19,10 @@ struct TruthRecord {
   int q = 0;
   double T = std::nan(""), p_holm = std::nan(""), separability = std::nan("");
   bool in_range = false;
+  // Its most correlated other named candidate and the canonical correlation
+  // of their projected signatures (CandidateResult::nearest).
+  std::string nearest;
+  double nearest_correlation = std::nan("");
 };
 
 struct RunResult {
@@ -44,7 +48,8 @@ std::string BenchDiscoverCsvHeader();
 // quotes inside doubled (RFC 4180); lists are joined with '+', "-" if empty.
 std::string BenchDiscoverCsvRow(const RunResult& run);
 
-// Reads a discover.csv written by the bench, whole or cut off by a stop.
+// Reads a discover.csv written by the bench, whole or cut off by a stop;
+// columns by name (files without the newest columns are read too).
 // A last line without its newline, or any line with the wrong number of
 // fields, is skipped and counted in `skipped_lines` (a stopped run may leave
 // half a line). Errors name the file: cannot read, or a header that is not

@@ -33,7 +33,9 @@ ojson CandidateJson(const CandidateResult& c) {
                {"sigma", Vector(c.test.sigma)},
                {"separability", Number(c.test.separability)},
                {"in_range", c.in_range},
-               {"class", c.equivalence_class}};
+               {"class", c.equivalence_class},
+               {"nearest", c.nearest},
+               {"nearest_correlation", Number(c.nearest_correlation)}};
 }
 
 ojson DiagnosticsJson(const std::vector<ResidualDiagnostic>& diagnostics) {

@@ -52,6 +52,10 @@ struct CandidateResult {
   double p_holm = 1.0;
   bool in_range = true;
   int equivalence_class = -1;       // index into DiscoveryIteration::classes, or -1
+  // The other identifiable named candidate whose projected signature
+  // correlates most with this one (ScoreTester::SignatureCorrelation; "" if none).
+  std::string nearest;
+  double nearest_correlation = 0.0;
 };
 
 struct EquivalenceClass {
