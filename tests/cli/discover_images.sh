@@ -7,7 +7,7 @@
 # Usage: bash discover_images.sh PATH/TO/robocal
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 
-"$robocal" simulate --out "$work/sim" --seed 5 --poses 16 --images --image-noise-grey 20 \
+"$robocal" simulate --out "$work/sim" --seed 5 --poses 16 --images \
   --supersampling 2 --inject joint2.elastic=3e-5 > /dev/null ||
   { echo "FAIL: simulate --inject --images failed"; exit 1; }
 [ -f "$work/sim/dataset_images.json" ] || { echo "FAIL: no dataset_images.json"; exit 1; }

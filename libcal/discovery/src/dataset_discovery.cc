@@ -4,6 +4,7 @@
 #include <set>
 
 #include "robocal/adjustment_problem.h"
+#include "robocal/circle_bias.h"
 #include "robocal/effect_library.h"
 #include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
@@ -52,6 +53,28 @@ CalibrationProblemInput FitInput(const CameraCalibrationRun& run) {
   }
   fit.captures = std::move(kept);
   return fit;
+}
+
+// The perspective bias of circle centres (paper Section 5.6, circle_bias.h)
+// removed from detected ellipse centres at the baseline solution x^:
+//   l_corrected = l_raw - b(x^),  b = centre(ellipse of the projected circle) - pi(T_s_w p_w)
+// The baseline's bias-correction rounds do this inside RunCameraCalibration
+// but return the raw points; the discovery fits, the score tests and the
+// held-out captures need the same corrected points, or the bias (up to
+// ~0.1 px, smooth in the plate tilt and so in the joint angles) is structure
+// no model effect explains. b is kept at x^ through the loop (it changes with
+// the parameters far below the detection noise).
+Status CorrectCircleBias(const SystemState& baseline, const CalibrationProblemInput& like,
+                         std::vector<CaptureObservations>* captures) {
+  for (CaptureObservations& capture : *captures) {
+    StatusOr<std::vector<ImagePoint>> corrected =
+        CorrectCircleCentres(*like.sensor, baseline.intrinsics.data(),
+                             CaptureSensorFromWorld(baseline, capture), like.control_points,
+                             capture.points);
+    if (!corrected.ok()) return corrected.status().WithPrefix(capture.label + ": ");
+    capture.points = std::move(corrected).value();
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -126,6 +149,13 @@ StatusOr<DatasetDiscovery> DiscoverOnDataset(Dataset* dataset, const HoldoutOpti
     if (holdout_labels.count(capture.label)) out.holdout.push_back(std::move(capture));
   }
   out.image_centre_px = ImageCentre(run->input.start);
+  // Detected ellipse centres: corrected as the baseline corrected them.
+  if (run->bias.has_value() && run->bias->corrected_points > 0 && job.correct_pre_extracted) {
+    Status corrected = CorrectCircleBias(run->result.state, out.fit, &out.fit.captures);
+    if (corrected.ok()) corrected = CorrectCircleBias(run->result.state, out.fit, &out.holdout);
+    if (!corrected.ok()) return Status::Error("circle-centre bias: " + corrected.message());
+    say("circle-centre bias removed from the fit and held-out captures at the baseline solution");
+  }
   StatusOr<DiscoveryReport> report =
       DiscoverModelGaps(out.fit, out.holdout, out.image_centre_px, options, progress);
   if (!report.ok()) return report.status();
