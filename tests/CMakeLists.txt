@@ -154,6 +154,7 @@ set(CLI_TESTS
   validate_agrees.sh
   discover_flow.sh
   discover_images.sh
+  bench_discover_csv.sh
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
 )
