@@ -9,26 +9,14 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "discovery_figures.h"
+#include "figure_test_util.h"
 #include "offscreen_display.h"
 
 namespace robocal::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-int CountColour(const cv::Mat& image, const Rgb& rgb, int tolerance) {
-  int count = 0;
-  for (int y = 0; y < image.rows; ++y) {
-    for (int x = 0; x < image.cols; ++x) {
-      const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
-      count += std::abs(bgr[2] - rgb[0]) <= tolerance && std::abs(bgr[1] - rgb[1]) <= tolerance &&
-                       std::abs(bgr[0] - rgb[2]) <= tolerance
-                   ? 1
-                   : 0;
-    }
-  }
-  return count;
-}
+using robocal::figure_test::CountColour;
 
 int NonWhite(const cv::Mat& image) {
   int count = 0;

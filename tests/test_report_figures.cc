@@ -21,6 +21,7 @@
 #include "correlation_heatmap.h"
 #include "dataset_test_util.h"
 #include "evaluation_bars.h"
+#include "figure_test_util.h"
 #include "offscreen_display.h"
 #include "profile_charts.h"
 #include "report_html.h"
@@ -36,6 +37,8 @@ namespace robocal::report {
 namespace {
 
 namespace fs = std::filesystem;
+using robocal::figure_test::CountColour;
+using robocal::figure_test::CountPixels;
 
 std::string TempFolder(const std::string& name) {
   const fs::path folder = fs::path(testing::TempDir()) / name;
@@ -49,25 +52,6 @@ std::string FileBytes(const std::string& path) {
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return bytes.str();
-}
-
-// Pixels for which `match(r, g, b)` holds.
-int CountPixels(const cv::Mat& image, const std::function<bool(int, int, int)>& match) {
-  int count = 0;
-  for (int y = 0; y < image.rows; ++y) {
-    for (int x = 0; x < image.cols; ++x) {
-      const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
-      count += match(bgr[2], bgr[1], bgr[0]) ? 1 : 0;
-    }
-  }
-  return count;
-}
-
-int CountColour(const cv::Mat& image, int r, int g, int b, int tolerance = 30) {
-  return CountPixels(image, [&](int pr, int pg, int pb) {
-    return std::abs(pr - r) <= tolerance && std::abs(pg - g) <= tolerance &&
-           std::abs(pb - b) <= tolerance;
-  });
 }
 
 const Pose6d kHandEye = (Pose6d() << 0.05, 0.03, 0.1, 0.35, 0.52, 0.70).finished();

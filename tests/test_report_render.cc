@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "figure_test_util.h"
 #include "report_input.h"
 #include "report_renderer.h"
 #include "residual_statistics.h"
@@ -18,6 +19,7 @@ namespace robocal::report {
 namespace {
 
 namespace fs = std::filesystem;
+using robocal::figure_test::CountColour;
 
 std::string TempFolder(const std::string& name) {
   const fs::path folder = fs::path(testing::TempDir()) / name;
@@ -39,21 +41,6 @@ nlohmann::json PoseParameters(const std::string& prefix, const double pose[6]) {
     rows.push_back({{"name", prefix + "." + names[k]}, {"value", pose[k]}, {"estimated", true}});
   }
   return rows;
-}
-
-// Pixels whose colour is within `tolerance` of (r, g, b).
-int CountColour(const cv::Mat& image, int r, int g, int b, int tolerance = 40) {
-  int count = 0;
-  for (int y = 0; y < image.rows; ++y) {
-    for (int x = 0; x < image.cols; ++x) {
-      const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
-      if (std::abs(bgr[2] - r) <= tolerance && std::abs(bgr[1] - g) <= tolerance &&
-          std::abs(bgr[0] - b) <= tolerance) {
-        ++count;
-      }
-    }
-  }
-  return count;
 }
 
 TEST(ReportResidualStatisticsTest, PerImageRmsAndMaximum) {
@@ -188,7 +175,7 @@ TEST(ReportRenderTest, RendersNonTrivialImagesWithoutADisplay) {
   const cv::Mat vectors = cv::imread(folder + "/out/residual_vectors.png", cv::IMREAD_COLOR);
   const cv::Mat field = cv::imread(folder + "/out/residual_field.png", cv::IMREAD_COLOR);
   ASSERT_FALSE(field.empty());
-  EXPECT_GT(CountColour(field, 214, 39, 40), 100);
+  EXPECT_GT(CountColour(field, 214, 39, 40, 40), 100);
   ASSERT_FALSE(scene.empty());
   ASSERT_FALSE(bars.empty());
   ASSERT_FALSE(vectors.empty());
@@ -199,10 +186,10 @@ TEST(ReportRenderTest, RendersNonTrivialImagesWithoutADisplay) {
   }
   // The frusta of station 0 (blue), the base frame's x axis (red), the bars,
   // and the residual vectors (red) are really drawn.
-  const int frustum_pixels = CountColour(scene, 31, 119, 180);
-  const int axis_pixels = CountColour(scene, 220, 30, 30);
-  const int bar_pixels = CountColour(bars, 31, 119, 180);
-  const int vector_pixels = CountColour(vectors, 214, 39, 40);
+  const int frustum_pixels = CountColour(scene, 31, 119, 180, 40);
+  const int axis_pixels = CountColour(scene, 220, 30, 30, 40);
+  const int bar_pixels = CountColour(bars, 31, 119, 180, 40);
+  const int vector_pixels = CountColour(vectors, 214, 39, 40, 40);
   std::printf("frustum %d, axis %d, bar %d, vector %d pixels\n", frustum_pixels, axis_pixels,
               bar_pixels, vector_pixels);
   EXPECT_GT(frustum_pixels, 200);

@@ -18,6 +18,7 @@
 #include "colours.h"
 #include "correlation_heatmap.h"
 #include "dataset_test_util.h"
+#include "figure_test_util.h"
 #include "offscreen_display.h"
 #include "robocal/dataset.h"
 #include "robocal/plugin_context.h"
@@ -30,26 +31,13 @@ namespace robocal::report {
 namespace {
 
 namespace fs = std::filesystem;
+using robocal::figure_test::CountColour;
 
 std::string TempFolder(const std::string& name) {
   const fs::path folder = fs::path(testing::TempDir()) / name;
   fs::remove_all(folder);
   fs::create_directories(folder / "clouds");
   return folder.string();
-}
-
-int CountColour(const cv::Mat& image, const Rgb& rgb, int tolerance) {
-  int count = 0;
-  for (int y = 0; y < image.rows; ++y) {
-    for (int x = 0; x < image.cols; ++x) {
-      const cv::Vec3b bgr = image.at<cv::Vec3b>(y, x);
-      count += std::abs(bgr[2] - rgb[0]) <= tolerance && std::abs(bgr[1] - rgb[1]) <= tolerance &&
-                       std::abs(bgr[0] - rgb[2]) <= tolerance
-                   ? 1
-                   : 0;
-    }
-  }
-  return count;
 }
 
 // A point put on a used face of the object and moved along its normal by
