@@ -153,6 +153,7 @@ set(CLI_TESTS
   validate_agrees.sh
   discover_flow.sh
   discover_images.sh
+  discover_time_scan.sh
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
 )

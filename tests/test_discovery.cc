@@ -123,7 +123,7 @@ TEST(EffectLibrary, HookJacobiansMatchCentralDifferences) {
   for (const std::string& kind : EffectLibraryKinds()) {
     const ParameterBlockKind* k = ParameterBlockRegistry::Global().Find(kind);
     const std::vector<double>& values = state.extensions.at(kind);
-    cost.AddEffect({k->JointEffect(), k->TargetEffect(), k->PixelEffect(), static_cast<int>(values.size())});
+    cost.AddEffect(CaptureReprojectionCost::Effect::Of(*k, static_cast<int>(values.size())));
     blocks.push_back(values);
   }
   // The chain blocks with the slope rule; the effects, linear in their
@@ -408,7 +408,7 @@ TEST(ResidualDiagnostics, BinsFollowAPatternWithinTheirBands) {
     input.captures.push_back(capture);
   }
   const std::vector<ResidualDiagnostic> diagnostics = ResidualDiagnostics(input, result, kCentre, 8);
-  ASSERT_EQ(diagnostics.size(), 4u + 6u);
+  ASSERT_EQ(diagnostics.size(), 4u + 6u + 1u);  // + capture_time; no model: no more
   const ResidualDiagnostic& x = diagnostics[1];
   EXPECT_EQ(x.variable, "image_x");
   ASSERT_EQ(x.bins.size(), 8u);

@@ -1,8 +1,15 @@
-// Discovery's residual diagnostics and image injection (docs/discovery.md):
+// Discovery's time effects, scan candidates, residual diagnostics and image
+// injection (docs/discovery.md): capture times and their fallback to capture
+// order, the Jacobians of the time-dependent kinds against central
+// differences, the drift of each kinematic parameter through the
+// kinematic-parameter hook, hidden drifts named, null data with times naming
+// nothing time-related, a warm-up outside the library reported as
+// unexplained.time, an injected depth scale named on the paper's 3D cell,
 // the periodogram's false-alarm rate over seeds and
 // its power, the model-based diagnostics on data with and without a hidden
 // elasticity, and the sensor / target / pose models that render injected
 // effects into images.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,20 +18,88 @@
 #include <gtest/gtest.h>
 
 #include "robocal/calibration.h"
+#include "robocal/dataset.h"
 #include "robocal/discovery.h"
 #include "robocal/effect_injection.h"
 #include "robocal/effect_library.h"
 #include "robocal/effect_rendering.h"
 #include "robocal/kinematics.h"
+#include "robocal/nominal_model.h"
 #include "robocal/reprojection_cost.h"
 #include "robocal/residual_diagnostics.h"
+#include "robocal/scan_discovery.h"
 #include "support/gradient_check.h"
+#include "support/synthetic_scan_scene.h"
 #include "support/synthetic_scene.h"
 
 namespace robocal {
 namespace {
 
 const Eigen::Vector2d kCentre(640.0, 512.0);
+
+TEST(CaptureTimes, RelativeToTheFirstCaptureElseCaptureOrder) {
+  Dataset dataset;
+  dataset.stations.resize(2);
+  dataset.stations[0].captures.resize(2);
+  dataset.stations[1].captures.resize(1);
+  dataset.stations[0].captures[0].time_s = 100.0;
+  dataset.stations[0].captures[1].time_s = 160.0;
+  dataset.stations[1].captures[0].time_s = 130.0;
+  EXPECT_EQ(CaptureTimes(dataset), (std::vector<double>{0.0, 60.0, 30.0}));
+  dataset.stations[1].captures[0].time_s.reset();  // one capture without a time: order
+  EXPECT_EQ(CaptureTimes(dataset), (std::vector<double>{0.0, 1.0, 2.0}));
+}
+
+TEST(TimeEffects, JacobiansMatchCentralDifferencesAtALaterCaptureTime) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  options.seed = 6;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  SystemState state = scene.truth;
+  ASSERT_TRUE(EnableEffectLibrary(kCentre, &state).ok());
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (double& value : state.extensions.at("joint_drift")) value = 1e-6 * unit(rng);
+  for (double& value : state.extensions.at("generic_time")) value = 1e-4 * unit(rng);
+  const CaptureObservations& capture = scene.captures[3];
+  std::map<int, Eigen::Vector3d> p_w;
+  for (const ControlPoint& point : scene.control_points) p_w[point.id] = point.p_w;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> observed;
+  for (const ImagePoint& point : capture.points) {
+    points.push_back(p_w.at(point.id));
+    observed.push_back(point.p_i);
+  }
+  CaptureReprojectionCost cost(&scene.camera, &state.robot, *capture.joints, points, observed,
+                               std::vector<double>(points.size(), 1.0));
+  cost.SetContext(0, 3, 5400.0);  // 1.5 h after the first capture
+  testing::ParameterBlocks blocks = {{state.hand_eye.data(), state.hand_eye.data() + 6},
+                                     {state.world_base[0].data(), state.world_base[0].data() + 6},
+                                     state.offsets,
+                                     state.intrinsics};
+  // joint_drift through the kinematic-parameter hook (Delta' = Delta + w t),
+  // generic_time through the joint hook.
+  for (const std::string kind : {"joint_drift", "generic_time"}) {
+    const ParameterBlockKind* k = ParameterBlockRegistry::Global().Find(kind);
+    ASSERT_NE(k, nullptr);
+    ASSERT_EQ(k->KinematicEffect() != nullptr, kind == "joint_drift");
+    ASSERT_EQ(k->JointEffect() != nullptr, kind == "generic_time");
+    const std::vector<double>& values = state.extensions.at(kind);
+    cost.AddEffect(CaptureReprojectionCost::Effect::Of(*k, static_cast<int>(values.size())));
+    blocks.push_back(values);
+  }
+  const testing::StepRule slope = testing::SlopeStep();
+  const testing::StepRule step = [&](int block, int column, double value, double largest) {
+    if (block < 4) return slope(block, column, value, largest);
+    return block == 4 ? 1e-8 : 1e-5;  // rad/s, m/s over 5400 s: 5e-5 rad or m; rad per tau^m
+  };
+  const testing::GradientCheckResult check = testing::CheckCostFunctionJacobians(cost, blocks, step);
+  testing::GradientTolerance tolerance;
+  tolerance.relative = 5e-5;
+  tolerance.absolute = 1e-7;
+  tolerance.roundoff = 1e-12;
+  EXPECT_TRUE(check.Within(tolerance));
+}
 
 // The baseline fit of a synthetic scene with injected effects.
 struct Baseline {
@@ -33,12 +108,18 @@ struct Baseline {
   CalibrationResult result;
 };
 
-Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px, int poses) {
+Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double noise_px, int poses,
+                     double seconds_per_capture = 0.0) {
   testing::SceneOptions options;
   options.seed = seed;
   options.poses_per_station = poses;
   options.noise_px = noise_px;
   Baseline baseline{testing::MakeSyntheticScene(options), {}, {}};
+  if (seconds_per_capture > 0.0) {
+    for (size_t j = 0; j < baseline.scene.captures.size(); ++j) {
+      baseline.scene.captures[j].time_s = seconds_per_capture * static_cast<double>(j);
+    }
+  }
   EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
                             baseline.scene.control_points, kCentre, &baseline.scene.captures)
                   .ok());
@@ -48,6 +129,257 @@ Baseline FitBaseline(std::uint64_t seed, const InjectedEffects& effects, double 
   baseline.result = std::move(result).value();
   baseline.input.start = baseline.result.state;
   return baseline;
+}
+
+// A held-out split every fourth capture, and the loop on the rest.
+StatusOr<DiscoveryReport> DiscoverWithHoldout(const Baseline& baseline) {
+  CalibrationProblemInput fit = baseline.input;
+  std::vector<CaptureObservations> holdout;
+  fit.captures.clear();
+  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
+  }
+  DiscoveryOptions options;
+  options.propose_fixing = false;
+  return DiscoverModelGaps(fit, holdout, kCentre, options);
+}
+
+bool TimeRelated(const std::string& name) {
+  return name.find(".drift.") != std::string::npos || name == "unexplained.time";
+}
+
+TEST(TimeEffects, NamesAHiddenJointDrift) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  InjectedEffects effects;
+  // 2e-7 rad/s over 24 captures a minute apart: 2.8e-4 rad of drift.
+  effects.parameters["joint_drift.j3.theta"] = 2e-7;
+  Baseline baseline = FitBaseline(41, effects, 0.3, 24, 60.0);
+  const StatusOr<DiscoveryReport> report = DiscoverWithHoldout(baseline);
+  ASSERT_TRUE(report.ok()) << report.message();
+  ASSERT_FALSE(report->named.empty());
+  EXPECT_EQ(report->named[0], "joint3.drift.theta");
+  std::printf("drift: held-out RMS %.4f -> %.4f px\n", report->rms_holdout_baseline_px,
+              report->rms_holdout_final_px);
+  EXPECT_LT(report->rms_holdout_final_px, 0.8 * report->rms_holdout_baseline_px);
+  ASSERT_FALSE(report->iterations.front().added.empty());
+  const AddedParameter& added = report->iterations.front().added[0];
+  EXPECT_NEAR(added.value, 2e-7, 4.0 * added.std);
+}
+
+TEST(TimeEffects, DriftOfAKinematicParameterMovesTheChainLikeTheOffsetAtThatTime) {
+  // Delta' = Delta + w t: the cost at time t with drift w equals the cost
+  // without drift at offsets Delta + w t, for every component.
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  options.seed = 9;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  SystemState state = scene.truth;
+  ASSERT_TRUE(EnableExtensionBlock("joint_drift", &state).ok());
+  const CaptureObservations& capture = scene.captures[1];
+  std::map<int, Eigen::Vector3d> p_w;
+  for (const ControlPoint& point : scene.control_points) p_w[point.id] = point.p_w;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> observed;
+  for (const ImagePoint& point : capture.points) {
+    points.push_back(p_w.at(point.id));
+    observed.push_back(point.p_i);
+  }
+  const ParameterBlockKind* drift = ParameterBlockRegistry::Global().Find("joint_drift");
+  const double t = 1800.0;
+  for (int c = 0; c < static_cast<int>(state.offsets.size()); ++c) {
+    std::vector<double> rates(state.offsets.size(), 0.0);
+    rates[static_cast<size_t>(c)] = (c % 5 == kJointD || c % 5 == kJointA) ? 1e-7 : 3e-7;
+    CaptureReprojectionCost with(&scene.camera, &state.robot, *capture.joints, points, observed,
+                                 std::vector<double>(points.size(), 1.0));
+    with.SetContext(0, 1, t);
+    with.AddEffect(CaptureReprojectionCost::Effect::Of(*drift, static_cast<int>(rates.size())));
+    const double* blocks_with[] = {state.hand_eye.data(), state.world_base[0].data(),
+                                   state.offsets.data(), state.intrinsics.data(), rates.data()};
+    std::vector<double> moved = state.offsets;
+    moved[static_cast<size_t>(c)] += rates[static_cast<size_t>(c)] * t;
+    CaptureReprojectionCost without(&scene.camera, &state.robot, *capture.joints, points, observed,
+                                    std::vector<double>(points.size(), 1.0));
+    const double* blocks_without[] = {state.hand_eye.data(), state.world_base[0].data(),
+                                      moved.data(), state.intrinsics.data()};
+    std::vector<double> r_with(2 * points.size()), r_without(2 * points.size()),
+        r_static(2 * points.size());
+    ASSERT_TRUE(with.Evaluate(blocks_with, r_with.data(), nullptr));
+    ASSERT_TRUE(without.Evaluate(blocks_without, r_without.data(), nullptr));
+    blocks_without[2] = state.offsets.data();
+    ASSERT_TRUE(without.Evaluate(blocks_without, r_static.data(), nullptr));
+    double difference = 0.0, shift = 0.0;
+    for (size_t k = 0; k < r_with.size(); ++k) {
+      difference = std::max(difference, std::abs(r_with[k] - r_without[k]));
+      shift = std::max(shift, std::abs(r_with[k] - r_static[k]));
+    }
+    EXPECT_LT(difference, 1e-9) << "offset " << c;
+    // Every component moves the image except those the chain cannot see at
+    // this pose (none for the UR5e's 30 offsets at t = 30 min).
+    EXPECT_GT(shift, 1e-3) << "offset " << c;
+  }
+}
+
+TEST(TimeEffects, NamesAHiddenDriftOfEachKinematicParameterKind) {
+  // One drift per kind of offset (the joint's parameter that its DHHM model
+  // keeps: joint 2 of the UR5e has parallel axes, so beta; joint 4 not, so
+  // d), 24 captures a minute apart: drifts of 0.2-0.3 mm or 1.4-2.8e-4 rad
+  // over the run. Named top-1 (or in the class of the winner), the held-out
+  // RMS falls and the estimate is within 4 sigma of the truth.
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  const std::vector<std::pair<std::string, double>> cases = {
+      {"joint2.drift.a", 1.5e-7}, {"joint4.drift.d", 2e-7}, {"joint3.drift.alpha", 1e-7},
+      {"joint2.drift.beta", 2e-7}};
+  std::uint64_t seed = 50;
+  for (const auto& [name, rate] : cases) {
+    SystemState probe = testing::MakeSyntheticScene({}).truth;
+    InjectedEffects effects;
+    ASSERT_TRUE(ParseInjection(name + "=" + std::to_string(rate), probe, &effects).ok()) << name;
+    ASSERT_EQ(effects.parameters.size(), 1u);
+    Baseline baseline = FitBaseline(seed++, effects, 0.3, 24, 60.0);
+    const StatusOr<DiscoveryReport> report = DiscoverWithHoldout(baseline);
+    ASSERT_TRUE(report.ok()) << report.message();
+    ASSERT_FALSE(report->named.empty()) << name;
+    const DiscoveryIteration& first = report->iterations.front();
+    bool in_class = report->named[0] == name;
+    for (const EquivalenceClass& cls : first.classes) {
+      const bool has_winner =
+          std::find(cls.members.begin(), cls.members.end(), report->named[0]) != cls.members.end();
+      const bool has_truth = std::find(cls.members.begin(), cls.members.end(), name) != cls.members.end();
+      in_class |= has_winner && has_truth;
+    }
+    std::printf("%s = %g: named %s, held-out RMS %.4f -> %.4f px\n", name.c_str(), rate,
+                report->named[0].c_str(), report->rms_holdout_baseline_px,
+                report->rms_holdout_final_px);
+    EXPECT_TRUE(in_class) << name << " injected, " << report->named[0] << " named";
+    EXPECT_LT(report->rms_holdout_final_px, 0.9 * report->rms_holdout_baseline_px) << name;
+    if (report->named[0] == name) {
+      ASSERT_FALSE(first.added.empty());
+      EXPECT_NEAR(first.added[0].value, rate, 4.0 * first.added[0].std) << name;
+    }
+  }
+}
+
+TEST(TimeEffects, NullDataWithCaptureTimesNamesNothingTimeRelated) {
+  // No effect, capture times a minute apart: over 6 seeds no drift and no
+  // unexplained.time (family-wise level 1 % per run).
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  int time_related = 0;
+  for (std::uint64_t seed = 70; seed < 76; ++seed) {
+    Baseline baseline = FitBaseline(seed, {}, 0.3, 24, 60.0);
+    const StatusOr<DiscoveryReport> report = DiscoverWithHoldout(baseline);
+    ASSERT_TRUE(report.ok()) << report.message();
+    for (const std::string& name : report->named) time_related += TimeRelated(name);
+    for (const UnexplainedStructure& u : report->unexplained) time_related += TimeRelated(u.name);
+    // The time candidates are in the family.
+    bool scored = false;
+    for (const CandidateResult& c : report->iterations.front().candidates) {
+      scored |= c.candidate.name == "unexplained.time";
+    }
+    EXPECT_TRUE(scored);
+  }
+  EXPECT_EQ(time_related, 0);
+}
+
+TEST(TimeEffects, WarmUpOutsideTheLibraryIsReportedAsUnexplainedTime) {
+  // delta_3 = a (1 - exp(-t / 600 s)) over 24 captures a minute apart (23
+  // min): far from linear in t, so joint3.drift.theta leaves structure that
+  // tau, tau^2, tau^3 take up; reported as unexplained.time, no drift named.
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  int reported = 0, drift_named = 0;
+  const int runs = 3;
+  for (std::uint64_t seed = 80; seed < 80 + runs; ++seed) {
+    InjectedEffects effects;
+    effects.warmup_rad[3] = 1e-3;
+    Baseline baseline = FitBaseline(seed, effects, 0.3, 24, 60.0);
+    const StatusOr<DiscoveryReport> report = DiscoverWithHoldout(baseline);
+    ASSERT_TRUE(report.ok()) << report.message();
+    for (const UnexplainedStructure& u : report->unexplained) reported += u.name == "unexplained.time";
+    for (const std::string& name : report->named) {
+      drift_named += name.find(".drift.") != std::string::npos;
+      std::printf("seed %llu: named %s\n", static_cast<unsigned long long>(seed), name.c_str());
+    }
+    for (const UnexplainedStructure& u : report->unexplained) {
+      std::printf("seed %llu: %s (%s)\n", static_cast<unsigned long long>(seed), u.name.c_str(),
+                  u.reason.c_str());
+    }
+  }
+  EXPECT_EQ(reported, runs);
+  EXPECT_EQ(drift_named, 0);
+}
+
+// The paper's 3D cell (support/synthetic_scan_scene.h) with a depth scale s
+// the model keeps fixed at 0: the sensor measured m = p_s / (1 + s), so
+// p_s = m (1 + s) (structured_light's model) with the truth's s.
+struct ScanDiscoveryRun {
+  ScanDiscoveryReport report;
+  double truth = 0.0;
+};
+ScanDiscoveryRun DiscoverOnScanCell(std::uint64_t seed, double depth_scale) {
+  testing::ScanSceneOptions options;
+  options.seed = seed;
+  options.scans_per_station = 20;
+  options.points_per_scan = 300;
+  options.noise_m = 0.2e-3;
+  testing::ScanScene scene = testing::MakeScanScene(options);
+  for (ScanObservations& scan : scene.scans) {
+    for (Eigen::Vector3d& m : scan.points_s) m /= 1.0 + depth_scale;
+  }
+  ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
+  ScanCalibrationInput fit = input;
+  fit.scans.clear();
+  std::vector<ScanObservations> holdout;
+  for (size_t j = 0; j < input.scans.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.scans).push_back(input.scans[j]);
+  }
+  StatusOr<ScanDiscoveryReport> report = DiscoverScanModelGaps(fit, holdout, {});
+  EXPECT_TRUE(report.ok()) << report.message();
+  return {report.ok() ? std::move(report).value() : ScanDiscoveryReport(), depth_scale};
+}
+
+TEST(ScanDiscovery, NamesAnInjectedDepthScaleOnThePaper3dCell) {
+  // s = 2e-3 (0.7 mm at 0.35 m) under 0.2 mm noise, 15 fit and 5 held-out
+  // scans: sensor.depth_scale named first, its Gruen test significant, the
+  // estimate within 4 sigma of s and the held-out RMS distance falls.
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    const ScanDiscoveryRun run = DiscoverOnScanCell(seed, 2e-3);
+    const ScanDiscoveryReport& report = run.report;
+    ASSERT_FALSE(report.iterations.empty());
+    ASSERT_FALSE(report.named.empty()) << "seed " << seed << ": " << report.stop_reason;
+    EXPECT_EQ(report.named[0], "sensor.depth_scale") << "seed " << seed;
+    const ScanDiscoveryIteration& first = report.iterations.front();
+    for (const CandidateResult& c : first.candidates) {
+      if (c.candidate.name == "sensor.depth_scale" || c.candidate.name == "sensor.depth_offset") {
+        std::printf("seed %llu: %s T %.1f p_holm %.2g separability %.3f estimate %.3g\n",
+                    static_cast<unsigned long long>(seed), c.candidate.name.c_str(), c.test.T,
+                    c.p_holm, c.test.separability, c.test.estimates(0));
+      }
+    }
+    ASSERT_FALSE(first.added.empty());
+    EXPECT_EQ(first.added[0].name, "camera.depth_scale");
+    EXPECT_TRUE(first.added[0].significant);
+    EXPECT_NEAR(first.added[0].value, run.truth, 4.0 * first.added[0].std);
+    std::printf("seed %llu: held-out RMS %.4f -> %.4f mm, stop: %s\n",
+                static_cast<unsigned long long>(seed), report.rms_holdout_baseline_m * 1e3,
+                report.rms_holdout_final_m * 1e3, report.stop_reason.c_str());
+    EXPECT_LT(report.rms_holdout_final_m, report.rms_holdout_baseline_m);
+  }
+}
+
+TEST(ScanDiscovery, NullScanCellNamesNoSensorEffect) {
+  // No depth error: neither sensor candidate is named over 3 seeds (level 1 %
+  // family-wise per run).
+  int named = 0;
+  for (std::uint64_t seed : {13u, 14u, 15u}) {
+    const ScanDiscoveryRun run = DiscoverOnScanCell(seed, 0.0);
+    for (const std::string& name : run.report.named) named += name.rfind("sensor.", 0) == 0;
+    bool scored = false;
+    ASSERT_FALSE(run.report.iterations.empty());
+    for (const CandidateResult& c : run.report.iterations.front().candidates) {
+      scored |= c.candidate.name == "sensor.depth_offset";
+    }
+    EXPECT_TRUE(scored) << "seed " << seed;
+  }
+  EXPECT_EQ(named, 0);
 }
 
 TEST(Periodogram, FalseAlarmRateOverSeedsIsAtMostItsLevel) {
@@ -117,7 +449,7 @@ TEST(ResidualDiagnostics, GravityTorqueProfileShowsAHiddenElasticityAndNotNullDa
   const Baseline null = FitBaseline(31, {}, 0.3, 24);
   const std::vector<ResidualDiagnostic> with = ResidualDiagnostics(elastic.input, elastic.result, kCentre);
   const std::vector<ResidualDiagnostic> without = ResidualDiagnostics(null.input, null.result, kCentre);
-  for (const char* name : {"joint2_direction", "joint2_gravity_torque", "target_tilt",
+  for (const char* name : {"joint2_direction", "joint2_gravity_torque", "capture_time", "target_tilt",
                            "target_distance", "target_x", "target_y"}) {
     ASSERT_NE(Find(with, name), nullptr) << name;
     EXPECT_FALSE(Find(with, name)->bins.empty()) << name;
@@ -179,7 +511,7 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
   StatusOr<std::unique_ptr<InjectedImageModel>> none =
       InjectedImageModel::Make({}, scene.truth, scene.camera, kCentre);
   ASSERT_TRUE(none.ok());
-  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q, truth);
+  const StatusOr<Rigid3d> same = (*none)->SensorFromWorld(0, q, truth, 0.0);
   ASSERT_TRUE(same.ok());
   EXPECT_LT((same->translation - truth.translation).norm(), 1e-10);
   InjectedEffects effects;
@@ -193,7 +525,7 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
                                            ForwardKinematics<double>(scene.truth.robot, moved.data(),
                                                                      scene.truth.offsets.data()),
                                            RigidFromPose(scene.truth.world_base[0].data()));
-  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q, truth);
+  const StatusOr<Rigid3d> pose = (*elastic)->SensorFromWorld(0, q, truth, 0.0);
   ASSERT_TRUE(pose.ok());
   EXPECT_LT((pose->translation - expected.translation).norm(), 1e-10);
   EXPECT_GT((pose->translation - truth.translation).norm(), 1e-5);

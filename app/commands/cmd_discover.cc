@@ -31,6 +31,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/residual_diagnostics.h"
 #include "robocal/result_io.h"
+#include "robocal/scan_discovery.h"
 
 namespace robocal::cli {
 namespace {
@@ -71,6 +72,46 @@ std::vector<report::ResidualRow> RowsOf(const std::vector<ObservationResidual>& 
   return rows;
 }
 
+// A scan dataset (docs/discovery.md "Scan datasets"): the score test of the
+// fixed parameters of the Gauss-Helmert model (sensor.depth_scale, ...).
+void RunScanDiscover(const DiscoverArguments& args, const Dataset& dataset,
+                     const HoldoutOptions& holdout, const std::string& discovery_path,
+                     const std::string& result_path) {
+  if (args.folds > 1) {
+    throw CommandError(kExitBadInput, "discover --folds: not available for scan datasets yet");
+  }
+  ScanDiscoveryOptions options;
+  options.alpha = args.alpha;
+  options.min_separability = args.min_separability;
+  options.max_iterations = args.max_iterations;
+  ScanCalibrationJob job;
+  job.fix = args.fix;
+  job.free = args.free;
+  const auto say = [&](const std::string& line) {
+    if (!args.quiet) std::cerr << line << std::endl;
+  };
+  PipelineStage stage = PipelineStage::kInput;
+  StatusOr<ScanDatasetDiscovery> run =
+      DiscoverOnScanDataset(dataset, holdout, options, job, say, &stage);
+  if (!run.ok()) {
+    throw CommandError(stage == PipelineStage::kInput ? kExitBadInput : kExitFailure,
+                       "discover: " + run.message());
+  }
+  const ScanDiscoveryReport& report = run->report;
+  ThrowIfError(EnsureDirectory(args.output));
+  ThrowIfError(WriteFileAtomically(discovery_path,
+                                   ScanDiscoveryJson(*run, dataset.path, holdout, options)));
+  ThrowIfError(WriteCalibrationResult(report.final_result, dataset.path, result_path));
+  if (!args.quiet) {
+    std::string named;
+    for (const std::string& name : report.named) named += (named.empty() ? "" : ", ") + name;
+    std::printf("named: %s\n", named.empty() ? "none" : named.c_str());
+    std::printf("held-out RMS %.4f -> %.4f mm; stop: %s\nwrote %s and %s\n",
+                report.rms_holdout_baseline_m * 1e3, report.rms_holdout_final_m * 1e3,
+                report.stop_reason.c_str(), discovery_path.c_str(), result_path.c_str());
+  }
+}
+
 void RunDiscover(const DiscoverArguments& args) {
   const std::string discovery_path = args.output + "/discovery.json";
   const std::string result_path = args.output + "/result.json";
@@ -95,9 +136,8 @@ void RunDiscover(const DiscoverArguments& args) {
   }
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
   if (!sensor->IsProjective()) {
-    throw CommandError(kExitNotImplemented,
-                       "discover: sensor \"" + sensor->Name() +
-                           "\" is a 3D sensor; discovery works on camera datasets so far");
+    RunScanDiscover(args, dataset, holdout, discovery_path, result_path);
+    return;
   }
   const auto say = [&](const std::string& line) {
     if (!args.quiet) std::cerr << line << std::endl;
@@ -154,7 +194,8 @@ void AddDiscoverCommand(CLI::App& app) {
       "discover",
       "model-gap discovery: score-test candidate effects the calibration model lacks, add the "
       "significant ones and show the held-out gap shrink (docs/discovery.md)");
-  command->add_option("dataset", args->dataset, "camera dataset (docs/dataset-format.md)")
+  command->add_option("dataset", args->dataset,
+                      "camera or 3D-scan dataset (docs/dataset-format.md)")
       ->required();
   command->add_option("-o,--output", args->output,
                       "folder to write discovery.json, result.json and the figures discovery_*.png into")

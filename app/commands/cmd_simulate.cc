@@ -2,6 +2,7 @@
 // (observation-level) + DIR/truth.json; with --images also DIR/images/*.png and
 // DIR/dataset_images.json, the image-level dataset of the same captures.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "robocal/effect_injection.h"
 #include "robocal/effect_rendering.h"
 #include "robocal/image_renderer.h"
+#include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
 #include "robocal/file_io.h"
 #include "robocal/scenario_io.h"
@@ -37,7 +39,21 @@ struct SimulateArguments {
   double blur_px = 0.0;
   int supersampling = 3;
   std::vector<std::string> inject;  // NAME=VALUE, docs/discovery.md "Simulator injection"
+  double capture_interval_s = 0.0;  // > 0: captures carry time_s = k * interval
 };
+
+// time_s = k * interval for the k-th capture in dataset order (station by
+// station), the clock of the time-dependent effects (docs/discovery.md
+// "Capture time"); interval 0 writes no times.
+void SetCaptureTimes(double interval_s, Dataset* dataset) {
+  if (!(interval_s > 0.0)) return;
+  size_t order = 0;
+  for (Station& station : dataset->stations) {
+    for (Capture& capture : station.captures) {
+      capture.time_s = interval_s * static_cast<double>(order++);
+    }
+  }
+}
 
 // Renders one PNG per capture from the true camera pose (image_renderer.h)
 // and returns the image-level dataset: the same captures with `image`
@@ -75,6 +91,11 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
     }
   }
   std::vector<size_t> next_in_station(image_dataset.stations.size(), 0);
+  std::vector<size_t> first_in_station(image_dataset.stations.size(), 0);
+  for (size_t l = 1; l < image_dataset.stations.size(); ++l) {
+    first_in_station[l] = first_in_station[l - 1] + image_dataset.stations[l - 1].captures.size();
+  }
+  const std::vector<double> times = CaptureTimes(simulation.dataset);
   const PointTarget& rendered_target = injected != nullptr ? injected->Target(*target) : *target;
   const ProjectiveSensor& rendered_sensor = injected != nullptr ? injected->Sensor() : *sensor;
   for (size_t k = 0; k < simulation.captures.size(); ++k) {
@@ -82,7 +103,9 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
     const SimulatedCapture& capture = simulation.captures[k];
     Rigid3d T_s_w = capture.T_s_w;
     if (injected != nullptr) {
-      T_s_w = ValueOrThrow(injected->SensorFromWorld(capture.station, capture.joints, capture.T_s_w),
+      const size_t order = first_in_station[capture.station] + next_in_station[capture.station];
+      T_s_w = ValueOrThrow(
+          injected->SensorFromWorld(capture.station, capture.joints, capture.T_s_w, times.at(order)),
                            kExitFailure);
     }
     GrayImage image =
@@ -109,10 +132,38 @@ std::string ScenarioFileName(const std::string& name) {
   return file;
 }
 
+// --inject on a 3D scenario: sensor.depth_scale=S or sensor.depth_offset=O
+// (m) move the sensor's true interior parameter away from the scenario's
+// truth, which the dataset's start values (and a model that keeps them
+// fixed) do not know (docs/discovery.md "Scan datasets").
+void InjectSensorTruth(const std::vector<std::string>& items, Scenario* scenario) {
+  for (const std::string& item : items) {
+    const size_t equals = item.find('=');
+    const std::string name = item.substr(0, equals);
+    if (name != "sensor.depth_scale" && name != "sensor.depth_offset") {
+      throw CommandError(kExitBadInput, "simulate --inject \"" + item + "\": scenario " +
+                                            scenario->name +
+                                            " has a 3D sensor; expected sensor.depth_scale=S or "
+                                            "sensor.depth_offset=O (m)");
+    }
+    double value = 0.0;
+    try {
+      size_t used = 0;
+      value = std::stod(item.substr(equals + 1), &used);
+      if (used != item.size() - equals - 1 || !std::isfinite(value)) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw CommandError(kExitBadInput,
+                         "simulate --inject \"" + item + "\": expected a finite number after '='");
+    }
+    scenario->camera_truth[name.substr(7)] += value;
+  }
+}
+
 // A 3D scenario: DIR/clouds/*.ply, DIR/dataset.json (captures with "cloud"),
 // DIR/truth.json.
-void RunSimulateScans(const Scenario& scenario, const SimulateArguments& arguments,
+void RunSimulateScans(Scenario scenario, const SimulateArguments& arguments,
                       SimulationOptions options) {
+  InjectSensorTruth(arguments.inject, &scenario);
   if (arguments.images) {
     throw CommandError(kExitBadInput, "simulate --images: scenario " + scenario.name +
                                           " has a 3D sensor; its captures are point clouds");
@@ -126,7 +177,8 @@ void RunSimulateScans(const Scenario& scenario, const SimulateArguments& argumen
   CheckOutput(arguments.out + "/clouds", {}, OutputKind::kFolder);
   options.cloud_folder = arguments.out + "/clouds";
   ThrowIfError(EnsureDirectory(arguments.out));
-  const Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  SetCaptureTimes(arguments.capture_interval_s, &simulation.dataset);
   ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
   ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json"), kExitFailure);
   size_t points = 0;
@@ -165,6 +217,7 @@ void RunSimulate(const SimulateArguments& arguments) {
     return;
   }
   Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
+  SetCaptureTimes(arguments.capture_interval_s, &simulation.dataset);
   const SystemState truth_without_effects = simulation.truth;
   std::unique_ptr<ProjectiveSensor> sensor;  // outlives `injected`, which renders through it
   std::unique_ptr<InjectedImageModel> injected;
@@ -240,8 +293,12 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("--inject", arguments->inject,
                       "hide a model effect in the points (and, with --images, in the rendered "
                       "images), NAME=VALUE (SI), e.g. joint2.elastic=2e-4, "
-                      "camera_decentering.P1=1e-4, lens_bump=2, joint3.cyclic5=3e-4 "
-                      "(repeatable; docs/discovery.md)");
+                      "camera_decentering.P1=1e-4, joint3.drift.theta=2e-7, lens_bump=2, "
+                      "joint3.cyclic5=3e-4, joint3.warmup=3e-4 (repeatable; docs/discovery.md)");
+  AddNonNegativeOption(command, "--capture-interval-s", &arguments->capture_interval_s,
+                       "write capture times time_s = k x this interval (s), k the capture's "
+                       "order in the dataset; the clock of the drift effects (0: no times, "
+                       "the capture order stands in)");
   command->add_option("--noise-px", arguments->noise_px,
                       "sigma of the Gaussian pixel noise (default: the scenario's)")
       ->check(CLI::NonNegativeNumber);

@@ -12,5 +12,6 @@ robocal_add_module(NAME discovery
     src/dataset_discovery.cc
     src/residual_diagnostics.cc
     src/effect_rendering.cc
+    src/scan_discovery.cc
   DEPENDS util geometry kinematics sensor scene estimation adjustment detection simulation evaluation pipeline
   PRIVATE_LIBRARIES nlohmann_json::nlohmann_json)

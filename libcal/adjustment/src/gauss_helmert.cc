@@ -327,6 +327,12 @@ double ReferenceVariance(const ScanCalibrationInput& input, bool sensor_covarian
 
 StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
                                            const ScanCalibrationOptions& options) {
+  return CalibrateScans(input, options, nullptr);
+}
+
+StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
+                                           const ScanCalibrationOptions& options,
+                                           ScanLinearization* at_solution) {
   const Clock::time_point start_time = Clock::now();
   std::string option_error;
   if (!options.IsValid(&option_error)) {
@@ -447,7 +453,8 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
 
   // Statistics at x^ (eqs. 37, 40), corrections of the observations (38, 39).
   const Clock::time_point covariance_start = Clock::now();
-  const Linearization linearization = problem->Linearize(options.adjustment.num_threads, false);
+  Linearization linearization =
+      problem->Linearize(options.adjustment.num_threads, at_solution != nullptr);
   double square_sum = 0.0;
   int left_out = 0, not_selected = 0;
   for (size_t j = 0; j < points.face.size(); ++j) {
@@ -511,6 +518,11 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
                                           result.redundancy, options.adjustment.significance_alpha);
   result.timings.covariance_s = SecondsSince(covariance_start);
   result.timings.total_s = SecondsSince(start_time);
+  if (at_solution != nullptr) {
+    at_solution->linearization = std::move(linearization);
+    at_solution->names = problem->ParameterNames();
+    at_solution->redundancy = result.redundancy;
+  }
   return result;
 }
 

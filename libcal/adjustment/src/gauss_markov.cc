@@ -58,11 +58,16 @@ StatusOr<CameraBlocks> FindCameraBlocks(const AdjustmentProblem& problem, int nu
     hook.joint = kind.JointEffect();
     hook.target = kind.TargetEffect();
     hook.pixel = kind.PixelEffect();
+    hook.kinematic = kind.KinematicEffect();
     hook.size = block.Size();
-    if (hook.joint == nullptr && hook.target == nullptr && hook.pixel == nullptr) continue;
-    if (hook.joint != nullptr && hand_eye_only) {
+    if (hook.joint == nullptr && hook.target == nullptr && hook.pixel == nullptr &&
+        hook.kinematic == nullptr) {
+      continue;
+    }
+    if ((hook.joint != nullptr || hook.kinematic != nullptr) && hand_eye_only) {
       return Status::Error("calibration: model extension " + block.label +
-                           " acts on the joint readings; the captures give flange poses");
+                           " acts on the joint readings or the kinematic parameters; the "
+                           "captures give flange poses");
     }
     blocks.effects.push_back(static_cast<int>(b));
     blocks.effect_hooks.push_back(hook);
@@ -123,7 +128,8 @@ Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks&
             : new CaptureReprojectionCost(input.sensor, &state.robot, *capture.joints,
                                           std::move(points_w), std::move(observed),
                                           term.sqrt_weights);
-    cost->SetContext(capture.station, static_cast<int>(j));
+    cost->SetContext(capture.station, static_cast<int>(j),
+                     capture.time_s.value_or(static_cast<double>(j)));
     for (const CaptureReprojectionCost::Effect& hook : blocks.effect_hooks) cost->AddEffect(hook);
     term.cost = cost;
     term.blocks = {blocks.hand_eye, blocks.world_base[static_cast<size_t>(capture.station)]};

@@ -61,22 +61,36 @@ void CaptureReprojectionCost::SetBlockSizes() {
   set_num_residuals(2 * NumPoints());
 }
 
+CaptureReprojectionCost::Effect CaptureReprojectionCost::Effect::Of(const ParameterBlockKind& kind,
+                                                                    int size) {
+  Effect effect;
+  effect.joint = kind.JointEffect();
+  effect.target = kind.TargetEffect();
+  effect.pixel = kind.PixelEffect();
+  effect.kinematic = kind.KinematicEffect();
+  effect.size = size;
+  return effect;
+}
+
 void CaptureReprojectionCost::AddEffect(const Effect& effect) {
-  const int hooks = (effect.joint != nullptr) + (effect.target != nullptr) + (effect.pixel != nullptr);
+  const int hooks = (effect.joint != nullptr) + (effect.target != nullptr) +
+                    (effect.pixel != nullptr) + (effect.kinematic != nullptr);
   ROBOCAL_CHECK(hooks == 1, "an effect has exactly one hook, got " << hooks);
   ROBOCAL_CHECK(effect.size > 0, "effect block of size " << effect.size);
-  ROBOCAL_CHECK(effect.joint == nullptr || HasOffsets(),
-                "joint-space effects need joint readings (kinematic mode)");
+  ROBOCAL_CHECK((effect.joint == nullptr && effect.kinematic == nullptr) || HasOffsets(),
+                "joint-space and kinematic-parameter effects need joint readings (kinematic mode)");
   effects_.push_back(effect);
   has_joint_effect_ |= effect.joint != nullptr;
+  has_kinematic_effect_ |= effect.kinematic != nullptr;
   has_target_effect_ |= effect.target != nullptr;
   has_pixel_effect_ |= effect.pixel != nullptr;
   SetBlockSizes();
 }
 
-void CaptureReprojectionCost::SetContext(int station, int capture) {
+void CaptureReprojectionCost::SetContext(int station, int capture, double time_s) {
   station_ = station;
   capture_ = capture;
+  time_s_ = time_s;
 }
 
 EffectContext CaptureReprojectionCost::Context() const {
@@ -86,7 +100,30 @@ EffectContext CaptureReprojectionCost::Context() const {
   context.station = station_;
   context.capture = capture_;
   context.robot = robot_;
+  context.time_s = time_s_;
   return context;
+}
+
+std::vector<double> CaptureReprojectionCost::EffectiveOffsets(
+    double const* const* parameters, std::vector<std::vector<double>>* d_offsets) const {
+  const int m = kParametersPerJoint * robot_->NumJoints();
+  std::vector<double> offsets(parameters[2], parameters[2] + m);
+  if (!has_kinematic_effect_) return offsets;
+  const EffectContext context = Context();
+  std::vector<double> delta(static_cast<size_t>(m));
+  if (d_offsets != nullptr) d_offsets->assign(effects_.size(), {});
+  for (size_t e = 0; e < effects_.size(); ++e) {
+    if (effects_[e].kinematic == nullptr) continue;
+    double* jacobian = nullptr;
+    if (d_offsets != nullptr) {
+      (*d_offsets)[e].assign(static_cast<size_t>(m * effects_[e].size), 0.0);
+      jacobian = (*d_offsets)[e].data();
+    }
+    effects_[e].kinematic->Evaluate(parameters[FirstEffectBlock() + static_cast<int>(e)], context,
+                                    delta.data(), jacobian);
+    for (int c = 0; c < m; ++c) offsets[static_cast<size_t>(c)] += delta[static_cast<size_t>(c)];
+  }
+  return offsets;
 }
 
 std::vector<double> CaptureReprojectionCost::EffectiveJoints(
@@ -165,7 +202,8 @@ Rigid3d CaptureReprojectionCost::SensorFromWorld(double const* const* parameters
           ? ForwardKinematics<double>(
                 *robot_,
                 has_joint_effect_ ? EffectiveJoints(parameters, nullptr).data() : joints_.data(),
-                parameters[2])
+                has_kinematic_effect_ ? EffectiveOffsets(parameters, nullptr).data()
+                                      : parameters[2])
           : T_b_t_fixed_;
   return robocal::SensorFromWorld(T_s_t, T_b_t, T_b_w);
 }
@@ -202,9 +240,16 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
   SeedJets(parameters[0], kPoseSize, kHandEyeSlot, hand_eye);
   SeedJets(parameters[1], kPoseSize, kWorldBaseSlot, world_base);
   Rigid3<PoseJet> T_b_t;
-  std::vector<std::vector<double>> d_joints_d_effect;  // per effect: n x size
+  std::vector<std::vector<double>> d_joints_d_effect;   // per effect: n x size
+  std::vector<std::vector<double>> d_offsets_d_effect;  // per effect: 5 n x size
   if (HasOffsets()) {
-    SeedJets(parameters[2], num_offsets, kOffsetSlot, offsets);
+    // The Jets stand at Delta' (= Delta without kinematic-parameter effects).
+    if (has_kinematic_effect_) {
+      SeedJets(EffectiveOffsets(parameters, &d_offsets_d_effect).data(), num_offsets, kOffsetSlot,
+               offsets);
+    } else {
+      SeedJets(parameters[2], num_offsets, kOffsetSlot, offsets);
+    }
     if (has_joint_effect_) {
       const std::vector<double> joints = EffectiveJoints(parameters, &d_joints_d_effect);
       T_b_t = ForwardKinematics<PoseJet>(*robot_, joints.data(), offsets);
@@ -280,7 +325,8 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
     residuals[2 * k + 1] = w * (pixel.y() - observed_px_[k].y());
 
     Eigen::Matrix<double, 2, kPoseJetSize> d_pixel;
-    if (want_pose_jacobian || (has_joint_effect_ && want_effect_jacobian)) {
+    if (want_pose_jacobian ||
+        ((has_joint_effect_ || has_kinematic_effect_) && want_effect_jacobian)) {
       const Eigen::Matrix<double, 3, kPoseJetSize> d_point =
           d_column[0] * p_w.x() + d_column[1] * p_w.y() + d_column[2] * p_w.z() + d_t;
       d_pixel = w * (d_pixel_d_point * d_point);
@@ -318,6 +364,16 @@ bool CaptureReprojectionCost::Evaluate(double const* const* parameters, double* 
         for (size_t i = 0; i < joint_slot.size(); ++i) {
           for (int c = 0; c < size; ++c) {
             d_effect.col(c) += d_pixel.col(joint_slot[i]) * d_q[i * size + c];
+          }
+        }
+      } else if (effects_[e].kinematic != nullptr) {
+        // d r / d p = sum_c d r / d Delta'_c * d Delta'_c / d p.
+        const std::vector<double>& d_offsets = d_offsets_d_effect[e];
+        d_effect.setZero();
+        for (int c = 0; c < num_offsets; ++c) {
+          for (int col = 0; col < size; ++col) {
+            const double factor = d_offsets[static_cast<size_t>(c * size + col)];
+            if (factor != 0.0) d_effect.col(col) += d_pixel.col(kOffsetSlot + c) * factor;
           }
         }
       } else if (effects_[e].target != nullptr) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "robocal/effect_library.h"
+#include "robocal/nominal_model.h"
 #include "robocal/parameter_blocks.h"
 #include "robocal/reprojection_cost.h"
 
@@ -22,7 +23,7 @@ std::vector<Eigen::Vector2d> Predict(const SystemState& state, const ProjectiveS
                                                                  *capture.joints, points, zero, ones)
                      : std::make_unique<CaptureReprojectionCost>(&sensor, *capture.T_b_t, points,
                                                                  zero, ones);
-  cost->SetContext(capture.station, index);
+  cost->SetContext(capture.station, index, capture.time_s.value_or(static_cast<double>(index)));
   std::vector<std::vector<double>> blocks;
   blocks.emplace_back(state.hand_eye.data(), state.hand_eye.data() + kPoseSize);
   const Pose6d& world_base = state.world_base.at(static_cast<size_t>(capture.station));
@@ -32,13 +33,10 @@ std::vector<Eigen::Vector2d> Predict(const SystemState& state, const ProjectiveS
   for (const auto& kind : ParameterBlockRegistry::Global().Kinds()) {
     const auto values = state.extensions.find(kind->Name());
     if (values == state.extensions.end()) continue;
-    if (kind->JointEffect() == nullptr && kind->TargetEffect() == nullptr &&
-        kind->PixelEffect() == nullptr) {
-      continue;
-    }
-    if (!capture.joints && kind->JointEffect() != nullptr) continue;
-    cost->AddEffect({kind->JointEffect(), kind->TargetEffect(), kind->PixelEffect(),
-                     static_cast<int>(values->second.size())});
+    const CaptureReprojectionCost::Effect effect =
+        CaptureReprojectionCost::Effect::Of(*kind, static_cast<int>(values->second.size()));
+    if (!effect.HasHook() || (!capture.joints && effect.OnChain())) continue;
+    cost->AddEffect(effect);
     blocks.push_back(values->second);
   }
   std::vector<const double*> pointers;
@@ -51,6 +49,22 @@ std::vector<Eigen::Vector2d> Predict(const SystemState& state, const ProjectiveS
 }
 
 }  // namespace
+
+std::vector<double> InjectedEffects::EffectiveJoints(const std::vector<double>& q,
+                                                     double time_s) const {
+  std::vector<double> moved = q;
+  // The robot stands at q + a sin(5 q) when it reports q.
+  for (const auto& [joint, amplitude] : cyclic5_rad) {
+    double& q_i = moved[static_cast<size_t>(joint - 1)];
+    q_i += amplitude * std::sin(5.0 * q_i);
+  }
+  // ... and at q + a (1 - exp(-t / T)) after its warm-up.
+  for (const auto& [joint, amplitude] : warmup_rad) {
+    moved[static_cast<size_t>(joint - 1)] +=
+        amplitude * (1.0 - std::exp(-time_s / kWarmupTimeConstantS));
+  }
+  return moved;
+}
 
 Status ParseInjection(const std::string& item, const SystemState& state,
                       InjectedEffects* effects) {
@@ -73,17 +87,30 @@ Status ParseInjection(const std::string& item, const SystemState& state,
   }
   int joint = 0;
   char rest[32] = {0};
-  if (std::sscanf(name.c_str(), "joint%d.%31s", &joint, rest) == 2 && std::string(rest) == "cyclic5") {
-    if (joint < 1 || joint > state.robot.NumJoints()) {
+  std::string parameter = name;
+  if (std::sscanf(name.c_str(), "joint%d.%31s", &joint, rest) == 2) {
+    const std::string what = rest;
+    const bool outside = what == "cyclic5" || what == "warmup";
+    if ((outside || what.rfind("drift.", 0) == 0) &&
+        (joint < 1 || joint > state.robot.NumJoints())) {
       return Status::Error("--inject \"" + item + "\": no joint " + std::to_string(joint));
     }
-    effects->cyclic5_rad[joint] = value;
-    return Status::Ok();
+    if (what == "cyclic5") {
+      effects->cyclic5_rad[joint] = value;
+      return Status::Ok();
+    }
+    if (what == "warmup") {
+      effects->warmup_rad[joint] = value;
+      return Status::Ok();
+    }
+    // joint<i>.drift.<component>: every offset's drift, also those no candidate tests.
+    if (what.rfind("drift.", 0) == 0) {
+      parameter = "joint_drift.j" + std::to_string(joint) + what.substr(5);
+    }
   }
   SystemState all = state;
   Status enabled = EnableEffectLibrary(Eigen::Vector2d::Zero(), &all);
   if (!enabled.ok()) return enabled;
-  std::string parameter = name;
   if (FindNamedValue(parameter, &all) == nullptr || state.extensions.count(name) != 0) {
     parameter.clear();
     for (const Candidate& candidate : LibraryCandidates(all, {})) {
@@ -101,7 +128,8 @@ Status ParseInjection(const std::string& item, const SystemState& state,
     return Status::Error("--inject \"" + item +
                          "\": expected a library parameter (e.g. joint_elastic.j2, "
                          "camera_decentering.P1), a one-parameter candidate (joint2.elastic, "
-                         "joint3.scale, camera.shear), lens_bump or joint<i>.cyclic5");
+                         "joint3.scale, camera.shear, joint3.drift.theta), lens_bump, "
+                         "joint<i>.cyclic5 or joint<i>.warmup");
   }
   effects->parameters[parameter] = value;
   return Status::Ok();
@@ -128,11 +156,8 @@ Status InjectEffects(const InjectedEffects& effects, const SystemState& truth,
     CaptureObservations& capture = (*captures)[j];
     CaptureObservations moved = capture;
     if (moved.joints) {
-      for (const auto& [joint, amplitude] : effects.cyclic5_rad) {
-        double& q = (*moved.joints)[static_cast<size_t>(joint - 1)];
-        // The robot stands at q + a sin(5 q) when it reports q.
-        q += amplitude * std::sin(5.0 * q);
-      }
+      moved.joints = effects.EffectiveJoints(
+          *moved.joints, capture.time_s.value_or(static_cast<double>(j)));
     }
     const std::vector<Eigen::Vector2d> base = Predict(without, sensor, capture, p_w, static_cast<int>(j));
     const std::vector<Eigen::Vector2d> shifted = Predict(with, sensor, moved, p_w, static_cast<int>(j));
@@ -154,9 +179,11 @@ Status InjectEffects(const InjectedEffects& effects, const ProjectiveSensor& sen
                      const std::vector<ControlPoint>& points,
                      const Eigen::Vector2d& image_centre_px, Simulation* simulation) {
   std::vector<CaptureObservations> captures;
+  const std::vector<double> times = CaptureTimes(simulation->dataset);
   for (size_t l = 0; l < simulation->dataset.stations.size(); ++l) {
     for (const Capture& capture : simulation->dataset.stations[l].captures) {
       CaptureObservations observations;
+      observations.time_s = times[captures.size()];
       observations.station = static_cast<int>(l);
       observations.joints = capture.joints;
       observations.T_b_t = capture.T_b_t;

@@ -3,12 +3,14 @@
 // delta = sum_c p_c phi_c, so d delta / d p_c = phi_c.
 #include "robocal/effect_library.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
 #include <set>
 
 #include "robocal/kinematics.h"
+#include "robocal/parameter_selection.h"
 #include "robocal/parameter_name.h"
 
 namespace robocal {
@@ -19,6 +21,10 @@ constexpr int kGenericFourierOrder = 6;    // unexplained.joint<i>_angle: sin/co
 constexpr int kGenericImageMinDegree = 2;  // unexplained.image_position: x^a y^b, 2 <= a+b <= 5
 constexpr int kGenericImageMaxDegree = 5;
 constexpr double kGravity = 9.81;  // m/s^2, along -z of the base
+constexpr int kGenericTimeDegree = 3;      // unexplained.time: t, t^2, t^3 per joint
+// unexplained.time works on tau = t / kGenericTimeScale (hours) so that the
+// powers stay near 1 for datasets of minutes to days.
+constexpr double kGenericTimeScale = 3600.0;  // s
 
 std::string JointComponent(int joint) { return "j" + std::to_string(joint + 1); }
 
@@ -88,6 +94,62 @@ class JointBasisKind : public ExtensionBlockKind {
   std::string unit_;
   double bound_;
   JointBasisEffect effect_;
+};
+
+// ------------------------------------------------- kinematic-parameter space
+// joint<i>.drift.<theta|d|a|alpha|beta>: every offset of eqs. (9)-(13)
+// drifts linearly in capture time t (EffectContext::time_s),
+//   Delta'_{i,c} = Delta_{i,c} + w_{i,c} t,   d delta_{i,c} / d w_{i,c} = t,
+// one rate per offset in the offsets' own layout (5 per joint: theta, d, a,
+// alpha, beta), so d delta / d w = t I. For a revolute joint the theta
+// drift is the same as a drift of its reading (theta_i = q_i + Delta_theta_i).
+constexpr double kDriftAngleBound = 1e-4;   // rad/s (rad per capture without times)
+constexpr double kDriftLengthBound = 1e-5;  // m/s
+const char* const kOffsetComponents[kParametersPerJoint] = {"theta", "d", "a", "alpha", "beta"};
+
+class LinearDriftEffect : public KinematicParameterEffect {
+ public:
+  void Evaluate(const double* p, const EffectContext& context, double* delta,
+                double* d_delta_d_p) const override {
+    const int size = kParametersPerJoint * context.num_joints;
+    if (d_delta_d_p != nullptr) std::fill(d_delta_d_p, d_delta_d_p + size * size, 0.0);
+    for (int c = 0; c < size; ++c) {
+      delta[c] = p[c] * context.time_s;
+      if (d_delta_d_p != nullptr) d_delta_d_p[c * size + c] = context.time_s;
+    }
+  }
+};
+
+class KinematicDriftKind : public ExtensionBlockKind {
+ public:
+  std::string Name() const override { return "joint_drift"; }
+  std::string Description() const override {
+    return "joint<i>.drift.<theta|d|a|alpha|beta>: linear drift of a kinematic parameter in "
+           "capture time, Delta' = Delta + w t (t in s after the first capture, or the capture "
+           "order)";
+  }
+  std::string NamePattern() const override {
+    return "joint_drift.j<i>.<theta|d|a|alpha|beta>";
+  }
+  std::vector<BlockParameterInfo> Layout(const SystemState& state) const override {
+    std::vector<BlockParameterInfo> layout;
+    for (int i = 0; i < state.robot.NumJoints(); ++i) {
+      for (int c = 0; c < kParametersPerJoint; ++c) {
+        const bool length = c == kJointD || c == kJointA;
+        const double bound = length ? kDriftLengthBound : kDriftAngleBound;
+        layout.push_back({JointComponent(i) + "." + kOffsetComponents[c], length ? "m/s" : "rad/s",
+                          -bound, bound});
+      }
+    }
+    return layout;
+  }
+  std::vector<bool> FreeByDefault(const SystemState&, const ParameterBlock& block) const override {
+    return std::vector<bool>(static_cast<size_t>(block.Size()), false);
+  }
+  const KinematicParameterEffect* KinematicEffect() const override { return &effect_; }
+
+ private:
+  LinearDriftEffect effect_;
 };
 
 // ---------------------------------------------------------------- pixel space
@@ -299,6 +361,12 @@ std::vector<std::string> GenericJointTerms() {
   return terms;
 }
 
+std::vector<std::string> GenericTimeTerms() {
+  std::vector<std::string> terms;
+  for (int m = 1; m <= kGenericTimeDegree; ++m) terms.push_back("t" + std::to_string(m));
+  return terms;
+}
+
 double FourierTerm(int term, double q) {
   const int k = term / 2 + 1;
   return term % 2 == 0 ? std::sin(k * q) : std::cos(k * q);
@@ -343,6 +411,13 @@ std::vector<std::unique_ptr<ExtensionBlockKind>> MakeLibraryKinds() {
         const double q = c.joints[joint];
         if (term < 3) return std::pow(q, term + 1);
         return FourierTerm(term - 3, q);
+      }));
+  kinds.push_back(std::make_unique<KinematicDriftKind>());
+  kinds.push_back(std::make_unique<JointBasisKind>(
+      "generic_time",
+      "unexplained.time: delta_i = sum_m c_im tau^m, m = 1..3, tau = t / 3600 s, every joint",
+      GenericTimeTerms(), "rad", 1.0, [](int, int term, const EffectContext& c) {
+        return std::pow(c.time_s / kGenericTimeScale, term + 1);
       }));
   kinds.push_back(std::make_unique<TargetBasisKind>(
       "target_scale", "target.scale: anisotropic scale of the plate, dp = (sx x, sy y, 0)",
@@ -469,6 +544,27 @@ std::vector<Candidate> LibraryCandidates(const SystemState& state,
     for (const std::string& term : GenericJointTerms()) generic.push_back("generic_joint." + j + "." + term);
     candidates.push_back({"unexplained." + angle, "generic_joint", generic, angle, true,
                           "q, q^2, q^3, sin/cos k q (k <= 6)"});
+    // The drift of every offset the DHHM model keeps for this joint (theta,
+    // a, alpha, and d or beta by the nominal d/beta rule, parameter_selection.h);
+    // the other one of d/beta drifts like a combination of these.
+    const bool parallel = NominallyParallelAxes(state.robot.joints[static_cast<size_t>(i)]);
+    for (const char* component : {"theta", parallel ? "beta" : "d", "a", "alpha"}) {
+      const bool length = std::string(component) == "d" || std::string(component) == "a";
+      candidates.push_back({joint + ".drift." + component, "joint_drift",
+                            {"joint_drift." + j + "." + component}, "time", false,
+                            std::string("Delta' = Delta + w t, ") + (length ? "m/s" : "rad/s") +
+                                " (t: capture time)"});
+    }
+  }
+  if (kinematic) {
+    std::vector<std::string> generic;
+    for (int i = 0; i < state.robot.NumJoints(); ++i) {
+      for (const std::string& term : GenericTimeTerms()) {
+        generic.push_back("generic_time." + JointComponent(i) + "." + term);
+      }
+    }
+    candidates.push_back({"unexplained.time", "generic_time", generic, "time", true,
+                          "every joint: tau, tau^2, tau^3, tau = t / 3600 s"});
   }
   candidates.push_back({"target.scale", "target_scale", {"target_scale.sx", "target_scale.sy"},
                         "target_position", false, "dp = (sx x, sy y, 0)"});

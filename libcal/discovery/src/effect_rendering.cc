@@ -165,30 +165,31 @@ StatusOr<std::unique_ptr<InjectedImageModel>> InjectedImageModel::Make(
 }
 
 StatusOr<Rigid3d> InjectedImageModel::SensorFromWorld(int station, const std::vector<double>& joints,
-                                                      const Rigid3d& T_s_w_true) const {
+                                                      const Rigid3d& T_s_w_true,
+                                                      double time_s) const {
   if (station < 0 || station >= static_cast<int>(with_.world_base.size())) {
     return Status::Error("inject: no station " + std::to_string(station));
   }
   const auto chain = [&](const std::vector<double>& q, bool with_effects) {
     const std::vector<Eigen::Vector3d> point = {Eigen::Vector3d::Zero()};
     CaptureReprojectionCost cost(sensor_, &with_.robot, q, point, {Eigen::Vector2d::Zero()}, {1.0});
-    cost.SetContext(station, 0);
+    cost.SetContext(station, 0, time_s);
     std::vector<const double*> blocks = {with_.hand_eye.data(),
                                          with_.world_base[static_cast<size_t>(station)].data(),
                                          with_.offsets.data(), with_.intrinsics.data()};
     for (const auto& [kind_name, values] : with_.extensions) {
       const ParameterBlockKind* kind = ParameterBlockRegistry::Global().Find(kind_name);
-      if (!with_effects || kind == nullptr || kind->JointEffect() == nullptr) continue;
-      cost.AddEffect({kind->JointEffect(), nullptr, nullptr, static_cast<int>(values.size())});
+      if (!with_effects || kind == nullptr) continue;
+      const CaptureReprojectionCost::Effect effect =
+          CaptureReprojectionCost::Effect::Of(*kind, static_cast<int>(values.size()));
+      if (!effect.OnChain()) continue;  // pixel and target effects: Sensor(), Target()
+      cost.AddEffect({effect.joint, nullptr, nullptr, effect.size, effect.kinematic});
       blocks.push_back(values.data());
     }
     return cost.SensorFromWorld(blocks.data());
   };
-  std::vector<double> q = joints;
-  for (const auto& [joint, amplitude] : effects_.cyclic5_rad) {
-    // The robot stands at q + a sin(5 q) when it reports q (effect_injection.h).
-    q[static_cast<size_t>(joint - 1)] += amplitude * std::sin(5.0 * q[static_cast<size_t>(joint - 1)]);
-  }
+  // The robot stands at q' when it reports q (cyclic5, warmup; effect_injection.h).
+  const std::vector<double> q = effects_.EffectiveJoints(joints, time_s);
   return chain(q, true) * chain(joints, false).Inverse() * T_s_w_true;
 }
 

@@ -86,19 +86,17 @@ CaptureGeometry GeometryOf(const CalibrationProblemInput& input, const SystemSta
   CaptureReprojectionCost cost(input.sensor, &state.robot, *capture.joints, points,
                                std::vector<Eigen::Vector2d>(points.size(), Eigen::Vector2d::Zero()),
                                std::vector<double>(points.size(), 1.0));
-  cost.SetContext(capture.station, index);
+  cost.SetContext(capture.station, index, capture.time_s.value_or(static_cast<double>(index)));
   std::vector<const double*> blocks = {state.hand_eye.data(),
                                        state.world_base[static_cast<size_t>(capture.station)].data(),
                                        state.offsets.data(), state.intrinsics.data()};
   for (const auto& kind : ParameterBlockRegistry::Global().Kinds()) {
     const auto values = state.extensions.find(kind->Name());
     if (values == state.extensions.end()) continue;
-    if (kind->JointEffect() == nullptr && kind->TargetEffect() == nullptr &&
-        kind->PixelEffect() == nullptr) {
-      continue;
-    }
-    cost.AddEffect({kind->JointEffect(), kind->TargetEffect(), kind->PixelEffect(),
-                    static_cast<int>(values->second.size())});
+    const CaptureReprojectionCost::Effect effect =
+        CaptureReprojectionCost::Effect::Of(*kind, static_cast<int>(values->second.size()));
+    if (!effect.HasHook()) continue;
+    cost.AddEffect(effect);
     blocks.push_back(values->second.data());
   }
   const int n = state.robot.NumJoints();
@@ -228,7 +226,7 @@ std::vector<ResidualDiagnostic> ResidualDiagnostics(const CalibrationProblemInpu
   }
   std::vector<std::vector<Sample>> direction(static_cast<size_t>(joints)),
       torque(static_cast<size_t>(joints));
-  std::vector<Sample> tilt, distance, target_x, target_y;
+  std::vector<Sample> time, tilt, distance, target_x, target_y;
   std::vector<double> centroid_distance(input.captures.size(), 0.0);
   for (size_t j = 0; j < geometry.size(); ++j) {
     if (!geometry[j].valid) continue;
@@ -241,6 +239,7 @@ std::vector<ResidualDiagnostic> ResidualDiagnostics(const CalibrationProblemInpu
     if (r.capture < 0 || r.capture >= static_cast<int>(input.captures.size())) continue;
     const CaptureObservations& capture = input.captures[static_cast<size_t>(r.capture)];
     const Eigen::Vector2d v(r.dx_px, r.dy_px);
+    time.push_back({capture.time_s.value_or(static_cast<double>(r.capture)), v.squaredNorm()});
     const CaptureGeometry& g = geometry[static_cast<size_t>(r.capture)];
     if (!g.valid) continue;
     const auto d_q = g.d_pixel_d_q.find(r.point_id);
@@ -271,6 +270,7 @@ std::vector<ResidualDiagnostic> ResidualDiagnostics(const CalibrationProblemInpu
     diagnostics.push_back(Bin("joint" + std::to_string(i + 1) + "_angle", "rms", "rad",
                               angle[static_cast<size_t>(i)], bins));
   }
+  diagnostics.push_back(Bin("capture_time", "rms", "s", time, bins));
   if (tilt.empty()) return diagnostics;
   for (int i = 0; i < joints; ++i) {
     const std::string joint = "joint" + std::to_string(i + 1);

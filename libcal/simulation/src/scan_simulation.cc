@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <limits>
 
+#include <Eigen/LU>
+
 #include "robocal/point_cloud_io.h"
 #include "robocal/surface_target_index.h"
 #include "simulation_internal.h"
@@ -13,6 +15,24 @@ namespace {
 
 // Samples on the used faces for VisibleFraction.
 constexpr int kVisibilitySamples = 600;
+
+// The point m the sensor reports for a point p_s when its true interior
+// parameters are `intrinsics`: the solution of CorrectPoint(m, i) = p_s
+// (Newton's method from m = p_s; CorrectPoint is the identity at the null
+// parameters, so then m = p_s exactly).
+Eigen::Vector3d MeasuredPoint(const PointSensor& sensor, const double* intrinsics,
+                              const Eigen::Vector3d& p_s) {
+  Eigen::Vector3d m = p_s;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    Eigen::Vector3d corrected;
+    Eigen::Matrix3d d_corrected_d_m;
+    sensor.CorrectPoint(intrinsics, m, &corrected, &d_corrected_d_m, nullptr);
+    const Eigen::Vector3d r = corrected - p_s;
+    if (r.norm() <= 1e-15 * (1.0 + p_s.norm())) break;
+    m -= d_corrected_d_m.partialPivLu().solve(r);
+  }
+  return m;
+}
 
 }  // namespace
 
@@ -88,6 +108,10 @@ StatusOr<Simulation> SimulateScans(const Scenario& scenario, const PointSensor& 
     ScanOptions one = scan_options;
     one.seed = noise_rng();
     SimulatedScan scan = SimulateScan(object, T_s_w, sensor, one);
+    // Measured with the sensor's true interior parameters (e.g. a depth scale).
+    const double* intrinsics =
+        simulation.truth.intrinsics.empty() ? nullptr : simulation.truth.intrinsics.data();
+    for (Eigen::Vector3d& p : scan.points_s) p = MeasuredPoint(sensor, intrinsics, p);
     simulated->visible_fraction = VisibleFraction(object, T_s_w, scan_options.geometry, samples);
     simulated->cloud_points = scan.points_s.size();
     capture->source = ObservationSource::kCloud;

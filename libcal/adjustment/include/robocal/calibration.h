@@ -41,6 +41,10 @@ struct CaptureObservations {
   std::vector<ImagePoint> points;   // observed pixels, ids of control points
   std::vector<double> weights;      // P_ll diagonal per point (both coordinates); empty = 1
   std::string label;                // for messages, e.g. "stations[0].captures[3]"
+  // Capture time t (s after the dataset's first capture) for time-dependent
+  // model extensions (EffectContext::time_s); unset: the capture's index in
+  // the problem.
+  std::optional<double> time_s;
 };
 
 struct CalibrationProblemInput {

@@ -19,10 +19,13 @@
 //   q'    = q + sum_e delta_e(q; p_e)                        joint space
 //   p_w'  = p_w + sum_e delta_e(p_w; p_e)                    target space
 //   l^    = pi(p_s) + sum_e delta_e(pi(p_s); p_e)            sensor space
-// with T_s_w evaluated at q'. Since theta_i = q_i + ... + Delta_theta_i
+//   Delta' = Delta + sum_e delta_e(q, t; p_e)                 kinematic parameters
+// with T_s_w evaluated at q' and Delta'. Since theta_i = q_i + ... + Delta_theta_i
 // (revolute; d_i for prismatic, eqs. 9-10), d r / d q_i = d r / d Delta_theta_i,
 // so joint-space effects reuse the offset derivatives: d r / d p_e =
-// d r / d q' * d delta_e / d p_e.
+// d r / d q' * d delta_e / d p_e; kinematic-parameter effects likewise, with
+// d Delta' / d Delta = I: d r / d p_e = d r / d Delta' * d delta_e / d p_e
+// (d r / d Delta' is the offsets block's Jacobian, taken at Delta').
 //
 // Derivatives: T_s_w is evaluated once with ceres::Jet over the 12 + 5 n pose
 // and offset parameters, giving d(R, t)/d(e_s, e_b, Delta); per point
@@ -60,16 +63,26 @@ class CaptureReprojectionCost : public ceres::CostFunction {
                           std::vector<double> sqrt_weights);
 
   // One model extension; exactly one hook is set. Appends a parameter block
-  // of `size` values. Joint-space effects need kinematic mode.
+  // of `size` values. Joint-space and kinematic-parameter effects need
+  // kinematic mode.
   struct Effect {
     const JointSpaceEffect* joint = nullptr;
     const TargetSpaceEffect* target = nullptr;
     const PixelSpaceEffect* pixel = nullptr;
     int size = 0;
+    const KinematicParameterEffect* kinematic = nullptr;
+
+    // The hooks of `kind` for a block of `size` values.
+    static Effect Of(const ParameterBlockKind& kind, int size);
+    bool HasHook() const {
+      return joint != nullptr || target != nullptr || pixel != nullptr || kinematic != nullptr;
+    }
+    // Acts on the robot's chain (joint readings or kinematic parameters).
+    bool OnChain() const { return joint != nullptr || kinematic != nullptr; }
   };
   void AddEffect(const Effect& effect);
-  // Passed to the effects.
-  void SetContext(int station, int capture);
+  // Passed to the effects (EffectContext).
+  void SetContext(int station, int capture, double time_s = 0.0);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -87,6 +100,10 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   // Evaluate() without Jacobians: T_s_w in doubles.
   bool EvaluateResiduals(double const* const* parameters, double* residuals) const;
   EffectContext Context() const;
+  // Delta' = Delta + kinematic-parameter deltas; d Delta' / d p_e (5 n x size,
+  // row-major) per effect.
+  std::vector<double> EffectiveOffsets(double const* const* parameters,
+                                       std::vector<std::vector<double>>* d_offsets) const;
   // q' = q + joint-space deltas; d q' / d p_e (num_joints x size, row-major) per effect.
   std::vector<double> EffectiveJoints(double const* const* parameters,
                                       std::vector<std::vector<double>>* d_joints) const;
@@ -107,7 +124,9 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   std::vector<double> sqrt_weights_;
   std::vector<Effect> effects_;
   bool has_joint_effect_ = false, has_target_effect_ = false, has_pixel_effect_ = false;
+  bool has_kinematic_effect_ = false;
   int station_ = 0, capture_ = 0;
+  double time_s_ = 0.0;
 };
 
 }  // namespace robocal

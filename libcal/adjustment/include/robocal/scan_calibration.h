@@ -120,4 +120,18 @@ double ReferenceVariance(const ScanCalibrationInput& input, bool sensor_covarian
 StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
                                            const ScanCalibrationOptions& options);
 
+// The linearisation of the problem at its solution x^ with the columns of
+// every parameter that is not estimated (AdjustmentProblem::Linearize with
+// other_columns): what a score test of the fixed parameters needs (e.g.
+// camera.depth_scale; discovery, scan_discovery.h).
+struct ScanLinearization {
+  Linearization linearization;
+  std::vector<std::string> names;  // the problem's canonical parameter names
+  int redundancy = 0;
+};
+// The same adjustment; *at_solution (may be null) receives it.
+StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
+                                           const ScanCalibrationOptions& options,
+                                           ScanLinearization* at_solution);
+
 }  // namespace robocal

@@ -6,11 +6,14 @@
 // which keeps their noise and visibility, and truth.extensions records the
 // injected values (truth.json lists them by name).
 //
-// Besides the library, two effects outside it (never candidates):
+// Besides the library, three effects outside it (never candidates):
 //   lens_bump:  a local bump of the lens, a Gaussian displacement of width
 //               kLensBumpWidthPx around `centre_px`, radially outwards;
 //   joint<i>.cyclic5: delta_i = a sin(5 q_i) (a periodic error of an order
-//               the library does not hold).
+//               the library does not hold);
+//   joint<i>.warmup: delta_i = a (1 - exp(-t / kWarmupTimeConstantS)), a
+//               thermal warm-up of the joint offset in capture time t (not
+//               linear in t: joint<i>.drift.theta explains only part of it).
 #pragma once
 
 #include <map>
@@ -27,6 +30,7 @@
 namespace robocal {
 
 constexpr double kLensBumpWidthPx = 150.0;
+constexpr double kWarmupTimeConstantS = 600.0;
 
 struct InjectedEffects {
   // Library parameters by full name, e.g. {"joint_elastic.j2", 2e-4}.
@@ -35,13 +39,19 @@ struct InjectedEffects {
   double lens_bump_px = 0.0;
   Eigen::Vector2d lens_bump_centre_px = Eigen::Vector2d::Zero();
   std::map<int, double> cyclic5_rad;
+  std::map<int, double> warmup_rad;  // joint<i>.warmup amplitudes (rad) by joint (1-based)
 
-  bool Empty() const { return parameters.empty() && lens_bump_px == 0.0 && cyclic5_rad.empty(); }
+  bool Empty() const {
+    return parameters.empty() && lens_bump_px == 0.0 && cyclic5_rad.empty() && warmup_rad.empty();
+  }
+  // q' = q + the joint-space effects outside the library (cyclic5, warmup) at capture time t.
+  std::vector<double> EffectiveJoints(const std::vector<double>& q, double time_s) const;
 };
 
 // Parses "NAME=VALUE" with NAME a library parameter (joint_elastic.j2), a
-// candidate with one parameter (joint2.elastic), lens_bump (px; centre at the
-// image centre) or joint<i>.cyclic5 (rad). Error names the item.
+// candidate with one parameter (joint2.elastic), joint<i>.drift.<theta|d|a|
+// alpha|beta> (rad/s or m/s), lens_bump (px; centre at the image centre),
+// joint<i>.cyclic5 or joint<i>.warmup (rad). Error names the item.
 Status ParseInjection(const std::string& item, const SystemState& state,
                       InjectedEffects* effects);
 

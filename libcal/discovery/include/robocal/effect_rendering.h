@@ -4,7 +4,7 @@
 // at the hook it belongs to (parameter_blocks.h):
 //   joint space   the robot stands at q' = q + delta(q, t) when it reports q:
 //                 the image is rendered from T_s_w(q') = T_s_t * T_t_b(q', Delta) * T_b_w
-//                 (eq. 19; joint<i>.elastic, .cyclic, .scale, cyclic5);
+//                 (eq. 19; joint<i>.elastic, .cyclic, .scale, .drift, cyclic5, warmup);
 //   sensor space  pixel l = pi(p_s) + delta(pi(p_s)): the renderer's sensor is
 //                 InjectedPixelSensor, whose Unproject inverts u = x + delta(x)
 //                 by Newton's method before the model's own Unproject
@@ -92,13 +92,13 @@ class InjectedImageModel {
                                                             const Eigen::Vector2d& image_centre_px);
 
   // T_s_w the image is rendered from: the chain at the effective joints q'
-  // (joint-space effects; cyclic5) of station `station`, relative to the
-  // capture's true pose T_s_w(q) (the simulator's, which may fold fixed
+  // (joint-space and drift effects at capture time t; cyclic5, warmup) of station `station`,
+  // relative to the capture's true pose T_s_w(q) (the simulator's, which may fold fixed
   // parameters into its robot), so that only the effect's change enters:
   //   T_s_w' = T^(q') * T^(q)^-1 * T_s_w(q),  T^ the chain at `truth`
   // (like InjectEffects, which moves the points by pi(with) - pi(without)).
   StatusOr<Rigid3d> SensorFromWorld(int station, const std::vector<double>& joints,
-                                    const Rigid3d& T_s_w_true) const;
+                                    const Rigid3d& T_s_w_true, double time_s) const;
   // The sensor to render through (the given one when no pixel effect is injected).
   const ProjectiveSensor& Sensor() const;
   // The target to render (`target` itself when no target effect is injected);

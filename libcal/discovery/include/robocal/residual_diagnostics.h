@@ -10,6 +10,7 @@
 //                             g^_i = (d pixel / d q_i) / |d pixel / d q_i| the image
 //                             direction joint i moves the point; with a periodogram
 //   joint<i>_gravity_torque:  mean of v . g^_i vs the gravity-torque proxy tau_i, N m
+//   capture_time:             RMS of |v| vs the capture time t (CaptureObservations::time_s), s
 //   target_tilt:              RMS of |v| vs the angle of the optical axis to the plate normal, rad
 //   target_distance:          RMS of |v| vs the distance of the camera to the observed
 //                             control points' centroid, m

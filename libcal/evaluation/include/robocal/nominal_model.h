@@ -19,8 +19,15 @@
 namespace robocal {
 
 // The captures of a points-level dataset as adjustment observations (joint
-// readings or flange poses). Captures without points are skipped.
+// readings or flange poses). Captures without points are skipped. time_s is
+// CaptureTimes(dataset) of the capture.
 std::vector<CaptureObservations> CapturesFromDataset(const Dataset& dataset);
+
+// The capture time of every capture, in dataset order (station by station),
+// for time-dependent model extensions (docs/discovery.md "Capture time"):
+// when every capture has a time_s, t = time_s - min(time_s); otherwise the
+// capture order, t = 0, 1, 2, ... (in "s", one per capture).
+std::vector<double> CaptureTimes(const Dataset& dataset);
 
 // A SystemState laid out for `dataset` and `sensor`: its robot, zero offsets,
 // one world-base pose per station, the sensor's parameters with the dataset's

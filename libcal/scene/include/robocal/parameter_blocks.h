@@ -10,6 +10,8 @@
 //       joint space   q   -> q + delta(q; p)                  (JointSpaceEffect)
 //       target space  p_w -> p_w + delta(p_w; p)              (TargetSpaceEffect)
 //       sensor space  l   -> pi(p_s, i) + delta(pi(p_s, i); p) (PixelSpaceEffect)
+//       kinematic     Delta -> Delta + delta(q, t; p)         (KinematicParameterEffect)
+//       parameters    on the offsets of eqs. 9-13
 //     The null value p = 0 must mean "no effect", so that a block can be
 //     linearised at p = 0 without being part of the model (score tests).
 // The built-in kinds, in canonical order: joint (offsets Delta, eqs. 9-13),
@@ -62,6 +64,10 @@ struct EffectContext {
   int station = 0;
   int capture = 0;
   const RobotModel* robot = nullptr;  // nominal model (null in hand-eye-only mode)
+  // Capture time t, s after the dataset's first capture (its time_s, or the
+  // capture's index in dataset order when the dataset has no times;
+  // CaptureObservations::time_s).
+  double time_s = 0.0;
 };
 
 // Hook 1, joint space: q -> q + delta(q; p). d_delta_d_p is num_joints x
@@ -93,6 +99,18 @@ class PixelSpaceEffect {
                         Eigen::Matrix2d* d_delta_d_pixel) const = 0;
 };
 
+// Hook 4, kinematic-parameter space: Delta -> Delta + delta(q, t; p) on the
+// offsets of eqs. (9)-(13), kParametersPerJoint per joint in the order
+// theta, d, a, alpha, beta (robot_model.h), e.g. a drift of the link
+// lengths in capture time. delta has 5 n values; d_delta_d_p is 5 n x size,
+// row-major; it may be null.
+class KinematicParameterEffect {
+ public:
+  virtual ~KinematicParameterEffect() = default;
+  virtual void Evaluate(const double* p, const EffectContext& context, double* delta,
+                        double* d_delta_d_p) const = 0;
+};
+
 class ParameterBlockKind {
  public:
   virtual ~ParameterBlockKind() = default;
@@ -110,6 +128,7 @@ class ParameterBlockKind {
   virtual const JointSpaceEffect* JointEffect() const { return nullptr; }
   virtual const TargetSpaceEffect* TargetEffect() const { return nullptr; }
   virtual const PixelSpaceEffect* PixelEffect() const { return nullptr; }
+  virtual const KinematicParameterEffect* KinematicEffect() const { return nullptr; }
 };
 
 // A model-extension kind whose values live in SystemState::extensions[Name()],
