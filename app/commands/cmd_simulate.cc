@@ -294,7 +294,9 @@ void AddSimulateCommand(CLI::App& app) {
                       "hide a model effect in the points (and, with --images, in the rendered "
                       "images), NAME=VALUE (SI), e.g. joint2.elastic=2e-4, "
                       "camera_decentering.P1=1e-4, joint3.drift.theta=2e-7, lens_bump=2, "
-                      "joint3.cyclic5=3e-4, joint3.warmup=3e-4 (repeatable; docs/discovery.md)");
+                      "joint3.cyclic5=3e-4, joint3.warmup=3e-4; 3D scenarios: "
+                      "sensor.depth_scale=S, sensor.depth_offset=O (m) (repeatable; "
+                      "docs/discovery.md)");
   AddNonNegativeOption(command, "--capture-interval-s", &arguments->capture_interval_s,
                        "write capture times time_s = k x this interval (s), k the capture's "
                        "order in the dataset; the clock of the drift effects (0: no times, "
