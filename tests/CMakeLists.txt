@@ -155,6 +155,7 @@ set(CLI_TESTS
   discover_flow.sh
   discover_images.sh
   bench_discover_csv.sh
+  discover_time_scan.sh
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
 )

@@ -7,12 +7,18 @@
 namespace robocal::testing {
 
 DiscoveryBaseline FitDiscoveryBaseline(std::uint64_t seed, const InjectedEffects& effects,
-                                       double noise_px, int poses_per_station) {
+                                       double noise_px, int poses_per_station,
+                                       double seconds_per_capture) {
   SceneOptions options;
   options.seed = seed;
   options.poses_per_station = poses_per_station;
   options.noise_px = noise_px;
   DiscoveryBaseline baseline{MakeSyntheticScene(options), {}, {}};
+  if (seconds_per_capture > 0.0) {
+    for (size_t j = 0; j < baseline.scene.captures.size(); ++j) {
+      baseline.scene.captures[j].time_s = seconds_per_capture * static_cast<double>(j);
+    }
+  }
   EXPECT_TRUE(InjectEffects(effects, baseline.scene.truth, baseline.scene.camera,
                             baseline.scene.control_points, kDiscoveryImageCentre,
                             &baseline.scene.captures)

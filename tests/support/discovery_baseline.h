@@ -24,10 +24,13 @@ struct DiscoveryBaseline {
   CalibrationResult result;
 };
 
-// MakeSyntheticScene with this seed, poses per station and noise, then
-// InjectEffects (pixel effects about kDiscoveryImageCentre), then the fit.
-// Failures are reported as gtest failures (EXPECT), not thrown.
+// MakeSyntheticScene with this seed, poses per station and noise, capture j
+// taken at time_s = j * seconds_per_capture when that is > 0 (else no time),
+// then InjectEffects (pixel effects about kDiscoveryImageCentre, time
+// effects at those times), then the fit. Failures are reported as gtest
+// failures (EXPECT), not thrown.
 DiscoveryBaseline FitDiscoveryBaseline(std::uint64_t seed, const InjectedEffects& effects,
-                                       double noise_px, int poses_per_station = 20);
+                                       double noise_px, int poses_per_station = 20,
+                                       double seconds_per_capture = 0.0);
 
 }  // namespace robocal::testing
