@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -47,12 +48,56 @@ struct BenchArguments {
   int pixel_stride = 1;
   double prediction_error_mm = 5.0;
   double prediction_error_deg = 2.0;
-  bool verbose = false;
+  bool stage_times = false;
   std::string csv;
 };
 
 double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// CPU seconds of the process (all threads) since `start`.
+double CpuSeconds(std::clock_t start) { return double(std::clock() - start) / CLOCKS_PER_SEC; }
+
+// P(X <= k) for X ~ Binomial(n, p).
+double BinomialCdf(int k, int n, double p) {
+  if (k < 0) return 0.0;
+  if (k >= n) return 1.0;
+  if (p <= 0.0) return 1.0;
+  if (p >= 1.0) return 0.0;
+  double sum = 0.0;
+  for (int i = 0; i <= k; ++i) {
+    sum += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                    i * std::log(p) + (n - i) * std::log1p(-p));
+  }
+  return std::min(1.0, sum);
+}
+
+// The exact (Clopper-Pearson) two-sided 95 % interval of a success rate
+// from k successes in n trials: P(X >= k; low) = 2.5 %, P(X <= k; high) =
+// 2.5 %, each solved by bisection (BinomialCdf falls with p).
+std::pair<double, double> ClopperPearson95(int k, int n) {
+  const auto solve = [&](auto tail_minus_target) {
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (tail_minus_target(mid) < 0.0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  // 1 - BinomialCdf(k - 1, n, p) rises with p: below 2.5 % left of low.
+  const double low = k == 0 ? 0.0 : solve([&](double p) { return (1.0 - BinomialCdf(k - 1, n, p)) - 0.025; });
+  // BinomialCdf(k, n, p) falls with p: above 2.5 % left of high.
+  const double high = k == n ? 1.0 : solve([&](double p) { return 0.025 - BinomialCdf(k, n, p); });
+  return {low, high};
+}
+
+// Quantile q (0..1) of the values, nearest rank; NAN for none.
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  const size_t rank = std::min(values.size() - 1, static_cast<size_t>(std::ceil(q * values.size())) - (q > 0 ? 1 : 0));
+  return values[rank];
 }
 
 std::string StageList(const ScanMatch& match) {
@@ -113,21 +158,26 @@ void RunBench(const BenchArguments& arguments) {
               Seconds(start), arguments.scans, arguments.seed, arguments.seed + arguments.scans - 1,
               arguments.pixel_stride, arguments.noise_mm, 100 * arguments.outlier_share,
               arguments.prediction_error_mm, arguments.prediction_error_deg);
-  std::printf("scan  points  object visible | global: s    result  dT[mm] dR[deg] | predicted: s  "
-              "result  dT[mm] dR[deg]\n");
+  std::printf("scan   points object visible | global: cpu s  wall s   result dT[mm] dR[deg] sR[deg] | "
+              "predicted: cpu s  wall s   result dT[mm] dR[deg] | spread[deg]\n");
   std::string csv =
-      "scan,seed,points,object_points,visible_fraction,global_s,global_outcome,global_dt_mm,global_dr_deg,"
-      "predicted_s,predicted_outcome,predicted_dt_mm,predicted_dr_deg,kept_points\n";
-  std::vector<double> global_times, predicted_times;
+      "scan,seed,points,object_points,visible_fraction,global_cpu_s,global_s,global_outcome,global_dt_mm,"
+      "global_dr_deg,global_rotation_sigma_deg,global_translation_sigma_mm,predicted_cpu_s,predicted_s,"
+      "predicted_outcome,predicted_dt_mm,predicted_dr_deg,predicted_rotation_sigma_deg,"
+      "predicted_translation_sigma_mm,start_spread_deg,kept_points\n";
+  // Per path (0 global, 1 predicted): times, outcomes, errors of the
+  // accepted poses.
+  std::vector<double> cpu_times[2], wall_times[2], dt_accepted[2], dr_accepted[2], spreads;
   int counts[2][5] = {{0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}};
-  double worst_dt = 0.0, worst_dr = 0.0;
   for (int k = 0; k < arguments.scans; ++k) {
     const unsigned seed = static_cast<unsigned>(arguments.seed + k);
     const testing::ScanView view = views.Draw(seed);
     const Rigid3d& T_s_w = view.T_s_w;
 
     start = std::chrono::steady_clock::now();
+    std::clock_t cpu_start = std::clock();
     const ScanMatch global = matcher.Match(view.scan.points_s);
+    const double global_cpu = CpuSeconds(cpu_start);
     const double global_s = Seconds(start);
     std::mt19937 random(seed);
     std::normal_distribution<double> gauss(0.0, 1.0);
@@ -137,21 +187,23 @@ void RunBench(const BenchArguments& arguments) {
         T_s_w * Rigid3d(Eigen::AngleAxisd(arguments.prediction_error_deg * M_PI / 180.0, axis).toRotationMatrix(),
                         arguments.prediction_error_mm * 1e-3 * shift);
     start = std::chrono::steady_clock::now();
+    cpu_start = std::clock();
     const ScanMatch predicted = matcher.Match(view.scan.points_s, predicted_T_s_w);
+    const double predicted_cpu = CpuSeconds(cpu_start);
     const double predicted_s = Seconds(start);
 
-    const auto outcome = [&](const ScanMatch& m, double* dt_mm, double* dr_deg) {
+    const auto outcome = [&](int path, const ScanMatch& m, double* dt_mm, double* dr_deg) {
       *dt_mm = m.found ? 1e3 * (m.T_s_w.translation - T_s_w.translation).norm() : NAN;
       *dr_deg = m.found ? RotationAngleBetween(m.T_s_w.rotation, T_s_w.rotation) * 180.0 / M_PI : NAN;
       if (!m.found) return Outcome::kRejected;
-      worst_dt = std::max(worst_dt, *dt_mm);
-      worst_dr = std::max(worst_dr, *dr_deg);
+      dt_accepted[path].push_back(*dt_mm);
+      dr_accepted[path].push_back(*dr_deg);
       if (*dt_mm <= 1.0 && *dr_deg <= 0.1) return Outcome::kRight;
       return *dt_mm <= 1.0 && *dr_deg <= 1.0 ? Outcome::kOff : Outcome::kWrong;
     };
     double g_dt, g_dr, p_dt, p_dr;
-    Outcome g = outcome(global, &g_dt, &g_dr);
-    Outcome p = outcome(predicted, &p_dt, &p_dr);
+    Outcome g = outcome(0, global, &g_dt, &g_dr);
+    Outcome p = outcome(1, predicted, &p_dt, &p_dr);
     if (g == Outcome::kRejected || p == Outcome::kRejected) {
       const ScanMatch truth = judge.Match(view.scan.points_s, T_s_w);
       if (!truth.found) {
@@ -160,45 +212,61 @@ void RunBench(const BenchArguments& arguments) {
         std::printf("      the true pose is refused as well: %s\n", truth.message.c_str());
       }
     }
+    // The same scan matched from two starts: how far apart the results are.
+    const double spread_deg = global.found && predicted.found
+                                  ? RotationAngleBetween(global.T_s_w.rotation, predicted.T_s_w.rotation) * 180.0 / M_PI
+                                  : NAN;
+    if (global.found && predicted.found) spreads.push_back(spread_deg);
     ++counts[0][static_cast<int>(g)];
     ++counts[1][static_cast<int>(p)];
-    global_times.push_back(global_s);
-    predicted_times.push_back(predicted_s);
+    cpu_times[0].push_back(global_cpu);
+    cpu_times[1].push_back(predicted_cpu);
+    wall_times[0].push_back(global_s);
+    wall_times[1].push_back(predicted_s);
     const int object_points = view.ObjectPoints();
-    std::printf("%4d %8zu %7d %6.0f%% | %8.3f %8s %6.3f %7.4f | %11.3f %8s %6.3f %7.4f\n", k + 1,
-                view.scan.points_s.size(), object_points, 100 * view.visible_fraction, global_s,
-                OutcomeName(g), g_dt, g_dr, predicted_s, OutcomeName(p), p_dt, p_dr);
-    if (arguments.verbose) {
+    const auto sigma_deg = [](const ScanMatch& m) { return m.rotation_sigma_rad * 180.0 / M_PI; };
+    std::printf("%4d %8zu %6d %6.0f%% | %12.3f %7.3f %8s %6.3f %7.4f %7.4f | %15.3f %7.3f %8s %6.3f %7.4f | %.4f\n",
+                k + 1, view.scan.points_s.size(), object_points, 100 * view.visible_fraction, global_cpu,
+                global_s, OutcomeName(g), g_dt, g_dr, sigma_deg(global), predicted_cpu, predicted_s,
+                OutcomeName(p), p_dt, p_dr, spread_deg);
+    if (arguments.stage_times) {
       std::printf("      global stages:%s\n", StageList(global).c_str());
       std::printf("      predicted stages:%s\n", StageList(predicted).c_str());
     }
     if (!global.found) std::printf("      global: %s\n", global.message.c_str());
     if (!predicted.found) std::printf("      predicted: %s\n", predicted.message.c_str());
-    char row[512];
-    std::snprintf(row, sizeof(row), "%d,%u,%zu,%d,%.4f,%.4f,%s,%.4f,%.5f,%.4f,%s,%.4f,%.5f,%zu\n", k + 1, seed,
-                  view.scan.points_s.size(), object_points, view.visible_fraction, global_s,
-                  OutcomeName(g), g_dt, g_dr, predicted_s, OutcomeName(p), p_dt, p_dr,
-                  predicted.points_s.size());
+    char row[768];
+    std::snprintf(row, sizeof(row),
+                  "%d,%u,%zu,%d,%.4f,%.4f,%.4f,%s,%.4f,%.5f,%.5f,%.5f,%.4f,%.4f,%s,%.4f,%.5f,%.5f,%.5f,%.5f,%zu\n",
+                  k + 1, seed, view.scan.points_s.size(), object_points, view.visible_fraction, global_cpu,
+                  global_s, OutcomeName(g), g_dt, g_dr, sigma_deg(global), global.translation_sigma_m * 1e3,
+                  predicted_cpu, predicted_s, OutcomeName(p), p_dt, p_dr, sigma_deg(predicted),
+                  predicted.translation_sigma_m * 1e3, spread_deg, predicted.points_s.size());
     csv += row;
   }
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-  };
-  const auto max = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
   const int n = arguments.scans;
-  std::printf("summary (%d scans):\n", n);
+  std::printf("summary (%d scans, every one with at least %.0f %% of the used faces' area visible):\n", n,
+              100 * views.sampling().min_visible_fraction);
   for (int path = 0; path < 2; ++path) {
     const int* c = counts[path];
-    const std::vector<double>& times = path == 0 ? global_times : predicted_times;
-    std::printf("  %s right %d (%.1f %% of all, %.1f %% of the %d observable), rejected %d, "
-                "unobservable %d (true pose refused too), off %d (accepted, <= 1 mm and 1 deg but not right), "
-                "WRONG accepted %d; median %.3f s, max %.3f s (budget %s s at full resolution)\n",
-                path == 0 ? "global:   " : "predicted:", c[0], 100.0 * c[0] / n,
-                100.0 * c[0] / std::max(1, n - c[3]), n - c[3], c[1], c[3], c[4], c[2], median(times), max(times),
-                path == 0 ? "2" : "0.5");
+    const auto [low, high] = ClopperPearson95(c[0], n);
+    std::printf("  %s right %d of %d = %.1f %% (95 %% Clopper-Pearson %.1f-%.1f %%); rejected %d, of them %d "
+                "with the true pose refused too; accepted but not right: %d off (<= 1 mm, <= 1 deg), %d WRONG\n",
+                path == 0 ? "global:   " : "predicted:", c[0], n, 100.0 * c[0] / n, 100 * low, 100 * high,
+                c[1] + c[3], c[3], c[4], c[2]);
+    std::printf("             accepted pose error: dT median %.4f, 95 %% %.4f, max %.4f mm; dR median %.4f, "
+                "95 %% %.4f, 99 %% %.4f, max %.4f deg\n",
+                Quantile(dt_accepted[path], 0.5), Quantile(dt_accepted[path], 0.95),
+                Quantile(dt_accepted[path], 1.0), Quantile(dr_accepted[path], 0.5),
+                Quantile(dr_accepted[path], 0.95), Quantile(dr_accepted[path], 0.99),
+                Quantile(dr_accepted[path], 1.0));
+    std::printf("             time per scan: CPU median %.3f s, max %.3f s; wall median %.3f s, max %.3f s "
+                "(budget %s s at full resolution)\n",
+                Quantile(cpu_times[path], 0.5), Quantile(cpu_times[path], 1.0), Quantile(wall_times[path], 0.5),
+                Quantile(wall_times[path], 1.0), path == 0 ? "2" : "0.5");
   }
-  std::printf("  worst accepted pose error %.4f mm, %.5f deg\n", worst_dt, worst_dr);
+  std::printf("  global vs predicted result on the same scan (%zu scans): median %.4f deg, max %.4f deg apart\n",
+              spreads.size(), Quantile(spreads, 0.5), Quantile(spreads, 1.0));
   if (!arguments.csv.empty()) {
     ThrowIfError(WriteFileAtomically(arguments.csv, csv), kExitFailure);
     std::printf("wrote %s\n", arguments.csv.c_str());
@@ -236,7 +304,7 @@ void AddBenchScanMatchingCommand(CLI::App& bench) {
                       "rotation of the prediction from the truth (deg)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  command->add_flag("--verbose", arguments->verbose, "print the stage times of every match");
+  command->add_flag("--stage-times", arguments->stage_times, "print the stage times of every match");
   command->add_option("--csv", arguments->csv, "write the rows as CSV to this file");
   command->callback([arguments] { RunBench(*arguments); });
 }

@@ -9,6 +9,7 @@ robocal_add_module(NAME matching
     src/face_geometry.cc
     src/surface_sampling.cc
     src/point_to_plane_icp.cc
+    src/point_to_surface_icp.cc
     src/global_matching.cc
     src/plane_anchored_starts.cc
     src/scan_preprocessing.cc

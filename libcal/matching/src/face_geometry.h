@@ -28,6 +28,11 @@ struct PlanarFace {
   std::vector<std::array<Eigen::Vector3d, 3>> triangles_w;
   // The polygon's border: the triangle edges not shared within the face.
   std::vector<std::array<Eigen::Vector3d, 2>> border_w;
+  // Per border edge: true when another used face meets the face there (an
+  // edge of the modelled object, e.g. the frustum's top and a side); false
+  // on the open border of the model, beyond which the real object may go on
+  // unmodelled (the wedge's walls below the tilted plane).
+  std::vector<bool> border_shared;
   double area_m2 = 0.0;
 };
 
@@ -40,6 +45,19 @@ struct NearestFace {
   // For an inside point: the in-plane distance of its projection to the
   // polygon's border.
   double border_distance_m = 0.0;
+};
+
+// The closest point of the used faces' polygons to a point p_w
+// (ClosestOnFaces): in a face's interior (its projection falls inside the
+// polygon) or on a border edge.
+struct SurfacePoint {
+  int face = -1;  // index into FaceGeometry::faces(); -1 when no face was allowed
+  Eigen::Vector3d closest_w = Eigen::Vector3d::Zero();
+  double distance_m = 0.0;  // |p_w - closest_w|
+  bool inside = false;      // the projection falls inside the polygon
+  // For a point beyond the polygon: whether the border edge it is nearest to
+  // is shared with another used face (PlanarFace::border_shared).
+  bool shared_edge = false;
 };
 
 class FaceGeometry {
@@ -58,6 +76,10 @@ class FaceGeometry {
   // projects into the face polygon.
   double DistanceToFace(int k, const Eigen::Vector3d& p_w, bool* inside = nullptr) const;
   NearestFace Nearest(const Eigen::Vector3d& p_w) const;
+  // The closest point to p_w on the polygons of the faces k with allowed[k]
+  // (every face when `allowed` is empty), faces whose |h| exceeds the best
+  // distance skipped.
+  SurfacePoint ClosestOnFaces(const Eigen::Vector3d& p_w, const std::vector<char>& allowed) const;
 
   // True when a used face, seen from origin_w (it faces the origin), crosses
   // the segment origin_w -> p_w more than tolerance_m before p_w: the object

@@ -19,6 +19,7 @@
 #include "global_matching.h"
 #include "plane_anchored_starts.h"
 #include "point_to_plane_icp.h"
+#include "point_to_surface_icp.h"
 #include "scan_preprocessing.h"
 #include "surface_sampling.h"
 
@@ -32,6 +33,8 @@ using matching_internal::IcpSettings;
 using matching_internal::NearestFace;
 using matching_internal::PreprocessResult;
 using matching_internal::PreprocessSettings;
+using matching_internal::SurfaceIcpResult;
+using matching_internal::SurfaceIcpSettings;
 using matching_internal::SurfaceSamples;
 
 namespace {
@@ -60,6 +63,15 @@ std::string Number(double value) {
 }
 
 bool Finite(const Eigen::Vector3d& p) { return p.allFinite(); }
+
+// Every k-th point, about `count` of them (all when there are fewer).
+std::vector<Eigen::Vector3d> EvenSubset(const std::vector<Eigen::Vector3d>& points, int count) {
+  std::vector<Eigen::Vector3d> subset;
+  const size_t stride = std::max<size_t>(1, (points.size() + count - 1) / count);
+  subset.reserve(points.size() / stride + 1);
+  for (size_t i = 0; i < points.size(); i += stride) subset.push_back(points[i]);
+  return subset;
+}
 
 bool InsideBox(const Eigen::Vector3d& p, const Eigen::Vector3d& low, const Eigen::Vector3d& high) {
   return (p.array() >= low.array()).all() && (p.array() <= high.array()).all();
@@ -123,6 +135,16 @@ bool SurfaceMatcherOptions::IsValid(std::string* error) const {
     return fail("min_inlier_distance_m and min_rms_threshold_m must be > 0");
   }
   if (target_point_count < 0) return fail("target_point_count must be >= 0 (0 keeps all)");
+  if (icp_final_points < 0 || icp_final_iterations < 0 || icp_final_subset_points < 6) {
+    return fail("icp_final_points (0: all) and icp_final_iterations must be >= 0, icp_final_subset_points >= 6");
+  }
+  if (!positive(icp_final_trim_sigmas)) return fail("icp_final_trim_sigmas must be > 0");
+  if (!positive(icp_final_tolerance_m) || !positive(icp_final_tolerance_rad)) {
+    return fail("icp_final_tolerance_m and icp_final_tolerance_rad must be > 0");
+  }
+  if (!positive(max_rotation_sigma_rad) || !positive(max_translation_sigma_m)) {
+    return fail("max_rotation_sigma_rad and max_translation_sigma_m must be > 0");
+  }
   return true;
 }
 
@@ -185,8 +207,12 @@ struct SurfaceMatcher::Model {
   PoseEvidence Evaluate(const std::vector<Eigen::Vector3d>& points_s, const Rigid3d& T_w_s,
                         Neighbourhood* near) const;
   // Refines a start pose and decides whether to accept it; fills `match`.
+  // `points_s` may be a part of the scan around the start (the global
+  // path's ball); the final stage crops `whole_scan_s` again at the pose the
+  // point-to-plane stages found, so that its points do not depend on the
+  // start.
   void Refine(const std::vector<Eigen::Vector3d>& points_s, const Rigid3d& start_T_s_w,
-              ScanMatch* match) const;
+              const std::vector<Eigen::Vector3d>& whole_scan_s, ScanMatch* match) const;
 };
 
 SurfaceMatcher::SurfaceMatcher(const SurfaceTarget& target, const SurfaceMatcherOptions& options) {
@@ -313,18 +339,23 @@ PoseEvidence SurfaceMatcher::Model::Evaluate(const std::vector<Eigen::Vector3d>&
 }
 
 void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
-                                   const Rigid3d& start_T_s_w, ScanMatch* match) const {
+                                   const Rigid3d& start_T_s_w,
+                                   const std::vector<Eigen::Vector3d>& whole_scan_s, ScanMatch* match) const {
   const SurfaceMatcherOptions& o = options;
   // Crop: the scan points inside the object's box grown by the margin.
-  auto start = Clock::now();
-  const Rigid3d start_T_w_s = start_T_s_w.Inverse();
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(o.prediction_margin_m);
   const Eigen::Vector3d crop_low = geometry.box_min_w() - margin;
   const Eigen::Vector3d crop_high = geometry.box_max_w() + margin;
-  std::vector<Eigen::Vector3d> crop_s;
-  for (const Eigen::Vector3d& p : points_s) {
-    if (Finite(p) && InsideBox(start_T_w_s * p, crop_low, crop_high)) crop_s.push_back(p);
-  }
+  const auto crop_at = [&](const Rigid3d& T_w_s, const std::vector<Eigen::Vector3d>& from) {
+    std::vector<Eigen::Vector3d> crop;
+    for (const Eigen::Vector3d& p : from) {
+      if (Finite(p) && InsideBox(T_w_s * p, crop_low, crop_high)) crop.push_back(p);
+    }
+    return crop;
+  };
+  auto start = Clock::now();
+  const Rigid3d start_T_w_s = start_T_s_w.Inverse();
+  std::vector<Eigen::Vector3d> crop_s = crop_at(start_T_w_s, points_s);
   AddTime(match, "crop", SecondsSince(start));
   if (static_cast<int>(crop_s.size()) < o.min_inlier_points) {
     match->message = "object not found: " + std::to_string(crop_s.size()) +
@@ -334,12 +365,7 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   }
 
   // Every k-th point of the crop, about `count` of them.
-  const auto even_subset = [&crop_s](int count) {
-    std::vector<Eigen::Vector3d> subset;
-    const size_t stride = std::max<size_t>(1, (crop_s.size() + count - 1) / count);
-    for (size_t i = 0; i < crop_s.size(); i += stride) subset.push_back(crop_s[i]);
-    return subset;
-  };
+  const auto even_subset = [&crop_s](int count) { return EvenSubset(crop_s, count); };
 
   // Coarse ICP on a few points, a quick look at the acceptance, then the
   // fine ICP on up to icp_max_points.
@@ -378,10 +404,48 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   fine.max_iterations = std::min(o.icp_max_iterations, 10);
   const IcpResult refined =
       matching_internal::RefinePointToPlane(geometry, even_subset(o.icp_max_points), coarse.T_w_s, fine);
-  const Rigid3d& T_w_s = refined.T_w_s;
-  match->T_s_w = T_w_s.Inverse();
-  match->icp_iterations = coarse.iterations + refined.iterations;
   AddTime(match, "icp", SecondsSince(start));
+
+  // Final stage: point-to-surface on the points of the crop near the
+  // surface, with a fixed, sigma-scaled trim: to convergence on an even
+  // subset of icp_final_subset_points, then the last iterations on all of
+  // them (or icp_final_points).
+  start = Clock::now();
+  crop_s = crop_at(refined.T_w_s, whole_scan_s);
+  AddTime(match, "crop", SecondsSince(start));
+  start = Clock::now();
+  SurfaceIcpSettings final_settings;
+  final_settings.trim_m = o.point_sigma_m > 0.0
+                              ? std::max(o.icp_min_trim_m, o.icp_final_trim_sigmas * o.point_sigma_m)
+                              : refined.trim_m;
+  final_settings.max_iterations = std::min(o.icp_max_iterations, o.icp_final_iterations);
+  final_settings.tolerance_m = o.icp_final_tolerance_m;
+  final_settings.tolerance_rad = o.icp_final_tolerance_rad;
+  final_settings.centre_w = centroid_w;
+  // The pose moves by less than a millimetre from here: points farther than
+  // trim + 2 mm from every used face cannot become inliers.
+  std::vector<Eigen::Vector3d> near_surface_s = matching_internal::PointsNearSurface(
+      geometry, crop_s, refined.T_w_s, final_settings.trim_m + 0.002);
+  if (o.icp_final_points > 0 && static_cast<int>(near_surface_s.size()) > o.icp_final_points) {
+    near_surface_s = EvenSubset(near_surface_s, o.icp_final_points);
+  }
+  SurfaceIcpResult final_stage;
+  final_stage.T_w_s = refined.T_w_s;
+  if (static_cast<int>(near_surface_s.size()) > o.icp_final_subset_points) {
+    final_stage = matching_internal::RefinePointToSurface(
+        geometry, EvenSubset(near_surface_s, o.icp_final_subset_points), refined.T_w_s, final_settings);
+    final_settings.max_iterations = std::min(final_settings.max_iterations, 3);
+  }
+  const int subset_iterations = final_stage.iterations;
+  final_stage = matching_internal::RefinePointToSurface(geometry, near_surface_s, final_stage.T_w_s, final_settings);
+  final_stage.iterations += subset_iterations;
+  const Rigid3d& T_w_s = final_stage.T_w_s;
+  match->T_s_w = T_w_s.Inverse();
+  match->icp_iterations = coarse.iterations + refined.iterations + final_stage.iterations;
+  match->rotation_sigma_rad = final_stage.rotation_sigma_rad;
+  match->translation_sigma_m = final_stage.translation_sigma_m;
+  match->edge_points = final_stage.edge_inliers;
+  AddTime(match, "final_icp", SecondsSince(start));
 
   // Distances of all points near the object at the final pose.
   start = Clock::now();
@@ -419,6 +483,15 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   if (spread < o.min_normal_spread) {
     match->message = "pose rejected: the visible faces do not fix the pose (normal spread " +
                      Number(spread) + " < " + Number(o.min_normal_spread) + ", min_normal_spread)";
+    return;
+  }
+  if (!(match->rotation_sigma_rad <= o.max_rotation_sigma_rad) ||
+      !(match->translation_sigma_m <= o.max_translation_sigma_m)) {
+    match->message = "pose rejected: the scan does not fix the pose (rotation sigma " +
+                     Number(match->rotation_sigma_rad * 180.0 / M_PI) + " deg, max " +
+                     Number(o.max_rotation_sigma_rad * 180.0 / M_PI) + " deg (max_rotation_sigma_rad); "
+                     "translation sigma " + Number(match->translation_sigma_m * 1e3) + " mm, max " +
+                     Number(o.max_translation_sigma_m * 1e3) + " mm (max_translation_sigma_m))";
     return;
   }
   match->found = true;
@@ -487,7 +560,7 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
   }
 
   if (predicted_T_s_w) {
-    model_->Refine(points_s, *predicted_T_s_w, &match);
+    model_->Refine(points_s, *predicted_T_s_w, points_s, &match);
     return match;
   }
 
@@ -536,7 +609,7 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
       }
       AddTime(&match, "crop", SecondsSince(crop_start));
       ScanMatch attempt_match = match;
-      model_->Refine(ball_s, start_T_w_s.Inverse(), &attempt_match);
+      model_->Refine(ball_s, start_T_w_s.Inverse(), *input, &attempt_match);
       match.stage_times = attempt_match.stage_times;
       if (attempt_match.found) {
         attempt_match.message = notes;

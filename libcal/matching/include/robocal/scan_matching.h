@@ -92,6 +92,20 @@ struct SurfaceMatcherOptions {
   // Converged when the update is below these.
   double icp_tolerance_m = 1e-7;
   double icp_tolerance_rad = 1e-7;
+  // Final stage: point-to-surface ICP (closest point on the used faces'
+  // polygons, so points past a face's edge pull the pose back) on the points
+  // of the crop near the surface (an even subset of icp_final_points of them;
+  // 0: all): at most icp_final_iterations on an even subset of
+  // icp_final_subset_points, then at most 3 on all, each converged when the
+  // update is below icp_final_tolerance_m and _rad; inliers within
+  // icp_final_trim_sigmas * point_sigma_m (at least icp_min_trim_m; the fine
+  // stage's trim when point_sigma_m is 0).
+  int icp_final_points = 0;
+  int icp_final_subset_points = 40000;
+  int icp_final_iterations = 10;
+  double icp_final_trim_sigmas = 4.0;
+  double icp_final_tolerance_m = 1e-6;
+  double icp_final_tolerance_rad = 1e-5;
 
   // --- acceptance -----------------------------------------------------------
   // The sensor's stated per-point precision sigma (m; the pipeline takes it
@@ -120,7 +134,14 @@ struct SurfaceMatcherOptions {
   // enough to fix the pose: the smallest eigenvalue of mean(n n^T) over the
   // inliers (0 for a single plane, 1/3 for isotropic normals).
   int min_inlier_points = 100;
-  double min_normal_spread = 0.01;
+  double min_normal_spread = 0.0;
+  // The pose must be fixed by the scan: from the final stage's information
+  // H = sum J J^T, C = rms^2 H^-1; the largest standard deviation of the
+  // rotation (about the used faces' centroid) and of the translation must not
+  // exceed these (a direction the faces and their edges leave free gives an
+  // infinite one).
+  double max_rotation_sigma_rad = 1.7453293e-3;  // 0.1 deg
+  double max_translation_sigma_m = 0.0005;
   // Unit check: a scan wider than this many object diameters is refused as
   // being in another unit (or not a scan of this object).
   double max_extent_factor = 100.0;
@@ -160,6 +181,12 @@ struct ScanMatch {
   double inlier_share = 0.0;
   int inlier_count = 0;
   int icp_iterations = 0;
+  // How well the scan fixes the pose (the final stage's covariance): the
+  // largest standard deviation of the rotation (rad) and of the translation
+  // (m), and how many points past a face's edge took part.
+  double rotation_sigma_rad = 0.0;
+  double translation_sigma_m = 0.0;
+  int edge_points = 0;
   // True when the global method (no prediction) found the start pose.
   bool used_global_matching = false;
   // The preprocessed points (sensor frame) and the index, into
