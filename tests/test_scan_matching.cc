@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -192,16 +193,132 @@ struct Paper3dViews {
   testing::ScanViewGenerator views;
 };
 
+// The mean n n^T of the normals of the faces the scan's object points lie
+// on (labels from the simulator), in w.
+Eigen::Matrix3d NormalMoment(const testing::ScanView& view) {
+  Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
+  int count = 0;
+  for (const int face : view.scan.surface) {
+    if (face < 0) continue;
+    const Eigen::Vector3d& n = Frustum().Faces()[face].normal_w;
+    moment += n * n.transpose();
+    ++count;
+  }
+  return moment / std::max(1, count);
+}
+
+// Issue 8, deliverable 2: views whose faces' normals all lie in one plane
+// (the tilted plane, the top and one side of the frustum) leave the pose
+// free along the normal of that plane for point-to-plane ICP; the
+// point-to-surface stage uses where the faces end (the top's edges to the
+// unseen sides) and fixes it. Seeds 17 and 19 are such views (checked
+// first). The earlier normal-spread test (min_normal_spread 0.01) refuses
+// them; the default matcher finds them, from a prediction moved 1.5 mm along
+// the free direction, within 0.5 mm, with points past an edge taking part,
+// and nearer the truth than the stages without the final one
+// (icp_final_iterations = 0).
+TEST(ScanMatchingTest, FaceEdgesFixAPoseTheNormalsLeaveFree) {
+  Paper3dViews paper(0.5, 4);
+  SurfaceMatcherOptions options;
+  options.point_sigma_m = 0.0005;
+  const SurfaceMatcher matcher(Frustum(), options);
+  SurfaceMatcherOptions planes_only = options;
+  planes_only.icp_final_iterations = 0;
+  const SurfaceMatcher plane_matcher(Frustum(), planes_only);
+  SurfaceMatcherOptions normal_spread = options;
+  normal_spread.min_normal_spread = 0.01;
+  const SurfaceMatcher spread_matcher(Frustum(), normal_spread);
+  for (const unsigned seed : {17u, 19u}) {
+    const testing::ScanView view = paper.views.Draw(seed);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> normals(NormalMoment(view));
+    ASSERT_LT(normals.eigenvalues()(0), 0.01) << "seed " << seed << ": the view's normals are expected to "
+                                              << "leave a direction free";
+    const Eigen::Vector3d free_w = normals.eigenvectors().col(0);
+    const Rigid3d predicted = view.T_s_w * Rigid3d(Eigen::Matrix3d::Identity(), 0.0015 * free_w);
+    EXPECT_FALSE(spread_matcher.Match(view.scan.points_s, predicted).found) << "seed " << seed;
+    const ScanMatch planes = plane_matcher.Match(view.scan.points_s, predicted);
+    const ScanMatch match = matcher.Match(view.scan.points_s, predicted);
+    ASSERT_TRUE(match.found) << "seed " << seed << ": " << match.message;
+    const PoseError e = ErrorOf(match.T_s_w, view.T_s_w);
+    const double planes_error_m = ErrorOf(planes.T_s_w, view.T_s_w).translation_m;
+    EXPECT_LT(e.translation_m, 0.0005) << "seed " << seed;
+    EXPECT_LT(e.translation_m, 0.5 * planes_error_m) << "seed " << seed;
+    EXPECT_LT(e.rotation_deg, 0.2) << "seed " << seed;
+    EXPECT_GT(match.edge_points, 0) << "seed " << seed;
+    std::printf("seed %u: normal spread %.4f; planes only: %s %.3f mm; with the edges %.3f mm, %.4f deg "
+                "(sigma %.4f deg, %d edge points)\n",
+                seed, normals.eigenvalues()(0), planes.found ? "found" : "rejected", planes_error_m * 1e3,
+                e.translation_m * 1e3, e.rotation_deg, match.rotation_sigma_rad * 180 / M_PI, match.edge_points);
+  }
+}
+
+// A patch of the tilted plane away from every edge of the model: the
+// pose slides in the plane and turns about its normal; the scan does not
+// fix it and the matcher says so (the covariance test, not a guess).
+TEST(ScanMatchingTest, APatchOfOneFaceDoesNotFixThePose) {
+  Paper3dViews paper(0.5, 4);
+  const testing::ScanView view = paper.views.Draw(3);
+  int tilted = -1;
+  for (size_t f = 0; f < Frustum().Faces().size(); ++f) {
+    if (Frustum().Faces()[f].name == "tilted_plane") tilted = static_cast<int>(f);
+  }
+  ASSERT_GE(tilted, 0);
+  std::vector<Eigen::Vector3d> patch_s;
+  const Rigid3d T_w_s = view.T_s_w.Inverse();
+  for (size_t i = 0; i < view.scan.points_s.size(); ++i) {
+    const Eigen::Vector3d p_w = T_w_s * view.scan.points_s[i];
+    // 45 mm from the frustum's base (37.5 mm half width), 10 mm inside the
+    // plane's outer border.
+    if (view.scan.surface[i] == tilted && std::abs(p_w.x()) > 0.045 && std::abs(p_w.x()) < 0.065 &&
+        std::abs(p_w.y()) < 0.04) {
+      patch_s.push_back(view.scan.points_s[i]);
+    }
+  }
+  ASSERT_GT(patch_s.size(), 500u);
+  SurfaceMatcherOptions options;
+  options.point_sigma_m = 0.0005;
+  const ScanMatch match = SurfaceMatcher(Frustum(), options).Match(patch_s, view.T_s_w);
+  EXPECT_FALSE(match.found);
+  EXPECT_NE(match.message.find("does not fix the pose"), std::string::npos) << match.message;
+}
+
+// Deliverable 1: the same scan matched from two starts (no prediction, and
+// a prediction 5 mm / 2 deg off) ends at the same pose, within a small part
+// of the 0.1 deg of the issue: the final stage converges on every point near
+// the surface, not on a subsample that settles differently from different
+// starts. Every 2nd ray (a quarter of the full 2.3 M).
+TEST(ScanMatchingTest, TwoStartsEndAtTheSamePose) {
+  Paper3dViews paper(0.5, 2);
+  SurfaceMatcherOptions options;
+  options.point_sigma_m = 0.0005;
+  const SurfaceMatcher matcher(Frustum(), options);
+  for (const unsigned seed : {1u, 3u}) {
+    const testing::ScanView view = paper.views.Draw(seed);
+    std::mt19937 random(seed);
+    const ScanMatch global = matcher.Match(view.scan.points_s);
+    const ScanMatch predicted = matcher.Match(view.scan.points_s, Perturbed(view.T_s_w, 0.005, 2.0, &random));
+    ASSERT_TRUE(global.found) << "seed " << seed << ": " << global.message;
+    ASSERT_TRUE(predicted.found) << "seed " << seed << ": " << predicted.message;
+    const PoseError apart = ErrorOf(global.T_s_w, predicted.T_s_w);
+    EXPECT_LT(apart.rotation_deg, 0.005) << "seed " << seed;
+    EXPECT_LT(apart.translation_m, 5e-6) << "seed " << seed;
+    const PoseError e = ErrorOf(predicted.T_s_w, view.T_s_w);
+    EXPECT_TRUE(IsRight(e)) << "seed " << seed << ": " << e.translation_m * 1e3 << " mm, " << e.rotation_deg
+                            << " deg";
+    EXPECT_LT(predicted.rotation_sigma_rad * 180 / M_PI, 0.03) << "seed " << seed;
+  }
+}
+
 // The statistical claim of issue 8 on a test-sized sample (the 200-scan
-// figure at full resolution is `robocal bench scan-matching`,
-// docs/matching.md "Status"): 25 seeded paper-3d scans, 0.5 mm noise, 1 %
-// outliers. Every scan whose true pose passes the acceptance (the visible
-// faces fix the pose) is found, and every accepted pose is right: within
-// 1 mm and 0.3 deg (at every 4th ray the yaw of the square frustum is only
-// known to about 0.06 deg, 1 sigma; the 0.1 deg of the issue is met at full
-// resolution, see the bench). A scan whose true pose fails the acceptance
-// (e.g. only one side of the frustum in view: the pose slides along the
-// others) must be rejected.
+// figure is `robocal bench scan-matching`, docs/matching.md "Status"): 25
+// seeded paper-3d scans, 0.5 mm noise, 1 % outliers, every 4th ray as the
+// scenario simulates. Every scan is found (with the face edges, also the
+// views whose normals share a plane; none has a true pose the acceptance
+// refuses), none is wrong: within 1 mm and 0.2 deg (at every 4th ray the
+// scan fixes the rotation to about 0.04 deg, 1 sigma; the 0.1 deg of the
+// issue needs the full resolution, see the bench), and the reported
+// rotation sigma is honest: RMS(error / sigma) <= 1.8 (sqrt(3) when the
+// three axes are as uncertain as the worst; about 1.1 measured).
 TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
   const int scans = 25;
   Paper3dViews paper(0.5, 4);
@@ -211,6 +328,7 @@ TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
   options.icp_max_iterations = 0;  // judges the true pose as it is
   const SurfaceMatcher judge(Frustum(), options);
   int right = 0, unobservable = 0, missed = 0, wrong_accepted = 0;
+  double sum_ratio2 = 0.0;
   for (int k = 0; k < scans; ++k) {
     const unsigned seed = 1 + k;
     const testing::ScanView view = paper.views.Draw(seed);
@@ -226,7 +344,9 @@ TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
       continue;
     }
     const PoseError e = ErrorOf(match.T_s_w, view.T_s_w);
-    if (e.translation_m <= 0.001 && e.rotation_deg <= 0.3) {
+    const double ratio = e.rotation_deg / (match.rotation_sigma_rad * 180.0 / M_PI);
+    sum_ratio2 += ratio * ratio;
+    if (e.translation_m <= 0.001 && e.rotation_deg <= 0.2) {
       ++right;
       continue;
     }
@@ -235,11 +355,15 @@ TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
                 seed, 100 * view.visible_fraction, e.translation_m * 1e3, e.rotation_deg, match.rms_m * 1e3,
                 match.inlier_share);
   }
+  const double rms_ratio = std::sqrt(sum_ratio2 / std::max(1, right + wrong_accepted));
   std::printf("%d scans: %d right, %d with a true pose the acceptance refuses, %d others missed, "
-              "%d wrong accepted\n", scans, right, unobservable, missed, wrong_accepted);
+              "%d wrong accepted; RMS(rotation error / sigma) %.2f\n",
+              scans, right, unobservable, missed, wrong_accepted, rms_ratio);
   EXPECT_EQ(wrong_accepted, 0);
   EXPECT_EQ(missed, 0);
-  EXPECT_LE(unobservable, scans / 5);
+  EXPECT_EQ(unobservable, 0);
+  EXPECT_LT(rms_ratio, 1.8);
+  EXPECT_GT(rms_ratio, 0.3);
 }
 
 // Issue 8, acceptance scaled with the sensor: at 1.5 and 2 mm noise the

@@ -201,6 +201,11 @@ SurfacePoint FaceGeometry::ClosestOnFaces(const Eigen::Vector3d& p_w, const std:
       best.distance_m = std::abs(h);
       best.inside = true;
       best.shared_edge = false;
+      double e2 = std::numeric_limits<double>::infinity();
+      for (size_t e = 0; e < face.border_w.size(); ++e) {
+        if (!face.border_shared[e]) e2 = std::min(e2, SquaredDistanceToSegment(x, face.border_w[e][0], face.border_w[e][1]));
+      }
+      best.open_border_distance_m = std::sqrt(e2);
       break;  // the remaining faces have |h| >= this distance
     }
     // Outside the polygon: its nearest point lies on the border.

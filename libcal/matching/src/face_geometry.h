@@ -58,6 +58,9 @@ struct SurfacePoint {
   // For a point beyond the polygon: whether the border edge it is nearest to
   // is shared with another used face (PlanarFace::border_shared).
   bool shared_edge = false;
+  // For a point inside a face: the in-plane distance of its projection to the
+  // face's nearest open border edge (infinite when the face has none).
+  double open_border_distance_m = 0.0;
 };
 
 class FaceGeometry {

@@ -49,6 +49,7 @@ SurfaceIcpResult RefinePointToSurface(const FaceGeometry& geometry, const std::v
       const SurfacePoint c = geometry.ClosestOnFaces(q, facing);
       if (c.face < 0 || c.distance_m > settings.trim_m) continue;
       if (!c.inside && !c.shared_edge) continue;  // beyond the model's open border
+      if (c.inside && c.open_border_distance_m < settings.open_border_margin_m) continue;
       Eigen::Vector3d u;
       double r;
       if (c.inside) {

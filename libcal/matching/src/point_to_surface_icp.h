@@ -16,7 +16,9 @@
 // normals share a plane) when the faces end in the scan where the model says:
 // at an edge shared with another used face (PlanarFace::border_shared).
 // Points nearest to the model's open border (beyond it the real object may
-// go on unmodelled) are not used.
+// go on unmodelled) are not used, nor those inside a face closer than
+// open_border_margin to its open border (points on an unmodelled wall below
+// the border project just inside it).
 //
 // An update (w, v) turns about the centre c0 (the used faces' centroid, so
 // that rotation and translation decouple): q <- Exp(w) (q - c0) + c0 + v,
@@ -41,6 +43,7 @@ namespace robocal::matching_internal {
 
 struct SurfaceIcpSettings {
   double trim_m = 0.002;
+  double open_border_margin_m = 0.0015;
   int max_iterations = 10;
   double tolerance_m = 1e-7;
   double tolerance_rad = 1e-7;

@@ -422,6 +422,7 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   final_settings.tolerance_m = o.icp_final_tolerance_m;
   final_settings.tolerance_rad = o.icp_final_tolerance_rad;
   final_settings.centre_w = centroid_w;
+  final_settings.open_border_margin_m = o.icp_border_margin_m;
   // The pose moves by less than a millimetre from here: points farther than
   // trim + 2 mm from every used face cannot become inliers.
   std::vector<Eigen::Vector3d> near_surface_s = matching_internal::PointsNearSurface(
@@ -480,7 +481,7 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
                      " % (min_inlier_share): a wrong or flipped pose, or not the object";
     return;
   }
-  if (spread < o.min_normal_spread) {
+  if (o.min_normal_spread > 0.0 && spread < o.min_normal_spread) {
     match->message = "pose rejected: the visible faces do not fix the pose (normal spread " +
                      Number(spread) + " < " + Number(o.min_normal_spread) + ", min_normal_spread)";
     return;

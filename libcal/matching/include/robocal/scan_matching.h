@@ -87,7 +87,8 @@ struct SurfaceMatcherOptions {
   double icp_trim_factor = 6.0;
   double icp_min_trim_m = 0.001;
   // Points that project into a face closer than this to its border are not
-  // used (points on unmodelled sides below an edge project just inside it).
+  // used (points on unmodelled sides below an edge project just inside it);
+  // in the final stage only the open border counts.
   double icp_border_margin_m = 0.0015;
   // Converged when the update is below these.
   double icp_tolerance_m = 1e-7;
@@ -140,8 +141,8 @@ struct SurfaceMatcherOptions {
   // rotation (about the used faces' centroid) and of the translation must not
   // exceed these (a direction the faces and their edges leave free gives an
   // infinite one).
-  double max_rotation_sigma_rad = 1.7453293e-3;  // 0.1 deg
-  double max_translation_sigma_m = 0.0005;
+  double max_rotation_sigma_rad = 8.7266463e-3;  // 0.5 deg
+  double max_translation_sigma_m = 0.001;
   // Unit check: a scan wider than this many object diameters is refused as
   // being in another unit (or not a scan of this object).
   double max_extent_factor = 100.0;
