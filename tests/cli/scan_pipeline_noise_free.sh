@@ -2,8 +2,8 @@
 # The 3D path without noise (issue 8 acceptance): simulate --scenario paper-3d
 # --noise-mm 0 -> calibrate (the matching still runs) -> evaluate. Every
 # estimated parameter within 1e-6 (SI: m, rad; angles modulo 2 pi) of the
-# truth, and the calibrated E_RMS (eq. 42) below 1e-8 m (measured: ~1e-9 m;
-# docs/scan-pipeline.md "Measured").
+# truth, and the calibrated E_RMS (eq. 42) below 1e-6 mm = 1e-9 m (the mesh's
+# exact corner vertices; docs/scan-pipeline.md "Measured").
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 
 expect_ok sim "$robocal" simulate --scenario paper-3d -o "$work/sim" --poses 15 --seed 3 \
@@ -29,12 +29,12 @@ sys.exit(0 if worst < 1e-6 else 1)
 PY
 expect_ok evaluate "$robocal" evaluate "$work/sim/dataset.json" --result "$work/result.json" \
   --truth "$work/sim/truth.json" --poses 4 -o "$work/evaluation.json"
-python3 - "$work/evaluation.json" <<'PY' || fail "noise-free calibrated E_RMS not below 1e-8 m"
+python3 - "$work/evaluation.json" <<'PY' || fail "noise-free calibrated E_RMS not below 1e-6 mm (1e-9 m)"
 import json, sys
 e = json.load(open(sys.argv[1]))
 after = e["models"]["calibrated"]["E_RMS_m"]
 print(f"calibrated E_RMS {after:.3g} m")
-sys.exit(0 if after < 1e-8 else 1)
+sys.exit(0 if after < 1e-9 else 1)
 PY
 
 finish scan_pipeline_noise_free
