@@ -12,12 +12,15 @@
 // per estimated parameter RMS(actual error) / RMS(reported sigma), and per
 // seed sigma0 / sigma_ref (sigma_ref^2 = mean trace(C_k) / 3 of the sensor).
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "bench_commands.h"
 #include "cli_common.h"
@@ -143,6 +146,14 @@ void RunBench3d(const Bench3dArguments& arguments) {
   WriteBenchCurves("bench paper-3d", results, units, arguments.out);
 }
 
+// CPU seconds of the whole process, every thread (the figure to compare on
+// a shared machine).
+double ProcessCpuSeconds() {
+  timespec now{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
 struct StatisticsArguments {
   int seeds = 100;
   double noise_mm = 0.5;
@@ -150,8 +161,63 @@ struct StatisticsArguments {
   int cloud_stride = 8;
   std::string selection = "gaussian";
   double sigma_factor = 3.0;
+  double edge_margin_mm = -1.0;  // < 0: the pipeline's default (ScanCalibrationJob)
+  int jobs = 1;
   std::string out = "bench-scan-statistics";
 };
+
+// One seed of the statistics bench: the run, or why it failed.
+struct StatisticsSeed {
+  bool ok = false;
+  std::string message;
+  std::vector<std::pair<std::string, double>> errors, sigmas;  // per estimated parameter
+  std::string row;  // seeds.csv
+  double ratio = 0.0;
+};
+
+StatisticsSeed RunStatisticsSeed(const Scenario& scenario, const StatisticsArguments& arguments,
+                                 const ScanCalibrationJob& base_job, int seed) {
+  StatisticsSeed out;
+  const auto start = std::chrono::steady_clock::now();
+  SimulationOptions options;
+  options.seed = static_cast<std::uint64_t>(seed);
+  options.noise_m = arguments.noise_mm * 1e-3;
+  if (arguments.poses > 0) options.poses = arguments.poses;
+  options.pixel_stride = arguments.cloud_stride;
+  StatusOr<Simulation> simulation = Simulate(scenario, options);
+  if (!simulation.ok()) {
+    out.message = simulation.message();
+    return out;
+  }
+  std::vector<std::vector<Eigen::Vector3d>> clouds;
+  for (const SimulatedCapture& capture : simulation->captures) clouds.push_back(capture.cloud_s);
+  ScanCalibrationJob job = base_job;
+  job.clouds_s = &clouds;
+  StatusOr<ScanCalibrationRun> run = RunScanCalibration(simulation->dataset, job);
+  if (!run.ok()) {
+    out.message = run.message();
+    return out;
+  }
+  const CalibrationResult& result = run->result;
+  for (const ParameterEstimate& p : result.parameters) {
+    if (!p.estimated) continue;
+    double error = p.value - GetNamedValue(p.name, simulation->truth).value();
+    if (p.unit == "rad") error = std::remainder(error, 2.0 * M_PI);  // 355 deg = -5 deg
+    out.errors.emplace_back(p.name, error);
+    out.sigmas.emplace_back(p.name, p.std);
+  }
+  const double sigma_ref = std::sqrt(ReferenceVariance(run->input, true));
+  out.ratio = result.sigma0 / sigma_ref;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::ostringstream row;
+  row << seed << "," << run->input.scans.size() << "," << result.num_observations << ","
+      << result.sigma0 * 1e3 << "," << sigma_ref * 1e3 << "," << out.ratio << ","
+      << result.outer_iterations << "," << seconds << "\n";
+  out.row = row.str();
+  out.ok = true;
+  return out;
+}
 
 void RunScanStatistics(const StatisticsArguments& arguments) {
   const std::string file = ValueOrThrow(FindShareFile("scenarios/paper_3d.json"), kExitBadInput);
@@ -163,57 +229,47 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
                                       "gaussian, got \"" + arguments.selection + "\"");
   }
   job.options.selection.sigma_factor = arguments.sigma_factor;
+  job.edge_margin_m = arguments.edge_margin_mm < 0.0 ? -1.0 : arguments.edge_margin_mm * 1e-3;
+  // The seeds' threads share the machine: one thread per adjustment each.
+  if (arguments.jobs > 1) job.options.adjustment.num_threads = 1;
   ThrowIfError(EnsureDirectory(arguments.out));
   std::printf("scan pipeline statistics (%s): %d seeds, %.2f mm noise, %s point selection "
-              "(k = %g), every %d-th ray\n",
+              "(k = %g), edge margin %s, every %d-th ray, %d job(s)\n",
               scenario.name.c_str(), arguments.seeds, arguments.noise_mm,
-              arguments.selection.c_str(), arguments.sigma_factor, arguments.cloud_stride);
+              arguments.selection.c_str(), arguments.sigma_factor,
+              arguments.edge_margin_mm < 0.0 ? "default" : (std::to_string(arguments.edge_margin_mm) + " mm").c_str(),
+              arguments.cloud_stride, arguments.jobs);
+  const auto bench_start = std::chrono::steady_clock::now();
+  const double cpu_start = ProcessCpuSeconds();
+  std::vector<StatisticsSeed> seeds(static_cast<size_t>(arguments.seeds));
+  std::atomic<int> next{0};
+  const auto work = [&] {
+    for (int i = next++; i < arguments.seeds; i = next++) {
+      seeds[static_cast<size_t>(i)] = RunStatisticsSeed(scenario, arguments, job, i + 1);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < arguments.jobs; ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& thread : threads) thread.join();
+
   std::map<std::string, double> error_square, variance;
   std::string csv = "seed,scans,points,sigma0_mm,sigma_ref_mm,ratio,outer_iterations,seconds\n";
   double lowest = 1e9, highest = 0.0;
   int failed = 0, runs = 0;
-  const auto bench_start = std::chrono::steady_clock::now();
-  for (int seed = 1; seed <= arguments.seeds; ++seed) {
-    const auto start = std::chrono::steady_clock::now();
-    SimulationOptions options;
-    options.seed = static_cast<std::uint64_t>(seed);
-    options.noise_m = arguments.noise_mm * 1e-3;
-    if (arguments.poses > 0) options.poses = arguments.poses;
-    options.pixel_stride = arguments.cloud_stride;
-    StatusOr<Simulation> simulation = Simulate(scenario, options);
-    std::vector<std::vector<Eigen::Vector3d>> clouds;
-    if (simulation.ok()) {
-      for (const SimulatedCapture& capture : simulation->captures) clouds.push_back(capture.cloud_s);
-    }
-    job.clouds_s = &clouds;
-    StatusOr<ScanCalibrationRun> run =
-        simulation.ok() ? RunScanCalibration(simulation->dataset, job)
-                        : StatusOr<ScanCalibrationRun>(simulation.status());
-    if (!run.ok()) {
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    const StatisticsSeed& seed = seeds[i];
+    if (!seed.ok) {
       ++failed;
-      std::fprintf(stderr, "  seed %d failed: %s\n", seed, run.message().c_str());
+      std::fprintf(stderr, "  seed %zu failed: %s\n", i + 1, seed.message.c_str());
       continue;
     }
     ++runs;
-    const CalibrationResult& result = run->result;
-    for (const ParameterEstimate& p : result.parameters) {
-      if (!p.estimated) continue;
-      double error = p.value - GetNamedValue(p.name, simulation->truth).value();
-      if (p.unit == "rad") error = std::remainder(error, 2.0 * M_PI);  // 355 deg = -5 deg
-      error_square[p.name] += error * error;
-      variance[p.name] += p.std * p.std;
-    }
-    const double sigma_ref = std::sqrt(ReferenceVariance(run->input, true));
-    const double ratio = result.sigma0 / sigma_ref;
-    lowest = std::min(lowest, ratio);
-    highest = std::max(highest, ratio);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::ostringstream row;
-    row << seed << "," << run->input.scans.size() << "," << result.num_observations << ","
-        << result.sigma0 * 1e3 << "," << sigma_ref * 1e3 << "," << ratio << ","
-        << result.outer_iterations << "," << seconds << "\n";
-    csv += row.str();
+    for (const auto& [name, error] : seed.errors) error_square[name] += error * error;
+    for (const auto& [name, sigma] : seed.sigmas) variance[name] += sigma * sigma;
+    lowest = std::min(lowest, seed.ratio);
+    highest = std::max(highest, seed.ratio);
+    csv += seed.row;
   }
   if (runs == 0) {
     throw CommandError(kExitFailure, "bench scan-statistics: every one of the " +
@@ -235,9 +291,10 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
         << std::sqrt(variance[name] / std::max(runs, 1)) << "," << ratio << "\n";
     parameter_csv += row.str();
   }
-  std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f; %.0f s\n",
+  std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f; %.0f s wall, %.0f s CPU\n",
               error_square.size(), worst_low, worst_high,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count());
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count(),
+              ProcessCpuSeconds() - cpu_start);
   ThrowIfError(WriteFileAtomically(arguments.out + "/seeds.csv", csv), kExitFailure);
   ThrowIfError(WriteFileAtomically(arguments.out + "/parameters.csv", parameter_csv), kExitFailure);
   std::printf("wrote %s/seeds.csv, %s/parameters.csv\n", arguments.out.c_str(),
@@ -267,6 +324,12 @@ void AddBenchScanStatisticsCommand(CLI::App& bench) {
       ->capture_default_str();
   command->add_option("--sigma-factor", arguments->sigma_factor, "k of the gaussian selection")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command->add_option("--edge-margin-mm", arguments->edge_margin_mm,
+                      "edge margin of the face assignment, mm (default: from sigma and the "
+                      "faces' angles for gaussian, 0 for paper)");
+  command->add_option("--jobs", arguments->jobs, "seeds run in parallel threads")
+      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   command->add_option("--out", arguments->out, "output folder for seeds.csv, parameters.csv")
       ->capture_default_str();

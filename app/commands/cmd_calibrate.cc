@@ -47,7 +47,7 @@ struct CalibrateArguments {
   double sigma0_warning_factor = 3.0;
   bool quiet = false;
   std::string report_dir;  // --report DIR: also write the report (docs/report.md)
-  std::string point_selection = "paper";  // 3D: scan_point_selection.h
+  std::string point_selection = "gaussian";  // 3D: scan_point_selection.h
 };
 
 // Value in display units: m -> mm, rad -> deg, else SI.

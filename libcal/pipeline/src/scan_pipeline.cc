@@ -64,6 +64,34 @@ std::vector<double> DistancesAtPose(const std::vector<SurfaceFace>& faces, const
   return distances;
 }
 
+// The gaussian selection's preprocessing of one matched scan (all points
+// within max_surface_distance_m): each point assigned at the matched pose by
+// input.assign_face (the interior rule: points near face edges left out),
+// then about `count` of them spread over their positions on the faces
+// (SpreadOverFaces), independent of their distances from the faces.
+void SpreadOnFaces(const ScanCalibrationInput& input, int count, unsigned seed,
+                   ScanObservations* scan) {
+  const Rigid3d T_w_s = scan->T_s_w->Inverse();
+  std::vector<Eigen::Vector3d> on_face_w(scan->points_s.size());
+  for (size_t k = 0; k < scan->points_s.size(); ++k) {
+    const Eigen::Vector3d p_w = T_w_s * scan->points_s[k];
+    const int face = input.assign_face(p_w);
+    scan->faces[k] = face;
+    if (face < 0) continue;
+    const SurfaceFace& plane = input.faces[static_cast<size_t>(face)];
+    on_face_w[k] = p_w - (plane.normal_w.dot(p_w) - plane.offset_m) * plane.normal_w;
+  }
+  const std::vector<int> kept = SpreadOverFaces(on_face_w, scan->faces, count, seed);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<int> faces;
+  for (const int k : kept) {
+    points.push_back(scan->points_s[static_cast<size_t>(k)]);
+    faces.push_back(scan->faces[static_cast<size_t>(k)]);
+  }
+  scan->points_s = std::move(points);
+  scan->faces = std::move(faces);
+}
+
 // CalibrateScans with re-assigned faces (the matcher's are the first
 // assignment; CalibrateScans keeps them after max_reassignments).
 StatusOr<CalibrationResult> AdjustScans(const ScanCalibrationJob& job, ScanCalibrationInput* input) {
@@ -98,8 +126,7 @@ int ScanCalibrationRun::NumLeftOut() const {
 
 StatusOr<CalibrationResult> CalibrateNominalScanModel(const ScanCalibrationRun& run,
                                                       const ScanCalibrationJob& job) {
-  ScanCalibrationInput input = run.input;
-  input.assign_face = SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
+  ScanCalibrationInput input = run.input;  // with the run's assignment rule
   std::fill(input.start.offsets.begin(), input.start.offsets.end(), 0.0);
   input.estimated = DefaultFreeParameterNames(input.start, /*with_offsets=*/false);
   return AdjustScans(job, &input);
@@ -125,6 +152,12 @@ Status CheckCloudUnits(const std::string& file, const std::vector<Eigen::Vector3
           << std::lround(extent / object_diameter_m) << " times the object's size ("
           << object_diameter_m << " m): expected metres (is it in millimetres?)";
   return Status::Error(message.str());
+}
+
+double EdgeMarginFor(const ScanCalibrationJob& job, const SurfaceIndex& index, double sigma_m) {
+  if (job.edge_margin_m >= 0.0) return job.edge_margin_m;
+  if (job.options.selection.rule != ScanPointRule::kGaussian) return 0.0;
+  return DefaultEdgeMargin(FacePolygons(index), sigma_m, job.options.selection.sigma_factor);
 }
 
 FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
@@ -222,8 +255,11 @@ StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJ
   // point within max_surface_distance_m; the paper's median filter is then
   // applied in RunScanCalibration, at the matched pose, for the first outer
   // iteration only.
+  // The subsampling to about target_point_count points is then done by the
+  // pipeline too, over the points' positions on their faces (SpreadOverFaces).
   if (job.options.selection.rule == ScanPointRule::kGaussian) {
     run.matching.median_factor = kNoMedianFilter;
+    run.matching.target_point_count = 0;
   }
   const SurfaceMatcher matcher(*run.target, run.matching);
 
@@ -292,7 +328,11 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   ScanCalibrationInput& input = run.input;
   input.sensor = run.sensor.get();
   input.faces = run.target->Faces();
-  input.assign_face = SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
+  const double edge_margin = EdgeMarginFor(job, *run.index, matched->matching.point_sigma_m);
+  input.assign_face =
+      edge_margin > 0.0
+          ? InteriorFaceAssignment(run.index, job.correspondence_distance_m, edge_margin)
+          : SurfaceIndexAssignment(run.index, job.correspondence_distance_m);
   const bool gaussian_selection = job.options.selection.rule == ScanPointRule::kGaussian;
   for (size_t c = 0; c < matches.size(); ++c) {
     if (!run.captures[c].used) continue;
@@ -304,6 +344,9 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
     scan.faces = std::move(matches[c].face_ids);
     scan.T_s_w = matches[c].T_s_w;
     if (gaussian_selection) {
+      SpreadOnFaces(input, job.matching.target_point_count,
+                    job.matching.random_seed + static_cast<unsigned>(c), &scan);
+      run.captures[c].points = static_cast<int>(scan.points_s.size());
       scan.selected = WithinMedianFactor(
           DistancesAtPose(input.faces, scan.T_s_w.value(), scan.points_s, scan.faces),
           job.matching.median_factor);

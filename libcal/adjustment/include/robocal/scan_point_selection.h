@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace robocal {
 
 enum class ScanPointRule {
@@ -58,5 +60,18 @@ std::vector<bool> WithinMedianFactor(const std::vector<double>& distances, doubl
 // (may be null) receives s.
 std::vector<bool> WithinSigmaFactor(const std::vector<double>& whitened,
                                     const ScanPointSelection& selection, double* scale);
+
+// About `count` of the points with a face (faces[k] >= 0), spread evenly
+// over the faces: one point (in a random order drawn from `seed`) per
+// occupied cell of a grid over q_k, the point projected onto its face's
+// plane, the cell size bisected until about `count` cells are occupied.
+// Which points are kept then does not depend on their distances from the
+// face: a grid over the measured 3D points instead keeps one point per
+// occupied cell, and the cells that only the tails of the noise reach are as
+// many picks as the dense ones, so the kept distances are wider than the
+// noise (sigma0 high). All points with a face when there are not more than
+// `count`; the indices are sorted.
+std::vector<int> SpreadOverFaces(const std::vector<Eigen::Vector3d>& on_face_w,
+                                 const std::vector<int>& faces, int count, unsigned seed);
 
 }  // namespace robocal

@@ -57,6 +57,13 @@ struct ScanCalibrationJob {
   // The correspondence callback assigns a point to the nearest used face
   // within this distance (else it is left out of that iteration).
   double correspondence_distance_m = 0.01;
+  // The interior rule's edge margin (scan_correspondence.h,
+  // InteriorFaceAssignment): a point is assigned to a face only when its
+  // projection lies this far inside the face. Negative (the default):
+  // DefaultEdgeMargin from the sensor's sigma (MatchingOptionsFor) and the
+  // selection's sigma_factor for the gaussian selection, 0 (the plain
+  // nearest face) for the paper's; 0: off.
+  double edge_margin_m = -1.0;
   // The captures' clouds in dataset order (station by station), instead of
   // reading their cloud files: a simulation kept in memory
   // (SimulatedCapture::cloud_s). Not owned; null: read the files.
@@ -135,6 +142,10 @@ bool IsCloudDataset(const Dataset& dataset);
 // 1000 times too large).
 Status CheckCloudUnits(const std::string& file, const std::vector<Eigen::Vector3d>& points,
                        double object_diameter_m, double max_extent_factor);
+
+// The edge margin `job` asks for at point noise sigma_m (see
+// ScanCalibrationJob::edge_margin_m).
+double EdgeMarginFor(const ScanCalibrationJob& job, const SurfaceIndex& index, double sigma_m);
 
 // FaceAssignment through `index`: the nearest used face within max_distance_m.
 FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
