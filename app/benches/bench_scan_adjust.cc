@@ -25,6 +25,7 @@
 #include "robocal/scan_calibration.h"
 #include "robocal/scan_evaluation.h"
 #include "robocal/share_files.h"
+#include "robocal/surface_target_index.h"
 
 namespace robocal::cli {
 namespace {
@@ -175,11 +176,15 @@ void RunScanBench(const ScanBenchArguments& arguments) {
     input.start.hand_eye.head<3>() += Eigen::Vector3d(2e-3, -1e-3, 1e-3);
     int points = 0;
     for (const ScanObservations& scan : input.scans) points += static_cast<int>(scan.points_s.size());
+    const auto index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*cell.target));
+    const double edge_margin = DefaultEdgeMargin(FacePolygons(*index), (arguments.noise_mm > 0 ? arguments.noise_mm : 0.5) * 1e-3, 3.0);
     for (const bool exact : {true, false}) {
       ScanCalibrationInput run = input;
       if (!exact) {
         for (ScanObservations& scan : run.scans) scan.faces.clear();
-        run.assign_face = NearestFaceAssignment(*cell.target, 0.01);
+        // The pipeline's rule (scan_pipeline.h): the nearest used face within
+        // 10 mm, interior by the default edge margin (2.6 mm at 0.5 mm).
+        run.assign_face = InteriorFaceAssignment(index, 0.01, edge_margin);
       }
       const double cpu_start = ProcessCpuSeconds();
       const CalibrationResult result =

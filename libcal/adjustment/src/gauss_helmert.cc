@@ -372,6 +372,11 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
   std::unique_ptr<AdjustmentProblem> problem;
   std::vector<std::vector<int>> term_points;
   bool outer_converged = false;
+  // Once a re-assignment changes no face, the faces are kept: the estimate
+  // then moves by less than the noise, and a point that did not change at x^
+  // has no reason to change later (only points that changed face are
+  // linearised afresh, AssignFaces).
+  bool faces_settled = false;
   int outer = 0;
   double selection_scale = 0.0;
   for (; outer < options.max_outer_iterations && !outer_converged; ++outer) {
@@ -414,9 +419,10 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     // At x^: the corrected observations l^ (eqs. 38-39), the assignment, B
     // and the weights there; converged when none of them changes.
     const double correction_change = UpdateCorrections(input, state, &points);
-    const bool reassign = any_assigned && outer < options.max_reassignments;
+    const bool reassign = any_assigned && !faces_settled && outer < options.max_reassignments;
     const int changed = reassign ? AssignFaces(input, state, options.reassign_given, &points) : 0;
     if (reassign) result.correspondence_changes.push_back(changed);
+    faces_settled = faces_settled || (reassign && changed == 0);
     // The Gaussian-consistent point selection, iterated with the refit and
     // kept, as the faces, after max_reassignments outer iterations.
     int selection_changed = 0;
@@ -424,7 +430,7 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
       UpdateWeights(input, state, &points);
       selection_changed = SelectPoints(input, state, options.selection, &points, &selection_scale);
     }
-    if (any_assigned && outer + 1 == options.max_reassignments && changed > 0) {
+    if (reassign && outer + 1 == options.max_reassignments && changed > 0) {
       result.notes.push_back("faces kept after " + std::to_string(options.max_reassignments) +
                              " re-assignments; " + std::to_string(changed) +
                              " point(s) changed face in the last one (near face edges)");
