@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "robocal/surface_target_index.h"
+
 #include "robocal/scan_correspondence.h"
 #include "robocal/surface_index.h"
 #include "support/gradient_check.h"
@@ -180,6 +182,60 @@ TEST(ScanCorrespondence, NearestFaceAssignmentFindsTheTrueFaceOfSurfacePoints) {
   EXPECT_EQ(wrong, 0) << "of " << total;
   // A point 2 cm above the top face is near no face.
   EXPECT_EQ(assign(Eigen::Vector3d(0, 0, 0.02)), -1);
+}
+
+// The interior rule on the frustum wedge (frustum top 30 x 30 mm at z = 0,
+// sides 0.75 mm outwards per mm down, tilted plane z = -24 mm + 0.16 x).
+TEST(ScanCorrespondence, InteriorRuleLeavesOutPointsNearFaceEdges) {
+  testing::ScanSceneOptions options;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const auto index = std::make_shared<const SurfaceIndex>(MakeSurfaceIndex(*scene.target));
+  const FacePolygons polygons(*index);
+  int top = -1;
+  for (size_t f = 0; f < scene.target->Faces().size(); ++f) {
+    if (scene.target->Faces()[f].name == "frustum_top") top = static_cast<int>(f);
+  }
+  ASSERT_GE(top, 0);
+  // Depth of the projection inside the top square: 15 mm at its centre, 1 mm
+  // next to the edge x = 15 mm, negative outside.
+  EXPECT_NEAR(polygons.InteriorDepth(top, Eigen::Vector3d(0.0, 0.0, 3e-4)), 0.015, 1e-12);
+  EXPECT_NEAR(polygons.InteriorDepth(top, Eigen::Vector3d(0.014, 0.0, -3e-4)), 0.001, 1e-12);
+  EXPECT_NEAR(polygons.InteriorDepth(top, Eigen::Vector3d(0.017, 0.0, 0.0)), -0.002, 1e-12);
+  // Largest |cot| of adjoining faces: the top against a side, normals
+  // (0, 0, 1) and (0.8, 0, 0.6): 0.6 / 0.8. Margin 3 x 0.5 mm x 1.75.
+  EXPECT_NEAR(polygons.LargestEdgeCotangent(), 0.75, 1e-9);
+  EXPECT_NEAR(DefaultEdgeMargin(polygons, 0.5e-3, 3.0), 2.625e-3, 1e-12);
+
+  const FaceAssignment interior = InteriorFaceAssignment(index, 0.01, 2.625e-3);
+  const FaceAssignment nearest = InteriorFaceAssignment(index, 0.01, 0.0);
+  EXPECT_EQ(interior(Eigen::Vector3d(0.0, 0.0, 3e-4)), top);
+  EXPECT_EQ(interior(Eigen::Vector3d(0.014, 0.0, -3e-4)), -1);  // 1 mm from the edge
+  EXPECT_EQ(nearest(Eigen::Vector3d(0.014, 0.0, -3e-4)), top);
+  // On the tilted plane's extension 2 mm beyond its edge x = 75 mm: the
+  // nearest face is the tilted plane, but the point projects outside it.
+  const Eigen::Vector3d beyond(0.077, 0.0, -0.024 + 0.16 * 0.077);
+  EXPECT_GE(nearest(beyond), 0);
+  EXPECT_EQ(interior(beyond), -1);
+  EXPECT_LT(polygons.InteriorDepth(nearest(beyond), beyond), 0.0);
+  // The scene's surface points: every one the interior rule keeps is on its
+  // true face, and only those near an edge are left out.
+  int kept = 0, wrong = 0, total = 0;
+  for (const ScanObservations& scan : scene.scans) {
+    const Rigid3d T_w_s = scan.T_s_w->Inverse();
+    for (size_t k = 0; k < scan.points_s.size(); ++k) {
+      const Eigen::Vector3d p_w = T_w_s * scan.points_s[k];
+      const int face = interior(p_w);
+      ++total;
+      if (face < 0) {
+        EXPECT_LT(polygons.InteriorDepth(scan.faces[k], p_w), 2.625e-3 + 1e-12);
+        continue;
+      }
+      ++kept;
+      wrong += face != scan.faces[k] ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(kept, total / 2);
 }
 
 }  // namespace

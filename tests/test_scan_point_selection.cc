@@ -72,6 +72,50 @@ TEST(ScanPointSelection, GaussianRuleKeepsThreeSigmaAndDropsGrossErrors) {
   for (bool k : exact) EXPECT_TRUE(k);
 }
 
+// Points of two faces (z = 0 and the plane x = 0.05 m), dense on a lateral
+// grid, with Gaussian noise along each face's normal: the kept points are
+// about `count`, spread over both faces, and their distances from the faces
+// have the noise's spread (a 3D grid over the noisy points would keep one
+// point per occupied cell, over-representing the tails).
+TEST(ScanPointSelection, SpreadOverFacesKeepsTheNoiseDistribution) {
+  constexpr double kSigma = 0.5e-3;
+  double square = 0.0;
+  long kept_total = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> gauss(0.0, kSigma);
+    std::uniform_real_distribution<double> lateral(0.0, 0.05);
+    std::vector<Eigen::Vector3d> on_face;
+    std::vector<double> distance;
+    std::vector<int> faces;
+    for (int k = 0; k < 20000; ++k) {
+      const int face = k % 5 == 0 ? 1 : (k % 7 == 0 ? -1 : 0);
+      const Eigen::Vector3d q = face == 1 ? Eigen::Vector3d(0.05, lateral(rng), lateral(rng))
+                                          : Eigen::Vector3d(lateral(rng), lateral(rng), 0.0);
+      on_face.push_back(q);
+      distance.push_back(gauss(rng));
+      faces.push_back(face);
+    }
+    const std::vector<int> kept = SpreadOverFaces(on_face, faces, 500, seed);
+    EXPECT_NEAR(static_cast<double>(kept.size()), 500.0, 25.0) << "seed " << seed;
+    EXPECT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+    int on_second = 0;
+    for (const int k : kept) {
+      ASSERT_GE(faces[static_cast<size_t>(k)], 0);
+      on_second += faces[static_cast<size_t>(k)] == 1 ? 1 : 0;
+      square += distance[static_cast<size_t>(k)] * distance[static_cast<size_t>(k)];
+      ++kept_total;
+    }
+    EXPECT_GT(on_second, 50) << "seed " << seed << ": both faces are sampled";
+  }
+  // 10 000 kept distances: the spread to about 1 % (1 / sqrt(2 n)).
+  EXPECT_NEAR(std::sqrt(square / static_cast<double>(kept_total)) / kSigma, 1.0, 0.03);
+  // Not more than `count` points: all of them.
+  const std::vector<int> all = SpreadOverFaces({Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()},
+                                               {0, -1}, 500, 1);
+  EXPECT_EQ(all, std::vector<int>({0}));
+}
+
 TEST(ScanPointSelection, OptionsAndNames) {
   ScanPointSelection selection;
   std::string error;

@@ -231,10 +231,10 @@ void AddCalibrateCommand(CLI::App& app) {
                       "iteration limit of the adjustment (3D: of each outer iteration)")
       ->check(CLI::PositiveNumber);
   command->add_option("--point-selection", args->point_selection,
-                      "3D: the points of the adjustment: paper (twice the median distance, "
-                      "Section 6.5) or gaussian (within 3 robust sigma of the 10 mm band after "
-                      "the first outer iteration; experimental); docs/scan-pipeline.md "
-                      "\"Point selection\"")
+                      "3D: the points of the adjustment: gaussian (points interior to their "
+                      "face by an edge margin, spread over the faces, within 3 robust sigma "
+                      "after the first outer iteration) or paper (twice the median distance, "
+                      "Section 6.5); docs/scan-pipeline.md \"Point selection\"")
       ->check(CLI::IsMember({"gaussian", "paper"}))
       ->capture_default_str();
   command->add_option("--sigma-step-tolerance", args->sigma_step_tolerance,

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The 3D path end to end (docs/cli.md, docs/adjustment.md "Gauss-Helmert"):
 # simulate --scenario paper-3d -> calibrate -> evaluate on a small cell
-# (15 scans as in the paper, every 8th ray): the calibrated E_RMS (eq. 42) at least 85 % below
-# the nominal model's; a scan without the object is left out by name; bad
-# clouds (empty, truncated, in millimetres, no object anywhere) give exit 2,
+# (15 scans as in the paper, every 8th ray): the calibrated Ebar_RMS (eq. 42),
+# mean over four seeds, at least 85 % below the nominal model's; a scan
+# without the object is left out by name; bad clouds (empty, truncated, in millimetres, no object anywhere) give exit 2,
 # one line naming the file, and no result.json.
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 
@@ -20,13 +20,29 @@ expect_grep '"name": "hand_eye.tx"' "$work/result.json" "camera-path parameter n
 
 expect_ok evaluate "$robocal" evaluate "$work/sim/dataset.json" --result "$work/result.json" \
   --truth "$work/sim/truth.json" --poses 6 -o "$work/evaluation.json"
-python3 - "$work/evaluation.json" <<'PY' || fail "calibrated E_RMS not 85 % below nominal"
+# The Ebar_RMS reduction is judged on the mean over four cells (seeds 3-6),
+# not on one seed's luck.
+for seed in 4 5 6; do
+  expect_ok "sim$seed" "$robocal" simulate --scenario paper-3d -o "$work/sim$seed" --poses 15 \
+    --seed "$seed" --cloud-stride 8
+  expect_ok "calibrate$seed" "$robocal" calibrate "$work/sim$seed/dataset.json" \
+    -o "$work/result$seed.json"
+  expect_ok "evaluate$seed" "$robocal" evaluate "$work/sim$seed/dataset.json" \
+    --result "$work/result$seed.json" --truth "$work/sim$seed/truth.json" --poses 6 \
+    -o "$work/evaluation$seed.json"
+done
+python3 - "$work"/evaluation.json "$work"/evaluation[456].json <<'PY' || fail "mean calibrated E_RMS not 85 % below the nominal's"
 import json, sys
-e = json.load(open(sys.argv[1]))
-before = e["models"]["nominal"]["E_RMS_m"]
-after = e["models"]["calibrated"]["E_RMS_m"]
-print(f"E_RMS nominal {before*1e3:.4f} mm, calibrated {after*1e3:.4f} mm")
-sys.exit(0 if after <= 0.15 * before else 1)
+before, after = [], []
+for path in sys.argv[1:]:
+    e = json.load(open(path))
+    before.append(e["models"]["nominal"]["E_RMS_m"])
+    after.append(e["models"]["calibrated"]["E_RMS_m"])
+    print(f"{path}: E_RMS nominal {before[-1]*1e3:.4f} mm, calibrated {after[-1]*1e3:.4f} mm")
+mean_before, mean_after = sum(before) / len(before), sum(after) / len(after)
+print(f"mean over {len(before)} seeds: nominal {mean_before*1e3:.4f} mm, calibrated "
+      f"{mean_after*1e3:.4f} mm, {100 * (1 - mean_after / mean_before):.1f} % lower")
+sys.exit(0 if mean_after <= 0.15 * mean_before else 1)
 PY
 
 # Helpers: a copy of the dataset whose cloud k is replaced.

@@ -31,9 +31,9 @@ enum class ScanPointRule {
 };
 
 struct ScanPointSelection {
-  // kKeep by default: kGaussian gives sigma0 ~5 % high and, on the paper-3d
-  // cell, a worse calibrated E_RMS through the ray-cast pipeline (docs/
-  // scan-pipeline.md "Statistics"); it is an option until that is understood.
+  // kKeep by default here (the adjustment uses the points it is given); the
+  // scan pipeline's default is kGaussian (scan_pipeline.h,
+  // GaussianSelectionOptions; docs/scan-pipeline.md "Point selection").
   ScanPointRule rule = ScanPointRule::kKeep;
   // k of the Gaussian-consistent rule.
   double sigma_factor = 3.0;

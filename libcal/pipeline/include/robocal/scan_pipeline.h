@@ -17,9 +17,13 @@
 //           --> start values and the estimated set as for cameras
 //           --> initialisation: object pose per scan -> Daniilidis per
 //               station -> world-base averaged (InitializeScanPoses)
+//           --> (gaussian point selection, the default) each point assigned
+//               by the interior rule at the matched pose, ~500 spread over
+//               the faces (InteriorFaceAssignment, SpreadOverFaces)
 //           --> the Gauss-Helmert adjustment (CalibrateScans) with the
 //               target's SurfaceIndex as the correspondence callback (kept
-//               after options.max_reassignments outer iterations)
+//               once a re-assignment changes no face, or after
+//               options.max_reassignments outer iterations)
 //           --> the result, with notes on left-out scans and re-assigned
 //               correspondences.
 #pragma once
@@ -40,6 +44,13 @@
 
 namespace robocal {
 
+// ScanCalibrationOptions with selection.rule = kGaussian.
+inline ScanCalibrationOptions GaussianSelectionOptions() {
+  ScanCalibrationOptions options;
+  options.selection.rule = ScanPointRule::kGaussian;
+  return options;
+}
+
 struct ScanCalibrationJob {
   // Applied after the dataset's calibration.fix / calibration.free.
   std::vector<std::string> fix;
@@ -47,7 +58,10 @@ struct ScanCalibrationJob {
   // Estimate hand-eye and world-base poses only, the offsets fixed at 0
   // (the nominal model of the evaluation, as CalibrateNominalModel for cameras).
   bool nominal_kinematics = false;
-  ScanCalibrationOptions options;
+  // The pipeline's point selection defaults to the Gaussian-consistent rule
+  // (docs/scan-pipeline.md "Point selection"); the adjustment's own default
+  // (ScanPointSelection) keeps the given points.
+  ScanCalibrationOptions options = GaussianSelectionOptions();
   // point_sigma_m 0 (the default): taken from the sensor (MatchingOptionsFor).
   SurfaceMatcherOptions matching;
   // Matched scans per station found without a prediction before the
