@@ -201,10 +201,11 @@ TEST(ScanCorrespondence, InteriorRuleLeavesOutPointsNearFaceEdges) {
   EXPECT_NEAR(polygons.InteriorDepth(top, Eigen::Vector3d(0.0, 0.0, 3e-4)), 0.015, 1e-12);
   EXPECT_NEAR(polygons.InteriorDepth(top, Eigen::Vector3d(0.014, 0.0, -3e-4)), 0.001, 1e-12);
   EXPECT_NEAR(polygons.InteriorDepth(top, Eigen::Vector3d(0.017, 0.0, 0.0)), -0.002, 1e-12);
-  // Largest |cot| of adjoining faces: the top against a side, normals
-  // (0, 0, 1) and (0.8, 0, 0.6): 0.6 / 0.8. Margin 3 x 0.5 mm x 1.75.
-  EXPECT_NEAR(polygons.LargestEdgeCotangent(), 0.75, 1e-9);
-  EXPECT_NEAR(DefaultEdgeMargin(polygons, 0.5e-3, 3.0), 2.625e-3, 1e-12);
+  // Largest |cot| of adjoining faces: the side -x against the tilted plane,
+  // normals (-0.8, 0, 0.6) and (-0.16, 0, 1) / |.|: cos / sin = 0.728 / 0.704
+  // (the top against a side: 0.75). Margin 3 x 0.5 mm x (1 + 1.034) = 3.05 mm.
+  EXPECT_NEAR(polygons.LargestEdgeCotangent(), 0.728 / 0.704, 1e-9);
+  EXPECT_NEAR(DefaultEdgeMargin(polygons, 0.5e-3, 3.0), 1.5e-3 * (1.0 + 0.728 / 0.704), 1e-12);
 
   const FaceAssignment interior = InteriorFaceAssignment(index, 0.01, 2.625e-3);
   const FaceAssignment nearest = InteriorFaceAssignment(index, 0.01, 0.0);
