@@ -183,7 +183,7 @@ void RunScanBench(const ScanBenchArguments& arguments) {
       if (!exact) {
         for (ScanObservations& scan : run.scans) scan.faces.clear();
         // The pipeline's rule (scan_pipeline.h): the nearest used face within
-        // 10 mm, interior by the default edge margin (2.6 mm at 0.5 mm).
+        // 10 mm, interior by the default edge margin (3.05 mm at 0.5 mm).
         run.assign_face = InteriorFaceAssignment(index, 0.01, edge_margin);
       }
       const double cpu_start = ProcessCpuSeconds();

@@ -74,8 +74,8 @@ class FacePolygons {
 // only while e sin theta <= k sigma, i.e. when its projection lies within
 // k sigma |cot theta| of the edge, to which the in-plane noise adds k sigma.
 // Beyond the margin no point of another face passes as A's. For the frustum
-// wedge (max |cot theta| = 0.75, top against a side) at 0.5 mm and k = 3:
-// 2.6 mm.
+// wedge (max |cot theta| = 1.034, the side -x against the tilted plane) at
+// 0.5 mm and k = 3: 3.05 mm.
 double DefaultEdgeMargin(const FacePolygons& polygons, double sigma_m, double sigma_factor);
 
 // The interior rule: the nearest used face within max_distance_m (as
