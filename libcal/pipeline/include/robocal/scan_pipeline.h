@@ -17,9 +17,13 @@
 //           --> start values and the estimated set as for cameras
 //           --> initialisation: object pose per scan -> Daniilidis per
 //               station -> world-base averaged (InitializeScanPoses)
+//           --> (gaussian point selection, the default) each point assigned
+//               by the interior rule at the matched pose, ~500 spread over
+//               the faces (InteriorFaceAssignment, SpreadOverFaces)
 //           --> the Gauss-Helmert adjustment (CalibrateScans) with the
 //               target's SurfaceIndex as the correspondence callback (kept
-//               after options.max_reassignments outer iterations)
+//               once a re-assignment changes no face, or after
+//               options.max_reassignments outer iterations)
 //           --> the result, with notes on left-out scans and re-assigned
 //               correspondences.
 #pragma once
@@ -40,6 +44,13 @@
 
 namespace robocal {
 
+// ScanCalibrationOptions with selection.rule = kGaussian.
+inline ScanCalibrationOptions GaussianSelectionOptions() {
+  ScanCalibrationOptions options;
+  options.selection.rule = ScanPointRule::kGaussian;
+  return options;
+}
+
 struct ScanCalibrationJob {
   // Applied after the dataset's calibration.fix / calibration.free.
   std::vector<std::string> fix;
@@ -47,7 +58,10 @@ struct ScanCalibrationJob {
   // Estimate hand-eye and world-base poses only, the offsets fixed at 0
   // (the nominal model of the evaluation, as CalibrateNominalModel for cameras).
   bool nominal_kinematics = false;
-  ScanCalibrationOptions options;
+  // The pipeline's point selection defaults to the Gaussian-consistent rule
+  // (docs/scan-pipeline.md "Point selection"); the adjustment's own default
+  // (ScanPointSelection) keeps the given points.
+  ScanCalibrationOptions options = GaussianSelectionOptions();
   // point_sigma_m 0 (the default): taken from the sensor (MatchingOptionsFor).
   SurfaceMatcherOptions matching;
   // Matched scans per station found without a prediction before the
@@ -57,6 +71,13 @@ struct ScanCalibrationJob {
   // The correspondence callback assigns a point to the nearest used face
   // within this distance (else it is left out of that iteration).
   double correspondence_distance_m = 0.01;
+  // The interior rule's edge margin (scan_correspondence.h,
+  // InteriorFaceAssignment): a point is assigned to a face only when its
+  // projection lies this far inside the face. Negative (the default):
+  // DefaultEdgeMargin from the sensor's sigma (MatchingOptionsFor) and the
+  // selection's sigma_factor for the gaussian selection, 0 (the plain
+  // nearest face) for the paper's; 0: off.
+  double edge_margin_m = -1.0;
   // The captures' clouds in dataset order (station by station), instead of
   // reading their cloud files: a simulation kept in memory
   // (SimulatedCapture::cloud_s). Not owned; null: read the files.
@@ -135,6 +156,10 @@ bool IsCloudDataset(const Dataset& dataset);
 // 1000 times too large).
 Status CheckCloudUnits(const std::string& file, const std::vector<Eigen::Vector3d>& points,
                        double object_diameter_m, double max_extent_factor);
+
+// The edge margin `job` asks for at point noise sigma_m (see
+// ScanCalibrationJob::edge_margin_m).
+double EdgeMarginFor(const ScanCalibrationJob& job, const SurfaceIndex& index, double sigma_m);
 
 // FaceAssignment through `index`: the nearest used face within max_distance_m.
 FaceAssignment SurfaceIndexAssignment(std::shared_ptr<const SurfaceIndex> index,
