@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_numbers.h"
+
 #include "robocal/parameter_blocks.h"
 #include "robocal/parameter_name.h"
 
@@ -298,16 +300,9 @@ StatusOr<ScanDatasetDiscovery> DiscoverOnScanDataset(const Dataset& dataset,
 
 namespace {
 
-using ojson = nlohmann::ordered_json;
-
-// JSON has no infinity or NaN: those become null.
-ojson Number(double value) { return std::isfinite(value) ? ojson(value) : ojson(nullptr); }
-
-ojson Vector(const Eigen::VectorXd& values) {
-  ojson array = ojson::array();
-  for (int k = 0; k < values.size(); ++k) array.push_back(Number(values(k)));
-  return array;
-}
+using discovery_json::Number;
+using discovery_json::ojson;
+using discovery_json::Vector;
 
 }  // namespace
 
