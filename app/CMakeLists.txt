@@ -39,6 +39,7 @@ add_library(robocal_benches STATIC
   benches/paper_bench_table.cc
   benches/paper_bench_curves.cc
   benches/bench_paper_3d.cc
+  benches/bench_paper_3d_real.cc
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc
   benches/bench_detect_apriltag_range.cc

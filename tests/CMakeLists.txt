@@ -158,6 +158,7 @@ set(CLI_TESTS
   discover_time_scan.sh
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
+  bench_paper_3d_real.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

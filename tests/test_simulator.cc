@@ -2,14 +2,18 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "robocal/kinematics.h"
 #include "robocal/model_inverse_kinematics.h"
 #include "robocal/nominal_model.h"
+#include "robocal/file_io.h"
 #include "robocal/plugin_context.h"
+#include "robocal/robot_model.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
@@ -250,6 +254,71 @@ TEST(Simulator, BadScenarioFieldsAreNamed) {
   EXPECT_NE(scenario.message().find("hand_eye.translation_mm"), std::string::npos)
       << scenario.message();
   EXPECT_NE(scenario.message().find("bad.json"), std::string::npos) << scenario.message();
+}
+
+// The replica of the paper's real 3D cell gives its offsets (Table 3): the
+// truth is exactly those times the error factor, and the fixed ones folded.
+TEST(Simulator, GivenJointOffsetsAreTheTruthTimesTheErrorFactor) {
+  const Scenario scenario = LoadScenario("paper_3d_real").value();
+  ASSERT_EQ(scenario.joint_offsets.size(), 30u);
+  EXPECT_NEAR(scenario.joint_offsets[kParametersPerJoint * 3 + kJointD], -1.025e-3, 1e-15);
+  EXPECT_NEAR(scenario.joint_offsets[kParametersPerJoint * 2 + kJointAlpha], -0.492 * kDeg, 1e-15);
+  EXPECT_EQ(scenario.joint_offsets[kParametersPerJoint * 0 + kJointTheta], 0.0);
+  EXPECT_EQ(scenario.stations.size(), 2u);
+  SimulationOptions options;
+  options.seed = 4;
+  options.poses = 2;
+  options.pixel_stride = 16;
+  options.error_factor = 2.0;
+  options.fixed_at = FixedAt::kNominal;
+  const Simulation simulation = Simulate(scenario, options).value();
+  ASSERT_EQ(simulation.truth.offsets.size(), 30u);
+  for (size_t k = 0; k < 30; ++k) {
+    EXPECT_DOUBLE_EQ(simulation.truth.offsets[k], 2.0 * scenario.joint_offsets[k]) << k;
+  }
+  EXPECT_EQ(simulation.captures.size(), 4u);  // 2 placements x 2 scans
+}
+
+// One scenario file per case, derived from paper_3d_real.json.
+StatusOr<Scenario> LoadEditedReplica(const std::string& name,
+                                     const std::function<void(nlohmann::json*)>& edit) {
+  const Scenario replica = LoadScenario("paper_3d_real").value();
+  nlohmann::json root = nlohmann::json::parse(ReadTextFile(replica.path).value());
+  edit(&root);
+  const std::string dir = TempDir("simulator_joint_offsets");
+  // Targets are resolved against the scenario's folder or share/.
+  const std::string path = dir + "/" + name + ".json";
+  EXPECT_TRUE(WriteFileAtomically(path, root.dump(2)).ok());
+  return LoadScenario(path);
+}
+
+TEST(Simulator, BadJointOffsetsAreNamed) {
+  struct Case {
+    std::string name;
+    std::function<void(nlohmann::json*)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"unknown_joint", [](nlohmann::json* root) { (*root)["joint_offsets"]["joint7"] = nlohmann::json::object(); },
+       "joint_offsets.joint7"},
+      {"unknown_key", [](nlohmann::json* root) { (*root)["joint_offsets"]["joint2"]["d_m"] = 0.1; },
+       "joint_offsets.joint2.d_m"},
+      {"metres_for_mm", [](nlohmann::json* root) { (*root)["joint_offsets"]["joint4"]["d_mm"] = 1025.0; },
+       "at most 50 mm"},
+      {"not_a_number", [](nlohmann::json* root) { (*root)["joint_offsets"]["joint5"]["theta_deg"] = "0.1"; },
+       "joint_offsets.joint5.theta_deg"},
+      {"both", [](nlohmann::json* root) {
+         (*root)["joint_errors"] = {{"theta_deg", 0.05}, {"d_mm", 0.2}, {"a_mm", 0.2},
+                                    {"alpha_deg", 0.05}, {"beta_deg", 0.05}};
+       },
+       "not both"},
+  };
+  for (const Case& c : cases) {
+    const StatusOr<Scenario> scenario = LoadEditedReplica(c.name, c.edit);
+    ASSERT_FALSE(scenario.ok()) << c.name;
+    EXPECT_NE(scenario.message().find(c.expected), std::string::npos) << scenario.message();
+    EXPECT_NE(scenario.message().find(c.name + ".json"), std::string::npos) << scenario.message();
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@ void AddBenchCommand(CLI::App& app) {
   command->require_subcommand(1);
   AddBenchPaperCameraCommand(*command);
   AddBenchPaper3dCommand(*command);
+  AddBenchPaper3dRealCommand(*command);
   AddBenchDetectCommand(*command);
   AddBenchScanAdjustCommand(*command);
   AddBenchScanCommand(*command);

@@ -1,9 +1,8 @@
 #include "cli_common.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <system_error>
-
-#include <algorithm>
 
 #include <nlohmann/json.hpp>
 
@@ -83,6 +82,13 @@ Status EnsureDirectory(const std::string& path) {
   std::filesystem::create_directories(path, ec);
   if (ec) return Status::Error(path + ": cannot create directory: " + ec.message());
   return Status::Ok();
+}
+
+std::string ScenarioFileName(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  std::string file = name;
+  std::replace(file.begin(), file.end(), '-', '_');
+  return file;
 }
 
 }  // namespace robocal::cli

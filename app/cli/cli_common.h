@@ -86,6 +86,10 @@ void CheckDatasetFingerprint(const std::string& file, const std::string& dataset
 // Creates a directory (and parents); error names the path.
 Status EnsureDirectory(const std::string& path);
 
+// A --scenario value as LoadScenario takes it: names accept dashes for
+// underscores (paper-3d is share/scenarios/paper_3d.json); paths are kept.
+std::string ScenarioFileName(const std::string& name);
+
 // Adds `name` (e.g. "--blur-px") for a value that must be >= 0 and keeps its
 // initial value, shown as the default in --help.
 template <typename T>

@@ -123,14 +123,6 @@ Dataset RenderImages(const Scenario& scenario, const Simulation& simulation,
   return image_dataset;
 }
 
-// Scenario names accept dashes for underscores: --scenario paper-3d is
-// share/scenarios/paper_3d.json.
-std::string ScenarioFileName(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
-  std::string file = name;
-  std::replace(file.begin(), file.end(), '-', '_');
-  return file;
-}
 
 // --inject on a 3D scenario: sensor.depth_scale=S or sensor.depth_offset=O
 // (m) move the sensor's true interior parameter away from the scenario's

@@ -236,10 +236,47 @@ Status ReadJointErrors(const JsonNode& node, JointErrorAmplitudes* errors) {
   return Status::Ok();
 }
 
+// "joint_offsets": {"joint2": {"theta_deg": 0.053, "a_mm": -0.137, ...}, ...}:
+// joints by name joint1..jointN, each with any of the five offsets (missing
+// ones are 0). Bounded by kMaxJointOffset* so that a slip of the unit (mm
+// written as m, or degrees as arc seconds) is refused, not simulated.
+constexpr double kMaxJointOffsetMm = 50.0;
+constexpr double kMaxJointOffsetDeg = 10.0;
+
+Status ReadJointOffsets(const JsonNode& node, int num_joints, std::vector<double>* offsets) {
+  std::vector<std::string> joints;
+  for (int i = 1; i <= num_joints; ++i) joints.push_back("joint" + std::to_string(i));
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject(joints));
+  offsets->assign(static_cast<size_t>(kParametersPerJoint * num_joints), 0.0);
+  const char* const keys[kParametersPerJoint] = {"theta_deg", "d_mm", "a_mm", "alpha_deg",
+                                                 "beta_deg"};
+  for (int i = 0; i < num_joints; ++i) {
+    const JsonNode joint = node.Field(joints[static_cast<size_t>(i)]);
+    if (!joint.Exists()) continue;
+    ROBOCAL_RETURN_IF_ERROR(
+        joint.ExpectObject(std::vector<std::string>(keys, keys + kParametersPerJoint)));
+    for (int k = 0; k < kParametersPerJoint; ++k) {
+      const JsonNode field = joint.Field(keys[k]);
+      if (!field.Exists()) continue;
+      double value = 0.0;
+      ROBOCAL_RETURN_IF_ERROR(field.ReadNumber(&value));
+      const bool length = k == kJointD || k == kJointA;
+      const double bound = length ? kMaxJointOffsetMm : kMaxJointOffsetDeg;
+      if (std::abs(value) > bound) {
+        return field.Expected("an offset of at most " + std::to_string(static_cast<int>(bound)) +
+                              (length ? " mm" : " deg") + " in magnitude");
+      }
+      (*offsets)[static_cast<size_t>(kParametersPerJoint * i + k)] =
+          value * (length ? 1e-3 : kDeg);
+    }
+  }
+  return Status::Ok();
+}
+
 Status ReadScenario(const JsonNode& root, const PluginRegistry& plugins, Scenario* scenario) {
   ROBOCAL_RETURN_IF_ERROR(root.ExpectObject({"name", "description", "robot", "sensor", "hand_eye",
                                              "stations", "target", "poses", "joint_errors",
-                                             "noise_px", "noise_mm", "scan", "evaluation"}));
+                                             "joint_offsets", "noise_px", "noise_mm", "scan", "evaluation"}));
   ROBOCAL_RETURN_IF_ERROR(root.Field("name").ReadString(&scenario->name));
   if (root.Has("description")) {
     ROBOCAL_RETURN_IF_ERROR(root.Field("description").ReadString(&scenario->description));
@@ -268,7 +305,19 @@ Status ReadScenario(const JsonNode& root, const PluginRegistry& plugins, Scenari
   }
   ROBOCAL_RETURN_IF_ERROR(ReadTarget(root.Field("target"), plugins, scenario));
   ROBOCAL_RETURN_IF_ERROR(ReadPoses(root.Field("poses"), &scenario->poses));
-  ROBOCAL_RETURN_IF_ERROR(ReadJointErrors(root.Field("joint_errors"), &scenario->joint_errors));
+  // Either the amplitudes of random errors or the offsets themselves.
+  if (root.Has("joint_offsets")) {
+    if (root.Has("joint_errors")) {
+      return root.Field("joint_offsets").Expected(
+          "either \"joint_errors\" (random offsets) or \"joint_offsets\" (given offsets), "
+          "not both");
+    }
+    ROBOCAL_RETURN_IF_ERROR(ReadJointOffsets(root.Field("joint_offsets"),
+                                             scenario->robot.NumJoints(), &scenario->joint_offsets));
+  } else {
+    ROBOCAL_RETURN_IF_ERROR(
+        ReadJointErrors(root.Field("joint_errors"), &scenario->joint_errors));
+  }
   if (scenario->surface_target) {
     double noise_mm = 0.0;
     ROBOCAL_RETURN_IF_ERROR(root.Field("noise_mm").ReadNumber(&noise_mm));

@@ -147,15 +147,21 @@ Status PrepareSimulation(const Scenario& scenario, const SensorModel& sensor,
   simulation->scenario_name = scenario.name;
 
   // True offsets: uniform in +-(Table 1 amplitude x error factor), all joints
-  // and all five parameters (the paper perturbs d and beta alike).
+  // and all five parameters (the paper perturbs d and beta alike); or the
+  // scenario's given offsets x the error factor (a replica of a measured
+  // robot). The draws are made either way, so that a seed draws the same
+  // poses and noise with given offsets as with random ones.
   const RobotModel& nominal = scenario.robot;
   const int num_joints = nominal.NumJoints();
   std::vector<double> true_offsets(static_cast<size_t>(kParametersPerJoint * num_joints));
   std::uniform_real_distribution<double> symmetric(-1.0, 1.0);
+  const bool given = !scenario.joint_offsets.empty();
   for (int i = 0; i < num_joints; ++i) {
     for (int k = 0; k < kParametersPerJoint; ++k) {
-      true_offsets[kParametersPerJoint * i + k] =
-          options.error_factor * scenario.joint_errors.Of(k) * symmetric(*rng);
+      const size_t index = static_cast<size_t>(kParametersPerJoint * i + k);
+      const double draw = symmetric(*rng);
+      true_offsets[index] = options.error_factor * (given ? scenario.joint_offsets[index]
+                                                          : scenario.joint_errors.Of(k) * draw);
     }
   }
 

@@ -91,7 +91,13 @@ struct Scenario {
   ScanSettings scan;
 
   PoseSampling poses;
+  // The true joint offsets: drawn uniformly within +-joint_errors x the error
+  // factor (the paper's simulations), or, when the file gives
+  // "joint_offsets", exactly those values x the error factor (a replica of a
+  // measured robot, e.g. paper Table 3). kParametersPerJoint per joint in the
+  // order of JointParameter, SI; empty when drawn.
   JointErrorAmplitudes joint_errors;
+  std::vector<double> joint_offsets;
   double noise_px = 1.0;
   // 3D scenarios: sigma of the point noise (the sensor's "precision"
   // "sigma_mm" in SensorConfigJson()); 0 = no noise. The file gives
