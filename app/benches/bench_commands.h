@@ -12,6 +12,9 @@ namespace robocal::cli {
 void AddBenchPaperCameraCommand(CLI::App& bench);
 // robocal bench paper-3d: the paper's 3D experiments 1-4 (bench_paper_3d.cc).
 void AddBenchPaper3dCommand(CLI::App& bench);
+// robocal bench scan-statistics: the 3D pipeline's sigma0 and RMS error / RMS
+// sigma over many seeds (bench_paper_3d.cc).
+void AddBenchScanStatisticsCommand(CLI::App& bench);
 // robocal bench paper-3d-real: the paper's real 3D experiment on its replica
 // (bench_paper_3d_real.cc).
 void AddBenchPaper3dRealCommand(CLI::App& bench);

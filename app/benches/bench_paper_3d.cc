@@ -301,6 +301,8 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
               arguments.out.c_str());
 }
 
+}  // namespace
+
 void AddBenchScanStatisticsCommand(CLI::App& bench) {
   auto arguments = std::make_shared<StatisticsArguments>();
   CLI::App* command = bench.add_subcommand(
@@ -336,10 +338,7 @@ void AddBenchScanStatisticsCommand(CLI::App& bench) {
   command->callback([arguments] { RunScanStatistics(*arguments); });
 }
 
-}  // namespace
-
 void AddBenchPaper3dCommand(CLI::App& bench) {
-  AddBenchScanStatisticsCommand(bench);
   auto arguments = std::make_shared<Bench3dArguments>();
   CLI::App* command = bench.add_subcommand(
       "paper-3d",

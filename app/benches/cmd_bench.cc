@@ -11,6 +11,7 @@ void AddBenchCommand(CLI::App& app) {
   AddBenchPaperCameraCommand(*command);
   AddBenchPaper3dCommand(*command);
   AddBenchPaper3dRealCommand(*command);
+  AddBenchScanStatisticsCommand(*command);
   AddBenchDetectCommand(*command);
   AddBenchScanAdjustCommand(*command);
   AddBenchScanCommand(*command);

@@ -187,7 +187,7 @@ bool FixableAtZero(const std::string& name) {
 
 }  // namespace
 
-bool DiscoveryOptions::IsValid(std::string* error) const {
+bool DiscoveryLoopOptions::IsValid(std::string* error) const {
   if (!(alpha > 0.0 && alpha < 0.5)) {
     *error = "alpha must be in (0, 0.5)";
     return false;
@@ -200,7 +200,11 @@ bool DiscoveryOptions::IsValid(std::string* error) const {
     *error = "max_iterations must be in 0..50";
     return false;
   }
-  return calibration.IsValid(error);
+  return true;
+}
+
+bool DiscoveryOptions::IsValid(std::string* error) const {
+  return DiscoveryLoopOptions::IsValid(error) && calibration.IsValid(error);
 }
 
 StatusOr<Eigen::VectorXd> PredictionResiduals(const CalibrationProblemInput& like,

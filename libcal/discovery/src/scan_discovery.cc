@@ -93,19 +93,7 @@ const ParameterEstimate* FindEstimate(const CalibrationResult& result, const std
 }  // namespace
 
 bool ScanDiscoveryOptions::IsValid(std::string* error) const {
-  if (!(alpha > 0.0 && alpha < 0.5)) {
-    *error = "alpha must be in (0, 0.5)";
-    return false;
-  }
-  if (!(min_separability >= 0.0 && min_separability <= 1.0)) {
-    *error = "min_separability must be in [0, 1]";
-    return false;
-  }
-  if (max_iterations < 0 || max_iterations > 50) {
-    *error = "max_iterations must be in 0..50";
-    return false;
-  }
-  return calibration.IsValid(error);
+  return DiscoveryLoopOptions::IsValid(error) && calibration.IsValid(error);
 }
 
 std::vector<Candidate> ScanCandidates(const SystemState& state,

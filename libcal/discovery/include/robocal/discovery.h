@@ -33,10 +33,17 @@
 
 namespace robocal {
 
-struct DiscoveryOptions {
+// The options of the discovery loop that the camera and the scan loop share
+// (scan_discovery.h): the test level and the stopping rule.
+struct DiscoveryLoopOptions {
   double alpha = 0.01;              // family-wise level (Holm)
   double min_separability = 1e-3;
   int max_iterations = 6;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct DiscoveryOptions : DiscoveryLoopOptions {
   bool propose_fixing = true;
   double fix_tolerance = 0.002;     // relative rise of held-out RMS still accepted when fixing
   int max_fix_trials = 6;

@@ -39,10 +39,8 @@
 
 namespace robocal {
 
-struct ScanDiscoveryOptions {
-  double alpha = 0.01;            // family-wise level (Holm)
-  double min_separability = 1e-3;
-  int max_iterations = 4;
+struct ScanDiscoveryOptions : DiscoveryLoopOptions {
+  ScanDiscoveryOptions() { max_iterations = 4; }
   ScanCalibrationOptions calibration;  // the baseline and the refits
 
   bool IsValid(std::string* error) const;
