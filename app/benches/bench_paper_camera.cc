@@ -211,7 +211,7 @@ void AddBenchPaperCameraCommand(CLI::App& bench) {
       "paper-camera",
       "The paper's camera experiments 1-5 (Section 7.3) and the real-size speed case");
   command->add_option("--repeats", arguments->repeats, "repeats per level (seeds 1..N)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--experiments", arguments->experiments,
                       "comma-separated list of 1..5 and \"speed\"")
@@ -220,12 +220,12 @@ void AddBenchPaperCameraCommand(CLI::App& bench) {
       ->capture_default_str();
   command->add_option("--evaluation-poses", arguments->evaluation_poses,
                       "evaluation poses per run")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_flag("--quiet", arguments->quiet, "no progress bar or progress lines");
   command->add_option("--evaluation-noise-px", arguments->evaluation_noise_px,
                       "pixel noise on the simulated evaluation images")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegativeNumber)
       ->capture_default_str();
   command->callback([arguments] { RunBench(*arguments); });
 }

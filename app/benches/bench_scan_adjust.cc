@@ -226,7 +226,7 @@ void AddBenchScanAdjustCommand(CLI::App& bench) {
       "scan-adjust",
       "Speed of the Gauss-Helmert scan adjustment at the paper's size (30 scans x 500 points)");
   command->add_option("--repeats", arguments->repeats, "repeats (seeds 1..N)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--stations", arguments->stations, "object placements")
       ->check(CLI::Range(1, 10))
@@ -238,7 +238,7 @@ void AddBenchScanAdjustCommand(CLI::App& bench) {
       ->check(CLI::Range(10, 100000))
       ->capture_default_str();
   command->add_option("--noise-mm", arguments->noise_mm, "isotropic point noise, mm")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegativeNumber)
       ->capture_default_str();
   command->add_option("--out", arguments->out, "output folder for the CSV file")
       ->capture_default_str();

@@ -282,27 +282,27 @@ void AddBenchScanMatchingCommand(CLI::App& bench) {
       "Surface matching of simulated paper-3d scans (1944 x 1200 rays) of the CAD frustum: success "
       "rate, time and pose error without and with a prediction (docs/matching.md)");
   command->add_option("--scans", arguments->scans, "scans (seeds --seed ..)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--seed", arguments->seed, "first seed")->capture_default_str();
   command->add_option("--noise-mm", arguments->noise_mm,
                       "isotropic point noise (mm), also the sigma the matcher is told")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegativeNumber)
       ->capture_default_str();
   command->add_option("--outlier-share", arguments->outlier_share, "share of outliers (0..1)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   command->add_option("--pixel-stride", arguments->pixel_stride,
                       "cast every k-th row and column (1: all 2.3 M rays; paper-3d simulates with 4)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--prediction-error-mm", arguments->prediction_error_mm,
                       "shift of the prediction from the truth (mm)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegativeNumber)
       ->capture_default_str();
   command->add_option("--prediction-error-deg", arguments->prediction_error_deg,
                       "rotation of the prediction from the truth (deg)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegativeNumber)
       ->capture_default_str();
   command->add_flag("--stage-times", arguments->stage_times, "print the stage times of every match");
   command->add_option("--csv", arguments->csv, "write the rows as CSV to this file");

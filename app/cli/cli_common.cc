@@ -1,6 +1,9 @@
 #include "cli_common.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <system_error>
 
@@ -83,6 +86,28 @@ Status EnsureDirectory(const std::string& path) {
   if (ec) return Status::Error(path + ": cannot create directory: " + ec.message());
   return Status::Ok();
 }
+
+namespace {
+
+CLI::Validator FiniteNumberValidator(bool positive) {
+  const std::string expected = positive ? "a finite number > 0" : "a finite number >= 0";
+  return CLI::Validator(
+      [positive, expected](std::string& input) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const double value = std::strtod(input.c_str(), &end);
+        const bool parsed = end != input.c_str() && *end == '\0' && errno != ERANGE;
+        const bool in_range = positive ? value > 0.0 : value >= 0.0;
+        if (parsed && std::isfinite(value) && in_range) return std::string();
+        return "expected " + expected + ", got \"" + input + "\"";
+      },
+      positive ? "POSITIVE" : "NONNEGATIVE");
+}
+
+}  // namespace
+
+const CLI::Validator kFiniteNonNegativeNumber = FiniteNumberValidator(false);
+const CLI::Validator kFinitePositiveNumber = FiniteNumberValidator(true);
 
 std::string ScenarioFileName(const std::string& name) {
   if (name.find('/') != std::string::npos) return name;

@@ -92,11 +92,19 @@ std::string ScenarioFileName(const std::string& name);
 
 // Adds `name` (e.g. "--blur-px") for a value that must be >= 0 and keeps its
 // initial value, shown as the default in --help.
+// Validators for numeric options. CLI11's NonNegativeNumber and
+// PositiveNumber let "nan" through (every comparison with NaN is false) and
+// word a refusal as "not in range 0 to 1.79769e+308"; these refuse NaN and
+// infinities too and say what they expected: "expected a finite number > 0,
+// got \"nan\"".
+extern const CLI::Validator kFiniteNonNegativeNumber;
+extern const CLI::Validator kFinitePositiveNumber;
+
 template <typename T>
 CLI::Option* AddNonNegativeOption(CLI::App* command, const std::string& name, T* value,
                                   const std::string& description) {
   return command->add_option(name, *value, description)
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegativeNumber)
       ->capture_default_str();
 }
 

@@ -229,7 +229,7 @@ void AddCalibrateCommand(CLI::App& app) {
                       "estimate this parameter, e.g. camera.sy (repeatable)");
   command->add_option("--max-iterations", args->max_iterations,
                       "iteration limit of the adjustment (3D: of each outer iteration)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositiveNumber);
   command->add_option("--point-selection", args->point_selection,
                       "3D: the points of the adjustment: gaussian (points interior to their "
                       "face by an edge margin, spread over the faces, within 3 robust sigma "
@@ -259,7 +259,7 @@ void AddCalibrateCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--sigma0-warning-factor", args->sigma0_warning_factor,
                       "warn when sigma0 exceeds this times the stated point precision (1 px)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_flag("--quiet", args->quiet, "print nothing but errors");
   command->add_option("--report", args->report_dir,

@@ -360,7 +360,7 @@ void AddDetectCommand(CLI::App& app) {
   command->add_option("--out", options->out_dir, "output folder (default: detections)");
   command->add_flag("--quiet", options->quiet, "no progress bar or progress lines");
   command->add_option("--jobs", options->jobs, "images detected in parallel (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegativeNumber);
   command->footer(
       "Examples:\n"
       "  robocal detect cell/dataset.json --out cell/detected\n"

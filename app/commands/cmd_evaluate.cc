@@ -178,13 +178,13 @@ void AddEvaluateCommand(CLI::App& app) {
       ->check(CLI::Range(1, kMaxEvaluationPoses));
   command->add_option("--distance-m", arguments->distance_m,
                       "distance d of the reference pose (default: truth.json's, 0.5)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositiveNumber);
   command->add_option("--seed", arguments->seed, "seed of the evaluation poses")
       ->capture_default_str();
   command->add_option("--noise-px", arguments->noise_px,
                       "pixel noise on the two simulated evaluation images (default 0: the "
                       "metrics then measure the models, not the noise of the evaluation images)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegativeNumber);
 
   command->add_flag("--noisy-scans", arguments->noisy_scans,
                     "3D cells: add the sensor's noise to the simulated evaluation scans (default: "

@@ -265,7 +265,7 @@ void AddEvaluateRealSubcommands(CLI::App* evaluate) {
                    "number of evaluation poses (at most " + std::to_string(kMaxEvaluationPoses) + ")")
       ->check(CLI::Range(1, kMaxEvaluationPoses))->capture_default_str();
   plan->add_option("--distance-m", plan_arguments->distance_m, "reference distance d")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(kFinitePositiveNumber)->capture_default_str();
   plan->add_option("--seed", plan_arguments->seed, "seed of the evaluation poses")->capture_default_str();
   plan->add_option("--model", plan_arguments->model, "models to score")
       ->check(CLI::IsMember({"calibrated", "nominal", "both"}))->capture_default_str();

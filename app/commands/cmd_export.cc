@@ -113,10 +113,10 @@ void AddExportCommand(CLI::App& app) {
                       "robot name (urdf) or camera_name (ros-camera-info)");
   command->add_option("--image-width", options->image_width,
                       "image width in px (camera formats; default: from the result's dataset)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositiveNumber);
   command->add_option("--image-height", options->image_height,
                       "image height in px (camera formats; default: from the result's dataset)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositiveNumber);
   command->add_flag("--allow-flange-rest", options->allow_flange_rest,
                    "ur-kinematics: write the file although a6, alpha6, beta6 are not 0 (the rest "
                    "after wrist_3 and the sensor in wrist_3_link go into a comment)");

@@ -114,14 +114,14 @@ void AddImportCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--pixel-pitch-um", options->pixel_pitch_um,
                       "assumed pixel pitch sy in um (c = fy * sy, sx = c / fx)")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--mark-diameter-mm", options->mark_diameter_mm,
                       "diameter of the grid dots (default: spacing / 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositiveNumber);
   command->add_option("--origin-dot-diameter-mm", options->origin_dot_diameter_mm,
                       "diameter of the big origin dot (default: the spacing)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositiveNumber);
   command->callback([options] { RunImport(*options); });
 }
 

@@ -233,12 +233,28 @@ void RunSimulate(const SimulateArguments& arguments) {
                  kExitFailure);
   }
 
+  std::error_code ec;
+  const bool folder_existed = std::filesystem::exists(arguments.out, ec);
   ThrowIfError(EnsureDirectory(arguments.out));
-  ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
+  const std::string dataset_file = arguments.out + "/dataset.json";
+  ThrowIfError(SaveDataset(simulation.dataset, dataset_file), kExitFailure);
+  // The dataset must pass the checks every command runs on it (an injected
+  // effect can move points out of the image): else it is removed again, with
+  // the folder when this run made it, and the run fails with the reason.
+  StatusOr<Dataset> reloaded = LoadDataset(dataset_file);
+  if (!reloaded.ok()) {
+    std::filesystem::remove(dataset_file, ec);
+    if (!folder_existed) std::filesystem::remove(arguments.out, ec);
+    throw CommandError(kExitBadInput,
+                       "simulate: the simulated dataset fails its own checks" +
+                           std::string(arguments.inject.empty()
+                                           ? ""
+                                           : " (the --inject amplitudes are too large?)") +
+                           ": " + reloaded.message());
+  }
   // truth.json names the datasets it belongs to by their fingerprints (as
   // `calibrate` computes them from the files just written).
-  std::vector<std::string> fingerprints = {DatasetFingerprint(
-      ValueOrThrow(LoadDataset(arguments.out + "/dataset.json"), kExitFailure))};
+  std::vector<std::string> fingerprints = {DatasetFingerprint(*reloaded)};
   if (arguments.images) {
     const Dataset image_dataset = RenderImages(scenario, simulation, arguments, injected.get());
     ThrowIfError(SaveDataset(image_dataset, arguments.out + "/dataset_images.json"), kExitFailure);
@@ -295,11 +311,11 @@ void AddSimulateCommand(CLI::App& app) {
                        "the capture order stands in)");
   command->add_option("--noise-px", arguments->noise_px,
                       "sigma of the Gaussian pixel noise (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegativeNumber);
   command->add_option("--noise-mm", arguments->noise_mm,
                       "3D scenarios: sigma of the point noise in mm, the sensor's precision "
                       "model (default: the scenario's; 0 = no noise)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegativeNumber);
   command->add_option("--cloud-stride", arguments->cloud_stride,
                       "3D scenarios: cast every n-th row and column of the sensor "
                       "(default: the scenario's scan.pixel_stride; 1 = all 1944 x 1200 rays)")

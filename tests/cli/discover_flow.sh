@@ -45,6 +45,19 @@ expect_code 2 "$robocal" discover "$work/sim/dataset.json" -o "$work/afile"
 expect_code 2 "$robocal" simulate --out "$work/bad2" --inject joint2.elastic
 expect_code 2 "$robocal" simulate --out "$work/bad3" --inject no_such.effect=1
 [ -e "$work/bad2/dataset.json" ] && fail "bad --inject left a dataset"
+# Bad values of the capture-time options: one line, exit 2, nothing written.
+expect_code 2 "$robocal" simulate --out "$work/bad4" --poses 3 --capture-interval-s nan
+expect_code 2 "$robocal" simulate --out "$work/bad5" --poses 3 --capture-interval-s -1
+expect_code 2 "$robocal" simulate --out "$work/bad6" --poses 3 --inject joint9.drift.theta=1e-4
+expect_code 2 "$robocal" simulate --out "$work/bad7" --poses 3 --inject joint2.drift.foo=1e-4
+expect_code 2 "$robocal" simulate --out "$work/bad8" --poses 3 --inject joint2.drift.theta=abc
+# An amplitude so large that points leave the image: refused, nothing left.
+expect_code 2 "$robocal" simulate --out "$work/bad9" --poses 3 --inject joint2.warmup=1e9
+grep -q "fails its own checks" "$work/err.txt" || fail "warmup=1e9: $(cat "$work/err.txt")"
+expect_code 2 "$robocal" simulate --out "$work/bad10" --poses 3 --inject joint2.drift.theta=1e300
+for k in 4 5 6 7 8 9 10; do
+  [ -e "$work/bad$k" ] && fail "a refused simulate left $work/bad$k"
+done
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"

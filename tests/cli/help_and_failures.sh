@@ -44,6 +44,11 @@ expect_one_line 2 "$robocal" validate "$work/absent.json"
 expect_one_line 2 "$robocal" validate a.json b.json
 expect_one_line 2 "$robocal" discover
 expect_one_line 2 "$robocal" discover "$work/absent.json" -o "$work/discovery"
+# Numeric options refuse NaN and infinities with what they expected.
+expect_one_line 2 "$robocal" simulate --out "$work/nan" --noise-px nan
+grep -q 'expected a finite number >= 0, got "nan"' "$work/stderr" || fail "--noise-px nan: $(cat "$work/stderr")"
+expect_one_line 2 "$robocal" simulate --out "$work/inf" --error-factor inf
+expect_one_line 2 "$robocal" bench paper-camera --out "$work/b" --evaluation-noise-px -1
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"
