@@ -592,11 +592,18 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
   }
   std::string first_rejection;
   // Refines each start (a T_w_s) on the scan points in a ball around the
-  // object at it; the first accepted wins.
+  // object at it. Of the starts of one set (a hypothesis with its turns, or
+  // the plane-anchored starts) every one is refined and the accepted pose
+  // with the smallest residual RMS wins: the object is nearly symmetric
+  // under the turns, and at high noise (2 mm) a flipped pose can pass every
+  // acceptance test by itself (RMS 1.17 sigma against 1.0 sigma at the right
+  // pose, inlier share 0.965 against 0.98), so the first accepted one
+  // need not be the right one (docs/matching.md "Global matching").
   // (The half turns keep the centroid: their ball is cropped once.)
   std::vector<Eigen::Vector3d> ball_s;
   Eigen::Vector3d ball_centre_s = Eigen::Vector3d::Constant(1e300);
   const auto try_starts = [&](const std::vector<Rigid3d>& starts, ScanMatch* accepted) {
+    bool any = false;
     for (const Rigid3d& start_T_w_s : starts) {
       auto crop_start = Clock::now();
       const Eigen::Vector3d centre_s = start_T_w_s.Inverse() * model_->centroid_w;
@@ -613,16 +620,21 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
       model_->Refine(ball_s, start_T_w_s.Inverse(), *input, &attempt_match);
       match.stage_times = attempt_match.stage_times;
       if (attempt_match.found) {
-        attempt_match.message = notes;
-        *accepted = std::move(attempt_match);
-        return true;
+        if (!any || attempt_match.rms_m < accepted->rms_m) *accepted = std::move(attempt_match);
+        any = true;
+        continue;
       }
+      if (any) continue;
       match.rms_m = attempt_match.rms_m;
       match.inlier_share = attempt_match.inlier_share;
       match.inlier_count = attempt_match.inlier_count;
       if (first_rejection.empty()) first_rejection = attempt_match.message;
     }
-    return false;
+    if (any) {
+      accepted->message = notes;
+      accepted->stage_times = match.stage_times;
+    }
+    return any;
   };
   for (int attempt = 0; attempt < o.global_attempts; ++attempt) {
     if (attempt == 1 && o.plane_anchored_starts > 0) {
