@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "robocal/initialization.h"
 #include "robocal/parameter_blocks.h"
 #include "robocal/plugin_context.h"
@@ -98,6 +100,42 @@ StatusOr<CalibrationResult> AdjustScans(const ScanCalibrationJob& job, ScanCalib
   ScanCalibrationOptions options = job.options;
   options.reassign_given = true;
   return CalibrateScans(*input, options);
+}
+
+// The scans whose matched pose the initialised hand-eye and world-base poses
+// do not reproduce, T_s_w(match) against T_s_t T_b_t(q)^-1 T_b_w, by more
+// than 10 mm or 5 deg (a wrong or flipped match, which ruins Daniilidis's
+// solution for every scan), as a note naming the worst; empty when none.
+std::string InitializationDisagreement(const ScanCalibrationInput& input) {
+  constexpr double kMaxTranslation_m = 0.01, kMaxRotation_rad = 5.0 * M_PI / 180.0;
+  int count = 0;
+  double worst_m = 0.0, worst_rad = 0.0;
+  std::string worst;
+  for (size_t j = 0; j < input.scans.size(); ++j) {
+    const ScanObservations& scan = input.scans[j];
+    if (!scan.T_s_w) continue;
+    const Rigid3d T_b_t = scan.T_b_t ? *scan.T_b_t : input.start.T_b_t(*scan.joints);
+    const Rigid3d difference =
+        SensorFromWorld(input.start.T_s_t(), T_b_t, input.start.T_b_w(scan.station)).Inverse() *
+        *scan.T_s_w;
+    const double translation = difference.translation.norm();
+    const double rotation = Eigen::AngleAxisd(difference.rotation).angle();
+    if (translation <= kMaxTranslation_m && rotation <= kMaxRotation_rad) continue;
+    ++count;
+    if (translation > worst_m) {
+      worst_m = translation;
+      worst_rad = rotation;
+      worst = scan.label;
+    }
+  }
+  if (count == 0) return "";
+  std::ostringstream note;
+  note.precision(3);
+  note << "initialisation: the hand-eye and world-base poses do not reproduce the matched pose of "
+       << count << " of " << input.scans.size() << " scans by 10 mm / 5 deg (worst " << worst
+       << ": " << worst_m * 1e3 << " mm, " << worst_rad * 180.0 / M_PI
+       << " deg): a wrong or flipped match?";
+  return note.str();
 }
 
 // Diameter of the used faces' bounding box (SurfaceMatcher::ObjectDiameter).
@@ -369,10 +407,15 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (!initialization.ok()) return initialization.status();
   run.initialization_notes = initialization->notes;
   input.start = initialization->state;
+  const std::string disagreement = InitializationDisagreement(input);
+  if (!disagreement.empty()) run.initialization_notes.push_back(disagreement);
 
   *stage = PipelineStage::kAdjustment;
   StatusOr<CalibrationResult> result = AdjustScans(job, &input);
-  if (!result.ok()) return result.status();
+  if (!result.ok()) {
+    return disagreement.empty() ? result.status()
+                                : Status::Error(result.message() + " (" + disagreement + ")");
+  }
   run.result = std::move(result).value();
   for (const ScanCaptureReport& report : run.captures) {
     if (report.used) continue;
