@@ -19,6 +19,7 @@
 #include <ctime>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -58,6 +59,28 @@ std::vector<BenchLevel> LevelsOf3d(int experiment, int poses) {
   return levels;
 }
 
+// Where a run of the scan pipeline failed, for the failure reasons.
+const char* StageOfFailure(PipelineStage stage) {
+  switch (stage) {
+    case PipelineStage::kInput: return "matching";
+    case PipelineStage::kDetection: return "matching";
+    case PipelineStage::kInitialization: return "initialisation";
+    case PipelineStage::kAdjustment: return "adjustment";
+    case PipelineStage::kDone: break;
+  }
+  return "calibration";
+}
+
+// A CSV field: quoted, inner quotes doubled.
+std::string CsvText(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return quoted + "\"";
+}
+
 bool RunOnce3d(const Scenario& scenario, const BenchLevel& level, std::uint64_t seed,
                const Bench3dArguments& arguments, BenchLevelResult* sums, std::string* message) {
   SimulationOptions options;
@@ -68,16 +91,20 @@ bool RunOnce3d(const Scenario& scenario, const BenchLevel& level, std::uint64_t 
   options.fixed_at = level.fixed_at;
   if (arguments.cloud_stride > 0) options.pixel_stride = arguments.cloud_stride;
   StatusOr<Simulation> simulation = Simulate(scenario, options);
-  if (!simulation.ok()) { *message = simulation.message(); return false; }
+  if (!simulation.ok()) { *message = "simulation: " + simulation.message(); return false; }
   std::vector<std::vector<Eigen::Vector3d>> clouds;
   for (const SimulatedCapture& capture : simulation->captures) clouds.push_back(capture.cloud_s);
 
   ScanCalibrationJob job;
   job.clouds_s = &clouds;
-  StatusOr<ScanCalibrationRun> run = RunScanCalibration(simulation->dataset, job);
-  if (!run.ok()) { *message = run.message(); return false; }
+  PipelineStage stage = PipelineStage::kInput;
+  StatusOr<ScanCalibrationRun> run = RunScanCalibration(simulation->dataset, job, &stage);
+  if (!run.ok()) {
+    *message = std::string(StageOfFailure(stage)) + ": " + run.message();
+    return false;
+  }
   StatusOr<CalibrationResult> nominal = CalibrateNominalScanModel(*run, job);
-  if (!nominal.ok()) { *message = nominal.message(); return false; }
+  if (!nominal.ok()) { *message = "nominal model: " + nominal.message(); return false; }
 
   SimulatedScanEvaluationOptions evaluation;
   evaluation.evaluation.poses = arguments.evaluation_poses;
@@ -87,7 +114,7 @@ bool RunOnce3d(const Scenario& scenario, const BenchLevel& level, std::uint64_t 
   StatusOr<SimulatedScanEvaluation> scored = EvaluateSimulatedScanCell(
       truth, {{"nominal", nominal->state}, {"calibrated", run->result.state}}, *run->sensor,
       *run->target, evaluation);
-  if (!scored.ok()) { *message = scored.message(); return false; }
+  if (!scored.ok()) { *message = "evaluation: " + scored.message(); return false; }
 
   AddParameterErrors(run->result, truth, 1e3, sums);  // sigma0 in mm
   const ScanModelEvaluation& before = scored->models[0];
@@ -134,14 +161,28 @@ void RunBench3d(const Bench3dArguments& arguments) {
   run_options.label = "bench paper-3d";
   run_options.results = &results;
   const auto bench_start = std::chrono::steady_clock::now();
+  // Every failed run with its reason (RunBenchLevels prints it on stderr,
+  // "experiment E seed S failed: <stage>: <reason>"), into failures.csv.
+  std::string failures = "experiment,fixed_at,noise_mm,error_factor,poses,seed,failure\n";
+  int num_failures = 0;
   const std::string csv = RunBenchLevels(
       title, levels, arguments.repeats, units,
       [&](const BenchLevel& level, std::uint64_t seed, BenchLevelResult* sums, std::string* message) {
-        return RunOnce3d(scenario, level, seed, arguments, sums, message);
+        if (RunOnce3d(scenario, level, seed, arguments, sums, message)) return true;
+        if (message->empty()) *message = "failed without a message";
+        char row[160];
+        std::snprintf(row, sizeof(row), "%d,%s,%g,%g,%d,%llu,", level.experiment,
+                      level.fixed_at == FixedAt::kTruth ? "truth" : "nominal", level.noise,
+                      level.error_factor, level.poses, static_cast<unsigned long long>(seed));
+        failures += row + CsvText(*message) + "\n";
+        ++num_failures;
+        return false;
       },
       run_options);
   ThrowIfError(WriteFileAtomically(arguments.out + "/experiments.csv", csv), kExitFailure);
-  std::printf("wrote %s/experiments.csv (%.0f s)\n", arguments.out.c_str(),
+  ThrowIfError(WriteFileAtomically(arguments.out + "/failures.csv", failures), kExitFailure);
+  std::printf("wrote %s/experiments.csv, %s/failures.csv (%d failed run(s)) (%.0f s)\n",
+              arguments.out.c_str(), arguments.out.c_str(), num_failures,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count());
   WriteBenchCurves("bench paper-3d", results, units, arguments.out);
 }
@@ -162,6 +203,9 @@ struct StatisticsArguments {
   std::string selection = "gaussian";
   double sigma_factor = 3.0;
   double edge_margin_mm = -1.0;  // < 0: the pipeline's default (ScanCalibrationJob)
+  // When set: this depth scale injected into the true sensor and
+  // camera.depth_scale estimated (docs/scan-pipeline.md "Depth scale").
+  std::optional<double> depth_scale;
   int jobs = 1;
   std::string out = "bench-scan-statistics";
 };
@@ -221,9 +265,13 @@ StatisticsSeed RunStatisticsSeed(const Scenario& scenario, const StatisticsArgum
 
 void RunScanStatistics(const StatisticsArguments& arguments) {
   const std::string file = ValueOrThrow(FindShareFile("scenarios/paper_3d.json"), kExitBadInput);
-  const Scenario scenario = ValueOrThrow(LoadScenario(file), kExitBadInput);
+  Scenario scenario = ValueOrThrow(LoadScenario(file), kExitBadInput);
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
   ScanCalibrationJob job;
+  if (arguments.depth_scale) {
+    scenario.camera_truth["depth_scale"] += *arguments.depth_scale;
+    job.free.push_back("camera.depth_scale");
+  }
   if (!ParseScanPointRule(arguments.selection, &job.options.selection.rule)) {
     throw CommandError(kExitBadInput, "bench scan-statistics: --selection: expected paper or "
                                       "gaussian, got \"" + arguments.selection + "\"");
@@ -291,6 +339,27 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
         << std::sqrt(variance[name] / std::max(runs, 1)) << "," << ratio << "\n";
     parameter_csv += row.str();
   }
+  if (arguments.depth_scale) {
+    // The bias test of the depth scale: mean estimate against the truth, in
+    // units of the standard error of the mean, RMS sigma / sqrt(runs).
+    double sum = 0.0, sum_variance = 0.0;
+    int count = 0;
+    for (const StatisticsSeed& seed : seeds) {
+      for (size_t p = 0; seed.ok && p < seed.errors.size(); ++p) {
+        if (seed.errors[p].first != "camera.depth_scale") continue;
+        sum += seed.errors[p].second;
+        sum_variance += seed.sigmas[p].second * seed.sigmas[p].second;
+        ++count;
+      }
+    }
+    if (count > 0) {
+      const double mean_error = sum / count, rms_sigma = std::sqrt(sum_variance / count);
+      std::printf("camera.depth_scale: injected %.4g, mean estimate %.4g (mean error %.3g = %.2f "
+                  "standard errors of the mean, RMS sigma %.3g, %d seeds)\n",
+                  *arguments.depth_scale, *arguments.depth_scale + mean_error, mean_error,
+                  mean_error / (rms_sigma / std::sqrt(double(count))), rms_sigma, count);
+    }
+  }
   std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f; %.0f s wall, %.0f s CPU\n",
               error_square.size(), worst_low, worst_high,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count(),
@@ -328,6 +397,10 @@ void AddBenchScanStatisticsCommand(CLI::App& bench) {
   command->add_option("--edge-margin-mm", arguments->edge_margin_mm,
                       "edge margin of the face assignment, mm (default: from sigma and the "
                       "faces' angles for gaussian, 0 for paper)");
+  command->add_option_function<double>(
+      "--depth-scale", [arguments](double value) { arguments->depth_scale = value; },
+      "inject this depth scale into the true sensor and estimate camera.depth_scale (the bias "
+      "test of the interior parameter)");
   command->add_option("--jobs", arguments->jobs, "seeds run in parallel threads")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
