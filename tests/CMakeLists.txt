@@ -90,6 +90,7 @@ set(TEST_MATCHING_SOURCES
   support/synthetic_scan.cc
   support/synthetic_scan_views.cc
   test_scan_matching.cc
+  test_scan_pipeline_robustness.cc  # the whole 3D pipeline: 2 mm noise, free depth scale
 )
 set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
