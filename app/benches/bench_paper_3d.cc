@@ -309,7 +309,8 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
     const StatisticsSeed& seed = seeds[i];
     if (!seed.ok) {
       ++failed;
-      std::fprintf(stderr, "  seed %zu failed: %s\n", i + 1, seed.message.c_str());
+      // std::cerr, not stderr: robocal captures fd 2 (library output) unless --verbose.
+      std::cerr << "  seed " << i + 1 << " failed: " << seed.message << std::endl;
       continue;
     }
     ++runs;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include "progress.h"
 #include "robocal/rigid3.h"
@@ -160,8 +161,9 @@ std::string RunBenchLevels(const std::string& title, const std::vector<BenchLeve
         ++result.runs;
       } else {
         ++result.failed;
-        std::fprintf(stderr, "  experiment %d seed %d failed: %s\n", level.experiment, k + 1,
-                     message.c_str());
+        // std::cerr, not stderr: robocal captures fd 2 (library output) unless --verbose.
+        std::cerr << "  experiment " << level.experiment << " seed " << k + 1
+                  << " failed: " << message << std::endl;
       }
       progress.Step();
     }
