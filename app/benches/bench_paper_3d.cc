@@ -383,7 +383,7 @@ void AddBenchScanStatisticsCommand(CLI::App& bench) {
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   command->add_option("--noise-mm", arguments->noise_mm, "isotropic point noise, mm")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--poses", arguments->poses, "scans per run (default: the scenario's, 15)")
       ->check(CLI::Range(3, 200));
@@ -395,7 +395,7 @@ void AddBenchScanStatisticsCommand(CLI::App& bench) {
                       "point selection: gaussian (k sigma, default) or paper (2 x median)")
       ->capture_default_str();
   command->add_option("--sigma-factor", arguments->sigma_factor, "k of the gaussian selection")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositiveNumber)
       ->capture_default_str();
   command->add_option("--edge-margin-mm", arguments->edge_margin_mm,
                       "edge margin of the face assignment, mm (default: from sigma and the "
