@@ -6,9 +6,10 @@
 # UndefinedBehaviorSanitizer (with float-cast-overflow, also under GCC) does
 # not recover (-fno-sanitize-recover): the first finding ends the process
 # with a non-zero code, so a test fails. The
-# tree is optimised with -O1 and -g1: line numbers in the stack traces
-# without the compile time of -O2 and full debug information (the CI
-# budget, docs/testing.md).
+# tree is optimised with -O2 and -g1: at -O1 the Eigen-heavy tests ran
+# 10-40 times slower than in the Release tree, which the CI budget cannot
+# afford; -g1 gives line numbers in the stack traces without the compile
+# time of full debug information (docs/testing.md "Cost").
 set(ROBOCAL_SANITIZE "" CACHE STRING
     "Sanitizers to build everything with (comma-separated, e.g. address,undefined)")
 
@@ -25,9 +26,9 @@ if(ROBOCAL_SANITIZE)
       list(APPEND robocal_sanitize_flags -fno-sanitize-recover=undefined)
     endif()
   endif()
-  message(STATUS "robocal: sanitizers ${ROBOCAL_SANITIZE} (-O1 -g1)")
-  # Last on the command line, so -O1 wins over the build type's -O3.
-  add_compile_options(${robocal_sanitize_flags} -O1 -g1)
+  message(STATUS "robocal: sanitizers ${ROBOCAL_SANITIZE} (-O2 -g1)")
+  # Last on the command line, so -O2 wins over the build type's -O3.
+  add_compile_options(${robocal_sanitize_flags} -O2 -g1)
   add_link_options(-fsanitize=${ROBOCAL_SANITIZE})
 endif()
 
