@@ -1,5 +1,6 @@
 #include "offscreen_display.h"
 
+#include <dlfcn.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -73,11 +74,46 @@ int LocalDisplayNumber(const std::string& display) {
   return static_cast<int>(number);
 }
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ROBOCAL_LEAK_SANITIZER 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(ROBOCAL_LEAK_SANITIZER)
+// Builds with AddressSanitizer only (docs/testing.md "Sanitizers"). Mesa's
+// software driver (swrast_dri.so, which GLX loads for Xvfb) keeps blocks of its
+// context in its own globals and is dlclosed by libGLX_mesa before the process
+// exits; LeakSanitizer, which checks at exit, then no longer sees the globals
+// that point to the blocks and reports them as leaks of an unnamed module.
+// Loading the driver once more with RTLD_NODELETE keeps it mapped to the end,
+// so LeakSanitizer scans it like any other library: those blocks are reachable,
+// and a real leak in robocal's code is still reported. The driver sits in
+// dri/ beside libGLX_mesa (Debian: /usr/lib/<multiarch>/dri), or in Mesa's
+// override LIBGL_DRIVERS_PATH.
+void KeepMesaDriverLoaded() {
+  static const bool kept = [] {
+    std::string folder;
+    if (const char* path = std::getenv("LIBGL_DRIVERS_PATH"); path != nullptr && *path != '\0') {
+      folder = std::string(path).substr(0, std::string(path).find(':'));
+    } else if (void* glx = ::dlopen("libGLX_mesa.so.0", RTLD_NOW | RTLD_LOCAL)) {
+      char origin[4096] = "";
+      if (::dlinfo(glx, RTLD_DI_ORIGIN, origin) == 0) folder = std::string(origin) + "/dri";
+    }
+    return !folder.empty() &&
+           ::dlopen((folder + "/swrast_dri.so").c_str(), RTLD_NOW | RTLD_NODELETE) != nullptr;
+  }();
+  (void)kept;
+}
+#else
+void KeepMesaDriverLoaded() {}
+#endif
+
 }  // namespace
 
 OffscreenDisplay::~OffscreenDisplay() { Stop(); }
 
 Status OffscreenDisplay::Acquire() {
+  KeepMesaDriverLoaded();  // a no-op unless built with AddressSanitizer
   if (!display_.empty()) return Status::Ok();
   if (const char* current = std::getenv("DISPLAY"); current != nullptr && *current != '\0') {
     had_previous_display_ = true;
