@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer
-# (docs/testing.md "Sanitizers"), run by hand until it joins .ci/run: builds a second
+# (docs/testing.md "Sanitizers"); .ci/run runs it after the normal suite when
+# ROBOCAL_CI_SANITIZERS=1 (not yet by default: docs/testing.md "Cost"). Builds a second
 # tree ${ROBOCAL_SANITIZE_BUILD_DIR:-build-asan} with
-# -DROBOCAL_SANITIZE=address,undefined (-O1 -g1) and runs the whole ctest
+# -DROBOCAL_SANITIZE=address,undefined (-O2 -g1) and runs the whole ctest
 # suite there, except the tests labelled no_sanitizer (tests/CMakeLists.txt
 # gives the reason for each). Tests that run the robocal binary run this
 # tree's, sanitized, binary.
