@@ -35,6 +35,23 @@ endif()
 # ROBOCAL_FUZZ: also build the libFuzzer targets of fuzz/ (clang only; see
 # fuzz/CMakeLists.txt and scripts/fuzz.sh). Everything is compiled with the
 # coverage instrumentation libFuzzer steers by.
+# robocal_exclude_from_ubsan(<source>...): in a tree built with
+# -fsanitize=undefined, compiles these sources of the calling directory
+# without UBSan (AddressSanitizer stays on). For the automatic-differentiation
+# kernels of the reprojection cost only: their ceres::Jet<double, 52>
+# arithmetic, checked by UBSan at every operation, made the camera
+# adjustments about 30 times slower than in the Release tree
+# (GrossErrors.OnePercentMovedBy50PxAllRejected: 412 s, 49 s without UBSan
+# in these files, 22 s in Release; docs/testing.md "Cost"). They are
+# fixed-size floating-point arithmetic on the parameter blocks Ceres hands
+# them; ASan still checks every access they make.
+function(robocal_exclude_from_ubsan)
+  if(ROBOCAL_SANITIZE MATCHES "undefined")
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS
+                                "-fno-sanitize=undefined,float-cast-overflow")
+  endif()
+endfunction()
+
 option(ROBOCAL_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 if(ROBOCAL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

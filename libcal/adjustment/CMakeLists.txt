@@ -15,3 +15,6 @@ robocal_add_module(NAME adjustment
   DEPENDS util geometry kinematics sensor scene estimation
   PUBLIC_LIBRARIES Ceres::ceres
   PRIVATE_LIBRARIES ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+# The reprojection cost's Jet kernels, without UBSan in sanitized trees
+# (cmake/RobocalSanitizers.cmake, robocal_exclude_from_ubsan).
+robocal_exclude_from_ubsan(src/reprojection_cost.cc)

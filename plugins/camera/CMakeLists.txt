@@ -4,3 +4,7 @@
 robocal_add_plugin(camera
   SOURCES camera_plugin.cc camera_sensor.cc camera_config.cc camera_parameters.cc
   LIBRARIES nlohmann_json::nlohmann_json)
+# The projection and its derivatives, evaluated for every residual of the
+# reprojection cost: without UBSan in sanitized trees
+# (cmake/RobocalSanitizers.cmake, robocal_exclude_from_ubsan).
+robocal_exclude_from_ubsan(camera_sensor.cc)
