@@ -31,6 +31,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)  # libyaml-cpp-dev: interop import (target yaml-cpp)
 find_package(CLI11 CONFIG QUIET)
 
+include(cmake/RobocalLinker.cmake)
 include(cmake/RobocalSanitizers.cmake)
 include(cmake/RobocalWarnings.cmake)
 include(cmake/RobocalPlugin.cmake)

@@ -26,6 +26,17 @@ if(ROBOCAL_SANITIZE)
       list(APPEND robocal_sanitize_flags -fno-sanitize-recover=undefined)
     endif()
   endif()
+  if(ROBOCAL_SANITIZE MATCHES "address")
+    # Eigen stops trusting malloc's 16-byte alignment when it sees
+    # __SANITIZE_ADDRESS__ and then frees with its own offset-header scheme;
+    # a matrix that the (unsanitized) PCL libraries allocated with plain
+    # malloc and our sanitized code frees is then read before its block
+    # (ASan heap-buffer-overflow in Eigen::internal::handmade_aligned_free,
+    # from pcl::FPFHEstimationOMP's destructor in global_matching.cc). ASan's
+    # allocator aligns to 16 bytes on x86-64 like glibc's, so telling Eigen
+    # so keeps one allocation scheme on both sides of the library boundary.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
   message(STATUS "robocal: sanitizers ${ROBOCAL_SANITIZE} (-O2 -g1)")
   # Last on the command line, so -O2 wins over the build type's -O3.
   add_compile_options(${robocal_sanitize_flags} -O2 -g1)

@@ -9,14 +9,13 @@
 
 #include "identification.h"
 #include "mark_index.h"
+#include "packed_key.h"
 
 namespace robocal::circles {
 
 namespace {
 
-long long LatticeKey(const Eigen::Vector2i& ab) {
-  return (static_cast<long long>(ab.x()) << 32) ^ (ab.y() & 0xffffffffLL);
-}
+long long LatticeKey(const Eigen::Vector2i& ab) { return PackedKey(ab.x(), ab.y()); }
 
 class Grower {
  public:

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "packed_key.h"
+
 namespace robocal::circles {
 
 class MarkIndex {
@@ -20,7 +22,7 @@ class MarkIndex {
   std::vector<int> Within(const Eigen::Vector2d& p, double radius) const;
 
  private:
-  long long Key(int cx, int cy) const { return (static_cast<long long>(cx) << 32) ^ (cy & 0xffffffffLL); }
+  long long Key(int cx, int cy) const { return PackedKey(cx, cy); }
   const std::vector<Eigen::Vector2d>& centres_;
   double cell_;
   std::unordered_map<long long, std::vector<int>> cells_;

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "mark_index.h"
+#include "packed_key.h"
 
 namespace robocal::circles {
 
@@ -17,9 +18,7 @@ namespace {
 
 double Cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
 
-long long LatticeKey(const Eigen::Vector2i& v) {
-  return (static_cast<long long>(v.x()) << 32) ^ (v.y() & 0xffffffffLL);
-}
+long long LatticeKey(const Eigen::Vector2i& v) { return PackedKey(v.x(), v.y()); }
 
 // The polygon's part on the side n . p <= c of a line.
 std::vector<Eigen::Vector2d> ClipHalfPlane(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& n,

@@ -33,18 +33,6 @@ struct Scored {
   int redundancy = 0;
 };
 
-// Physical ranges of every parameter of `state`.
-std::map<std::string, std::pair<double, double>> Ranges(SystemState* state) {
-  std::map<std::string, std::pair<double, double>> ranges;
-  for (const ParameterBlock& block : ParameterBlocksOf(state)) {
-    for (int k = 0; k < block.Size(); ++k) {
-      ranges[block.names[static_cast<size_t>(k)]] = {block.lower[static_cast<size_t>(k)],
-                                                      block.upper[static_cast<size_t>(k)]};
-    }
-  }
-  return ranges;
-}
-
 std::string SeparatedBy(const Candidate& a, const Candidate& b) {
   const bool joint_a = a.variable.rfind("joint", 0) == 0, joint_b = b.variable.rfind("joint", 0) == 0;
   if (joint_a && joint_b) {
@@ -75,7 +63,7 @@ StatusOr<Scored> ScoreAll(const CalibrationProblemInput& fit, const SystemState&
   scored.redundancy = problem.Redundancy();
   scored.tester = std::make_unique<ScoreTester>(lin, problem.ParameterNames(), scored.redundancy);
   scored.sigma0 = std::sqrt(scored.tester->Sigma0Squared());
-  const auto ranges = Ranges(&all);
+  const auto ranges = ParameterRangesOf(&all);
   const std::set<std::string> estimated(fit.estimated.begin(), fit.estimated.end());
   std::vector<double> p;
   for (const Candidate& candidate : LibraryCandidates(all, fit.estimated)) {

@@ -7,11 +7,8 @@
 #include "json_numbers.h"
 
 namespace robocal {
-namespace {
 
-using discovery_json::Number;
-using discovery_json::ojson;
-using discovery_json::Vector;
+namespace discovery_json {
 
 ojson CandidateJson(const CandidateResult& c) {
   return ojson{{"name", c.candidate.name},
@@ -32,6 +29,15 @@ ojson CandidateJson(const CandidateResult& c) {
                {"nearest", c.nearest},
                {"nearest_correlation", Number(c.nearest_correlation)}};
 }
+
+}  // namespace discovery_json
+
+namespace {
+
+using discovery_json::CandidateJson;
+using discovery_json::Number;
+using discovery_json::ojson;
+using discovery_json::Vector;
 
 ojson DiagnosticsJson(const std::vector<ResidualDiagnostic>& diagnostics) {
   ojson list = ojson::array();

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "robocal/discovery.h"
+
 namespace robocal::discovery_json {
 
 using ojson = nlohmann::ordered_json;
@@ -18,5 +20,9 @@ inline ojson Vector(const Eigen::VectorXd& values) {
   for (int k = 0; k < values.size(); ++k) array.push_back(Number(values(k)));
   return array;
 }
+
+// One entry of an iteration's "candidates" list, the same for camera and
+// scan datasets (docs/discovery.md "discovery.json").
+ojson CandidateJson(const CandidateResult& c);
 
 }  // namespace robocal::discovery_json

@@ -31,18 +31,6 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
   return text;
 }
 
-// Physical range of every parameter of `state`.
-std::map<std::string, std::pair<double, double>> Ranges(SystemState* state) {
-  std::map<std::string, std::pair<double, double>> ranges;
-  for (const ParameterBlock& block : ParameterBlocksOf(state)) {
-    for (int k = 0; k < block.Size(); ++k) {
-      ranges[block.names[static_cast<size_t>(k)]] = {block.lower[static_cast<size_t>(k)],
-                                                      block.upper[static_cast<size_t>(k)]};
-    }
-  }
-  return ranges;
-}
-
 // The score test of every candidate outside the model at the solution of
 // `linearization`, Holm over the identifiable ones.
 std::vector<CandidateResult> ScoreScanCandidates(const ScanLinearization& linearization,
@@ -52,7 +40,7 @@ std::vector<CandidateResult> ScoreScanCandidates(const ScanLinearization& linear
   const ScoreTester tester(linearization.linearization, linearization.names,
                            linearization.redundancy);
   *sigma0_m = std::sqrt(tester.Sigma0Squared());
-  const auto ranges = Ranges(&state);
+  const auto ranges = ParameterRangesOf(&state);
   const std::set<std::string> in_model(estimated.begin(), estimated.end());
   std::vector<CandidateResult> results;
   for (const Candidate& candidate : ScanCandidates(state, estimated)) {
@@ -301,19 +289,7 @@ std::string ScanDiscoveryJson(const ScanDatasetDiscovery& discovery, const std::
   for (const ScanDiscoveryIteration& step : report.iterations) {
     ojson candidates = ojson::array();
     for (const CandidateResult& c : step.candidates) {
-      candidates.push_back({{"name", c.candidate.name},
-                            {"variable", c.candidate.variable},
-                            {"parameters", c.candidate.parameters},
-                            {"q", c.test.q},
-                            {"identifiable", c.test.identifiable()},
-                            {"T", Number(c.test.T)},
-                            {"p", Number(c.test.p_value)},
-                            {"p_holm", Number(c.p_holm)},
-                            {"predicted_drop", Number(c.test.predicted_drop)},
-                            {"estimates", Vector(c.test.estimates)},
-                            {"sigma", Vector(c.test.sigma)},
-                            {"separability", Number(c.test.separability)},
-                            {"in_range", c.in_range}});
+      candidates.push_back(discovery_json::CandidateJson(c));
     }
     ojson added = ojson::array();
     for (const AddedParameter& a : step.added) {

@@ -283,8 +283,12 @@ Linearization AdjustmentProblem::LinearizeTerms(size_t begin, size_t end, bool o
         }
       }
     }
-    result.N.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
-    result.g += A.transpose() * residual;
+    // Nothing free (e.g. prediction residuals at a fixed state): Eigen's
+    // rank update would bind a reference to the empty A's null data.
+    if (num_unknowns > 0) {
+      result.N.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+      result.g += A.transpose() * residual;
+    }
     if (other_columns) {
       result.N_xo += A.transpose() * A_other;
       result.N_oo += A_other.transpose() * A_other;

@@ -75,6 +75,16 @@ std::vector<ParameterBlock> ParameterBlocksOf(SystemState* state) {
   return blocks;
 }
 
+std::map<std::string, std::pair<double, double>> ParameterRangesOf(SystemState* state) {
+  std::map<std::string, std::pair<double, double>> ranges;
+  for (const ParameterBlock& block : ParameterBlocksOf(state)) {
+    for (size_t k = 0; k < block.names.size(); ++k) {
+      ranges[block.names[k]] = {block.lower[k], block.upper[k]};
+    }
+  }
+  return ranges;
+}
+
 const ParameterBlockKind& KindOf(const ParameterBlock& block) {
   const ParameterBlockKind* kind = ParameterBlockRegistry::Global().Find(block.kind);
   ROBOCAL_CHECK(kind != nullptr, "block " << block.label << " of unregistered kind " << block.kind);

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -161,6 +162,10 @@ class ParameterBlockRegistry {
 
 // Every active block of `state`, canonical order (kinds in registry order).
 std::vector<ParameterBlock> ParameterBlocksOf(SystemState* state);
+
+// The physical range [lower, upper] of every parameter of every active block
+// of `state`, by parameter name.
+std::map<std::string, std::pair<double, double>> ParameterRangesOf(SystemState* state);
 
 // The kind that owns a block.
 const ParameterBlockKind& KindOf(const ParameterBlock& block);
