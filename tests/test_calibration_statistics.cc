@@ -11,6 +11,7 @@
 #include "robocal/evaluation.h"
 #include "robocal/nominal_model.h"
 #include "simulation_test_util.h"
+#include "support/build_flavour.h"
 
 namespace robocal {
 namespace {
@@ -43,7 +44,8 @@ std::string GroupOf(const std::string& name) {
 }
 
 TEST(CalibrationStatistics, ReportedSigmaMatchesActualErrorsOver50Seeds) {
-  constexpr int kSeeds = 50;
+  // 50 seeds; 3 in the sanitized tree (support/build_flavour.h).
+  constexpr int kSeeds = testing::SeedsForThisBuild(50, 3);
   constexpr double kNoisePx = 1.0;
   std::map<std::string, std::vector<double>> errors, sigmas;  // by parameter name
   std::printf("[ seeds    ] 1 px noise, fixed at truth, seeds 1..%d\n", kSeeds);
@@ -99,8 +101,10 @@ TEST(CalibrationStatistics, ReportedSigmaMatchesActualErrorsOver50Seeds) {
     const double raw_ratio = std::sqrt(sums.raw_error2 / sums.raw_sigma2);
     std::printf("[ group    ] %-24s RMS(error)/RMS(sigma) = %.3f (raw units %.3f, %d samples)\n",
                 group.c_str(), ratio, raw_ratio, sums.count);
-    EXPECT_GE(ratio, 0.8) << group;
-    EXPECT_LE(ratio, 1.25) << group;
+    if (testing::ChecksStatisticsOverSeeds()) {
+      EXPECT_GE(ratio, 0.8) << group;
+      EXPECT_LE(ratio, 1.25) << group;
+    }
   }
 }
 
@@ -177,7 +181,7 @@ TEST(CalibrationStatistics, NoiseFreeWithFixedAtNominalStillEvaluatesToZero) {
 // The same comparison with 1 px noise on them is printed for reference.
 TEST(CalibrationStatistics, CalibratedEvaluationErrorIsFarBelowNominal) {
   double sum_nominal[2] = {0, 0}, sum_calibrated[2] = {0, 0};
-  constexpr int kSeeds = 10;
+  constexpr int kSeeds = testing::SeedsForThisBuild(10, 2);
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     SimulationOptions options;
     options.seed = seed;
@@ -217,7 +221,10 @@ TEST(CalibrationStatistics, CalibratedEvaluationErrorIsFarBelowNominal) {
                 noisy, sum_nominal[noisy] / kSeeds, sum_calibrated[noisy] / kSeeds,
                 100.0 * (1.0 - sum_calibrated[noisy] / sum_nominal[noisy]));
   }
-  EXPECT_LE(sum_calibrated[0], 0.15 * sum_nominal[0]);
+  // Single seeds go down to 84 %: the 85 % holds for the mean over 10.
+  if (testing::ChecksStatisticsOverSeeds()) {
+    EXPECT_LE(sum_calibrated[0], 0.15 * sum_nominal[0]);
+  }
 }
 
 }  // namespace

@@ -17,13 +17,15 @@
 #include <gtest/gtest.h>
 
 #include "robocal/scan_calibration.h"
+#include "support/build_flavour.h"
 #include "support/parameter_errors.h"
 #include "support/synthetic_scan_scene.h"
 
 namespace robocal {
 namespace {
 
-constexpr int kSeeds = 100;
+// 100 seeds; 5 in the sanitized tree (support/build_flavour.h).
+constexpr int kSeeds = testing::SeedsForThisBuild(100, 5);
 
 void RunSeeds(double sigma_m, bool along_ray) {
   testing::ScanSceneOptions options;
@@ -74,8 +76,10 @@ void RunSeeds(double sigma_m, bool along_ray) {
     const double ratio = sums.Ratio(name);
     lowest = std::min(lowest, ratio);
     highest = std::max(highest, ratio);
-    EXPECT_GT(ratio, 0.8) << name;
-    EXPECT_LT(ratio, 1.25) << name;
+    if (testing::ChecksStatisticsOverSeeds()) {
+      EXPECT_GT(ratio, 0.8) << name;
+      EXPECT_LT(ratio, 1.25) << name;
+    }
   }
   std::printf("RMS error / RMS sigma over %zu parameters: %.3f .. %.3f\n", sums.error_square.size(),
               lowest, highest);

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "robocal/scan_calibration.h"
+#include "support/build_flavour.h"
 #include "support/parameter_errors.h"
 #include "support/synthetic_scan_scene.h"
 
@@ -186,9 +187,11 @@ SeedFigures RunSeeds(ScanPointRule rule, int seeds) {
 }
 
 TEST(ScanPointSelection, GaussianRuleGivesUnbiasedSigma0InEverySeed) {
-  const SeedFigures gaussian = RunSeeds(ScanPointRule::kGaussian, 20);
-  std::printf("gaussian selection: sigma0 / sigma over 20 seeds %.4f .. %.4f\n", gaussian.lowest,
-              gaussian.highest);
+  // 20 seeds; 3 in the sanitized tree (support/build_flavour.h).
+  constexpr int kSeeds = testing::SeedsForThisBuild(20, 3);
+  const SeedFigures gaussian = RunSeeds(ScanPointRule::kGaussian, kSeeds);
+  std::printf("gaussian selection: sigma0 / sigma over %d seeds %.4f .. %.4f\n", kSeeds,
+              gaussian.lowest, gaussian.highest);
   EXPECT_GT(gaussian.lowest, 0.95);
   EXPECT_LT(gaussian.highest, 1.05);
   // 20 seeds: the ratio of one parameter scatters by ~1 / sqrt(40) = 16 %;
@@ -198,8 +201,10 @@ TEST(ScanPointSelection, GaussianRuleGivesUnbiasedSigma0InEverySeed) {
   mean_ratio /= static_cast<double>(gaussian.sums.error_square.size());
   std::printf("gaussian selection: mean RMS error / RMS sigma over %zu parameters %.3f\n",
               gaussian.sums.error_square.size(), mean_ratio);
-  EXPECT_GT(mean_ratio, 0.85);
-  EXPECT_LT(mean_ratio, 1.18);
+  if (testing::ChecksStatisticsOverSeeds()) {
+    EXPECT_GT(mean_ratio, 0.85);
+    EXPECT_LT(mean_ratio, 1.18);
+  }
 
   // The paper's filter alone measures the filter: sigma0 ~ 0.69 sigma.
   const SeedFigures paper = RunSeeds(ScanPointRule::kKeep, 3);
