@@ -26,4 +26,22 @@ cd "$build"
 # between them (issue 10); 3 rounds exercise the same code under the
 # sanitizers, the normal suite keeps the 20.
 export ROBOCAL_REPORT_ROUNDS=3
-ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE no_sanitizer
+# Every sanitizer report of the run lands in a file of its own (see
+# scripts/sanitizer-env.sh), including those of robocal processes that a cli
+# test expected to fail anyway: any report fails the run.
+export ROBOCAL_SANITIZER_LOG_DIR="$build/sanitizer-reports"
+rm -rf "$ROBOCAL_SANITIZER_LOG_DIR"
+mkdir -p "$ROBOCAL_SANITIZER_LOG_DIR"
+source "$root/scripts/sanitizer-env.sh"
+status=0
+ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE no_sanitizer || status=$?
+reports=("$ROBOCAL_SANITIZER_LOG_DIR"/*)
+if [ -e "${reports[0]}" ]; then
+  echo "test-sanitized: ${#reports[@]} sanitizer report(s) in $ROBOCAL_SANITIZER_LOG_DIR:" >&2
+  for report in "${reports[@]:0:10}"; do
+    echo "--- $report" >&2
+    head -n 40 "$report" >&2
+  done
+  [ "$status" -ne 0 ] || status=1
+fi
+exit "$status"

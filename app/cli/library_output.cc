@@ -75,8 +75,12 @@ bool CaptureLibraryOutput() {
     return false;
   }
   captured_fd = capture;
-  static DescriptorBuffer buffer(original);  // lives as long as std::cerr
-  std::cerr.rdbuf(&buffer);
+  // Never destroyed: std::cerr outlives every static of this program (the
+  // last std::ios_base::Init destructor flushes it, from whichever library
+  // finalises last), so a buffer with static storage would be flushed after
+  // its own destruction (ASan: SEGV in std::ostream::flush at exit).
+  static DescriptorBuffer* const buffer = new DescriptorBuffer(original);
+  std::cerr.rdbuf(buffer);
   return true;
 }
 
