@@ -6,6 +6,7 @@ set -euo pipefail
 
 packages=(
   cmake g++ make pkg-config
+  ninja-build ccache  # faster builds; ccache reuses objects across clones and trees (CI builds two)
   libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libpcl-dev
   libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev libyaml-cpp-dev
   dpkg-dev  # dpkg-shlibdeps: the Depends of the .deb (cpack, cmake/RobocalPackage.cmake)
