@@ -112,6 +112,14 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("bad_size.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n"),
                 "one entry per field");
   ExpectFailure(Write("no_data.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\n"), "no DATA");
+  // Found by fuzzing (fuzz/corpus/point_cloud/pcd-float-field-of-size-3):
+  // PCL reads a float of 3 bytes as garbage and allocated 100 TB.
+  ExpectFailure(Write("float_size_3.pcd",
+                      "FIELDS x y z\nSIZE 3 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                "field 1 has TYPE F and SIZE 3; expected SIZE 4 or 8");
+  ExpectFailure(Write("int_size_3.pcd",
+                      "FIELDS x y z\nSIZE 4 4 3\nTYPE F F U\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                "field 3 has TYPE U and SIZE 3; expected SIZE 1, 2, 4 or 8");
   ExpectFailure(Write("cloud.xyz", "1 2 3\n"), "expected a point-cloud file ending in .ply or .pcd");
   ExpectFailure(Write("no_xyz.ply",
                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\n"

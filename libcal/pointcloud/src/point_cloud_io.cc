@@ -78,6 +78,7 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
   size_t fields = 0, sizes = 0, types = 0, counts = 0;
   long long width = -1, height = -1, points = -1, point_step = 0;
   std::vector<long long> size_values, count_values;
+  std::vector<std::string> type_values;
   int line_number = 0;
   size_t offset = 0;
   while (std::getline(lines, line)) {
@@ -101,6 +102,7 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
       for (const std::string& t : values) {
         if (t != "F" && t != "I" && t != "U") return Status::Error(where + "expected TYPE F, I or U");
       }
+      type_values = values;
       types = values.size();
       continue;
     }
@@ -132,6 +134,18 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
       if (fields == 0 || sizes != fields || types != fields || (counts != 0 && counts != fields)) {
         return Status::Error(path + ": PCD header: expected FIELDS, SIZE, TYPE (and COUNT) with "
                                     "one entry per field");
+      }
+      // The sizes PCL has a type for (it reads any other size as garbage:
+      // the fuzzer's "SIZE 3 / TYPE F" made it allocate 100 TB).
+      for (size_t k = 0; k < fields; ++k) {
+        const long long size = size_values[k];
+        const bool valid = type_values[k] == "F" ? (size == 4 || size == 8)
+                                                 : (size == 1 || size == 2 || size == 4 || size == 8);
+        if (!valid) {
+          return Status::Error(path + ": PCD header: field " + std::to_string(k + 1) + " has TYPE " +
+                               type_values[k] + " and SIZE " + std::to_string(size) + "; expected " +
+                               (type_values[k] == "F" ? "SIZE 4 or 8" : "SIZE 1, 2, 4 or 8"));
+        }
       }
       if (width < 0) return Status::Error(path + ": PCD header: no WIDTH");
       if (height < 0) height = 1;
