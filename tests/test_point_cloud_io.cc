@@ -120,6 +120,12 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("int_size_3.pcd",
                       "FIELDS x y z\nSIZE 4 4 3\nTYPE F F U\nWIDTH 1\nDATA ascii\n1 2 3\n"),
                 "field 3 has TYPE U and SIZE 3; expected SIZE 1, 2, 4 or 8");
+  // Also found by fuzzing (pcd-repeated-bare-size): PCL dereferenced null.
+  ExpectFailure(Write("bare_size.pcd", "SIZE\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                "line 1: expected one entry per field after SIZE");
+  ExpectFailure(Write("twice.pcd",
+                      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                "line 5: WIDTH given twice");
   ExpectFailure(Write("cloud.xyz", "1 2 3\n"), "expected a point-cloud file ending in .ply or .pcd");
   ExpectFailure(Write("no_xyz.ply",
                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\n"

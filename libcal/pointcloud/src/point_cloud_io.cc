@@ -6,6 +6,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <pcl/PCLPointCloud2.h>
@@ -79,6 +80,7 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
   long long width = -1, height = -1, points = -1, point_step = 0;
   std::vector<long long> size_values, count_values;
   std::vector<std::string> type_values;
+  std::set<std::string> seen;
   int line_number = 0;
   size_t offset = 0;
   while (std::getline(lines, line)) {
@@ -96,6 +98,18 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
       *out = std::strtoll(text.c_str(), &end, 10);
       return !text.empty() && *end == '\0';
     };
+    // PCL's reader misreads a header with a keyword given twice or a field
+    // list left empty (the fuzzer's 157 bare "SIZE" lines made it
+    // dereference null).
+    static const std::set<std::string> kKeywords = {"VERSION", "FIELDS", "SIZE", "TYPE",  "COUNT",
+                                                    "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    if (kKeywords.count(keyword) != 0 && !seen.insert(keyword).second) {
+      return Status::Error(where + keyword + " given twice");
+    }
+    if ((keyword == "FIELDS" || keyword == "SIZE" || keyword == "TYPE" || keyword == "COUNT") &&
+        values.empty()) {
+      return Status::Error(where + "expected one entry per field after " + keyword);
+    }
     if (keyword == "VERSION" || keyword == "VIEWPOINT") continue;
     if (keyword == "FIELDS") { fields = values.size(); continue; }
     if (keyword == "TYPE") {
