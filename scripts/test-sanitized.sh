@@ -14,6 +14,11 @@ bash "$root/scripts/install-deps.sh"
 # shellcheck source=scripts/sanitizer-env.sh
 source "$root/scripts/sanitizer-env.sh"  # the build runs the tests (gtest discovery)
 export CCACHE_BASEDIR="$root"
+# The tree has debug information (-g1), and ccache then hashes the build
+# folder's absolute path too: no clone would ever hit another's objects. The
+# folder is only recorded as the compilation directory of the debug
+# information (the file names in it stay relative to it), so leave it out.
+export CCACHE_NOHASHDIR=1
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 if [ ! -f "$build/CMakeCache.txt" ]; then
