@@ -126,6 +126,20 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("twice.pcd",
                       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nWIDTH 1\nDATA ascii\n1 2 3\n"),
                 "line 5: WIDTH given twice");
+  // Found by fuzzing (fuzz/corpus/point_cloud/ply-vertex-count-beyond-the-file):
+  // PCL allocated the declared rows (7.5 GB) before reading any.
+  ExpectFailure(Write("huge_count.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 4999999999999999\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\n0 0 0\n"),
+                "truncated (the header declares 4999999999999999 rows");
+  ExpectFailure(Write("huge_binary.ply",
+                      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\n" + std::string(24, '\0')),
+                "truncated");
+  ExpectFailure(Write("bad_count.ply",
+                      "ply\nformat ascii 1.0\nelement vertex -3\nproperty float x\nend_header\n"),
+                "line 3: expected \"element NAME COUNT\"");
+  ExpectFailure(Write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), "no end_header");
   ExpectFailure(Write("cloud.xyz", "1 2 3\n"), "expected a point-cloud file ending in .ply or .pcd");
   ExpectFailure(Write("no_xyz.ply",
                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\n"

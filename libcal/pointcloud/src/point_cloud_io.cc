@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -192,6 +195,74 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
   return Status::Error(path + ": not a PCD file (no DATA line)");
 }
 
+// PCL's PLYReader allocates an element's rows as soon as the header ends,
+// from the count the header gives (the fuzzer's "element vertex
+// 4999999999999999" in a 205-byte file asked for 7.5 GB). So the counts are
+// checked against the bytes after end_header first: a row takes at least
+// its scalar sizes (plus one list count each) in a binary file, and at least
+// two characters per property ("0 ") in an ASCII one.
+Status CheckPlyHeader(const std::string& bytes, const std::string& path) {
+  static const std::map<std::string, int> kScalarSize = {
+      {"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},  {"short", 2},   {"ushort", 2},
+      {"int16", 2},  {"uint16", 2}, {"int", 4},    {"uint", 4},   {"int32", 4},   {"uint32", 4},
+      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+  std::istringstream lines(bytes);
+  std::string line;
+  bool ascii = false;
+  size_t offset = 0;
+  int line_number = 0;
+  // Per element: declared rows and the fewest bytes a row can take.
+  std::vector<std::pair<long double, long long>> elements;
+  while (std::getline(lines, line)) {
+    ++line_number;
+    offset += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword)) continue;
+    const std::string where = path + ": PLY header line " + std::to_string(line_number) + ": ";
+    if (keyword == "format") {
+      std::string format;
+      words >> format;
+      ascii = format == "ascii";
+    } else if (keyword == "element") {
+      std::string name, count_text;
+      words >> name >> count_text;
+      char* end = nullptr;
+      const long double count = std::strtold(count_text.c_str(), &end);
+      if (count_text.empty() || *end != '\0' || !(count >= 0) ||
+          count_text.find_first_not_of("0123456789") != std::string::npos) {
+        return Status::Error(where + "expected \"element NAME COUNT\" with a whole COUNT >= 0");
+      }
+      elements.push_back({count, 0});
+    } else if (keyword == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      long long row_bytes = 2;  // ASCII: one digit and a separator
+      if (!ascii) {
+        const auto scalar = kScalarSize.find(type);
+        row_bytes = scalar != kScalarSize.end() ? scalar->second : 1;  // "list": its count, at least 1
+      }
+      elements.back().second += row_bytes;
+    } else if (keyword == "end_header") {
+      const long double data = static_cast<long double>(bytes.size()) - static_cast<long double>(offset);
+      long double needed = 0;
+      for (const auto& [count, row_bytes] : elements) needed += count * static_cast<long double>(row_bytes);
+      if (needed > data) {
+        const long double rows = elements.empty() ? 0 : elements.front().first;
+        char text[160];
+        std::snprintf(text, sizeof(text),
+                      ": truncated (the header declares %.0Lf rows of its first element; the %.0Lf bytes "
+                      "after end_header cannot hold them)",
+                      rows, data < 0 ? 0.0L : data);
+        return Status::Error(path + text);
+      }
+      return Status::Ok();
+    }
+  }
+  return Status::Error(path + ": not a PLY file (no end_header line)");
+}
+
 }  // namespace
 
 StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path,
@@ -213,6 +284,7 @@ StatusOr<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path,
   if (extension == "ply" && bytes.compare(0, 3, "ply") != 0) {
     return Status::Error(path + ": not a PLY file (expected the first line \"ply\")");
   }
+  if (extension == "ply") ROBOCAL_RETURN_IF_ERROR(CheckPlyHeader(bytes, path));
   if (extension == "pcd") ROBOCAL_RETURN_IF_ERROR(CheckPcdHeader(bytes, path));
 
   pcl::PCLPointCloud2 cloud;
