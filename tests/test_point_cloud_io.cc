@@ -126,6 +126,10 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("twice.pcd",
                       "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nWIDTH 1\nDATA ascii\n1 2 3\n"),
                 "line 5: WIDTH given twice");
+  // Found by fuzzing (pcd-blank-line-in-the-header): PCL dereferenced null.
+  ExpectFailure(Write("blank_line.pcd",
+                      "\r\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n"),
+                "line 1: expected a keyword or a '#' comment at the start of the line");
   // Found by fuzzing (fuzz/corpus/point_cloud/ply-vertex-count-beyond-the-file):
   // PCL allocated the declared rows (7.5 GB) before reading any.
   ExpectFailure(Write("huge_count.ply",

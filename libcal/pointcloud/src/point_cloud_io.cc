@@ -1,6 +1,7 @@
 #include "robocal/point_cloud_io.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -90,6 +91,14 @@ Status CheckPcdHeader(const std::string& bytes, const std::string& path) {
     ++line_number;
     offset += line.size() + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // PCL's reader misparses a blank or indented header line (the fuzzer's
+    // lone "\r" line before VERSION made it dereference null): every line
+    // up to DATA starts with a keyword or a '#'.
+    if (line.empty() || std::isspace(static_cast<unsigned char>(line[0])) != 0) {
+      return Status::Error(path + ": PCD header line " + std::to_string(line_number) +
+                           ": expected a keyword or a '#' comment at the start of the line "
+                           "(blank and indented lines are not PCD)");
+    }
     std::istringstream words(line);
     std::string keyword;
     if (!(words >> keyword) || keyword[0] == '#') continue;
