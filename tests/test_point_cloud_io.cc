@@ -143,6 +143,11 @@ TEST_F(PointCloudIoTest, BadFilesGiveOneLineNamingTheFile) {
   ExpectFailure(Write("bad_count.ply",
                       "ply\nformat ascii 1.0\nelement vertex -3\nproperty float x\nend_header\n"),
                 "line 3: expected \"element NAME COUNT\"");
+  // Found by fuzzing (ply-element-without-properties): PCL looped over 5e15 empty rows.
+  ExpectFailure(Write("no_property.ply",
+                      "ply\nformat ascii 1.0\nelement junk 4999999999999999\nelement vertex 1\n"
+                      "property float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n"),
+                "an element declares rows but no property");
   ExpectFailure(Write("no_end.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"), "no end_header");
   ExpectFailure(Write("cloud.xyz", "1 2 3\n"), "expected a point-cloud file ending in .ply or .pcd");
   ExpectFailure(Write("no_xyz.ply",

@@ -254,6 +254,14 @@ Status CheckPlyHeader(const std::string& bytes, const std::string& path) {
       }
       elements.back().second += row_bytes;
     } else if (keyword == "end_header") {
+      // A row without properties takes no bytes, so the bound below says
+      // nothing about it, and PCL loops over every declared row (the
+      // fuzzer's 4999999999999999 rows of such an element hung it).
+      for (const auto& [count, row_bytes] : elements) {
+        if (count > 0 && row_bytes == 0) {
+          return Status::Error(path + ": PLY header: an element declares rows but no property");
+        }
+      }
       const long double data = static_cast<long double>(bytes.size()) - static_cast<long double>(offset);
       long double needed = 0;
       for (const auto& [count, row_bytes] : elements) needed += count * static_cast<long double>(row_bytes);
