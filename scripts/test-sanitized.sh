@@ -11,6 +11,13 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${ROBOCAL_SANITIZE_BUILD_DIR:-$root/build-asan}
 bash "$root/scripts/install-deps.sh"
+# Every sanitizer report of the run lands in a file of its own (see
+# scripts/sanitizer-env.sh), including those of robocal processes that a cli
+# test expected to fail anyway, and those of the build's test discovery:
+# any report fails the run.
+export ROBOCAL_SANITIZER_LOG_DIR="$build/sanitizer-reports"
+rm -rf "$ROBOCAL_SANITIZER_LOG_DIR"
+mkdir -p "$ROBOCAL_SANITIZER_LOG_DIR"
 # shellcheck source=scripts/sanitizer-env.sh
 source "$root/scripts/sanitizer-env.sh"  # the build runs the tests (gtest discovery)
 export CCACHE_BASEDIR="$root"
@@ -31,13 +38,6 @@ cd "$build"
 # between them (issue 10); 3 rounds exercise the same code under the
 # sanitizers, the normal suite keeps the 20.
 export ROBOCAL_REPORT_ROUNDS=3
-# Every sanitizer report of the run lands in a file of its own (see
-# scripts/sanitizer-env.sh), including those of robocal processes that a cli
-# test expected to fail anyway: any report fails the run.
-export ROBOCAL_SANITIZER_LOG_DIR="$build/sanitizer-reports"
-rm -rf "$ROBOCAL_SANITIZER_LOG_DIR"
-mkdir -p "$ROBOCAL_SANITIZER_LOG_DIR"
-source "$root/scripts/sanitizer-env.sh"
 status=0
 ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE no_sanitizer || status=$?
 reports=("$ROBOCAL_SANITIZER_LOG_DIR"/*)

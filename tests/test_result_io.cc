@@ -54,8 +54,11 @@ TEST(ResultIo, WriteReadRoundTrip) {
     EXPECT_EQ(a.std, b.std) << a.name;
     EXPECT_EQ(a.unit, b.unit) << a.name;
     EXPECT_EQ(a.estimated, b.estimated) << a.name;
-    if (a.estimated) EXPECT_EQ(a.T, b.T) << a.name;
-    if (!a.estimated) EXPECT_TRUE(std::isnan(b.T)) << a.name;
+    if (a.estimated) {
+      EXPECT_EQ(a.T, b.T) << a.name;
+    } else {
+      EXPECT_TRUE(std::isnan(b.T)) << a.name;
+    }
   }
   EXPECT_EQ(back->estimated_names, result.estimated_names);
   EXPECT_EQ((back->covariance - result.covariance).norm(), 0.0);

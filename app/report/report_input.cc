@@ -151,12 +151,6 @@ void ReadResiduals(const JsonNode& root, ReportInput* input) {
   }
 }
 
-std::optional<bool> BoolField(const JsonNode& object, const char* key) {
-  bool value = false;
-  if (object.Field(key).ReadBool(&value).ok()) return value;
-  return std::nullopt;
-}
-
 // notes, rejected_points, rejected_captures, F_threshold, estimated_names and
 // correlation (a square matrix of their size, else left out with a note).
 void ReadDiagnostics(const JsonNode& root, ReportInput* input) {

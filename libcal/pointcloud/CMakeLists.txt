@@ -4,6 +4,7 @@
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 robocal_add_module(NAME pointcloud
   SOURCES
+    src/point_cloud_headers.cc
     src/point_cloud_io.cc
   DEPENDS util
   PUBLIC_LIBRARIES Eigen3::Eigen

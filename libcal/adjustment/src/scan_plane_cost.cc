@@ -125,9 +125,9 @@ bool ScanPlaneCost::Evaluate(double const* const* parameters, double* residuals,
     for (int k = 0; k < NumPoints(); ++k) {
       sensor_->CorrectPoint(intrinsics, measured_s_[static_cast<size_t>(k)], &p_s, nullptr, nullptr);
       const WorldPlane& plane = planes_s[static_cast<size_t>(face_[static_cast<size_t>(k)])];
-      const double c = constant_terms_.empty() ? 0.0 : constant_terms_[static_cast<size_t>(k)];
+      const double constant = constant_terms_.empty() ? 0.0 : constant_terms_[static_cast<size_t>(k)];
       residuals[k] =
-          sqrt_weights_[static_cast<size_t>(k)] * (plane.normal_w.dot(p_s) - plane.offset_m + c);
+          sqrt_weights_[static_cast<size_t>(k)] * (plane.normal_w.dot(p_s) - plane.offset_m + constant);
     }
     return true;
   }
@@ -174,8 +174,8 @@ bool ScanPlaneCost::Evaluate(double const* const* parameters, double* residuals,
     const double w = sqrt_weights_[static_cast<size_t>(k)];
     sensor_->CorrectPoint(intrinsics, measured_s_[static_cast<size_t>(k)], &p_s, nullptr,
                           d_intrinsics_out != nullptr ? &d_point_d_intrinsics : nullptr);
-    const double c = constant_terms_.empty() ? 0.0 : constant_terms_[static_cast<size_t>(k)];
-    residuals[k] = w * (normal_s[f].dot(p_s) - offset_s[f] + c);
+    const double constant = constant_terms_.empty() ? 0.0 : constant_terms_[static_cast<size_t>(k)];
+    residuals[k] = w * (normal_s[f].dot(p_s) - offset_s[f] + constant);
     const Eigen::Matrix<double, 1, kPoseJetSize> d_distance =
         w * (p_s.transpose() * d_normal_s[f] - d_offset_s[f]);
     for (int block = 0; block < (HasOffsets() ? 3 : 2); ++block) {
