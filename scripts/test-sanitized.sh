@@ -34,10 +34,6 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 cmake --build "$build" -j "$(nproc)" >/dev/null
 cd "$build"
-# cli.report_parallel renders two reports at once 20 times to catch races
-# between them (issue 10); 3 rounds exercise the same code under the
-# sanitizers, the normal suite keeps the 20.
-export ROBOCAL_REPORT_ROUNDS=3
 status=0
 ctest --output-on-failure -j "$(nproc)" --timeout 900 -LE no_sanitizer || status=$?
 reports=("$ROBOCAL_SANITIZER_LOG_DIR"/*)

@@ -166,6 +166,11 @@ foreach(script ${CLI_TESTS})
   add_test(NAME cli.${test_name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script} $<TARGET_FILE:robocal>
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # In the sanitized tree the scripts that repeat a check over many seeds or
+  # rounds run a few (tests/support/cli_preamble.sh, $sanitized_tree).
+  if(ROBOCAL_SANITIZE)
+    set_tests_properties(cli.${test_name} PROPERTIES ENVIRONMENT "ROBOCAL_TEST_SANITIZED_TREE=1")
+  endif()
 endforeach()
 # Without Chromium the page test exits 77: reported as skipped, not passed.
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)

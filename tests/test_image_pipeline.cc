@@ -34,6 +34,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
+#include "support/build_flavour.h"
 #include "test_paths.h"
 
 namespace robocal {
@@ -302,8 +303,10 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
   PixelRayCache cache;
 
   GroupErrors image_errors, observation_errors, uncorrected_errors;
-  const std::vector<std::uint64_t> seeds = {11, 12, 13, 14, 15, 16, 17, 18};
-  for (const std::uint64_t seed : seeds) {
+  // The RMS comparison below is over all 8 seeds; the sanitized tree runs
+  // one seed through the same code (support/build_flavour.h).
+  const int num_seeds = testing::SeedsForThisBuild(8, 1);
+  for (std::uint64_t seed = 11; seed < 11 + static_cast<std::uint64_t>(num_seeds); ++seed) {
     const auto t0 = std::chrono::steady_clock::now();
     SimulationOptions simulation_options;
     simulation_options.seed = seed;
@@ -392,6 +395,7 @@ TEST(ImagePipeline, ImageLevelErrorsWithinFactorOfObservationLevel) {
         image_result->bias.max_correction_px, image_result->bias.rounds, seconds);
   }
 
+  if (!testing::ChecksStatisticsOverSeeds()) return;
   // The bias correction matters: without it the focal length is off by far
   // more than the noise explains (measured 13x on these seeds).
   EXPECT_GT(uncorrected_errors.Rms(kCameraC), 2.0 * image_errors.Rms(kCameraC));

@@ -21,6 +21,7 @@
 #include "robocal/share_files.h"
 #include "robocal/scenario_io.h"
 #include "robocal/surface_target_index.h"
+#include "support/build_flavour.h"
 #include "support/synthetic_scan.h"
 #include "support/synthetic_scan_views.h"
 #include "test_paths.h"
@@ -320,7 +321,8 @@ TEST(ScanMatchingTest, TwoStartsEndAtTheSamePose) {
 // rotation sigma is honest: RMS(error / sigma) <= 1.8 (sqrt(3) when the
 // three axes are as uncertain as the worst; about 1.1 measured).
 TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
-  const int scans = 25;
+  // 5 scans in the sanitized tree, and no RMS over them (support/build_flavour.h).
+  const int scans = testing::SeedsForThisBuild(25, 5);
   Paper3dViews paper(0.5, 4);
   SurfaceMatcherOptions options;
   options.point_sigma_m = 0.0005;
@@ -362,6 +364,7 @@ TEST(ScanMatchingTest, ManyPaper3dScansGiveTheRightPoseOrNone) {
   EXPECT_EQ(wrong_accepted, 0);
   EXPECT_EQ(missed, 0);
   EXPECT_EQ(unobservable, 0);
+  if (!testing::ChecksStatisticsOverSeeds()) return;
   EXPECT_LT(rms_ratio, 1.8);
   EXPECT_GT(rms_ratio, 0.3);
 }

@@ -3,10 +3,13 @@
 # 20 rounds (issue 10: "two reports rendered at the same time both succeed,
 # 20 of 20 times"): every report succeeds, and every PNG is byte-identical
 # to the first round's (the same input gives the same figures, also across
-# processes and servers). ROBOCAL_REPORT_ROUNDS overrides the 20.
+# processes and servers). ROBOCAL_REPORT_ROUNDS overrides the 20; the
+# sanitized tree runs 3 rounds (the same code under the sanitizers).
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 unset DISPLAY
-rounds=${ROBOCAL_REPORT_ROUNDS:-20}
+default_rounds=20
+[[ "$sanitized_tree" == 1 ]] && default_rounds=3
+rounds=${ROBOCAL_REPORT_ROUNDS:-$default_rounds}
 
 expect_ok simulate "$robocal" simulate --out "$work/sim" --poses 6
 expect_ok calibrate "$robocal" calibrate "$work/sim/dataset.json" -o "$work/sim/result.json" --quiet

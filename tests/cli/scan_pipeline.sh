@@ -24,8 +24,11 @@ expect_grep '"name": "hand_eye.tx"' "$work/result.json" "camera-path parameter n
 expect_ok evaluate "$robocal" evaluate "$work/sim/dataset.json" --result "$work/result.json" \
   --truth "$work/sim/truth.json" --poses 6 -o "$work/evaluation.json"
 # The Ebar_RMS reduction is judged on the mean over four cells (seeds 3-6),
-# not on one seed's luck.
-for seed in 4 5 6; do
+# not on one seed's luck. The sanitized tree runs seed 3 only and leaves the
+# mean to the normal tree.
+more_seeds="4 5 6"
+[[ "$sanitized_tree" == 1 ]] && more_seeds=""
+for seed in $more_seeds; do
   expect_ok "sim$seed" "$robocal" simulate --scenario paper-3d -o "$work/sim$seed" --poses 15 \
     --seed "$seed" --cloud-stride 8
   expect_ok "calibrate$seed" "$robocal" calibrate "$work/sim$seed/dataset.json" \
@@ -34,7 +37,7 @@ for seed in 4 5 6; do
     --result "$work/result$seed.json" --truth "$work/sim$seed/truth.json" --poses 6 \
     -o "$work/evaluation$seed.json"
 done
-python3 - "$work"/evaluation.json "$work"/evaluation[456].json <<'PY' || fail "mean calibrated E_RMS not 75 % below the nominal's"
+[[ "$sanitized_tree" == 1 ]] || python3 - "$work"/evaluation.json "$work"/evaluation[456].json <<'PY' || fail "mean calibrated E_RMS not 75 % below the nominal's"
 import json, sys
 before, after = [], []
 for path in sys.argv[1:]:

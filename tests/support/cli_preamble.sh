@@ -14,6 +14,11 @@
 #                                   $work/LABEL.err
 #   expect_grep PATTERN FILE MSG    FILE must match the extended regex PATTERN
 #   finish [NAME]     prints the summary; exits 1 when anything failed
+#   $sanitized_tree   1 when the test runs in the sanitized tree (ctest there
+#                     sets ROBOCAL_TEST_SANITIZED_TREE=1), else 0: scripts
+#                     that repeat a check over many seeds or rounds then run
+#                     a few, and leave statistics over them to the normal tree
+#                     (docs/testing.md "Sanitizers")
 # The checks never abort the script under set -e: each records a failure and
 # returns 0; $last_rc holds the exit code of the last expect_* command (for
 # checks that only make sense after a success).
@@ -25,6 +30,8 @@ if [[ $# -lt 1 || -z "${1:-}" ]]; then
   exit 2
 fi
 robocal="$1"
+sanitized_tree=0
+[[ "${ROBOCAL_TEST_SANITIZED_TREE:-0}" == 1 ]] && sanitized_tree=1
 if [[ ! -x "$robocal" ]]; then
   echo "FAIL: $robocal is not an executable" >&2
   exit 1
