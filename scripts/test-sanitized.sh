@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (docs/testing.md "Sanitizers"); .ci/run runs it after the normal suite
-# with ROBOCAL_CI_SANITIZERS=1 (not yet by default). Builds a second
+# (ROBOCAL_CI_SANITIZERS=0 leaves it out). Builds a second
 # tree ${ROBOCAL_SANITIZE_BUILD_DIR:-build-asan} with
 # -DROBOCAL_SANITIZE=address,undefined (-O2 -g1) and runs the whole ctest
 # suite there, except the tests labelled no_sanitizer (tests/CMakeLists.txt
