@@ -7,7 +7,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <utility>
 #include <vector>
 
 namespace robocal::pointcloud_internal {
