@@ -32,6 +32,14 @@ MUTATIONS=(
   'M4|libcal/estimation/src/adjustment_statistics.cc|fixed|estimate.T = square / variance;|estimate.T = square / std::sqrt(variance);|Gruen T = x^2 / sigma instead of x^2 / sigma^2'
   'M5|libcal/estimation/src/adjustment_statistics.cc|fixed|FDistributionQuantile(1.0 - alpha, 1.0, d2)|FDistributionQuantile(alpha, 1.0, d2)|significance threshold F(alpha) instead of F(1 - alpha)'
   'M6|libcal/kinematics/include/robocal/kinematics.h|regex|RotationX\(alpha\) \*(\s*)RotationY\(beta\);|RotationY(beta) *\1RotationX(alpha);|DHHM joint transform Ry(beta) Rx(alpha) instead of Rx(alpha) Ry(beta)'
+  # Issue 27: the newer statistical code.
+  'M7|libcal/estimation/src/adjustment_problem.cc|fixed|test.q = std::max(0.0, v_i.dot(ldlt.solve(v_i)));|test.q = v_i.squaredNorm();|Baarda / Pope statistic without the redundancy number (v_i^T v_i instead of v_i^T Q_vv,i^-1 v_i)'
+  'M8|libcal/adjustment/src/rejection_order.cc|fixed|return tests[a].T > tests[b].T;|return tests[a].T < tests[b].T;|iterative rejection removes the smallest failing test value first'
+  'M9|libcal/discovery/src/score_test.cc|fixed|FDistributionUpperTail(test.T / test.q, test.q, dof)|FDistributionUpperTail(test.T / test.q, test.q + 1, dof)|score test p-value with q + 1 numerator degrees of freedom'
+  'M10|libcal/discovery/src/discovery.cc|fixed|if (c.test.identifiable()) c.p_holm = holm[k++];|if (c.test.identifiable()) c.p_holm = c.test.p_value + 0.0 * holm[k++];|Holm correction removed (p_holm = p)'
+  'M11|libcal/evaluation/src/scan_evaluation.cc|fixed|const double count = static_cast<double>(evaluation.poses.size());|const double count = static_cast<double>(flange_poses.size());|scan evaluation means divided by the attempted poses instead of the scored ones'
+  'M12|libcal/adjustment/src/gauss_helmert.cc|fixed|r.correction_m = points.cofactor[j][k] * points.B[j][k].transpose() * lagrange;|r.correction_m = -(points.cofactor[j][k] * points.B[j][k].transpose() * lagrange);|Gauss-Helmert corrections of the observations with the wrong sign'
+  'M13|libcal/adjustment/src/gauss_helmert.cc|fixed|result.redundancy = problem->Redundancy();|result.redundancy = problem->NumObservationRows() + problem->NumUnknowns();|Gauss-Helmert redundancy r = conditions + unknowns'
 )
 
 only=""

@@ -53,6 +53,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_extension_block.cc
   test_camera_calibration_pipeline.cc
   test_gross_errors.cc
+  test_data_snooping.cc
   test_convergence.cc
   test_adjustment_pinning.cc
   test_degeneracy.cc

@@ -3,6 +3,7 @@
 // gravity-torque proxy against the derivative of the potential energy, the
 // score test against the refit's actual drop, the null distribution of the
 // score statistic over seeds, and the loop on data with a hidden effect.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -237,18 +238,70 @@ TEST(ScoreTest, HolmAdjustment) {
   EXPECT_NEAR(adjusted[3], 0.5, 1e-15);
 }
 
+// Holm's step-down adjustment written out here (Holm 1979): sort the m
+// p-values ascending, p_(k) -> min(1, max_{j <= k} (m - j + 1) p_(j)).
+std::vector<double> HolmByHand(const std::vector<double>& p) {
+  std::vector<std::pair<double, size_t>> sorted;
+  for (size_t i = 0; i < p.size(); ++i) sorted.emplace_back(p[i], i);
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<double> adjusted(p.size());
+  double running = 0.0;
+  for (size_t k = 0; k < sorted.size(); ++k) {
+    running = std::max(running, static_cast<double>(sorted.size() - k) * sorted[k].first);
+    adjusted[sorted[k].second] = std::min(1.0, running);
+  }
+  return adjusted;
+}
+
+// The p_holm that ScoreCandidates reports is Holm's adjustment over the
+// family of identifiable candidates; the others keep 1.
+TEST(ScoreTest, CandidatesCarryHolmAdjustedPValuesOverTheIdentifiableFamily) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  Baseline baseline = testing::FitDiscoveryBaseline(601, {}, 0.5, 10);
+  StatusOr<std::vector<CandidateResult>> scores =
+      ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
+  ASSERT_TRUE(scores.ok()) << scores.message();
+  std::vector<double> family;
+  for (const CandidateResult& c : *scores) {
+    if (c.test.identifiable()) family.push_back(c.test.p_value);
+  }
+  ASSERT_GE(family.size(), 5u);
+  const std::vector<double> expected = HolmByHand(family);
+  size_t k = 0;
+  int raised = 0;
+  for (const CandidateResult& c : *scores) {
+    if (!c.test.identifiable()) {
+      EXPECT_EQ(c.p_holm, 1.0) << c.candidate.name;
+      continue;
+    }
+    EXPECT_NEAR(c.p_holm, expected[k], 1e-12 * std::max(1e-300, expected[k])) << c.candidate.name;
+    raised += c.p_holm > c.test.p_value ? 1 : 0;
+    ++k;
+  }
+  EXPECT_GT(raised, 0);  // the adjustment did something on this family
+}
+
 TEST(ScoreTest, NullStatisticFollowsItsDistributionOverSeeds) {
   // Without an effect, T of a one-parameter candidate is chi^2(1): mean 1,
-  // and p-values are uniform (here: share below 0.1 and the mean).
+  // and p-values are uniform (here: share below 0.1 and the mean); over the
+  // whole family, Holm's p_holm < 0.05 in at most 5 % of the seeds.
   ASSERT_TRUE(RegisterEffectLibrary().ok());
   constexpr int kSeeds = 40;
   double sum_T = 0.0;
-  int below = 0;
+  int below = 0, family_wise = 0, uncorrected = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     Baseline baseline = testing::FitDiscoveryBaseline(500 + seed, {}, 0.5, 10);
     StatusOr<std::vector<CandidateResult>> scores =
         ScoreCandidates(baseline.input, baseline.input.start, kCentre, 2, nullptr, nullptr);
     ASSERT_TRUE(scores.ok()) << scores.message();
+    bool any_holm = false, any_raw = false;
+    for (const CandidateResult& c : *scores) {
+      if (!c.test.identifiable()) continue;
+      any_holm |= c.p_holm < 0.05;
+      any_raw |= c.test.p_value < 0.05;
+    }
+    family_wise += any_holm ? 1 : 0;
+    uncorrected += any_raw ? 1 : 0;
     for (const CandidateResult& c : *scores) {
       if (c.candidate.name != "camera.shear") continue;
       sum_T += c.test.T;
@@ -258,6 +311,12 @@ TEST(ScoreTest, NullStatisticFollowsItsDistributionOverSeeds) {
   const double mean_T = sum_T / kSeeds;
   std::printf("null: mean T of camera.shear %.2f over %d seeds (chi^2(1): 1), p < 0.1 in %d\n",
               mean_T, kSeeds, below);
+  std::printf("null: some candidate with p_holm < 0.05 in %d of %d seeds (Holm: <= 5 %%); "
+              "without Holm's correction (p < 0.05) in %d\n",
+              family_wise, kSeeds, uncorrected);
+  // Holm keeps the family-wise error rate at alpha: binomial(40, <= 0.05),
+  // mean <= 2, P(> 7) < 1e-3. Without the correction most seeds have one.
+  EXPECT_LE(family_wise, 7);
   // Mean of 40 chi^2(1) draws: sd sqrt(2/40) = 0.22.
   EXPECT_GT(mean_T, 0.4);
   EXPECT_LT(mean_T, 1.8);

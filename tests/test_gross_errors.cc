@@ -124,6 +124,13 @@ void CheckMovedPoints(double fraction, double error_ratio, std::uint64_t seed) {
               error, clean_error, error / clean_error);
   EXPECT_EQ(counts.moved_rejected, static_cast<int>(cell.moved.size()));
   EXPECT_LE(counts.good_rejected, 0.001 * good);
+  // Worst first (rejection_order.h): within one round (one critical value)
+  // the list is in non-increasing T.
+  const std::vector<RejectedPoint>& rejected = run.result.rejected_points;
+  for (size_t k = 1; k < rejected.size(); ++k) {
+    if (rejected[k].critical != rejected[k - 1].critical) continue;
+    EXPECT_GE(rejected[k - 1].T, rejected[k].T) << "rejected points " << k - 1 << " and " << k;
+  }
   EXPECT_TRUE(run.result.rejected_captures.empty());
   EXPECT_LE(error, error_ratio * clean_error);
 }

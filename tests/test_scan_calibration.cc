@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "robocal/f_distribution.h"
 #include "robocal/file_io.h"
 #include "robocal/initialization.h"
 #include "robocal/result_io.h"
@@ -130,6 +131,99 @@ TEST(ScanCalibration, CorrectionsPutThePointsOnTheirPlanes) {
     vPv += r.correction_m.dot(Q.inverse() * r.correction_m);
   }
   EXPECT_NEAR(std::sqrt(vPv / result->redundancy), result->sigma0, 1e-6 * result->sigma0);
+}
+
+// The corrections move the measured points towards the true surface: with
+// the true pose (not the estimate), the corrected points m + v lie within
+// the estimation error of the true planes, the measured ones at the noise.
+TEST(ScanCalibration, CorrectedPointsLieOnTheTrueSurfaceWithinTheEstimationError) {
+  testing::ScanSceneOptions options;
+  options.seed = 6;
+  options.scans_per_station = 8;
+  options.points_per_scan = 200;
+  options.noise_m = 0.5e-3;
+  options.along_ray = true;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
+  const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  const SystemState& truth = scene.truth;
+  double measured = 0.0, corrected = 0.0;
+  for (const ScanPointResidual& r : result->scan_residuals) {
+    const ScanObservations& scan = scene.scans[static_cast<size_t>(r.scan)];
+    const Eigen::Vector3d m = scan.points_s[static_cast<size_t>(r.point)];
+    const Rigid3d T_w_s =
+        SensorFromWorld(truth.T_s_t(), truth.T_b_t(*scan.joints), truth.T_b_w(0)).Inverse();
+    const SurfaceFace& face = scene.target->Faces()[static_cast<size_t>(r.face)];
+    const double d_measured = face.normal_w.dot(T_w_s * m) - face.offset_m;
+    const double d_corrected = face.normal_w.dot(T_w_s * (m + r.correction_m)) - face.offset_m;
+    measured += d_measured * d_measured;
+    corrected += d_corrected * d_corrected;
+  }
+  const double n = static_cast<double>(result->scan_residuals.size());
+  measured = std::sqrt(measured / n);
+  corrected = std::sqrt(corrected / n);
+  std::printf("RMS distance to the true planes: measured %.4f mm, corrected %.4f mm\n",
+              measured * 1e3, corrected * 1e3);
+  EXPECT_GT(measured, 1e-5);
+  EXPECT_LT(corrected, 0.2 * measured);
+}
+
+// r = (number of conditions) - (number of unknowns) (Section 6.3), counted
+// here from the residual list and the estimated names; Gruen's thresholds
+// are the F(1, r) quantiles at that r.
+TEST(ScanCalibration, RedundancyIsConditionsMinusUnknowns) {
+  testing::ScanSceneOptions options;
+  options.seed = 7;
+  options.scans_per_station = 8;
+  options.points_per_scan = 150;
+  options.noise_m = 0.2e-3;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const StatusOr<CalibrationResult> result =
+      CalibrateScans(testing::ScanInputFor(scene, scene.truth, true), ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  const int conditions = static_cast<int>(result->scan_residuals.size());
+  const int unknowns = static_cast<int>(result->estimated_names.size());
+  ASSERT_GT(unknowns, 20);
+  EXPECT_EQ(result->num_observations, conditions);
+  EXPECT_EQ(result->num_unknowns, unknowns);
+  EXPECT_EQ(result->redundancy, conditions - unknowns);
+  EXPECT_NEAR(result->F_threshold_alpha_01, FDistributionQuantile(0.99, 1.0, conditions - unknowns),
+              1e-9);
+  EXPECT_NEAR(result->F_threshold_alpha_001,
+              FDistributionQuantile(0.999, 1.0, conditions - unknowns), 1e-9);
+}
+
+// sigma0^2 = sum_i w_i d_i^2 / (conditions - unknowns) (eq. 37), with the
+// weight of a condition w_i = 1 / (B_i Q_ll,i B_i^T), B_i = n_w^T R_w_s, from
+// the sensor's point covariance, all computed here.
+TEST(ScanCalibration, Sigma0IsTheWeightedSquareSumOverConditionsMinusUnknowns) {
+  testing::ScanSceneOptions options;
+  options.seed = 8;
+  options.scans_per_station = 8;
+  options.points_per_scan = 200;
+  options.noise_m = 0.5e-3;
+  options.along_ray = true;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
+  const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  ASSERT_TRUE(result.ok()) << result.message();
+  const SystemState& x = result->state;
+  const double reference_variance = ReferenceVariance(input, true);
+  double wdd = 0.0;
+  for (const ScanPointResidual& r : result->scan_residuals) {
+    const ScanObservations& scan = scene.scans[static_cast<size_t>(r.scan)];
+    const Eigen::Vector3d m = scan.points_s[static_cast<size_t>(r.point)];
+    const Rigid3d T_w_s = SensorFromWorld(x.T_s_t(), x.T_b_t(*scan.joints), x.T_b_w(0)).Inverse();
+    const SurfaceFace& face = scene.target->Faces()[static_cast<size_t>(r.face)];
+    const Eigen::RowVector3d B = face.normal_w.transpose() * T_w_s.rotation;
+    const Eigen::Matrix3d Q = scene.sensor->PointCovariance(m) / reference_variance;
+    wdd += r.distance_m * r.distance_m / (B * Q * B.transpose())(0, 0);
+  }
+  const double r = static_cast<double>(result->scan_residuals.size() - result->estimated_names.size());
+  std::printf("sigma0 %.6f mm, from the conditions here %.6f mm\n", result->sigma0 * 1e3,
+              std::sqrt(wdd / r) * 1e3);
+  EXPECT_NEAR(result->sigma0, std::sqrt(wdd / r), 1e-4 * result->sigma0);
 }
 
 TEST(ScanCalibration, DegeneratePoseSetIsReported) {

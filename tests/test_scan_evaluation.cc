@@ -6,6 +6,7 @@
 // measure the models alone.
 #include "robocal/scan_evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -121,6 +122,62 @@ TEST(ScanEvaluation, TheTrueModelScoresZeroAndTheCalibratedOneBeatsTheNominal) {
   EXPECT_LT(calibrated_score->mean_E_RMS_m, 0.15 * nominal_score->mean_E_RMS_m);
   EXPECT_LT(calibrated_score->mean_E_T_m, nominal_score->mean_E_T_m);
   EXPECT_LT(calibrated_score->mean_E_R_rad, nominal_score->mean_E_R_rad);
+}
+
+
+// A pose whose scan cannot be taken is left out with a note naming it, and
+// the means are over the poses that were scored, not over the attempted ones.
+void ExpectMeansOverScoredPoses(const std::vector<int>& failing_poses, int failing_step) {
+  testing::ScanSceneOptions scene_options;
+  scene_options.seed = 51;
+  scene_options.noise_m = 0.1e-3;
+  const testing::ScanScene scene = testing::MakeScanScene(scene_options);
+  const ScanEvaluationOptions options = Options();
+  const std::vector<WorldPlane> planes = PlanesOfFaces(scene.target->Faces());
+  const StatusOr<std::vector<Rigid3d>> flange = DrawScanEvaluationPoses(
+      scene.truth, scene.sensor->MinRange(), scene.sensor->MaxRange(), options);
+  ASSERT_TRUE(flange.ok()) << flange.message();
+  // A model that is not the truth, so that every pose scores above zero.
+  SystemState model = scene.truth;
+  for (double& offset : model.offsets) offset += 2e-4;
+  const ScanAcquisition perfect = PerfectScans(scene, true, 3);
+  const ScanAcquisition acquire = [&](const Rigid3d& T_s_w, int pose, int step)
+      -> StatusOr<MatchedScan> {
+    const bool fails = step == failing_step &&
+                       std::find(failing_poses.begin(), failing_poses.end(), pose) !=
+                           failing_poses.end();
+    if (fails) return Status::Error("no scan (test)");
+    return perfect(T_s_w, pose, step);
+  };
+  const StatusOr<ScanModelEvaluation> evaluation =
+      EvaluateScanModel("model", scene.truth, model, planes, *flange, options, acquire);
+  ASSERT_TRUE(evaluation.ok()) << evaluation.message();
+  const size_t scored = flange->size() - failing_poses.size();
+  ASSERT_EQ(evaluation->poses.size(), scored);
+  double E_RMS = 0.0, E_T = 0.0, E_R = 0.0;
+  for (const ScanPoseEvaluation& pose : evaluation->poses) {
+    EXPECT_GT(pose.E_RMS_m, 0.0);
+    E_RMS += pose.E_RMS_m;
+    E_T += pose.E_T_m;
+    E_R += pose.E_R_rad;
+  }
+  const double n = static_cast<double>(scored);
+  EXPECT_NEAR(evaluation->mean_E_RMS_m, E_RMS / n, 1e-15);
+  EXPECT_NEAR(evaluation->mean_E_T_m, E_T / n, 1e-15);
+  EXPECT_NEAR(evaluation->mean_E_R_rad, E_R / n, 1e-15);
+  ASSERT_EQ(evaluation->notes.size(), failing_poses.size());
+  for (size_t k = 0; k < failing_poses.size(); ++k) {
+    const std::string pose = "pose " + std::to_string(failing_poses[k] + 1) + ":";
+    EXPECT_NE(evaluation->notes[k].find(pose), std::string::npos) << evaluation->notes[k];
+  }
+}
+
+TEST(ScanEvaluation, MeansAreOverTheScoredPosesWhenAStartScanFails) {
+  ExpectMeansOverScoredPoses({2}, 1);
+}
+
+TEST(ScanEvaluation, MeansAreOverTheScoredPosesWhenReferenceScansFail) {
+  ExpectMeansOverScoredPoses({0, 4}, 2);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@ robocal_add_module(NAME adjustment
     src/initialization.cc
     src/result_io.cc
     src/gross_errors.cc
+    src/rejection_order.cc
     src/scan_plane_cost.cc
     src/scan_correspondence.cc
     src/scan_point_selection.cc

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "robocal/degeneracy.h"
+#include "robocal/rejection_order.h"
 
 namespace robocal {
 namespace {
@@ -167,20 +168,15 @@ class Rejector {
     }
     if (!inconsistent.empty() && !all_at_once) return true;
 
-    std::vector<const PointTest*> failing_points;
-    for (const PointTest& test : tests) {
-      if (test.T > critical && !capture_gone[test.capture]) failing_points.push_back(&test);
-    }
-    std::sort(failing_points.begin(), failing_points.end(),
-              [](const PointTest* a, const PointTest* b) { return a->T > b->T; });
-    std::map<int, int> taken;
+    std::vector<SnoopedObservation> snooped;
+    snooped.reserve(tests.size());
+    for (const PointTest& test : tests) snooped.push_back({test.capture, test.T});
+    std::vector<bool> skip(input_.captures.size(), false);
+    for (const auto& [j, gone] : capture_gone) skip[static_cast<size_t>(j)] = gone;
     bool any = !inconsistent.empty();
-    for (const PointTest* test : failing_points) {
-      if (!all_at_once && taken[test->capture] > 0 &&
-          test->T <= rejection_.far_above_factor * critical) {
-        continue;
-      }
-      ++taken[test->capture];
+    for (const size_t i : RejectionOrder(snooped, critical, rejection_.far_above_factor,
+                                         all_at_once, skip)) {
+      const PointTest* test = &tests[i];
       RejectedPoint point;
       point.capture = test->capture;
       point.capture_label = Label(input_, test->capture);

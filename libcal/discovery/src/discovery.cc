@@ -84,16 +84,7 @@ StatusOr<Scored> ScoreAll(const CalibrationProblemInput& fit, const SystemState&
     p.push_back(scored.candidates.back().test.identifiable() ? scored.candidates.back().test.p_value
                                                              : 1.0);
   }
-  // Holm over the identifiable candidates.
-  std::vector<double> family;
-  for (const CandidateResult& c : scored.candidates) {
-    if (c.test.identifiable()) family.push_back(c.test.p_value);
-  }
-  const std::vector<double> holm = HolmAdjusted(family);
-  size_t k = 0;
-  for (CandidateResult& c : scored.candidates) {
-    if (c.test.identifiable()) c.p_holm = holm[k++];
-  }
+  AssignHolmAdjusted(&scored.candidates);
   // Equivalence classes among the identifiable named candidates (union-find).
   std::vector<size_t> named;
   for (size_t i = 0; i < scored.candidates.size(); ++i) {
@@ -250,6 +241,18 @@ StatusOr<double> PredictionRms(const CalibrationProblemInput& like,
   if (!residuals.ok()) return residuals.status();
   if (residuals->size() == 0) return 0.0;
   return std::sqrt(residuals->squaredNorm() / (0.5 * static_cast<double>(residuals->size())));
+}
+
+void AssignHolmAdjusted(std::vector<CandidateResult>* candidates) {
+  std::vector<double> family;
+  for (const CandidateResult& c : *candidates) {
+    if (c.test.identifiable()) family.push_back(c.test.p_value);
+  }
+  const std::vector<double> holm = HolmAdjusted(family);
+  size_t k = 0;
+  for (CandidateResult& c : *candidates) {
+    if (c.test.identifiable()) c.p_holm = holm[k++];
+  }
 }
 
 StatusOr<std::vector<CandidateResult>> ScoreCandidates(const CalibrationProblemInput& fit,

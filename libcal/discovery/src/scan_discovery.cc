@@ -59,15 +59,7 @@ std::vector<CandidateResult> ScoreScanCandidates(const ScanLinearization& linear
     }
     results.push_back(std::move(result));
   }
-  std::vector<double> family;
-  for (const CandidateResult& c : results) {
-    if (c.test.identifiable()) family.push_back(c.test.p_value);
-  }
-  const std::vector<double> holm = HolmAdjusted(family);
-  size_t k = 0;
-  for (CandidateResult& c : results) {
-    if (c.test.identifiable()) c.p_holm = holm[k++];
-  }
+  AssignHolmAdjusted(&results);
   return results;
 }
 

@@ -65,6 +65,11 @@ struct CandidateResult {
   double nearest_correlation = 0.0;
 };
 
+// Sets p_holm of every identifiable candidate to Holm's step-down adjusted
+// p-value over the family of the identifiable ones (HolmAdjusted); the
+// others keep p_holm = 1. Both discovery loops (camera, scan) use it.
+void AssignHolmAdjusted(std::vector<CandidateResult>* candidates);
+
 struct EquivalenceClass {
   std::vector<std::string> members;  // candidate names whose signatures correlate > 0.9
   double max_correlation = 0.0;
