@@ -387,7 +387,10 @@ TEST(Discovery, NamesAHiddenElasticJointAndTheHeldOutGapShrinks) {
   const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
   ASSERT_TRUE(report.ok()) << report.message();
   ASSERT_FALSE(report->named.empty());
-  EXPECT_EQ(report->named[0], "joint2.elastic");
+  // Named, alone or with class mates the data cannot separate from it.
+  const std::vector<std::string> members = NamedMembers(report->named[0]);
+  std::printf("named: %s\n", report->named[0].c_str());
+  EXPECT_EQ(members.front(), "joint2.elastic");
   std::printf("held-out RMS %.4f -> %.4f px (noise 0.3 px), named %zu, %.2f s\n",
               report->rms_holdout_baseline_px, report->rms_holdout_final_px, report->named.size(),
               report->seconds);

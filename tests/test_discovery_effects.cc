@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <map>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -132,7 +133,8 @@ TEST(TimeEffects, NamesAHiddenJointDrift) {
   const StatusOr<DiscoveryReport> report = DiscoverWithHoldout(baseline);
   ASSERT_TRUE(report.ok()) << report.message();
   ASSERT_FALSE(report->named.empty());
-  EXPECT_EQ(report->named[0], "joint3.drift.theta");
+  std::printf("named: %s\n", report->named[0].c_str());
+  EXPECT_EQ(NamedMembers(report->named[0]).front(), "joint3.drift.theta");
   std::printf("drift: held-out RMS %.4f -> %.4f px\n", report->rms_holdout_baseline_px,
               report->rms_holdout_final_px);
   EXPECT_LT(report->rms_holdout_final_px, 0.8 * report->rms_holdout_baseline_px);
@@ -218,10 +220,11 @@ TEST(TimeEffects, NamesAHiddenDriftOfEachKinematicParameterKind) {
     ASSERT_TRUE(report.ok()) << report.message();
     ASSERT_FALSE(report->named.empty()) << name;
     const DiscoveryIteration& first = report->iterations.front();
-    bool in_class = report->named[0] == name;
+    const std::vector<std::string> members = NamedMembers(report->named[0]);
+    bool in_class = std::find(members.begin(), members.end(), name) != members.end();
     for (const EquivalenceClass& cls : first.classes) {
       const bool has_winner =
-          std::find(cls.members.begin(), cls.members.end(), report->named[0]) != cls.members.end();
+          std::find(cls.members.begin(), cls.members.end(), members.front()) != cls.members.end();
       const bool has_truth = std::find(cls.members.begin(), cls.members.end(), name) != cls.members.end();
       in_class |= has_winner && has_truth;
     }
@@ -230,7 +233,7 @@ TEST(TimeEffects, NamesAHiddenDriftOfEachKinematicParameterKind) {
                 report->rms_holdout_final_px);
     EXPECT_TRUE(in_class) << name << " injected, " << report->named[0] << " named";
     EXPECT_LT(report->rms_holdout_final_px, 0.9 * report->rms_holdout_baseline_px) << name;
-    if (report->named[0] == name) {
+    if (members.front() == name) {
       ASSERT_FALSE(first.added.empty());
       EXPECT_NEAR(first.added[0].value, rate, 4.0 * first.added[0].std) << name;
     }
@@ -513,6 +516,75 @@ TEST(EffectRendering, PoseOfAnInjectedJointEffectIsTheChainAtTheEffectiveJoints)
   const auto refused = InjectedImageModel::Make(bow, scene.truth, scene.camera, kCentre);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.message().find("target_bow"), std::string::npos) << refused.message();
+}
+
+}  // namespace
+}  // namespace robocal
+
+namespace robocal {
+namespace {
+
+// Honest names (issue 21 item 3): lens decentering (Brown P1, P2) and the
+// thin prism move the image points almost alike; where the score test's
+// signatures correlate above the class threshold the answer is the class,
+// "camera.decentering or camera.thin_prism", never one member at random.
+TEST(Discovery, AWinnerWithInseparableClassMatesIsNamedAsTheClass) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  SystemState probe = testing::MakeSyntheticScene({}).truth;
+  InjectedEffects effects;
+  ASSERT_TRUE(ParseInjection("camera_decentering.P1=0.004", probe, &effects).ok());
+  ASSERT_TRUE(ParseInjection("camera_decentering.P2=-0.003", probe, &effects).ok());
+  Baseline baseline = testing::FitDiscoveryBaseline(77, effects, 0.3, 20);
+  std::vector<std::string> log;
+  CalibrationProblemInput fit = baseline.input;
+  std::vector<CaptureObservations> holdout;
+  fit.captures.clear();
+  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
+  }
+  DiscoveryOptions options;
+  options.propose_fixing = false;
+  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(
+      fit, holdout, kCentre, options, [&log](const std::string& line) { log.push_back(line); });
+  ASSERT_TRUE(report.ok()) << report.message();
+  ASSERT_FALSE(report->named.empty()) << report->stop_reason;
+  const std::vector<std::string> members = NamedMembers(report->named[0]);
+  std::printf("named: %s\n", report->named[0].c_str());
+  ASSERT_NE(std::find(members.begin(), members.end(), "camera.decentering"), members.end());
+  // The answer is exactly the winner's class of the first iteration.
+  const DiscoveryIteration& first = report->iterations.front();
+  const CandidateResult* winner = nullptr;
+  for (const CandidateResult& c : first.candidates) {
+    if (c.candidate.name == first.winner) winner = &c;
+  }
+  ASSERT_NE(winner, nullptr);
+  ASSERT_GE(winner->equivalence_class, 0) << "decentering has no class mates in this cell";
+  // The answer: the winner and every candidate of its class whose signature
+  // correlates with the winner's above the threshold, and no other.
+  std::set<std::string> expected = {winner->candidate.name};
+  for (const CandidateResult& c : first.candidates) {
+    if (c.equivalence_class == winner->equivalence_class && &c != winner &&
+        c.nearest == winner->candidate.name && c.nearest_correlation > kClassCorrelation) {
+      expected.insert(c.candidate.name);
+    }
+  }
+  std::set<std::string> answered(members.begin(), members.end());
+  for (const std::string& name : expected) EXPECT_EQ(answered.count(name), 1u) << name;
+  for (const std::string& name : answered) {
+    const bool in_class = std::any_of(first.candidates.begin(), first.candidates.end(),
+                                      [&](const CandidateResult& c) {
+                                        return c.candidate.name == name &&
+                                               c.equivalence_class == winner->equivalence_class;
+                                      });
+    EXPECT_TRUE(in_class) << name;
+  }
+  EXPECT_EQ(members.front(), first.winner);
+  EXPECT_GT(members.size(), 1u);
+  EXPECT_NE(report->named[0].find(" or "), std::string::npos);
+  bool said = false;
+  for (const std::string& line : log) said |= line.find("not separable with these data") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_EQ(NamedMembers("joint2.elastic"), std::vector<std::string>{"joint2.elastic"});
 }
 
 }  // namespace

@@ -101,11 +101,16 @@ Eigen::Vector2d CentreOf(const SystemState& state) {
 }
 
 // Is `name` the truth or in the truth's equivalence class (first iteration's classes)?
+// `name` (one answer of report.named, a candidate or a class "a or b")
+// names `truth`: the truth is one of its members, or in a class of an
+// iteration with one of them.
 bool Matches(const std::string& name, const std::string& truth, const DiscoveryReport& report) {
-  if (name == truth) return true;
+  const std::vector<std::string> members = NamedMembers(name);
+  if (std::find(members.begin(), members.end(), truth) != members.end()) return true;
   for (const DiscoveryIteration& step : report.iterations) {
     for (const EquivalenceClass& cls : step.classes) {
-      const bool has_name = std::find(cls.members.begin(), cls.members.end(), name) != cls.members.end();
+      const bool has_name = std::find(cls.members.begin(), cls.members.end(), members.front()) !=
+                            cls.members.end();
       const bool has_truth = std::find(cls.members.begin(), cls.members.end(), truth) != cls.members.end();
       if (has_name && has_truth) return true;
     }

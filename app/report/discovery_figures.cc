@@ -97,7 +97,9 @@ const ResidualDiagnostic* Find(const std::vector<ResidualDiagnostic>& list, cons
 // The diagnostic variable that shows a named joint effect: joint<i>.elastic
 // its gravity torque, other joint effects the residual along the joint's
 // image direction vs its angle.
-std::string ProfileVariableOf(const std::string& named) {
+std::string ProfileVariableOf(const std::string& answer) {
+  // The variable of the fitted member of a class answer ("a or b": a).
+  const std::string named = NamedMembers(answer).front();
   int joint = 0;
   char rest[64] = {0};
   if (std::sscanf(named.c_str(), "joint%d.%63s", &joint, rest) != 2) return "";

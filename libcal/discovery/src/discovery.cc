@@ -17,7 +17,6 @@
 namespace robocal {
 namespace {
 
-constexpr double kEquivalenceCorrelation = 0.9;
 
 std::string Format(const char* format, double a, double b = 0.0, double c = 0.0) {
   char text[256];
@@ -109,7 +108,7 @@ StatusOr<Scored> ScoreAll(const CalibrationProblemInput& fit, const SystemState&
           c.nearest = scored.candidates[other].candidate.name;
         }
       }
-      if (rho > kEquivalenceCorrelation) {
+      if (rho > kClassCorrelation) {
         parent[root(named[a])] = root(named[b]);
         correlation[{named[a], named[b]}] = rho;
       }
@@ -241,6 +240,19 @@ StatusOr<double> PredictionRms(const CalibrationProblemInput& like,
   if (!residuals.ok()) return residuals.status();
   if (residuals->size() == 0) return 0.0;
   return std::sqrt(residuals->squaredNorm() / (0.5 * static_cast<double>(residuals->size())));
+}
+
+std::vector<std::string> NamedMembers(const std::string& answer) {
+  std::vector<std::string> members;
+  const std::string separator = kClassMemberSeparator;
+  size_t begin = 0;
+  while (true) {
+    const size_t end = answer.find(separator, begin);
+    members.push_back(answer.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+    if (end == std::string::npos) break;
+    begin = end + separator.size();
+  }
+  return members;
 }
 
 void AssignHolmAdjusted(std::vector<CandidateResult>* candidates) {
@@ -450,8 +462,29 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
       report.iterations.push_back(std::move(step));
       break;
     }
-    step.decision = "added " + winner->candidate.name;
-    report.named.push_back(winner->candidate.name);
+    // Honest names: a winner whose class holds other members is reported as
+    // the class; the model carries the winner's parameters, which fit the
+    // data as well as any other member's (correlation above the threshold).
+    std::string answer = winner->candidate.name;
+    double closest = 0.0;
+    if (winner->equivalence_class >= 0) {
+      const EquivalenceClass& cls = step.classes[static_cast<size_t>(winner->equivalence_class)];
+      for (const CandidateResult& mate : step.candidates) {
+        if (&mate == winner || mate.equivalence_class != winner->equivalence_class) continue;
+        const double rho = scored->tester->SignatureCorrelation(winner->candidate.parameters,
+                                                                mate.candidate.parameters);
+        if (rho <= kClassCorrelation) continue;  // in the class only through a third member
+        answer += kClassMemberSeparator + mate.candidate.name;
+        closest = std::max(closest, rho);
+      }
+      if (answer != winner->candidate.name) {
+        say("  " + answer + ": not separable with these data" +
+            Format(" (signature correlation up to %.4f); fitted as ", closest) +
+            winner->candidate.name + "; would be separated by " + cls.separated_by);
+      }
+    }
+    step.decision = "added " + answer;
+    report.named.push_back(answer);
     model = extended;
     model.start = refit->state;
     current = std::move(refit);

@@ -76,6 +76,17 @@ struct EquivalenceClass {
   std::string separated_by;          // what data would tell them apart
 };
 
+// An answer of discovery (DiscoveryReport::named) names one candidate, or a
+// candidate and the others whose projected signatures correlate with its own
+// above the class threshold (kClassCorrelation), which the data cannot
+// separate from it, joined by " or " with the fitted one first:
+// "camera.thin_prism or camera.decentering". NamedMembers splits an answer
+// into its candidate names.
+inline constexpr double kClassCorrelation = 0.9;
+inline constexpr const char* kClassMemberSeparator = " or ";
+std::vector<std::string> NamedMembers(const std::string& answer);
+
+
 struct AddedParameter {
   std::string name;
   double value = 0.0, std = 0.0, T = 0.0;  // Gruen's test after the refit
