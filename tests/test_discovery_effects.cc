@@ -589,3 +589,53 @@ TEST(Discovery, AWinnerWithInseparableClassMatesIsNamedAsTheClass) {
 
 }  // namespace
 }  // namespace robocal
+
+namespace robocal {
+namespace {
+
+// Hand-eye-only datasets (issue 21 item 7): flange poses, no joint readings.
+// The joint and kinematic candidates are left out (and said so) and the rest
+// are tested; a plate printed 0.4 % larger than its file says is named
+// target.scale (alone or with class mates it cannot be told from).
+TEST(Discovery, HandEyeOnlyDatasetLeavesOutTheJointsAndNamesAWrongPlateScale) {
+  ASSERT_TRUE(RegisterEffectLibrary().ok());
+  testing::SceneOptions options;
+  options.seed = 91;
+  options.poses_per_station = 20;
+  options.noise_px = 0.3;
+  options.hand_eye_only = true;
+  testing::SyntheticScene scene = testing::MakeSyntheticScene(options);
+  // The images show the printed plate; the file gives the points 0.4 % smaller.
+  for (ControlPoint& point : scene.control_points) point.p_w /= 1.004;
+  const CalibrationProblemInput input = testing::InputFor(scene, scene.truth);
+  ASSERT_TRUE(input.HandEyeOnly());
+  StatusOr<CalibrationResult> baseline = Calibrate(input, {});
+  ASSERT_TRUE(baseline.ok()) << baseline.message();
+  CalibrationProblemInput fit = input;
+  fit.start = baseline->state;
+  std::vector<CaptureObservations> holdout;
+  fit.captures.clear();
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.captures).push_back(input.captures[j]);
+  }
+  DiscoveryOptions discovery;
+  discovery.propose_fixing = false;
+  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, discovery);
+  ASSERT_TRUE(report.ok()) << report.message();
+  ASSERT_EQ(report->notes.size(), 1u);
+  EXPECT_NE(report->notes[0].find("hand-eye-only"), std::string::npos) << report->notes[0];
+  for (const CandidateResult& c : report->iterations.front().candidates) {
+    EXPECT_EQ(c.candidate.name.rfind("joint", 0), std::string::npos) << c.candidate.name;
+    EXPECT_NE(c.candidate.name, "unexplained.time");
+  }
+  ASSERT_FALSE(report->named.empty()) << report->stop_reason;
+  std::printf("hand-eye only, plate 0.4 %% larger: named %s, held-out RMS %.4f -> %.4f px\n",
+              report->named[0].c_str(), report->rms_holdout_baseline_px,
+              report->rms_holdout_final_px);
+  const std::vector<std::string> members = NamedMembers(report->named[0]);
+  EXPECT_NE(std::find(members.begin(), members.end(), "target.scale"), members.end());
+  EXPECT_LT(report->rms_holdout_final_px, report->rms_holdout_baseline_px);
+}
+
+}  // namespace
+}  // namespace robocal

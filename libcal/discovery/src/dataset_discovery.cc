@@ -209,7 +209,7 @@ StatusOr<double> Noncentrality(const CalibrationProblemInput& input,
                                const Eigen::Vector2d& image_centre_px,
                                const std::map<std::string, double>& values, double sigma_px) {
   SystemState all = input.start;
-  Status enabled = EnableEffectLibrary(image_centre_px, &all);
+  Status enabled = EnableEffectLibrary(image_centre_px, &all, input.HandEyeOnly());
   if (!enabled.ok()) return enabled;
   CalibrationProblemInput copy = input;
   copy.start = all;

@@ -45,7 +45,7 @@ std::string SeparatedBy(const Candidate& a, const Candidate& b) {
 StatusOr<Scored> ScoreAll(const CalibrationProblemInput& fit, const SystemState& state,
                           const Eigen::Vector2d& image_centre_px, int num_threads) {
   SystemState all = state;
-  Status enabled = EnableEffectLibrary(image_centre_px, &all);
+  Status enabled = EnableEffectLibrary(image_centre_px, &all, fit.HandEyeOnly());
   if (!enabled.ok()) return enabled;
   CalibrationProblemInput input = fit;
   input.start = all;
@@ -65,7 +65,7 @@ StatusOr<Scored> ScoreAll(const CalibrationProblemInput& fit, const SystemState&
   const auto ranges = ParameterRangesOf(&all);
   const std::set<std::string> estimated(fit.estimated.begin(), fit.estimated.end());
   std::vector<double> p;
-  for (const Candidate& candidate : LibraryCandidates(all, fit.estimated)) {
+  for (const Candidate& candidate : LibraryCandidates(all, fit.estimated, fit.HandEyeOnly())) {
     bool in_model = false;
     for (const std::string& name : candidate.parameters) in_model |= estimated.count(name) != 0;
     if (in_model) continue;
@@ -307,6 +307,13 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
   report.rms_holdout_baseline_px = *holdout_rms;
   say(Format("baseline: sigma0 %.4f px, RMS fit %.4f px, held-out %.4f px", current->sigma0,
              current->rms_px, *holdout_rms));
+  if (fit.HandEyeOnly()) {
+    report.notes.push_back(
+        "hand-eye-only dataset (flange poses, no joint readings): the candidates of the joints "
+        "and the kinematic parameters (elastic, cyclic, scale, drift) are left out; the camera, "
+        "target and sensor candidates are tested");
+    say("  " + report.notes.back());
+  }
   std::set<std::string> excluded;  // candidates refused by held-out RMS
   report.stop_reason = "iteration limit reached";
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
@@ -409,7 +416,7 @@ StatusOr<DiscoveryReport> DiscoverModelGaps(const CalibrationProblemInput& fit,
     const ParameterBlockKind* kind = ParameterBlockRegistry::Global().Find(winner->candidate.kind);
     if (kind != nullptr) {
       SystemState all = extended.start;
-      Status enable = EnableEffectLibrary(image_centre_px, &all);
+      Status enable = EnableEffectLibrary(image_centre_px, &all, extended.HandEyeOnly());
       if (!enable.ok()) return enable;
       if (!extended.start.extensions.count(winner->candidate.kind)) {
         extended.start.extensions[winner->candidate.kind] = all.extensions.at(winner->candidate.kind);

@@ -143,6 +143,7 @@ std::string DiscoveryJson(const DiscoveryReport& report, const DiscoveryRunInfo&
       {"sigma0_final", Number(report.final_result.sigma0)},
       {"unexplained", unexplained},
       {"unidentifiable", report.unidentifiable},
+      {"notes", report.notes},
       {"fix_proposals", fixes},
       {"seconds", Number(report.seconds)},
       {"diagnostics", {{"baseline", DiagnosticsJson(report.diagnostics_baseline)},

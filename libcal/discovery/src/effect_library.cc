@@ -492,10 +492,17 @@ const std::vector<std::string>& EffectLibraryKinds() {
   return names;
 }
 
-Status EnableEffectLibrary(const Eigen::Vector2d& image_centre_px, SystemState* state) {
+bool ActsOnTheRobot(const ParameterBlockKind& kind) {
+  return kind.JointEffect() != nullptr || kind.KinematicEffect() != nullptr;
+}
+
+Status EnableEffectLibrary(const Eigen::Vector2d& image_centre_px, SystemState* state,
+                           bool hand_eye_only) {
   Status registered = RegisterEffectLibrary();
   if (!registered.ok()) return registered;
   for (const std::string& kind : EffectLibraryKinds()) {
+    const ParameterBlockKind* registered_kind = ParameterBlockRegistry::Global().Find(kind);
+    if (hand_eye_only && registered_kind != nullptr && ActsOnTheRobot(*registered_kind)) continue;
     Status status = EnableExtensionBlock(kind, state);
     if (!status.ok()) return status;
     const auto* pixel =
@@ -511,7 +518,8 @@ Status EnableEffectLibrary(const Eigen::Vector2d& image_centre_px, SystemState* 
 void AddCandidateProvider(CandidateProvider provider) { Providers().push_back(std::move(provider)); }
 
 std::vector<Candidate> LibraryCandidates(const SystemState& state,
-                                         const std::vector<std::string>& estimated) {
+                                         const std::vector<std::string>& estimated,
+                                         bool hand_eye_only) {
   std::vector<Candidate> candidates;
   const auto pixel = [&](const std::string& name, const std::string& kind,
                          std::vector<std::string> terms, const std::string& variable) {
@@ -525,7 +533,7 @@ std::vector<Candidate> LibraryCandidates(const SystemState& state,
   candidates.push_back({"unexplained.image_position", "generic_image",
                         Prefixed("generic_image", GenericImageTerms()), "image_position", true,
                         "monomials x^a y^b, 2 <= a+b <= 5, per image axis"});
-  const bool kinematic = !state.offsets.empty();
+  const bool kinematic = !state.offsets.empty() && !hand_eye_only;
   for (int i = 0; kinematic && i < state.robot.NumJoints(); ++i) {
     const std::string joint = "joint" + std::to_string(i + 1);
     const std::string j = JointComponent(i);
@@ -576,13 +584,18 @@ std::vector<Candidate> LibraryCandidates(const SystemState& state,
     ParameterName parsed;
     if (!ParseParameterName(value.name, &parsed)) continue;
     if (parsed.kind != "joint" && parsed.kind != "camera") continue;
+    if (parsed.kind == "joint" && hand_eye_only) continue;
     if (free.count(value.name) != 0) continue;
     candidates.push_back({value.name, "", {value.name},
                           parsed.kind == "joint" ? "kinematics" : "camera", false,
                           "built-in parameter fixed in the current model"});
   }
   for (const CandidateProvider& provider : Providers()) {
-    for (Candidate& candidate : provider(state)) candidates.push_back(std::move(candidate));
+    for (Candidate& candidate : provider(state)) {
+      const ParameterBlockKind* kind = ParameterBlockRegistry::Global().Find(candidate.kind);
+      if (hand_eye_only && kind != nullptr && ActsOnTheRobot(*kind)) continue;
+      candidates.push_back(std::move(candidate));
+    }
   }
   return candidates;
 }

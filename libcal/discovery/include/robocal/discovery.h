@@ -128,6 +128,7 @@ struct DiscoveryReport {
   std::vector<std::string> named;                  // effects added, in order
   std::vector<UnexplainedStructure> unexplained;
   std::vector<std::string> unidentifiable;         // candidates the data cannot identify
+  std::vector<std::string> notes;                  // e.g. candidates left out for this dataset kind
   std::vector<FixProposal> fix_proposals;
   std::string stop_reason;
   double rms_holdout_baseline_px = 0.0, rms_holdout_final_px = 0.0;

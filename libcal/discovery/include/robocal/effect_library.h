@@ -54,14 +54,25 @@ const std::vector<std::string>& EffectLibraryKinds();
 
 // Enables every kind of the library in `state` at p = 0 and sets the pixel
 // reference point (u0, v0) of the pixel-space kinds to `image_centre_px`.
-Status EnableEffectLibrary(const Eigen::Vector2d& image_centre_px, SystemState* state);
+// hand_eye_only (captures give flange poses, no joint readings): the kinds
+// that act on the joint readings or the kinematic parameters are left out
+// (ActsOnTheRobot), since such a dataset cannot see them.
+Status EnableEffectLibrary(const Eigen::Vector2d& image_centre_px, SystemState* state,
+                           bool hand_eye_only = false);
+
+// Whether a kind acts through the joint-space or the kinematic-parameter hook.
+bool ActsOnTheRobot(const ParameterBlockKind& kind);
 
 // The candidates for `state` (every library kind enabled): the library's
 // named effects, the generic bases, and every built-in parameter that is not
 // in `estimated` (kinematic parameters fixed by default, camera.sy, ...),
 // pose blocks excepted.
+// hand_eye_only: without the candidates of the joints and the kinematic
+// parameters (elastic, cyclic, scale, drift, their generic bases, fixed
+// kinematic built-ins); the camera, target and provider candidates stay.
 std::vector<Candidate> LibraryCandidates(const SystemState& state,
-                                         const std::vector<std::string>& estimated);
+                                         const std::vector<std::string>& estimated,
+                                         bool hand_eye_only = false);
 
 // A user-supplied list of further candidates (e.g. from a plugin that
 // registered its own kind), appended by LibraryCandidates().
