@@ -52,9 +52,13 @@ void MovePoints(double fraction, double distance_px, std::uint64_t seed, Cell* c
   }
 }
 
-CameraCalibrationRun Calibrated(Dataset dataset, bool rejection = true) {
+// bias_correction: the circle-centre bias rounds on the simulated points
+// too (correct_pre_extracted), the path of circles detected in images.
+CameraCalibrationRun Calibrated(Dataset dataset, bool rejection = true,
+                                bool bias_correction = false) {
   CameraCalibrationJob job;
   job.outlier_rejection.enabled = rejection;
+  job.correct_pre_extracted = bias_correction;
   StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&dataset, job);
   EXPECT_TRUE(run.ok()) << run.message();
   return std::move(run).value();
@@ -152,12 +156,13 @@ TEST(GrossErrors, OnePointFarOutsideTheImageRejected) {
   EXPECT_LE(error, 1.1 * clean_error);
 }
 
-TEST(GrossErrors, CapturesWithSwappedJointReadingsRejectedByName) {
+void ExpectSwappedCapturesRejectedByName(bool bias_correction) {
   Cell cell = SimulatedCell(44);
   std::vector<Capture>& captures = cell.simulation.dataset.stations[0].captures;
   ASSERT_GT(captures.size(), 8u);
   std::swap(captures[2].joints, captures[7].joints);
-  const CameraCalibrationRun run = Calibrated(cell.simulation.dataset);
+  const CameraCalibrationRun run = Calibrated(cell.simulation.dataset, true, bias_correction);
+  ASSERT_EQ(run.bias.has_value(), bias_correction);
   std::set<std::string> labels;
   for (const RejectedCapture& capture : run.result.rejected_captures) {
     labels.insert(capture.label);
@@ -169,6 +174,18 @@ TEST(GrossErrors, CapturesWithSwappedJointReadingsRejectedByName) {
                                            run.input.captures[7].label}));
   EXPECT_TRUE(run.result.converged);
   EXPECT_LE(run.result.rejected_points.size(), 2u);
+  EXPECT_LT(run.result.sigma0, 1.5);  // 1 px noise; 122 px with the swap kept
+}
+
+TEST(GrossErrors, CapturesWithSwappedJointReadingsRejectedByName) {
+  ExpectSwappedCapturesRejectedByName(false);
+}
+
+// Issue 22 (a): with the circle-centre bias correction (circles detected in
+// images) the gross-error tests ran not at all (sigma0 122 px, nothing
+// rejected); they run before the bias rounds, which then see the inliers.
+TEST(GrossErrors, CapturesWithSwappedJointReadingsRejectedByNameWithBiasCorrection) {
+  ExpectSwappedCapturesRejectedByName(true);
 }
 
 TEST(GrossErrors, NoRejectionOnCleanDataAndTheSameResultAsWithout) {

@@ -4,7 +4,8 @@
 # `robocal calibrate` on the images (detection runs inside). An image without
 # the target is one line and skipped; the circle-centre bias correction is
 # reported, and off with --no-bias-correction; pre-extracted points are
-# corrected only with --correct-pre-extracted; an unreadable image exits 2
+# corrected only with --correct-pre-extracted; two captures with swapped joint
+# readings are rejected by name; an unreadable image exits 2
 # and names the file, leaving no result.
 # Usage: bash image_pipeline.sh PATH/TO/robocal
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
@@ -71,6 +72,24 @@ expect_ok corrected "$robocal" calibrate "$work/sim/dataset.json" -o "$work/poin
   --correct-pre-extracted
 expect_grep 'circle-centre bias correction: [0-9]* points corrected' "$work/corrected.out" \
   "--correct-pre-extracted did not correct"
+
+# Issue 22 (a): captures 2 and 5 with swapped joint readings (their one-line
+# "joints" arrays exchanged) are rejected by name with the bias correction on, as on
+# the points dataset (the gross-error tests never ran on images: sigma0
+# 122 px, "0 capture(s) rejected").
+awk '/"joints": \[[^]]*\]/ { ++n; if (n == 3 || n == 6) { line[n] = $0; held[NR] = n } }
+     { text[NR] = $0 }
+     END { for (i = 1; i <= NR; ++i) print (i in held ? line[held[i] == 3 ? 6 : 3] : text[i]) }' \
+  "$work/sim/dataset_images.json" > "$work/sim/swapped.json" || fail "cannot write the swapped dataset"
+expect_ok swapped "$robocal" calibrate "$work/sim/swapped.json" -o "$work/swapped.json"
+expect_grep 'circle-centre bias correction: [0-9]* points corrected' "$work/swapped.out" \
+  "swapped joints: no bias correction"
+expect_grep 'gross errors: [0-9]+ point\(s\), 2 capture\(s\) rejected' "$work/swapped.out" \
+  "swapped joints: not both captures rejected"
+expect_grep 'rejected capture stations\[0\]\.captures\[2\]:' "$work/swapped.out" \
+  "swapped joints: capture 2 not rejected by name"
+expect_grep 'rejected capture stations\[0\]\.captures\[5\]:' "$work/swapped.out" \
+  "swapped joints: capture 5 not rejected by name"
 
 expect_fail 2 broken "$robocal" calibrate "$work/sim/broken.json" -o "$work/broken_result.json"
 expect_grep 'broken\.png' "$work/broken.err" "unreadable image not named"

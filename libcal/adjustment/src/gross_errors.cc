@@ -250,21 +250,24 @@ bool OutlierRejectionOptions::IsValid(std::string* error) const {
   return true;
 }
 
-StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
-    const CalibrationProblemInput& input, const CalibrationOptions& options,
-    const OutlierRejectionOptions& rejection) {
+StatusOr<GrossErrorScreening> ScreenGrossErrors(const CalibrationProblemInput& input,
+                                                const CalibrationOptions& options,
+                                                const OutlierRejectionOptions& rejection) {
   std::string option_error;
   if (!rejection.IsValid(&option_error)) return Status::Error("calibration: " + option_error);
   StatusOr<CalibrationResult> first = Calibrate(input, options);
+  const auto unscreened = [&input](CalibrationResult fit) {
+    return GrossErrorScreening{std::move(fit), input, false};
+  };
   if (!rejection.enabled) {
-    if (first.ok()) WarnAboutSigma0(rejection, &first.value());
-    return first;
+    if (!first.ok()) return first.status();
+    return unscreened(std::move(first).value());
   }
   const bool a_priori = rejection.a_priori_sigma0 > 0.0;
   if (first.ok()) {
     const StatusOr<Snooping> snooping =
         Snoop(input, first->state, options, rejection.a_priori_sigma0);
-    if (!snooping.ok()) return first;
+    if (!snooping.ok()) return unscreened(std::move(first).value());
     const double critical =
         Critical(rejection, snooping->points.size(), snooping->redundancy, a_priori);
     // Many gross errors inflate sigma0^ and hide each other from Pope's
@@ -272,8 +275,7 @@ StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
     const double stated_sigma = a_priori ? rejection.a_priori_sigma0 : rejection.stated_precision_px;
     if (!AnyAbove(snooping->points, critical) &&
         first->sigma0 <= rejection.sigma0_warning_factor * stated_sigma) {
-      WarnAboutSigma0(rejection, &first.value());
-      return first;
+      return unscreened(std::move(first).value());
     }
   }
 
@@ -298,7 +300,7 @@ StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
       }
     }
   } else if (!first.ok()) {
-    return first;
+    return first.status();
   }
 
   StatusOr<CalibrationResult> result = Status::Error("not run");
@@ -327,15 +329,31 @@ StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
   }
   result->rejected_points = rejector.Points();
   result->rejected_captures = rejector.Captures();
-  result->notes.push_back("gross errors: " + std::to_string(result->rejected_points.size()) +
-                          " point(s) and " + std::to_string(result->rejected_captures.size()) +
-                          " capture(s) rejected (alpha = " + Format("%g", rejection.alpha) +
-                          ", " + (a_priori ? "Baarda" : "Pope") + " test)");
-  for (const RejectedCapture& capture : result->rejected_captures) {
-    result->notes.push_back("rejected capture " + capture.label + ": " + capture.reason);
+  return GrossErrorScreening{std::move(result).value(), rejector.Work(), true};
+}
+
+void NoteGrossErrors(const OutlierRejectionOptions& rejection, bool tested,
+                     CalibrationResult* result) {
+  if (tested) {
+    const bool a_priori = rejection.a_priori_sigma0 > 0.0;
+    result->notes.push_back("gross errors: " + std::to_string(result->rejected_points.size()) +
+                            " point(s) and " + std::to_string(result->rejected_captures.size()) +
+                            " capture(s) rejected (alpha = " + Format("%g", rejection.alpha) +
+                            ", " + (a_priori ? "Baarda" : "Pope") + " test)");
+    for (const RejectedCapture& capture : result->rejected_captures) {
+      result->notes.push_back("rejected capture " + capture.label + ": " + capture.reason);
+    }
   }
-  WarnAboutSigma0(rejection, &result.value());
-  return result;
+  WarnAboutSigma0(rejection, result);
+}
+
+StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
+    const CalibrationProblemInput& input, const CalibrationOptions& options,
+    const OutlierRejectionOptions& rejection) {
+  StatusOr<GrossErrorScreening> screening = ScreenGrossErrors(input, options, rejection);
+  if (!screening.ok()) return screening.status();
+  NoteGrossErrors(rejection, screening->tested, &screening->fit);
+  return std::move(screening->fit);
 }
 
 }  // namespace robocal

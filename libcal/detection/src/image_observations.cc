@@ -183,6 +183,14 @@ std::string DescribeBiasCorrection(const BiasCorrectionSummary& bias, double sig
 StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     const CalibrationProblemInput& input, const CalibrationOptions& options,
     const BiasCorrectionOptions& bias_options) {
+  StatusOr<CalibrationResult> first = Calibrate(input, options);
+  if (!first.ok()) return first.status();
+  return CalibrateWithCircleBiasCorrection(input, options, bias_options, std::move(first).value());
+}
+
+StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
+    const CalibrationProblemInput& input, const CalibrationOptions& options,
+    const BiasCorrectionOptions& bias_options, CalibrationResult raw_fit) {
   std::string error;
   ROBOCAL_CHECK(bias_options.IsValid(&error), error);
   ROBOCAL_CHECK(input.sensor != nullptr, "input.sensor is null");
@@ -192,9 +200,7 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
                                        << input.captures.size() << " captures");
 
   BiasCorrectedCalibration out;
-  StatusOr<CalibrationResult> first = Calibrate(input, options);
-  if (!first.ok()) return first.status();
-  out.result = std::move(first).value();
+  out.result = std::move(raw_fit);
   out.bias.sigma0_uncorrected = out.result.sigma0;
 
   std::unordered_map<int, const ControlPoint*> by_id;
@@ -242,6 +248,8 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     if (!next.ok()) {
       return next.status().WithPrefix("bias-correction round " + std::to_string(round) + ": ");
     }
+    next->rejected_points = std::move(out.result.rejected_points);
+    next->rejected_captures = std::move(out.result.rejected_captures);
     out.result = std::move(next).value();
     out.bias.rounds = round;
   }

@@ -23,6 +23,11 @@ StatusOr<std::vector<std::string>> EstimatedParameterNames(const Dataset& datase
 Status CheckCameraCalibrationInput(const Dataset& dataset, const CameraCalibrationJob& job) {
   StatusOr<std::unique_ptr<ProjectiveSensor>> camera = DatasetCamera(dataset);
   if (!camera.ok()) return camera.status();
+  return CheckCameraCalibrationInput(dataset, **camera, job);
+}
+
+Status CheckCameraCalibrationInput(const Dataset& dataset, const ProjectiveSensor& camera,
+                                   const CameraCalibrationJob& job) {
   // The target definition is checked by its plugin even when explicit
   // control points make it unnecessary for pre-extracted captures.
   if (!dataset.target.plugin.empty() && !dataset.target.definition_file.empty()) {
@@ -45,12 +50,12 @@ Status CheckCameraCalibrationInput(const Dataset& dataset, const CameraCalibrati
       }
     }
   }
-  StatusOr<SystemState> start = CameraStartState(dataset, **camera);
+  StatusOr<SystemState> start = CameraStartState(dataset, camera);
   if (!start.ok()) return start.status();
   StatusOr<std::vector<std::string>> estimated = EstimatedParameterNames(dataset, *start, job);
   if (!estimated.ok()) return estimated.status();
   CalibrationProblemInput input;
-  input.sensor = camera->get();
+  input.sensor = &camera;
   input.start = std::move(start).value();
   input.estimated = std::move(estimated).value();
   input.control_points = std::move(control_points).value();
@@ -63,14 +68,23 @@ StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
                                                     const CameraCalibrationJob& job,
                                                     PipelineStage* stage) {
   ROBOCAL_CHECK(dataset != nullptr, "null dataset");
+  if (stage != nullptr) *stage = PipelineStage::kInput;
+  StatusOr<std::unique_ptr<ProjectiveSensor>> camera = DatasetCamera(*dataset);
+  if (!camera.ok()) return camera.status();
+  return RunCameraCalibration(dataset, std::move(camera).value(), job, stage);
+}
+
+StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
+                                                    std::unique_ptr<ProjectiveSensor> camera,
+                                                    const CameraCalibrationJob& job,
+                                                    PipelineStage* stage) {
+  ROBOCAL_CHECK(dataset != nullptr && camera != nullptr, "null dataset or camera");
   PipelineStage ignored;
   if (stage == nullptr) stage = &ignored;
   *stage = PipelineStage::kInput;
-  ROBOCAL_RETURN_IF_ERROR(CheckCameraCalibrationInput(*dataset, job));
+  ROBOCAL_RETURN_IF_ERROR(CheckCameraCalibrationInput(*dataset, *camera, job));
   CameraCalibrationRun run;
-  StatusOr<std::unique_ptr<ProjectiveSensor>> camera = DatasetCamera(*dataset);
-  if (!camera.ok()) return camera.status();
-  run.sensor = std::move(camera).value();
+  run.sensor = std::move(camera);
 
   // Detection of the image captures (raw ellipse centres for circles).
   std::set<std::string> detected;
@@ -118,11 +132,17 @@ StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
     any_corrected |= correct;
   }
   if (job.bias_correction && any_corrected && HasCircularMarks(input.control_points)) {
-    StatusOr<BiasCorrectedCalibration> corrected =
-        CalibrateWithCircleBiasCorrection(input, job.options, bias_options);
+    // The gross errors are found on the raw centres (a bias is below 0.2 px),
+    // the bias-correction rounds then run on the inliers.
+    StatusOr<GrossErrorScreening> screening =
+        ScreenGrossErrors(input, job.options, job.outlier_rejection);
+    if (!screening.ok()) return screening.status();
+    StatusOr<BiasCorrectedCalibration> corrected = CalibrateWithCircleBiasCorrection(
+        screening->inliers, job.options, bias_options, std::move(screening->fit));
     if (!corrected.ok()) return corrected.status();
     run.bias = corrected->bias;
-    run.result = std::move(corrected->result);  // its notes end with the correction summary
+    run.result = std::move(corrected->result);
+    NoteGrossErrors(job.outlier_rejection, screening->tested, &run.result);
   } else {
     StatusOr<CalibrationResult> result =
         CalibrateWithOutlierRejection(input, job.options, job.outlier_rejection);

@@ -50,10 +50,35 @@ struct OutlierRejectionOptions {
   bool IsValid(std::string* error) const;
 };
 
-// Calibrate() with gross-error detection (see above). The result lists the
-// rejected points and captures and says so in its notes; with
-// options.enabled = false it is Calibrate()'s result (plus the sigma_0
-// warning).
+// What the gross-error detection (steps 1-3 above) leaves: the last
+// Gauss-Markov fit with its rejected points and captures, and the input it
+// was fitted on (`input` without them; the captures keep their indices, a
+// rejected capture has no points). `tested`: the robust fit and the
+// rejection rounds ran (step 1 found a point above the critical value or
+// sigma_0^ far above the stated precision).
+struct GrossErrorScreening {
+  CalibrationResult fit;
+  CalibrationProblemInput inliers;
+  bool tested = false;
+};
+
+// Steps 1-3 above without the notes of NoteGrossErrors. With
+// rejection.enabled = false: Calibrate(input) and `input`.
+StatusOr<GrossErrorScreening> ScreenGrossErrors(const CalibrationProblemInput& input,
+                                                const CalibrationOptions& options,
+                                                const OutlierRejectionOptions& rejection);
+
+// The notes of a screening on the result that ends it: when `tested`, the
+// numbers rejected and one line per rejected capture (result->rejected_*),
+// then the warning when sigma_0^ exceeds sigma0_warning_factor x the stated
+// precision.
+void NoteGrossErrors(const OutlierRejectionOptions& rejection, bool tested,
+                     CalibrationResult* result);
+
+// Calibrate() with gross-error detection: ScreenGrossErrors, then
+// NoteGrossErrors on its fit. The result lists the rejected points and
+// captures and says so in its notes; with options.enabled = false it is
+// Calibrate()'s result (plus the sigma_0 warning).
 StatusOr<CalibrationResult> CalibrateWithOutlierRejection(
     const CalibrationProblemInput& input, const CalibrationOptions& options,
     const OutlierRejectionOptions& rejection);

@@ -126,4 +126,11 @@ StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
     const CalibrationProblemInput& input, const CalibrationOptions& options,
     const BiasCorrectionOptions& bias_options);
 
+// The bias-correction rounds above from `raw_fit`, a Calibrate() of `input`
+// on the raw points already made (the last fit of the gross-error screening,
+// gross_errors.h, whose rejected points and captures the result keeps).
+StatusOr<BiasCorrectedCalibration> CalibrateWithCircleBiasCorrection(
+    const CalibrationProblemInput& input, const CalibrationOptions& options,
+    const BiasCorrectionOptions& bias_options, CalibrationResult raw_fit);
+
 }  // namespace robocal

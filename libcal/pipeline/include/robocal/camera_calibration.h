@@ -8,10 +8,10 @@
 //           --> the estimated set: the defaults of the parameter blocks,
 //               then the dataset's calibration.fix/free, then the job's
 //           --> initialisation of hand-eye and world-base poses (Section 5.4)
-//           --> the Gauss-Markov adjustment (calibration.h), with the
-//               circle-centre bias correction rounds for circular marks
-//               detected in images (Section 5.6), else with gross-error
-//               detection (gross_errors.h)
+//           --> the Gauss-Markov adjustment (calibration.h) with
+//               gross-error detection (gross_errors.h), then, for circular
+//               marks detected in images, the circle-centre bias correction
+//               rounds on the inliers (Section 5.6)
 //           --> the result.
 // No knowledge of a particular sensor or target lives here: defaults and
 // start values come from the plugins and the parameter-block registry.
@@ -43,8 +43,8 @@ struct CameraCalibrationJob {
   // simulated dataset holds projected circle centres already).
   bool bias_correction = true;
   bool correct_pre_extracted = false;
-  // Gross-error detection (gross_errors.h) of the adjustment without the
-  // circle-centre bias correction.
+  // Gross-error detection (gross_errors.h), before any circle-centre bias
+  // correction.
   OutlierRejectionOptions outlier_rejection;
 };
 
@@ -66,11 +66,20 @@ struct CameraCalibrationRun {
 // checked by the loader (readable PNG header, size = sensor.image_size_px);
 // their detection is not a check. RunCameraCalibration() starts with it.
 Status CheckCameraCalibrationInput(const Dataset& dataset, const CameraCalibrationJob& job);
+// The same with the dataset's camera already created (DatasetCamera).
+Status CheckCameraCalibrationInput(const Dataset& dataset, const ProjectiveSensor& camera,
+                                   const CameraCalibrationJob& job);
 
 // Runs the pipeline on `dataset` (image captures get their detected points
 // in place). On failure *stage (may be null) says where; the message names the
 // dataset, the field or the capture.
 StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
+                                                    const CameraCalibrationJob& job,
+                                                    PipelineStage* stage = nullptr);
+// The same with the dataset's camera already created (DatasetCamera); the
+// run owns it.
+StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
+                                                    std::unique_ptr<ProjectiveSensor> camera,
                                                     const CameraCalibrationJob& job,
                                                     PipelineStage* stage = nullptr);
 
