@@ -3,6 +3,7 @@
 // transform, and the corrections v of eqs. (38)-(39) against the condition.
 #include "robocal/scan_plane_cost.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -78,6 +79,85 @@ TEST(ScanPlaneCost, HandEyeOnlyJacobianAMatchesCentralDifferences) {
     ASSERT_EQ(cost.parameter_block_sizes().size(), 3u);
     ExpectWithinCentralDifferences(cost,
                                    {PoseBlock(s.hand_eye), PoseBlock(s.world_base[0]), SomeDepthErrors()});
+  }
+}
+
+// Test effects at the pose chain's two hooks: q_i' = q_i + g_i q_i^2 (joint
+// space, one g per joint) and Delta'_c = Delta_c + (c + 1) t h (kinematic
+// parameters, one h for all, t the capture time).
+class SquaredJointEffect : public JointSpaceEffect {
+ public:
+  void Evaluate(const double* g, const EffectContext& context, double* delta,
+                double* d_delta_d_g) const override {
+    const int n = context.num_joints;
+    for (int i = 0; i < n; ++i) {
+      const double q = context.joints[i];
+      delta[i] = g[i] * q * q;
+      if (d_delta_d_g == nullptr) continue;
+      for (int c = 0; c < n; ++c) d_delta_d_g[i * n + c] = c == i ? q * q : 0.0;
+    }
+  }
+};
+class LinearDriftEffect : public KinematicParameterEffect {
+ public:
+  void Evaluate(const double* h, const EffectContext& context, double* delta,
+                double* d_delta_d_h) const override {
+    const int m = kParametersPerJoint * context.num_joints;
+    for (int c = 0; c < m; ++c) {
+      delta[c] = (c + 1) * context.time_s * h[0];
+      if (d_delta_d_h != nullptr) d_delta_d_h[c] = (c + 1) * context.time_s;
+    }
+  }
+};
+
+// Issue 22: the scan conditions take the pose chain's effect hooks (the
+// chain of the reprojection cost): d_k at q', Delta', and d d_k / d p_e by
+// the chain rule through the offset slots, against central differences; the
+// effect moves the conditions.
+TEST(ScanPlaneCost, ChainEffectJacobiansMatchCentralDifferences) {
+  testing::ScanSceneOptions options;
+  options.seed = 24;
+  options.scans_per_station = 2;
+  options.points_per_scan = 40;
+  options.noise_m = 0.5e-3;
+  const testing::ScanScene scene = testing::MakeScanScene(options);
+  const SystemState& s = scene.truth;
+  const SquaredJointEffect joint_effect;
+  const LinearDriftEffect drift_effect;
+  const int n = s.robot.NumJoints();
+  std::vector<double> g(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) g[static_cast<size_t>(i)] = 1e-3 * (i + 1) * (i % 2 == 0 ? 1 : -1);
+  const std::vector<double> h = {2e-5};
+  for (size_t j = 0; j < scene.scans.size(); ++j) {
+    const ScanObservations& scan = scene.scans[j];
+    const std::vector<double> sqrt_weights(scan.points_s.size(), 1.0);
+    ScanPlaneCost plain(scene.sensor, &s.robot, *scan.joints, PlanesOfFaces(scene.target->Faces()),
+                        scan.points_s, scan.faces, sqrt_weights);
+    ScanPlaneCost cost(scene.sensor, &s.robot, *scan.joints, PlanesOfFaces(scene.target->Faces()),
+                       scan.points_s, scan.faces, sqrt_weights);
+    cost.SetContext(scan.station, static_cast<int>(j), 3.0 + static_cast<double>(j));
+    EffectHooks joint_hook;
+    joint_hook.joint = &joint_effect;
+    joint_hook.size = n;
+    EffectHooks drift_hook;
+    drift_hook.kinematic = &drift_effect;
+    drift_hook.size = 1;
+    cost.AddEffect(joint_hook);
+    cost.AddEffect(drift_hook);
+    ASSERT_EQ(cost.parameter_block_sizes().size(), 6u);
+    ExpectWithinCentralDifferences(cost, {PoseBlock(s.hand_eye), PoseBlock(s.world_base[0]),
+                                          s.offsets, SomeDepthErrors(), g, h});
+    const std::vector<double> he = PoseBlock(s.hand_eye), wb = PoseBlock(s.world_base[0]);
+    const std::vector<double> depth = SomeDepthErrors();
+    const double* with[6] = {he.data(), wb.data(), s.offsets.data(), depth.data(), g.data(), h.data()};
+    std::vector<double> with_effect(scan.points_s.size()), without(scan.points_s.size());
+    ASSERT_TRUE(cost.Evaluate(with, with_effect.data(), nullptr));
+    ASSERT_TRUE(plain.Evaluate(with, without.data(), nullptr));
+    double largest_change = 0.0;
+    for (size_t k = 0; k < with_effect.size(); ++k) {
+      largest_change = std::max(largest_change, std::abs(with_effect[k] - without[k]));
+    }
+    EXPECT_GT(largest_change, 1e-4) << "the effects do not move the conditions";
   }
 }
 

@@ -3,7 +3,10 @@
 # (eq. 28, Section 6.3), start values, result files.
 robocal_add_module(NAME adjustment
   SOURCES
+    src/pose_chain.cc
     src/reprojection_cost.cc
+    src/finish_result.cc
+    src/model_effects.cc
     src/gauss_markov.cc
     src/initialization.cc
     src/result_io.cc
@@ -15,6 +18,8 @@ robocal_add_module(NAME adjustment
   DEPENDS util geometry kinematics sensor scene estimation
   PUBLIC_LIBRARIES Ceres::ceres
   PRIVATE_LIBRARIES ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
-# The reprojection cost's Jet kernels, without UBSan in sanitized trees
+# The reprojection cost's Jet kernels (and the pose chain's Jets they use),
+# without UBSan in sanitized trees
 # (cmake/RobocalSanitizers.cmake, robocal_exclude_from_ubsan).
+robocal_exclude_from_ubsan(src/pose_chain.cc)
 robocal_exclude_from_ubsan(src/reprojection_cost.cc)

@@ -6,6 +6,9 @@
 #include <memory>
 
 #include "adjustment_helpers.h"
+#include "finish_result.h"
+#include "model_effects.h"
+#include "pose_chain.h"
 #include "robocal/adjustment_problem.h"
 #include "robocal/adjustment_statistics.h"
 #include "robocal/kinematics.h"
@@ -16,6 +19,9 @@ namespace robocal {
 namespace {
 
 using adjustment_internal::Clock;
+using cost_internal::PoseChain;
+using adjustment_internal::FinishResult;
+using adjustment_internal::RecordSolve;
 using adjustment_internal::SecondsSince;
 
 std::string ScanLabel(const ScanObservations& scan, size_t j) {
@@ -38,9 +44,38 @@ struct PointState {
   bool Used(size_t j, size_t k) const { return face[j][k] >= 0 && selected[j][k]; }
 };
 
-Rigid3d FlangePose(const ScanObservations& scan, const SystemState& state) {
-  return scan.T_b_t ? *scan.T_b_t : state.T_b_t(*scan.joints);
-}
+// T_s_w of each scan at a state through the pose chain of its conditions
+// (pose_chain.h: T_s_t * T_t_b(q', Delta') * T_b_w with the model
+// extensions' hooks; effect context: the scan's station and index, time =
+// index).
+class ScanPoses {
+ public:
+  ScanPoses(const ScanCalibrationInput& input, const adjustment_internal::ModelEffects& effects)
+      : labels_(effects.labels) {
+    for (size_t j = 0; j < input.scans.size(); ++j) {
+      const ScanObservations& scan = input.scans[j];
+      chains_.push_back(scan.T_b_t ? PoseChain(*scan.T_b_t)
+                                   : PoseChain(&input.start.robot, *scan.joints));
+      chains_.back().SetContext(scan.station, static_cast<int>(j), static_cast<double>(j));
+      for (const EffectHooks& hook : effects.hooks) chains_.back().AddEffect(hook);
+      stations_.push_back(scan.station);
+    }
+  }
+
+  Rigid3d SensorFromWorld(const SystemState& state, size_t j) const {
+    const double* parameters[3] = {state.hand_eye.data(),
+                                   state.world_base.at(static_cast<size_t>(stations_[j])).data(),
+                                   state.offsets.data()};
+    std::vector<const double*> effect_parameters;
+    for (const std::string& label : labels_) effect_parameters.push_back(state.extensions.at(label).data());
+    return chains_[j].SensorFromWorld(parameters, effect_parameters.data());
+  }
+
+ private:
+  std::vector<PoseChain> chains_;
+  std::vector<int> stations_;
+  std::vector<std::string> labels_;
+};
 
 const double* IntrinsicsOf(const SystemState& state) {
   return state.intrinsics.empty() ? nullptr : state.intrinsics.data();
@@ -48,14 +83,13 @@ const double* IntrinsicsOf(const SystemState& state) {
 
 // Re-assigns the points of scans without given faces (all with
 // reassign_given) at `state`; returns how many changed.
-int AssignFaces(const ScanCalibrationInput& input, const SystemState& state, bool reassign_given,
-                PointState* points) {
+int AssignFaces(const ScanCalibrationInput& input, const ScanPoses& poses, const SystemState& state,
+                bool reassign_given, PointState* points) {
   int changed = 0;
   for (size_t j = 0; j < input.scans.size(); ++j) {
     const ScanObservations& scan = input.scans[j];
     if (!scan.faces.empty() && !reassign_given) continue;
-    const Rigid3d T_w_s =
-        SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station)).Inverse();
+    const Rigid3d T_w_s = poses.SensorFromWorld(state, j).Inverse();
     for (size_t k = 0; k < scan.points_s.size(); ++k) {
       Eigen::Vector3d p_s;
       input.sensor->CorrectPoint(IntrinsicsOf(state), scan.points_s[k], &p_s, nullptr, nullptr);
@@ -72,13 +106,12 @@ int AssignFaces(const ScanCalibrationInput& input, const SystemState& state, boo
 }
 
 // B_k at (x, l^_k) and w_k = 1 / (B_k Q_ll,k B_k^T); returns max |w_new / w_old - 1|.
-double UpdateWeights(const ScanCalibrationInput& input, const SystemState& state,
-                     PointState* points) {
+double UpdateWeights(const ScanCalibrationInput& input, const ScanPoses& poses,
+                     const SystemState& state, PointState* points) {
   double change = 0.0;
   for (size_t j = 0; j < input.scans.size(); ++j) {
     const ScanObservations& scan = input.scans[j];
-    const Rigid3d T_s_w =
-        SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station));
+    const Rigid3d T_s_w = poses.SensorFromWorld(state, j);
     for (size_t k = 0; k < scan.points_s.size(); ++k) {
       const int face = points->face[j][k];
       if (face < 0) continue;
@@ -116,14 +149,14 @@ double WhitenedDistance(const ScanCalibrationInput& input, const SystemState& st
 
 // The Gaussian-consistent selection (scan_point_selection.h) over every
 // point with a face at `state`; returns how many changed, *scale gets s.
-int SelectPoints(const ScanCalibrationInput& input, const SystemState& state,
-                 const ScanPointSelection& selection, PointState* points, double* scale) {
+int SelectPoints(const ScanCalibrationInput& input, const ScanPoses& poses,
+                 const SystemState& state, const ScanPointSelection& selection,
+                 PointState* points, double* scale) {
   std::vector<double> whitened;
   std::vector<std::pair<size_t, size_t>> where;
   for (size_t j = 0; j < input.scans.size(); ++j) {
     const ScanObservations& scan = input.scans[j];
-    const Rigid3d T_s_w =
-        SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station));
+    const Rigid3d T_s_w = poses.SensorFromWorld(state, j);
     for (size_t k = 0; k < scan.points_s.size(); ++k) {
       if (points->face[j][k] < 0) continue;
       whitened.push_back(WhitenedDistance(input, state, T_s_w, *points, j, k));
@@ -151,13 +184,12 @@ double LinearisedCondition(const ScanCalibrationInput& input, const SystemState&
 
 // Eqs. (38)-(39) at x: k = -w (f + B (m - l^)), v = Q B^T k; l^ = m + v.
 // Returns max |l^_new - l^_old| (m).
-double UpdateCorrections(const ScanCalibrationInput& input, const SystemState& state,
-                         PointState* points) {
+double UpdateCorrections(const ScanCalibrationInput& input, const ScanPoses& poses,
+                         const SystemState& state, PointState* points) {
   double change = 0.0;
   for (size_t j = 0; j < input.scans.size(); ++j) {
     const ScanObservations& scan = input.scans[j];
-    const Rigid3d T_s_w =
-        SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station));
+    const Rigid3d T_s_w = poses.SensorFromWorld(state, j);
     for (size_t k = 0; k < scan.points_s.size(); ++k) {
       if (!points->Used(j, k)) continue;
       const double lagrange =
@@ -174,6 +206,7 @@ double UpdateCorrections(const ScanCalibrationInput& input, const SystemState& s
 struct ScanBlocks {
   int hand_eye = -1, offsets = -1, intrinsics = -1;
   std::vector<int> world_base;
+  adjustment_internal::ModelEffects effects;  // the pose chain's hooks
 };
 
 // One ScanPlaneCost per scan over its assigned points; returns the term's scan
@@ -206,10 +239,13 @@ void AddScanTerms(const ScanCalibrationInput& input, const PointState& points,
                    : new ScanPlaneCost(input.sensor, &state.robot, *scan.joints, planes,
                                        std::move(measured), std::move(face), term.sqrt_weights);
     cost->SetMisclosureTerms(std::move(constant_terms));
+    cost->SetContext(scan.station, static_cast<int>(j), static_cast<double>(j));
+    for (const EffectHooks& hook : blocks.effects.hooks) cost->AddEffect(hook);
     term.cost = cost;
     term.blocks = {blocks.hand_eye, blocks.world_base[static_cast<size_t>(scan.station)]};
     if (!scan.T_b_t) term.blocks.push_back(blocks.offsets);
     if (blocks.intrinsics >= 0) term.blocks.push_back(blocks.intrinsics);
+    term.blocks.insert(term.blocks.end(), blocks.effects.blocks.begin(), blocks.effects.blocks.end());
     problem->AddTerm(std::move(term));
     term_points->push_back(std::move(used));
   }
@@ -250,10 +286,6 @@ Status ValidateScanCalibrationInput(const ScanCalibrationInput& input) {
                          std::to_string(state.intrinsics.size()) + " interior parameters, sensor \"" +
                          input.sensor->Name() + "\" expects " +
                          std::to_string(input.sensor->NumParameters()));
-  }
-  if (!state.extensions.empty()) {
-    return Status::Error("scan calibration: model extension " + state.extensions.begin()->first +
-                         " is enabled; the point-to-plane conditions have no extension hooks yet");
   }
   if (input.faces.empty()) return Status::Error("scan calibration: the target has no faces");
   for (size_t f = 0; f < input.faces.size(); ++f) {
@@ -348,6 +380,11 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     state.offsets.assign(static_cast<size_t>(kParametersPerJoint * state.robot.NumJoints()), 0.0);
   }
   const std::vector<WorldPlane> planes = PlanesOfFaces(input.faces);
+  const StatusOr<adjustment_internal::ModelEffects> effects = adjustment_internal::FindModelEffects(
+      ParameterBlocksOf(&state), input.HandEyeOnly(), /*chain_only=*/true, "scan calibration",
+      "scans");
+  if (!effects.ok()) return effects.status();
+  const ScanPoses poses(input, *effects);
 
   // Stochastic model: Q_ll,k = C_k / sigma_ref^2 (or I).
   const double reference_variance = ReferenceVariance(input, options.sensor_covariance);
@@ -372,8 +409,8 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
                                         [&](const ScanObservations& scan) {
                                           return scan.faces.empty() || options.reassign_given;
                                         });
-  if (any_assigned) AssignFaces(input, state, options.reassign_given, &points);
-  UpdateWeights(input, state, &points);
+  if (any_assigned) AssignFaces(input, poses, state, options.reassign_given, &points);
+  UpdateWeights(input, poses, state, &points);
 
   std::unique_ptr<AdjustmentProblem> problem;
   std::vector<std::vector<int>> term_points;
@@ -404,6 +441,11 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     for (size_t l = 0; l < state.world_base.size(); ++l) {
       blocks.world_base.push_back(problem->FindBlock("world_base[" + std::to_string(l) + "]"));
     }
+    StatusOr<adjustment_internal::ModelEffects> term_effects =
+        adjustment_internal::FindModelEffects(problem->Blocks(), input.HandEyeOnly(), true,
+                                              "scan calibration", "scans");
+    if (!term_effects.ok()) return term_effects.status();
+    blocks.effects = std::move(term_effects).value();
     term_points.clear();
     AddScanTerms(input, points, blocks, planes, problem.get(), &term_points);
     if (problem->Terms().empty()) {
@@ -415,33 +457,28 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     if (!summary->usable) {
       return Status::Error("scan calibration: the adjustment failed: " + summary->message);
     }
-    result.iterations += summary->iterations;
-    result.converged = summary->converged;
-    result.solver_message = summary->message;
-    result.linear_solver = summary->linear_solver;
-    result.timings.jacobian_s += summary->jacobian_s;
-    result.timings.solve_s += summary->solve_s;
+    RecordSolve(*summary, &result);
 
     // At x^: the corrected observations l^ (eqs. 38-39), the assignment, B
     // and the weights there; converged when none of them changes.
-    const double correction_change = UpdateCorrections(input, state, &points);
+    const double correction_change = UpdateCorrections(input, poses, state, &points);
     const bool reassign = any_assigned && !faces_settled && outer < options.max_reassignments;
-    const int changed = reassign ? AssignFaces(input, state, options.reassign_given, &points) : 0;
+    const int changed = reassign ? AssignFaces(input, poses, state, options.reassign_given, &points) : 0;
     if (reassign) result.correspondence_changes.push_back(changed);
     faces_settled = faces_settled || (reassign && changed == 0);
     // The Gaussian-consistent point selection, iterated with the refit and
     // kept, as the faces, after max_reassignments outer iterations.
     int selection_changed = 0;
     if (options.selection.rule == ScanPointRule::kGaussian && outer < options.max_reassignments) {
-      UpdateWeights(input, state, &points);
-      selection_changed = SelectPoints(input, state, options.selection, &points, &selection_scale);
+      UpdateWeights(input, poses, state, &points);
+      selection_changed = SelectPoints(input, poses, state, options.selection, &points, &selection_scale);
     }
     if (reassign && outer + 1 == options.max_reassignments && changed > 0) {
       result.notes.push_back("faces kept after " + std::to_string(options.max_reassignments) +
                              " re-assignments; " + std::to_string(changed) +
                              " point(s) changed face in the last one (near face edges)");
     }
-    const double weight_change = UpdateWeights(input, state, &points);
+    const double weight_change = UpdateWeights(input, poses, state, &points);
     outer_converged = changed == 0 && selection_changed == 0 &&
                       weight_change < options.weight_tolerance &&
                       correction_change < options.correction_tolerance_m;
@@ -452,10 +489,6 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     result.notes.push_back("the outer iterations (weights B Q B^T, correspondences) did not settle in " +
                            std::to_string(options.max_outer_iterations) + " iterations");
   }
-  result.estimated_names = problem->EstimatedNames();
-  result.num_observations = problem->NumObservationRows();
-  result.num_unknowns = problem->NumUnknowns();
-  result.redundancy = problem->Redundancy();
 
   // Statistics at x^ (eqs. 37, 40), corrections of the observations (38, 39).
   const Clock::time_point covariance_start = Clock::now();
@@ -473,8 +506,7 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     const ResidualTerm& term = problem->Terms()[t];
     const size_t j = static_cast<size_t>(term.capture);
     const ScanObservations& scan = input.scans[j];
-    const Rigid3d T_s_w =
-        SensorFromWorld(state.T_s_t(), FlangePose(scan, state), state.T_b_w(scan.station));
+    const Rigid3d T_s_w = poses.SensorFromWorld(state, j);
     for (int i = 0; i < term.NumObservations(); ++i) {
       const size_t k = static_cast<size_t>(term_points[t][static_cast<size_t>(i)]);
       ScanPointResidual r;
@@ -509,19 +541,8 @@ StatusOr<CalibrationResult> CalibrateScans(const ScanCalibrationInput& input,
     }
     result.notes.push_back(text);
   }
-  const StatusOr<EstimationStatistics> statistics =
-      EstimateStatistics(linearization.N, linearization.weighted_square_sum, result.redundancy,
-                         result.estimated_names, options.adjustment.degeneracy_threshold);
-  if (!statistics.ok()) return statistics.status();
   // Q_ll is dimensionless (C / sigma_ref^2), the conditions are metres: sigma0 in m.
-  result.sigma0 = statistics->sigma0;
-  result.smallest_relative_eigenvalue = statistics->relative_min_eigenvalue;
-  result.covariance = statistics->covariance;
-  result.correlation = statistics->correlation;
-  result.F_threshold_alpha_01 = statistics->F_threshold_alpha_01;
-  result.F_threshold_alpha_001 = statistics->F_threshold_alpha_001;
-  result.parameters = ParameterStatistics(state, problem->FreeIndex(), result.covariance,
-                                          result.redundancy, options.adjustment.significance_alpha);
+  ROBOCAL_RETURN_IF_ERROR(FinishResult(*problem, linearization, options.adjustment, &result));
   result.timings.covariance_s = SecondsSince(covariance_start);
   result.timings.total_s = SecondsSince(start_time);
   if (at_solution != nullptr) {

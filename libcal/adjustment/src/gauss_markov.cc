@@ -13,6 +13,8 @@
 #include <ceres/loss_function.h>
 
 #include "adjustment_helpers.h"
+#include "finish_result.h"
+#include "model_effects.h"
 #include "robocal/adjustment_problem.h"
 #include "robocal/adjustment_statistics.h"
 #include "robocal/calibration.h"
@@ -23,6 +25,8 @@ namespace robocal {
 namespace {
 
 using adjustment_internal::Clock;
+using adjustment_internal::FinishResult;
+using adjustment_internal::RecordSolve;
 using adjustment_internal::SecondsSince;
 
 std::string CaptureLabel(const CaptureObservations& capture, size_t j) {
@@ -51,27 +55,11 @@ StatusOr<CameraBlocks> FindCameraBlocks(const AdjustmentProblem& problem, int nu
   }
   ROBOCAL_CHECK(blocks.hand_eye >= 0 && blocks.offsets >= 0 && blocks.intrinsics >= 0,
                 "the built-in blocks are missing");
-  for (size_t b = 0; b < problem.Blocks().size(); ++b) {
-    const ParameterBlock& block = problem.Blocks()[b];
-    const ParameterBlockKind& kind = KindOf(block);
-    CaptureReprojectionCost::Effect hook;
-    hook.joint = kind.JointEffect();
-    hook.target = kind.TargetEffect();
-    hook.pixel = kind.PixelEffect();
-    hook.kinematic = kind.KinematicEffect();
-    hook.size = block.Size();
-    if (hook.joint == nullptr && hook.target == nullptr && hook.pixel == nullptr &&
-        hook.kinematic == nullptr) {
-      continue;
-    }
-    if ((hook.joint != nullptr || hook.kinematic != nullptr) && hand_eye_only) {
-      return Status::Error("calibration: model extension " + block.label +
-                           " acts on the joint readings or the kinematic parameters; the "
-                           "captures give flange poses");
-    }
-    blocks.effects.push_back(static_cast<int>(b));
-    blocks.effect_hooks.push_back(hook);
-  }
+  StatusOr<adjustment_internal::ModelEffects> effects = adjustment_internal::FindModelEffects(
+      problem.Blocks(), hand_eye_only, /*chain_only=*/false, "calibration", "captures");
+  if (!effects.ok()) return effects.status();
+  blocks.effects = std::move(effects->blocks);
+  blocks.effect_hooks = std::move(effects->hooks);
   return blocks;
 }
 
@@ -140,25 +128,6 @@ Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks&
                      robust_scale > 0.0 ? new ceres::CauchyLoss(robust_scale) : nullptr);
   }
   return Status::Ok();
-}
-
-// Notes for estimates outside the physical range of their block kind.
-void NoteOutOfRange(const AdjustmentProblem& problem, std::vector<std::string>* notes) {
-  for (const ParameterBlock& block : problem.Blocks()) {
-    for (int k = 0; k < block.Size(); ++k) {
-      const size_t i = static_cast<size_t>(k);
-      const double value = block.values[k];
-      if (problem.FreeIndex()[static_cast<size_t>(problem.ParameterIndex(block.names[i]))] < 0) {
-        continue;
-      }
-      if (value < block.lower[i] || value > block.upper[i]) {
-        notes->push_back("warning: " + block.names[i] + " = " + std::to_string(value) + " " +
-                         block.units[i] + " is outside its physical range [" +
-                         std::to_string(block.lower[i]) + ", " + std::to_string(block.upper[i]) +
-                         "] " + block.units[i]);
-      }
-    }
-  }
 }
 
 }  // namespace
@@ -272,20 +241,10 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
   ROBOCAL_RETURN_IF_ERROR(AddReprojectionTerms(input, &problem, &result.notes));
   if (problem.Terms().empty()) return Status::Error("calibration: no observed points in any capture");
   ROBOCAL_RETURN_IF_ERROR(problem.Finalize().WithPrefix("calibration: "));
-  result.estimated_names = problem.EstimatedNames();
-  result.num_observations = problem.NumObservationRows();
-  result.num_unknowns = problem.NumUnknowns();
-  result.redundancy = problem.Redundancy();
 
   const StatusOr<AdjustmentSolveSummary> summary = problem.Solve(options);
   if (!summary.ok()) return summary.status().WithPrefix("calibration: ");
-  result.iterations = summary->iterations;
-  result.converged = summary->converged;
-  result.last_step_in_sigma = summary->last_step_in_sigma;
-  result.solver_message = summary->message;
-  result.linear_solver = summary->linear_solver;
-  result.timings.jacobian_s = summary->jacobian_s;
-  result.timings.solve_s = summary->solve_s;
+  RecordSolve(*summary, &result);
   if (!summary->usable) {
     return Status::Error("calibration: the adjustment failed: " + summary->message);
   }
@@ -312,28 +271,8 @@ StatusOr<CalibrationResult> Calibrate(const CalibrationProblemInput& input,
     }
   }
   result.rms_px = std::sqrt(square_sum_px / num_points);
-  const StatusOr<EstimationStatistics> statistics =
-      EstimateStatistics(linearization.N, linearization.weighted_square_sum, result.redundancy,
-                         result.estimated_names, options.degeneracy_threshold);
-  if (!statistics.ok()) return statistics.status();
-  result.sigma0 = statistics->sigma0;
-  result.smallest_relative_eigenvalue = statistics->relative_min_eigenvalue;
-  result.covariance = statistics->covariance;
-  result.correlation = statistics->correlation;
-  result.F_threshold_alpha_01 = statistics->F_threshold_alpha_01;
-  result.F_threshold_alpha_001 = statistics->F_threshold_alpha_001;
-  result.parameters = ParameterStatistics(state, problem.FreeIndex(), result.covariance,
-                                          result.redundancy, options.significance_alpha);
-  result.undetermined =
-      UndeterminedParameters(result.parameters, problem.FreeIndex(), linearization.N,
-                             result.covariance, result.sigma0);
-  for (const UndeterminedParameter& parameter : result.undetermined) {
-    const auto it = std::find_if(result.parameters.begin(), result.parameters.end(),
-                                 [&](const ParameterEstimate& p) { return p.name == parameter.name; });
-    result.notes.push_back("warning: " + DescribeUndetermined(parameter, it->unit));
-  }
+  ROBOCAL_RETURN_IF_ERROR(FinishResult(problem, linearization, options, &result));
   result.timings.covariance_s = SecondsSince(covariance_start);
-  NoteOutOfRange(problem, &result.notes);
   if (!result.converged) {
     result.notes.push_back("the adjustment stopped without converging: " + summary->message);
   }

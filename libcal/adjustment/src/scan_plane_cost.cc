@@ -1,8 +1,7 @@
 #include "robocal/scan_plane_cost.h"
 
+#include "pose_chain.h"
 #include "pose_jets.h"
-#include "robocal/kinematics.h"
-#include "robocal/reprojection_cost.h"  // kPoseJetSize
 #include "robocal/status.h"
 
 namespace robocal {
@@ -11,8 +10,8 @@ namespace {
 using cost_internal::kHandEyeSlot;
 using cost_internal::kOffsetSlot;
 using cost_internal::kWorldBaseSlot;
+using cost_internal::PoseChain;
 using cost_internal::PoseJet;
-using cost_internal::SeedJets;
 
 }  // namespace
 
@@ -31,12 +30,11 @@ ScanPlaneCost::ScanPlaneCost(const PointSensor* sensor, const RobotModel* robot,
                              std::vector<double> sqrt_weights)
     : sensor_(sensor),
       robot_(robot),
-      joints_(std::move(joints)),
+      chain_(std::make_unique<PoseChain>(robot, std::move(joints))),
       planes_(std::move(planes)),
       measured_s_(std::move(measured_s)),
       face_(std::move(face)),
       sqrt_weights_(std::move(sqrt_weights)) {
-  cost_internal::CheckKinematicInputs(robot_, joints_);
   SetBlockSizes();
 }
 
@@ -44,13 +42,15 @@ ScanPlaneCost::ScanPlaneCost(const PointSensor* sensor, const Rigid3d& T_b_t,
                              std::vector<WorldPlane> planes, std::vector<Eigen::Vector3d> measured_s,
                              std::vector<int> face, std::vector<double> sqrt_weights)
     : sensor_(sensor),
-      T_b_t_fixed_(T_b_t),
+      chain_(std::make_unique<PoseChain>(T_b_t)),
       planes_(std::move(planes)),
       measured_s_(std::move(measured_s)),
       face_(std::move(face)),
       sqrt_weights_(std::move(sqrt_weights)) {
   SetBlockSizes();
 }
+
+ScanPlaneCost::~ScanPlaneCost() = default;
 
 void ScanPlaneCost::SetBlockSizes() {
   ROBOCAL_CHECK(sensor_ != nullptr, "null sensor");
@@ -71,7 +71,21 @@ void ScanPlaneCost::SetBlockSizes() {
   if (sensor_->NumParameters() > 0) {
     mutable_parameter_block_sizes()->push_back(sensor_->NumParameters());
   }
+  for (const EffectHooks& effect : chain_->Effects()) {
+    mutable_parameter_block_sizes()->push_back(effect.size);
+  }
   set_num_residuals(NumPoints());
+}
+
+void ScanPlaneCost::AddEffect(const EffectHooks& effect) {
+  ROBOCAL_CHECK(effect.OnChain(), "a scan condition takes joint-space and kinematic-parameter "
+                                  "effects only (the pose chain's hooks)");
+  chain_->AddEffect(effect);
+  SetBlockSizes();
+}
+
+void ScanPlaneCost::SetContext(int station, int scan, double time_s) {
+  chain_->SetContext(station, scan, time_s);
 }
 
 void ScanPlaneCost::SetMisclosureTerms(std::vector<double> constant_terms) {
@@ -81,11 +95,7 @@ void ScanPlaneCost::SetMisclosureTerms(std::vector<double> constant_terms) {
 }
 
 Rigid3d ScanPlaneCost::SensorFromWorld(double const* const* parameters) const {
-  const Rigid3d T_b_t = HasOffsets()
-                            ? ForwardKinematics<double>(*robot_, joints_.data(), parameters[2])
-                            : T_b_t_fixed_;
-  return robocal::SensorFromWorld(RigidFromPose(parameters[0]), T_b_t,
-                                  RigidFromPose(parameters[1]));
+  return chain_->SensorFromWorld(parameters, parameters + FirstEffectBlock());
 }
 
 WorldPlane ScanPlaneCost::PlaneInSensor(const Rigid3d& T_s_w, int k) const {
@@ -133,20 +143,10 @@ bool ScanPlaneCost::Evaluate(double const* const* parameters, double* residuals,
   }
 
   // T_s_w with derivatives w.r.t. (e_s, e_b, Delta), once per scan.
-  const int num_offsets = HasOffsets() ? kParametersPerJoint * robot_->NumJoints() : 0;
-  PoseJet hand_eye[kPoseSize], world_base[kPoseSize];
-  PoseJet offsets[kParametersPerJoint * kMaxJoints];
-  SeedJets(parameters[0], kPoseSize, kHandEyeSlot, hand_eye);
-  SeedJets(parameters[1], kPoseSize, kWorldBaseSlot, world_base);
-  Rigid3<PoseJet> T_b_t;
-  if (HasOffsets()) {
-    SeedJets(parameters[2], num_offsets, kOffsetSlot, offsets);
-    T_b_t = ForwardKinematics<PoseJet>(*robot_, joints_.data(), offsets);
-  } else {
-    T_b_t = T_b_t_fixed_.Cast<PoseJet>();
-  }
-  const Rigid3<PoseJet> T_s_w = robocal::SensorFromWorld(RigidFromPose<PoseJet>(hand_eye), T_b_t,
-                                                         RigidFromPose<PoseJet>(world_base));
+  const int num_offsets = chain_->NumOffsets();
+  PoseChain::EffectDerivatives chain_derivatives;
+  const Rigid3<PoseJet> T_s_w =
+      chain_->SensorFromWorldJet(parameters, parameters + FirstEffectBlock(), &chain_derivatives);
   // Per face: n_s (value, d / d slots 3 x J) and o_s (value, d / d slots 1 x J).
   const size_t num_faces = planes_.size();
   std::vector<Eigen::Vector3d> normal_s(num_faces);
@@ -187,6 +187,14 @@ bool ScanPlaneCost::Evaluate(double const* const* parameters, double* residuals,
       const Eigen::Matrix<double, 1, Eigen::Dynamic> row =
           w * normal_s[f].transpose() * d_point_d_intrinsics;
       for (int c = 0; c < num_intrinsics; ++c) d_intrinsics_out[k * num_intrinsics + c] = row(c);
+    }
+    const std::vector<EffectHooks>& effects = chain_->Effects();
+    for (size_t e = 0; e < effects.size(); ++e) {
+      double* out = jacobians[FirstEffectBlock() + static_cast<int>(e)];
+      if (out == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor>> d_effect(
+          out + k * effects[e].size, 1, effects[e].size);
+      chain_->EffectJacobian<1>(e, chain_derivatives, d_distance, &d_effect);
     }
   }
   return true;

@@ -28,11 +28,14 @@
 // (d r / d Delta' is the offsets block's Jacobian, taken at Delta').
 //
 // Derivatives: T_s_w is evaluated once with ceres::Jet over the 12 + 5 n pose
-// and offset parameters, giving d(R, t)/d(e_s, e_b, Delta); per point
+// and offset parameters (the pose chain with its joint-space and
+// kinematic-parameter hooks, pose_chain.h, shared with the scan conditions
+// of scan_plane_cost.h), giving d(R, t)/d(e_s, e_b, Delta); per point
 //   d p_s / d theta = dR/d theta * p_w + dt/d theta,
 // chained with the sensor's analytic d pixel / d p_s and d pixel / d i.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,6 +51,28 @@ namespace robocal {
 // Number of Jet derivative slots: hand_eye + world_base + offsets of the longest chain.
 constexpr int kPoseJetSize = 2 * kPoseSize + kParametersPerJoint * kMaxJoints;
 
+// One model extension at its hook (parameter_blocks.h); exactly one hook is
+// set, and a parameter block of `size` values goes with it.
+struct EffectHooks {
+  const JointSpaceEffect* joint = nullptr;
+  const TargetSpaceEffect* target = nullptr;
+  const PixelSpaceEffect* pixel = nullptr;
+  int size = 0;
+  const KinematicParameterEffect* kinematic = nullptr;
+
+  // The hooks of `kind` for a block of `size` values.
+  static EffectHooks Of(const ParameterBlockKind& kind, int size);
+  bool HasHook() const {
+    return joint != nullptr || target != nullptr || pixel != nullptr || kinematic != nullptr;
+  }
+  // Acts on the robot's chain (joint readings or kinematic parameters).
+  bool OnChain() const { return joint != nullptr || kinematic != nullptr; }
+};
+
+namespace cost_internal {
+class PoseChain;
+}  // namespace cost_internal
+
 class CaptureReprojectionCost : public ceres::CostFunction {
  public:
   // Kinematic mode: T_b_t = ForwardKinematics(robot, joints, Delta).
@@ -62,24 +87,12 @@ class CaptureReprojectionCost : public ceres::CostFunction {
                           std::vector<Eigen::Vector2d> observed_px,
                           std::vector<double> sqrt_weights);
 
+  ~CaptureReprojectionCost() override;
+
   // One model extension; exactly one hook is set. Appends a parameter block
   // of `size` values. Joint-space and kinematic-parameter effects need
   // kinematic mode.
-  struct Effect {
-    const JointSpaceEffect* joint = nullptr;
-    const TargetSpaceEffect* target = nullptr;
-    const PixelSpaceEffect* pixel = nullptr;
-    int size = 0;
-    const KinematicParameterEffect* kinematic = nullptr;
-
-    // The hooks of `kind` for a block of `size` values.
-    static Effect Of(const ParameterBlockKind& kind, int size);
-    bool HasHook() const {
-      return joint != nullptr || target != nullptr || pixel != nullptr || kinematic != nullptr;
-    }
-    // Acts on the robot's chain (joint readings or kinematic parameters).
-    bool OnChain() const { return joint != nullptr || kinematic != nullptr; }
-  };
+  using Effect = EffectHooks;
   void AddEffect(const Effect& effect);
   // Passed to the effects (EffectContext).
   void SetContext(int station, int capture, double time_s = 0.0);
@@ -99,14 +112,6 @@ class CaptureReprojectionCost : public ceres::CostFunction {
   void SetBlockSizes();
   // Evaluate() without Jacobians: T_s_w in doubles.
   bool EvaluateResiduals(double const* const* parameters, double* residuals) const;
-  EffectContext Context() const;
-  // Delta' = Delta + kinematic-parameter deltas; d Delta' / d p_e (5 n x size,
-  // row-major) per effect.
-  std::vector<double> EffectiveOffsets(double const* const* parameters,
-                                       std::vector<std::vector<double>>* d_offsets) const;
-  // q' = q + joint-space deltas; d q' / d p_e (num_joints x size, row-major) per effect.
-  std::vector<double> EffectiveJoints(double const* const* parameters,
-                                      std::vector<std::vector<double>>* d_joints) const;
   // p_w + target-space deltas, and their d / d p_e when `d_point` is given.
   Eigen::Vector3d EffectivePoint(double const* const* parameters, int k,
                                  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>>* d_point) const;
@@ -117,16 +122,10 @@ class CaptureReprojectionCost : public ceres::CostFunction {
 
   const ProjectiveSensor* sensor_;
   const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
-  std::vector<double> joints_;
-  Rigid3d T_b_t_fixed_;                 // hand-eye-only mode: the given flange pose
+  std::unique_ptr<cost_internal::PoseChain> chain_;  // T_s_w with the effects
   std::vector<Eigen::Vector3d> points_w_;
   std::vector<Eigen::Vector2d> observed_px_;
   std::vector<double> sqrt_weights_;
-  std::vector<Effect> effects_;
-  bool has_joint_effect_ = false, has_target_effect_ = false, has_pixel_effect_ = false;
-  bool has_kinematic_effect_ = false;
-  int station_ = 0, capture_ = 0;
-  double time_s_ = 0.0;
 };
 
 }  // namespace robocal

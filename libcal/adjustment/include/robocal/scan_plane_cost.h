@@ -21,19 +21,28 @@
 //   2  offsets    (5 n) Delta of eqs. (9)-(13)   -- kinematic mode only
 //   2|3 intrinsics (N)  the sensor's interior parameters (block "camera"); absent
 //                       when the sensor has none
+//   then one block per model extension added with AddEffect(), in that order
 // In hand-eye-only mode T_t_b = (T_b_t)^-1 is the given flange pose.
+// Model extensions act through the pose chain's hooks (pose_chain.h, shared
+// with the reprojection cost): T_s_w at q' = q + sum_e delta_e(q; p_e)
+// (joint space) and Delta' = Delta + sum_e delta_e(q, t; p_e) (kinematic
+// parameters). Target-space and sensor-space hooks (pixels) have no meaning
+// for a plane condition and are refused.
 //
 // Derivatives (A of eq. 32): T_s_w with ceres::Jet over the 12 + 5 n pose and
 // offset slots, once per scan; per face d n_s, d o_s; per point
 //   d d_k / d theta = (d n_s / d theta) . p_s,k - d o_s / d theta,
-//   d d_k / d i     = n_s^T d g / d i.
+//   d d_k / d i     = n_s^T d g / d i,
+//   d d_k / d p_e   = d d_k / d q' * d q' / d p_e  (or through Delta').
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 #include <ceres/cost_function.h>
 
+#include "robocal/reprojection_cost.h"  // EffectHooks
 #include "robocal/rigid3.h"
 #include "robocal/robot_model.h"
 #include "robocal/sensor_model.h"
@@ -58,8 +67,16 @@ class ScanPlaneCost : public ceres::CostFunction {
                 std::vector<Eigen::Vector3d> measured_s, std::vector<int> face,
                 std::vector<double> sqrt_weights);
 
+  ~ScanPlaneCost() override;
+
   // c_k per point (metres), constant in x; empty = 0.
   void SetMisclosureTerms(std::vector<double> constant_terms);
+
+  // One model extension with a joint-space or kinematic-parameter hook
+  // (kinematic mode); appends its parameter block of effect.size values.
+  void AddEffect(const EffectHooks& effect);
+  // Passed to the effects (EffectContext).
+  void SetContext(int station, int scan, double time_s = 0.0);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -67,6 +84,7 @@ class ScanPlaneCost : public ceres::CostFunction {
   bool HasOffsets() const { return robot_ != nullptr; }
   int NumPoints() const { return static_cast<int>(measured_s_.size()); }
   int IntrinsicsBlock() const { return HasOffsets() ? 3 : 2; }
+  int FirstEffectBlock() const { return IntrinsicsBlock() + (sensor_->NumParameters() > 0 ? 1 : 0); }
 
   // T_s_w for given parameter blocks.
   Rigid3d SensorFromWorld(double const* const* parameters) const;
@@ -81,8 +99,7 @@ class ScanPlaneCost : public ceres::CostFunction {
 
   const PointSensor* sensor_;
   const RobotModel* robot_ = nullptr;  // null in hand-eye-only mode
-  std::vector<double> joints_;
-  Rigid3d T_b_t_fixed_;
+  std::unique_ptr<cost_internal::PoseChain> chain_;  // T_s_w with the effects
   std::vector<WorldPlane> planes_;
   std::vector<Eigen::Vector3d> measured_s_;
   std::vector<int> face_;
