@@ -52,6 +52,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_parameter_blocks.cc
   test_extension_block.cc
   test_camera_calibration_pipeline.cc
+  test_run_calibration.cc
   test_gross_errors.cc
   test_convergence.cc
   test_adjustment_pinning.cc

@@ -2,7 +2,8 @@
 // the camera-guided robot calibration of paper Section 5.
 //
 //   1. load and validate the dataset (exit 2 on any error in it);
-//   2. the camera-calibration pipeline of libcal (camera_calibration.h):
+//   2. the calibration pipeline of libcal for the dataset's sensor kind
+//      (run_calibration.h); for a camera (camera_calibration.h):
 //      detection of image captures (an image without the target is reported
 //      in one line and skipped), start values from the sensor plugin,
 //      the estimated set (defaults, the dataset's calibration.fix/free, then
@@ -10,8 +11,8 @@
 //      circular marks detected in images, the circle-centre bias correction
 //      (Section 5.6; off with --no-bias-correction);
 //   3. a summary table and result.json (written atomically).
-// A dataset of point clouds (3D sensor) goes through the scan pipeline
-// instead (scan_pipeline.h: reading, matching, preprocessing, Daniilidis
+// For a 3D sensor the scan pipeline
+// (scan_pipeline.h: reading, matching, preprocessing, Daniilidis
 // initialisation, Gauss-Helmert; docs/scan-pipeline.md).
 // A degenerate pose set or a failed adjustment exits with 1 and the message;
 // an adjustment that does not converge writes its result ("converged": false)
@@ -24,11 +25,9 @@
 
 #include "cli_common.h"
 #include "report_command.h"
-#include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
-#include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
-#include "robocal/scan_pipeline.h"
+#include "robocal/run_calibration.h"
 
 namespace robocal::cli {
 namespace {
@@ -95,49 +94,46 @@ void PrintSummary(const CalibrationResult& result, int num_captures) {
       result.timings.total_s);
 }
 
-// The 3D path (paper Section 6): the scan pipeline (scan_pipeline.h).
-void RunCalibrateScans(const CalibrateArguments& args, const Dataset& dataset) {
-  ScanCalibrationJob job;
+// What the scan pipeline did before the adjustment: scans without the
+// object, the matching summary.
+void PrintMatching(const ScanCalibrationRun& run) {
+  double match_seconds = 0.0;
+  for (const ScanCaptureReport& capture : run.captures) {
+    match_seconds += capture.match_seconds;
+    if (!capture.used) {
+      std::cout << capture.cloud_file << ": object not found ("
+                << (capture.message.empty() ? "no match" : capture.message) << "), left out\n";
+    }
+  }
+  std::cout << "matching: object found in " << run.captures.size() - run.NumLeftOut() << " of "
+            << run.captures.size() << " scans, ";
+  int points = 0;
+  for (const ScanObservations& scan : run.input.scans) points += static_cast<int>(scan.points_s.size());
+  std::cout << points << " points after preprocessing, " << match_seconds << " s\n";
+}
+
+// What the camera pipeline did before the adjustment: the detection summary.
+void PrintDetection(const CameraCalibrationRun& run) {
+  if (run.detection.images == 0) return;
+  for (const std::string& line : run.detection.skipped) std::cout << line << ", skipped\n";
+  std::cout << "detection: target found in " << run.detection.detected << " of "
+            << run.detection.images << " images, " << run.detection.points << " points\n";
+}
+
+CalibrationJob JobOf(const CalibrateArguments& args, const std::string& fingerprint) {
+  CalibrationJob job;
   job.fix = args.fix;
   job.free = args.free;
-  job.options.adjustment.max_iterations = args.max_iterations;
-  ParseScanPointRule(args.point_selection, &job.options.selection.rule);  // checked by CLI11
-  PipelineStage stage = PipelineStage::kInput;
-  StatusOr<ScanCalibrationRun> run = RunScanCalibration(dataset, job, &stage);
-  if (!run.ok()) {
-    throw CommandError(stage == PipelineStage::kInput ? kExitBadInput : kExitFailure,
-                       run.message());
-  }
-  const CalibrationResult& result = run->result;
-  if (!args.quiet) {
-    double match_seconds = 0.0;
-    for (const ScanCaptureReport& capture : run->captures) {
-      match_seconds += capture.match_seconds;
-      if (!capture.used) {
-        std::cout << capture.cloud_file << ": object not found ("
-                  << (capture.message.empty() ? "no match" : capture.message) << "), left out\n";
-      }
-    }
-    std::cout << "matching: object found in " << run->captures.size() - run->NumLeftOut()
-              << " of " << run->captures.size() << " scans, ";
-    int points = 0;
-    for (const ScanObservations& scan : run->input.scans) points += static_cast<int>(scan.points_s.size());
-    std::cout << points << " points after preprocessing, " << match_seconds << " s\n";
-    for (const std::string& note : run->initialization_notes) std::cout << note << "\n";
-    for (const std::string& note : result.notes) std::cout << note << "\n";
-    PrintSummary(result, static_cast<int>(run->input.scans.size()));
-  }
-  ThrowIfError(WriteCalibrationResult(result, dataset.path, args.output), kExitBadInput);
-  if (!args.quiet) std::cout << "wrote " << args.output << "\n";
-  if (!args.report_dir.empty()) {
-    WriteReport({args.output, args.report_dir, dataset.path, "", args.quiet, false});
-  }
-  if (!result.converged) {
-    throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
-                                         std::to_string(result.iterations) +
-                                         " iterations; wrote " + args.output +
-                                         " marked \"converged\": false");
-  }
+  job.adjustment.max_iterations = args.max_iterations;
+  job.adjustment.sigma_step_tolerance = args.sigma_step_tolerance;
+  job.dataset_fingerprint = fingerprint;
+  job.camera.bias_correction = !args.no_bias_correction;
+  job.camera.correct_pre_extracted = args.correct_pre_extracted;
+  job.camera.outlier_rejection.enabled = !args.no_outlier_rejection;
+  job.camera.outlier_rejection.alpha = args.outlier_alpha;
+  job.camera.outlier_rejection.sigma0_warning_factor = args.sigma0_warning_factor;
+  ParseScanPointRule(args.point_selection, &job.scan.options.selection.rule);  // checked by CLI11
+  return job;
 }
 
 void RunCalibrate(const CalibrateArguments& args) {
@@ -145,33 +141,9 @@ void RunCalibrate(const CalibrateArguments& args) {
   if (!args.report_dir.empty()) CheckOutput(args.report_dir, {}, OutputKind::kFolder);
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
   CheckOutput(args.output, DatasetInputFiles(args.dataset, &dataset));
-  const std::string fingerprint = DatasetFingerprint(dataset);
-  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
-  if (!sensor->IsProjective()) {
-    RunCalibrateScans(args, dataset);
-    return;
-  }
-  for (const Station& station : dataset.stations) {
-    for (const Capture& capture : station.captures) {
-      if (capture.source == ObservationSource::kCloud) {
-        throw CommandError(kExitBadInput, dataset.path + ": sensor: \"" + sensor->Name() +
-                                              "\" is a camera, but the dataset has "
-                                              "point-cloud captures");
-      }
-    }
-  }
-  CameraCalibrationJob job;
-  job.fix = args.fix;
-  job.free = args.free;
-  job.options.max_iterations = args.max_iterations;
-  job.options.sigma_step_tolerance = args.sigma_step_tolerance;
-  job.bias_correction = !args.no_bias_correction;
-  job.correct_pre_extracted = args.correct_pre_extracted;
-  job.outlier_rejection.enabled = !args.no_outlier_rejection;
-  job.outlier_rejection.alpha = args.outlier_alpha;
-  job.outlier_rejection.sigma0_warning_factor = args.sigma0_warning_factor;
+  const CalibrationJob job = JobOf(args, DatasetFingerprint(dataset));
   PipelineStage stage = PipelineStage::kInput;
-  StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&dataset, job, &stage);
+  StatusOr<CalibrationRun> run = RunCalibration(&dataset, job, &stage);
   if (!run.ok()) {
     // Bad input (the dataset, its files, start values, names) exits with 2;
     // a calibration that fails on good input (degenerate poses, no
@@ -179,20 +151,14 @@ void RunCalibrate(const CalibrateArguments& args) {
     const bool bad_input = stage == PipelineStage::kInput || stage == PipelineStage::kDetection;
     throw CommandError(bad_input ? kExitBadInput : kExitFailure, run.message());
   }
-  if (!args.quiet && run->detection.images > 0) {
-    for (const std::string& line : run->detection.skipped) std::cout << line << ", skipped\n";
-    std::cout << "detection: target found in " << run->detection.detected << " of "
-              << run->detection.images << " images, " << run->detection.points << " points\n";
-  }
+  const CalibrationResult& result = run->Result();
   if (!args.quiet) {
-    for (const std::string& note : run->initialization_notes) std::cout << note << "\n";
-  }
-  run->result.dataset_fingerprint = fingerprint;
-  const CalibrationResult& result = run->result;
-  if (!args.quiet) {
+    if (run->camera) PrintDetection(*run->camera);
+    if (run->scan) PrintMatching(*run->scan);
+    for (const std::string& note : run->InitializationNotes()) std::cout << note << "\n";
     for (const std::string& note : result.notes) std::cout << note << "\n";
-    PrintSummary(result, static_cast<int>(run->input.captures.size()));
-    if (job.outlier_rejection.enabled) {
+    PrintSummary(result, run->NumAdjustedCaptures());
+    if (run->camera && job.camera.outlier_rejection.enabled) {
       std::cout << "gross errors: " << result.rejected_points.size() << " point(s), "
                 << result.rejected_captures.size() << " capture(s) rejected\n";
     }

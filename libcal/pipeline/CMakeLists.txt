@@ -2,7 +2,8 @@
 # sensors and targets through it (robocal/plugin_context.h), and the one
 # calibration pipeline dataset -> start values -> initialisation -> adjustment
 # -> result, for cameras (robocal/camera_calibration.h) and 3D scans
-# (robocal/scan_pipeline.h). The only module, besides app/,
+# (robocal/scan_pipeline.h), chosen by the sensor kind in one entry
+# (robocal/run_calibration.h). The only module, besides app/,
 # that may name GlobalPluginRegistry().
 robocal_add_module(NAME pipeline
   SOURCES
@@ -10,6 +11,7 @@ robocal_add_module(NAME pipeline
     src/pipeline_setup.cc
     src/camera_calibration.cc
     src/scan_pipeline.cc
+    src/run_calibration.cc
     src/simulated_scan_evaluation.cc
   DEPENDS util geometry kinematics pointcloud sensor plugin scene estimation adjustment detection simulation
           evaluation matching)

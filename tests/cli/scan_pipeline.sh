@@ -20,6 +20,18 @@ expect_grep "object found in 15 of 15 scans" "$work/calibrate.out" "every scan m
 expect_grep "correspondences: [0-9]+ re-assigned" "$work/calibrate.out" "re-assignment reported"
 expect_grep '"functional_model": "gauss_helmert"' "$work/result.json" "Gauss-Helmert result"
 expect_grep '"name": "hand_eye.tx"' "$work/result.json" "camera-path parameter names"
+# Issue 22 (b), (c): the dataset's fingerprint and --sigma-step-tolerance
+# reach the scan path as they reach the camera path.
+expect_grep '"dataset_fingerprint": "fnv1a64:[0-9a-f]{16}"' "$work/result.json" \
+  "scan result.json has the dataset fingerprint"
+expect_ok tolerance "$robocal" calibrate "$work/sim/dataset.json" -o "$work/tolerance.json" \
+  --sigma-step-tolerance 0.25
+# The looser stopping rule ends the outer iterations' solves sooner (seed 3:
+# 11 iterations against 13; 13 either way when the option is dropped).
+iterations() { sed -n 's/^ *"iterations": \([0-9]*\),.*/\1/p' "$1"; }
+[[ "$(iterations "$work/tolerance.json")" -lt "$(iterations "$work/result.json")" ]] ||
+  fail "--sigma-step-tolerance 0.25 does not reach the scan adjustment: $(iterations \
+    "$work/tolerance.json") iterations, $(iterations "$work/result.json") with the default"
 
 expect_ok evaluate "$robocal" evaluate "$work/sim/dataset.json" --result "$work/result.json" \
   --truth "$work/sim/truth.json" --poses 6 -o "$work/evaluation.json"

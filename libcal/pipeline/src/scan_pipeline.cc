@@ -220,6 +220,14 @@ SurfaceMatcherOptions MatchingOptionsFor(const SurfaceMatcherOptions& given, con
 }
 
 StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJob& job) {
+  StatusOr<std::unique_ptr<PointSensor>> sensor = DatasetPointSensor(dataset);
+  if (!sensor.ok()) return sensor.status();
+  return MatchScans(dataset, std::move(sensor).value(), job);
+}
+
+StatusOr<MatchedScans> MatchScans(const Dataset& dataset, std::unique_ptr<PointSensor> sensor,
+                                  const ScanCalibrationJob& job) {
+  ROBOCAL_CHECK(sensor != nullptr, "null point sensor");
   if (!IsCloudDataset(dataset)) {
     return Status::Error(dataset.path + ": stations: expected point-cloud captures only "
                                         "(\"cloud\") for a 3D sensor");
@@ -228,9 +236,7 @@ StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJ
     return Status::Error("scan pipeline: global_scans_per_station must be at least 3");
   }
   MatchedScans run;
-  StatusOr<std::unique_ptr<PointSensor>> sensor = DatasetPointSensor(dataset);
-  if (!sensor.ok()) return sensor.status();
-  run.sensor = std::move(sensor).value();
+  run.sensor = std::move(sensor);
   StatusOr<std::unique_ptr<SurfaceTarget>> target = CreateDatasetSurfaceTarget(dataset);
   if (!target.ok()) return target.status();
   run.target = std::move(target).value();
@@ -350,10 +356,20 @@ StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJ
 StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
                                                 const ScanCalibrationJob& job,
                                                 PipelineStage* stage) {
+  if (stage != nullptr) *stage = PipelineStage::kInput;
+  StatusOr<std::unique_ptr<PointSensor>> sensor = DatasetPointSensor(dataset);
+  if (!sensor.ok()) return sensor.status();
+  return RunScanCalibration(dataset, std::move(sensor).value(), job, stage);
+}
+
+StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
+                                                std::unique_ptr<PointSensor> sensor,
+                                                const ScanCalibrationJob& job,
+                                                PipelineStage* stage) {
   PipelineStage ignored;
   if (stage == nullptr) stage = &ignored;
   *stage = PipelineStage::kInput;
-  StatusOr<MatchedScans> matched = MatchScans(dataset, job);
+  StatusOr<MatchedScans> matched = MatchScans(dataset, std::move(sensor), job);
   if (!matched.ok()) return matched.status();
   ScanCalibrationRun run;
   run.sensor = std::move(matched->sensor);

@@ -128,6 +128,9 @@ struct MatchedScans {
   SurfaceMatcherOptions matching;            // as used: point_sigma_m from the sensor
 };
 StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJob& job);
+// The same with the dataset's point sensor already created (DatasetPointSensor).
+StatusOr<MatchedScans> MatchScans(const Dataset& dataset, std::unique_ptr<PointSensor> sensor,
+                                  const ScanCalibrationJob& job);
 
 // `given` with point_sigma_m from the sensor's PointCovariance at depth_m
 // on the optical axis (sqrt(trace / 3)) unless `given` states it.
@@ -139,6 +142,11 @@ SurfaceMatcherOptions MatchingOptionsFor(const SurfaceMatcherOptions& given, con
 // clouds, clouds in another unit and no scan with the object; the message
 // names the file or the dataset.
 StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
+                                                const ScanCalibrationJob& job,
+                                                PipelineStage* stage = nullptr);
+// The same with the dataset's point sensor already created; the run owns it.
+StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
+                                                std::unique_ptr<PointSensor> sensor,
                                                 const ScanCalibrationJob& job,
                                                 PipelineStage* stage = nullptr);
 
