@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Compares two builds of robocal on the same data, in one run:
-#   1. the estimates of `calibrate` on the default scenario (paper_camera) and
-#      on the speed case (paper_camera_speed), both simulated once by OLD:
-#      per parameter |new - old| / sigma_old and |new - old| / |old|;
+#   1. the estimates of `calibrate` on the default scenario (paper_camera),
+#      on the speed case (paper_camera_speed) and on the 3D scenario
+#      (paper_3d), each simulated once by OLD: per parameter
+#      |new - old| / sigma_old and |new - old| / |old|; they agree when the
+#      first is at most 1e-3 everywhere and, with MAX_RELATIVE set (e.g.
+#      MAX_RELATIVE=1e-9), the second at most that;
 #   2. the speed of `bench paper-camera --experiments speed`, ROUNDS rounds
 #      with the two builds alternating, median of each.
 # Usage: scripts/compare-builds.sh OLD_BUILD_DIR NEW_BUILD_DIR [OUT_DIR] [ROUNDS]
@@ -23,13 +26,14 @@ for exe in "$old" "$new"; do
 done
 mkdir -p "$out"
 
-for scenario in paper_camera paper_camera_speed; do
+max_relative=${MAX_RELATIVE:-}
+for scenario in paper_camera paper_camera_speed paper_3d; do
   "$old" simulate --scenario "$root/share/scenarios/$scenario.json" --seed 1 --out "$out/$scenario" >/dev/null
   "$old" calibrate "$out/$scenario/dataset.json" -o "$out/$scenario/old.json" --quiet
   "$new" calibrate "$out/$scenario/dataset.json" -o "$out/$scenario/new.json" --quiet
-  python3 - "$scenario" "$out/$scenario/old.json" "$out/$scenario/new.json" <<'PY'
+  python3 - "$scenario" "$out/$scenario/old.json" "$out/$scenario/new.json" "$max_relative" <<'PY'
 import json, sys
-name, old_path, new_path = sys.argv[1:4]
+name, old_path, new_path, max_relative = sys.argv[1:5]
 old = {p["name"]: p for p in json.load(open(old_path))["parameters"]}
 new = {p["name"]: p for p in json.load(open(new_path))["parameters"]}
 if set(old) != set(new):
@@ -48,6 +52,10 @@ print(f"{name}: {len(old)} parameters; max |new - old| / sigma = {worst_sigma[0]
       f"max relative difference of value or sigma = {worst_rel[0]:.3g} ({worst_rel[1]})")
 ok = worst_sigma[0] <= 1e-3
 print(f"{name}: {'agree' if ok else 'DIFFER'} to within 1e-3 sigma")
+if max_relative:
+    within = worst_rel[0] <= float(max_relative)
+    print(f"{name}: {'agree' if within else 'DIFFER'} to within {max_relative} relative")
+    ok = ok and within
 sys.exit(0 if ok else 1)
 PY
 done
