@@ -39,7 +39,7 @@ MUTATIONS=(
   'M10|libcal/discovery/src/discovery.cc|fixed|if (c.test.identifiable()) c.p_holm = holm[k++];|if (c.test.identifiable()) c.p_holm = c.test.p_value + 0.0 * holm[k++];|Holm correction removed (p_holm = p)'
   'M11|libcal/evaluation/src/scan_evaluation.cc|fixed|const double count = static_cast<double>(evaluation.poses.size());|const double count = static_cast<double>(flange_poses.size());|scan evaluation means divided by the attempted poses instead of the scored ones'
   'M12|libcal/adjustment/src/gauss_helmert.cc|fixed|r.correction_m = points.cofactor[j][k] * points.B[j][k].transpose() * lagrange;|r.correction_m = -(points.cofactor[j][k] * points.B[j][k].transpose() * lagrange);|Gauss-Helmert corrections of the observations with the wrong sign'
-  'M13|libcal/adjustment/src/gauss_helmert.cc|fixed|result.redundancy = problem->Redundancy();|result.redundancy = problem->NumObservationRows() + problem->NumUnknowns();|Gauss-Helmert redundancy r = conditions + unknowns'
+  'M13|libcal/adjustment/src/finish_result.cc|fixed|result->redundancy = problem.Redundancy();|result->redundancy = problem.NumObservationRows() + problem.NumUnknowns();|redundancy r = conditions + unknowns (the one end of both adjustments)'
 )
 
 only=""
