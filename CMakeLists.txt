@@ -41,6 +41,10 @@ add_subdirectory(libcal)
 add_subdirectory(plugins)
 add_subdirectory(app)
 
+# `robocal` and every shipped plugin: what the README's main job runs.
+get_property(robocal_shipped_plugins GLOBAL PROPERTY ROBOCAL_SHIPPED_PLUGINS)
+add_custom_target(robocal_with_plugins DEPENDS robocal ${robocal_shipped_plugins})
+
 if(ROBOCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -41,4 +41,9 @@ function(robocal_add_plugin name)
   if(DEFINED ROBOCAL_PLUGIN_INSTALL_DIR AND NOT ARG_NO_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION ${ROBOCAL_PLUGIN_INSTALL_DIR})
   endif()
+  # The shipped plugins, for the target robocal_with_plugins (the command
+  # line and what it loads, without the tests; scripts/demo.sh builds it).
+  if(NOT ARG_NO_INSTALL)
+    set_property(GLOBAL APPEND PROPERTY ROBOCAL_SHIPPED_PLUGINS ${target})
+  endif()
 endfunction()

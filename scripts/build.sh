@@ -12,5 +12,9 @@ command -v ninja >/dev/null && generator=(-G Ninja)
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
-cmake --build "$build" -j "$(nproc)"
+# ROBOCAL_BUILD_TARGET: one target instead of all (scripts/demo.sh:
+# robocal_with_plugins, the command line and its plugins without the tests).
+target=()
+[ -n "${ROBOCAL_BUILD_TARGET:-}" ] && target=(--target "$ROBOCAL_BUILD_TARGET")
+cmake --build "$build" -j "$(nproc)" "${target[@]}"
 echo "$build"

@@ -8,7 +8,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${ROBOCAL_BUILD_DIR:-$root/build}
 out=${1:-$root/out/default}
-ROBOCAL_BUILD_DIR=$build bash "$root/scripts/build.sh" >/dev/null
+# Only the command line and its plugins: the tests are not built for the demo.
+ROBOCAL_BUILD_DIR=$build ROBOCAL_BUILD_TARGET=robocal_with_plugins bash "$root/scripts/build.sh" >/dev/null
 robocal="$build/app/robocal"
 "$robocal" simulate --out "$out"
 "$robocal" calibrate "$out/dataset.json" -o "$out/result.json"
