@@ -33,4 +33,16 @@ expect_grep 'camera\.focus' "$work/unknown_fix.err" "unknown --fix name not name
 
 expect_fail 2 missing_dataset "$robocal" calibrate "$work/missing.json" -o "$work/bad.json"
 
+# -o into folders that do not exist yet: created (docs/cli.md).
+expect_ok new_folder "$robocal" calibrate "$work/sim/dataset.json" -o "$work/new/sub/result.json" --quiet
+[ -s "$work/new/sub/result.json" ] || fail "result.json in a new folder not written"
+# An output that cannot be created fails before any work (no "gross errors" line:
+# the adjustment never ran), naming the path and the cause.
+touch "$work/plain_file"
+expect_fail 2 not_a_folder "$robocal" calibrate "$work/sim/dataset.json" -o "$work/plain_file/x/result.json"
+expect_grep 'plain_file is not a folder' "$work/not_a_folder.err" "uncreatable output not explained"
+if grep -q "gross errors" "$work/not_a_folder.out" 2> /dev/null; then
+  fail "calibrate computed before refusing its output"
+fi
+
 finish calibrate_run

@@ -264,7 +264,10 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
 
 Status WriteCalibrationResult(const CalibrationResult& result, const std::string& dataset_path,
                               const std::string& path) {
-  return WriteFileAtomically(path, CalibrationResultJson(result, dataset_path));
+  // The folder of `path` is created if needed (docs/cli.md: -o out/result.json
+  // on a fresh folder); CheckOutputPath has checked before the work that it can be.
+  return WriteFileAtomically(path, CalibrationResultJson(result, dataset_path),
+                             MissingFolder::kCreate);
 }
 
 StatusOr<SystemState> ReadResultState(const std::string& path) {

@@ -125,12 +125,35 @@ TemporaryFileGuard::~TemporaryFileGuard() {
   if (slot_ >= 0) g_slot_state[slot_].store(kFree);
 }
 
+namespace {
+
+// An output that does not exist yet can be written when its nearest existing
+// ancestor folder is a folder we may write in (the writers create the rest).
+Status CheckOutputCanBeCreated(const std::string& output) {
+  std::filesystem::path ancestor = std::filesystem::path(output).parent_path();
+  std::error_code ec;
+  while (!ancestor.empty() && !std::filesystem::exists(ancestor, ec)) ancestor = ancestor.parent_path();
+  if (ancestor.empty()) ancestor = ".";
+  if (!std::filesystem::is_directory(ancestor, ec)) {
+    return Status::Error(output + ": cannot be created: " + ancestor.string() +
+                         " is not a folder");
+  }
+  if (::access(ancestor.c_str(), W_OK | X_OK) != 0) {
+    return Status::Error(output + ": cannot be created: no permission to write in " +
+                         ancestor.string());
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 Status CheckOutputPath(const std::string& output, const std::vector<std::string>& inputs,
                        OutputKind kind) {
   struct stat info {};
   bool exists = false;
   const Status type = CheckOutputType(output, kind, &info, &exists);
-  if (!type.ok() || !exists) return type;
+  if (!type.ok()) return type;
+  if (!exists) return CheckOutputCanBeCreated(output);
   for (const std::string& input : inputs) {
     struct stat input_info {};
     if (input.empty() || ::stat(input.c_str(), &input_info) != 0) continue;
