@@ -86,7 +86,10 @@ Status DegeneracyError(const NormalMatrixAnalysis& analysis, double threshold) {
                 " (smallest relative eigenvalue of the scaled normal matrix %.1e < %.0e)",
                 analysis.relative_min_eigenvalue, threshold);
   message += numbers;
-  message += "; choose more varied robot poses or fix one parameter of each combination";
+  message += "; choose more varied robot poses or fix one parameter of each combination (a "
+             "combination of parameters that are fixed by default, e.g. camera.c, camera.sx and "
+             "camera.sy or a joint offset with the hand-eye pose, is undetermined whatever the "
+             "poses: keep one of them fixed)";
   return Status::Error(message);
 }
 
