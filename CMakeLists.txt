@@ -29,6 +29,7 @@ find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)  # libyaml-cpp-dev: interop import (target yaml-cpp)
+find_package(tinyxml2 REQUIRED)  # libtinyxml2-dev: robots from URDF (kinematics)
 find_package(CLI11 CONFIG QUIET)
 
 include(cmake/RobocalLinker.cmake)

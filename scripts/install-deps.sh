@@ -9,6 +9,8 @@ packages=(
   ninja-build ccache  # faster builds; ccache reuses objects across clones and trees (CI builds two)
   libeigen3-dev libceres-dev libsuitesparse-dev libopencv-dev libpcl-dev
   libvtk9-dev libapriltag-dev nlohmann-json3-dev libcli11-dev libgtest-dev libyaml-cpp-dev
+  libtinyxml2-dev  # robots from URDF (kinematics)
+  liburdfdom-dev  # tests: an independent URDF reader for the URDF-vs-DHHM check
   dpkg-dev  # dpkg-shlibdeps: the Depends of the .deb (cpack, cmake/RobocalPackage.cmake)
   xvfb xauth
   chromium python3

@@ -1,6 +1,8 @@
 # The test suite: one GoogleTest executable with explicit sources grouped by
 # concept, plus command-line tests (tests/cli/*.sh) run through ctest.
 find_package(GTest REQUIRED)
+# urdfdom (liburdfdom-dev): an independent URDF reader for test_urdf_robot.cc.
+find_package(urdfdom REQUIRED)
 include(GoogleTest)
 
 # Shared helpers (tests/support/): gradient checks; cli_preamble.sh for tests/cli.
@@ -18,6 +20,7 @@ set(TEST_KINEMATICS_SOURCES
   test_parameter_selection.cc
   test_inverse_kinematics.cc
   test_robot_io.cc
+  test_urdf_robot.cc
   test_export.cc
 )
 # Import of other tools' data sets (renders and calibrates a simulated cell).
@@ -72,6 +75,7 @@ set(TEST_SIMULATION_SOURCES
   test_simulator.cc
   test_evaluation.cc
   test_calibration_statistics.cc
+  test_urdf_recovery.cc  # robots from URDF: 7-axis arms, the SCARA
   test_scan_evaluation.cc
 )
 set(TEST_DETECTION_SOURCES
@@ -114,7 +118,9 @@ add_executable(robocal_tests
   ${TEST_MATCHING_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
-                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+                      ${urdfdom_LIBRARIES})
+target_include_directories(robocal_tests SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 # The absolute folders of this checkout go into test_paths.cc only: every other
 # test source then compiles identically in every clone (ccache hits).
 set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
@@ -160,6 +166,7 @@ set(CLI_TESTS
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
   bench_paper_3d_real.sh
+  urdf_robot.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

@@ -455,8 +455,23 @@ TEST_F(DatasetLoaderErrors, StationWithoutCaptures) {
 
 TEST_F(DatasetLoaderErrors, RobotNeitherNameNorObject) {
   dataset_["robot"] = 5;
-  ExpectError("robot", "expected a model name of share/robots/ (e.g. \"ur5e\"), a robot file or "
-                       "an inline robot object, got the number 5");
+  ExpectError("robot", "expected a model name of share/robots/ (e.g. \"ur5e\"), a robot file (.json "
+                       "or .urdf), {\"urdf\": file, \"tip_link\": link} or an inline robot object, got "
+                       "the number 5");
+}
+
+// Robots from URDF (docs/dataset-format.md "Robot"): the object form checks
+// its keys and its file; the URDF's own errors follow the dataset's path.
+TEST_F(DatasetLoaderErrors, UrdfRobotObject) {
+  dataset_["robot"] = {{"urdf", "arm.urdf"}, {"tip", "tool0"}};
+  ExpectError("robot.tip", "unknown key");
+  dataset_["robot"] = {{"urdf", "missing.urdf"}};
+  ExpectError("robot.urdf", "expected an existing file, got \"missing.urdf\"");
+  WriteText(folder_ / "arm.urdf", "<robot name=\"arm\"><link name=\"base\"/></robot>");
+  dataset_["robot"] = {{"urdf", "arm.urdf"}, {"tip_link", "tool0"}};
+  ExpectError("robot", "arm.urdf: tip_link \"tool0\": expected a link of the file");
+  dataset_["robot"] = "arm.urdf";
+  ExpectError("robot", "arm.urdf: the chain \"base\" -> \"base\" has 0 moving joints: expected 1 to 8");
 }
 
 TEST_F(DatasetLoaderErrors, UnreadableRobotFile) {

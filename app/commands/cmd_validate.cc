@@ -7,6 +7,7 @@
 #include "cli_common.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
+#include "robocal/parameter_selection.h"
 #include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
 #include "robocal/point_cloud_io.h"
@@ -23,6 +24,8 @@ std::string Summary(const Dataset& dataset) {
     text << "  robot:    " << dataset.robot.name << ", " << dataset.robot.NumJoints()
          << " joints (" << dataset.robot.NumRevolute() << " revolute, "
          << dataset.robot.NumPrismatic() << " prismatic)\n";
+    text << "  offsets:  "
+         << ParameterSelectionReport(dataset.robot, SelectEstimatedOffsets(dataset.robot)) << "\n";
   } else {
     text << "  robot:    none (hand-eye-only mode)\n";
   }

@@ -6,6 +6,7 @@
 #include "json_node.h"
 #include "robocal/share_files.h"
 #include "robot_io_json.h"
+#include "robocal/urdf_robot.h"
 
 namespace robocal {
 namespace {
@@ -121,6 +122,7 @@ StatusOr<RobotModel> RobotModelFromJsonText(const std::string& text,
 }
 
 StatusOr<RobotModel> LoadRobotModel(const std::string& path) {
+  if (IsUrdfPath(path)) return LoadUrdfRobot(path);
   const StatusOr<std::string> text = ReadTextFile(path);
   if (!text.ok()) return text.status();
   return RobotModelFromJsonText(*text, path);
@@ -136,12 +138,13 @@ StatusOr<RobotModel> LoadRobotModelByName(const std::string& name) {
                          "\": expected a name of share/robots/ such as \"ur5e\" "
                          "(letters, digits, _ and - only)");
   }
+  // The robot file format first, then URDF (share/robots/panda.urdf for "panda").
   const StatusOr<std::string> path = FindShareFile("robots/" + name + ".json");
-  if (!path.ok()) {
-    return Status::Error("robot model \"" + name + "\": no file robots/" + name +
-                         ".json in the share folders: " + path.message());
-  }
-  return LoadRobotModel(*path);
+  if (path.ok()) return LoadRobotModel(*path);
+  const StatusOr<std::string> urdf = FindShareFile("robots/" + name + ".urdf");
+  if (urdf.ok()) return LoadUrdfRobot(*urdf);
+  return Status::Error("robot model \"" + name + "\": no file robots/" + name + ".json or robots/" +
+                       name + ".urdf in the share folders: " + path.message());
 }
 
 namespace {

@@ -9,19 +9,25 @@
 //  2. Degeneracies with the poses (Section 3.3): Delta_theta_1, Delta_d_1 and
 //     every offset of the last joint are fixed (absorbed by the world-base and
 //     hand-eye poses).
-//  3. Identifiability check: the remaining candidates are taken in chain order
-//     (joint 1..n; theta, d, a, alpha, beta) and one is kept only if its
-//     column of the pose Jacobian (over deterministic random configurations,
-//     with the 12 world-base and hand-eye pose columns) is linearly
-//     independent of the pose columns and of the kept ones. For arms of
-//     revolute joints only this keeps every candidate of 1.-2.; a prismatic
-//     joint, whose axis position is not observable (only its direction),
-//     loses two more (e.g. Delta_a_1 and Delta_d_2 for a linear track as
-//     joint 1).
-// The result is minimal and complete: 12 + #estimated = 4r + 2p + 6.
+//  3. Identifiability (QR with column pivoting): the candidates of 1.-2. are
+//     projected orthogonal to the 12 world-base and hand-eye pose columns of
+//     the nominal pose Jacobian (PoseOffsetJacobian over deterministic random
+//     configurations, columns scaled to length 1) and factored by QR with
+//     column pivoting; when they are independent and as many as a minimal set
+//     needs, the paper's rules cover the geometry and give the set. Otherwise
+//     (a prismatic joint, a SCARA's parallel axes) the pivots above the
+//     tolerance are estimated and the others dropped, and if the rules left
+//     out identifiable offsets the QR adds them from the rest. The decision is
+//     made on the design model (angles within kParallelAxesTolerance of a
+//     multiple of 90 deg snapped to it). For arms of revolute joints (the URs)
+//     1.-2. already give the minimal set; a linear track as joint 1 loses
+//     Delta_a_1 and Delta_d_2.
+// The result is minimal and complete: rank [poses | estimated] = rank [poses | all
+// offsets] = pose rank + #estimated; for a general arm 12 + #estimated = 4r + 2p + 6.
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -43,8 +49,29 @@ int MinimalParameterCount(const RobotModel& robot);
 // True where joint i (0-based) is nominally parallel to the next axis.
 bool NominallyParallelAxes(const NominalJoint& joint);
 
-// The default mask (rules 1-3 above).
+// The default mask and how it was decided.
+struct ParameterSelection {
+  std::vector<bool> estimated;  // 5n entries
+  // Rank of the 12 pose columns: 12, or less when the robot's motions leave a
+  // pose combination undetermined (a SCARA: tz of the tool side and of the
+  // base side); `pose_null_space` then names its components.
+  int pose_rank = 12;
+  std::vector<std::string> pose_null_space;
+  // Offsets identifiable beside the poses: rank [poses | all offsets] -
+  // pose_rank; 4r + 2p + 6 - 12 for a general arm.
+  int minimal_count = 0;
+  int rule_candidates = 0;      // offsets left by rules 1-2
+  bool by_rules = false;        // rules 1-2 gave a minimal set (the paper's selection)
+  std::vector<std::pair<int, double>> dropped;  // candidates dropped by the QR, with |R_kk|
+  std::vector<int> added;                       // non-candidates the QR added
+};
+ParameterSelection SelectEstimatedOffsets(const RobotModel& robot);
+
+// SelectEstimatedOffsets(robot).estimated.
 std::vector<bool> DefaultEstimatedOffsets(const RobotModel& robot);
+
+// One line: how many, by which rule, what was dropped, the estimated names.
+std::string ParameterSelectionReport(const RobotModel& robot, const ParameterSelection& selection);
 
 // Number of true entries.
 int CountEstimated(const std::vector<bool>& estimated);

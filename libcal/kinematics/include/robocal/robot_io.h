@@ -18,14 +18,16 @@
 
 namespace robocal {
 
-// Reads and validates a robot model file.
+// Reads and validates a robot model file; a path ending in ".urdf" is read
+// as URDF (urdf_robot.h, the tip being the tree's one leaf).
 StatusOr<RobotModel> LoadRobotModel(const std::string& path);
 
 // Parses robot JSON text; `file_for_messages` prefixes every error.
 StatusOr<RobotModel> RobotModelFromJsonText(const std::string& text,
                                             const std::string& file_for_messages);
 
-// A built-in model by name, e.g. "ur5e" -> FindShareFile("robots/ur5e.json").
+// A built-in model by name, e.g. "ur5e" -> FindShareFile("robots/ur5e.json"),
+// else "robots/<name>.urdf" ("panda" -> robots/panda.urdf).
 StatusOr<RobotModel> LoadRobotModelByName(const std::string& name);
 
 // The model as JSON text in the file format (degrees for angles), such that
