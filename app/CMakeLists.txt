@@ -43,6 +43,7 @@ add_library(robocal_benches STATIC
   benches/bench_detect.cc
   benches/bench_detect_apriltag.cc
   benches/bench_detect_apriltag_range.cc
+  benches/bench_detect_boards.cc
   benches/bench_scan_adjust.cc
   benches/bench_scan.cc
   benches/bench_scan_matching.cc
@@ -53,7 +54,7 @@ add_library(robocal_benches STATIC
 )
 target_include_directories(robocal_benches PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/benches
                            ${PROJECT_SOURCE_DIR}/tests)
-# opencv_aruco (OpenCV's ArUco detector, libopencv-contrib-dev): the AprilTag range bench.
+# opencv_aruco (OpenCV's ArUco detector, libopencv-contrib-dev): the AprilTag range bench and the board bench.
 target_link_libraries(robocal_benches PRIVATE robocal_cli robocal_report ${OpenCV_LIBS} opencv_aruco)
 robocal_enable_warnings(robocal_benches)
 

@@ -78,6 +78,7 @@ set(TEST_DETECTION_SOURCES
   halcon_circles_test_util.cc
   test_halcon_circles.cc
   test_halcon_circles_border.cc
+  test_halcon_circles_real.cc  # tests/data/ros-industrial-10x10
   test_image_pipeline.cc
 )
 set(TEST_SCAN_SOURCES
@@ -96,6 +97,7 @@ set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
   test_apriltag_board.cc
   test_apriltag_range.cc  # beside OpenCV's ArUco detector: opencv_aruco below
+  test_opencv_boards.cc
 )
 
 add_executable(robocal_tests
@@ -123,7 +125,8 @@ set_source_files_properties(test_paths.cc PROPERTIES COMPILE_DEFINITIONS
 robocal_enable_warnings(robocal_tests)
 # The plugins must be built before the tests that load them.
 add_dependencies(robocal_tests robocal_plugin_camera robocal_plugin_structured_light
-  robocal_plugin_halcon_circles robocal_plugin_apriltag_board robocal_plugin_cad_frustum)
+  robocal_plugin_halcon_circles robocal_plugin_apriltag_board robocal_plugin_cad_frustum
+  robocal_plugin_opencv_boards)
 gtest_discover_tests(robocal_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "ROBOCAL_PLUGIN_PATH=")
 
@@ -160,6 +163,7 @@ set(CLI_TESTS
   scan_pipeline.sh
   scan_pipeline_noise_free.sh
   bench_paper_3d_real.sh
+  board_pipeline.sh
 )
 foreach(script ${CLI_TESTS})
   get_filename_component(test_name ${script} NAME_WE)

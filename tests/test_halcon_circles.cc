@@ -298,7 +298,7 @@ TEST(HalconCirclesDetect, RealRosIndustrialImage) {
   const auto target = LoadTarget("ros_circle_grid_10x10.json");
   ASSERT_TRUE(target);
   const std::string file =
-      std::string(robocal::test_paths::SharedDir()) + "/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png";
+      std::string(robocal::test_paths::DataDir()) + "/ros-industrial-10x10/0.png";
   const cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(gray.empty()) << file;
   GrayImage image;

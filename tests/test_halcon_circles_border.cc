@@ -43,7 +43,7 @@ GrayImage ToGrayImage(const cv::Mat& gray) {
 // turned by 180 deg when `turned` (the origin dot at the upper right).
 cv::Mat RealImage(bool turned) {
   const std::string file =
-      std::string(robocal::test_paths::SharedDir()) + "/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png";
+      std::string(robocal::test_paths::DataDir()) + "/ros-industrial-10x10/0.png";
   cv::Mat gray = cv::imread(file, cv::IMREAD_GRAYSCALE);
   EXPECT_FALSE(gray.empty()) << file;
   if (turned && !gray.empty()) cv::rotate(gray, gray, cv::ROTATE_180);

@@ -1,4 +1,4 @@
-// Plugin loading: the five built-in plugins are found with their kinds, and
+// Plugin loading: the six built-in plugins are found with their kinds, and
 // plugins with a foreign ABI number, build tag or name are refused with a
 // message naming the file and what was expected (docs/plugins.md).
 #include <algorithm>
@@ -29,7 +29,7 @@ bool Contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-TEST(PluginRegistryTest, FindsTheFiveBuiltInPluginsWithTheirKinds) {
+TEST(PluginRegistryTest, FindsTheSixBuiltInPluginsWithTheirKinds) {
   const PluginRegistry registry({kBuildPluginDir});
   std::map<std::string, PluginKind> kinds;
   for (const PluginRecord& record : registry.Plugins()) {
@@ -40,7 +40,7 @@ TEST(PluginRegistryTest, FindsTheFiveBuiltInPluginsWithTheirKinds) {
   const std::map<std::string, PluginKind> expected = {
       {"camera", PluginKind::kSensor},         {"structured_light", PluginKind::kSensor},
       {"halcon_circles", PluginKind::kTarget}, {"apriltag_board", PluginKind::kTarget},
-      {"cad_frustum", PluginKind::kTarget}};
+      {"cad_frustum", PluginKind::kTarget},    {"opencv_boards", PluginKind::kTarget}};
   EXPECT_EQ(kinds, expected);
   EXPECT_TRUE(registry.Rejected().empty())
       << registry.Rejected().front().first << ": " << registry.Rejected().front().second;
@@ -122,7 +122,7 @@ TEST(PluginRegistryTest, ScanKeepsRefusedFilesWithTheirReasons) {
   EXPECT_TRUE(Contains(reasons["librobocal_bad_build_tag.so"], "build tag"));
   EXPECT_TRUE(Contains(reasons["librobocal_misnamed.so"], "plugin name"));
   // The refused files do not hide the good ones.
-  EXPECT_EQ(registry.Plugins().size(), 5u);
+  EXPECT_EQ(registry.Plugins().size(), 6u);
   const StatusOr<PluginRecord> camera = registry.Find("camera", PluginKind::kSensor);
   ASSERT_TRUE(camera.ok()) << camera.message();
   EXPECT_EQ(std::filesystem::path(camera->file).filename(), "librobocal_camera.so");
@@ -134,7 +134,7 @@ TEST(PluginRegistryTest, UnknownNameListsThePluginsFound) {
   ASSERT_FALSE(sensor.ok());
   EXPECT_TRUE(Contains(sensor.message(), "no sensor plugin named 'no_such_sensor'"));
   for (const char* name : {"camera", "structured_light", "halcon_circles", "apriltag_board",
-                           "cad_frustum"}) {
+                           "cad_frustum", "opencv_boards"}) {
     EXPECT_TRUE(Contains(sensor.message(), name)) << sensor.message();
   }
 }

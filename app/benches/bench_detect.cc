@@ -10,7 +10,8 @@
 //   opencv:    cv::findCirclesGrid (rect grid only; it needs the whole grid in view)
 // and the images per second at 1280 x 1024 and 2448 x 2440 on one thread.
 // The AprilTag board part is in bench_detect_apriltag.cc (its range part,
-// beside OpenCV's ArUco detector, in bench_detect_apriltag_range.cc).
+// beside OpenCV's ArUco detector, in bench_detect_apriltag_range.cc), the
+// chessboard / ChArUco / circle-grid part in bench_detect_boards.cc.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,7 @@
 
 #include "bench_commands.h"
 #include "bench_detect_apriltag.h"
+#include "bench_detect_boards.h"
 #include "bench_detect_common.h"
 #include "cli_common.h"
 #include "robocal/circle_bias.h"
@@ -39,14 +41,7 @@
 namespace robocal::cli {
 namespace {
 
-std::unique_ptr<PointTarget> LoadTarget(const std::string& name) {
-  const std::string path = ValueOrThrow(FindShareFile("targets/" + name));
-  const std::string text = ValueOrThrow(ReadTextFile(path));
-  StatusOr<std::unique_ptr<PointTarget>> target =
-      GlobalPluginRegistry().CreatePointTarget("halcon_circles", text, std::filesystem::path(path).parent_path());
-  if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
-  return std::move(target).value();
-}
+std::unique_ptr<PointTarget> LoadTarget(const std::string& name) { return LoadShareTarget("halcon_circles", name); }
 
 struct Row {
   std::string target;
@@ -102,7 +97,7 @@ struct BenchOptions {
   std::string out_dir = "bench_detect";
   bool quick = false;
   bool save_images = false;
-  std::string part = "all";  // all | circles | apriltag
+  std::string part = "all";  // all | circles | apriltag | boards
 };
 
 // <out>/images/<target>_tilt<deg>_mark<px>.png, the first view of a row.
@@ -248,6 +243,8 @@ void RunBench(const BenchOptions& options) {
   if (options.part == "all" || options.part == "circles") RunCircleBench(options);
   if (options.part == "all") std::printf("\n");
   if (options.part == "all" || options.part == "apriltag") RunAprilTagBench(options.out_dir, options.quick);
+  if (options.part == "all") std::printf("\n");
+  if (options.part == "all" || options.part == "boards") RunBoardBench(options.out_dir, options.quick);
 }
 
 }  // namespace
@@ -255,11 +252,11 @@ void RunBench(const BenchOptions& options) {
 void AddBenchDetectCommand(CLI::App& bench) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* command = bench.add_subcommand(
-      "detect", "circle and AprilTag detection accuracy (tilt 0-60 deg, mark/tag sizes, vs OpenCV incl. its ArUco detector) and speed");
-  command->add_option("--out", options->out_dir, "folder for bench_detect[_apriltag[_range]].csv / .json (default: bench_detect)");
+      "detect", "circle, AprilTag, chessboard, ChArUco and circle-grid detection accuracy (tilt 0-60 deg, mark/tag sizes, vs OpenCV incl. its ArUco detector) and speed");
+  command->add_option("--out", options->out_dir, "folder for bench_detect[_apriltag[_range]|_boards].csv / .json (default: bench_detect)");
   command->add_flag("--quick", options->quick, "a small sweep (2 tilts, 1 size, 1 view)");
-  command->add_option("--part", options->part, "which targets: all (default), circles, apriltag")
-      ->check(CLI::IsMember({"all", "circles", "apriltag"}));
+  command->add_option("--part", options->part, "which targets: all (default), circles, apriltag, boards")
+      ->check(CLI::IsMember({"all", "circles", "apriltag", "boards"}));
   command->add_flag("--save-images", options->save_images,
                     "also write the first rendered view of each row to <out>/images/");
   command->callback([options] { RunBench(*options); });

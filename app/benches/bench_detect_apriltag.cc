@@ -47,30 +47,7 @@ struct TagRow {
   PointErrors robocal, opencv;
 };
 
-// A camera of the camera plugin: division model, intrinsics
-// (c [m], kappa [1/m^2], sx [m], sy [m], cx [px], cy [px]).
-struct BenchCamera {
-  int width = 1280, height = 1024;
-  std::vector<double> k = {0.00843, 2000.0, 5.21e-6, 5.2e-6, 645.0, 502.0};  // the paper's camera
-  double FocalPx() const { return k[0] / k[2]; }
-};
-
-std::unique_ptr<ProjectiveSensor> CreateCamera(const BenchCamera& camera) {
-  const std::string config = R"({"plugin": "camera", "distortion": "division", "image_size_px": [)" +
-                             std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}";
-  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = GlobalPluginRegistry().CreateCamera("camera", config);
-  if (!sensor.ok()) throw CommandError(kExitFailure, "camera plugin: " + sensor.message());
-  return std::move(sensor).value();
-}
-
-std::unique_ptr<PointTarget> LoadAprilGrid() {
-  const std::string path = ValueOrThrow(FindShareFile("targets/aprilgrid_6x6.yaml"));
-  const std::string text = ValueOrThrow(ReadTextFile(path));
-  StatusOr<std::unique_ptr<PointTarget>> target =
-      GlobalPluginRegistry().CreatePointTarget("apriltag_board", text, std::filesystem::path(path).parent_path());
-  if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
-  return std::move(target).value();
-}
+std::unique_ptr<PointTarget> LoadAprilGrid() { return LoadShareTarget("apriltag_board", "aprilgrid_6x6.yaml"); }
 
 GrayImage Render(const PointTarget& board, const ProjectiveSensor& sensor, const BenchCamera& camera,
                  const Rigid3d& T_s_w, int supersampling, PixelRayCache* cache) {

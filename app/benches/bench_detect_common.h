@@ -1,6 +1,6 @@
 // Helpers shared by the parts of `robocal bench detect` (docs/targets.md
-// "Bench"): error statistics, camera poses of the sweep, thread CPU clock,
-// speed runs and the CSV/JSON output.
+// "Bench"): the bench camera and share targets, error statistics, camera
+// poses of the sweep, thread CPU clock, speed runs and the CSV/JSON output.
 #pragma once
 
 #include <time.h>
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,10 @@
 #include <opencv2/core.hpp>
 
 #include "cli_common.h"
+#include "robocal/file_io.h"
+#include "robocal/plugin_context.h"
 #include "robocal/rigid3.h"
+#include "robocal/share_files.h"
 
 namespace robocal::cli {
 
@@ -39,6 +43,32 @@ struct PointErrors {
   double Bias() const { return Mean().norm(); }
   double Max() const { return n ? max : NAN; }
 };
+
+// A camera of the camera plugin: division model, intrinsics
+// (c [m], kappa [1/m^2], sx [m], sy [m], cx [px], cy [px]).
+struct BenchCamera {
+  int width = 1280, height = 1024;
+  std::vector<double> k = {0.00843, 2000.0, 5.21e-6, 5.2e-6, 645.0, 502.0};  // the paper's camera
+  double FocalPx() const { return k[0] / k[2]; }
+};
+
+inline std::unique_ptr<ProjectiveSensor> CreateCamera(const BenchCamera& camera) {
+  const std::string config = R"({"plugin": "camera", "distortion": "division", "image_size_px": [)" +
+                             std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}";
+  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = GlobalPluginRegistry().CreateCamera("camera", config);
+  if (!sensor.ok()) throw CommandError(kExitFailure, "camera plugin: " + sensor.message());
+  return std::move(sensor).value();
+}
+
+// The target `plugin` defined by share/targets/<file>.
+inline std::unique_ptr<PointTarget> LoadShareTarget(const std::string& plugin, const std::string& file) {
+  const std::string path = ValueOrThrow(FindShareFile("targets/" + file));
+  const std::string text = ValueOrThrow(ReadTextFile(path));
+  StatusOr<std::unique_ptr<PointTarget>> target =
+      GlobalPluginRegistry().CreatePointTarget(plugin, text, std::filesystem::path(path).parent_path());
+  if (!target.ok()) throw CommandError(kExitFailure, path + ": " + target.message());
+  return std::move(target).value();
+}
 
 // T_s_w of a camera on the side z_w * side > 0 looking at target_w from
 // `distance`, tilted by `tilt` about the plate's x axis, rolled by `roll`

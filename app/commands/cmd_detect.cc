@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <regex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -43,8 +44,9 @@ struct TargetSource {
   std::string description;  // for messages
 };
 
-// --target FILE: a JSON definition with "plugin", or a Kalibr AprilGrid YAML
-// (apriltag_board). A bare name is looked up in share/targets/.
+// --target FILE: a JSON definition with "plugin", or a YAML definition: a
+// Kalibr AprilGrid (apriltag_board) or another board (opencv_boards). A bare
+// name is looked up in share/targets/.
 TargetSource TargetFromFile(const std::string& file) {
   std::string path = file;
   if (!fs::exists(path)) {
@@ -58,7 +60,10 @@ TargetSource TargetFromFile(const std::string& file) {
   source.description = path;
   const std::string ext = fs::path(path).extension().string();
   if (ext == ".yaml" || ext == ".yml") {
-    source.plugin = "apriltag_board";
+    // Kalibr's aprilgrid; its checkerboard and circlegrid and the other
+    // YAML boards (docs/targets-opencv.md) are opencv_boards'.
+    static const std::regex aprilgrid(R"((^|\n)\s*target_type\s*:\s*['"]?aprilgrid)");
+    source.plugin = std::regex_search(source.config_json, aprilgrid) ? "apriltag_board" : "opencv_boards";
     return source;
   }
   try {

@@ -30,15 +30,31 @@ Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<Imag
   const double expected_ratio = std::pow(def.origin_dot_radius / def.mark_radius, 2);
   const double reach_factor = 2.0 * def.spacing / def.mark_radius;
 
+  // The `count` marks nearest to mark i within `radius` that have its shape:
+  // under the local perspective every dot of the grid images as nearly the
+  // same ellipse, printed text and other blobs beside the grid do not (axis
+  // ratios a/b within 1.5 x + 0.2 of each other).
+  const auto neighbours = [&](int i, double radius, size_t count) {
+    const auto axis_ratio = [&](int m) { return marks[m].ellipse.a / std::max(marks[m].ellipse.b, 1e-9); };
+    std::vector<std::pair<double, int>> by_distance;
+    for (int m : index.Within(centres[i], radius)) {
+      const double ri = axis_ratio(i), rm = axis_ratio(m);
+      if (m != i && rm <= 1.5 * ri + 0.2 && ri <= 1.5 * rm + 0.2) {
+        by_distance.emplace_back((centres[m] - centres[i]).squaredNorm(), m);
+      }
+    }
+    std::sort(by_distance.begin(), by_distance.end());
+    std::vector<int> nearest;
+    for (size_t k = 0; k < by_distance.size() && k < count; ++k) nearest.push_back(by_distance[k].second);
+    return nearest;
+  };
+
   // The origin dot: area against the median of its nearest dots; it must
   // stand out by at least halfway (in log) towards the expected ratio.
   std::vector<int> origin_candidates;
   for (int i = 0; i < static_cast<int>(marks.size()); ++i) {
     std::vector<double> near_areas;
-    for (int m : index.Within(centres[i], reach_factor * marks[i].ellipse.a)) {
-      if (m != i) near_areas.push_back(marks[m].area_px);
-      if (near_areas.size() == 4) break;
-    }
+    for (int m : neighbours(i, reach_factor * marks[i].ellipse.a, 4)) near_areas.push_back(marks[m].area_px);
     if (near_areas.size() < 2) continue;
     const double ratio = marks[i].area_px / Median(near_areas);
     if (ratio > std::sqrt(expected_ratio) && ratio < 2.0 * expected_ratio) origin_candidates.push_back(i);
@@ -55,11 +71,9 @@ Identification IdentifyRectGrid(const CirclePlate& plate, const std::vector<Imag
   // The grid's two edges leave the origin corner: the neighbours all lie in a
   // sector < 180 degrees; its bounding directions are the axes.
   std::vector<std::pair<double, int>> around;
-  for (int m : index.Within(centres[origin], 1.5 * reach_factor * marks[origin].ellipse.a)) {
-    if (m == origin) continue;
+  for (int m : neighbours(origin, 1.5 * reach_factor * marks[origin].ellipse.a, 8)) {
     const Eigen::Vector2d d = centres[m] - centres[origin];
     around.emplace_back(std::atan2(d.y(), d.x()), m);
-    if (around.size() == 8) break;
   }
   if (around.size() < 3) {
     result.message = "fewer than 3 dots next to the origin dot";

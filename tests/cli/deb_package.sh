@@ -2,7 +2,7 @@
 # CPack builds the Debian package from the build tree (docs/install.md): name
 # robocal, the project version, Depends on Debian runtime libraries; its
 # contents unpacked with `dpkg -x` into a temporary root run from there and
-# list the five built-in plugins of the package.
+# list the six built-in plugins of the package.
 # Usage: bash deb_package.sh PATH/TO/robocal (of the build tree to package)
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 build_dir="$(cd "$(dirname "$robocal")/.." && pwd)"
@@ -33,7 +33,7 @@ done
 root="$work/root"
 expect_ok unpack dpkg -x "$deb" "$root"
 expect_ok plugins env ROBOCAL_PLUGIN_PATH= "$root/usr/bin/robocal" plugins
-for name in camera structured_light halcon_circles apriltag_board cad_frustum; do
+for name in camera structured_light halcon_circles apriltag_board cad_frustum opencv_boards; do
   expect_grep " $name +[0-9.]+ +$root/usr/lib/robocal/plugins/librobocal_$name\.so$" \
     "$work/plugins.out" "plugin $name not listed from the unpacked package"
 done

@@ -6,7 +6,7 @@ set -euo pipefail
 robocal="$1"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 share="$here/../../share"
-real="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
+real="$here/../data/ros-industrial-10x10/0.png"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/images"

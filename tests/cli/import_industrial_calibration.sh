@@ -70,10 +70,10 @@ expect_ok validate "$robocal" validate "$work/out/dataset.json"
 # The target definition detects the grid in the rendered images.
 expect_ok detect "$robocal" detect "$work/out/dataset.json" --out "$work/detected"
 
-# The frame convention on the real ROS-Industrial print (shared/realdata, 640 x 480 px, big dot
+# The frame convention on the real ROS-Industrial print (tests/data/ros-industrial-10x10, 640 x 480 px, big dot
 # bottom left): imported as a 10 x 10, 25 mm grid and detected, id 0 is the big dot (about
 # (323, 295) px), id 9 the right end of its row, id 90 the top-left dot, id 99 the top right.
-real_image="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
+real_image="$here/../data/ros-industrial-10x10/0.png"
 if [[ -f "$real_image" ]]; then
   mkdir -p "$work/real/images" "$work/real/poses"
   cp "$real_image" "$work/real/images/0.png"

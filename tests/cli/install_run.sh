@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `cmake --install` into a temporary prefix gives a robocal that runs from
-# there (docs/install.md): the five built-in plugins next to its executable,
+# there (docs/install.md): the six built-in plugins next to its executable,
 # the share files of its own prefix first, simulate + calibrate end to end,
 # and the same after the prefix is moved elsewhere (relocatable install).
 # Usage: bash install_run.sh PATH/TO/robocal (of the build tree to install)
@@ -20,7 +20,7 @@ check_installed() {
   local root="$1" label="$2"
   local exe="$root/bin/robocal"
   expect_ok "${label}_plugins" env ROBOCAL_PLUGIN_PATH= "$exe" plugins
-  for name in camera structured_light halcon_circles apriltag_board cad_frustum; do
+  for name in camera structured_light halcon_circles apriltag_board cad_frustum opencv_boards; do
     expect_grep " $name +[0-9.]+ +$root/lib/robocal/plugins/librobocal_$name\.so$" \
       "$work/${label}_plugins.out" "$label: plugin $name not listed from $root"
   done

@@ -37,7 +37,7 @@ listing="$(ROBOCAL_PLUGIN_PATH="$work/template-build" "$prefix/bin/robocal" plug
 echo "$listing"
 grep -Eq "^target +grid3x3 +1\.0\.0 +$plugin$" <<<"$listing" ||
   { echo "FAIL: grid3x3 not listed" >&2; exit 1; }
-for name in camera structured_light halcon_circles apriltag_board cad_frustum; do
+for name in camera structured_light halcon_circles apriltag_board cad_frustum opencv_boards; do
   grep -Eq " $name +[0-9.]+ +$prefix/lib/robocal/plugins/librobocal_$name\.so$" <<<"$listing" ||
     { echo "FAIL: installed robocal does not list its own $name plugin" >&2; exit 1; }
 done

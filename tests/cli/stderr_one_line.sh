@@ -6,7 +6,7 @@
 # --verbose the library output is let through.
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 share="$here/../../share"
-real="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
+real="$here/../data/ros-industrial-10x10/0.png"
 data="$here/../data"
 
 # One line on stderr, non-zero exit, the line matching PATTERN.
@@ -20,12 +20,22 @@ expect_one_line() {
   expect_grep "$pattern" "$work/$label.err" "$label"
 }
 
-# Damaged PNGs: truncated, a flipped byte in the image data (CRC error), a
-# valid header with nothing after it.
+# Damaged PNGs: truncated, a wrong CRC of the first image data chunk (IDAT
+# CRC error; flipping a byte inside the compressed data would make zlib
+# complain first), a valid header with nothing after it.
 size="$(stat -c %s "$real")"
 head -c $((size / 2)) "$real" > "$work/truncated.png"
 cp "$real" "$work/bad_crc.png"
-printf '\xff\xff\xff\xff' | dd of="$work/bad_crc.png" bs=1 seek=$((size / 3)) conv=notrunc status=none
+idat_crc="$(python3 - "$real" <<'PY'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+at = 8  # after the signature: chunks of length, type, data, CRC
+while data[at + 4:at + 8] != b"IDAT":
+    at += 12 + struct.unpack(">I", data[at:at + 4])[0]
+print(at + 8 + struct.unpack(">I", data[at:at + 4])[0])
+PY
+)"
+printf '\xff\xff\xff\xff' | dd of="$work/bad_crc.png" bs=1 seek="$idat_crc" conv=notrunc status=none
 head -c 33 "$real" > "$work/header_only.png"
 for image in truncated bad_crc header_only; do
   expect_one_line "detect_$image" "^robocal: .*$image\.png" \

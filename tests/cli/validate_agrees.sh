@@ -10,7 +10,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 data="$here/../data"
 share="$here/../../share"
-real="$here/../../../shared/realdata/ros-industrial-circle-grid/modified_circle_grid_10x10_0.025.png"
+real="$here/../data/ros-industrial-10x10/0.png"
 
 cases=()
 # cloud_dataset.json's clouds hold no object: both run the matching

@@ -1,0 +1,59 @@
+// ChArUco detection (board_detection.h).
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "board_detection.h"
+#include "charuco_board.h"
+
+namespace robocal::opencv_boards {
+
+Detection DetectCharuco(const BoardLayout& layout, const cv::Mat& gray) {
+  const BoardDefinition& def = layout.Definition();
+  const cv::Ptr<cv::aruco::CharucoBoard> board = MakeCharucoBoard(def);
+  Detection detection;
+  std::vector<std::vector<cv::Point2f>> markers, rejected;
+  std::vector<int> marker_ids;
+  const cv::Ptr<cv::aruco::DetectorParameters> parameters = cv::aruco::DetectorParameters::create();
+  cv::aruco::detectMarkers(gray, board->dictionary, markers, marker_ids, parameters, rejected);
+  if (marker_ids.empty()) {
+    detection.message = "no ArUco marker of the board's dictionary found";
+    return detection;
+  }
+  // Markers missed at first, found again where the board predicts them.
+  cv::aruco::refineDetectedMarkers(gray, board, markers, marker_ids, rejected);
+  std::vector<cv::Point2f> corners;
+  std::vector<int> ids;
+  if (cv::aruco::interpolateCornersCharuco(markers, marker_ids, gray, board, corners, ids) < 4) {
+    detection.message = std::to_string(marker_ids.size()) + " markers but fewer than 4 ChArUco corners found";
+    return detection;
+  }
+  // Refined once more, to 0.001 px (interpolateCornersCharuco stops at
+  // 0.1 px), each in a window that stays clear of the markers: half-size
+  // 0.55 x the distance to the nearest marker corner (a marker edge is at
+  // (square - marker) / 2 along x and y, its corner sqrt(2) times that).
+  for (size_t k = 0; k < corners.size(); ++k) {
+    double nearest = 1e300;
+    for (const std::vector<cv::Point2f>& marker : markers) {
+      for (const cv::Point2f& q : marker) nearest = std::min(nearest, cv::norm(q - corners[k]));
+    }
+    const int half = std::clamp(static_cast<int>(0.55 * nearest), 2, 12);
+    std::vector<cv::Point2f> one = {corners[k]};
+    cv::cornerSubPix(gray, one, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
+    corners[k] = one[0];
+  }
+  std::vector<size_t> order(ids.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ids[a] < ids[b]; });
+  for (const size_t k : order) detection.points.push_back({ids[k], Eigen::Vector2d(corners[k].x, corners[k].y)});
+  detection.found = true;
+  detection.message = std::to_string(ids.size()) + " of " + std::to_string(def.NumPoints()) + " ChArUco corners (" +
+                      std::to_string(marker_ids.size()) + " markers)";
+  return detection;
+}
+
+}  // namespace robocal::opencv_boards

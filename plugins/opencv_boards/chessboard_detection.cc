@@ -1,0 +1,48 @@
+// Chessboard detection (board_detection.h).
+#include <algorithm>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "board_detection.h"
+#include "grid_ids.h"
+
+namespace robocal::opencv_boards {
+
+Detection DetectChessboard(const BoardLayout& layout, const cv::Mat& gray) {
+  const BoardDefinition& def = layout.Definition();
+  Detection detection;
+  std::vector<cv::Point2f> corners;
+  const int flags = cv::CALIB_CB_ACCURACY | cv::CALIB_CB_NORMALIZE_IMAGE;
+  if (!cv::findChessboardCornersSB(gray, cv::Size(def.cols, def.rows), corners, flags)) {
+    detection.message = "no " + std::to_string(def.cols) + " x " + std::to_string(def.rows) +
+                        " chessboard (inner corners) found by findChessboardCornersSB; the whole board must be "
+                        "in view";
+    return detection;
+  }
+  // cornerSubPix on each X-junction, to 0.001 px, in a window of 0.3 x the
+  // distance to the nearest other corner (half-size; within the four squares
+  // around the corner).
+  for (size_t k = 0; k < corners.size(); ++k) {
+    double nearest = 1e300;
+    for (size_t m = 0; m < corners.size(); ++m) {
+      if (m != k) nearest = std::min(nearest, cv::norm(corners[m] - corners[k]));
+    }
+    const int half = std::clamp(static_cast<int>(0.3 * nearest), 2, 10);
+    std::vector<cv::Point2f> one = {corners[k]};
+    cv::cornerSubPix(gray, one, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
+    corners[k] = one[0];
+  }
+  std::string note, error;
+  detection.points = AssignGridIds(layout, corners, gray, &note, &error);
+  if (detection.points.empty()) {
+    detection.message = "chessboard found but not identified: " + error;
+    return detection;
+  }
+  detection.found = true;
+  detection.message = std::to_string(detection.points.size()) + " corners" + (note.empty() ? "" : "; " + note);
+  return detection;
+}
+
+}  // namespace robocal::opencv_boards
