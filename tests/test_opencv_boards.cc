@@ -214,12 +214,28 @@ TEST(OpenCvBoardsDetect, SymmetricGridTakesTheRightPointingAxis) {
   const auto board = CreateBoard(ReadShareTarget("circlegrid_7x6.yaml"), &error);
   ASSERT_TRUE(board) << error;
   // Within +-90 deg of roll the ids are the true ones; the message says why.
-  for (const double roll_deg : {-60.0, 0.0, 60.0}) {
-    const ViewErrors e = RenderAndDetect(*board, LookAt(Centre(*board), 0.5, 0.6, roll_deg * M_PI / 180.0));
-    ASSERT_TRUE(e.found) << e.message;
-    EXPECT_EQ(e.wrong_ids, 0) << roll_deg;
-    EXPECT_TRUE(Contains(e.message, "symmetric")) << e.message;
+  // Far away at 60 deg tilt (circles 14 px across, 7 px high) OpenCV's order
+  // of the points can be no grid order: then the grid is refused, never
+  // given wrong ids.
+  int refused = 0;
+  for (const double roll_deg : {-60.0, 0.0, 17.0, 60.0}) {
+    for (const double tilt_deg : {35.0, -60.0, 60.0}) {
+      for (const double distance : {0.5, 1.7}) {
+        const ViewErrors e = RenderAndDetect(*board, LookAt(Centre(*board), distance, tilt_deg * M_PI / 180.0,
+                                                            roll_deg * M_PI / 180.0));
+        const bool hard = distance > 1.0 && std::abs(tilt_deg) > 45.0;
+        EXPECT_EQ(e.wrong_ids, 0) << "roll " << roll_deg << " tilt " << tilt_deg << " distance " << distance;
+        if (!e.found) {
+          EXPECT_TRUE(hard) << "roll " << roll_deg << " tilt " << tilt_deg << ": " << e.message;
+          EXPECT_TRUE(Contains(e.message, "fits no labelling")) << e.message;
+          ++refused;
+          continue;
+        }
+        EXPECT_TRUE(Contains(e.message, "symmetric")) << e.message;
+      }
+    }
   }
+  std::printf("symmetric grid: %d of 24 views refused (far, 60 deg tilt)\n", refused);
 }
 
 TEST(OpenCvBoardsDetect, NoBoardInTheImageIsAMessage) {

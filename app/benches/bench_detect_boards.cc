@@ -16,8 +16,9 @@
 //                  findChessboardCornersSB with no flags           (opencv_sb)
 //     charuco:     detectMarkers + interpolateCornersCharuco, defaults
 //     circles:     findCirclesGrid with its default blob detector
-//   Points without ids (OpenCV's grids) are matched to the nearest projected
-//   truth within 0.3 pitch.
+//   OpenCV's grids have no ids: their order is labelled by the symmetry of
+//   the index grid nearest to the truth; an order that is no grid order (RMS
+//   > 0.3 pitch under every labelling) counts as not found.
 // Detection rate: images with the board found; points / visible control
 // points (projected >= 5 px inside the image). Speed: thread CPU time.
 #include "bench_detect_boards.h"
@@ -41,7 +42,8 @@
 namespace robocal::cli {
 namespace {
 
-// What a method returns: points with ids, or id -1 (matched to the truth).
+// What a method returns: points with ids (ChArUco, robocal), or OpenCV's
+// grid order: id = index in that order (Case::ordered_grid).
 using Method = std::function<std::vector<ImagePoint>(const cv::Mat& gray)>;
 
 struct Case {
@@ -50,11 +52,14 @@ struct Case {
   double feature_m = 0.0;   // square edge or circle diameter [m]
   double pitch_m = 0.0;     // distance of neighbouring points [m]
   std::vector<std::pair<std::string, Method>> opencv;
+  // OpenCV's chessboard and circle-grid calls return cols x rows points in a
+  // row-major order that starts at any corner: (0, 0) for ChArUco (ids).
+  cv::Size ordered_grid = cv::Size(0, 0);
 };
 
-std::vector<ImagePoint> Unordered(const std::vector<cv::Point2f>& points) {
+std::vector<ImagePoint> InOrder(const std::vector<cv::Point2f>& points) {
   std::vector<ImagePoint> out;
-  for (const cv::Point2f& p : points) out.push_back({-1, Eigen::Vector2d(p.x, p.y)});
+  for (const cv::Point2f& p : points) out.push_back({static_cast<int>(out.size()), Eigen::Vector2d(p.x, p.y)});
   return out;
 }
 
@@ -62,7 +67,7 @@ std::vector<ImagePoint> Unordered(const std::vector<cv::Point2f>& points) {
 // would make on it (the parameters of its share/targets definition).
 std::vector<Case> Cases() {
   const cv::Size chess(7, 6), circles(7, 6), acircles(4, 11);
-  Case chessboard{"chessboard", "checkerboard_7x6.yaml", 0.03, 0.03, {}};
+  Case chessboard{"chessboard", "checkerboard_7x6.yaml", 0.03, 0.03, {}, chess};
   chessboard.opencv.push_back({"opencv", [chess](const cv::Mat& gray) {
                                  std::vector<cv::Point2f> c;
                                  if (!cv::findChessboardCorners(gray, chess, c,
@@ -70,12 +75,12 @@ std::vector<Case> Cases() {
                                    return std::vector<ImagePoint>();
                                  cv::cornerSubPix(gray, c, cv::Size(11, 11), cv::Size(-1, -1),
                                                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 0.001));
-                                 return Unordered(c);
+                                 return InOrder(c);
                                }});
   chessboard.opencv.push_back({"opencv_sb", [chess](const cv::Mat& gray) {
                                  std::vector<cv::Point2f> c;
                                  if (!cv::findChessboardCornersSB(gray, chess, c, 0)) return std::vector<ImagePoint>();
-                                 return Unordered(c);
+                                 return InOrder(c);
                                }});
   Case charuco{"charuco", "charuco_5x7.yaml", 0.036195, 0.036195, {}};
   charuco.opencv.push_back({"opencv", [](const cv::Mat& gray) {
@@ -96,12 +101,13 @@ std::vector<Case> Cases() {
     return [size, flags](const cv::Mat& gray) {
       std::vector<cv::Point2f> c;
       if (!cv::findCirclesGrid(gray, size, c, flags)) return std::vector<ImagePoint>();
-      return Unordered(c);
+      return InOrder(c);
     };
   };
-  Case symmetric{"circles", "circlegrid_7x6.yaml", 0.015, 0.03, {{"opencv", grid(circles, cv::CALIB_CB_SYMMETRIC_GRID)}}};
+  Case symmetric{"circles", "circlegrid_7x6.yaml", 0.015, 0.03, {{"opencv", grid(circles, cv::CALIB_CB_SYMMETRIC_GRID)}},
+                 circles};
   Case asymmetric{"acircles", "acircles_4x11.json", 0.014, 0.02 * std::sqrt(2.0),
-                  {{"opencv", grid(acircles, cv::CALIB_CB_ASYMMETRIC_GRID)}}};
+                  {{"opencv", grid(acircles, cv::CALIB_CB_ASYMMETRIC_GRID)}}, acircles};
   return {chessboard, charuco, symmetric, asymmetric};
 }
 
@@ -118,28 +124,42 @@ struct Row {
   std::map<std::string, MethodStats> methods;  // by method name
 };
 
-// Adds the points of one method: by id when they have one, else to the
-// nearest truth within `match_px`.
-void AddPoints(const std::vector<ImagePoint>& points, const std::map<int, Eigen::Vector2d>& truth,
+// Adds the points of one method by id. An OpenCV grid (`grid` not empty)
+// is given the labelling of its order by a symmetry of the index grid
+// (flips; transposes when square) that is nearest to the truth, as a user
+// of plain OpenCV would have to find it; when even that one is off by more
+// than `match_px` RMS, OpenCV's order is no grid order: not found.
+void AddPoints(std::vector<ImagePoint> points, const std::map<int, Eigen::Vector2d>& truth, cv::Size grid,
                double match_px, MethodStats* stats) {
-  if (!points.empty()) ++stats->found;
-  for (const ImagePoint& p : points) {
-    if (p.id >= 0) {
-      const auto it = truth.find(p.id);
-      if (it == truth.end()) continue;
-      stats->errors.Add(p.p_i - it->second);
-      ++stats->points;
-      continue;
-    }
+  if (points.empty()) return;
+  if (grid.area() > 0 && static_cast<int>(points.size()) == grid.area()) {
     double best = 1e300;
-    Eigen::Vector2d error = Eigen::Vector2d::Zero();
-    for (const auto& [id, t] : truth) {
-      if ((p.p_i - t).norm() < best) best = (p.p_i - t).norm(), error = p.p_i - t;
+    std::vector<int> best_ids;
+    for (int transpose = 0; transpose < (grid.width == grid.height ? 2 : 1); ++transpose) {
+      for (int flip = 0; flip < 4; ++flip) {
+        std::vector<int> ids;
+        double sum = 0.0;
+        for (int r = 0; r < grid.height; ++r) {
+          for (int c = 0; c < grid.width; ++c) {
+            int bc = (flip & 1) ? grid.width - 1 - c : c, br = (flip & 2) ? grid.height - 1 - r : r;
+            if (transpose) std::swap(bc, br);
+            ids.push_back(br * grid.width + bc);
+            const auto it = truth.find(ids.back());
+            sum += it == truth.end() ? 1e12 : (points[ids.size() - 1].p_i - it->second).squaredNorm();
+          }
+        }
+        if (sum < best) best = sum, best_ids = ids;
+      }
     }
-    if (best < match_px) {
-      stats->errors.Add(error);
-      ++stats->points;
-    }
+    if (std::sqrt(best / points.size()) > match_px) return;
+    for (size_t k = 0; k < points.size(); ++k) points[k].id = best_ids[k];
+  }
+  ++stats->found;
+  for (const ImagePoint& p : points) {
+    const auto it = truth.find(p.id);
+    if (it == truth.end()) continue;
+    stats->errors.Add(p.p_i - it->second);
+    ++stats->points;
   }
 }
 
@@ -193,7 +213,7 @@ std::vector<Row> AccuracySweep(bool quick) {
             const Rigid3d T_s_w = BenchLookAt(centre, distance, -tilt_deg * M_PI / 180.0, roll, -1.0);
             const GrayImage image = RenderBoard(*board, *sensor, camera, T_s_w, noise, seed++);
             ++row.images;
-            std::map<int, Eigen::Vector2d> truth, corrected_truth;
+            std::map<int, Eigen::Vector2d> truth;
             for (const ControlPoint& cp : board->ControlPoints()) {
               Eigen::Vector2d p;
               if (!sensor->Project(camera.k.data(), T_s_w * cp.p_w, &p, nullptr, nullptr)) continue;
@@ -208,10 +228,12 @@ std::vector<Row> AccuracySweep(bool quick) {
                     CircleCentreBias(*sensor, camera.k.data(), T_s_w, board->ControlPoints()[p.id]);
                 if (bias.ok()) p.p_i -= *bias;
               }
-              AddPoints(d.points, truth, match_px, &row.methods["robocal_raw"]);
+              AddPoints(d.points, truth, cv::Size(), match_px, &row.methods["robocal_raw"]);
             }
-            AddPoints(corrected, truth, match_px, &row.methods["robocal"]);
-            for (const auto& [name, method] : c.opencv) AddPoints(method(AsMat(image)), truth, match_px, &row.methods[name]);
+            AddPoints(corrected, truth, cv::Size(), match_px, &row.methods["robocal"]);
+            for (const auto& [name, method] : c.opencv) {
+              AddPoints(method(AsMat(image)), truth, c.ordered_grid, match_px, &row.methods[name]);
+            }
           }
           std::printf("%-10s %5.0f %6.0f %5.0f |", row.target.c_str(), row.tilt_deg, row.feature_px, row.noise_grey);
           for (const std::string& name : MethodOrder()) {

@@ -11,8 +11,9 @@
 
 namespace robocal::opencv_boards {
 
-// cv::findChessboardCornersSB (exhaustive, accuracy mode: its own sub-pixel
-// corners), the whole board in view; ids by grid_ids.h.
+// cv::findChessboardCornersSB (normalised image; its sub-pixel corners),
+// each corner refined by cornerSubPix to 0.001 px; the whole board in view;
+// ids by grid_ids.h.
 Detection DetectChessboard(const BoardLayout& layout, const cv::Mat& gray);
 
 // cv::aruco markers (detectMarkers, refineDetectedMarkers against the board),
@@ -21,10 +22,11 @@ Detection DetectChessboard(const BoardLayout& layout, const cv::Mat& gray);
 // partial boards give the corners they show, with OpenCV's ids.
 Detection DetectCharuco(const BoardLayout& layout, const cv::Mat& gray);
 
-// cv::findCirclesGrid (symmetric or asymmetric; clustering as a second try)
-// with a blob detector open to every blob size, for dark circles, light ones
-// or either (polarity); centres are blob centres, their perspective bias is
-// removed by the host (circle_bias.h) from the radius in the control points.
+// cv::findCirclesGrid (symmetric or asymmetric) as plain OpenCV calls it,
+// then with clustering, then with a blob detector open to every blob size;
+// dark circles, light ones (in the inverted image) or either (polarity).
+// Centres are blob centres; their perspective bias is removed by the host
+// (circle_bias.h) from the radius in the control points.
 Detection DetectCircleGrid(const BoardLayout& layout, const cv::Mat& gray);
 
 }  // namespace robocal::opencv_boards

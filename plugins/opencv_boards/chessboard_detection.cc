@@ -13,7 +13,7 @@ Detection DetectChessboard(const BoardLayout& layout, const cv::Mat& gray) {
   const BoardDefinition& def = layout.Definition();
   Detection detection;
   std::vector<cv::Point2f> corners;
-  const int flags = cv::CALIB_CB_ACCURACY | cv::CALIB_CB_NORMALIZE_IMAGE;
+  const int flags = cv::CALIB_CB_NORMALIZE_IMAGE;  // the default search; cornerSubPix below refines
   if (!cv::findChessboardCornersSB(gray, cv::Size(def.cols, def.rows), corners, flags)) {
     detection.message = "no " + std::to_string(def.cols) + " x " + std::to_string(def.rows) +
                         " chessboard (inner corners) found by findChessboardCornersSB; the whole board must be "

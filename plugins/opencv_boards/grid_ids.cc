@@ -109,6 +109,23 @@ std::vector<ImagePoint> AssignGridIds(const BoardLayout& layout, const std::vect
   }
   double best_rms = 1e300;
   for (const Candidate& c : candidates) best_rms = std::min(best_rms, c.rms_px);
+  // A labelling of the grid is off by about a pitch where it is wrong; OpenCV's
+  // order can be so at extreme foreshortening, then no labelling fits.
+  std::vector<double> nearest;
+  for (size_t k = 0; k < found.size(); ++k) {
+    double d = 1e300;
+    for (size_t m = 0; m < found.size(); ++m) {
+      if (m != k) d = std::min(d, static_cast<double>(cv::norm(found[m] - found[k])));
+    }
+    nearest.push_back(d);
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  const double limit_px = std::max(1.0, 0.15 * nearest[nearest.size() / 2]);
+  if (best_rms > limit_px) {
+    *error = "OpenCV's order of the points fits no labelling of the board (homography RMS " +
+             std::to_string(best_rms) + " px, limit " + std::to_string(limit_px) + " px)";
+    return {};
+  }
   std::vector<Candidate> fitting;
   for (Candidate& c : candidates) {
     if (c.rms_px <= 2.0 * best_rms + 0.1) fitting.push_back(std::move(c));

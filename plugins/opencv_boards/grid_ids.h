@@ -9,7 +9,9 @@
 //      board plane to the image has det(dH/d(x_w, y_w)) > 0 (camera at z_w < 0
 //      sees +x_w right, +y_w down);
 //   2. fit the board geometry: RMS of p_i - H_i_w(p_w) within 2 x the best + 0.1 px
-//      (asymmetric circle grids: a wrong labelling does not fit);
+//      (asymmetric circle grids: a wrong labelling does not fit); when even
+//      the best is above max(1 px, 0.15 x the median distance to the nearest
+//      point), OpenCV's order is no grid order and nothing is labelled;
 //   3. chessboards: agree best with the colours (square (i, j) black iff
 //      i + j even, sampled at the centres of the inner squares).
 // A tie left after that (a board whose print is symmetric under 180 deg:
