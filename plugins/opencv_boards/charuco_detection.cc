@@ -44,14 +44,24 @@ Detection DetectCharuco(const BoardLayout& layout, const cv::Mat& gray) {
     std::vector<cv::Point2f> one = {corners[k]};
     cv::cornerSubPix(gray, one, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
+    // A corner that moved by more than 1.5 px (interpolateCornersCharuco's
+    // are within ~0.7 px) was pulled away by noise or a marker: dropped.
+    if (cv::norm(one[0] - corners[k]) > 1.5) ids[k] = -1;
     corners[k] = one[0];
   }
   std::vector<size_t> order(ids.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ids[a] < ids[b]; });
-  for (const size_t k : order) detection.points.push_back({ids[k], Eigen::Vector2d(corners[k].x, corners[k].y)});
+  for (const size_t k : order) {
+    if (ids[k] >= 0) detection.points.push_back({ids[k], Eigen::Vector2d(corners[k].x, corners[k].y)});
+  }
+  if (detection.points.size() < 4) {
+    detection.points.clear();
+    detection.message = std::to_string(marker_ids.size()) + " markers but fewer than 4 ChArUco corners found";
+    return detection;
+  }
   detection.found = true;
-  detection.message = std::to_string(ids.size()) + " of " + std::to_string(def.NumPoints()) + " ChArUco corners (" +
+  detection.message = std::to_string(detection.points.size()) + " of " + std::to_string(def.NumPoints()) + " ChArUco corners (" +
                       std::to_string(marker_ids.size()) + " markers)";
   return detection;
 }

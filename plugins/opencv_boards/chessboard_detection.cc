@@ -20,15 +20,16 @@ Detection DetectChessboard(const BoardLayout& layout, const cv::Mat& gray) {
                         "in view";
     return detection;
   }
-  // cornerSubPix on each X-junction, to 0.001 px, in a window of 0.3 x the
-  // distance to the nearest other corner (half-size; within the four squares
-  // around the corner).
+  // cornerSubPix on each X-junction, to 0.001 px, in a window of half-size
+  // 0.45 x the distance to the nearest other corner (2-30 px): as large as
+  // the four squares around the corner allow (more pixels, less noise),
+  // never reaching the next corner.
   for (size_t k = 0; k < corners.size(); ++k) {
     double nearest = 1e300;
     for (size_t m = 0; m < corners.size(); ++m) {
       if (m != k) nearest = std::min(nearest, cv::norm(corners[m] - corners[k]));
     }
-    const int half = std::clamp(static_cast<int>(0.3 * nearest), 2, 10);
+    const int half = std::clamp(static_cast<int>(0.45 * nearest), 2, 30);
     std::vector<cv::Point2f> one = {corners[k]};
     cv::cornerSubPix(gray, one, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
