@@ -91,6 +91,7 @@ set(TEST_MATCHING_SOURCES
   support/synthetic_scan_views.cc
   test_scan_matching.cc
   test_scan_pipeline_robustness.cc  # the whole 3D pipeline: 2 mm noise, free depth scale
+  test_scan_noise_from_data.cc  # the sensor sigma from the scans (issue 25)
 )
 set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
@@ -114,7 +115,7 @@ add_executable(robocal_tests
   ${TEST_MATCHING_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
-                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json yaml-cpp ${CMAKE_DL_LIBS})
 # The absolute folders of this checkout go into test_paths.cc only: every other
 # test source then compiles identically in every clone (ccache hits).
 set(ROBOCAL_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)

@@ -419,6 +419,42 @@ TEST(ScanMatchingTest, AcceptanceScalesWithTheSensorSigma) {
   EXPECT_DOUBLE_EQ(options.MaxRms(), options.min_rms_threshold_m);
 }
 
+// Issue 25, item 2: the matcher measures the noise at the pose it refined
+// (ScanMatch::noise_sigma_m, the windowed robust scatter about the faces),
+// whatever sigma it was told: within 5 % of the sensor's 0.5 mm noise told
+// right and told the plugin's default 0.1 mm; the poses the understated
+// sigma refuses say so with both figures rather than only "a wrong or
+// flipped pose". A noise-free scan measures (almost) nothing.
+TEST(ScanMatchingTest, MeasuresTheNoiseAtThePose) {
+  Paper3dViews paper(0.5, 4);
+  for (const unsigned seed : {3u, 5u, 7u}) {
+    const testing::ScanView view = paper.views.Draw(seed);
+    std::mt19937 random(seed);
+    const Rigid3d predicted = Perturbed(view.T_s_w, 0.005, 2.0, &random);
+    SurfaceMatcherOptions stated;
+    stated.point_sigma_m = 0.0005;
+    const ScanMatch right = SurfaceMatcher(Frustum(), stated).Match(view.scan.points_s, predicted);
+    ASSERT_TRUE(right.found) << "seed " << seed << ": " << right.message;
+    EXPECT_NEAR(right.noise_sigma_m, 0.0005, 0.025e-3) << "seed " << seed;
+    SurfaceMatcherOptions understated;
+    understated.point_sigma_m = 0.0001;
+    const ScanMatch refused =
+        SurfaceMatcher(Frustum(), understated).Match(view.scan.points_s, predicted);
+    EXPECT_NEAR(refused.noise_sigma_m, 0.0005, 0.025e-3) << "seed " << seed;
+    EXPECT_FALSE(refused.found) << "seed " << seed;
+    EXPECT_NE(refused.message.find("times the stated sensor precision 0.1 mm"), std::string::npos)
+        << "seed " << seed << ": " << refused.message;
+  }
+  Paper3dViews noise_free(0.5, 4);
+  noise_free.views.scan_options().add_noise = false;
+  const testing::ScanView view = noise_free.views.Draw(3);
+  SurfaceMatcherOptions options;
+  options.point_sigma_m = 0.0001;
+  const ScanMatch match = SurfaceMatcher(Frustum(), options).Match(view.scan.points_s, view.T_s_w);
+  ASSERT_TRUE(match.found) << match.message;
+  EXPECT_LT(match.noise_sigma_m, 1e-6);
+}
+
 TEST(ScanMatchingTest, RejectsFlippedAndWrongPoses) {
   const Case c = RandomCase(31);
   SurfaceMatcherOptions options;

@@ -128,5 +128,34 @@ TEST(ScanPipelineRobustness, FreeDepthScaleIsUnbiasedOverSeeds) {
   EXPECT_LT(std::abs(mean_error), 3.0 * standard_error);
 }
 
+// Issue 25: the clean simulated cell (paper-3d, seed 1, the scenario's every
+// 4th ray) warned "the hand-eye and world-base poses do not reproduce the
+// matched pose of 2 of 15 scans by 10 mm / 5 deg (worst
+// stations[0].captures[7]: 11.2 mm, 0.0848 deg): a wrong or flipped match?":
+// Daniilidis's start translation, not the matches, was millimetres off.
+// The check is made at the calibrated poses, which reproduce every right
+// match; the start's disagreement only explains a failed adjustment.
+TEST(ScanPipelineRobustness, TheCleanCellDoesNotWarnOfAWrongMatch) {
+  const Scenario scenario = Paper3dScenario();
+  SimulationOptions options;
+  options.seed = 1;
+  const Simulation simulation = Simulate(scenario, options).value();
+  const std::vector<std::vector<Eigen::Vector3d>> clouds = CloudsOf(simulation);
+  ScanCalibrationJob job;
+  job.clouds_s = &clouds;
+  const StatusOr<ScanCalibrationRun> run = RunScanCalibration(simulation.dataset, job);
+  ASSERT_TRUE(run.ok()) << run.message();
+  EXPECT_EQ(run->NumLeftOut(), 0);
+  for (const std::string& note : run->initialization_notes) {
+    EXPECT_EQ(note.find("do not reproduce"), std::string::npos) << note;
+  }
+  // Every matched pose is right (so a warning would have been false).
+  for (size_t c = 0; c < run->input.scans.size(); ++c) {
+    const Rigid3d& truth = simulation.captures[c].T_s_w;
+    const Rigid3d& matched = run->input.scans[c].T_s_w.value();
+    EXPECT_LT((matched.translation - truth.translation).norm(), 1e-3) << "capture " << c;
+  }
+}
+
 }  // namespace
 }  // namespace robocal

@@ -23,6 +23,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "bench_commands.h"
 #include "cli_common.h"
 #include "paper_bench_curves.h"
@@ -206,6 +208,11 @@ struct StatisticsArguments {
   // When set: this depth scale injected into the true sensor and
   // camera.depth_scale estimated (docs/scan-pipeline.md "Depth scale").
   std::optional<double> depth_scale;
+  // The sensor's precision left out of the dataset (the plugin's default
+  // 0.1 mm stands), so that the pipeline must take the noise from the data
+  // (docs/scan-pipeline.md "Noise from the data"); sigma0 is then judged
+  // against the simulated noise.
+  bool hide_precision = false;
   int jobs = 1;
   std::string out = "bench-scan-statistics";
 };
@@ -216,7 +223,9 @@ struct StatisticsSeed {
   std::string message;
   std::vector<std::pair<std::string, double>> errors, sigmas;  // per estimated parameter
   std::string row;  // seeds.csv
-  double ratio = 0.0;
+  double ratio = 0.0;         // sigma0 / sigma_ref (--hide-precision: / the simulated noise)
+  double gate_sigma_m = 0.0;  // the matcher's sigma as used
+  double stated_m = 0.0;      // the sensor's
 };
 
 StatisticsSeed RunStatisticsSeed(const Scenario& scenario, const StatisticsArguments& arguments,
@@ -235,6 +244,11 @@ StatisticsSeed RunStatisticsSeed(const Scenario& scenario, const StatisticsArgum
   }
   std::vector<std::vector<Eigen::Vector3d>> clouds;
   for (const SimulatedCapture& capture : simulation->captures) clouds.push_back(capture.cloud_s);
+  if (arguments.hide_precision) {
+    nlohmann::json sensor = nlohmann::json::parse(simulation->dataset.sensor.config_json);
+    sensor.erase("precision");
+    simulation->dataset.sensor.config_json = sensor.dump();
+  }
   ScanCalibrationJob job = base_job;
   job.clouds_s = &clouds;
   StatusOr<ScanCalibrationRun> run = RunScanCalibration(simulation->dataset, job);
@@ -251,12 +265,16 @@ StatisticsSeed RunStatisticsSeed(const Scenario& scenario, const StatisticsArgum
     out.sigmas.emplace_back(p.name, p.std);
   }
   const double sigma_ref = std::sqrt(ReferenceVariance(run->input, true));
-  out.ratio = result.sigma0 / sigma_ref;
+  const double reference = arguments.hide_precision ? arguments.noise_mm * 1e-3 : sigma_ref;
+  out.ratio = result.sigma0 / reference;
+  out.gate_sigma_m = run->gate_sigma_m;
+  out.stated_m = run->noise.stated_m;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::ostringstream row;
   row << seed << "," << run->input.scans.size() << "," << result.num_observations << ","
       << result.sigma0 * 1e3 << "," << sigma_ref * 1e3 << "," << out.ratio << ","
+      << run->noise.data_m * 1e3 << "," << run->gate_sigma_m * 1e3 << ","
       << result.outer_iterations << "," << seconds << "\n";
   out.row = row.str();
   out.ok = true;
@@ -302,7 +320,9 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
   for (std::thread& thread : threads) thread.join();
 
   std::map<std::string, double> error_square, variance;
-  std::string csv = "seed,scans,points,sigma0_mm,sigma_ref_mm,ratio,outer_iterations,seconds\n";
+  std::string csv =
+      "seed,scans,points,sigma0_mm,sigma_ref_mm,ratio,scan_noise_mm,gate_sigma_mm,outer_iterations,"
+      "seconds\n";
   double lowest = 1e9, highest = 0.0;
   int failed = 0, runs = 0;
   for (size_t i = 0; i < seeds.size(); ++i) {
@@ -324,9 +344,21 @@ void RunScanStatistics(const StatisticsArguments& arguments) {
     throw CommandError(kExitFailure, "bench scan-statistics: every one of the " +
                                          std::to_string(failed) + " seeds failed (see above)");
   }
-  std::printf("runs %d, failed %d; sigma0 / sigma_ref over the seeds: %.4f .. %.4f "
+  std::printf("runs %d, failed %d; sigma0 / %s over the seeds: %.4f .. %.4f "
               "(acceptance: within 0.95 .. 1.05 in every seed)\n",
-              runs, failed, lowest, highest);
+              runs, failed, arguments.hide_precision ? "simulated noise" : "sigma_ref", lowest,
+              highest);
+  if (arguments.hide_precision) {
+    double gate_low = 1e9, gate_high = 0.0, stated = 0.0;
+    for (const StatisticsSeed& seed : seeds) {
+      if (!seed.ok) continue;
+      gate_low = std::min(gate_low, seed.gate_sigma_m);
+      gate_high = std::max(gate_high, seed.gate_sigma_m);
+      stated = seed.stated_m;
+    }
+    std::printf("precision hidden (the sensor states %.4g mm): the matcher's sigma from the "
+                "scans %.4f .. %.4f mm\n", stated * 1e3, gate_low * 1e3, gate_high * 1e3);
+  }
   std::printf("%-24s %s\n", "parameter", "RMS error / RMS sigma (acceptance 0.8 .. 1.25)");
   std::string parameter_csv = "parameter,rms_error,rms_sigma,ratio\n";
   double worst_low = 1e9, worst_high = 0.0;
@@ -404,6 +436,10 @@ void AddBenchScanStatisticsCommand(CLI::App& bench) {
       "--depth-scale", [arguments](double value) { arguments->depth_scale = value; },
       "inject this depth scale into the true sensor and estimate camera.depth_scale (the bias "
       "test of the interior parameter)");
+  command->add_flag("--hide-precision", arguments->hide_precision,
+                    "leave the sensor's precision out of the dataset (the plugin's default "
+                    "0.1 mm stands): the noise must come from the data; sigma0 is judged "
+                    "against --noise-mm");
   command->add_option("--jobs", arguments->jobs, "seeds run in parallel threads")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();

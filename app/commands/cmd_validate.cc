@@ -110,6 +110,7 @@ long long CheckScans(const Dataset& dataset) {
   }
   std::cout << "matching: object (" << matched.target->Name() << ") found in " << found << " of "
             << matched.captures.size() << " scans\n";
+  for (const std::string& note : matched.notes) std::cout << note << "\n";
   return points;
 }
 

@@ -9,6 +9,7 @@ robocal_add_module(NAME pipeline
     src/plugin_context.cc
     src/pipeline_setup.cc
     src/camera_calibration.cc
+    src/scan_noise.cc
     src/scan_pipeline.cc
     src/simulated_scan_evaluation.cc
   DEPENDS util geometry kinematics pointcloud sensor plugin scene estimation adjustment detection simulation

@@ -1,5 +1,6 @@
 # util: errors (Status), whole-file I/O, the share/ folder lookup, the F
-# distribution, the grammar of parameter names (parameter_name.h);
+# distribution, robust noise scales (robust_scale.h), the grammar of
+# parameter names (parameter_name.h);
 # internal/json_node.h reads JSON with paths in the messages for the modules
 # above (not installed).
 robocal_add_module(NAME util
@@ -8,6 +9,7 @@ robocal_add_module(NAME util
     src/fingerprint.cc
     src/json_node.cc
     src/parameter_name.cc
+    src/robust_scale.cc
     src/f_distribution.cc
     src/share_files.cc
   PRIVATE_LIBRARIES nlohmann_json::nlohmann_json

@@ -8,20 +8,6 @@
 namespace robocal {
 namespace {
 
-// 1 / Phi^-1(3/4): median |x| of a standard normal is 0.6745.
-constexpr double kMadToSigma = 1.482602218505602;
-
-double MedianOfAbsolute(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  for (double& value : values) value = std::abs(value);
-  const size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(middle), values.end());
-  const double upper = values[middle];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + static_cast<long>(middle));
-  return 0.5 * (lower + upper);
-}
-
 // A grid cell of one face: (face, floor(q / h)).
 struct FaceCell {
   int face;
@@ -110,10 +96,6 @@ bool ParseScanPointRule(const std::string& text, ScanPointRule* rule) {
 
 const char* ScanPointRuleName(ScanPointRule rule) {
   return rule == ScanPointRule::kKeep ? "paper" : "gaussian";
-}
-
-double RobustScale(std::vector<double> values) {
-  return kMadToSigma * MedianOfAbsolute(std::move(values));
 }
 
 std::vector<bool> WithinMedianFactor(const std::vector<double>& distances, double factor) {

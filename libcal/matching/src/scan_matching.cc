@@ -18,6 +18,7 @@
 #include "face_geometry.h"
 #include "global_matching.h"
 #include "plane_anchored_starts.h"
+#include "robocal/robust_scale.h"
 #include "point_to_plane_icp.h"
 #include "point_to_surface_icp.h"
 #include "scan_preprocessing.h"
@@ -75,6 +76,18 @@ std::vector<Eigen::Vector3d> EvenSubset(const std::vector<Eigen::Vector3d>& poin
 
 bool InsideBox(const Eigen::Vector3d& p, const Eigen::Vector3d& low, const Eigen::Vector3d& high) {
   return (p.array() >= low.array()).all() && (p.array() <= high.array()).all();
+}
+
+// A rejection caused by noise rather than by the pose names it: "" unless
+// the scatter measured at the pose exceeds kNoiseDisagreement times the
+// stated point_sigma_m.
+constexpr double kNoiseDisagreement = 1.5;
+std::string NoiseCause(const SurfaceMatcherOptions& o, double noise_sigma_m) {
+  if (!(o.point_sigma_m > 0.0) || !(noise_sigma_m > kNoiseDisagreement * o.point_sigma_m)) return "";
+  return "; the points scatter " + Number(noise_sigma_m * 1e3) +
+         " mm about the faces at this pose (robust), " + Number(noise_sigma_m / o.point_sigma_m) +
+         " times the stated sensor precision " + Number(o.point_sigma_m * 1e3) +
+         " mm (point_sigma_m): the sensor is noisier than stated, or the pose is wrong";
 }
 
 }  // namespace
@@ -171,6 +184,7 @@ struct PoseEvidence {
   double rms_m = 0.0;
   double inlier_share = 0.0;
   double normal_spread = 0.0;
+  double noise_sigma_m = 0.0;  // ScanMatch::noise_sigma_m
 };
 
 // The scan points near the object at a pose, in both frames, with their
@@ -335,6 +349,7 @@ PoseEvidence SurfaceMatcher::Model::Evaluate(const std::vector<Eigen::Vector3d>&
   evidence.normal_spread =
       inliers > 0 ? Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(normal_moment / inliers).eigenvalues()(0)
                   : 0.0;
+  evidence.noise_sigma_m = WindowedRobustScale(std::move(inside_distances));
   return evidence;
 }
 
@@ -392,10 +407,12 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   if (quick.inlier_share < o.min_inlier_share - 0.1) {
     match->T_s_w = coarse.T_w_s.Inverse();
     match->inlier_share = quick.inlier_share;
+    match->noise_sigma_m = quick.noise_sigma_m;
     match->message = "pose rejected: " + Number(100.0 * quick.inlier_share) +
                      " % of the scan points inside the object's box or behind its visible faces lie on "
                      "them (coarse look), expected at least " + Number(100.0 * o.min_inlier_share) +
-                     " % (min_inlier_share): a wrong or flipped pose, or not the object";
+                     " % (min_inlier_share): a wrong or flipped pose, or not the object" +
+                     NoiseCause(o, quick.noise_sigma_m);
     return;
   }
   start = Clock::now();
@@ -455,6 +472,7 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   match->inlier_count = evidence.inliers;
   match->rms_m = evidence.rms_m;
   match->inlier_share = evidence.inlier_share;
+  match->noise_sigma_m = evidence.noise_sigma_m;
   const double spread = evidence.normal_spread;
   const int inliers = evidence.inliers;
   const std::vector<Eigen::Vector3d>& near_s = near.points_s;
@@ -471,14 +489,15 @@ void SurfaceMatcher::Model::Refine(const std::vector<Eigen::Vector3d>& points_s,
   if (match->rms_m > o.MaxRms()) {
     match->message = "pose rejected: residual RMS " + Number(match->rms_m * 1e3) + " mm > " +
                      Number(o.MaxRms() * 1e3) + " mm (" + (o.point_sigma_m > 0.0 ? "max_rms_sigmas x point_sigma_m" : "max_rms_m") +
-                     "): a wrong pose or not the object";
+                     "): a wrong pose or not the object" + NoiseCause(o, match->noise_sigma_m);
     return;
   }
   if (match->inlier_share < o.min_inlier_share) {
     match->message = "pose rejected: " + Number(100.0 * match->inlier_share) +
                      " % of the scan points inside the object's box or behind its visible faces lie on them, expected at least " +
                      Number(100.0 * o.min_inlier_share) +
-                     " % (min_inlier_share): a wrong or flipped pose, or not the object";
+                     " % (min_inlier_share): a wrong or flipped pose, or not the object" +
+                     NoiseCause(o, match->noise_sigma_m);
     return;
   }
   if (o.min_normal_spread > 0.0 && spread < o.min_normal_spread) {
@@ -628,6 +647,11 @@ ScanMatch SurfaceMatcher::Match(const std::vector<Eigen::Vector3d>& points_s,
       match.rms_m = attempt_match.rms_m;
       match.inlier_share = attempt_match.inlier_share;
       match.inlier_count = attempt_match.inlier_count;
+      // The refined start nearest the object scatters least.
+      if (attempt_match.noise_sigma_m > 0.0 &&
+          (match.noise_sigma_m == 0.0 || attempt_match.noise_sigma_m < match.noise_sigma_m)) {
+        match.noise_sigma_m = attempt_match.noise_sigma_m;
+      }
       if (first_rejection.empty()) first_rejection = attempt_match.message;
     }
     if (any) {

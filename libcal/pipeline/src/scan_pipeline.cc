@@ -12,6 +12,7 @@
 #include "robocal/parameter_blocks.h"
 #include "robocal/plugin_context.h"
 #include "robocal/point_cloud_io.h"
+#include "robocal/scan_noise.h"
 #include "robocal/surface_target_index.h"
 
 namespace robocal {
@@ -44,6 +45,54 @@ StatusOr<SystemState> StationPoses(const SystemState& start, const std::vector<S
   ROBOCAL_RETURN_IF_ERROR(PosesFromViews(local, HandEyeMethod::kDaniilidis, "scans", &station));
   return station;
 }
+
+// Matching, station by station: global until the station's poses can be
+// initialised (global_scans_per_station matched scans), then with the
+// prediction (global again when that fails). Fills each capture's report
+// and match.
+void MatchEveryScan(const SurfaceTarget& target, const SurfaceMatcherOptions& options,
+                    const std::vector<CloudCapture>& clouds, size_t num_stations,
+                    const SystemState& start, const ScanCalibrationJob& job,
+                    std::vector<ScanCaptureReport>* reports, std::vector<ScanMatch>* matches) {
+  const SurfaceMatcher matcher(target, options);
+  matches->assign(clouds.size(), ScanMatch());
+  for (size_t l = 0; l < num_stations; ++l) {
+    std::vector<SensorView> views;
+    std::optional<SystemState> station_poses;
+    for (size_t c = 0; c < clouds.size(); ++c) {
+      if (clouds[c].station != static_cast<int>(l)) continue;
+      ScanCaptureReport& report = (*reports)[c];
+      const Rigid3d T_b_t = FlangePose(start, *clouds[c].capture);
+      const auto match_start = std::chrono::steady_clock::now();
+      ScanMatch match;
+      if (station_poses) {
+        const Rigid3d predicted =
+            SensorFromWorld(station_poses->T_s_t(), T_b_t, station_poses->T_b_w(0));
+        match = matcher.Match(clouds[c].points_s, predicted);
+      }
+      if (!match.found) match = matcher.Match(clouds[c].points_s);
+      report.match_seconds = SecondsSince(match_start);
+      report.global = match.used_global_matching;
+      report.message = match.message;
+      report.used = match.found;
+      report.points = match.found ? static_cast<int>(match.points_s.size()) : 0;
+      if (!match.found) {
+        (*matches)[c] = std::move(match);
+        continue;
+      }
+      views.push_back({0, T_b_t, match.T_s_w});
+      if (!station_poses && static_cast<int>(views.size()) >= job.global_scans_per_station) {
+        StatusOr<SystemState> poses = StationPoses(start, views);
+        if (poses.ok()) station_poses = std::move(poses).value();
+      }
+      (*matches)[c] = std::move(match);
+    }
+  }
+}
+
+// The gates' sigma when the scans measure less (noise-free simulations):
+// the acceptance is then at its floors (min_inlier_distance_m, ...).
+constexpr double kMinGateSigma_m = 1e-6;
 
 // A median factor so large that the matcher's median filter keeps every point.
 constexpr double kNoMedianFilter = 1e300;
@@ -102,11 +151,18 @@ StatusOr<CalibrationResult> AdjustScans(const ScanCalibrationJob& job, ScanCalib
   return CalibrateScans(*input, options);
 }
 
-// The scans whose matched pose the initialised hand-eye and world-base poses
+// The scans whose matched pose the hand-eye and world-base poses of `state`
 // do not reproduce, T_s_w(match) against T_s_t T_b_t(q)^-1 T_b_w, by more
 // than 10 mm or 5 deg (a wrong or flipped match, which ruins Daniilidis's
-// solution for every scan), as a note naming the worst; empty when none.
-std::string InitializationDisagreement(const ScanCalibrationInput& input) {
+// solution for every scan), as a note "<what> do not reproduce ..." naming
+// the worst; empty when none. Judged at the initialisation only to explain a
+// failed adjustment: Daniilidis's translation from the matched rotations
+// misses right matches by some millimetres (the clean paper-3d cell, seed 1:
+// 2 of 15 scans by 11.2 mm and 0.085 deg, a false alarm), while the adjusted
+// poses reproduce every right match to well below a millimetre and a flipped
+// one (half a turn, some 11 mm) not at all.
+std::string PoseDisagreement(const ScanCalibrationInput& input, const SystemState& state,
+                             const std::string& what) {
   constexpr double kMaxTranslation_m = 0.01, kMaxRotation_rad = 5.0 * M_PI / 180.0;
   int count = 0;
   double worst_m = 0.0, worst_rad = 0.0;
@@ -114,10 +170,9 @@ std::string InitializationDisagreement(const ScanCalibrationInput& input) {
   for (size_t j = 0; j < input.scans.size(); ++j) {
     const ScanObservations& scan = input.scans[j];
     if (!scan.T_s_w) continue;
-    const Rigid3d T_b_t = scan.T_b_t ? *scan.T_b_t : input.start.T_b_t(*scan.joints);
+    const Rigid3d T_b_t = scan.T_b_t ? *scan.T_b_t : state.T_b_t(*scan.joints);
     const Rigid3d difference =
-        SensorFromWorld(input.start.T_s_t(), T_b_t, input.start.T_b_w(scan.station)).Inverse() *
-        *scan.T_s_w;
+        SensorFromWorld(state.T_s_t(), T_b_t, state.T_b_w(scan.station)).Inverse() * *scan.T_s_w;
     const double translation = difference.translation.norm();
     const double rotation = Eigen::AngleAxisd(difference.rotation).angle();
     if (translation <= kMaxTranslation_m && rotation <= kMaxRotation_rad) continue;
@@ -131,7 +186,7 @@ std::string InitializationDisagreement(const ScanCalibrationInput& input) {
   if (count == 0) return "";
   std::ostringstream note;
   note.precision(3);
-  note << "initialisation: the hand-eye and world-base poses do not reproduce the matched pose of "
+  note << what << " do not reproduce the matched pose of "
        << count << " of " << input.scans.size() << " scans by 10 mm / 5 deg (worst " << worst
        << ": " << worst_m * 1e3 << " mm, " << worst_rad * 180.0 / M_PI
        << " deg): a wrong or flipped match?";
@@ -299,42 +354,20 @@ StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJ
     run.matching.median_factor = kNoMedianFilter;
     run.matching.target_point_count = 0;
   }
-  const SurfaceMatcher matcher(*run.target, run.matching);
-
-  // Matching, station by station: global until the station's poses can be
-  // initialised, then with the prediction.
-  run.matches.resize(clouds.size());
-  for (size_t l = 0; l < dataset.stations.size(); ++l) {
-    std::vector<SensorView> views;
-    std::optional<SystemState> station_poses;
-    for (size_t c = 0; c < clouds.size(); ++c) {
-      if (clouds[c].station != static_cast<int>(l)) continue;
-      ScanCaptureReport& report = run.captures[c];
-      const Rigid3d T_b_t = FlangePose(run.start, *clouds[c].capture);
-      const auto match_start = std::chrono::steady_clock::now();
-      ScanMatch match;
-      if (station_poses) {
-        const Rigid3d predicted =
-            SensorFromWorld(station_poses->T_s_t(), T_b_t, station_poses->T_b_w(0));
-        match = matcher.Match(clouds[c].points_s, predicted);
-      }
-      if (!match.found) match = matcher.Match(clouds[c].points_s);
-      report.match_seconds = SecondsSince(match_start);
-      report.global = match.used_global_matching;
-      report.message = match.message;
-      report.used = match.found;
-      report.points = match.found ? static_cast<int>(match.points_s.size()) : 0;
-      if (!match.found) {
-        run.matches[c] = std::move(match);
-        continue;
-      }
-      views.push_back({0, T_b_t, match.T_s_w});
-      if (!station_poses && static_cast<int>(views.size()) >= job.global_scans_per_station) {
-        StatusOr<SystemState> poses = StationPoses(run.start, views);
-        if (poses.ok()) station_poses = std::move(poses).value();
-      }
-      run.matches[c] = std::move(match);
-    }
+  std::vector<ScanCaptureReport> read_reports = run.captures;
+  MatchEveryScan(*run.target, run.matching, clouds, dataset.stations.size(), run.start, job,
+                 &run.captures, &run.matches);
+  // The noise measured in the scans against the stated one (scan_noise.h):
+  // when they disagree, every scan is matched again with the measured one.
+  run.noise = EstimateScanNoise(run.matches, run.matching.point_sigma_m);
+  if (run.noise.Disagrees()) {
+    run.notes.push_back(ScanNoiseNote(run.noise));
+    run.matching.point_sigma_m = std::max(run.noise.data_m, kMinGateSigma_m);
+    std::vector<ScanCaptureReport> first = std::move(run.captures);
+    run.captures = std::move(read_reports);
+    MatchEveryScan(*run.target, run.matching, clouds, dataset.stations.size(), run.start, job,
+                   &run.captures, &run.matches);
+    for (size_t c = 0; c < first.size(); ++c) run.captures[c].match_seconds += first[c].match_seconds;
   }
   int used = 0;
   for (const ScanCaptureReport& report : run.captures) used += report.used ? 1 : 0;
@@ -360,6 +393,8 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   run.target = std::move(matched->target);
   run.index = matched->index;
   run.captures = matched->captures;
+  run.noise = matched->noise;
+  run.gate_sigma_m = matched->matching.point_sigma_m;
   std::vector<ScanMatch>& matches = matched->matches;
   const std::optional<SystemState> start = matched->start;
 
@@ -407,8 +442,8 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
   if (!initialization.ok()) return initialization.status();
   run.initialization_notes = initialization->notes;
   input.start = initialization->state;
-  const std::string disagreement = InitializationDisagreement(input);
-  if (!disagreement.empty()) run.initialization_notes.push_back(disagreement);
+  const std::string disagreement =
+      PoseDisagreement(input, input.start, "initialisation: the hand-eye and world-base poses");
 
   *stage = PipelineStage::kAdjustment;
   StatusOr<CalibrationResult> result = AdjustScans(job, &input);
@@ -417,6 +452,15 @@ StatusOr<ScanCalibrationRun> RunScanCalibration(const Dataset& dataset,
                                 : Status::Error(result.message() + " (" + disagreement + ")");
   }
   run.result = std::move(result).value();
+  const std::string calibrated_disagreement = PoseDisagreement(
+      input, run.result.state, "calibration: the calibrated hand-eye and world-base poses");
+  if (!calibrated_disagreement.empty()) run.initialization_notes.push_back(calibrated_disagreement);
+  run.result.notes.insert(run.result.notes.begin(), matched->notes.begin(), matched->notes.end());
+  if (job.options.sensor_covariance) {
+    const std::string sigma0 = Sigma0DisagreementNote(
+        run.result.sigma0, std::sqrt(ReferenceVariance(input, /*sensor_covariance=*/true)));
+    if (!sigma0.empty()) run.result.notes.push_back(sigma0);
+  }
   for (const ScanCaptureReport& report : run.captures) {
     if (report.used) continue;
     run.result.notes.push_back("left out " + report.label + " (" + report.cloud_file +

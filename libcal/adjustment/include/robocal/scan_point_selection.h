@@ -23,6 +23,8 @@
 
 #include <Eigen/Core>
 
+#include "robocal/robust_scale.h"  // RobustScale, the scale s below
+
 namespace robocal {
 
 enum class ScanPointRule {
@@ -47,10 +49,6 @@ struct ScanPointSelection {
 // "paper" -> kKeep, "gaussian" -> kGaussian; false for anything else.
 bool ParseScanPointRule(const std::string& text, ScanPointRule* rule);
 const char* ScanPointRuleName(ScanPointRule rule);
-
-// 1.4826 * median_k |values_k|, a consistent estimate of sigma for normal
-// values with a few outliers; 0 when empty.
-double RobustScale(std::vector<double> values);
 
 // The paper's filter (Section 6.5): keep[k] = |distances_k| <= factor *
 // median_k |distances_k|.

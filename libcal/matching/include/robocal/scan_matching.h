@@ -188,6 +188,16 @@ struct ScanMatch {
   double rotation_sigma_rad = 0.0;
   double translation_sigma_m = 0.0;
   int edge_points = 0;
+  // The noise measured at the pose (also when rejected; for a global search
+  // that accepted nothing, the smallest of its refined starts): the robust
+  // scatter of the scan points about the faces they project into,
+  //   noise_sigma_m = WindowedRobustScale({d_k})      (robust_scale.h, 5 s window)
+  // d_k the distance of point k to its nearest used face facing the sensor,
+  // points inside the face polygon by icp_border_margin_m and within
+  // prediction_margin_m. At the right pose the sensor's noise along the face
+  // normals, whatever point_sigma_m says (the pipeline compares the two,
+  // docs/matching.md "Noise from the data"); 0 when not measured.
+  double noise_sigma_m = 0.0;
   // True when the global method (no prediction) found the start pose.
   bool used_global_matching = false;
   // The preprocessed points (sensor frame) and the index, into

@@ -12,6 +12,9 @@
 //               world-base poses are initialised from them and the other
 //               scans are matched with the prediction
 //               T_s_w = T_s_t T_b_t(q)^-1 T_b_w (global again if that fails)
+//           --> the noise measured in the scans against the sensor's stated
+//               sigma: more than 1.5 times apart, every scan is matched
+//               again with the measured one, and a note says so (scan_noise.h)
 //           --> Section 6.5 preprocessing (~500 points per scan, face ids)
 //           --> a scan without the object is left out with a note, never fatal
 //           --> start values and the estimated set as for cameras
@@ -37,6 +40,7 @@
 #include "robocal/pipeline_setup.h"
 #include "robocal/scan_calibration.h"
 #include "robocal/scan_matching.h"
+#include "robocal/scan_noise.h"
 #include "robocal/sensor_model.h"
 #include "robocal/status.h"
 #include "robocal/surface_index.h"
@@ -104,6 +108,8 @@ struct ScanCalibrationRun {
   ScanCalibrationInput input;              // what was adjusted, with the initialised start
   std::vector<ScanCaptureReport> captures; // every cloud capture, dataset order
   std::vector<std::string> initialization_notes;
+  ScanNoiseEstimate noise;                 // MatchedScans::noise
+  double gate_sigma_m = 0.0;               // the matcher's point_sigma_m as used
   CalibrationResult result;
 
   int NumLeftOut() const;
@@ -125,7 +131,12 @@ struct MatchedScans {
   std::vector<int> stations;                 // station of each capture
   std::vector<const Capture*> dataset_captures;  // into the dataset
   std::vector<ScanMatch> matches;            // of each capture
-  SurfaceMatcherOptions matching;            // as used: point_sigma_m from the sensor
+  // As used: point_sigma_m from the sensor, or the noise measured in the
+  // scans when the two disagree (scan_noise.h; then every scan was matched
+  // again with it, and `notes` says so).
+  SurfaceMatcherOptions matching;
+  ScanNoiseEstimate noise;                   // measured against the sensor's sigma
+  std::vector<std::string> notes;            // for result.json's notes
 };
 StatusOr<MatchedScans> MatchScans(const Dataset& dataset, const ScanCalibrationJob& job);
 
