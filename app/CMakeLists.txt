@@ -1,14 +1,16 @@
 # app/: the robocal command-line front end, grouped like libcal into one
 # folder and one target each, layered by their link lists:
 #   cli/       robocal_cli       CLI helpers shared by every command (errors -> exit codes,
-#                                atomic outputs, option helpers); the Add*Command declarations
+#                                atomic outputs, staged output folders, option helpers); the
+#                                Add*Command declarations
 #   commands/  robocal_commands  the subcommands (simulate, detect, calibrate, evaluate, ...)
 #   benches/   robocal_benches   `robocal bench ...` (paper experiments, detectors vs OpenCV)
 #   report/    robocal_report    the VTK offscreen report renderer (own Xvfb)
 #   robocal_main.cc              the executable: registers the commands and benches
 add_subdirectory(report)
 
-add_library(robocal_cli STATIC cli/cli_common.cc cli/library_output.cc cli/progress.cc)
+add_library(robocal_cli STATIC cli/cli_common.cc cli/library_output.cc cli/progress.cc
+            cli/staged_folder.cc)
 target_include_directories(robocal_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(robocal_cli PUBLIC cal CLI11::CLI11 nlohmann_json::nlohmann_json)
 robocal_enable_warnings(robocal_cli)

@@ -138,6 +138,7 @@ set(CLI_TESTS
   report_render.sh
   report_page.sh
   report_parallel.sh
+  concurrent_outputs.sh
   report_scans.sh
   detect_images.sh
   calibrate_run.sh
@@ -177,6 +178,8 @@ endforeach()
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
 # 20 rounds of two reports at once (issue 10): about 1 min of CPU.
 set_tests_properties(cli.report_parallel PROPERTIES LABELS slow)
+# 20 rounds of two runs at once of every command into one output (issue 25).
+set_tests_properties(cli.concurrent_outputs PROPERTIES LABELS slow)
 # The sanitizer run (scripts/test-sanitized.sh, docs/testing.md) leaves out
 # the tests labelled no_sanitizer; each gets its reason here. None so far.
 

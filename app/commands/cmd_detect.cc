@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli_common.h"
+#include "staged_folder.h"
 #include "progress.h"
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
@@ -216,25 +217,24 @@ void CheckJobOutputs(const std::vector<Job>& all, const std::vector<std::string>
   }
 }
 
-void RunDetectInto(const DetectOptions& options);
+void RunDetectInto(const DetectOptions& options, StagedFolder* staged);
 
-// A failed run leaves no output folder it created itself when the folder is
-// still empty (files already written stay).
+// The output folder is written as a whole (staged_folder.h): a failed run
+// writes nothing, two runs into one folder never mix.
 void RunDetect(const DetectOptions& options) {
   CheckOutput(options.out_dir, {}, OutputKind::kFolder);
-  std::error_code ec;
-  const bool existed = fs::exists(options.out_dir, ec);
-  try {
-    RunDetectInto(options);
-  } catch (...) {
-    if (!existed && fs::is_directory(options.out_dir, ec) && fs::is_empty(options.out_dir, ec)) {
-      fs::remove(options.out_dir, ec);
-    }
-    throw;
+  StagedFolder staged(options.out_dir);
+  RunDetectInto(options, &staged);
+}
+
+// Each job's files go to the staging folder (their names as in the output).
+void StageJobs(const StagedFolder& staged, std::vector<Job>* all) {
+  for (Job& job : *all) {
+    job.output_stem = (fs::path(staged.path()) / fs::path(job.output_stem).filename()).string();
   }
 }
 
-void RunDetectInto(const DetectOptions& options) {
+void RunDetectInto(const DetectOptions& options, StagedFolder* staged) {
   const int jobs = options.jobs > 0 ? options.jobs
                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool is_dataset = options.inputs.size() == 1 && fs::path(options.inputs[0]).extension() == ".json";
@@ -248,7 +248,6 @@ void RunDetectInto(const DetectOptions& options) {
       if (!fs::is_regular_file(input)) throw CommandError(kExitBadInput, input + ": no such image file");
     }
   }
-  ThrowIfError(EnsureDirectory(options.out_dir));
   std::map<std::string, int> used_stems;
 
   if (!is_dataset) {
@@ -267,6 +266,7 @@ void RunDetectInto(const DetectOptions& options) {
     std::vector<std::string> inputs = options.inputs;
     inputs.push_back(options.target_file);
     CheckJobOutputs(all, inputs);
+    StageJobs(*staged, &all);
     RunJobs(source, &all, std::min<int>(jobs, all.size()), options.quiet);
     int found = 0;
     for (const Job& job : all) {
@@ -276,6 +276,7 @@ void RunDetectInto(const DetectOptions& options) {
                    kExitFailure);
     }
     ThrowIfUnreadable(all);
+    ThrowIfError(staged->Commit(), kExitFailure);
     std::cout << "detect: target found in " << found << " of " << all.size() << " images; output in "
               << options.out_dir << "\n";
     return;
@@ -316,6 +317,7 @@ void RunDetectInto(const DetectOptions& options) {
   inputs.push_back(options.target_file);
   CheckJobOutputs(all, inputs);
   CheckOutput(out_file, inputs);
+  StageJobs(*staged, &all);
   RunJobs(source, &all, std::min<int>(jobs, all.size()), options.quiet);
   ThrowIfUnreadable(all);
   // The detected dataset remembers where it came from: the truth of a
@@ -343,7 +345,9 @@ void RunDetectInto(const DetectOptions& options) {
     }
     dataset.stations[l].captures = std::move(kept);
   }
-  ThrowIfError(SaveDataset(dataset, out_file), kExitFailure);
+  ThrowIfError(SaveDataset(dataset, (fs::path(staged->path()) / fs::path(out_file).filename()).string()),
+               kExitFailure);
+  ThrowIfError(staged->Commit(), kExitFailure);
   std::cout << "detect: target found in " << found << " of " << all.size() << " images; wrote " << out_file
             << " and the overlays in " << options.out_dir << "\n";
 }

@@ -11,6 +11,7 @@
 #include "report_input.h"
 #include "report_renderer.h"
 #include "robocal/dataset.h"
+#include "staged_folder.h"
 
 namespace robocal::cli {
 namespace {
@@ -54,7 +55,10 @@ void WriteReport(const ReportRequest& request) {
     CheckOutput(request.out_dir + "/" + name,
                 {request.result_file, request.dataset_file, request.evaluation_file});
   }
-  ThrowIfError(report::RenderReport(input, request.out_dir), kExitFailure);
+  // Written as a whole: two reports into one folder never mix (staged_folder.h).
+  StagedFolder staged(request.out_dir);
+  ThrowIfError(report::RenderReport(input, staged.path()), kExitFailure);
+  ThrowIfError(staged.Commit(), kExitFailure);
   if (request.quiet) return;
   for (const std::string& note : input.notes) {
     std::cerr << "robocal report: note: " << note << "\n";

@@ -20,6 +20,7 @@
 #include "robocal/scenario_io.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
+#include "staged_folder.h"
 
 namespace robocal::cli {
 namespace {
@@ -167,12 +168,21 @@ void RunSimulateScans(Scenario scenario, const SimulateArguments& arguments,
   if (arguments.noise_mm) options.noise_m = *arguments.noise_mm * 1e-3;
   options.pixel_stride = arguments.cloud_stride;
   CheckOutput(arguments.out + "/clouds", {}, OutputKind::kFolder);
-  options.cloud_folder = arguments.out + "/clouds";
-  ThrowIfError(EnsureDirectory(arguments.out));
+  // Written as a whole: two runs into one folder never mix (staged_folder.h).
+  StagedFolder staged(arguments.out);
+  options.cloud_folder = staged.path() + "/clouds";
   Simulation simulation = ValueOrThrow(Simulate(scenario, options), kExitFailure);
   SetCaptureTimes(arguments.capture_interval_s, &simulation.dataset);
-  ThrowIfError(SaveDataset(simulation.dataset, arguments.out + "/dataset.json"), kExitFailure);
-  ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json"), kExitFailure);
+  const std::string dataset_file = staged.path() + "/dataset.json";
+  ThrowIfError(SaveDataset(simulation.dataset, dataset_file), kExitFailure);
+  // truth.json names its dataset by the fingerprint `calibrate` and
+  // `evaluate` compute from the files just written (clouds included), so
+  // that a truth of another run (another seed) is refused.
+  const std::string fingerprint =
+      DatasetFingerprint(ValueOrThrow(LoadDataset(dataset_file), kExitFailure));
+  ThrowIfError(SaveTruth(simulation, scenario, staged.path() + "/truth.json", {fingerprint}),
+               kExitFailure);
+  ThrowIfError(staged.Commit(), kExitFailure);
   size_t points = 0;
   for (const SimulatedCapture& capture : simulation.captures) points += capture.cloud_points;
   std::cout << "robocal simulate: scenario " << scenario.name << ", seed " << simulation.seed
@@ -233,18 +243,17 @@ void RunSimulate(const SimulateArguments& arguments) {
                  kExitFailure);
   }
 
-  std::error_code ec;
-  const bool folder_existed = std::filesystem::exists(arguments.out, ec);
-  ThrowIfError(EnsureDirectory(arguments.out));
-  const std::string dataset_file = arguments.out + "/dataset.json";
+  // Written as a whole: two runs into one folder never mix (staged_folder.h).
+  StagedFolder staged(arguments.out);
+  SimulateArguments in_staging = arguments;
+  in_staging.out = staged.path();
+  const std::string dataset_file = staged.path() + "/dataset.json";
   ThrowIfError(SaveDataset(simulation.dataset, dataset_file), kExitFailure);
   // The dataset must pass the checks every command runs on it (an injected
-  // effect can move points out of the image): else it is removed again, with
-  // the folder when this run made it, and the run fails with the reason.
+  // effect can move points out of the image): else the run fails with the
+  // reason, and nothing reaches the output (the staging folder is removed).
   StatusOr<Dataset> reloaded = LoadDataset(dataset_file);
   if (!reloaded.ok()) {
-    std::filesystem::remove(dataset_file, ec);
-    if (!folder_existed) std::filesystem::remove(arguments.out, ec);
     throw CommandError(kExitBadInput,
                        "simulate: the simulated dataset fails its own checks" +
                            std::string(arguments.inject.empty()
@@ -256,13 +265,14 @@ void RunSimulate(const SimulateArguments& arguments) {
   // `calibrate` computes them from the files just written).
   std::vector<std::string> fingerprints = {DatasetFingerprint(*reloaded)};
   if (arguments.images) {
-    const Dataset image_dataset = RenderImages(scenario, simulation, arguments, injected.get());
-    ThrowIfError(SaveDataset(image_dataset, arguments.out + "/dataset_images.json"), kExitFailure);
+    const Dataset image_dataset = RenderImages(scenario, simulation, in_staging, injected.get());
+    ThrowIfError(SaveDataset(image_dataset, staged.path() + "/dataset_images.json"), kExitFailure);
     fingerprints.push_back(DatasetFingerprint(
-        ValueOrThrow(LoadDataset(arguments.out + "/dataset_images.json"), kExitFailure)));
+        ValueOrThrow(LoadDataset(staged.path() + "/dataset_images.json"), kExitFailure)));
   }
-  ThrowIfError(SaveTruth(simulation, scenario, arguments.out + "/truth.json", fingerprints),
+  ThrowIfError(SaveTruth(simulation, scenario, staged.path() + "/truth.json", fingerprints),
                kExitFailure);
+  ThrowIfError(staged.Commit(), kExitFailure);
 
   size_t points = 0;
   for (const Station& station : simulation.dataset.stations) {

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "cli_common.h"
+#include "staged_folder.h"
 #include "cmd_simulate_capture.h"
 #include "evaluation_plan.h"
 #include "robocal/image_observations.h"
@@ -87,9 +88,18 @@ void RunCapture(const CaptureArguments& arguments) {
   inputs.insert(inputs.end(), {arguments.truth, arguments.joints});
   for (const auto& [path, text] : text_files) CheckOutput(path, inputs);
   for (const auto& [path, image] : image_files) CheckOutput(path, inputs);
-  ThrowIfError(EnsureDirectory(arguments.out));
-  for (const auto& [path, text] : text_files) ThrowIfError(WriteFileAtomically(path, text), kExitFailure);
-  for (const auto& [path, image] : image_files) ThrowIfError(WritePng(image, path), kExitFailure);
+  // Written as a whole: two runs into one folder never mix (staged_folder.h).
+  StagedFolder staged(arguments.out);
+  const auto in_staging = [&](const std::string& path) {
+    return (fs::path(staged.path()) / fs::path(path).lexically_relative(arguments.out)).string();
+  };
+  for (const auto& [path, text] : text_files) {
+    ThrowIfError(WriteFileAtomically(in_staging(path), text), kExitFailure);
+  }
+  for (const auto& [path, image] : image_files) {
+    ThrowIfError(WritePng(image, in_staging(path)), kExitFailure);
+  }
+  ThrowIfError(staged.Commit(), kExitFailure);
   std::cout << "robocal simulate capture: " << text_files.size() + image_files.size()
             << (arguments.images ? " image(s)" : " points file(s)") << " at the "
             << (at_reference ? "reference joints q2" : "start joints q1") << " in " << arguments.out

@@ -256,7 +256,14 @@ Status RenderReport(const ReportInput& input, const std::string& out_dir) {
       images[figure.file] = details;
       figures.push_back({{"file", figure.file}, {"title", figure.title}, {"caption", figure.caption}});
     } else {
-      notes.push_back(figure.file + " not rendered: " + rendered.message());
+      // Without the folder: the page names its own files (and the folder
+      // is a staging folder until the report moves in, staged_folder.h).
+      std::string message = rendered.message();
+      const std::string prefix = (std::filesystem::path(out_dir) / "").string();
+      for (size_t at = message.find(prefix); at != std::string::npos; at = message.find(prefix)) {
+        message.erase(at, prefix.size());
+      }
+      notes.push_back(figure.file + " not rendered: " + message);
     }
   }
   shared_window.reset();
