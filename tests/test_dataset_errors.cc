@@ -30,7 +30,7 @@
 //                     missing file (E), extension (D); weights: with an image
 //                     (E), count (D), value (D); capture: unknown key (D),
 //                     poses (D), joints after flange_pose (E), flange_pose
-//                     after joints (D), joints without robot (D), time_s (E),
+//                     after joints (D), joints without robot (D), time_s (E: type, range),
 //                     cloud after points (D), points after cloud (E);
 //                     stations: empty (D), not an array (E), unknown key (E),
 //                     name (E), captures empty (D) or missing (E)
@@ -429,6 +429,16 @@ TEST_F(DatasetLoaderErrors, WeightsWithAnImage) {
 TEST_F(DatasetLoaderErrors, TimeNotANumber) {
   Capture(2)["time_s"] = "noon";
   ExpectError("stations[0].captures[2].time_s", "expected a number, got the string \"noon\"");
+}
+
+// Issue 25, item 5: time_s 1e300 ended in "internal error: ... check
+// failed" deep in the discovery's time effects; it is refused where it enters.
+TEST_F(DatasetLoaderErrors, TimeOutOfRange) {
+  Capture(2)["time_s"] = 1e300;
+  ExpectError("stations[0].captures[2].time_s",
+              "expected a time stamp within +-1e9 s (about 32 years), got the number 1e+300");
+  Capture(2)["time_s"] = -2e9;
+  ExpectError("stations[0].captures[2].time_s", "expected a time stamp within +-1e9 s");
 }
 
 TEST_F(DatasetLoaderErrors, StationsNotAnArray) {

@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
@@ -448,6 +449,48 @@ TEST(ExportCamera, ErrorsNameTheField) {
   state.distortion = "division";
   EXPECT_NE(FitOpenCvCamera(state, 10, 10).message().find("intrinsic_names"), std::string::npos);
   EXPECT_NE(FitOpenCvCamera(state, 0, 10).message().find("image_width"), std::string::npos);
+}
+
+// Issue 25, item 5: a name goes into the URDF and the camera_info YAML
+// escaped, so that any name gives well-formed files that read back to it
+// (before, `--name 'a"<b'` wrote XML no parser accepts, and a name with ": "
+// or a newline made YAML keys of its own).
+TEST(ExportNames, AreEscapedInUrdfAndYaml) {
+  const std::string name = "arm \"A\" <1> & 'b': x\n# c\\";
+  const RobotModel robot = LoadTestRobot("ur5e");
+  std::mt19937 rng(3);
+  const StatusOr<std::string> urdf = RobotUrdf(StateOf(robot, RandomOffsets(robot, rng, 1.0)), name);
+  ASSERT_TRUE(urdf.ok()) << urdf.message();
+  const size_t open = urdf->find("<robot name=\"");
+  ASSERT_NE(open, std::string::npos);
+  const size_t begin = open + 13, end = urdf->find('"', begin);
+  ASSERT_NE(end, std::string::npos);
+  std::string attribute = urdf->substr(begin, end - begin);
+  EXPECT_EQ(attribute.find('<'), std::string::npos) << attribute;
+  EXPECT_EQ(urdf->substr(end, 3), "\">\n");
+  for (const auto& [entity, text] : std::vector<std::pair<std::string, std::string>>{
+           {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}, {"&amp;", "&"}}) {
+    for (size_t at = attribute.find(entity); at != std::string::npos; at = attribute.find(entity, at + 1)) {
+      attribute.replace(at, entity.size(), text);
+    }
+  }
+  EXPECT_EQ(attribute, "arm \"A\" <1> & 'b': x?# c\\");  // the newline, not allowed in XML 1.0: '?'
+  const CameraCase camera{"pinhole", "division", 1280, 1024, {8e-3, 0, 5.2e-6, 5.25e-6, 640.5, 511}};
+  const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+  ASSERT_TRUE(fitted.ok()) << fitted.message();
+  const YAML::Node ros = YAML::Load(RosCameraInfoYaml(*fitted, name));
+  EXPECT_EQ(ros["camera_name"].as<std::string>(), name);
+  EXPECT_EQ(ros["image_width"].as<int>(), 1280);
+}
+
+// Issue 25, item 5: a focal length of 1e308 m gave fx = inf, exported as
+// "inf" into camera_matrix; now the fit is refused naming the value.
+TEST(ExportCamera, RefusesNonFiniteFittedValues) {
+  const CameraCase camera{"huge_c", "division", 1280, 1024, {1e308, 0, 5.2e-6, 5.25e-6, 640.5, 511}};
+  const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+  ASSERT_FALSE(fitted.ok());
+  EXPECT_NE(fitted.message().find("camera_matrix fx = c / sx is inf"), std::string::npos) << fitted.message();
+  EXPECT_NE(fitted.message().find("expected finite"), std::string::npos) << fitted.message();
 }
 
 }  // namespace

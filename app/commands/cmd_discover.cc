@@ -18,6 +18,7 @@
 #include <set>
 
 #include "cli_common.h"
+#include "staged_folder.h"
 #include "discovery_figures.h"
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
@@ -72,11 +73,21 @@ std::vector<report::ResidualRow> RowsOf(const std::vector<ObservationResidual>& 
   return rows;
 }
 
+// "held-out RMS a -> b unit", or that there is none: with --holdout 0 no
+// capture is held out, and 0 would read as a measurement.
+std::string HoldoutLine(const HoldoutOptions& holdout, double before, double after,
+                        const char* unit) {
+  if (!holdout.HoldsOut()) return "held-out RMS: none (--holdout 0 holds no capture out)";
+  char line[128];
+  std::snprintf(line, sizeof(line), "held-out RMS %.4f -> %.4f %s", before, after, unit);
+  return line;
+}
+
 // A scan dataset (docs/discovery.md "Scan datasets"): the score test of the
 // fixed parameters of the Gauss-Helmert model (sensor.depth_scale, ...).
 void RunScanDiscover(const DiscoverArguments& args, const Dataset& dataset,
                      const HoldoutOptions& holdout, const std::string& discovery_path,
-                     const std::string& result_path) {
+                     const std::string& result_path, StagedFolder* staged) {
   if (args.folds > 1) {
     throw CommandError(kExitBadInput, "discover --folds: not available for scan datasets yet");
   }
@@ -98,16 +109,18 @@ void RunScanDiscover(const DiscoverArguments& args, const Dataset& dataset,
                        "discover: " + run.message());
   }
   const ScanDiscoveryReport& report = run->report;
-  ThrowIfError(EnsureDirectory(args.output));
-  ThrowIfError(WriteFileAtomically(discovery_path,
+  ThrowIfError(WriteFileAtomically(staged->path() + "/discovery.json",
                                    ScanDiscoveryJson(*run, dataset.path, holdout, options)));
-  ThrowIfError(WriteCalibrationResult(report.final_result, dataset.path, result_path));
+  ThrowIfError(WriteCalibrationResult(report.final_result, dataset.path,
+                                      staged->path() + "/result.json"));
+  ThrowIfError(staged->Commit(), kExitFailure);
   if (!args.quiet) {
     std::string named;
     for (const std::string& name : report.named) named += (named.empty() ? "" : ", ") + name;
     std::printf("named: %s\n", named.empty() ? "none" : named.c_str());
-    std::printf("held-out RMS %.4f -> %.4f mm; stop: %s\nwrote %s and %s\n",
-                report.rms_holdout_baseline_m * 1e3, report.rms_holdout_final_m * 1e3,
+    std::printf("%s; stop: %s\nwrote %s and %s\n",
+                HoldoutLine(holdout, report.rms_holdout_baseline_m * 1e3,
+                            report.rms_holdout_final_m * 1e3, "mm").c_str(),
                 report.stop_reason.c_str(), discovery_path.c_str(), result_path.c_str());
   }
 }
@@ -127,6 +140,11 @@ void RunDiscover(const DiscoverArguments& args) {
     throw CommandError(kExitBadInput, "discover: " + error);
   }
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
+  int num_captures = 0;
+  for (const Station& station : dataset.stations) num_captures += static_cast<int>(station.captures.size());
+  if (!holdout.FitsCaptures(num_captures, &error)) {
+    throw CommandError(kExitBadInput, "discover --" + error + " (" + args.dataset + ")");
+  }
   const std::vector<std::string> inputs = DatasetInputFiles(args.dataset, &dataset);
   CheckOutput(args.output, inputs, OutputKind::kFolder);
   CheckOutput(discovery_path, inputs);
@@ -135,8 +153,10 @@ void RunDiscover(const DiscoverArguments& args) {
     CheckOutput(args.output + "/" + figure, inputs);
   }
   const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
+  // Written as a whole: two runs into one folder never mix (staged_folder.h).
+  StagedFolder staged(args.output);
   if (!sensor->IsProjective()) {
-    RunScanDiscover(args, dataset, holdout, discovery_path, result_path);
+    RunScanDiscover(args, dataset, holdout, discovery_path, result_path, &staged);
     return;
   }
   const auto say = [&](const std::string& line) {
@@ -152,7 +172,6 @@ void RunDiscover(const DiscoverArguments& args) {
     throw CommandError(bad_input ? kExitBadInput : kExitFailure, "discover: " + run.message());
   }
   const DiscoveryReport* report = &run->report;
-  ThrowIfError(EnsureDirectory(args.output));
   report::DiscoveryFigureInput figures;
   figures.report = report;
   figures.alpha = args.alpha;
@@ -161,11 +180,13 @@ void RunDiscover(const DiscoverArguments& args) {
   figures.image_width_px = run->sensor->ImageWidth();
   figures.image_height_px = run->sensor->ImageHeight();
   const Status rendered =
-      report::RenderDiscoveryFigures(figures, args.output, &run->info.figures, &run->info.figure_notes);
+      report::RenderDiscoveryFigures(figures, staged.path(), &run->info.figures, &run->info.figure_notes);
   if (!rendered.ok()) run->info.figure_notes.push_back("no figures: " + rendered.message());
   for (const std::string& note : run->info.figure_notes) say("figure left out: " + note);
-  ThrowIfError(WriteFileAtomically(discovery_path, DiscoveryJson(*report, run->info)));
-  ThrowIfError(WriteCalibrationResult(report->final_result, dataset.path, result_path));
+  ThrowIfError(WriteFileAtomically(staged.path() + "/discovery.json", DiscoveryJson(*report, run->info)));
+  ThrowIfError(WriteCalibrationResult(report->final_result, dataset.path,
+                                      staged.path() + "/result.json"));
+  ThrowIfError(staged.Commit(), kExitFailure);
   if (!args.quiet) {
     std::string named;
     for (const std::string& name : report->named) named += (named.empty() ? "" : ", ") + name;
@@ -176,8 +197,9 @@ void RunDiscover(const DiscoverArguments& args) {
     for (const FixProposal& f : report->fix_proposals) {
       if (f.proposed) std::printf("proposed for fixing: %s (Gruen T = %.2f)\n", f.parameter.c_str(), f.T);
     }
-    std::printf("held-out RMS %.4f -> %.4f px; stop: %s\nwrote %s and %s (%zu figures)\n",
-                report->rms_holdout_baseline_px, report->rms_holdout_final_px,
+    std::printf("%s; stop: %s\nwrote %s and %s (%zu figures)\n",
+                HoldoutLine(holdout, report->rms_holdout_baseline_px, report->rms_holdout_final_px,
+                            "px").c_str(),
                 report->stop_reason.c_str(), discovery_path.c_str(), result_path.c_str(),
                 run->info.figures.size());
   }

@@ -40,6 +40,17 @@ expect_code() {
 }
 expect_code 2 "$robocal" discover "$work/sim/dataset.json" -o "$work/bad1" --holdout 1.5
 [ -e "$work/bad1" ] && fail "--holdout 1.5 left $work/bad1"
+# Issue 25, item 5: more folds than captures (16) is refused before any
+# work; --holdout 0 holds nothing out and the summary says so instead of
+# "held-out RMS 0.0000 -> 0.0000 px" (the progress lines still show 0).
+expect_code 2 "$robocal" discover "$work/sim/dataset.json" -o "$work/bad11" --folds 50
+grep -q "folds: 50 folds for 16 captures" "$work/err.txt" || fail "--folds 50: $(cat "$work/err.txt")"
+[ -e "$work/bad11" ] && fail "--folds 50 left $work/bad11"
+"$robocal" discover "$work/sim/dataset.json" -o "$work/none_held" --holdout 0 --max-iterations 1 \
+  > "$work/none_held.txt" 2>&1 || fail "--holdout 0 failed: $(cat "$work/none_held.txt")"
+grep -q "held-out RMS: none (--holdout 0 holds no capture out)" "$work/none_held.txt" ||
+  fail "--holdout 0: $(cat "$work/none_held.txt")"
+grep -q "^held-out RMS 0.0000" "$work/none_held.txt" && fail "--holdout 0 printed a held-out RMS of 0"
 touch "$work/afile"
 expect_code 2 "$robocal" discover "$work/sim/dataset.json" -o "$work/afile"
 expect_code 2 "$robocal" simulate --out "$work/bad2" --inject joint2.elastic

@@ -48,7 +48,7 @@ for key in image_width image_height camera_name camera_matrix distortion_model \
   expect_grep "^$key:" "$work/out/camera_info.yaml" "camera_info lacks $key"
 done
 expect_grep '^distortion_model: plumb_bob' "$work/out/camera_info.yaml" "not plumb_bob"
-expect_grep '^camera_name: wrist_cam' "$work/out/camera_info.yaml" "--name not used"
+expect_grep '^camera_name: "wrist_cam"' "$work/out/camera_info.yaml" "--name not used"
 
 # Failures: exit 2, one line, nothing written.
 expect_fail 2 unknown_format "$robocal" export dh "$work/result.json" -o "$work/bad.txt"

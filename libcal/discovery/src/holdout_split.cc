@@ -34,6 +34,17 @@ bool HoldoutOptions::IsValid(std::string* error) const {
   return true;
 }
 
+bool HoldoutOptions::FitsCaptures(int num_captures, std::string* error) const {
+  if (!IsValid(error)) return false;
+  if (folds > num_captures) {
+    *error = "folds: " + std::to_string(folds) + " folds for " + std::to_string(num_captures) +
+             " captures, expected at most one fold per capture (2.." + std::to_string(num_captures) +
+             ")";
+    return false;
+  }
+  return true;
+}
+
 std::vector<bool> HoldoutSplit(const std::vector<int>& station_of_capture, double fraction,
                                std::uint64_t seed) {
   std::vector<bool> held_out(station_of_capture.size(), false);

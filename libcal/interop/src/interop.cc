@@ -35,6 +35,43 @@ std::string List(const std::vector<double>& values) {
   return text + "]";
 }
 
+// `text` inside an XML attribute value in double quotes: & < > " ' as
+// entities, other control characters (not allowed in XML 1.0) as '?'.
+std::string XmlAttribute(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        out += (static_cast<unsigned char>(c) < 0x20 && c != '\t') ? '?' : c;
+    }
+  }
+  return out;
+}
+
+// `text` as a YAML double-quoted scalar: \\ and \" escaped, control
+// characters as \xNN, so that no name ends the line or starts a new key.
+std::string YamlQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), "\\x%02x", static_cast<unsigned char>(c));
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 // Calibrated constants of joint i (nominal + offset, eqs. 9-13 without q_i).
 struct JointConstants {
   double theta, d, a, alpha, beta;
@@ -159,7 +196,7 @@ StatusOr<std::string> RobotUrdf(const SystemState& state, const std::string& rob
   out << "<?xml version=\"1.0\"?>\n"
          "<!-- Written by robocal export urdf: the calibrated DHHM chain (docs/interop.md).\n"
          "     Joint values are robocal's readings (rad / m). Limits are placeholders. -->\n"
-      << "<robot name=\"" << (robot_name.empty() ? "robot" : robot_name) << "\">\n";
+      << "<robot name=\"" << XmlAttribute(robot_name.empty() ? "robot" : robot_name) << "\">\n";
   for (int i = 0; i <= n; ++i) out << "  <link name=\"" << link(i) << "\"/>\n";
   out << "  <link name=\"flange\"/>\n  <link name=\"sensor\"/>\n";
   for (int i = 0; i < n; ++i) {
@@ -365,6 +402,21 @@ StatusOr<OpenCvCamera> FitOpenCvCamera(const SystemState& state, int image_width
   }
   camera.rms_error_px = std::sqrt(sum2 / n);
   camera.grid_points = n;
+  // A value no reader can use (c = 1e308 m gives fx = inf) is refused, not
+  // written as "inf".
+  const std::pair<const char*, double> values[] = {
+      {"camera_matrix fx = c / sx", camera.fx}, {"camera_matrix fy = c / sy", camera.fy},
+      {"camera_matrix cx", camera.cx},          {"camera_matrix cy", camera.cy},
+      {"distortion_coefficients k1", camera.k1}, {"distortion_coefficients k2", camera.k2},
+      {"distortion_coefficients p1", camera.p1}, {"distortion_coefficients p2", camera.p2},
+      {"distortion_coefficients k3", camera.k3}};
+  for (const auto& [what, value] : values) {
+    if (!std::isfinite(value)) {
+      return Status::Error(std::string("state.intrinsics: the fitted ") + what + " is " + Num(value) +
+                           " (c = " + Num(c) + " m, sx = " + Num(sx) + " m, sy = " + Num(sy) +
+                           " m): expected finite camera parameters");
+    }
+  }
   return camera;
 }
 
@@ -398,7 +450,7 @@ std::string RosCameraInfoYaml(const OpenCvCamera& c, const std::string& camera_n
       << Num(c.max_error_px) << " px, rms " << Num(c.rms_error_px) << " px.\n"
       << "image_width: " << c.image_width << "\n"
       << "image_height: " << c.image_height << "\n"
-      << "camera_name: " << (camera_name.empty() ? "camera" : camera_name) << "\n"
+      << "camera_name: " << YamlQuoted(camera_name.empty() ? "camera" : camera_name) << "\n"
       << "camera_matrix:" << matrix(3, 3, {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1})
       << "distortion_model: plumb_bob\n"
       << "distortion_coefficients:" << matrix(1, 5, {c.k1, c.k2, c.p1, c.p2, c.k3})

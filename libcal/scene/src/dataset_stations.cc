@@ -13,6 +13,8 @@ namespace robocal::internal {
 namespace {
 
 constexpr double kDegree = M_PI / 180.0;
+// Largest |time_s| accepted (docs/dataset-format.md).
+constexpr double kMaxCaptureTime_s = 1e9;
 constexpr double kMillimetre = 1e-3;
 
 const std::vector<std::string> kCaptureKeys = {"joints_deg", "joints", "flange_pose", "time_s",
@@ -193,6 +195,11 @@ Status ReadCapture(const JsonNode& node, const std::string& base_dir, const Robo
   if (time.Exists()) {
     double seconds = 0.0;
     ROBOCAL_RETURN_IF_ERROR(time.ReadNumber(&seconds));
+    // The clock of the time-dependent effects (t - min t, squared and
+    // multiplied there): a bound where it enters, not an overflow later.
+    if (!(std::abs(seconds) <= kMaxCaptureTime_s)) {
+      return time.Expected("a time stamp within +-1e9 s (about 32 years)");
+    }
     capture->time_s = seconds;
   }
 

@@ -14,6 +14,12 @@ struct HoldoutOptions {
   int folds = 0;           // > 1: k-fold cross-validation of the final comparison
 
   bool IsValid(std::string* error) const;
+  // IsValid, and the dataset can fill the folds: folds <= num_captures
+  // (a fold without a capture scores nothing).
+  bool FitsCaptures(int num_captures, std::string* error) const;
+  // Whether any capture is held out (fraction > 0): with none there is no
+  // held-out RMS to report.
+  bool HoldsOut() const { return fraction > 0.0; }
 };
 
 // Per capture (given the station of each capture): true = held out. Within
