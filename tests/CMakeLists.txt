@@ -98,6 +98,7 @@ set(TEST_MATCHING_SOURCES
   support/synthetic_scan_views.cc
   test_scan_matching.cc
   test_scan_pipeline_robustness.cc  # the whole 3D pipeline: 2 mm noise, free depth scale
+  test_scan_noise_from_data.cc  # the sensor sigma from the scans (issue 25)
 )
 set(TEST_RENDERING_SOURCES
   test_image_renderer.cc
@@ -122,7 +123,7 @@ add_executable(robocal_tests
   ${TEST_MATCHING_SOURCES}
 )
 target_link_libraries(robocal_tests PRIVATE cal GTest::gtest GTest::gtest_main
-                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+                      ${OpenCV_LIBS} opencv_aruco nlohmann_json::nlohmann_json yaml-cpp ${CMAKE_DL_LIBS}
                       ${urdfdom_LIBRARIES})
 target_include_directories(robocal_tests SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 # The absolute folders of this checkout go into test_paths.cc only: every other
@@ -148,6 +149,7 @@ set(CLI_TESTS
   report_render.sh
   report_page.sh
   report_parallel.sh
+  concurrent_outputs.sh
   report_scans.sh
   detect_images.sh
   calibrate_run.sh
@@ -189,6 +191,8 @@ endforeach()
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
 # 20 rounds of two reports at once (issue 10): about 1 min of CPU.
 set_tests_properties(cli.report_parallel PROPERTIES LABELS slow)
+# 20 rounds of two runs at once of every command into one output (issue 25).
+set_tests_properties(cli.concurrent_outputs PROPERTIES LABELS slow)
 # The sanitizer run (scripts/test-sanitized.sh, docs/testing.md) leaves out
 # the tests labelled no_sanitizer; each gets its reason here. None so far.
 
