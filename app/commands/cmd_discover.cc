@@ -31,6 +31,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/residual_diagnostics.h"
 #include "robocal/result_io.h"
+#include "robocal/run_calibration.h"
 #include "robocal/scan_discovery.h"
 
 namespace robocal::cli {
@@ -134,8 +135,7 @@ void RunDiscover(const DiscoverArguments& args) {
   for (const std::string& figure : report::DiscoveryFigureFiles()) {
     CheckOutput(args.output + "/" + figure, inputs);
   }
-  const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
-  if (!sensor->IsProjective()) {
+  if (ValueOrThrow(DatasetSensorKind(dataset)) == SensorKind::kPointSensor) {
     RunScanDiscover(args, dataset, holdout, discovery_path, result_path);
     return;
   }

@@ -20,6 +20,7 @@
 #include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
+#include "robocal/run_calibration.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
 
@@ -72,7 +73,7 @@ void RunEvaluateSimulated(const EvaluateArguments& arguments) {
                                           ": the evaluation moves the robot by joints; this "
                                           "dataset carries flange poses only");
   }
-  if (!ValueOrThrow(DatasetSensor(dataset), kExitBadInput)->IsProjective()) {
+  if (ValueOrThrow(DatasetSensorKind(dataset), kExitBadInput) == SensorKind::kPointSensor) {
     ScanEvaluateRequest request;
     request.result = arguments.result;
     request.truth = arguments.truth;

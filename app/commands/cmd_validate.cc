@@ -10,6 +10,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/plugin_registry.h"
 #include "robocal/point_cloud_io.h"
+#include "robocal/run_calibration.h"
 #include "robocal/scan_pipeline.h"
 
 namespace robocal::cli {
@@ -145,15 +146,9 @@ void AddValidateCommand(CLI::App& app) {
       CheckPluginInstalled(dataset, PluginKind::kSensor, dataset.sensor.plugin, "sensor.plugin");
       CheckPluginInstalled(dataset, PluginKind::kTarget, dataset.target.plugin, "target.plugin");
       // The checks `calibrate` makes before the adjustment, the same code
-      // (camera_calibration.h), so both give the same verdict.
-      const std::unique_ptr<SensorModel> sensor = ValueOrThrow(DatasetSensor(dataset));
-      bool clouds = false;
-      for (const Station& station : dataset.stations) {
-        for (const Capture& capture : station.captures) {
-          clouds = clouds || capture.source == ObservationSource::kCloud;
-        }
-      }
-      if (sensor->IsProjective() && !clouds) {
+      // (run_calibration.h, camera_calibration.h), so both give the same
+      // verdict; the scans are checked below (CheckScans: MatchScans).
+      if (ValueOrThrow(DatasetSensorKind(dataset)) == SensorKind::kCamera) {
         ThrowIfError(CheckCameraCalibrationInput(dataset, CameraCalibrationJob()));
       }
     }
