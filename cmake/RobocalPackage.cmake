@@ -26,7 +26,6 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # `robocal report` starts its own Xvfb (app/report/offscreen_display.cc).
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "xvfb")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "cmake, g++, libeigen3-dev, libceres-dev, libopencv-dev, nlohmann-json3-dev, libyaml-cpp-dev, "
-    "libtinyxml2-dev")
+    "cmake, g++, libeigen3-dev, libceres-dev, libopencv-dev, nlohmann-json3-dev, libyaml-cpp-dev, libtinyxml2-dev")
 # Only the packaging: the CPack config is written into the build folder.
 include(CPack)

@@ -17,7 +17,7 @@ deb="$(ls "$work"/package/robocal_*.deb 2> /dev/null | head -n 1)"
 expect_ok info dpkg-deb --field "$deb" Package Version Architecture Depends Recommends Suggests
 expect_grep "^Package: robocal$" "$work/info.out" "wrong package name"
 expect_grep "^Version: ${version//./\\.}$" "$work/info.out" "wrong version"
-for library in libopencv-core libyaml-cpp libcholmod3 libgoogle-glog libc6 libstdc\\+\\+6; do
+for library in libopencv-core libyaml-cpp libtinyxml2 libcholmod3 libgoogle-glog libc6 libstdc\\+\\+6; do
   expect_grep "^Depends: .*$library" "$work/info.out" "Depends lacks $library"
 done
 expect_grep "^Suggests: .*libceres-dev" "$work/info.out" "Suggests lacks libceres-dev"
@@ -26,6 +26,7 @@ expect_grep "^Recommends: .*xvfb" "$work/info.out" "Recommends lacks xvfb (roboc
 expect_ok contents dpkg-deb --contents "$deb"
 for file in ./usr/bin/robocal ./usr/lib/robocal/plugins/librobocal_camera.so \
             ./usr/lib/cmake/robocal/robocalConfig.cmake ./usr/share/robocal/robots/ur5e.json \
+            ./usr/share/robocal/robots/franka_panda.urdf \
             ./usr/include/robocal/dataset.h; do
   grep -q " $file$" "$work/contents.out" || fail "package lacks $file"
 done
