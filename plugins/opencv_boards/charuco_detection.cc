@@ -4,10 +4,10 @@
 #include <numeric>
 
 #include <opencv2/aruco/charuco.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "board_detection.h"
 #include "charuco_board.h"
+#include "corner_refinement.h"
 
 namespace robocal::opencv_boards {
 
@@ -41,13 +41,11 @@ Detection DetectCharuco(const BoardLayout& layout, const cv::Mat& gray) {
       for (const cv::Point2f& q : marker) nearest = std::min(nearest, cv::norm(q - corners[k]));
     }
     const int half = std::clamp(static_cast<int>(0.55 * nearest), 2, 12);
-    std::vector<cv::Point2f> one = {corners[k]};
-    cv::cornerSubPix(gray, one, cv::Size(half, half), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
+    const cv::Point2f refined = RefineCorner(gray, corners[k], half);
     // A corner that moved by more than 1.5 px (interpolateCornersCharuco's
     // are within ~0.7 px) was pulled away by noise or a marker: dropped.
-    if (cv::norm(one[0] - corners[k]) > 1.5) ids[k] = -1;
-    corners[k] = one[0];
+    if (cv::norm(refined - corners[k]) > 1.5) ids[k] = -1;
+    corners[k] = refined;
   }
   std::vector<size_t> order(ids.size());
   std::iota(order.begin(), order.end(), size_t{0});

@@ -2,9 +2,9 @@
 #include <algorithm>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "board_detection.h"
+#include "corner_refinement.h"
 #include "grid_ids.h"
 
 namespace robocal::opencv_boards {
@@ -24,16 +24,10 @@ Detection DetectChessboard(const BoardLayout& layout, const cv::Mat& gray) {
   // 0.45 x the distance to the nearest other corner (2-30 px): as large as
   // the four squares around the corner allow (more pixels, less noise),
   // never reaching the next corner.
+  const std::vector<cv::Point2f> found = corners;
   for (size_t k = 0; k < corners.size(); ++k) {
-    double nearest = 1e300;
-    for (size_t m = 0; m < corners.size(); ++m) {
-      if (m != k) nearest = std::min(nearest, cv::norm(corners[m] - corners[k]));
-    }
-    const int half = std::clamp(static_cast<int>(0.45 * nearest), 2, 30);
-    std::vector<cv::Point2f> one = {corners[k]};
-    cv::cornerSubPix(gray, one, cv::Size(half, half), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
-    corners[k] = one[0];
+    const int half = std::clamp(static_cast<int>(0.45 * NearestOtherDistance(found, k)), 2, 30);
+    corners[k] = RefineCorner(gray, found[k], half);
   }
   std::string note, error;
   detection.points = AssignGridIds(layout, corners, gray, &note, &error);

@@ -7,6 +7,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "corner_refinement.h"
+
 namespace robocal::opencv_boards {
 namespace {
 
@@ -112,13 +114,7 @@ std::vector<ImagePoint> AssignGridIds(const BoardLayout& layout, const std::vect
   // A labelling of the grid is off by about a pitch where it is wrong; OpenCV's
   // order can be so at extreme foreshortening, then no labelling fits.
   std::vector<double> nearest;
-  for (size_t k = 0; k < found.size(); ++k) {
-    double d = 1e300;
-    for (size_t m = 0; m < found.size(); ++m) {
-      if (m != k) d = std::min(d, static_cast<double>(cv::norm(found[m] - found[k])));
-    }
-    nearest.push_back(d);
-  }
+  for (size_t k = 0; k < found.size(); ++k) nearest.push_back(NearestOtherDistance(found, k));
   std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
   const double limit_px = std::max(1.0, 0.15 * nearest[nearest.size() / 2]);
   if (best_rms > limit_px) {
