@@ -376,15 +376,7 @@ TEST(Discovery, NamesAHiddenElasticJointAndTheHeldOutGapShrinks) {
   effects.parameters["joint_elastic.j2"] = 2e-4;  // rad per N m
   Baseline baseline = testing::FitDiscoveryBaseline(31, effects, 0.3, 24);
   // Held out: every fourth capture.
-  CalibrationProblemInput fit = baseline.input;
-  std::vector<CaptureObservations> holdout;
-  fit.captures.clear();
-  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
-    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
-  }
-  DiscoveryOptions options;
-  options.propose_fixing = false;
-  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
+  const StatusOr<DiscoveryReport> report = testing::DiscoverEveryFourthHeldOut(baseline.input);
   ASSERT_TRUE(report.ok()) << report.message();
   ASSERT_FALSE(report->named.empty());
   // Named, alone or with class mates the data cannot separate from it.
@@ -407,15 +399,7 @@ TEST(Discovery, NullDataNamesNothing) {
   int named = 0;
   for (int seed = 1; seed <= 4; ++seed) {
     Baseline baseline = testing::FitDiscoveryBaseline(700 + seed, {}, 0.5, 16);
-    CalibrationProblemInput fit = baseline.input;
-    std::vector<CaptureObservations> holdout;
-    fit.captures.clear();
-    for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
-      (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
-    }
-    DiscoveryOptions options;
-    options.propose_fixing = false;
-    const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, options);
+    const StatusOr<DiscoveryReport> report = testing::DiscoverEveryFourthHeldOut(baseline.input);
     ASSERT_TRUE(report.ok()) << report.message();
     named += report->named.empty() ? 0 : 1;
   }

@@ -108,15 +108,7 @@ TEST(TimeEffects, JacobiansMatchCentralDifferencesAtALaterCaptureTime) {
 
 // A held-out split every fourth capture, and the loop on the rest.
 StatusOr<DiscoveryReport> DiscoverWithHoldout(const Baseline& baseline) {
-  CalibrationProblemInput fit = baseline.input;
-  std::vector<CaptureObservations> holdout;
-  fit.captures.clear();
-  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
-    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
-  }
-  DiscoveryOptions options;
-  options.propose_fixing = false;
-  return DiscoverModelGaps(fit, holdout, kCentre, options);
+  return testing::DiscoverEveryFourthHeldOut(baseline.input);
 }
 
 bool TimeRelated(const std::string& name) {
@@ -536,16 +528,8 @@ TEST(Discovery, AWinnerWithInseparableClassMatesIsNamedAsTheClass) {
   ASSERT_TRUE(ParseInjection("camera_decentering.P2=-0.003", probe, &effects).ok());
   Baseline baseline = testing::FitDiscoveryBaseline(77, effects, 0.3, 20);
   std::vector<std::string> log;
-  CalibrationProblemInput fit = baseline.input;
-  std::vector<CaptureObservations> holdout;
-  fit.captures.clear();
-  for (size_t j = 0; j < baseline.input.captures.size(); ++j) {
-    (j % 4 == 3 ? holdout : fit.captures).push_back(baseline.input.captures[j]);
-  }
-  DiscoveryOptions options;
-  options.propose_fixing = false;
-  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(
-      fit, holdout, kCentre, options, [&log](const std::string& line) { log.push_back(line); });
+  const StatusOr<DiscoveryReport> report = testing::DiscoverEveryFourthHeldOut(
+      baseline.input, [&log](const std::string& line) { log.push_back(line); });
   ASSERT_TRUE(report.ok()) << report.message();
   ASSERT_FALSE(report->named.empty()) << report->stop_reason;
   const std::vector<std::string> members = NamedMembers(report->named[0]);
@@ -613,14 +597,7 @@ TEST(Discovery, HandEyeOnlyDatasetLeavesOutTheJointsAndNamesAWrongPlateScale) {
   ASSERT_TRUE(baseline.ok()) << baseline.message();
   CalibrationProblemInput fit = input;
   fit.start = baseline->state;
-  std::vector<CaptureObservations> holdout;
-  fit.captures.clear();
-  for (size_t j = 0; j < input.captures.size(); ++j) {
-    (j % 4 == 3 ? holdout : fit.captures).push_back(input.captures[j]);
-  }
-  DiscoveryOptions discovery;
-  discovery.propose_fixing = false;
-  const StatusOr<DiscoveryReport> report = DiscoverModelGaps(fit, holdout, kCentre, discovery);
+  const StatusOr<DiscoveryReport> report = testing::DiscoverEveryFourthHeldOut(fit);
   ASSERT_TRUE(report.ok()) << report.message();
   ASSERT_EQ(report->notes.size(), 1u);
   EXPECT_NE(report->notes[0].find("hand-eye-only"), std::string::npos) << report->notes[0];

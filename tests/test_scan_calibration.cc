@@ -103,18 +103,35 @@ TEST(ScanCalibration, HandEyeOnlyRecoversTruth) {
   EXPECT_LT(error, 1e-9) << worst;
 }
 
-// v = Q_ll B^T k (eqs. 38-39) moves each measured point onto its plane:
-// f(x^, m + v) = 0 to first order, and sum v^T P v = sigma0^2 r (eq. 37).
-TEST(ScanCalibration, CorrectionsPutThePointsOnTheirPlanes) {
+// The paper's 3D cell with 8 scans of 200 points at 0.5 mm noise along the
+// rays, calibrated from the truth with the true correspondences.
+struct AlongRayCalibration {
+  testing::ScanScene scene;
+  ScanCalibrationInput input;
+  StatusOr<CalibrationResult> result = Status::Error("not run");
+};
+
+AlongRayCalibration CalibrateAlongRayScene(std::uint64_t seed) {
   testing::ScanSceneOptions options;
-  options.seed = 5;
+  options.seed = seed;
   options.scans_per_station = 8;
   options.points_per_scan = 200;
   options.noise_m = 0.5e-3;
   options.along_ray = true;
-  const testing::ScanScene scene = testing::MakeScanScene(options);
-  const ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
-  const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  AlongRayCalibration run;
+  run.scene = testing::MakeScanScene(options);
+  run.input = testing::ScanInputFor(run.scene, run.scene.truth, true);
+  run.result = CalibrateScans(run.input, ScanCalibrationOptions());
+  return run;
+}
+
+// v = Q_ll B^T k (eqs. 38-39) moves each measured point onto its plane:
+// f(x^, m + v) = 0 to first order, and sum v^T P v = sigma0^2 r (eq. 37).
+TEST(ScanCalibration, CorrectionsPutThePointsOnTheirPlanes) {
+  const AlongRayCalibration run = CalibrateAlongRayScene(5);
+  const testing::ScanScene& scene = run.scene;
+  const ScanCalibrationInput& input = run.input;
+  const StatusOr<CalibrationResult>& result = run.result;
   ASSERT_TRUE(result.ok()) << result.message();
   const SystemState& x = result->state;
   const double reference_variance = ReferenceVariance(input, true);
@@ -137,15 +154,9 @@ TEST(ScanCalibration, CorrectionsPutThePointsOnTheirPlanes) {
 // the true pose (not the estimate), the corrected points m + v lie within
 // the estimation error of the true planes, the measured ones at the noise.
 TEST(ScanCalibration, CorrectedPointsLieOnTheTrueSurfaceWithinTheEstimationError) {
-  testing::ScanSceneOptions options;
-  options.seed = 6;
-  options.scans_per_station = 8;
-  options.points_per_scan = 200;
-  options.noise_m = 0.5e-3;
-  options.along_ray = true;
-  const testing::ScanScene scene = testing::MakeScanScene(options);
-  const ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
-  const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  const AlongRayCalibration run = CalibrateAlongRayScene(6);
+  const testing::ScanScene& scene = run.scene;
+  const StatusOr<CalibrationResult>& result = run.result;
   ASSERT_TRUE(result.ok()) << result.message();
   const SystemState& truth = scene.truth;
   double measured = 0.0, corrected = 0.0;
@@ -198,15 +209,10 @@ TEST(ScanCalibration, RedundancyIsConditionsMinusUnknowns) {
 // weight of a condition w_i = 1 / (B_i Q_ll,i B_i^T), B_i = n_w^T R_w_s, from
 // the sensor's point covariance, all computed here.
 TEST(ScanCalibration, Sigma0IsTheWeightedSquareSumOverConditionsMinusUnknowns) {
-  testing::ScanSceneOptions options;
-  options.seed = 8;
-  options.scans_per_station = 8;
-  options.points_per_scan = 200;
-  options.noise_m = 0.5e-3;
-  options.along_ray = true;
-  const testing::ScanScene scene = testing::MakeScanScene(options);
-  const ScanCalibrationInput input = testing::ScanInputFor(scene, scene.truth, true);
-  const StatusOr<CalibrationResult> result = CalibrateScans(input, ScanCalibrationOptions());
+  const AlongRayCalibration run = CalibrateAlongRayScene(8);
+  const testing::ScanScene& scene = run.scene;
+  const ScanCalibrationInput& input = run.input;
+  const StatusOr<CalibrationResult>& result = run.result;
   ASSERT_TRUE(result.ok()) << result.message();
   const SystemState& x = result->state;
   const double reference_variance = ReferenceVariance(input, true);

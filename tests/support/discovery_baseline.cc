@@ -31,4 +31,17 @@ DiscoveryBaseline FitDiscoveryBaseline(std::uint64_t seed, const InjectedEffects
   return baseline;
 }
 
+StatusOr<DiscoveryReport> DiscoverEveryFourthHeldOut(const CalibrationProblemInput& input,
+                                                     const DiscoveryProgress& progress) {
+  CalibrationProblemInput fit = input;
+  std::vector<CaptureObservations> holdout;
+  fit.captures.clear();
+  for (size_t j = 0; j < input.captures.size(); ++j) {
+    (j % 4 == 3 ? holdout : fit.captures).push_back(input.captures[j]);
+  }
+  DiscoveryOptions options;
+  options.propose_fixing = false;
+  return DiscoverModelGaps(fit, holdout, kDiscoveryImageCentre, options, progress);
+}
+
 }  // namespace robocal::testing

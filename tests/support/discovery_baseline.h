@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "robocal/calibration.h"
+#include "robocal/discovery.h"
 #include "robocal/effect_injection.h"
 #include "synthetic_scene.h"
 
@@ -32,5 +33,10 @@ struct DiscoveryBaseline {
 DiscoveryBaseline FitDiscoveryBaseline(std::uint64_t seed, const InjectedEffects& effects,
                                        double noise_px, int poses_per_station = 20,
                                        double seconds_per_capture = 0.0);
+
+// The discovery loop with every fourth capture of `input` held out (input.start
+// the baseline solution), default options without the fixing proposals.
+StatusOr<DiscoveryReport> DiscoverEveryFourthHeldOut(const CalibrationProblemInput& input,
+                                                     const DiscoveryProgress& progress = {});
 
 }  // namespace robocal::testing
