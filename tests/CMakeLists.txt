@@ -191,8 +191,17 @@ endforeach()
 set_tests_properties(cli.report_page PROPERTIES SKIP_RETURN_CODE 77)
 # 20 rounds of two reports at once (issue 10): about 1 min of CPU.
 set_tests_properties(cli.report_parallel PROPERTIES LABELS slow)
-# 20 rounds of two runs at once of every command into one output (issue 25).
-set_tests_properties(cli.concurrent_outputs PROPERTIES LABELS slow)
+# Two runs at once of every command into one output (issue 25): 4 rounds in
+# the suite (2 in the sanitized tree), so that CI stays in its budget; the
+# 20 rounds of the acceptance run with
+# `bash tests/cli/concurrent_outputs.sh build/app/robocal` (about 20 min).
+if(ROBOCAL_SANITIZE)
+  set_tests_properties(cli.concurrent_outputs PROPERTIES LABELS slow
+    ENVIRONMENT "ROBOCAL_TEST_SANITIZED_TREE=1;ROBOCAL_CONCURRENT_ROUNDS=2")
+else()
+  set_tests_properties(cli.concurrent_outputs PROPERTIES LABELS slow
+    ENVIRONMENT "ROBOCAL_CONCURRENT_ROUNDS=4")
+endif()
 # The sanitizer run (scripts/test-sanitized.sh, docs/testing.md) leaves out
 # the tests labelled no_sanitizer; each gets its reason here. None so far.
 
