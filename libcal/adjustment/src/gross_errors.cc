@@ -3,6 +3,7 @@
 #include "robocal/gross_errors.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -334,6 +335,30 @@ double CaptureSpreadFactor(const std::vector<CaptureTest>& tests, const std::vec
   return std::max(1.0, *middle);
 }
 
+// The far end of the captures' own spread at the robust fit: Tukey's
+// fence Q3 + 1.5 IQR on ln r_j (r_j as in CaptureSpreadFactor), returned as
+// a bound on r_j; +inf for fewer than kMinCapturesForSpread tested captures.
+// A model error spreads its offsets continuously over the captures, with a
+// longer tail than k F(q, inf) (in a 15-capture cell with a bent joint the
+// robust fit leaves z from 0.3 to 141 at a median of 8); a gross error lies
+// beyond the rest (z 1700 against a median of 5 in the same cell with one
+// capture shifted 3 px). With a spread k > 1 a capture is rejected only
+// when significant against k F and beyond this fence.
+double SpreadFence(const std::vector<CaptureTest>& tests, const std::vector<double>& z) {
+  std::vector<double> log_ratio;
+  for (const CaptureTest& test : tests) {
+    const size_t j = static_cast<size_t>(test.capture);
+    if (test.test.q <= 0 || j >= z.size() || !(z[j] > 0.0)) continue;
+    log_ratio.push_back(
+        std::log(z[j] / FDistributionQuantile(0.5, test.test.q, kInfiniteDegreesOfFreedom)));
+  }
+  if (log_ratio.size() < kMinCapturesForSpread) return std::numeric_limits<double>::infinity();
+  std::sort(log_ratio.begin(), log_ratio.end());
+  const size_t m = log_ratio.size();
+  const double q1 = log_ratio[m / 4], q3 = log_ratio[(3 * m) / 4];
+  return std::exp(q3 + 1.5 * (q3 - q1));
+}
+
 // Holm's step-down over the m tested captures (the k-th smallest p against
 // alpha / (m - k)), each statistic divided by `spread` (1: the plain test),
 // most significant first; offsets below min_offset_px are left out.
@@ -362,14 +387,25 @@ std::vector<const CaptureTest*> HolmSignificant(const std::vector<CaptureTest>& 
   return significant;
 }
 
-// The captures whose capture-level test is significant at this fit, most
-// significant first; the first of them is the one to reject. `spread`: the
-// statistics taken against the captures' spread (CaptureSpreadFactor), 1:
-// the plain test against the noise.
-std::vector<const CaptureTest*> SignificantCaptures(const std::vector<CaptureTest>& tests,
-                                                    double alpha, double min_offset_px,
-                                                    double spread = 1.0) {
-  return HolmSignificant(tests, spread, alpha, min_offset_px);
+// The captures to reject for their offset, given the robust ranking's z_j
+// (RobustCaptureRanking) of the least-squares tests: with a spread k =
+// CaptureSpreadFactor > 1 those significant against k F (Holm) and beyond
+// the SpreadFence, else those significant against the noise.
+std::vector<const CaptureTest*> StandingOut(const std::vector<CaptureTest>& tests,
+                                            const std::vector<double>& z, double alpha,
+                                            double min_offset_px, double* spread) {
+  *spread = CaptureSpreadFactor(tests, z);
+  std::vector<const CaptureTest*> significant =
+      HolmSignificant(tests, *spread, alpha, min_offset_px);
+  if (*spread <= 1.0) return significant;
+  const double fence = SpreadFence(tests, z);
+  const auto inside = [&](const CaptureTest* test) {
+    const size_t j = static_cast<size_t>(test->capture);
+    return z[j] / FDistributionQuantile(0.5, test->test.q, kInfiniteDegreesOfFreedom) <= fence;
+  };
+  significant.erase(std::remove_if(significant.begin(), significant.end(), inside),
+                    significant.end());
+  return significant;
 }
 
 // ln P(F(q, dof) > T / q), also where P underflows: there the chi^2(q) tail
@@ -426,16 +462,25 @@ void WarnAboutSigma0(const OutlierRejectionOptions& rejection, CalibrationResult
 // one error at a time). A capture-level robust fit ranks them instead:
 // iteratively reweighted least squares with one weight per capture,
 //   z_j = T_j / (w_j q_j)   (T_j of the weighted fit; whitening scales it by w_j)
-//   w_j = 1 / (1 + z_j / c),  c = F(1 - alpha / m; q, r - q)
-// (a Cauchy weight on the capture's normalised offset, c its critical value),
+//   w_j = 1 / (1 + z_j / c),  c = k F(1 - alpha / m; q, r - q)
+// (a Cauchy weight on the capture's normalised offset, c its critical value
+// scaled by the spread k of all captures' offsets, CaptureSpreadFactor, at
+// the current round: 1 when most captures are clean, so that a model error
+// does not down-weight every capture and keep the weights moving),
 // from the least-squares fit until no weight changes by more than 1 %
-// (relative), at most 10 rounds. Returns z_j at the robust solution
+// (relative) or what the tests take from it (the captures standing out,
+// StandingOut, the first of them and the spread within 5 %) has been that
+// of the round before twice in a row, at most 10 rounds. Returns z_j at the robust solution
 // per capture (0: not tested). Only the ranking is used: z_j of a
 // down-weighted capture does not follow the null distribution (its own
 // points hardly steer the fit), so the decision stays with the
-// least-squares test.
+// least-squares test. The variance factor stays fixed over the rounds at
+// `sigma0` (the stated a-priori sigma0, else sigma0^ of the least-squares
+// fit): estimated from the weighted fit it would shrink with the weights,
+// T_j would not, and z_j = T_j / w_j would grow without bound from round
+// to round when every capture is offset (a model error).
 std::vector<double> RobustCaptureRanking(const CalibrationProblemInput& work,
-                                         const SystemState& start,
+                                         const SystemState& start, double sigma0,
                                          const CalibrationOptions& options,
                                          const OutlierRejectionOptions& rejection) {
   const bool a_priori = rejection.a_priori_sigma0 > 0.0;
@@ -444,6 +489,10 @@ std::vector<double> RobustCaptureRanking(const CalibrationProblemInput& work,
   SystemState state = start;
   constexpr int kRounds = 10;
   double largest_change = 1.0;
+  std::vector<CaptureTest> least_squares;
+  std::vector<size_t> previous;  // the standing-out captures and the first of the last round
+  double previous_spread = 0.0;
+  int settled_rounds = 0;  // rounds in a row with the outcome of the round before
   for (int round = 0; round <= kRounds && largest_change > 0.01; ++round) {
     CalibrationProblemInput weighted = work;
     for (size_t j = 0; j < weighted.captures.size(); ++j) {
@@ -457,8 +506,7 @@ std::vector<double> RobustCaptureRanking(const CalibrationProblemInput& work,
       if (!fit.ok()) break;
       state = fit->state;
     }
-    const StatusOr<Snooping> snooping =
-        Snoop(weighted, state, options, rejection.a_priori_sigma0, true);
+    const StatusOr<Snooping> snooping = Snoop(weighted, state, options, sigma0, true);
     if (!snooping.ok()) break;
     largest_change = 0.0;
     const int r = snooping->redundancy;
@@ -466,6 +514,26 @@ std::vector<double> RobustCaptureRanking(const CalibrationProblemInput& work,
     for (const CaptureTest& test : snooping->captures) {
       const size_t j = static_cast<size_t>(test.capture);
       z[j] = test.test.T / (weight[j] * test.test.q);
+    }
+    // What the tests take from the ranking settled: the same captures
+    // standing out (of the least-squares tests, round 0's), the same first,
+    // the spread within 5 % of the round before, two rounds in a row.
+    if (round == 0) least_squares = snooping->captures;
+    double spread = 1.0;
+    std::vector<size_t> outcome;
+    for (const CaptureTest* test : StandingOut(least_squares, z, rejection.capture_alpha,
+                                               rejection.min_offset_px, &spread)) {
+      outcome.push_back(static_cast<size_t>(test->capture));
+    }
+    std::sort(outcome.begin(), outcome.end());
+    outcome.push_back(static_cast<size_t>(std::max_element(z.begin(), z.end()) - z.begin()));
+    const bool same = outcome == previous && std::abs(spread - previous_spread) <= 0.05 * spread;
+    settled_rounds = same ? settled_rounds + 1 : 0;
+    if (settled_rounds == 2) break;
+    previous = outcome;
+    previous_spread = spread;
+    for (const CaptureTest& test : snooping->captures) {
+      const size_t j = static_cast<size_t>(test.capture);
       const double dof = a_priori || r <= test.test.q ? kInfiniteDegreesOfFreedom : r - test.test.q;
       const double c = FDistributionQuantile(1.0 - rejection.capture_alpha / m, test.test.q, dof);
       const double next = 1.0 / (1.0 + z[j] / c);
@@ -529,9 +597,8 @@ StatusOr<GrossErrorScreening> ScreenGrossErrors(const CalibrationProblemInput& i
         Critical(rejection, snooping->points.size(), snooping->redundancy, a_priori);
     // Many gross errors inflate sigma0^ and hide each other from Pope's
     // test; sigma0^ far above the stated precision starts the robust fit too.
-    const std::vector<const CaptureTest*> significant =
-        SignificantCaptures(snooping->captures, rejection.capture_alpha,
-                            rejection.min_offset_px, rejection.max_systematic_fraction);
+    const std::vector<const CaptureTest*> significant = HolmSignificant(
+        snooping->captures, 1.0, rejection.capture_alpha, rejection.min_offset_px);
     const bool points_fail = AnyAbove(snooping->points, critical);
     if (first->sigma0 <= rejection.robust_start_factor * stated) {
       if (!points_fail && significant.empty()) return unscreened(std::move(first).value());
@@ -603,9 +670,8 @@ StatusOr<GrossErrorScreening> ScreenGrossErrors(const CalibrationProblemInput& i
         Critical(rejection, snooping->points.size(), snooping->redundancy, a_priori);
     // The capture-level test, the most significant capture first; it goes
     // before the points when it explains more than the worst point does.
-    std::vector<const CaptureTest*> significant =
-        SignificantCaptures(snooping->captures, rejection.capture_alpha,
-                            rejection.min_offset_px);
+    std::vector<const CaptureTest*> significant = HolmSignificant(
+        snooping->captures, 1.0, rejection.capture_alpha, rejection.min_offset_px);
     // Several significant: the capture-level robust fit ranks them, and the
     // spread of all captures' offsets there tells a model error (every
     // capture offset) from gross errors (a few).
@@ -613,12 +679,10 @@ StatusOr<GrossErrorScreening> ScreenGrossErrors(const CalibrationProblemInput& i
     double spread = 1.0;
     const size_t plainly_significant = significant.size();
     if (significant.size() > 1) {
-      z = RobustCaptureRanking(rejector.Work(), state, options, rejection);
-      spread = CaptureSpreadFactor(snooping->captures, z);
-      if (spread > 1.0) {
-        significant = SignificantCaptures(snooping->captures, rejection.capture_alpha,
-                                          rejection.min_offset_px, spread);
-      }
+      z = RobustCaptureRanking(rejector.Work(), state, a_priori ? stated : result->sigma0,
+                               options, rejection);
+      significant = StandingOut(snooping->captures, z, rejection.capture_alpha,
+                                rejection.min_offset_px, &spread);
     }
     const std::string against_spread =
         spread > 1.0 ? ", tested against the spread of all captures' offsets (" +
