@@ -58,6 +58,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_run_calibration.cc
   test_gross_errors.cc
   test_capture_level_test.cc  # issue 25: a whole image shifted, rotated, rescaled
+  test_discovery_cross_validation.cc  # issue 21: one-step cross-validation against refits
   test_data_snooping.cc
   test_convergence.cc
   test_adjustment_pinning.cc

@@ -143,6 +143,16 @@ class TimedObservations final : public DiscoveryObservations {
                                                           const std::vector<bool>& selected) const override {
     return Timed("cross-validation predictions", [&] { return kind_.PredictFitGroups(model, selected); });
   }
+  StatusOr<std::vector<Eigen::VectorXd>> CrossValidatedPredictions(
+      const ModelUnderTest& model, const std::vector<int>& fold_of_group, int folds) const override {
+    return Timed("cross-validation",
+                 [&] { return kind_.CrossValidatedPredictions(model, fold_of_group, folds); });
+  }
+  StatusOr<std::unique_ptr<AdjustmentProblem>> FitProblem(const ModelUnderTest& model,
+                                                          SystemState* state) const override {
+    return kind_.FitProblem(model, state);
+  }
+  int NumThreads() const override { return kind_.NumThreads(); }
   std::vector<UnexplainedStructure> LocalStructure(const ModelUnderTest& model, const CalibrationResult& result,
                                                    double alpha) const override {
     return Timed("local structure", [&] { return kind_.LocalStructure(model, result, alpha); });
@@ -284,24 +294,89 @@ HoldoutComparison CompareHoldout(const Eigen::VectorXd& before, const Eigen::Vec
   return comparison;
 }
 
-StatusOr<std::vector<Eigen::VectorXd>> CrossValidatedResiduals(const DiscoveryObservations& observations,
-                                                               const ModelUnderTest& model,
-                                                               const std::vector<int>& fold_of_group,
-                                                               int folds) {
+StatusOr<std::vector<Eigen::VectorXd>> OneStepCrossValidation(const AdjustmentProblem& problem,
+                                                              const std::vector<int>& fold_of_group,
+                                                              int folds, int num_threads) {
+  const std::vector<ResidualTerm>& terms = problem.Terms();
+  const int n = problem.NumUnknowns();
+  const auto fold_of = [&](size_t t) {
+    const size_t j = static_cast<size_t>(terms[t].capture);
+    ROBOCAL_CHECK(j < fold_of_group.size(), "term " << t << " of group " << j << ", "
+                                                    << fold_of_group.size() << " groups");
+    return fold_of_group[j];
+  };
+  std::vector<Eigen::MatrixXd> N_term(terms.size());
+  std::vector<Eigen::VectorXd> g_term(terms.size());
+  problem.VisitTerms(num_threads, [&](size_t t, const Eigen::VectorXd& v, const Eigen::MatrixXd& A) {
+    N_term[t] = A.transpose() * A;
+    g_term[t] = A.transpose() * v;
+  });
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  std::vector<Eigen::MatrixXd> N_fold(static_cast<size_t>(folds), Eigen::MatrixXd::Zero(n, n));
+  std::vector<Eigen::VectorXd> g_fold(static_cast<size_t>(folds), Eigen::VectorXd::Zero(n));
+  for (size_t t = 0; t < terms.size(); ++t) {
+    N += N_term[t];
+    g += g_term[t];
+    const int f = fold_of(t);
+    if (f < 0 || f >= folds) continue;
+    N_fold[static_cast<size_t>(f)] += N_term[t];
+    g_fold[static_cast<size_t>(f)] += g_term[t];
+  }
+  // Each fold's step on the Jacobi-scaled normal equations (the parameters
+  // mix mm, rad and pixel units).
+  std::vector<Eigen::VectorXd> step(static_cast<size_t>(folds), Eigen::VectorXd::Zero(n));
+  for (int f = 0; f < folds; ++f) {
+    const Eigen::MatrixXd training = N - N_fold[static_cast<size_t>(f)];
+    Eigen::VectorXd scale = training.diagonal().cwiseMax(0.0).cwiseSqrt();
+    for (int k = 0; k < n; ++k) scale(k) = scale(k) > 0.0 ? 1.0 / scale(k) : 0.0;
+    const Eigen::MatrixXd scaled = scale.asDiagonal() * training * scale.asDiagonal();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(scaled);
+    const Eigen::VectorXd d = ldlt.vectorD();
+    const double largest = d.cwiseAbs().maxCoeff();
+    if (ldlt.info() != Eigen::Success || (scale.array() == 0.0).any() ||
+        !(d.minCoeff() > 1e-12 * largest)) {
+      return Status::Error("fold " + std::to_string(f + 1) + " of " + std::to_string(folds) +
+                           ": the other folds do not determine the model");
+    }
+    step[static_cast<size_t>(f)] =
+        -(scale.asDiagonal() * ldlt.solve(scale.asDiagonal() * (g - g_fold[static_cast<size_t>(f)])));
+  }
+  std::vector<Eigen::VectorXd> term_prediction(terms.size());
+  problem.VisitTerms(num_threads, [&](size_t t, const Eigen::VectorXd& v, const Eigen::MatrixXd& A) {
+    const int f = fold_of(t);
+    if (f >= 0 && f < folds) term_prediction[t] = v + A * step[static_cast<size_t>(f)];
+  });
+  std::vector<Eigen::VectorXd> predicted(fold_of_group.size());
+  for (size_t t = 0; t < terms.size(); ++t) {
+    Eigen::VectorXd& group = predicted[static_cast<size_t>(terms[t].capture)];
+    Eigen::VectorXd joined(group.size() + term_prediction[t].size());
+    joined << group, term_prediction[t];
+    group = std::move(joined);
+  }
+  return predicted;
+}
+
+StatusOr<std::vector<Eigen::VectorXd>> DiscoveryObservations::CrossValidatedPredictions(
+    const ModelUnderTest& model, const std::vector<int>& fold_of_group, int folds) const {
+  SystemState state = model.state;
+  StatusOr<std::unique_ptr<AdjustmentProblem>> problem = FitProblem(model, &state);
+  if (!problem.ok()) return problem.status();
+  if (*problem) return OneStepCrossValidation(**problem, fold_of_group, folds, NumThreads());
   std::vector<Eigen::VectorXd> predicted(fold_of_group.size());
   for (int f = 0; f < folds; ++f) {
     std::vector<bool> in_fold(fold_of_group.size());
     bool any = false;
     for (size_t j = 0; j < fold_of_group.size(); ++j) any |= in_fold[j] = fold_of_group[j] == f;
     if (!any) continue;
-    StatusOr<CalibrationResult> fitted = observations.FitLeavingOut(model, in_fold);
+    StatusOr<CalibrationResult> fitted = FitLeavingOut(model, in_fold);
     if (!fitted.ok()) {
       return Status::Error("fold " + std::to_string(f + 1) + " of " + std::to_string(folds) + ": " +
                            fitted.message());
     }
     ModelUnderTest trained = model;
     trained.state = fitted->state;
-    StatusOr<std::vector<Eigen::VectorXd>> fold = observations.PredictFitGroups(trained, in_fold);
+    StatusOr<std::vector<Eigen::VectorXd>> fold = PredictFitGroups(trained, in_fold);
     if (!fold.ok()) return fold.status();
     for (size_t j = 0; j < fold_of_group.size(); ++j) {
       if (in_fold[j]) predicted[j] = std::move((*fold)[j]);
@@ -463,7 +538,7 @@ StatusOr<DiscoveryReport> RunDiscoveryLoop(const DiscoveryObservations& kind,
     if (enough) {
       fold_of_group = AssignFolds(stations, options.decision_folds, options.decision_seed);
       StatusOr<std::vector<Eigen::VectorXd>> cv =
-          CrossValidatedResiduals(observations, model, fold_of_group, options.decision_folds);
+          observations.CrossValidatedPredictions(model, fold_of_group, options.decision_folds);
       if (cv.ok()) {
         cv_current = std::move(cv).value();
         cross_validate = true;
@@ -490,7 +565,7 @@ StatusOr<DiscoveryReport> RunDiscoveryLoop(const DiscoveryObservations& kind,
     Verdict verdict;
     if (cross_validate) {
       StatusOr<std::vector<Eigen::VectorXd>> cv =
-          CrossValidatedResiduals(observations, other, fold_of_group, options.decision_folds);
+          observations.CrossValidatedPredictions(other, fold_of_group, options.decision_folds);
       if (cv.ok()) {
         verdict.cross_validated = true;
         verdict.cv = CompareGroupPredictions(cv_current, *cv, rows_per_point);

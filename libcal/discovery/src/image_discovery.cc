@@ -78,6 +78,18 @@ class ImageDiscoveryObservations final : public DiscoveryObservations {
     return Calibrate(input, calibration_);
   }
 
+  StatusOr<std::unique_ptr<AdjustmentProblem>> FitProblem(const ModelUnderTest& model,
+                                                          SystemState* state) const override {
+    CalibrationProblemInput input = With(model);
+    auto problem = std::make_unique<AdjustmentProblem>(state);
+    ROBOCAL_RETURN_IF_ERROR(problem->SetEstimated(input.estimated));
+    std::vector<std::string> notes;
+    ROBOCAL_RETURN_IF_ERROR(AddReprojectionTerms(input, problem.get(), &notes));
+    ROBOCAL_RETURN_IF_ERROR(problem->Finalize());
+    return problem;
+  }
+  int NumThreads() const override { return num_threads_; }
+
   StatusOr<std::vector<Eigen::VectorXd>> PredictFitGroups(
       const ModelUnderTest& model, const std::vector<bool>& selected) const override {
     std::vector<Eigen::VectorXd> predicted(fit_.captures.size());

@@ -361,7 +361,7 @@ Linearization AdjustmentProblem::LinearizeTerms(size_t begin, size_t end, bool o
     }
     if (other_columns) {
       result.N_xo += A.transpose() * A_other;
-      result.N_oo += A_other.transpose() * A_other;
+      if (num_other > 0) result.N_oo.selfadjointView<Eigen::Lower>().rankUpdate(A_other.transpose());
       result.g_o += A_other.transpose() * residual;
     }
     result.weighted_square_sum += residual.squaredNorm();
@@ -417,7 +417,10 @@ Linearization AdjustmentProblem::Linearize(int num_threads, bool other_columns) 
     }
   }
   result.N = result.N.selfadjointView<Eigen::Lower>();
-  if (other_columns) result.other = std::move(other_index);
+  if (other_columns) {
+    result.N_oo = result.N_oo.selfadjointView<Eigen::Lower>();
+    result.other = std::move(other_index);
+  }
   return result;
 }
 
@@ -498,6 +501,18 @@ std::vector<std::vector<ObservationTest>> AdjustmentProblem::ObservationTests(
     }
   }
   return tests;
+}
+
+void AdjustmentProblem::VisitTerms(int num_threads, const TermVisitor& visit) const {
+  ROBOCAL_CHECK(finalized_, "VisitTerms before Finalize");
+  RunInChunks(terms_.size(), num_threads, [&](size_t begin, size_t end) {
+    Eigen::VectorXd v;
+    Eigen::MatrixXd A;
+    for (size_t t = begin; t < end; ++t) {
+      EvaluateTerm(t, &v, &A);
+      visit(t, v, A);
+    }
+  });
 }
 
 std::vector<GroupTest> AdjustmentProblem::GroupTests(const Eigen::MatrixXd& N_inverse,

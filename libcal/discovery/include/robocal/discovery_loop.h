@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "robocal/adjustment_problem.h"
 #include "robocal/calibration.h"
 #include "robocal/discovery.h"
 #include "robocal/effect_library.h"
@@ -93,6 +94,23 @@ class DiscoveryObservations {
   // is predicted).
   virtual StatusOr<std::vector<Eigen::VectorXd>> PredictFitGroups(
       const ModelUnderTest& model, const std::vector<bool>& selected) const = 0;
+  // K-fold cross-validated predictions of the fit groups: group j predicted
+  // by `model` fitted without the groups of its fold (fold_of_group[j] in
+  // 0..folds-1; empty vectors for groups of which no point is predicted).
+  // With a FitProblem(): one Gauss-Newton step from the fit for each fold
+  // (OneStepCrossValidation); else a refit per fold (FitLeavingOut).
+  virtual StatusOr<std::vector<Eigen::VectorXd>> CrossValidatedPredictions(
+      const ModelUnderTest& model, const std::vector<int>& fold_of_group, int folds) const;
+  // Threads for the kind's linearisations.
+  virtual int NumThreads() const { return 1; }
+  // The adjustment problem of `model` on the fit observations, finalized,
+  // built at *state (model.state, which the problem points into), the
+  // `capture` of each term the index of its fit group; nullptr: the kind has
+  // none, and the cross-validation refits (the default).
+  virtual StatusOr<std::unique_ptr<AdjustmentProblem>> FitProblem(const ModelUnderTest& /*model*/,
+                                                                  SystemState* /*state*/) const {
+    return std::unique_ptr<AdjustmentProblem>();
+  }
   // Structure left at the final fitted model that no candidate's basis can
   // follow (images: local_structure.h), as unexplained.<variable> entries
   // significant at alpha after Holm over the kind's own family (none by default).
@@ -115,12 +133,19 @@ class DiscoveryObservations {
 std::vector<EquivalenceClass> ClassifyCandidates(const DiscoveryObservations& observations,
                                                  CandidateScores* scores);
 
-// K-fold cross-validated predictions of the fit groups: group j predicted by
-// `model` fitted without the groups of its fold (fold_of_group[j] in 0..folds-1).
-StatusOr<std::vector<Eigen::VectorXd>> CrossValidatedResiduals(const DiscoveryObservations& observations,
-                                                               const ModelUnderTest& model,
-                                                               const std::vector<int>& fold_of_group,
-                                                               int folds);
+// The cross-validated predictions of the groups (terms' `capture`) of a
+// problem at its fit x^ by one Gauss-Newton step per fold: without the
+// groups of fold f the normal equations are N - N_f, the gradient g - g_f
+// (N_f = sum A_j^T A_j, g_f = sum A_j^T v_j over the fold's groups, whitened),
+// so that
+//   dx_f = -(N - N_f)^-1 (g - g_f),   e_j = v_j + A_j dx_f   (j in fold f)
+// exact for a linear model, and for the reprojection model near x^ off by
+// the second-order terms of dx_f (tests/test_discovery_cross_validation.cc
+// compares it with refits). A fold whose N - N_f is singular (it held the
+// only groups of some parameter) returns an error naming the fold.
+StatusOr<std::vector<Eigen::VectorXd>> OneStepCrossValidation(const AdjustmentProblem& problem,
+                                                              const std::vector<int>& fold_of_group,
+                                                              int folds, int num_threads);
 
 // Does the model `after` predict the groups worse than `before`, beyond the
 // spread over groups? Per group j the rise of its square sum,
@@ -129,7 +154,7 @@ StatusOr<std::vector<Eigen::VectorXd>> CrossValidatedResiduals(const DiscoveryOb
 //   t = mean(delta) / (s / sqrt(n)),  p = P(t(n - 1) > t)
 // (one-sided; Student's t with n - 1 degrees of freedom from t^2 ~ F(1, n - 1)).
 // The groups' predictions are independent of each other's noise when each
-// comes from a fit without it (CrossValidatedResiduals). `worse` without t:
+// comes from a fit without it (CrossValidatedPredictions). `worse` without t:
 // a group's point count differs between the two (points predicted by one
 // model only); then the RMS must fall.
 HoldoutComparison CompareGroupPredictions(const std::vector<Eigen::VectorXd>& before,

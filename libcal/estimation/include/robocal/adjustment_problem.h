@@ -234,6 +234,14 @@ class AdjustmentProblem {
   // A, v at the current values, terms split into num_threads chunks.
   Linearization Linearize(int num_threads, bool other_columns) const;
 
+  // Each term t (Terms() order) at the current values: its whitened residual
+  // v_t and Jacobian A_t over the estimated columns, handed to
+  // visit(t, v_t, A_t). Threaded like Linearize(): `visit` runs on several
+  // threads at once, each term once, and must write only to what belongs to t.
+  using TermVisitor =
+      std::function<void(size_t, const Eigen::VectorXd&, const Eigen::MatrixXd&)>;
+  void VisitTerms(int num_threads, const TermVisitor& visit) const;
+
   // ObservationTest per term and observation at the current values, with
   // N_inverse = N^-1 over the estimated columns (EstimationStatistics:
   // covariance / sigma0^2, or NormalMatrixAnalysis::inverse). a_priori_sigma0
