@@ -6,6 +6,8 @@
 // themselves, and so do the decisions built on them.
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -45,6 +47,19 @@ CameraCalibrationRun BentCell() {
   return std::move(run).value();
 }
 
+// The reprojection problem of `input` at its start (the fit), finalized.
+struct ProblemAtFit {
+  explicit ProblemAtFit(const CalibrationProblemInput& input) : state(input.start) {
+    problem = std::make_unique<AdjustmentProblem>(&state);
+    EXPECT_TRUE(problem->SetEstimated(input.estimated).ok());
+    std::vector<std::string> notes;
+    EXPECT_TRUE(AddReprojectionTerms(input, problem.get(), &notes).ok());
+    EXPECT_TRUE(problem->Finalize().ok());
+  }
+  SystemState state;
+  std::unique_ptr<AdjustmentProblem> problem;
+};
+
 TEST(DiscoveryCrossValidation, OneStepPredictionsAgreeWithRefits) {
   CameraCalibrationRun run = BentCell();
   CalibrationProblemInput input = run.input;
@@ -54,12 +69,8 @@ TEST(DiscoveryCrossValidation, OneStepPredictionsAgreeWithRefits) {
   for (const CaptureObservations& capture : input.captures) stations.push_back(capture.station);
   const std::vector<int> fold_of = AssignFolds(stations, kFolds, 3);
 
-  SystemState state = input.start;
-  AdjustmentProblem problem(&state);
-  ASSERT_TRUE(problem.SetEstimated(input.estimated).ok());
-  std::vector<std::string> notes;
-  ASSERT_TRUE(AddReprojectionTerms(input, &problem, &notes).ok());
-  ASSERT_TRUE(problem.Finalize().ok());
+  const ProblemAtFit at_fit_problem(input);
+  const AdjustmentProblem& problem = *at_fit_problem.problem;
   StatusOr<std::vector<Eigen::VectorXd>> one_step =
       OneStepCrossValidation(problem, fold_of, kFolds, 2);
   ASSERT_TRUE(one_step.ok()) << one_step.message();
@@ -108,12 +119,8 @@ TEST(DiscoveryCrossValidation, AFoldThatLeavesAParameterUndeterminedIsNamed) {
   CalibrationProblemInput input = run.input;
   input.start = run.result.state;
   input.estimated = run.result.estimated_names;
-  SystemState state = input.start;
-  AdjustmentProblem problem(&state);
-  ASSERT_TRUE(problem.SetEstimated(input.estimated).ok());
-  std::vector<std::string> notes;
-  ASSERT_TRUE(AddReprojectionTerms(input, &problem, &notes).ok());
-  ASSERT_TRUE(problem.Finalize().ok());
+  const ProblemAtFit at_fit_problem(input);
+  const AdjustmentProblem& problem = *at_fit_problem.problem;
   // Every capture in fold 0 but one: the training set cannot determine the model.
   std::vector<int> fold_of(input.captures.size(), 0);
   fold_of[0] = 1;

@@ -3,9 +3,9 @@
 #include "robocal/gross_errors.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -462,16 +462,13 @@ void WarnAboutSigma0(const OutlierRejectionOptions& rejection, CalibrationResult
 // one error at a time). A capture-level robust fit ranks them instead:
 // iteratively reweighted least squares with one weight per capture,
 //   z_j = T_j / (w_j q_j)   (T_j of the weighted fit; whitening scales it by w_j)
-//   w_j = 1 / (1 + z_j / c),  c = k F(1 - alpha / m; q, r - q)
-// (a Cauchy weight on the capture's normalised offset, c its critical value
-// scaled by the spread k of all captures' offsets, CaptureSpreadFactor, at
-// the current round: 1 when most captures are clean, so that a model error
-// does not down-weight every capture and keep the weights moving),
+//   w_j = 1 / (1 + z_j / c),  c = F(1 - alpha / m; q, r - q)
+// (a Cauchy weight on the capture's normalised offset, c its critical value),
 // from the least-squares fit until no weight changes by more than 1 %
 // (relative) or what the tests take from it (the captures standing out,
 // StandingOut, the first of them and the spread within 5 %) has been that
-// of the round before twice in a row, at most 10 rounds. Returns z_j at the robust solution
-// per capture (0: not tested). Only the ranking is used: z_j of a
+// of the round before twice in a row, at most 10 rounds. Returns z_j at the
+// robust solution per capture (0: not tested). Only the ranking is used: z_j of a
 // down-weighted capture does not follow the null distribution (its own
 // points hardly steer the fit), so the decision stays with the
 // least-squares test. The variance factor stays fixed over the rounds at

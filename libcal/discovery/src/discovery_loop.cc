@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "robocal/degeneracy.h"
 #include "robocal/f_distribution.h"
 #include "robocal/holdout_split.h"
 #include "robocal/parameter_blocks.h"
@@ -137,11 +138,11 @@ class TimedObservations final : public DiscoveryObservations {
   std::vector<int> FitGroupStations() const override { return kind_.FitGroupStations(); }
   StatusOr<CalibrationResult> FitLeavingOut(const ModelUnderTest& model,
                                             const std::vector<bool>& left_out) const override {
-    return Timed("cross-validation fits", [&] { return kind_.FitLeavingOut(model, left_out); });
+    return kind_.FitLeavingOut(model, left_out);
   }
   StatusOr<std::vector<Eigen::VectorXd>> PredictFitGroups(const ModelUnderTest& model,
                                                           const std::vector<bool>& selected) const override {
-    return Timed("cross-validation predictions", [&] { return kind_.PredictFitGroups(model, selected); });
+    return kind_.PredictFitGroups(model, selected);
   }
   StatusOr<std::vector<Eigen::VectorXd>> CrossValidatedPredictions(
       const ModelUnderTest& model, const std::vector<int>& fold_of_group, int folds) const override {
@@ -323,24 +324,17 @@ StatusOr<std::vector<Eigen::VectorXd>> OneStepCrossValidation(const AdjustmentPr
     N_fold[static_cast<size_t>(f)] += N_term[t];
     g_fold[static_cast<size_t>(f)] += g_term[t];
   }
-  // Each fold's step on the Jacobi-scaled normal equations (the parameters
-  // mix mm, rad and pixel units).
+  // Each fold's step, with the adjustment's own degeneracy analysis of N - N_f.
   std::vector<Eigen::VectorXd> step(static_cast<size_t>(folds), Eigen::VectorXd::Zero(n));
   for (int f = 0; f < folds; ++f) {
-    const Eigen::MatrixXd training = N - N_fold[static_cast<size_t>(f)];
-    Eigen::VectorXd scale = training.diagonal().cwiseMax(0.0).cwiseSqrt();
-    for (int k = 0; k < n; ++k) scale(k) = scale(k) > 0.0 ? 1.0 / scale(k) : 0.0;
-    const Eigen::MatrixXd scaled = scale.asDiagonal() * training * scale.asDiagonal();
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(scaled);
-    const Eigen::VectorXd d = ldlt.vectorD();
-    const double largest = d.cwiseAbs().maxCoeff();
-    if (ldlt.info() != Eigen::Success || (scale.array() == 0.0).any() ||
-        !(d.minCoeff() > 1e-12 * largest)) {
+    const NormalMatrixAnalysis training = AnalyseNormalMatrix(
+        N - N_fold[static_cast<size_t>(f)], problem.EstimatedNames(), kDefaultDegeneracyThreshold);
+    if (!training.undetermined.empty()) {
       return Status::Error("fold " + std::to_string(f + 1) + " of " + std::to_string(folds) +
-                           ": the other folds do not determine the model");
+                           ": the other folds do not determine the model (" +
+                           training.undetermined.front() + ")");
     }
-    step[static_cast<size_t>(f)] =
-        -(scale.asDiagonal() * ldlt.solve(scale.asDiagonal() * (g - g_fold[static_cast<size_t>(f)])));
+    step[static_cast<size_t>(f)] = -training.inverse * (g - g_fold[static_cast<size_t>(f)]);
   }
   std::vector<Eigen::VectorXd> term_prediction(terms.size());
   problem.VisitTerms(num_threads, [&](size_t t, const Eigen::VectorXd& v, const Eigen::MatrixXd& A) {

@@ -142,7 +142,8 @@ std::vector<EquivalenceClass> ClassifyCandidates(const DiscoveryObservations& ob
 // exact for a linear model, and for the reprojection model near x^ off by
 // the second-order terms of dx_f (tests/test_discovery_cross_validation.cc
 // compares it with refits). A fold whose N - N_f is singular (it held the
-// only groups of some parameter) returns an error naming the fold.
+// only groups of some parameter; AnalyseNormalMatrix) returns an error naming
+// the fold and an undetermined combination.
 StatusOr<std::vector<Eigen::VectorXd>> OneStepCrossValidation(const AdjustmentProblem& problem,
                                                               const std::vector<int>& fold_of_group,
                                                               int folds, int num_threads);
