@@ -62,6 +62,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_data_snooping.cc
   test_convergence.cc
   test_adjustment_pinning.cc
+  test_compressed_term_cost.cc  # issue 25 item 6: the solve holds n + 1 rows per term
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc

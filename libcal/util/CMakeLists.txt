@@ -1,6 +1,7 @@
 # util: errors (Status), whole-file I/O, the share/ folder lookup, the F
 # distribution, robust noise scales (robust_scale.h), the grammar of
-# parameter names (parameter_name.h);
+# parameter names (parameter_name.h), work split over threads
+# (parallel_chunks.h);
 # internal/json_node.h reads JSON with paths in the messages for the modules
 # above (not installed).
 robocal_add_module(NAME util
@@ -8,6 +9,7 @@ robocal_add_module(NAME util
     src/file_io.cc
     src/fingerprint.cc
     src/json_node.cc
+    src/parallel_chunks.cc
     src/parameter_name.cc
     src/robust_scale.cc
     src/f_distribution.cc

@@ -78,9 +78,9 @@ Eigen::MatrixXd CaptureOffsetColumns(const std::vector<Eigen::Vector2d>& predict
 }
 
 // The Gauss-Markov tests of every point of `input` at `state`
-// (AdjustmentProblem::ObservationTests; a_priori_sigma0 = 0: Pope's test)
+// (AdjustmentProblem::Tests: ObservationTests; a_priori_sigma0 = 0: Pope's test)
 // and, with capture_test, the capture-level test of every capture
-// (AdjustmentProblem::GroupTests with CaptureOffsetColumns).
+// (GroupTests with CaptureOffsetColumns), in one evaluation of the terms.
 StatusOr<Snooping> Snoop(const CalibrationProblemInput& input, const SystemState& state,
                          const CalibrationOptions& options, double a_priori_sigma0,
                          bool capture_test = false) {
@@ -94,32 +94,11 @@ StatusOr<Snooping> Snoop(const CalibrationProblemInput& input, const SystemState
   const NormalMatrixAnalysis analysis = AnalyseNormalMatrix(
       linearization.N, problem.EstimatedNames(), options.degeneracy_threshold);
   if (!analysis.undetermined.empty()) return DegeneracyError(analysis, options.degeneracy_threshold);
-  const std::vector<std::vector<ObservationTest>> tests =
-      problem.ObservationTests(analysis.inverse, a_priori_sigma0, options.num_threads);
-  Snooping snooping;
-  snooping.redundancy = problem.Redundancy();
-  for (size_t t = 0; t < problem.Terms().size(); ++t) {
-    const ResidualTerm& term = problem.Terms()[t];
-    const Eigen::VectorXd& v = linearization.residuals[t];
-    for (int i = 0; i < term.NumObservations(); ++i) {
-      const size_t k = static_cast<size_t>(i);
-      PointTest point;
-      point.capture = term.capture;
-      point.point_id = term.observation_ids[k];
-      point.q = tests[t][k].q;
-      point.T = tests[t][k].T;
-      point.dx_px = v(2 * i) / term.sqrt_weights[k];
-      point.dy_px = v(2 * i + 1) / term.sqrt_weights[k];
-      snooping.points.push_back(point);
-    }
-  }
-  if (!capture_test) return snooping;
-
   // The observed points of each term: its observations are the capture's
   // points in order, less those that did not project.
   const std::vector<ResidualTerm>& terms = problem.Terms();
-  std::vector<std::vector<Eigen::Vector2d>> observed(terms.size());
-  for (size_t t = 0; t < terms.size(); ++t) {
+  std::vector<std::vector<Eigen::Vector2d>> observed(capture_test ? terms.size() : 0);
+  for (size_t t = 0; t < observed.size(); ++t) {
     const std::vector<ImagePoint>& points =
         input.captures[static_cast<size_t>(terms[t].capture)].points;
     size_t cursor = 0;
@@ -129,7 +108,7 @@ StatusOr<Snooping> Snoop(const CalibrationProblemInput& input, const SystemState
       observed[t].push_back(points[cursor++].p_i);
     }
   }
-  std::vector<std::vector<Eigen::Vector2d>> predicted(terms.size());
+  std::vector<std::vector<Eigen::Vector2d>> predicted(observed.size());
   const TermGroupColumns columns = [&](size_t t, const Eigen::VectorXd& v) {
     const ResidualTerm& term = terms[t];
     std::vector<Eigen::Vector2d>& u = predicted[t];  // one slot per term: thread-safe
@@ -140,8 +119,28 @@ StatusOr<Snooping> Snoop(const CalibrationProblemInput& input, const SystemState
     }
     return CaptureOffsetColumns(u, term.sqrt_weights);
   };
-  const std::vector<GroupTest> groups =
-      problem.GroupTests(analysis.inverse, a_priori_sigma0, columns, options.num_threads);
+  // Points and captures in one evaluation of the terms.
+  const AdjustmentProblem::TermTests tests = problem.Tests(
+      analysis.inverse, a_priori_sigma0, capture_test ? &columns : nullptr, options.num_threads);
+  Snooping snooping;
+  snooping.redundancy = problem.Redundancy();
+  for (size_t t = 0; t < terms.size(); ++t) {
+    const ResidualTerm& term = terms[t];
+    const Eigen::VectorXd& v = linearization.residuals[t];
+    for (int i = 0; i < term.NumObservations(); ++i) {
+      const size_t k = static_cast<size_t>(i);
+      PointTest point;
+      point.capture = term.capture;
+      point.point_id = term.observation_ids[k];
+      point.q = tests.observations[t][k].q;
+      point.T = tests.observations[t][k].T;
+      point.dx_px = v(2 * i) / term.sqrt_weights[k];
+      point.dy_px = v(2 * i + 1) / term.sqrt_weights[k];
+      snooping.points.push_back(point);
+    }
+  }
+  if (!capture_test) return snooping;
+  const std::vector<GroupTest>& groups = tests.groups;
   for (size_t t = 0; t < terms.size(); ++t) {
     if (groups[t].q == 0) continue;
     CaptureTest capture;

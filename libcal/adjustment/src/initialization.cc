@@ -11,6 +11,7 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "robocal/kinematics.h"
+#include "robocal/parallel_chunks.h"
 #include "robocal/plate_pose.h"
 
 namespace robocal {
@@ -195,7 +196,8 @@ StatusOr<InitializationResult> InitializeScanPoses(const ScanCalibrationInput& i
   return result;
 }
 
-StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input) {
+StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input,
+                                               int num_threads) {
   ROBOCAL_RETURN_IF_ERROR(ValidateCalibrationInput(input));
   InitializationResult result;
   result.state = input.start;
@@ -204,21 +206,30 @@ StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& in
   if (state.offsets.empty()) state.offsets.assign(kParametersPerJoint * num_joints, 0.0);
 
   // 1. PnP per image; T_b_t per image from the kinematics or the flange pose.
-  std::vector<Rigid3d> T_b_t(input.captures.size());
-  result.T_s_w.resize(input.captures.size());
-  for (size_t j = 0; j < input.captures.size(); ++j) {
+  const size_t num_captures = input.captures.size();
+  std::vector<Rigid3d> T_b_t(num_captures);
+  result.T_s_w.resize(num_captures);
+  std::vector<std::string> skipped(num_captures);
+  RunInChunks(num_captures, num_threads, [&](size_t begin, size_t end) {
+    for (size_t j = begin; j < end; ++j) {
+      const CaptureObservations& capture = input.captures[j];
+      T_b_t[j] = capture.T_b_t ? *capture.T_b_t
+                               : ForwardKinematics<double>(state.robot, capture.joints->data(),
+                                                           state.offsets.data());
+      StatusOr<Rigid3d> pose = EstimatePlatePose(*input.sensor, state.intrinsics, capture.points,
+                                                 input.control_points);
+      if (pose.ok()) {
+        result.T_s_w[j] = *pose;
+      } else {
+        skipped[j] = pose.message();
+      }
+    }
+  });
+  for (size_t j = 0; j < num_captures; ++j) {
+    if (skipped[j].empty()) continue;
     const CaptureObservations& capture = input.captures[j];
     const std::string where = capture.label.empty() ? "capture " + std::to_string(j) : capture.label;
-    T_b_t[j] = capture.T_b_t ? *capture.T_b_t
-                             : ForwardKinematics<double>(state.robot, capture.joints->data(),
-                                                         state.offsets.data());
-    StatusOr<Rigid3d> pose =
-        EstimatePlatePose(*input.sensor, state.intrinsics, capture.points, input.control_points);
-    if (!pose.ok()) {
-      result.notes.push_back(where + ": skipped for initialisation: " + pose.message());
-      continue;
-    }
-    result.T_s_w[j] = *pose;
+    result.notes.push_back(where + ": skipped for initialisation: " + skipped[j]);
   }
 
   // 2-3. Hand-eye per station, averaged; world-base poses averaged.

@@ -1,5 +1,8 @@
 #include "robocal/result_io.h"
 
+#include <functional>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <limits>
 
@@ -164,6 +167,56 @@ StatusOr<json> ParseResultFile(const std::string& path) {
   return root;
 }
 
+// A number as JSON text, the shortest that reads back to the same double;
+// null for NaN and infinities (as nlohmann's dump writes them).
+void AppendNumber(double value, std::string* text) {
+  if (!std::isfinite(value)) {
+    *text += "null";
+    return;
+  }
+  char buffer[32];
+  const std::to_chars_result written = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  text->append(buffer, written.ptr);
+}
+
+// One field of a table row: a number, or an array of three.
+struct TableCell {
+  TableCell(const char* name, double value) : name(name), values{value, 0.0, 0.0}, size(1) {}
+  TableCell(const char* name, int value) : TableCell(name, static_cast<double>(value)) {}
+  TableCell(const char* name, const Eigen::Vector3d& v) : name(name), values{v.x(), v.y(), v.z()},
+                                                          size(3) {}
+  const char* name;  // a JSON-safe literal
+  std::array<double, 3> values;
+  int size;
+};
+using TableRow = std::vector<TableCell>;
+
+// Appends `,\n "key": [rows]` to the text of an object whose closing brace is
+// cut off, one row per line as `{"name":value,"name":[x,y,z],...}`.
+void AppendTable(const std::string& key, size_t num_rows, std::string* text,
+                 const std::function<TableRow(size_t)>& row) {
+  *text += ",\n \"" + key + "\": [";
+  for (size_t i = 0; i < num_rows; ++i) {
+    *text += i == 0 ? "\n  {" : ",\n  {";
+    bool first = true;
+    for (const TableCell& cell : row(i)) {
+      if (!first) *text += ',';
+      first = false;
+      *text += '"';
+      *text += cell.name;
+      *text += "\":";
+      if (cell.size > 1) *text += '[';
+      for (int k = 0; k < cell.size; ++k) {
+        if (k > 0) *text += ',';
+        AppendNumber(cell.values[static_cast<size_t>(k)], text);
+      }
+      if (cell.size > 1) *text += ']';
+    }
+    *text += '}';
+  }
+  *text += num_rows == 0 ? "]" : "\n ]";
+}
+
 }  // namespace
 
 std::string CalibrationResultJson(const CalibrationResult& result, const std::string& dataset_path) {
@@ -178,14 +231,6 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
                           {"p_value", NumberOrNull(p.p_value)},
                           {"significant", p.significant},
                           {"highly_significant", p.highly_significant}});
-  }
-  ojson residuals = ojson::array();
-  for (const ObservationResidual& r : result.residuals) {
-    residuals.push_back({{"capture", r.capture},
-                         {"station", r.station},
-                         {"point_id", r.point_id},
-                         {"dx_px", r.dx_px},
-                         {"dy_px", r.dy_px}});
   }
   ojson rejected_points = ojson::array();
   for (const RejectedPoint& point : result.rejected_points) {
@@ -237,7 +282,6 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"estimated_names", result.estimated_names},
       {"covariance", MatrixJson(result.covariance)},
       {"correlation", MatrixJson(result.correlation)},
-      {"residuals", residuals},
       {"rejected_points", rejected_points},
       {"rejected_captures", rejected_captures},
       {"undetermined_parameters", undetermined},
@@ -245,24 +289,36 @@ std::string CalibrationResultJson(const CalibrationResult& result, const std::st
       {"state", StateJson(result.state)}};
   root["functional_model"] = result.functional_model;
   if (result.functional_model == "gauss_helmert") {
-    // Scans: sigma0 and the conditions in metres; d and v per point (eqs. 28, 38-39).
-    ojson scan_residuals = ojson::array();
-    for (const ScanPointResidual& r : result.scan_residuals) {
-      scan_residuals.push_back({{"scan", r.scan},
-                                {"station", r.station},
-                                {"point", r.point},
-                                {"face", r.face},
-                                {"distance_m", r.distance_m},
-                                {"correction_m",
-                                 {r.correction_m.x(), r.correction_m.y(), r.correction_m.z()}}});
-    }
+    // Scans: sigma0 and the conditions in metres.
     root["sigma0_unit"] = "m";
     root["rms_distance_m"] = result.rms_distance_m;
     root["correspondence_changes"] = result.correspondence_changes;
     root["outer_iterations"] = result.outer_iterations;
-    root["scan_residuals"] = scan_residuals;
   }
-  return root.dump(1) + "\n";
+  // The residual tables last, one compact row per line, appended as text: a
+  // DOM of a million small objects would take a gigabyte (issue 25 item 6).
+  std::string text = root.dump(1);
+  ROBOCAL_CHECK(text.size() >= 2 && text.back() == '}', "a JSON object");
+  text.resize(text.size() - 2);  // "\n}"
+  AppendTable("residuals", result.residuals.size(), &text, [&result](size_t i) {
+    const ObservationResidual& r = result.residuals[i];
+    return TableRow{{"capture", r.capture},   {"station", r.station}, {"point_id", r.point_id},
+                    {"dx_px", r.dx_px},       {"dy_px", r.dy_px}};
+  });
+  if (result.functional_model == "gauss_helmert") {
+    // Scans: d and v per point (eqs. 28, 38-39).
+    AppendTable("scan_residuals", result.scan_residuals.size(), &text, [&result](size_t i) {
+      const ScanPointResidual& r = result.scan_residuals[i];
+      return TableRow{{"scan", r.scan},
+                      {"station", r.station},
+                      {"point", r.point},
+                      {"face", r.face},
+                      {"distance_m", r.distance_m},
+                      {"correction_m", r.correction_m}};
+    });
+  }
+  text += "\n}\n";
+  return text;
 }
 
 Status WriteCalibrationResult(const CalibrationResult& result, const std::string& dataset_path,

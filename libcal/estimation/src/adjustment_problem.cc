@@ -9,11 +9,11 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
-#include <exception>
 #include <functional>
-#include <thread>
 
+#include "compressed_term_cost.h"
 #include "robocal/f_distribution.h"
+#include "robocal/parallel_chunks.h"
 #include "sigma_step_criterion.h"
 
 namespace robocal {
@@ -32,6 +32,13 @@ ceres::LinearSolverType ChooseLinearSolver(LinearSolverChoice choice, int num_un
 
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// The rows of one observation (2 for a pixel, 1 for a point-to-plane
+// condition, 3 for a measured point) fit in matrices without heap storage.
+constexpr int kMaxRowsPerObservation = 6;
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
+                                  kMaxRowsPerObservation, kMaxRowsPerObservation>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRowsPerObservation, 1>;
+
 // The whitened residual of one term and its Jacobian per parameter block
 // (rows x block size), evaluated at the blocks' current values.
 void EvaluateWithJacobians(const ResidualTerm& term, const std::vector<ParameterBlock>& blocks,
@@ -49,33 +56,6 @@ void EvaluateWithJacobians(const ResidualTerm& term, const std::vector<Parameter
   residual->resize(rows);
   const bool ok = term.cost->Evaluate(values.data(), residual->data(), jacobian_pointers.data());
   ROBOCAL_CHECK(ok, "evaluation failed at the solution for capture " << term.capture);
-}
-
-// Runs work(begin, end) over [0, n) in min(num_threads, n) contiguous chunks,
-// the last on the calling thread; rethrows the first exception of a chunk.
-void RunInChunks(size_t n, int num_threads, const std::function<void(size_t, size_t)>& work) {
-  const size_t chunks = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(num_threads), n));
-  std::vector<std::exception_ptr> errors(chunks);
-  std::vector<std::thread> threads;
-  for (size_t c = 0; c < chunks; ++c) {
-    const size_t begin = n * c / chunks, end = n * (c + 1) / chunks;
-    auto run = [&work, &errors, c, begin, end] {
-      try {
-        work(begin, end);
-      } catch (...) {
-        errors[c] = std::current_exception();
-      }
-    };
-    if (c + 1 == chunks) {
-      run();
-    } else {
-      threads.emplace_back(run);
-    }
-  }
-  for (std::thread& thread : threads) thread.join();
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
 }
 
 // S^+ over the identifiable directions of the group with columns C (see
@@ -214,7 +194,11 @@ void AdjustmentProblem::AddTerm(ResidualTerm term, ceres::LossFunction* loss) {
     pointers.push_back(blocks_[static_cast<size_t>(block)].values);
     block_used_[static_cast<size_t>(block)] = true;
   }
-  problem_->AddResidualBlock(term.cost, loss, pointers);
+  // Ceres owns what it is given; a compressed term owns term.cost.
+  ceres::CostFunction* solved = internal::CompressedTermCost::Pays(*term.cost)
+                                    ? new internal::CompressedTermCost(term.cost)
+                                    : term.cost;
+  problem_->AddResidualBlock(solved, loss, pointers);
   num_rows_ += term.NumRows();
   terms_.push_back(std::move(term));
 }
@@ -378,30 +362,13 @@ Linearization AdjustmentProblem::Linearize(int num_threads, bool other_columns) 
   }
   // The terms split into contiguous chunks, one thread each; partial sums
   // added in chunk order, residuals kept in term order.
-  const size_t chunks =
-      std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(num_threads), terms_.size()));
+  const size_t chunks = NumChunks(terms_.size(), num_threads);
   std::vector<Linearization> parts(chunks);
-  std::vector<std::exception_ptr> errors(chunks);  // a ROBOCAL_CHECK must not escape a thread
-  std::vector<std::thread> threads;
-  for (size_t c = 0; c < chunks; ++c) {
-    const size_t begin = terms_.size() * c / chunks, end = terms_.size() * (c + 1) / chunks;
-    auto work = [&, c, begin, end] {
-      try {
-        parts[c] = LinearizeTerms(begin, end, other_columns, other_index);
-      } catch (...) {
-        errors[c] = std::current_exception();
-      }
-    };
-    if (c + 1 == chunks) {
-      work();  // the last chunk on the calling thread
-    } else {
-      threads.emplace_back(work);
-    }
-  }
-  for (std::thread& thread : threads) thread.join();
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  RunInChunks(terms_.size(), num_threads, [&](size_t begin, size_t end) {
+    size_t c = 0;  // the chunk that starts at `begin`
+    while (terms_.size() * c / chunks != begin) ++c;
+    parts[c] = LinearizeTerms(begin, end, other_columns, other_index);
+  });
   Linearization result = std::move(parts[0]);
   for (size_t c = 1; c < chunks; ++c) {
     result.N += parts[c].N;
@@ -453,56 +420,6 @@ double SnoopingCriticalValue(double alpha, int rows_per_observation, int redunda
   return m * FDistributionQuantile(1.0 - alpha, m, static_cast<double>(redundancy) - m);
 }
 
-std::vector<std::vector<ObservationTest>> AdjustmentProblem::ObservationTests(
-    const Eigen::MatrixXd& N_inverse, double a_priori_sigma0, int num_threads) const {
-  ROBOCAL_CHECK(finalized_, "ObservationTests before Finalize");
-  ROBOCAL_CHECK(N_inverse.rows() == NumUnknowns() && N_inverse.cols() == NumUnknowns(),
-                "N^-1 is " << N_inverse.rows() << " x " << N_inverse.cols() << ", "
-                           << NumUnknowns() << " unknowns");
-  std::vector<std::vector<ObservationTest>> tests(terms_.size());
-  std::vector<double> square_sums(terms_.size(), 0.0);
-  RunInChunks(terms_.size(), num_threads, [&](size_t begin, size_t end) {
-    Eigen::VectorXd v;
-    Eigen::MatrixXd A;
-    for (size_t t = begin; t < end; ++t) {
-      EvaluateTerm(t, &v, &A);
-      square_sums[t] = v.squaredNorm();
-      const int m = terms_[t].rows_per_observation;
-      for (int i = 0; i < terms_[t].NumObservations(); ++i) {
-        const Eigen::MatrixXd A_i = A.middleRows(i * m, m);
-        // Q_vv,i = I - A_i N^-1 A_i^T (whitened).
-        const Eigen::MatrixXd Q_vv =
-            Eigen::MatrixXd::Identity(m, m) - A_i * N_inverse * A_i.transpose();
-        ObservationTest test;
-        test.redundancy = Q_vv.trace();
-        if (test.redundancy >= kMinRedundancyNumber) {
-          const Eigen::VectorXd v_i = v.segment(i * m, m);
-          const Eigen::LDLT<Eigen::MatrixXd> ldlt(Q_vv);
-          test.q = std::max(0.0, v_i.dot(ldlt.solve(v_i)));
-        }
-        tests[t].push_back(test);
-      }
-    }
-  });
-  double omega = 0.0;  // v^T P v
-  for (double square_sum : square_sums) omega += square_sum;
-  const int r = Redundancy();
-  for (size_t t = 0; t < terms_.size(); ++t) {
-    const int m = terms_[t].rows_per_observation;
-    for (ObservationTest& test : tests[t]) {
-      if (a_priori_sigma0 > 0.0) {
-        test.T = test.q / (a_priori_sigma0 * a_priori_sigma0);
-      } else if (r > m) {
-        const double variance_without_i = std::max(omega - test.q, 0.0) / (r - m);
-        test.T = variance_without_i > 0.0 ? test.q / variance_without_i
-                                       : (test.q > 0.0 ? std::numeric_limits<double>::infinity()
-                                                       : 0.0);
-      }
-    }
-  }
-  return tests;
-}
-
 void AdjustmentProblem::VisitTerms(int num_threads, const TermVisitor& visit) const {
   ROBOCAL_CHECK(finalized_, "VisitTerms before Finalize");
   RunInChunks(terms_.size(), num_threads, [&](size_t begin, size_t end) {
@@ -515,79 +432,157 @@ void AdjustmentProblem::VisitTerms(int num_threads, const TermVisitor& visit) co
   });
 }
 
+namespace {
+
+// r_i and q_i of each observation of one term (ObservationTest), from its
+// whitened residual v and Jacobian A.
+std::vector<ObservationTest> TermObservationTests(const ResidualTerm& term,
+                                                  const Eigen::VectorXd& v,
+                                                  const Eigen::MatrixXd& A,
+                                                  const Eigen::MatrixXd& N_inverse) {
+  const int m = term.rows_per_observation;
+  ROBOCAL_CHECK(m <= kMaxRowsPerObservation, m << " rows per observation");
+  const Eigen::MatrixXd A_N_inverse = A * N_inverse;
+  std::vector<ObservationTest> tests;
+  tests.reserve(static_cast<size_t>(term.NumObservations()));
+  for (int i = 0; i < term.NumObservations(); ++i) {
+    // Q_vv,i = I - A_i N^-1 A_i^T (whitened).
+    const SmallMatrix Q_vv = SmallMatrix::Identity(m, m) -
+                             A_N_inverse.middleRows(i * m, m) * A.middleRows(i * m, m).transpose();
+    ObservationTest test;
+    test.redundancy = Q_vv.trace();
+    if (test.redundancy >= kMinRedundancyNumber) {
+      const SmallVector v_i = v.segment(i * m, m);
+      const Eigen::LDLT<SmallMatrix> ldlt(Q_vv);
+      test.q = std::max(0.0, v_i.dot(ldlt.solve(v_i)));
+    }
+    tests.push_back(test);
+  }
+  return tests;
+}
+
+// What the group test of one term needs from its evaluation (GroupTest):
+// B = A_t^T C, the whitening W of S, C^T v_t and the shares.
+struct TermGroup {
+  GroupTest test;
+  Eigen::MatrixXd B, W;
+  Eigen::VectorXd Ctv;
+};
+
+TermGroup TermGroupPart(size_t t, const Eigen::VectorXd& v, const Eigen::MatrixXd& A,
+                        const Eigen::MatrixXd& N_inverse, const TermGroupColumns& columns) {
+  TermGroup group;
+  const Eigen::MatrixXd C = columns(t, v);
+  group.test.estimate = Eigen::VectorXd::Zero(C.cols());
+  if (C.cols() == 0) return group;
+  ROBOCAL_CHECK(C.rows() == v.size(), "group columns of term " << t << " have " << C.rows()
+                                                              << " rows, the term " << v.size());
+  group.B = A.transpose() * C;
+  const Eigen::MatrixXd CtC = C.transpose() * C;
+  const Eigen::MatrixXd S = CtC - group.B.transpose() * N_inverse * group.B;
+  std::vector<double> shares;
+  group.W = GroupWhitening(CtC, 0.5 * (S + S.transpose()), &shares);
+  group.test.q = static_cast<int>(group.W.cols());
+  for (double share : shares) group.test.redundancy += share;
+  group.Ctv = C.transpose() * v;
+  return group;
+}
+
+}  // namespace
+
+AdjustmentProblem::TermTests AdjustmentProblem::Tests(const Eigen::MatrixXd& N_inverse,
+                                                      double a_priori_sigma0,
+                                                      const TermGroupColumns* columns,
+                                                      int num_threads) const {
+  ROBOCAL_CHECK(finalized_, "tests before Finalize");
+  ROBOCAL_CHECK(N_inverse.rows() == NumUnknowns() && N_inverse.cols() == NumUnknowns(),
+                "N^-1 is " << N_inverse.rows() << " x " << N_inverse.cols() << ", "
+                           << NumUnknowns() << " unknowns");
+  TermTests result;
+  result.observations.resize(terms_.size());
+  std::vector<TermGroup> groups(columns != nullptr ? terms_.size() : 0);
+  std::vector<double> square_sums(terms_.size(), 0.0);
+  std::vector<Eigen::VectorXd> gradients(terms_.size());  // A_t^T v_t
+  VisitTerms(num_threads, [&](size_t t, const Eigen::VectorXd& v, const Eigen::MatrixXd& A) {
+    square_sums[t] = v.squaredNorm();
+    result.observations[t] = TermObservationTests(terms_[t], v, A, N_inverse);
+    if (columns == nullptr) return;
+    gradients[t] = A.transpose() * v;
+    groups[t] = TermGroupPart(t, v, A, N_inverse, *columns);
+  });
+  double omega = 0.0;  // v^T P v
+  for (double square_sum : square_sums) omega += square_sum;
+  const int r = Redundancy();
+
+  // Observations: Baarda's or Pope's T_i.
+  for (size_t t = 0; t < terms_.size(); ++t) {
+    const int m = terms_[t].rows_per_observation;
+    for (ObservationTest& test : result.observations[t]) {
+      if (a_priori_sigma0 > 0.0) {
+        test.T = test.q / (a_priori_sigma0 * a_priori_sigma0);
+      } else if (r > m) {
+        const double variance_without_i = std::max(omega - test.q, 0.0) / (r - m);
+        test.T = variance_without_i > 0.0 ? test.q / variance_without_i
+                                       : (test.q > 0.0 ? std::numeric_limits<double>::infinity()
+                                                       : 0.0);
+      }
+    }
+  }
+  if (columns == nullptr) return result;
+
+  // Groups. g = C^T v - B^T N^-1 A^T v: the gradient's own part is projected
+  // out, so that a solve stopped short of the minimum (noise-free data, where
+  // the remainder is all there is) does not count as an offset.
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(NumUnknowns());
+  for (const Eigen::VectorXd& part : gradients) gradient += part;
+  const Eigen::VectorXd step = N_inverse * gradient;
+  for (TermGroup& group : groups) {
+    GroupTest& test = group.test;
+    if (test.q == 0) continue;
+    const Eigen::VectorXd g = group.Ctv - group.B.transpose() * step;
+    const Eigen::VectorXd h = group.W.transpose() * g;
+    test.omega = h.squaredNorm();
+    test.estimate = -group.W * h;
+  }
+  // At the minimum: v^T P v less the part a full step would remove.
+  const double omega_at_minimum = std::max(0.0, omega - gradient.dot(step));
+  result.groups.reserve(groups.size());
+  for (TermGroup& group : groups) {
+    GroupTest& test = group.test;
+    if (test.q > 0) {
+      double dof = kInfiniteDegreesOfFreedom;
+      bool tested = true;
+      if (a_priori_sigma0 > 0.0) {
+        test.T = test.omega / (a_priori_sigma0 * a_priori_sigma0);
+      } else if (r > test.q) {
+        dof = r - test.q;
+        const double variance_without = std::max(omega_at_minimum - test.omega, 0.0) / dof;
+        test.T = variance_without > 0.0
+                     ? test.omega / variance_without
+                     : (test.omega > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
+      } else {
+        tested = false;  // nothing left to compare with
+      }
+      if (tested) {
+        test.p_value = std::isfinite(test.T) ? FDistributionUpperTail(test.T / test.q, test.q, dof)
+                                             : 0.0;
+      }
+    }
+    result.groups.push_back(std::move(test));
+  }
+  return result;
+}
+
+std::vector<std::vector<ObservationTest>> AdjustmentProblem::ObservationTests(
+    const Eigen::MatrixXd& N_inverse, double a_priori_sigma0, int num_threads) const {
+  return Tests(N_inverse, a_priori_sigma0, nullptr, num_threads).observations;
+}
+
 std::vector<GroupTest> AdjustmentProblem::GroupTests(const Eigen::MatrixXd& N_inverse,
                                                      double a_priori_sigma0,
                                                      const TermGroupColumns& columns,
                                                      int num_threads) const {
-  ROBOCAL_CHECK(finalized_, "GroupTests before Finalize");
-  ROBOCAL_CHECK(N_inverse.rows() == NumUnknowns() && N_inverse.cols() == NumUnknowns(),
-                "N^-1 is " << N_inverse.rows() << " x " << N_inverse.cols() << ", "
-                           << NumUnknowns() << " unknowns");
-  std::vector<GroupTest> tests(terms_.size());
-  std::vector<double> square_sums(terms_.size(), 0.0);
-  std::vector<Eigen::VectorXd> gradients(terms_.size());  // A_t^T v_t
-  std::vector<Eigen::MatrixXd> Bs(terms_.size()), Ws(terms_.size());
-  std::vector<Eigen::VectorXd> gs(terms_.size());
-  RunInChunks(terms_.size(), num_threads, [&](size_t begin, size_t end) {
-    Eigen::VectorXd v;
-    Eigen::MatrixXd A;
-    for (size_t t = begin; t < end; ++t) {
-      EvaluateTerm(t, &v, &A);
-      square_sums[t] = v.squaredNorm();
-      gradients[t] = A.transpose() * v;
-      const Eigen::MatrixXd C = columns(t, v);
-      GroupTest& test = tests[t];
-      test.estimate = Eigen::VectorXd::Zero(C.cols());
-      if (C.cols() == 0) continue;
-      ROBOCAL_CHECK(C.rows() == v.size(), "group columns of term " << t << " have " << C.rows()
-                                                                  << " rows, the term " << v.size());
-      Bs[t] = A.transpose() * C;
-      const Eigen::MatrixXd CtC = C.transpose() * C;
-      const Eigen::MatrixXd S = CtC - Bs[t].transpose() * N_inverse * Bs[t];
-      std::vector<double> shares;
-      Ws[t] = GroupWhitening(CtC, 0.5 * (S + S.transpose()), &shares);
-      test.q = static_cast<int>(Ws[t].cols());
-      for (double share : shares) test.redundancy += share;
-      gs[t] = C.transpose() * v;
-    }
-  });
-  // g = C^T v - B^T N^-1 A^T v: the gradient's own part is projected out, so
-  // that a solve stopped short of the minimum (noise-free data, where the
-  // remainder is all there is) does not count as an offset.
-  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(NumUnknowns());
-  for (const Eigen::VectorXd& part : gradients) gradient += part;
-  const Eigen::VectorXd step = N_inverse * gradient;
-  for (size_t t = 0; t < terms_.size(); ++t) {
-    GroupTest& test = tests[t];
-    if (test.q == 0) continue;
-    const Eigen::VectorXd g = gs[t] - Bs[t].transpose() * step;
-    const Eigen::VectorXd h = Ws[t].transpose() * g;
-    test.omega = h.squaredNorm();
-    test.estimate = -Ws[t] * h;
-  }
-  double omega = 0.0;  // v^T P v
-  for (double square_sum : square_sums) omega += square_sum;
-  // At the minimum: v^T P v less the part a full step would remove.
-  omega = std::max(0.0, omega - gradient.dot(step));
-  const int r = Redundancy();
-  for (GroupTest& test : tests) {
-    if (test.q == 0) continue;
-    double dof = kInfiniteDegreesOfFreedom;
-    if (a_priori_sigma0 > 0.0) {
-      test.T = test.omega / (a_priori_sigma0 * a_priori_sigma0);
-    } else if (r > test.q) {
-      dof = r - test.q;
-      const double variance_without = std::max(omega - test.omega, 0.0) / dof;
-      test.T = variance_without > 0.0
-                   ? test.omega / variance_without
-                   : (test.omega > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
-    } else {
-      continue;  // nothing left to compare with
-    }
-    test.p_value = std::isfinite(test.T) ? FDistributionUpperTail(test.T / test.q, test.q, dof)
-                                         : 0.0;
-  }
-  return tests;
+  return Tests(N_inverse, a_priori_sigma0, &columns, num_threads).groups;
 }
 
 }  // namespace robocal

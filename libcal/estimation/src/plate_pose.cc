@@ -1,5 +1,6 @@
 #include "robocal/plate_pose.h"
 
+#include <algorithm>
 #include <map>
 
 #include <Eigen/Dense>
@@ -63,7 +64,11 @@ bool RefineInPixels(const ProjectiveSensor& sensor, const std::vector<double>& i
                     : Eigen::Matrix3d::Identity();
     T_s_w->rotation = rotation * T_s_w->rotation;
     T_s_w->translation = rotation * T_s_w->translation + delta.head<3>();
-    if (delta.head<3>().norm() < 1e-15 && angle < 1e-15) break;
+    // Converged to the precision of the arithmetic: further steps are noise.
+    if (delta.head<3>().norm() < 1e-12 * std::max(1.0, T_s_w->translation.norm()) &&
+        angle < 1e-12) {
+      break;
+    }
   }
   return true;
 }
@@ -92,14 +97,14 @@ StatusOr<Rigid3d> EstimatePlatePose(const ProjectiveSensor& sensor, const std::v
     return Status::Error("pose estimation: " + std::to_string(pairs.p_w.size()) +
                          " usable points, need at least 4");
   }
-  // SQPnP (globally optimal, planar and non-planar targets alike, n >= 4)
-  // then LM on the normalised coordinates; OpenCV errors become a Status.
+  // SQPnP (globally optimal, planar and non-planar targets alike, n >= 4;
+  // the pixel refinement below replaces OpenCV's LM on the normalised
+  // coordinates); OpenCV errors become a Status.
   const cv::Mat K = cv::Mat::eye(3, 3, CV_64F);
   cv::Mat rvec, tvec;
   bool solved = false;
   try {
     solved = cv::solvePnP(object, rays, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
-    if (solved) cv::solvePnPRefineLM(object, rays, K, cv::noArray(), rvec, tvec);
   } catch (const cv::Exception& e) {
     return Status::Error(std::string("pose estimation: solvePnP failed: ") + e.what());
   }

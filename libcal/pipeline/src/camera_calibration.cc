@@ -118,7 +118,7 @@ StatusOr<CameraCalibrationRun> RunCameraCalibration(Dataset* dataset,
   input.estimated = std::move(estimated).value();
 
   *stage = PipelineStage::kInitialization;
-  StatusOr<InitializationResult> initialization = InitializePoses(input);
+  StatusOr<InitializationResult> initialization = InitializePoses(input, job.options.num_threads);
   if (!initialization.ok()) return initialization.status();
   run.initialization_notes = initialization->notes;
   input.start = initialization->state;

@@ -48,7 +48,9 @@ struct InitializationResult {
 // Estimates hand_eye and world_base of input.start from the observations
 // (kinematic mode: T_b_t from the start offsets; hand-eye-only mode: the
 // given flange poses). Errors: a station with fewer than 3 usable images.
-StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input);
+// The images' plate poses are estimated on num_threads threads.
+StatusOr<InitializationResult> InitializePoses(const CalibrationProblemInput& input,
+                                               int num_threads = 2);
 
 // One view of the object by the sensor: the flange pose and, when the
 // image or scan gave one, the object pose T_s_w.

@@ -256,6 +256,15 @@ class AdjustmentProblem {
   std::vector<GroupTest> GroupTests(const Eigen::MatrixXd& N_inverse, double a_priori_sigma0,
                                     const TermGroupColumns& columns, int num_threads) const;
 
+  // Both in one evaluation of the terms: observations[t][i] as
+  // ObservationTests(), groups[t] as GroupTests() (empty when `columns` is null).
+  struct TermTests {
+    std::vector<std::vector<ObservationTest>> observations;
+    std::vector<GroupTest> groups;
+  };
+  TermTests Tests(const Eigen::MatrixXd& N_inverse, double a_priori_sigma0,
+                  const TermGroupColumns* columns, int num_threads) const;
+
  private:
   Linearization LinearizeTerms(size_t begin, size_t end, bool other_columns,
                                const std::vector<int>& other_index) const;

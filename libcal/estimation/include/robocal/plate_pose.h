@@ -2,12 +2,13 @@
 // used by the initialisation (paper Section 5.4) and the evaluation (Section
 // 7.1, steps 5 and 10).
 //
-// Start: OpenCV solvePnP (SOLVEPNP_SQPNP, then solvePnPRefineLM) on the
+// Start: OpenCV solvePnP (SOLVEPNP_SQPNP) on the
 // undistorted image rays (Unproject, z = 1) with an identity camera matrix.
 // Refinement: Gauss-Newton on the pixel residuals
 //   r_k = pi(T_s_w * p_w,k, i) - p_k,
 // with the left perturbation T_s_w <- exp([w]x, v) T_s_w, so that
-//   d p_s / d(v, w) = [I | -[p_s]x],   d r / d(v, w) = d pi / d p_s * [I | -[p_s]x].
+//   d p_s / d(v, w) = [I | -[p_s]x],   d r / d(v, w) = d pi / d p_s * [I | -[p_s]x],
+// until a step moves the pose by less than 1e-12 (rad, and m relative to |t|).
 #pragma once
 
 #include <vector>
