@@ -63,6 +63,7 @@ set(TEST_ADJUSTMENT_SOURCES
   test_convergence.cc
   test_adjustment_pinning.cc
   test_compressed_term_cost.cc  # issue 25 item 6: the solve holds n + 1 rows per term
+  test_pointwise_robust_cost.cc  # issue 25 item 6: the robust start without a pose chain per point
   test_degeneracy.cc
   test_initialization.cc
   test_result_io.cc

@@ -7,6 +7,7 @@ robocal_add_module(NAME estimation
     src/adjustment_problem.cc
     src/adjustment_statistics.cc
     src/compressed_term_cost.cc
+    src/pointwise_robust_cost.cc
     src/degeneracy.cc
     src/plate_pose.cc
     src/sigma_step_criterion.cc

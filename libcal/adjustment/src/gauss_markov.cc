@@ -125,7 +125,8 @@ Status AddCaptureTerms(const CalibrationProblemInput& input, const CameraBlocks&
     term.blocks.push_back(blocks.intrinsics);
     term.blocks.insert(term.blocks.end(), blocks.effects.begin(), blocks.effects.end());
     problem->AddTerm(std::move(term),
-                     robust_scale > 0.0 ? new ceres::CauchyLoss(robust_scale) : nullptr);
+                     robust_scale > 0.0 ? new ceres::CauchyLoss(robust_scale) : nullptr,
+                     AdjustmentProblem::LossScope::kObservation);
   }
   return Status::Ok();
 }

@@ -156,31 +156,18 @@ StatusOr<Snooping> Snoop(const CalibrationProblemInput& input, const SystemState
   return snooping;
 }
 
-// The robust fit from input.start: one term per point with a Cauchy loss.
+// The robust fit from input.start: a Cauchy loss on every point (one term per
+// capture, the loss per observation: pointwise_robust_cost.h).
 StatusOr<SystemState> RobustFit(const CalibrationProblemInput& input,
                                 const CalibrationOptions& options, double scale) {
-  CalibrationProblemInput split;
-  split.start = input.start;
-  split.estimated = input.estimated;
-  split.control_points = input.control_points;
-  split.sensor = input.sensor;
-  for (const CaptureObservations& capture : input.captures) {
-    for (size_t k = 0; k < capture.points.size(); ++k) {
-      CaptureObservations one = capture;
-      one.points = {capture.points[k]};
-      one.weights = capture.weights.empty() ? std::vector<double>{} : std::vector<double>{
-                                                                          capture.weights[k]};
-      split.captures.push_back(std::move(one));
-    }
-  }
   SystemState state = input.start;
   if (state.offsets.empty()) {
     state.offsets.assign(static_cast<size_t>(kParametersPerJoint * state.robot.NumJoints()), 0.0);
   }
   AdjustmentProblem problem(&state);
-  ROBOCAL_RETURN_IF_ERROR(problem.SetEstimated(split.estimated));
+  ROBOCAL_RETURN_IF_ERROR(problem.SetEstimated(input.estimated));
   std::vector<std::string> notes;
-  ROBOCAL_RETURN_IF_ERROR(AddReprojectionTerms(split, &problem, &notes, scale));
+  ROBOCAL_RETURN_IF_ERROR(AddReprojectionTerms(input, &problem, &notes, scale));
   ROBOCAL_RETURN_IF_ERROR(problem.Finalize());
   const StatusOr<AdjustmentSolveSummary> summary = problem.Solve(options);
   if (!summary.ok()) return summary.status();

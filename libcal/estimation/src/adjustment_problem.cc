@@ -12,6 +12,7 @@
 #include <functional>
 
 #include "compressed_term_cost.h"
+#include "pointwise_robust_cost.h"
 #include "robocal/f_distribution.h"
 #include "robocal/parallel_chunks.h"
 #include "sigma_step_criterion.h"
@@ -168,7 +169,7 @@ Status AdjustmentProblem::SetEstimated(const std::vector<std::string>& names) {
   return Status::Ok();
 }
 
-void AdjustmentProblem::AddTerm(ResidualTerm term, ceres::LossFunction* loss) {
+void AdjustmentProblem::AddTerm(ResidualTerm term, ceres::LossFunction* loss, LossScope scope) {
   ROBOCAL_CHECK(!finalized_, "AddTerm after Finalize");
   ROBOCAL_CHECK(term.cost != nullptr, "term without a cost function");
   const std::vector<int32_t>& sizes = term.cost->parameter_block_sizes();
@@ -194,10 +195,16 @@ void AdjustmentProblem::AddTerm(ResidualTerm term, ceres::LossFunction* loss) {
     pointers.push_back(blocks_[static_cast<size_t>(block)].values);
     block_used_[static_cast<size_t>(block)] = true;
   }
-  // Ceres owns what it is given; a compressed term owns term.cost.
-  ceres::CostFunction* solved = internal::CompressedTermCost::Pays(*term.cost)
-                                    ? new internal::CompressedTermCost(term.cost)
-                                    : term.cost;
+  // Ceres owns what it is given; each wrapper owns what it wraps (term.cost
+  // stays the plain rows for Linearize and the tests).
+  ceres::CostFunction* solved = term.cost;
+  if (loss != nullptr && scope == LossScope::kObservation) {
+    solved = new internal::PointwiseRobustCost(solved, term.rows_per_observation, loss);
+    loss = nullptr;
+  }
+  if (internal::CompressedTermCost::Pays(*solved)) {
+    solved = new internal::CompressedTermCost(solved);
+  }
   problem_->AddResidualBlock(solved, loss, pointers);
   num_rows_ += term.NumRows();
   terms_.push_back(std::move(term));
@@ -418,6 +425,27 @@ double SnoopingCriticalValue(double alpha, int rows_per_observation, int redunda
     return m * FDistributionQuantile(1.0 - alpha, m, std::numeric_limits<double>::infinity());
   }
   return m * FDistributionQuantile(1.0 - alpha, m, static_cast<double>(redundancy) - m);
+}
+
+double AdjustmentProblem::WeightedSquareSum(int num_threads) const {
+  ROBOCAL_CHECK(finalized_, "WeightedSquareSum before Finalize");
+  std::vector<double> square_sums(terms_.size(), 0.0);
+  RunInChunks(terms_.size(), num_threads, [&](size_t begin, size_t end) {
+    std::vector<const double*> values;
+    Eigen::VectorXd v;
+    for (size_t t = begin; t < end; ++t) {
+      const ResidualTerm& term = terms_[t];
+      values.clear();
+      for (const int block : term.blocks) values.push_back(blocks_[static_cast<size_t>(block)].values);
+      v.resize(term.NumRows());
+      const bool ok = term.cost->Evaluate(values.data(), v.data(), nullptr);
+      ROBOCAL_CHECK(ok, "evaluation failed for capture " << term.capture);
+      square_sums[t] = v.squaredNorm();
+    }
+  });
+  double sum = 0.0;
+  for (double square_sum : square_sums) sum += square_sum;  // in term order
+  return sum;
 }
 
 void AdjustmentProblem::VisitTerms(int num_threads, const TermVisitor& visit) const {

@@ -63,10 +63,15 @@ ceres::CallbackReturnType SigmaStepCriterion::operator()(const ceres::IterationS
   if (!(summary.cost_change <= kCheckBelowRelativeDecrease * cost_before)) {
     return ceres::SOLVER_CONTINUE;
   }
-  const Linearization linearization = problem_.Linearize(num_threads_, false);
-  const double sigma0 =
-      VarianceFactorSigma0(linearization.weighted_square_sum, problem_.Redundancy());
-  last_step_in_sigma_ = StepInSigma(linearization.N, sigma0, step);
+  double sigma0 = 0.0;
+  if (N_.size() == 0 || !(last_step_in_sigma_ >= 0.0 && last_step_in_sigma_ < kReuseNBelow)) {
+    const Linearization linearization = problem_.Linearize(num_threads_, false);
+    N_ = linearization.N;
+    sigma0 = VarianceFactorSigma0(linearization.weighted_square_sum, problem_.Redundancy());
+  } else {
+    sigma0 = VarianceFactorSigma0(problem_.WeightedSquareSum(num_threads_), problem_.Redundancy());
+  }
+  last_step_in_sigma_ = StepInSigma(N_, sigma0, step);
   if (last_step_in_sigma_ < tolerance_) {
     met_ = true;
     return ceres::SOLVER_TERMINATE_SUCCESSFULLY;

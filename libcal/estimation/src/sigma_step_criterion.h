@@ -15,10 +15,16 @@
 // kCheckBelowRelativeDecrease (far from the minimum the rule cannot hold: a
 // step of a fraction eps of every sigma changes v^T P v by about
 // eps^2 n_x sigma0^2, relative eps^2 n_x / r).
+//
+// After a check whose step was below kReuseNBelow sigma, the next check
+// keeps that N and forms only sigma0 (residuals without Jacobians): x moved
+// by less than one sigma since, which changes N by a part of sigma_k over
+// the scale on which A varies, far below what the rule's 1e-3 can tell.
 #pragma once
 
 #include <vector>
 
+#include <Eigen/Core>
 #include <ceres/iteration_callback.h>
 
 #include "robocal/adjustment_problem.h"
@@ -28,6 +34,7 @@ namespace robocal::internal {
 class SigmaStepCriterion : public ceres::IterationCallback {
  public:
   static constexpr double kCheckBelowRelativeDecrease = 1e-2;
+  static constexpr double kReuseNBelow = 1.0;
 
   // The problem must be finalised and its blocks' values updated every
   // iteration (Solver::Options::update_state_every_iteration).
@@ -46,6 +53,7 @@ class SigmaStepCriterion : public ceres::IterationCallback {
   double tolerance_;
   int num_threads_;
   std::vector<double> previous_;
+  Eigen::MatrixXd N_;  // of the last linearisation
   bool met_ = false;
   double last_step_in_sigma_ = -1.0;
 };

@@ -161,9 +161,9 @@ Status ValidateCalibrationInput(const CalibrationProblemInput& input);
 // Calibrate() uses it; so can tools that linearise the camera model
 // elsewhere (score tests, residual diagnostics). Input as validated by
 // ValidateCalibrationInput().
-// With robust_scale > 0 every term gets a ceres::CauchyLoss(robust_scale)
-// (in whitened units) over its rows; give captures of one point each to make
-// the loss act per point.
+// With robust_scale > 0 every point gets a ceres::CauchyLoss(robust_scale)
+// (in whitened units) over its two rows (AdjustmentProblem::LossScope::
+// kObservation): Solve() minimises sum_i rho(|r_i|^2).
 Status AddReprojectionTerms(const CalibrationProblemInput& input, AdjustmentProblem* problem,
                             std::vector<std::string>* notes, double robust_scale = 0.0);
 

@@ -212,11 +212,15 @@ class AdjustmentProblem {
 
   // Adds a term (the problem takes the cost function). Checks that the cost's
   // block sizes match the blocks and its rows the observations. An optional
-  // robust loss rho(|r|^2) over the term's rows (Ceres' LossFunction, e.g.
-  // CauchyLoss; the problem takes it, one object per term) changes what
-  // Solve() minimises; Linearize() and ObservationTests() ignore it (they are
-  // the Gauss-Markov quantities at the current values).
-  void AddTerm(ResidualTerm term, ceres::LossFunction* loss = nullptr);
+  // robust loss (Ceres' LossFunction, e.g. CauchyLoss; the problem takes it,
+  // one object per term) changes what Solve() minimises: rho(|r|^2) over the
+  // term's rows (LossScope::kTerm), or sum_i rho(|r_i|^2) over its
+  // observations (kObservation, pointwise_robust_cost.h). Linearize() and the
+  // tests ignore it (they are the Gauss-Markov quantities at the current
+  // values).
+  enum class LossScope { kTerm, kObservation };
+  void AddTerm(ResidualTerm term, ceres::LossFunction* loss = nullptr,
+               LossScope scope = LossScope::kTerm);
   const std::vector<ResidualTerm>& Terms() const { return terms_; }
   int NumObservationRows() const { return num_rows_; }
 
@@ -233,6 +237,9 @@ class AdjustmentProblem {
 
   // A, v at the current values, terms split into num_threads chunks.
   Linearization Linearize(int num_threads, bool other_columns) const;
+
+  // v^T P v at the current values, without Jacobians (threaded like Linearize).
+  double WeightedSquareSum(int num_threads) const;
 
   // Each term t (Terms() order) at the current values: its whitened residual
   // v_t and Jacobian A_t over the estimated columns, handed to
