@@ -6,12 +6,20 @@
 # and 11 shifted by 3 px in x; swap: the joint readings of captures 3 and 9
 # swapped. OUT must not be IN.
 import json, random, sys, math, copy
+KINDS = ('points', 'shift', 'swap')
+if len(sys.argv) != 4 or sys.argv[3] not in KINDS:
+    sys.exit('usage: inject-gross-errors.py IN.json OUT.json ' + '|'.join(KINDS))
 src, out, kind = sys.argv[1], sys.argv[2], sys.argv[3]
 if out == src:
     sys.exit('inject-gross-errors.py: the output would overwrite the input ' + src)
-d = json.load(open(src))
+try:
+    d = json.load(open(src))
+    caps = d['stations'][0]['captures']
+except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+    sys.exit('inject-gross-errors.py: ' + src + ': expected a dataset with stations[0].captures (' + str(e) + ')')
+if kind != 'points' and len(caps) < 12:
+    sys.exit('inject-gross-errors.py: ' + src + ': ' + kind + ' needs at least 12 captures in stations[0], found ' + str(len(caps)))
 rng = random.Random(7)
-caps = d['stations'][0]['captures']
 if kind == 'points':          # 1 % of the points moved 5-30 px
     for c in caps:
         for p in c['points']:

@@ -49,8 +49,6 @@ class CompressedTermCost : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
-  const ceres::CostFunction& Term() const { return *term_; }
-
  private:
   std::unique_ptr<ceres::CostFunction> term_;
 };
