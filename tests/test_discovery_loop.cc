@@ -16,6 +16,8 @@
 
 #include "robocal/discovery_loop.h"
 #include "robocal/f_distribution.h"
+#include "robocal/pinhole_sensor.h"
+#include "plugin_test_util.h"
 #include "robocal/system_state.h"
 
 namespace robocal {
@@ -379,6 +381,46 @@ TEST(DiscoveryLoop, GroupComparisonIsUniformUnderTheNullAndSeesARealGain) {
   EXPECT_LT(gain.z, -5.0);
   EXPECT_GT(gain.p, 0.999);
   EXPECT_FALSE(gain.worse);
+}
+
+// The fixing proposals ask the sensor which of its parameters are 0 for "no
+// effect" (its own start value), so no list of distortion names is kept in
+// discovery: every model of the camera plugin, and any other sensor, is right.
+TEST(FixProposals, TheSensorSaysWhichInteriorParametersMayBeFixedAtZero) {
+  for (const std::string model : {"division", "polynomial"}) {
+    SCOPED_TRACE(model);
+    std::string error;
+    const std::unique_ptr<ProjectiveSensor> camera = testing::CreateBuiltSensor(
+        "camera", R"({"distortion": ")" + model + R"(", "image_size_px": [1280, 1024]})", &error);
+    ASSERT_NE(camera, nullptr) << error;
+    SystemState state;
+    for (const ParameterInfo& parameter : camera->Parameters()) {
+      state.intrinsic_names.push_back(parameter.name);
+      state.intrinsics.push_back(parameter.name == "c" ? 8e-3 : parameter.name == "sx" ? 5.2e-6
+                                 : parameter.name == "sy" ? 5.2e-6 : parameter.name == "cx" ? 640.0
+                                 : parameter.name == "cy" ? 512.0 : 1.0);
+    }
+    const std::set<std::string> distortion =
+        model == "division" ? std::set<std::string>{"kappa"}
+                            : std::set<std::string>{"K1", "K2", "K3", "P1", "P2"};
+    for (const std::string& name : state.intrinsic_names) {
+      EXPECT_EQ(FixableAtZero("camera." + name, state, camera.get()), distortion.count(name) == 1)
+          << name;
+      EXPECT_FALSE(FixableAtZero("camera." + name, state, nullptr)) << name;
+    }
+    EXPECT_TRUE(FixableAtZero("joint2.theta", state, camera.get()));
+    EXPECT_TRUE(FixableAtZero("joint2.elastic.k", state, camera.get()));
+    EXPECT_FALSE(FixableAtZero("hand_eye.tx", state, camera.get()));
+    EXPECT_FALSE(FixableAtZero("world_base[0].alpha", state, camera.get()));
+  }
+  // A pinhole in pixel units has no parameter whose 0 means no effect.
+  const PinholeSensor pinhole(640, 480);
+  SystemState state;
+  state.intrinsic_names = {"f", "cx", "cy"};
+  state.intrinsics = {500.0, 320.0, 240.0};
+  for (const std::string& name : state.intrinsic_names) {
+    EXPECT_FALSE(FixableAtZero("camera." + name, state, &pinhole)) << name;
+  }
 }
 
 }  // namespace

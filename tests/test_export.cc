@@ -21,6 +21,7 @@
 #include "kinematics_test_util.h"
 #include "plugin_test_util.h"
 #include "robocal/interop.h"
+#include "robocal/pinhole_sensor.h"
 #include "robocal/kinematics.h"
 
 namespace robocal {
@@ -460,16 +461,23 @@ struct CameraCase {
   std::vector<double> intrinsics;
 };
 
-SystemState CameraState(const CameraCase& camera) {
-  SystemState state;
-  state.sensor_plugin = "camera";
-  state.distortion = camera.distortion;
-  state.intrinsic_names = camera.distortion == "division"
-                              ? std::vector<std::string>{"c", "kappa", "sx", "sy", "cx", "cy"}
-                              : std::vector<std::string>{"c", "K1", "K2", "K3", "P1",
-                                                         "P2", "sx", "sy", "cx", "cy"};
-  state.intrinsics = camera.intrinsics;
-  return state;
+// The camera plugin's sensor for a case.
+std::unique_ptr<ProjectiveSensor> CaseSensor(const CameraCase& camera) {
+  std::string error;
+  std::unique_ptr<ProjectiveSensor> sensor = testing::CreateBuiltSensor(
+      "camera",
+      R"({"plugin": "camera", "distortion": ")" + camera.distortion + R"(", "image_size_px": [)" +
+          std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}",
+      &error);
+  EXPECT_NE(sensor, nullptr) << error;
+  return sensor;
+}
+
+// FitOpenCvCamera on the case's camera, through the plugin's projection.
+StatusOr<OpenCvCamera> FitCase(const CameraCase& camera) {
+  const std::unique_ptr<ProjectiveSensor> sensor = CaseSensor(camera);
+  if (sensor == nullptr) return Status::Error("no camera plugin");
+  return FitOpenCvCamera(*sensor, camera.intrinsics, camera.width, camera.height);
 }
 
 // OpenCV's camera read back with cv::FileStorage.
@@ -496,13 +504,7 @@ OpenCvCamera ReadWithFileStorage(const std::string& yaml) {
 // (the plugin's Unproject, then both projections), and a check of
 // OpenCvProject against cv::projectPoints on the same points.
 double LargestPixelError(const CameraCase& camera, const OpenCvCamera& opencv) {
-  std::string error;
-  const std::unique_ptr<ProjectiveSensor> sensor = testing::CreateBuiltSensor(
-      "camera",
-      R"({"plugin": "camera", "distortion": ")" + camera.distortion + R"(", "image_size_px": [)" +
-          std::to_string(camera.width) + ", " + std::to_string(camera.height) + "]}",
-      &error);
-  EXPECT_NE(sensor, nullptr) << error;
+  const std::unique_ptr<ProjectiveSensor> sensor = CaseSensor(camera);
   if (sensor == nullptr) return 1e9;
   double largest = 0.0;
   std::vector<cv::Point3d> points;
@@ -537,7 +539,7 @@ TEST(ExportCamera, WithoutDistortionTheConversionIsExact) {
         CameraCase{"pinhole_polynomial", "polynomial", 1280, 1024,
                    {8e-3, 0, 0, 0, 0, 0, 5.2e-6, 5.25e-6, 640.5, 511}}}) {
     SCOPED_TRACE(camera.name);
-    const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+    const StatusOr<OpenCvCamera> fitted = FitCase(camera);
     ASSERT_TRUE(fitted.ok()) << fitted.message();
     const OpenCvCamera read = ReadWithFileStorage(OpenCvCameraYaml(*fitted));
     EXPECT_DOUBLE_EQ(read.fx, 8e-3 / 5.2e-6);
@@ -557,7 +559,7 @@ TEST(ExportCamera, DistortedModelsAreFittedAndTheStoredErrorIsHonest) {
                    {12.123e-3, 661.24, -5.063e6, 112.398e9, 13.198e-3, -21.494e-3, 3.45e-6,
                     3.45e-6, 1214.214, 1020.814}}}) {
     SCOPED_TRACE(camera.name);
-    const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+    const StatusOr<OpenCvCamera> fitted = FitCase(camera);
     ASSERT_TRUE(fitted.ok()) << fitted.message();
     const OpenCvCamera read = ReadWithFileStorage(OpenCvCameraYaml(*fitted));
     EXPECT_EQ(read.max_error_px, fitted->max_error_px);
@@ -576,13 +578,34 @@ TEST(ExportCamera, DistortedModelsAreFittedAndTheStoredErrorIsHonest) {
 }
 
 TEST(ExportCamera, ErrorsNameTheField) {
-  SystemState state;
-  state.sensor_plugin = "structured_light";
-  EXPECT_NE(FitOpenCvCamera(state, 10, 10).message().find("state.sensor_plugin"), std::string::npos);
-  state.sensor_plugin = "camera";
-  state.distortion = "division";
-  EXPECT_NE(FitOpenCvCamera(state, 10, 10).message().find("intrinsic_names"), std::string::npos);
-  EXPECT_NE(FitOpenCvCamera(state, 0, 10).message().find("image_width"), std::string::npos);
+  const CameraCase camera{"pinhole", "division", 1280, 1024, {8e-3, 0, 5.2e-6, 5.25e-6, 640.5, 511}};
+  const std::unique_ptr<ProjectiveSensor> sensor = CaseSensor(camera);
+  ASSERT_NE(sensor, nullptr);
+  const std::vector<double> too_few(camera.intrinsics.begin(), camera.intrinsics.end() - 1);
+  EXPECT_NE(FitOpenCvCamera(*sensor, too_few, 10, 10).message().find("state.intrinsics"),
+            std::string::npos);
+  EXPECT_NE(FitOpenCvCamera(*sensor, camera.intrinsics, 0, 10).message().find("image_width"),
+            std::string::npos);
+  std::vector<double> no_focal_length = camera.intrinsics;
+  no_focal_length[0] = 0.0;
+  EXPECT_NE(FitOpenCvCamera(*sensor, no_focal_length, 10, 10).message().find("optical axis"),
+            std::string::npos);
+}
+
+// The fit reads the model only through the sensor's Project / Unproject: a
+// sensor that is not the camera plugin (a pinhole in pixel units) is fitted
+// exactly.
+TEST(ExportCamera, AnyProjectiveSensorIsFittedThroughItsProjection) {
+  const PinholeSensor pinhole(640, 480);
+  const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(pinhole, {500.0, 320.5, 239.0}, 640, 480);
+  ASSERT_TRUE(fitted.ok()) << fitted.message();
+  EXPECT_DOUBLE_EQ(fitted->fx, 500.0);
+  EXPECT_DOUBLE_EQ(fitted->fy, 500.0);
+  EXPECT_DOUBLE_EQ(fitted->cx, 320.5);
+  EXPECT_DOUBLE_EQ(fitted->cy, 239.0);
+  EXPECT_LT(std::abs(fitted->k1) + std::abs(fitted->k2) + std::abs(fitted->k3), 1e-12);
+  EXPECT_EQ(fitted->source_model, "pinhole");
+  EXPECT_LT(fitted->max_error_px, 1e-9);
 }
 
 // Issue 25, item 5: a name goes into the URDF and the camera_info YAML
@@ -610,7 +633,7 @@ TEST(ExportNames, AreEscapedInUrdfAndYaml) {
   }
   EXPECT_EQ(attribute, "arm \"A\" <1> & 'b': x?# c\\");  // the newline, not allowed in XML 1.0: '?'
   const CameraCase camera{"pinhole", "division", 1280, 1024, {8e-3, 0, 5.2e-6, 5.25e-6, 640.5, 511}};
-  const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+  const StatusOr<OpenCvCamera> fitted = FitCase(camera);
   ASSERT_TRUE(fitted.ok()) << fitted.message();
   const YAML::Node ros = YAML::Load(RosCameraInfoYaml(*fitted, name));
   EXPECT_EQ(ros["camera_name"].as<std::string>(), name);
@@ -621,9 +644,9 @@ TEST(ExportNames, AreEscapedInUrdfAndYaml) {
 // "inf" into camera_matrix; now the fit is refused naming the value.
 TEST(ExportCamera, RefusesNonFiniteFittedValues) {
   const CameraCase camera{"huge_c", "division", 1280, 1024, {1e308, 0, 5.2e-6, 5.25e-6, 640.5, 511}};
-  const StatusOr<OpenCvCamera> fitted = FitOpenCvCamera(CameraState(camera), camera.width, camera.height);
+  const StatusOr<OpenCvCamera> fitted = FitCase(camera);
   ASSERT_FALSE(fitted.ok());
-  EXPECT_NE(fitted.message().find("camera_matrix fx = c / sx is inf"), std::string::npos) << fitted.message();
+  EXPECT_NE(fitted.message().find("camera_matrix fx is inf"), std::string::npos) << fitted.message();
   EXPECT_NE(fitted.message().find("expected finite"), std::string::npos) << fitted.message();
 }
 

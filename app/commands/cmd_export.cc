@@ -14,6 +14,7 @@
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
 #include "robocal/interop.h"
+#include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
 
 namespace robocal::cli {
@@ -119,7 +120,11 @@ std::string ExportText(const ExportOptions& options, std::string* note) {
   if (options.format == "ur-kinematics") return with_file(UrKinematicsYaml(state, options.allow_flange_rest));
   int width = options.image_width, height = options.image_height;
   ImageSize(options.result_path, &width, &height);
-  StatusOr<OpenCvCamera> camera = FitOpenCvCamera(state, width, height);
+  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = ResultCamera(state, width, height);
+  if (!sensor.ok()) {
+    throw CommandError(kExitBadInput, options.result_path + ": " + sensor.status().message());
+  }
+  StatusOr<OpenCvCamera> camera = FitOpenCvCamera(**sensor, state.intrinsics, width, height);
   if (!camera.ok()) {
     throw CommandError(kExitBadInput, options.result_path + ": " + camera.status().message());
   }

@@ -8,9 +8,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_common.h"
 #include "robocal/dataset.h"
 #include "robocal/industrial_calibration_import.h"
+#include "robocal/plugin_context.h"
 
 namespace robocal::cli {
 namespace {
@@ -43,6 +46,15 @@ void RunImport(const ImportOptions& options) {
                        "names a file, not standard output");
   }
   CheckOutput(options.output_path, {options.input_path});
+  // The camera plugin knows its distortion models: ask it.
+  nlohmann::json camera_config = {{"plugin", "camera"},
+                                  {"distortion", options.distortion},
+                                  {"image_size_px", {1, 1}}};
+  const StatusOr<std::unique_ptr<ProjectiveSensor>> camera =
+      GlobalPluginRegistry().CreateCamera("camera", camera_config.dump());
+  if (!camera.ok()) {
+    throw CommandError(kExitBadInput, "--distortion: " + camera.status().message());
+  }
   IndustrialCalibrationImportOptions import_options;
   import_options.config_files = options.config_files;
   import_options.distortion = options.distortion;
@@ -115,8 +127,8 @@ void AddImportCommand(CLI::App& app) {
                       "more YAML files with configuration sections (intrinsics, target_finder, "
                       "pose guesses), read after INPUT; repeatable (--config A --config B)")
       ->allow_extra_args(false);
-  command->add_option("--distortion", options->distortion, "camera model to estimate")
-      ->check(CLI::IsMember(std::vector<std::string>{"division", "polynomial"}))
+  command->add_option("--distortion", options->distortion,
+                      "distortion model of the camera plugin to estimate (docs/camera-models.md)")
       ->capture_default_str();
   command->add_option("--pixel-pitch-um", options->pixel_pitch_um,
                       "assumed pixel pitch sy in um (c = fy * sy, sx = c / fx)")

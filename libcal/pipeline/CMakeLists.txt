@@ -15,4 +15,5 @@ robocal_add_module(NAME pipeline
     src/run_calibration.cc
     src/simulated_scan_evaluation.cc
   DEPENDS util geometry kinematics pointcloud sensor plugin scene estimation adjustment detection simulation
-          evaluation matching)
+          evaluation matching
+  PRIVATE_LIBRARIES nlohmann_json::nlohmann_json)

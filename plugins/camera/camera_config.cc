@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "camera_parameters.h"
+#include "distortion_models.h"
 #include "json_node.h"
 
 namespace robocal::camera {
@@ -30,8 +30,8 @@ StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json) {
   if (sensor.Has("plugin")) {
     ROBOCAL_RETURN_IF_ERROR(sensor.Field("plugin").ReadChoice({"camera"}, &text));
   }
-  ROBOCAL_RETURN_IF_ERROR(sensor.Field("distortion").ReadChoice({"division", "polynomial"}, &text));
-  config.distortion = text == "division" ? DistortionKind::kDivision : DistortionKind::kPolynomial;
+  ROBOCAL_RETURN_IF_ERROR(sensor.Field("distortion").ReadChoice(DistortionModelNames(), &text));
+  config.distortion = FindDistortionModel(text);
 
   std::vector<int> size;
   ROBOCAL_RETURN_IF_ERROR(
@@ -44,13 +44,13 @@ StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json) {
   // a mistake, not a setting to ignore).
   if (const JsonNode start = sensor.Field("start"); start.Exists()) {
     if (!start.IsObject()) return start.Expected("an object of start values by parameter name");
-    const std::vector<ParameterInfo>& parameters = CameraParameters(config.distortion);
+    const std::vector<ParameterInfo>& parameters = config.distortion->parameters;
     std::vector<std::string> names;
     for (const ParameterInfo& parameter : parameters) names.push_back(parameter.name);
     for (const auto& item : start.Value().items()) {
       if (std::find(names.begin(), names.end(), item.key()) == names.end()) {
         return start.Field(item.key())
-            .Error(std::string("not a parameter of the ") + DistortionName(config.distortion) +
+            .Error("not a parameter of the " + config.distortion->name +
                    " model; expected one of " + internal::JoinNames(names));
       }
     }

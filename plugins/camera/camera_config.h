@@ -10,13 +10,13 @@
 
 #include <string>
 
-#include "camera_parameters.h"
+#include "distortion_models.h"
 #include "robocal/status.h"
 
 namespace robocal::camera {
 
 struct CameraConfig {
-  DistortionKind distortion = DistortionKind::kDivision;
+  const DistortionModel* distortion = nullptr;  // an entry of DistortionModels()
   int image_width = 0;   // px
   int image_height = 0;  // px
 };
@@ -24,7 +24,8 @@ struct CameraConfig {
 // Parses and validates the "sensor" JSON text ("distortion" and
 // "image_size_px" required, "plugin" if present must be "camera"). Errors
 // name the field, e.g.
-// `sensor.distortion: expected one of "division", "polynomial", got "brown"`.
+// `sensor.distortion: expected one of "division", "polynomial", got "brown"`
+// (the names of DistortionModels()).
 StatusOr<CameraConfig> ParseCameraConfig(const std::string& sensor_json);
 
 }  // namespace robocal::camera

@@ -52,7 +52,7 @@ class MetrologyDiscoveryObservations final : public DiscoveryObservations {
     scores.tester = std::make_unique<ScoreTester>(linearization, problem.ParameterNames(),
                                                   problem.Redundancy());
     scores.sigma0 = std::sqrt(scores.tester->Sigma0Squared());
-    std::vector<Candidate> candidates = ScanCandidates(state, model.estimated);
+    std::vector<Candidate> candidates = ScanCandidates(state, model.estimated, nullptr);
     for (Candidate& candidate : LibraryCandidates(state, model.estimated, false)) {
       const ParameterBlockKind* kind = ParameterBlockRegistry::Global().Find(candidate.kind);
       if (kind == nullptr || !ActsOnTheRobot(*kind)) continue;

@@ -110,7 +110,10 @@ expect_ok validate_old "$robocal" validate "$work/old_out/dataset.json"
 expect_ok import_poly "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
   -o "$work/poly/cell.json" --target-out "$work/poly/grid.json" --distortion polynomial \
   --mark-diameter-mm 14
-expect_grep '"K1": 0' "$work/poly/cell.json" "polynomial start values"
+expect_grep '"distortion": "polynomial"' "$work/poly/cell.json" "polynomial model"
+# The distortion starts at the plugin's zero-effect values, so the dataset
+# names only the start values it measured.
+if grep -q '"K1"' "$work/poly/cell.json"; then fail "distortion start values written by the importer"; fi
 expect_grep '"mark_diameter_mm": 14' "$work/poly/grid.json" "--mark-diameter-mm"
 
 # Bad input: exit 2, one line naming file and field, no output.
@@ -126,6 +129,9 @@ copy_case() {  # copy_case NAME: a fresh copy of the folder in $work/NAME
   rm -rf "$work/$1"
   cp -r "$ic" "$work/$1"
 }
+
+bad_case bad_distortion "--distortion: .*sensor.distortion: expected one of \"division\", \"polynomial\", got the string \"brown\"" \
+  "$ic/cal_data.yaml" --distortion brown
 
 copy_case missing_pose
 rm "$work/missing_pose/poses/1.yaml"

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <random>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,12 @@ class TestDivisionCamera : public ProjectiveSensor {
   const std::vector<ParameterInfo>& Parameters() const override { return parameters_; }
   int ImageWidth() const override { return width_; }
   int ImageHeight() const override { return height_; }
+  // c, sx, sy must be given; cx, cy default to the image centre, kappa to 0.
+  bool StartValues(const std::map<std::string, double>& given, std::vector<double>* values,
+                   std::string* error) const override {
+    return StartValuesFrom(given, {{"cx", 0.5 * width_}, {"cy", 0.5 * height_}}, {"c", "sx", "sy"},
+                           values, error);
+  }
   bool Project(const double* intrinsics, const Eigen::Vector3d& p_s, Eigen::Vector2d* pixel,
                Eigen::Matrix<double, 2, 3>* d_pixel_d_point,
                Eigen::Matrix<double, 2, Eigen::Dynamic>* d_pixel_d_intrinsics) const override;

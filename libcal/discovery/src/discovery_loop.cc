@@ -32,18 +32,7 @@ const ParameterEstimate* FindEstimate(const CalibrationResult& result, const std
   return nullptr;
 }
 
-// A built-in parameter that may be proposed for fixing at 0: joint offsets,
-// distortion terms and extensions (0 = no effect), never poses or c, s, c_x, c_y.
-bool FixableAtZero(const std::string& name) {
-  ParameterName parsed;
-  if (!ParseParameterName(name, &parsed)) return false;
-  if (parsed.kind == "joint") return true;
-  if (parsed.kind == "camera") {
-    static const std::set<std::string> distortion = {"kappa", "K1", "K2", "K3", "P1", "P2"};
-    return distortion.count(parsed.component) != 0;
-  }
-  return parsed.kind != "hand_eye" && parsed.kind != "world_base";
-}
+
 
 // A candidate explains a variable's structure when its predicted drop is at
 // least this share of what it and the variable's generic basis explain
@@ -129,6 +118,7 @@ class TimedObservations final : public DiscoveryObservations {
   std::string SeparatedBy(const Candidate& a, const Candidate& b) const override {
     return kind_.SeparatedBy(a, b);
   }
+  const SensorModel* Sensor() const override { return kind_.Sensor(); }
   double FitRms(const CalibrationResult& result) const override { return kind_.FitRms(result); }
   int RowsPerPoint() const override { return kind_.RowsPerPoint(); }
   std::string Unit() const override { return kind_.Unit(); }
@@ -848,7 +838,9 @@ StatusOr<DiscoveryReport> RunDiscoveryLoop(const DiscoveryObservations& kind,
   if (options.propose_fixing) {
     std::vector<const ParameterEstimate*> weak;
     for (const ParameterEstimate& p : current->parameters) {
-      if (p.estimated && !p.significant && FixableAtZero(p.name)) weak.push_back(&p);
+      if (p.estimated && !p.significant && FixableAtZero(p.name, current->state, observations.Sensor())) {
+        weak.push_back(&p);
+      }
     }
     std::sort(weak.begin(), weak.end(),
               [](const ParameterEstimate* a, const ParameterEstimate* b) { return a->T < b->T; });
@@ -900,6 +892,35 @@ StatusOr<DiscoveryReport> RunDiscoveryLoop(const DiscoveryObservations& kind,
   }
   say("  time: " + times);
   return report;
+}
+
+bool SensorZeroMeansNoEffect(const SensorModel& sensor, const SystemState& state,
+                             const std::string& component) {
+  std::map<std::string, double> given;
+  for (size_t i = 0; i < state.intrinsic_names.size() && i < state.intrinsics.size(); ++i) {
+    if (state.intrinsic_names[i] != component) given[state.intrinsic_names[i]] = state.intrinsics[i];
+  }
+  std::vector<double> values;
+  std::string error;
+  if (!sensor.StartValues(given, &values, &error)) return false;
+  const std::vector<ParameterInfo>& parameters = sensor.Parameters();
+  for (size_t i = 0; i < parameters.size() && i < values.size(); ++i) {
+    if (parameters[i].name == component) return values[i] == 0.0;
+  }
+  return false;
+}
+
+bool FixableAtZero(const std::string& name, const SystemState& state, const SensorModel* sensor) {
+  ParameterName parsed;
+  if (!ParseParameterName(name, &parsed)) return false;
+  if (parsed.kind == "joint") return true;
+  if (parsed.kind == "hand_eye" || parsed.kind == "world_base") return false;
+  const bool interior = std::find(state.intrinsic_names.begin(), state.intrinsic_names.end(),
+                                  parsed.component) != state.intrinsic_names.end();
+  if (parsed.kind == "camera" && interior) {
+    return sensor != nullptr && SensorZeroMeansNoEffect(*sensor, state, parsed.component);
+  }
+  return true;
 }
 
 }  // namespace robocal

@@ -32,6 +32,8 @@ class ImageDiscoveryObservations final : public DiscoveryObservations {
     return Calibrate(With(model), calibration_);
   }
 
+  const SensorModel* Sensor() const override { return fit_.sensor; }
+
   // Every library candidate outside the model, tested at once: the state with
   // the whole library enabled at 0 (EnableEffectLibrary) linearised at x^.
   StatusOr<CandidateScores> Score(const ModelUnderTest& model) const override {

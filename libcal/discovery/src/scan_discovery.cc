@@ -19,13 +19,6 @@
 namespace robocal {
 namespace {
 
-// Candidate name -> the interior parameter of the point sensor it frees.
-const std::vector<std::pair<std::string, std::string>>& SensorCandidates() {
-  static const std::vector<std::pair<std::string, std::string>> list = {
-      {"sensor.depth_scale", "depth_scale"}, {"sensor.depth_offset", "depth_offset"}};
-  return list;
-}
-
 // The Gauss-Helmert model of the fit scans, its candidates those of the
 // sensor, the fixed kinematic parameters and the library's robot effects.
 class ScanDiscoveryObservations final : public DiscoveryObservations {
@@ -37,6 +30,8 @@ class ScanDiscoveryObservations final : public DiscoveryObservations {
   StatusOr<CalibrationResult> Fit(const ModelUnderTest& model) const override {
     return CalibrateScans(With(model), calibration_, nullptr);
   }
+
+  const SensorModel* Sensor() const override { return fit_.sensor; }
 
   // The linearisation at the solution `model` with the columns of every
   // parameter outside it: the model with the library's robot effects
@@ -57,7 +52,7 @@ class ScanDiscoveryObservations final : public DiscoveryObservations {
                                                   linearization.redundancy);
     scores.sigma0 = std::sqrt(scores.tester->Sigma0Squared());
     SystemState& state = scoring.state;
-    std::vector<Candidate> candidates = ScanCandidates(state, model.estimated);
+    std::vector<Candidate> candidates = ScanCandidates(state, model.estimated, fit_.sensor);
     if (!fit_.HandEyeOnly()) {
       // Not the capture-time effects: scans carry no time, and the capture
       // index a scan would get changes with every subset of a fold.
@@ -150,16 +145,19 @@ bool ScanDiscoveryOptions::IsValid(std::string* error) const {
 }
 
 std::vector<Candidate> ScanCandidates(const SystemState& state,
-                                      const std::vector<std::string>& estimated) {
+                                      const std::vector<std::string>& estimated,
+                                      const SensorModel* sensor) {
   std::vector<Candidate> candidates;
-  for (const auto& [name, component] : SensorCandidates()) {
-    const auto found =
-        std::find(state.intrinsic_names.begin(), state.intrinsic_names.end(), component);
-    if (found == state.intrinsic_names.end()) continue;
-    candidates.push_back({name, "", {"camera." + component}, "depth", false,
-                          component == "depth_scale"
-                              ? "p_s = m (1 + s) + o m / |m|: scale of the measured depth, 1"
-                              : "p_s = m (1 + s) + o m / |m|: offset along the ray, m"});
+  // The sensor's interior parameters whose 0 means no effect (e.g. a depth
+  // scale and offset): the sensor says which, discovery lists none itself.
+  if (sensor != nullptr) {
+    for (const ParameterInfo& parameter : sensor->Parameters()) {
+      if (!SensorZeroMeansNoEffect(*sensor, state, parameter.name)) continue;
+      candidates.push_back({"sensor." + parameter.name, "", {"camera." + parameter.name}, "depth",
+                            false,
+                            "interior parameter " + parameter.name + " [" + parameter.unit +
+                                "] of the " + sensor->Name() + " sensor, 0 = no effect"});
+    }
   }
   // Built-in kinematic parameters that are not estimated (fixed by default or by the job).
   const std::set<std::string> free(estimated.begin(), estimated.end());

@@ -245,9 +245,8 @@ bool IsModifiedCircleGridFinderType(const std::string& type) {
 
 StatusOr<IndustrialCalibrationImport> ImportIndustrialCalibration(
     const std::string& cal_data_path, const IndustrialCalibrationImportOptions& options) {
-  if (options.distortion != "division" && options.distortion != "polynomial") {
-    return Status::Error("distortion: expected division or polynomial, got \"" +
-                         options.distortion + "\"");
+  if (options.distortion.empty()) {
+    return Status::Error("distortion: expected the name of a distortion model of the camera plugin");
   }
   if (!(options.pixel_pitch > 0.0) || !std::isfinite(options.pixel_pitch)) {
     return Status::Error("pixel pitch: expected a positive number of metres");
@@ -372,12 +371,9 @@ StatusOr<IndustrialCalibrationImport> ImportIndustrialCalibration(
   const double sy = options.pixel_pitch;
   const double c = guess.fy * sy;
   nlohmann::ordered_json start;
+  // The distortion starts at the camera's own zero-effect values
+  // (SensorModel::StartValues), whichever model options.distortion names.
   start["c"] = c;
-  if (options.distortion == "division") {
-    start["kappa"] = 0.0;
-  } else {
-    for (const char* name : {"K1", "K2", "K3", "P1", "P2"}) start[name] = 0.0;
-  }
   start["sx"] = c / guess.fx;
   start["sy"] = sy;
   start["cx"] = guess.cx;

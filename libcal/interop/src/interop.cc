@@ -101,14 +101,6 @@ std::string Fingerprint(const std::string& text) {
   return buffer;
 }
 
-double Intrinsic(const SystemState& state, const std::string& name, bool* found) {
-  for (size_t i = 0; i < state.intrinsic_names.size() && i < state.intrinsics.size(); ++i) {
-    if (state.intrinsic_names[i] == name) return state.intrinsics[i];
-  }
-  *found = false;
-  return 0.0;
-}
-
 // URDF and the UR file hold the DHHM chain only: a result with model
 // extensions (parameter_blocks.h) enabled is not representable.
 Status CheckNoExtensions(const SystemState& state, const char* format) {
@@ -380,80 +372,75 @@ Eigen::Vector2d OpenCvProject(const OpenCvCamera& c, const Eigen::Vector3d& p_s)
   return Eigen::Vector2d(c.fx * xd + c.cx, c.fy * yd + c.cy);
 }
 
-StatusOr<OpenCvCamera> FitOpenCvCamera(const SystemState& state, int image_width,
+namespace {
+
+// A value no reader can use (c = 1e308 m gives fx = inf) is refused, not
+// written as "inf".
+Status CheckFinite(const std::vector<std::pair<const char*, double>>& values) {
+  for (const auto& [what, value] : values) {
+    if (!std::isfinite(value)) {
+      return Status::Error(std::string("state.intrinsics: the fitted ") + what + " is " +
+                           Num(value) + ": expected finite camera parameters");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<OpenCvCamera> FitOpenCvCamera(const ProjectiveSensor& sensor,
+                                       const std::vector<double>& intrinsics, int image_width,
                                        int image_height, double grid_step_px) {
-  if (state.sensor_plugin != "camera") {
-    return Status::Error("state.sensor_plugin: expected \"camera\", got \"" +
-                         state.sensor_plugin + "\"");
+  if (static_cast<int>(intrinsics.size()) != sensor.NumParameters()) {
+    return Status::Error("state.intrinsics: expected the " + std::to_string(sensor.NumParameters()) +
+                         " interior orientation values of the " + sensor.Name() + " sensor, got " +
+                         std::to_string(intrinsics.size()));
   }
   if (image_width <= 0 || image_height <= 0) {
     return Status::Error("sensor.image_width/image_height: expected the image size in px, got " +
                          std::to_string(image_width) + " x " + std::to_string(image_height));
   }
-  const bool division = state.distortion == "division";
-  if (!division && state.distortion != "polynomial") {
-    return Status::Error("state.distortion: expected \"division\" or \"polynomial\", got \"" +
-                         state.distortion + "\"");
-  }
-  bool found = true;
-  const double c = Intrinsic(state, "c", &found), sx = Intrinsic(state, "sx", &found),
-               sy = Intrinsic(state, "sy", &found), cx = Intrinsic(state, "cx", &found),
-               cy = Intrinsic(state, "cy", &found);
-  double kappa = 0, K1 = 0, K2 = 0, K3 = 0, P1 = 0, P2 = 0;
-  if (division) {
-    kappa = Intrinsic(state, "kappa", &found);
-  } else {
-    K1 = Intrinsic(state, "K1", &found), K2 = Intrinsic(state, "K2", &found);
-    K3 = Intrinsic(state, "K3", &found), P1 = Intrinsic(state, "P1", &found);
-    P2 = Intrinsic(state, "P2", &found);
-  }
-  if (!found) {
-    return Status::Error("state.intrinsic_names: expected the camera parameters c, sx, sy, cx, "
-                         "cy and the " + state.distortion + " coefficients");
-  }
-  if (!(c > 0.0 && sx > 0.0 && sy > 0.0)) {
-    return Status::Error("state.intrinsics: expected c, sx, sy > 0");
+  // OpenCV's distortion has the identity as its Jacobian on the optical axis,
+  // so there u = fx x + cx, v = fy y + cy to first order: the pixel of
+  // p_s = (0, 0, 1) is (cx, cy) and d pixel / d (x, y) there is diag(fx, fy).
+  // Both come from the sensor's own projection; no model is written twice.
+  Eigen::Vector2d centre;
+  Eigen::Matrix<double, 2, 3> d_pixel_d_point;
+  if (!sensor.Project(intrinsics.data(), Eigen::Vector3d(0.0, 0.0, 1.0), &centre,
+                      &d_pixel_d_point, nullptr) ||
+      !(d_pixel_d_point(0, 0) > 0.0) || !(d_pixel_d_point(1, 1) > 0.0)) {
+    return Status::Error("state.intrinsics: expected a camera that images its optical axis "
+                         "(the projection of (0, 0, 1) failed or has no positive focal length)");
   }
   OpenCvCamera camera;
   camera.image_width = image_width;
   camera.image_height = image_height;
-  camera.source_model = state.distortion;
-  camera.fx = c / sx;
-  camera.fy = c / sy;
-  camera.cx = cx;
-  camera.cy = cy;
+  camera.source_model = sensor.DistortionModel().empty() ? sensor.Name() : sensor.DistortionModel();
+  camera.fx = d_pixel_d_point(0, 0);
+  camera.fy = d_pixel_d_point(1, 1);
+  camera.cx = centre.x();
+  camera.cy = centre.y();
+  ROBOCAL_RETURN_IF_ERROR(CheckFinite({{"camera_matrix fx", camera.fx},
+                                       {"camera_matrix fy", camera.fy},
+                                       {"camera_matrix cx", camera.cx},
+                                       {"camera_matrix cy", camera.cy}}));
 
-  // HALCON maps a distorted image-plane point p_d [m] to the undistorted p_u
-  // (eq. 16 / 17); OpenCV maps the normalised undistorted n_u = p_u / c to the
-  // normalised distorted n_d = p_d / c. For each pixel of the grid p_d is
-  // known, p_u follows explicitly, and OpenCV's n_d(n_u) is linear in
+  // For each pixel of the grid the sensor's ray (x, y, 1) is OpenCV's
+  // normalised undistorted point n_u, and n_d = ((u - cx) / fx, (v - cy) / fy)
+  // its normalised distorted point. OpenCV's n_d(n_u) is linear in
   // (k1 k2 p1 p2 k3): a linear least-squares fit in pixels (rows scaled by
-  // fx, fy).
+  // fx, fy). Pixels outside the model's invertible domain have no ray and
+  // are left out.
   struct Sample {
     Eigen::Vector2d n_u, n_d;
   };
   std::vector<Sample> samples;
   for (double row = 0.0; row <= image_height - 1 + 1e-9; row += grid_step_px) {
     for (double col = 0.0; col <= image_width - 1 + 1e-9; col += grid_step_px) {
-      const Eigen::Vector2d p_d((col - cx) * sx, (row - cy) * sy);
-      const double r2 = p_d.squaredNorm();
-      Eigen::Vector2d p_u;
-      if (division) {
-        const double s = 1.0 + kappa * r2;
-        if (!(s > 0.0) || !(kappa * r2 < 1.0)) continue;  // outside the invertible domain
-        p_u = p_d / s;
-      } else {
-        const double x = p_d.x(), y = p_d.y();
-        const double f = 1.0 + r2 * (K1 + r2 * (K2 + r2 * K3));
-        p_u << x * f + P1 * (r2 + 2.0 * x * x) + 2.0 * P2 * x * y,
-            y * f + 2.0 * P1 * x * y + P2 * (r2 + 2.0 * y * y);
-        const double h = K1 + 2.0 * K2 * r2 + 3.0 * K3 * r2 * r2;
-        const double j00 = f + 2.0 * h * x * x + 6.0 * P1 * x + 2.0 * P2 * y;
-        const double j01 = 2.0 * h * x * y + 2.0 * P1 * y + 2.0 * P2 * x;
-        const double j11 = f + 2.0 * h * y * y + 2.0 * P1 * x + 6.0 * P2 * y;
-        if (!(j00 * j11 - j01 * j01 > 0.0)) continue;  // beyond the fold
-      }
-      samples.push_back({p_u / c, p_d / c});
+      Eigen::Vector3d ray;
+      if (!sensor.Unproject(intrinsics.data(), Eigen::Vector2d(col, row), &ray)) continue;
+      samples.push_back({ray.head<2>() / ray.z(),
+                         Eigen::Vector2d((col - camera.cx) / camera.fx, (row - camera.cy) / camera.fy)});
     }
   }
   if (samples.size() < 10) {
@@ -491,28 +478,18 @@ StatusOr<OpenCvCamera> FitOpenCvCamera(const SystemState& state, int image_width
   double sum2 = 0.0;
   for (const Sample& sample : samples) {
     const Eigen::Vector2d pixel = OpenCvProject(camera, sample.n_u.homogeneous());
-    const Eigen::Vector2d target(camera.fx * sample.n_d.x() + cx, camera.fy * sample.n_d.y() + cy);
+    const Eigen::Vector2d target(camera.fx * sample.n_d.x() + camera.cx,
+                                 camera.fy * sample.n_d.y() + camera.cy);
     const double error = (pixel - target).norm();
     camera.max_error_px = std::max(camera.max_error_px, error);
     sum2 += error * error;
   }
   camera.rms_error_px = std::sqrt(sum2 / n);
   camera.grid_points = n;
-  // A value no reader can use (c = 1e308 m gives fx = inf) is refused, not
-  // written as "inf".
-  const std::pair<const char*, double> values[] = {
-      {"camera_matrix fx = c / sx", camera.fx}, {"camera_matrix fy = c / sy", camera.fy},
-      {"camera_matrix cx", camera.cx},          {"camera_matrix cy", camera.cy},
-      {"distortion_coefficients k1", camera.k1}, {"distortion_coefficients k2", camera.k2},
-      {"distortion_coefficients p1", camera.p1}, {"distortion_coefficients p2", camera.p2},
-      {"distortion_coefficients k3", camera.k3}};
-  for (const auto& [what, value] : values) {
-    if (!std::isfinite(value)) {
-      return Status::Error(std::string("state.intrinsics: the fitted ") + what + " is " + Num(value) +
-                           " (c = " + Num(c) + " m, sx = " + Num(sx) + " m, sy = " + Num(sy) +
-                           " m): expected finite camera parameters");
-    }
-  }
+  ROBOCAL_RETURN_IF_ERROR(CheckFinite(
+      {{"distortion_coefficients k1", camera.k1}, {"distortion_coefficients k2", camera.k2},
+       {"distortion_coefficients p1", camera.p1}, {"distortion_coefficients p2", camera.p2},
+       {"distortion_coefficients k3", camera.k3}}));
   return camera;
 }
 

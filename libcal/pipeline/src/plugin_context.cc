@@ -1,6 +1,8 @@
 // The process-wide plugin registry and its conveniences (robocal/plugin_context.h).
 #include "robocal/plugin_context.h"
 
+#include <nlohmann/json.hpp>
+
 #include "robocal/file_io.h"
 #include "robocal/scan_simulation.h"
 
@@ -77,6 +79,27 @@ StatusOr<std::unique_ptr<ProjectiveSensor>> DatasetCamera(const Dataset& dataset
   StatusOr<std::unique_ptr<ProjectiveSensor>> camera =
       GlobalPluginRegistry().CreateCamera(dataset.sensor.plugin, dataset.sensor.config_json);
   if (!camera.ok()) return camera.status().WithPrefix(dataset.path + ": sensor: ");
+  return camera;
+}
+
+StatusOr<std::unique_ptr<ProjectiveSensor>> ResultCamera(const SystemState& state, int image_width,
+                                                         int image_height) {
+  nlohmann::json config;
+  config["plugin"] = state.sensor_plugin;
+  if (!state.distortion.empty()) config["distortion"] = state.distortion;
+  config["image_size_px"] = {image_width, image_height};
+  StatusOr<std::unique_ptr<ProjectiveSensor>> camera =
+      GlobalPluginRegistry().CreateCamera(state.sensor_plugin, config.dump());
+  if (!camera.ok()) return camera.status().WithPrefix("state.sensor_plugin: ");
+  std::vector<std::string> names;
+  for (const ParameterInfo& parameter : (*camera)->Parameters()) names.push_back(parameter.name);
+  if (names != state.intrinsic_names || state.intrinsics.size() != names.size()) {
+    std::string expected;
+    for (const std::string& name : names) expected += (expected.empty() ? "" : ", ") + name;
+    return Status::Error("state.intrinsic_names: expected the " + state.sensor_plugin + " " +
+                         state.distortion + " camera's parameters " + expected +
+                         ", with one value each");
+  }
   return camera;
 }
 

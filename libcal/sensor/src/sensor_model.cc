@@ -1,5 +1,7 @@
 #include "robocal/sensor_model.h"
 
+#include <algorithm>
+
 #include "robocal/target_model.h"
 
 namespace robocal {
@@ -10,6 +12,28 @@ bool SensorModel::StartValues(const std::map<std::string, double>& given,
   for (const ParameterInfo& info : Parameters()) {
     const auto found = given.find(info.name);
     values->push_back(found == given.end() ? 0.0 : found->second);
+  }
+  return true;
+}
+
+bool SensorModel::StartValuesFrom(const std::map<std::string, double>& given,
+                                  const std::map<std::string, double>& derived,
+                                  const std::vector<std::string>& required,
+                                  std::vector<double>* values, std::string* error) const {
+  values->clear();
+  for (const ParameterInfo& info : Parameters()) {
+    if (const auto found = given.find(info.name); found != given.end()) {
+      values->push_back(found->second);
+    } else if (const auto made = derived.find(info.name); made != derived.end()) {
+      values->push_back(made->second);
+    } else if (std::find(required.begin(), required.end(), info.name) != required.end()) {
+      if (error != nullptr) {
+        *error = "sensor.start." + info.name + ": expected a start value (from the data sheet)";
+      }
+      return false;
+    } else {
+      values->push_back(0.0);
+    }
   }
   return true;
 }

@@ -18,6 +18,7 @@
 #include "robocal/effect_library.h"
 #include "robocal/residual_diagnostics.h"
 #include "robocal/score_test.h"
+#include "robocal/sensor_model.h"
 #include "robocal/status.h"
 
 namespace robocal {
@@ -103,6 +104,10 @@ class DiscoveryObservations {
       const ModelUnderTest& model, const std::vector<int>& fold_of_group, int folds) const;
   // Threads for the kind's linearisations.
   virtual int NumThreads() const { return 1; }
+  // The sensor whose interior orientation the fits estimate (not owned), or
+  // null: it says which of its parameters are 0 for "no effect"
+  // (SensorModel::StartValues), so that only those are proposed for fixing at 0.
+  virtual const SensorModel* Sensor() const { return nullptr; }
   // The adjustment problem of `model` on the fit observations, finalized,
   // built at *state (model.state, which the problem points into), the
   // `capture` of each term the index of its fit group; nullptr: the kind has
@@ -169,5 +174,20 @@ StatusOr<DiscoveryReport> RunDiscoveryLoop(const DiscoveryObservations& observat
                                            const ModelUnderTest& baseline,
                                            const DiscoveryLoopOptions& options,
                                            const DiscoveryProgress& progress = {});
+
+// True when the sensor's own start value of interior parameter `component`
+// (SensorModel::StartValues, every other one given as in `state`) is 0: 0 is
+// that parameter's "no effect" (a distortion coefficient, a depth scale), not
+// a value that must be measured (c, s) or derived (c_x, c_y at the image centre).
+bool SensorZeroMeansNoEffect(const SensorModel& sensor, const SystemState& state,
+                             const std::string& component);
+
+// Whether an insignificant estimated parameter may be proposed for fixing
+// at 0: joint offsets, extensions (0 = no effect) and the sensor's interior
+// parameters whose own start value (SensorModel::StartValues, the others
+// given as in `state`) is 0, e.g. the camera's distortion terms; never poses
+// or the sensor's other parameters (c, s, c_x, c_y), and no interior
+// parameter when `sensor` is null.
+bool FixableAtZero(const std::string& name, const SystemState& state, const SensorModel* sensor);
 
 }  // namespace robocal

@@ -5,10 +5,11 @@
 // the held-out distances of scans the fit did not see.
 //
 // Candidates (ScanCandidates):
-//   sensor.depth_scale   camera.depth_scale of the point sensor, p_s = m (1 + s) + ...
-//   sensor.depth_offset  camera.depth_offset, p_s = ... + o m / |m|
-//                        (plugins/structured_light: both fixed by default; a
-//                        sensor without them has no sensor candidates)
+//   sensor.<name>        each interior parameter camera.<name> of the point
+//                        sensor whose 0 means no effect, as the sensor's own
+//                        StartValues say (plugins/structured_light:
+//                        depth_scale and depth_offset, both fixed by default;
+//                        a sensor without such parameters has none)
 //   <built-in name>      every kinematic parameter the model keeps fixed
 //                        (joint1.theta, joint6.d, ...), as for cameras
 //   <library robot effect> joint<i>.elastic, .elastic_gravity, .cyclic<k>, .scale and
@@ -26,6 +27,7 @@
 #include "robocal/scan_calibration.h"
 #include "robocal/scan_pipeline.h"
 #include "robocal/score_test.h"
+#include "robocal/sensor_model.h"
 #include "robocal/status.h"
 
 namespace robocal {
@@ -44,10 +46,13 @@ struct ScanDiscoveryOptions : DiscoveryLoopOptions {
   bool IsValid(std::string* error) const;
 };
 
-// The candidates for `state` (ScanCandidates above); the sensor's interior
-// parameter names are read from state.intrinsic_names.
+// The candidates for `state` (ScanCandidates above): "sensor.<name>" for each
+// interior parameter of `sensor` (may be null: none) whose 0 means no effect
+// (SensorZeroMeansNoEffect), and the built-in kinematic parameters that are
+// not estimated.
 std::vector<Candidate> ScanCandidates(const SystemState& state,
-                                      const std::vector<std::string>& estimated);
+                                      const std::vector<std::string>& estimated,
+                                      const SensorModel* sensor);
 
 // The whitened point-to-plane distances r_k = sqrt(w_k) d_k, d_k = n_w .
 // (T_w_s g(m_k, i)) - o_w, w_k = 1 / (b_k Q_ll,k b_k^T), b_k = n_w^T R_w_s

@@ -35,7 +35,7 @@ struct IndustrialCalibrationImportOptions {
   // More YAML files with configuration sections (e.g. camera_intr.yaml,
   // target_finder.yaml, pose_initial_guesses.yaml), after CAL_DATA.yaml.
   std::vector<std::string> config_files;
-  std::string distortion = "division";  // the camera model to estimate: division | polynomial
+  std::string distortion = "division";  // a distortion model of the camera plugin (checked by the caller)
   double pixel_pitch = 5.0e-6;          // m, the assumed sy (c and sx scale with it)
   // Mark sizes of the printed grid; industrial_calibration does not record
   // them. Default: mark diameter = spacing / 2, origin dot = spacing (the

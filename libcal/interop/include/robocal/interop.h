@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "robocal/rigid3.h"
+#include "robocal/sensor_model.h"
 #include "robocal/status.h"
 #include "robocal/system_state.h"
 
@@ -110,7 +111,7 @@ struct OpenCvCamera {
   int image_height = 0;
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  // px
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
-  std::string source_model;   // "division" | "polynomial"
+  std::string source_model;   // the camera's distortion model, e.g. "division"
   double max_error_px = 0.0;  // largest |OpenCV - robocal| pixel over the fit grid
   double rms_error_px = 0.0;
   int grid_points = 0;
@@ -119,10 +120,12 @@ struct OpenCvCamera {
 // OpenCV's projection of a point (X, Y, Z) in the camera frame, Z > 0.
 Eigen::Vector2d OpenCvProject(const OpenCvCamera& camera, const Eigen::Vector3d& p_s);
 
-// Fits OpenCV's model to the camera of `state` (plugin "camera", division or
-// polynomial distortion) over a grid of `grid_step_px` across the image.
-// Errors name the missing or unsupported field.
-StatusOr<OpenCvCamera> FitOpenCvCamera(const SystemState& state, int image_width,
+// Fits OpenCV's model to a camera, given as the sensor with its interior
+// orientation (any ProjectiveSensor: the fit uses only its Project and
+// Unproject), over a grid of `grid_step_px` across the image. Errors name
+// the field that is missing or wrong.
+StatusOr<OpenCvCamera> FitOpenCvCamera(const ProjectiveSensor& camera,
+                                       const std::vector<double>& intrinsics, int image_width,
                                        int image_height, double grid_step_px = 8.0);
 
 // `opencv-camera`: cv::FileStorage YAML (%YAML:1.0, opencv-matrix nodes).

@@ -15,6 +15,7 @@
 #include "robocal/sensor_model.h"
 #include "robocal/simulator.h"
 #include "robocal/status.h"
+#include "robocal/system_state.h"
 #include "robocal/target_model.h"
 
 namespace robocal {
@@ -41,6 +42,12 @@ StatusOr<Simulation> Simulate(const Scenario& scenario, const SimulationOptions&
 StatusOr<std::unique_ptr<SensorModel>> DatasetSensor(const Dataset& dataset);
 // The dataset's sensor as a camera; a 3D sensor is an error.
 StatusOr<std::unique_ptr<ProjectiveSensor>> DatasetCamera(const Dataset& dataset);
+
+// The camera of a result: its sensor plugin and distortion model with the
+// image size, checked to have the result's interior orientation names in
+// their order. Errors name the field ("state.intrinsic_names: ...").
+StatusOr<std::unique_ptr<ProjectiveSensor>> ResultCamera(const SystemState& state, int image_width,
+                                                         int image_height);
 
 // The dataset's sensor as a 3D point sensor; a camera is an error.
 StatusOr<std::unique_ptr<PointSensor>> DatasetPointSensor(const Dataset& dataset);

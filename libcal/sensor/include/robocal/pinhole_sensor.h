@@ -4,6 +4,7 @@
 // It is not a plugin: calibrations use the `camera` plugin's models.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,13 @@ class PinholeSensor : public ProjectiveSensor {
   const std::vector<ParameterInfo>& Parameters() const override { return params_; }
   int ImageWidth() const override { return width_; }
   int ImageHeight() const override { return height_; }
+  // f must be given; cx, cy default to the image centre when the size is set.
+  bool StartValues(const std::map<std::string, double>& given, std::vector<double>* values,
+                   std::string* error) const override {
+    std::map<std::string, double> derived;
+    if (width_ > 0 && height_ > 0) derived = {{"cx", 0.5 * width_}, {"cy", 0.5 * height_}};
+    return StartValuesFrom(given, derived, {"f", "cx", "cy"}, values, error);
+  }
 
   bool Project(const double* k, const Eigen::Vector3d& p_s, Eigen::Vector2d* pixel,
                Eigen::Matrix<double, 2, 3>* d_pixel_d_point,

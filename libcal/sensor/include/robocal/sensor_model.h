@@ -64,6 +64,16 @@ class SensorModel {
   virtual const ProjectiveSensor* AsProjective() const { return nullptr; }
   virtual const PointSensor* AsPoint() const { return nullptr; }
   bool IsProjective() const { return AsProjective() != nullptr; }
+
+ protected:
+  // The rule StartValues implementations share: each parameter from `given`,
+  // else from `derived` (e.g. cx -> the image centre), else an error naming
+  // it when it is in `required` ("sensor.start.c: expected a start value
+  // (from the data sheet)"), else 0, its zero-effect value.
+  bool StartValuesFrom(const std::map<std::string, double>& given,
+                       const std::map<std::string, double>& derived,
+                       const std::vector<std::string>& required, std::vector<double>* values,
+                       std::string* error) const;
 };
 
 class ProjectiveSensor : public SensorModel {
