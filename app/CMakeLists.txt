@@ -64,9 +64,10 @@ target_link_libraries(robocal_benches PRIVATE robocal_cli robocal_report ${OpenC
 robocal_enable_warnings(robocal_benches)
 
 add_executable(robocal robocal_main.cc)
-# robocal_metrology_command: `robocal metrology ...`, the external-metrology
-# kind (plugins/metrology).
+# The sensor kinds with files of their own (robocal/sensor_kind_registry.h),
+# each an OBJECT library its folder lists in ROBOCAL_SENSOR_KINDS.
+get_property(robocal_sensor_kinds GLOBAL PROPERTY ROBOCAL_SENSOR_KINDS)
 target_link_libraries(robocal PRIVATE robocal_commands robocal_benches robocal_cli
-                      robocal_metrology_command)
+                      ${robocal_sensor_kinds})
 robocal_enable_warnings(robocal)
 install(TARGETS robocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

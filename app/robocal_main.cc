@@ -16,7 +16,7 @@
 
 #include "cli_common.h"
 #include "library_output.h"
-#include "metrology_command.h"  // plugins/metrology: the external-metrology kind
+#include "robocal/sensor_kind_registry.h"
 
 namespace {
 
@@ -77,7 +77,8 @@ class OneLineListingFormatter : public CLI::Formatter {
   }
 };
 
-// One example per subcommand, in workflow order (`robocal <cmd> --help` has the details).
+// One example per subcommand, in workflow order (`robocal <cmd> --help` has the
+// details), then those of the sensor kinds with files of their own.
 constexpr const char* kExamples =
     "Examples (each subcommand also answers --help):\n"
     "  simulate   robocal simulate --out sim\n"
@@ -91,10 +92,9 @@ constexpr const char* kExamples =
     "  import     robocal import industrial-calibration ic/cal_data.yaml -o cell/dataset.json\n"
     "  discover   robocal discover sim/dataset.json -o sim/discovery\n"
     "  bench      robocal bench paper-camera\n"
-    "  plugins    robocal plugins\n"
-    "  metrology  robocal metrology simulate --scenario metrology_tracker --out met\n"
-    "             robocal metrology calibrate met/dataset.json -o met/result.json\n"
-    "\n"
+    "  plugins    robocal plugins\n";
+
+constexpr const char* kConventions =
     "Standard output: where an output is one file (export -o, calibrate -o result.json, evaluate\n"
     "-o evaluation.json, evaluate plan|retarget|score -o), \"-o -\" writes it to stdout; the\n"
     "command's messages then go to stderr, and stdout may not be an input (docs/cli.md).\n"
@@ -104,6 +104,19 @@ constexpr const char* kExamples =
     "expected; what libraries print (Ceres, libpng, OpenCV) is shown only with --verbose, an\n"
     "option accepted anywhere on the command line. Formats: docs/dataset-format.md; commands:\n"
     "docs/cli.md.";
+
+std::string HelpFooter() {
+  std::string footer = kExamples;
+  for (const robocal::SensorKindEntry& kind : robocal::SensorKinds()) {
+    std::string label = "  " + kind.name;
+    for (const std::string& example : kind.help_examples) {
+      label.resize(std::max<size_t>(label.size() + 1, 13), ' ');
+      footer += label + example + "\n";
+      label = "  ";
+    }
+  }
+  return footer + "\n" + kConventions;
+}
 
 }  // namespace
 
@@ -134,8 +147,7 @@ int main(int argc, char** argv) {
     AddBenchCommand(app);
     AddPluginsCommand(app);
     AddValidateCommand(app);
-    robocal::metrology::AddMetrologyCommand(app);
-    app.footer(kExamples);  // after the subcommands, which would inherit it
+    app.footer(HelpFooter());  // after the subcommands, which would inherit it
     if (argc > 1 && argv[1][0] == '-') {
       const std::string option = argv[1];
       if (option != "-h" && option != "--help" && option != "--help-all" &&

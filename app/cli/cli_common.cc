@@ -19,11 +19,17 @@
 #include "robocal/dataset.h"
 #include "library_output.h"
 #include "robocal/fingerprint.h"
+#include "robocal/pipeline_setup.h"
 
 namespace robocal::cli {
 
 void ThrowIfError(const Status& status, int exit_code) {
   if (!status.ok()) throw CommandError(exit_code, status.message());
+}
+
+int ExitCodeOfStage(PipelineStage stage) {
+  return stage == PipelineStage::kInput || stage == PipelineStage::kDetection ? kExitBadInput
+                                                                               : kExitFailure;
 }
 
 namespace {

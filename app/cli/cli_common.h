@@ -14,6 +14,7 @@
 
 namespace robocal {
 struct Dataset;
+enum class PipelineStage;
 }  // namespace robocal
 
 namespace robocal::cli {
@@ -42,6 +43,11 @@ class CommandError : public std::runtime_error {
 
 // Throws CommandError(exit_code, status.message()) when status is an error.
 void ThrowIfError(const Status& status, int exit_code = kExitBadInput);
+
+// The exit code of a pipeline that failed at `stage` (robocal/pipeline_setup.h):
+// 2 for bad input (the files, fields, names; detection), 1 for a computation
+// that fails on good input (degenerate poses, no usable solution).
+int ExitCodeOfStage(PipelineStage stage);
 
 template <typename T>
 T ValueOrThrow(StatusOr<T> result, int exit_code = kExitBadInput) {

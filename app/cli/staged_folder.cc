@@ -194,4 +194,11 @@ Status StagedFolder::Commit() {
   return finish(Status::Ok());
 }
 
+Status WriteStagedFiles(const StagedFolder& staged, const std::vector<KindOutputFile>& files) {
+  for (const KindOutputFile& file : files) {
+    ROBOCAL_RETURN_IF_ERROR(WriteFileAtomically(staged.path() + "/" + file.name, file.text));
+  }
+  return Status::Ok();
+}
+
 }  // namespace robocal::cli

@@ -25,7 +25,9 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "robocal/sensor_kind_registry.h"
 #include "robocal/status.h"
 
 namespace robocal::cli {
@@ -57,5 +59,9 @@ class StagedFolder {
   std::string staging_;
   bool committed_ = false;
 };
+
+// Writes each of `files` (names relative to the output folder) below
+// staged.path(); an error names the file.
+Status WriteStagedFiles(const StagedFolder& staged, const std::vector<KindOutputFile>& files);
 
 }  // namespace robocal::cli

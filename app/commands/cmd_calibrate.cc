@@ -13,12 +13,15 @@
 //   3. a summary table and result.json (written atomically).
 // For a 3D sensor the scan pipeline
 // (scan_pipeline.h: reading, matching, preprocessing, Daniilidis
-// initialisation, Gauss-Helmert; docs/scan-pipeline.md).
+// initialisation, Gauss-Helmert; docs/scan-pipeline.md). A dataset of a sensor
+// kind with a format of its own (sensor_kind_registry.h) goes to that kind's
+// entry with the same job; --report then holds its figures.
 // A degenerate pose set or a failed adjustment exits with 1 and the message;
 // an adjustment that does not converge writes its result ("converged": false)
 // and exits with 1. The output is checked before any work (CheckOutput).
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -26,8 +29,11 @@
 #include "cli_common.h"
 #include "report_command.h"
 #include "robocal/dataset.h"
+#include "robocal/fingerprint.h"
 #include "robocal/result_io.h"
 #include "robocal/run_calibration.h"
+#include "robocal/sensor_kind_registry.h"
+#include "staged_folder.h"
 
 namespace robocal::cli {
 namespace {
@@ -138,6 +144,43 @@ CalibrationJob JobOf(const CalibrateArguments& args, const std::string& fingerpr
   return job;
 }
 
+// What every kind shares once its pipeline has run: the result written
+// (atomically, -o - for standard output), the report, the convergence check.
+void WriteCalibration(const CalibrationResult& result, const std::string& dataset_path,
+                      const CalibrateArguments& args, const std::function<void()>& write_report) {
+  // The writer of WriteCalibrationResult, with -o - for standard output.
+  ThrowIfError(WriteFileAtomically(args.output, CalibrationResultJson(result, dataset_path)),
+               kExitBadInput);
+  const std::string written = IsStandardOutput(args.output) ? "standard output" : args.output;
+  if (!args.quiet) std::cout << "wrote " << written << "\n";
+  if (!args.report_dir.empty()) write_report();
+  if (!result.converged) {
+    throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
+                                         std::to_string(result.iterations) +
+                                         " iterations; wrote " + written +
+                                         " marked \"converged\": false");
+  }
+}
+
+// A dataset of a kind with files of its own (robocal/sensor_kind_registry.h):
+// the same job, the kind's summary and report files.
+void RunKindCalibrate(const SensorKindEntry& kind, const CalibrateArguments& args) {
+  const CalibrationJob job =
+      JobOf(args, ValueOrThrow(FingerprintOfFiles({args.dataset}), kExitBadInput));
+  PipelineStage stage = PipelineStage::kInput;
+  StatusOr<KindCalibration> run = kind.calibrate(args.dataset, job, &stage);
+  if (!run.ok()) throw CommandError(ExitCodeOfStage(stage), run.message());
+  if (!args.quiet) {
+    for (const std::string& line : run->lines) std::cout << line << "\n";
+    for (const std::string& note : run->result.notes) std::cout << note << "\n";
+  }
+  WriteCalibration(run->result, args.dataset, args, [&] {
+    StagedFolder staged(args.report_dir);
+    ThrowIfError(WriteStagedFiles(staged, run->report_files), kExitFailure);
+    ThrowIfError(staged.Commit(), kExitFailure);
+  });
+}
+
 void RunCalibrate(const CalibrateArguments& args) {
   if (IsStandardOutput(args.output) && !args.report_dir.empty()) {
     throw CommandError(kExitBadInput,
@@ -146,19 +189,20 @@ void RunCalibrate(const CalibrateArguments& args) {
                        "report on it later");
   }
   CheckOutput(args.output, {args.dataset});
-  if (!args.report_dir.empty()) CheckOutput(args.report_dir, {}, OutputKind::kFolder);
+  if (!args.report_dir.empty()) CheckOutput(args.report_dir, {args.dataset}, OutputKind::kFolder);
+  if (const SensorKindEntry* kind = FindSensorKindOfDataset(args.dataset)) {
+    RunKindCalibrate(*kind, args);
+    return;
+  }
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
   CheckOutput(args.output, DatasetInputFiles(args.dataset, &dataset));
   const CalibrationJob job = JobOf(args, DatasetFingerprint(dataset));
   PipelineStage stage = PipelineStage::kInput;
   StatusOr<CalibrationRun> run = RunCalibration(&dataset, job, &stage);
-  if (!run.ok()) {
-    // Bad input (the dataset, its files, start values, names) exits with 2;
-    // a calibration that fails on good input (degenerate poses, no
-    // convergence to a usable solution) with 1.
-    const bool bad_input = stage == PipelineStage::kInput || stage == PipelineStage::kDetection;
-    throw CommandError(bad_input ? kExitBadInput : kExitFailure, run.message());
-  }
+  // Bad input (the dataset, its files, start values, names) exits with 2;
+  // a calibration that fails on good input (degenerate poses, no
+  // convergence to a usable solution) with 1.
+  if (!run.ok()) throw CommandError(ExitCodeOfStage(stage), run.message());
   const CalibrationResult& result = run->Result();
   if (!args.quiet) {
     if (run->camera) PrintDetection(*run->camera);
@@ -171,20 +215,9 @@ void RunCalibrate(const CalibrateArguments& args) {
                 << result.rejected_captures.size() << " capture(s) rejected\n";
     }
   }
-  // The writer of WriteCalibrationResult, with -o - for standard output.
-  ThrowIfError(WriteFileAtomically(args.output, CalibrationResultJson(result, dataset.path)),
-               kExitBadInput);
-  const std::string written = IsStandardOutput(args.output) ? "standard output" : args.output;
-  if (!args.quiet) std::cout << "wrote " << written << "\n";
-  if (!args.report_dir.empty()) {
+  WriteCalibration(result, dataset.path, args, [&] {
     WriteReport({args.output, args.report_dir, dataset.path, "", args.quiet, false});
-  }
-  if (!result.converged) {
-    throw CommandError(kExitFailure, "calibrate: the adjustment did not converge in " +
-                                         std::to_string(result.iterations) +
-                                         " iterations; wrote " + written +
-                                         " marked \"converged\": false");
-  }
+  });
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // robocal discover DATASET -o DIR (docs/discovery.md, docs/cli.md): model-gap
-// discovery on a camera dataset.
+// discovery on a camera dataset (a 3D-scan dataset: scan_discovery.h; a
+// dataset of a kind with files of its own: that kind's entry,
+// sensor_kind_registry.h).
 //
 //   1. load the dataset (exit 2 on any error), detect image captures;
 //   2. the held-out split, before any fit (by capture, stratified by
@@ -34,6 +36,7 @@
 #include "robocal/result_io.h"
 #include "robocal/run_calibration.h"
 #include "robocal/scan_discovery.h"
+#include "robocal/sensor_kind_registry.h"
 
 namespace robocal::cli {
 namespace {
@@ -129,6 +132,43 @@ void RunScanDiscover(const DiscoverArguments& args, const Dataset& dataset,
   }
 }
 
+// A dataset of a sensor kind with files of its own
+// (robocal/sensor_kind_registry.h): the same options and outputs, discovery.json and the
+// extended model's result.json, written as a whole.
+void RunKindDiscover(const SensorKindEntry& kind, const DiscoverArguments& args,
+                     const std::string& discovery_path, const std::string& result_path) {
+  for (const std::string& output : {discovery_path, result_path}) CheckOutput(output, {args.dataset});
+  if (!args.fix.empty() || !args.free.empty()) {
+    throw CommandError(kExitBadInput, "discover --fix/--free: " + args.dataset + " is a " +
+                                          kind.name + " dataset; its baseline is the default "
+                                          "estimated set");
+  }
+  KindDiscoverRequest request;
+  request.dataset = args.dataset;
+  request.holdout = args.holdout;
+  request.seed = args.seed;
+  request.folds = args.folds;
+  request.decision_folds = args.decision_folds;
+  request.alpha = args.alpha;
+  request.min_separability = args.min_separability;
+  request.max_iterations = args.max_iterations;
+  request.propose_fixing = !args.no_fix_proposals;
+  request.progress = [&](const std::string& line) {
+    if (!args.quiet) std::cerr << line << std::endl;
+  };
+  PipelineStage stage = PipelineStage::kInput;
+  const StatusOr<KindDiscovery> run = kind.discover(request, &stage);
+  if (!run.ok()) throw CommandError(ExitCodeOfStage(stage), "discover: " + run.message());
+  StagedFolder staged(args.output);  // written as a whole (staged_folder.h)
+  ThrowIfError(WriteStagedFiles(staged, {{"discovery.json", run->discovery_json}}), kExitFailure);
+  ThrowIfError(WriteCalibrationResult(run->final_result, args.dataset, staged.path() + "/result.json"),
+               kExitFailure);
+  ThrowIfError(staged.Commit(), kExitFailure);
+  if (args.quiet) return;
+  for (const std::string& line : run->lines) std::cout << line << "\n";
+  std::cout << "wrote " << discovery_path << " and " << result_path << "\n";
+}
+
 void RunDiscover(const DiscoverArguments& args) {
   const std::string discovery_path = args.output + "/discovery.json";
   const std::string result_path = args.output + "/result.json";
@@ -143,6 +183,10 @@ void RunDiscover(const DiscoverArguments& args) {
   std::string error;
   if (!holdout.IsValid(&error) || !options.IsValid(&error)) {
     throw CommandError(kExitBadInput, "discover: " + error);
+  }
+  if (const SensorKindEntry* kind = FindSensorKindOfDataset(args.dataset)) {
+    RunKindDiscover(*kind, args, discovery_path, result_path);
+    return;
   }
   Dataset dataset = ValueOrThrow(LoadDataset(args.dataset));
   int num_captures = 0;
@@ -171,10 +215,7 @@ void RunDiscover(const DiscoverArguments& args) {
   job.free = args.free;
   PipelineStage stage = PipelineStage::kInput;
   StatusOr<DatasetDiscovery> run = DiscoverOnDataset(&dataset, holdout, options, job, say, &stage);
-  if (!run.ok()) {
-    const bool bad_input = stage == PipelineStage::kInput || stage == PipelineStage::kDetection;
-    throw CommandError(bad_input ? kExitBadInput : kExitFailure, "discover: " + run.message());
-  }
+  if (!run.ok()) throw CommandError(ExitCodeOfStage(stage), "discover: " + run.message());
   const DiscoveryReport* report = &run->report;
   report::DiscoveryFigureInput figures;
   figures.report = report;
@@ -222,7 +263,8 @@ void AddDiscoverCommand(CLI::App& app) {
       "model-gap discovery: score-test candidate effects the calibration model lacks, add the "
       "significant ones and show the held-out gap shrink (docs/discovery.md)");
   command->add_option("dataset", args->dataset,
-                      "camera or 3D-scan dataset (docs/dataset-format.md)")
+                      "camera or 3D-scan dataset, or one of a sensor kind's own format "
+                      "(docs/dataset-format.md)")
       ->required();
   command->add_option("-o,--output", args->output,
                       "folder to write discovery.json, result.json and the figures discovery_*.png into")

@@ -4,6 +4,8 @@
 //
 //   robocal evaluate DATASET --result result.json --truth truth.json -o evaluation.json
 //       simulated cell: the truth plays the robot and the camera.
+//   robocal evaluate DATASET [--result result.json --holdout holdout.json] -o evaluation.json
+//       a sensor kind with files of its own (sensor_kind_registry.h): held-out captures.
 //   robocal evaluate plan | retarget | score
 //       real robot, steps 4 / 5-7 / 8-10 (app/cmd_evaluate_real.cc).
 #include <cmath>
@@ -17,10 +19,12 @@
 #include "evaluation_plan.h"
 #include "robocal/dataset.h"
 #include "robocal/evaluation.h"
+#include "robocal/fingerprint.h"
 #include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
 #include "robocal/run_calibration.h"
+#include "robocal/sensor_kind_registry.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
 
@@ -39,6 +43,7 @@ struct EvaluateArguments {
   std::uint64_t seed = 1;
   double noise_px = 0.0;    // on the simulated evaluation images (docs/evaluation.md "Noise")
   bool noisy_scans = false; // 3D cells: the sensor's noise on the evaluation scans
+  std::string holdout;      // kinds with files of their own: the held-out captures
 };
 
 SystemState StateFromFile(const SystemState& layout, const std::string& file) {
@@ -48,7 +53,36 @@ SystemState StateFromFile(const SystemState& layout, const std::string& file) {
   return state;
 }
 
+// A dataset of a sensor kind with files of its own
+// (robocal/sensor_kind_registry.h): the calibrated and the nominal model on held-out
+// captures of the same cell, no truth needed.
+void RunEvaluateKind(const SensorKindEntry& kind, const EvaluateArguments& arguments) {
+  const std::vector<std::string> inputs = {arguments.dataset, arguments.result, arguments.holdout};
+  CheckOutput(arguments.out, inputs);
+  if (!arguments.result.empty()) {
+    CheckDatasetFingerprint(arguments.result, arguments.dataset,
+                            ValueOrThrow(FingerprintOfFiles({arguments.dataset}), kExitBadInput),
+                            arguments.ignore_fingerprint);
+  }
+  PipelineStage stage = PipelineStage::kInput;
+  const StatusOr<KindEvaluation> evaluation =
+      kind.evaluate({arguments.dataset, arguments.result, arguments.holdout}, &stage);
+  if (!evaluation.ok()) throw CommandError(ExitCodeOfStage(stage), evaluation.message());
+  ThrowIfError(WriteFileAtomically(arguments.out, evaluation->evaluation_json), kExitFailure);
+  for (const std::string& line : evaluation->lines) std::cout << line << "\n";
+  std::cout << "  wrote " << (IsStandardOutput(arguments.out) ? "standard output" : arguments.out)
+            << "\n";
+}
+
 void RunEvaluateSimulated(const EvaluateArguments& arguments) {
+  if (const SensorKindEntry* kind = FindSensorKindOfDataset(arguments.dataset)) {
+    RunEvaluateKind(*kind, arguments);
+    return;
+  }
+  if (!arguments.holdout.empty()) {
+    throw CommandError(kExitBadInput, "evaluate --holdout: " + arguments.dataset +
+                                          " is a camera or 3D dataset, evaluated against --truth");
+  }
   if (arguments.result.empty()) throw CommandError(kExitBadInput, "evaluate: --result is required");
   if (arguments.truth.empty()) {
     throw CommandError(kExitNotImplemented,
@@ -174,6 +208,10 @@ void AddEvaluateCommand(CLI::App& app) {
                       "result of a hand-eye calibration with nominal kinematics (default: "
                       "computed here)");
   command->add_option("-o,--out", arguments->out, "evaluation.json (- for standard output)");
+  command->add_option("--holdout", arguments->holdout,
+                      "a dataset of a sensor kind with files of its own: its held-out "
+                      "captures (holdout.json of `robocal simulate`); without it the kind holds "
+                      "out captures itself and computes --result here");
   command->add_option("--poses", arguments->poses,
                       "evaluation poses (default: truth.json's, 10; at most " +
                           std::to_string(kMaxEvaluationPoses) + ")")

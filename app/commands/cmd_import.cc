@@ -1,7 +1,8 @@
 // robocal import FORMAT INPUT -o DATASET: another tool's data set as a
-// robocal dataset (docs/interop.md "Import"). Everything is read and checked
-// first; the outputs are written atomically, never over an input, and a
-// dataset that robocal's loader would refuse is removed again.
+// robocal dataset (docs/interop.md "Import"); a sensor kind's formats
+// (sensor_kind_registry.h) go to that kind's importer. Everything is read and
+// checked first; the outputs are written atomically, never over an input, and
+// a dataset that robocal's loader would refuse is removed again.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "cli_common.h"
 #include "robocal/dataset.h"
 #include "robocal/industrial_calibration_import.h"
+#include "robocal/sensor_kind_registry.h"
 
 namespace robocal::cli {
 namespace {
@@ -27,7 +29,17 @@ struct ImportOptions {
   double pixel_pitch_um = 5.0;
   double mark_diameter_mm = 0.0;        // 0: default
   double origin_dot_diameter_mm = 0.0;  // 0: default
+  std::string robot;                    // a sensor kind's importer: overrides the input's robot
 };
+
+// A format a sensor kind imports (robocal/sensor_kind_registry.h): one dataset, written atomically, never over the input.
+void RunKindImport(const KindImporter& importer, const ImportOptions& options) {
+  CheckOutput(options.output_path, {options.input_path});
+  const KindImport imported =
+      ValueOrThrow(importer.run({options.input_path, options.output_path, options.robot}));
+  ThrowIfError(WriteFileAtomically(options.output_path, imported.dataset_text), kExitFailure);
+  for (const std::string& line : imported.lines) std::cout << line << "\n";
+}
 
 std::string DefaultTargetPath(const std::string& dataset_path) {
   const fs::path path(dataset_path);
@@ -35,6 +47,14 @@ std::string DefaultTargetPath(const std::string& dataset_path) {
 }
 
 void RunImport(const ImportOptions& options) {
+  if (const KindImporter* importer = FindKindImporter(options.format)) {
+    RunKindImport(*importer, options);
+    return;
+  }
+  if (!options.robot.empty()) {
+    throw CommandError(kExitBadInput, "import --robot: the format " + options.format +
+                                          " reads the robot from its input");
+  }
   // The outputs against what is known before reading; all inputs below.
   if (IsStandardOutput(options.output_path)) {
     throw CommandError(kExitBadInput,
@@ -93,6 +113,14 @@ void AddImportCommand(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "import", "Read another tool's data set as a robocal dataset (ROS-Industrial "
                 "industrial_calibration)");
+  std::vector<std::string> formats = {"industrial-calibration"};
+  std::string kind_formats;
+  for (const SensorKindEntry& kind : SensorKinds()) {
+    for (const KindImporter& importer : kind.importers) {
+      formats.push_back(importer.format);
+      kind_formats += "  " + importer.format + ": " + importer.description + "\n";
+    }
+  }
   command->footer(
       "Formats:\n"
       "  industrial-calibration  cal_data.yaml of ROS-Industrial industrial_calibration: the\n"
@@ -100,11 +128,16 @@ void AddImportCommand(CLI::App& app) {
       "Writes a hand-eye-only dataset (flange poses, images) and the grid's halcon_circles\n"
       "definition beside it; `robocal calibrate DATASET` then runs on it. Example:\n"
       "  robocal import industrial-calibration data/cal_data.yaml -o out/dataset.json\n"
-      "(docs/interop.md).");
+      "(docs/interop.md).\n" + kind_formats);
   auto options = std::make_shared<ImportOptions>();
-  command->add_option("FORMAT", options->format, "industrial-calibration")
+  std::string format_names;
+  for (const std::string& format : formats) format_names += (format_names.empty() ? "" : ", ") + format;
+  command->add_option("FORMAT", options->format, format_names)
       ->required()
-      ->check(CLI::IsMember(std::vector<std::string>{"industrial-calibration"}));
+      ->check(CLI::IsMember(formats));
+  command->add_option("--robot", options->robot,
+                      "a sensor kind's format: robot name or file, overrides "
+                      "the input's robot");
   command->add_option("INPUT", options->input_path, "the data set file (cal_data.yaml)")
       ->required();
   command->add_option("-o,--output", options->output_path, "dataset file to write")->required();

@@ -1,6 +1,8 @@
 // robocal simulate (docs/cli.md, docs/simulation.md): a scenario -> DIR/dataset.json
 // (observation-level) + DIR/truth.json; with --images also DIR/images/*.png and
-// DIR/dataset_images.json, the image-level dataset of the same captures.
+// DIR/dataset_images.json, the image-level dataset of the same captures. A
+// scenario of a sensor kind with files of its own (sensor_kind_registry.h)
+// goes to that kind, which gives back the files to write.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +20,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/file_io.h"
 #include "robocal/scenario_io.h"
+#include "robocal/sensor_kind_registry.h"
 #include "robocal/simulator.h"
 #include "robocal/truth_io.h"
 #include "staged_folder.h"
@@ -41,6 +44,8 @@ struct SimulateArguments {
   int supersampling = 3;
   std::vector<std::string> inject;  // NAME=VALUE, docs/discovery.md "Simulator injection"
   double capture_interval_s = 0.0;  // > 0: captures carry time_s = k * interval
+  std::optional<double> noise_factor;  // scenarios of a kind with files of its own
+  std::vector<std::string> camera_or_scan_options;  // those given (camera and 3D scenarios only)
 };
 
 // time_s = k * interval for the k-th capture in dataset order (station by
@@ -195,10 +200,50 @@ void RunSimulateScans(Scenario scenario, const SimulateArguments& arguments,
             << "/truth.json, " << arguments.out << "/clouds/\n";
 }
 
+// A scenario of a sensor kind with files of its own
+// (robocal/sensor_kind_registry.h): the options every kind shares, the kind's files
+// written as a whole into the output folder.
+void RunSimulateKind(const KindScenario& scenario, const SimulateArguments& arguments) {
+  if (!arguments.camera_or_scan_options.empty()) {
+    throw CommandError(kExitBadInput, "simulate " + arguments.camera_or_scan_options.front() +
+                                          ": scenario " + scenario.path + " is a " +
+                                          scenario.kind->name +
+                                          " scenario; it takes --seed, --error-factor, --poses, "
+                                          "--noise-factor and --inject");
+  }
+  KindSimulateRequest request;
+  request.scenario_path = scenario.path;
+  request.out = arguments.out;
+  request.seed = arguments.seed;
+  request.noise_factor = arguments.noise_factor.value_or(1.0);
+  request.error_factor = arguments.error_factor;
+  request.poses = arguments.poses;
+  request.inject = arguments.inject;
+  const KindSimulation simulation =
+      ValueOrThrow(scenario.kind->simulate(request), kExitBadInput);
+  for (const KindOutputFile& file : simulation.files) {
+    CheckOutput(arguments.out + "/" + file.name, {scenario.path});
+  }
+  StagedFolder staged(arguments.out);  // every file reaches the folder, or none
+  ThrowIfError(WriteStagedFiles(staged, simulation.files), kExitFailure);
+  ThrowIfError(staged.Commit(), kExitFailure);
+  for (const std::string& line : simulation.lines) std::cout << line << "\n";
+}
+
 void RunSimulate(const SimulateArguments& arguments) {
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
   for (const char* name : {"/dataset.json", "/dataset_images.json", "/truth.json"}) {
     CheckOutput(arguments.out + name, {arguments.scenario});
+  }
+  const KindScenario kind_scenario = FindKindScenario(ScenarioFileName(arguments.scenario));
+  if (kind_scenario.kind != nullptr) {
+    RunSimulateKind(kind_scenario, arguments);
+    return;
+  }
+  if (arguments.noise_factor) {
+    throw CommandError(kExitBadInput, "simulate --noise-factor: scenario " + arguments.scenario +
+                                          " has a camera or a 3D sensor; use --noise-px or "
+                                          "--noise-mm");
   }
   const Scenario scenario =
       ValueOrThrow(LoadScenario(ScenarioFileName(arguments.scenario)), kExitBadInput);
@@ -305,7 +350,8 @@ void AddSimulateCommand(CLI::App& app) {
       "plus the ground truth truth.json (docs/simulation.md)");
   command->add_option("-o,--out", arguments->out, "output folder (required)");
   command->add_option("--scenario", arguments->scenario,
-                      "scenario file, or a name under share/scenarios/")
+                      "scenario file, or a name under share/scenarios/ or a sensor kind's own "
+                      "scenarios/ (robocal --help)")
       ->capture_default_str();
   command->add_option("--seed", arguments->seed, "random seed")->capture_default_str();
   command->add_option("--inject", arguments->inject,
@@ -313,8 +359,10 @@ void AddSimulateCommand(CLI::App& app) {
                       "images), NAME=VALUE (SI), e.g. joint2.elastic=2e-4, "
                       "camera_decentering.P1=1e-4, joint3.drift.theta=2e-7, lens_bump=2, "
                       "joint3.cyclic5=3e-4, joint3.warmup=3e-4; 3D scenarios: "
-                      "sensor.depth_scale=S, sensor.depth_offset=O (m) (repeatable; "
-                      "docs/discovery.md)");
+                      "sensor.depth_scale=S, sensor.depth_offset=O (m); scenarios of a sensor kind "
+                      "with files of its own: the kind's syntax, e.g. KIND=v1,v2,... for an "
+                      "extension in the truth only (repeatable; docs/discovery.md, "
+                      "docs/dataset-format.md)");
   AddNonNegativeOption(command, "--capture-interval-s", &arguments->capture_interval_s,
                        "write capture times time_s = k x this interval (s), k the capture's "
                        "order in the dataset; the clock of the drift effects (0: no times, "
@@ -352,10 +400,20 @@ void AddSimulateCommand(CLI::App& app) {
                       "with --images: n x n samples per pixel")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
+  command->add_option("--noise-factor", arguments->noise_factor,
+                      "scenarios of a sensor kind with files of its own: noise as a multiple "
+                      "of the sensor's stated sigma (default 1; 0: noise-free)")
+      ->check(kFiniteNonNegativeNumber);
   AddSimulateCaptureCommand(command);
   command->callback([arguments, command] {
     if (!command->get_subcommands().empty()) return;  // simulate capture
     if (arguments->out.empty()) throw CommandError(kExitBadInput, "simulate: --out is required");
+    arguments->camera_or_scan_options.clear();
+    for (const char* option : {"--noise-px", "--noise-mm", "--cloud-stride", "--fixed-at",
+                               "--images", "--image-noise-grey", "--blur-px", "--supersampling",
+                               "--capture-interval-s"}) {
+      if (command->count(option) > 0) arguments->camera_or_scan_options.push_back(option);
+    }
     RunSimulate(*arguments);
   });
 }

@@ -5,7 +5,11 @@
 #   robocal_plugin_metrology   the sensor plugin (its "sensor" object, parameter layout)
 #   robocal_metrology          the kind: dataset and CSV readers, the cost on the pose
 #                              chain, the Gauss-Markov calibration, simulator, evaluation,
-#                              discovery observations, the `robocal metrology` commands
+#                              discovery observations
+#   robocal_metrology_kind     its entry in the sensor-kind registry (OBJECT library, so
+#                              that its static registration reaches the executable):
+#                              `robocal simulate|calibrate|evaluate|discover` and
+#                              `robocal import metrology-csv` hand its files to it
 #   robocal_metrology_tests    its tests (Metrology*)
 #
 # The kind's cost is built on libcal's one pose chain and its adjustment ends
@@ -28,11 +32,12 @@ add_library(robocal_metrology STATIC
   metrology_discovery.cc
   metrology_figure.cc
 )
-# The `robocal metrology` commands (app/robocal_main.cc registers them; they
-# use app/cli's error and output helpers, robocal_cli).
-add_library(robocal_metrology_command STATIC metrology_command.cc)
-target_link_libraries(robocal_metrology_command PUBLIC robocal_metrology PRIVATE robocal_cli)
-robocal_enable_warnings(robocal_metrology_command)
+# The registry entry; app/CMakeLists.txt links every target listed in the
+# global property ROBOCAL_SENSOR_KINDS into robocal.
+add_library(robocal_metrology_kind OBJECT metrology_kind.cc)
+target_link_libraries(robocal_metrology_kind PUBLIC robocal_metrology)
+robocal_enable_warnings(robocal_metrology_kind)
+set_property(GLOBAL APPEND PROPERTY ROBOCAL_SENSOR_KINDS robocal_metrology_kind)
 target_include_directories(robocal_metrology PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(robocal_metrology PRIVATE ${PROJECT_SOURCE_DIR}/libcal/adjustment/src
                            ${PROJECT_SOURCE_DIR}/libcal/scene/src)
@@ -43,7 +48,7 @@ robocal_exclude_from_ubsan(metrology_cost.cc)
 set_source_files_properties(metrology_simulation.cc PROPERTIES COMPILE_DEFINITIONS
   "ROBOCAL_METROLOGY_SCENARIO_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/scenarios\"")
 if(DEFINED ROBOCAL_SHARE_INSTALL_DIR)
-  install(FILES scenarios/metrology_6dof.json DESTINATION ${ROBOCAL_SHARE_INSTALL_DIR}/scenarios)
+  install(FILES scenarios/metrology_tracker.json scenarios/metrology_6dof.json DESTINATION ${ROBOCAL_SHARE_INSTALL_DIR}/scenarios)
 endif()
 
 if(ROBOCAL_BUILD_TESTS)

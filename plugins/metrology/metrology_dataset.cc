@@ -229,7 +229,7 @@ Status ValidateCaptures(const MetrologyDataset& dataset, const std::string& wher
   return Status::Ok();
 }
 
-Status SaveMetrologyDataset(const MetrologyDataset& dataset, const std::string& path) {
+std::string MetrologyDatasetJson(const MetrologyDataset& dataset) {
   nlohmann::json document = {{"format", kMetrologyFormatName},
                              {"version", kMetrologyFormatVersion},
                              {"robot", internal::RobotToJson(dataset.robot)},
@@ -262,7 +262,11 @@ Status SaveMetrologyDataset(const MetrologyDataset& dataset, const std::string& 
     stations.push_back({{"name", dataset.station_names[static_cast<size_t>(l)]}, {"captures", captures}});
   }
   document["stations"] = stations;
-  return WriteFileAtomically(path, document.dump(1) + "\n");
+  return document.dump(1) + "\n";
+}
+
+Status SaveMetrologyDataset(const MetrologyDataset& dataset, const std::string& path) {
+  return WriteFileAtomically(path, MetrologyDatasetJson(dataset));
 }
 
 }  // namespace robocal::metrology

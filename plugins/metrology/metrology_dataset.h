@@ -70,6 +70,8 @@ StatusOr<MetrologyDataset> MetrologyDatasetFromJsonText(const std::string& text,
 // Writes the dataset (captures inline, joints in SI, positions in mm, the
 // robot inline) atomically; LoadMetrologyDataset gives it back.
 Status SaveMetrologyDataset(const MetrologyDataset& dataset, const std::string& path);
+// The text SaveMetrologyDataset writes.
+std::string MetrologyDatasetJson(const MetrologyDataset& dataset);
 
 // Joint i of `robot` in SI from the unit of robot controllers (and of the
 // "joints_deg" keys): revolute joints in degrees, prismatic joints in mm.

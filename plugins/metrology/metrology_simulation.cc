@@ -100,7 +100,7 @@ StatusOr<MetrologyScenario> LoadMetrologyScenario(const std::string& path) {
                                              "sensor", "stations", "hand_eye", "reflectors_mm",
                                              "poses"}));
   std::string format;
-  ROBOCAL_RETURN_IF_ERROR(root.Field("format").ReadChoice({"robocal-metrology-scenario"}, &format));
+  ROBOCAL_RETURN_IF_ERROR(root.Field("format").ReadChoice({kMetrologyScenarioFormatName}, &format));
   for (const char* key : {"robot", "sensor", "stations", "poses"}) {
     if (!root.Has(key)) return root.Field(key).Expected("an entry (required)");
   }
@@ -142,12 +142,14 @@ StatusOr<MetrologyScenario> LoadMetrologyScenario(const std::string& path) {
   return scenario;
 }
 
+const char* MetrologyScenarioFolder() { return ROBOCAL_METROLOGY_SCENARIO_DIR; }
+
 StatusOr<MetrologyScenario> FindMetrologyScenario(const std::string& name_or_path) {
   if (std::filesystem::exists(name_or_path)) return LoadMetrologyScenario(name_or_path);
   StatusOr<std::string> shared = FindShareFile("scenarios/" + name_or_path + ".json");
   if (shared.ok()) return LoadMetrologyScenario(*shared);
   // The kind's own scenarios (plugins/metrology/scenarios, installed into share/).
-  const std::string own = std::string(ROBOCAL_METROLOGY_SCENARIO_DIR) + "/" + name_or_path + ".json";
+  const std::string own = std::string(MetrologyScenarioFolder()) + "/" + name_or_path + ".json";
   if (std::filesystem::exists(own)) return LoadMetrologyScenario(own);
   return Status::Error(name_or_path + ": expected a scenario file or a metrology scenario "
                        "(metrology_tracker, metrology_6dof)");

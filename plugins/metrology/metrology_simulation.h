@@ -1,6 +1,6 @@
 // Simulated external-metrology cells (scenario format "robocal-metrology-
-// scenario": share/scenarios/metrology_tracker.json and
-// plugins/metrology/scenarios/metrology_6dof.json; docs/dataset-format.md
+// scenario": plugins/metrology/scenarios/metrology_tracker.json and
+// metrology_6dof.json, installed into share/scenarios; docs/dataset-format.md
 // "External metrology"). The TRUE system: joint offsets uniform in
 // +-(paper Table 1 amplitude x error factor) on the parameters the
 // calibration estimates by default (DefaultEstimatedOffsets; the others
@@ -56,9 +56,14 @@ struct MetrologySimulation {
   MetrologyDataset holdout;   // the held-out captures (same sensor, start, stations)
 };
 
+constexpr const char* kMetrologyScenarioFormatName = "robocal-metrology-scenario";
+
+// This folder's scenarios/ in the build tree (installed into share/scenarios).
+const char* MetrologyScenarioFolder();
+
 StatusOr<MetrologyScenario> LoadMetrologyScenario(const std::string& path);
-// A scenario by name ("metrology_tracker": share/scenarios; "metrology_6dof":
-// this folder's scenarios/, installed into share/scenarios) or a file path.
+// A scenario by name ("metrology_tracker", "metrology_6dof": share/scenarios
+// when installed, else this folder's scenarios/) or a file path.
 StatusOr<MetrologyScenario> FindMetrologyScenario(const std::string& name_or_path);
 
 StatusOr<MetrologySimulation> SimulateMetrology(const MetrologyScenario& scenario,

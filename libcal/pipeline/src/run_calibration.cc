@@ -22,13 +22,13 @@ Status CheckCameraCaptures(const Dataset& dataset, const SensorModel& sensor) {
 }
 
 // A robocal-dataset holds pixels or point clouds: its sensor must be a camera
-// or a 3D point sensor. Other kinds (external metrology) have files and
-// commands of their own (docs/plugins.md "What a new sensor kind touches").
+// or a 3D point sensor. Other kinds have files of their own, which the
+// sensor-kind registry hands to them (sensor_kind_registry.h).
 Status CheckDatasetSensorKind(const Dataset& dataset, const SensorModel& sensor) {
   if (sensor.IsProjective() || sensor.AsPoint() != nullptr) return Status::Ok();
   return Status::Error(dataset.path + ": sensor.plugin: expected a camera or a 3D point sensor, got \"" +
-                       sensor.Name() + "\" (another sensor kind; for \"metrology\" see `robocal "
-                       "metrology --help`)");
+                       sensor.Name() + "\" (another sensor kind, whose datasets have a format of their own: "
+                       "docs/dataset-format.md)");
 }
 
 }  // namespace

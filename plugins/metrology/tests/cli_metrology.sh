@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
-# `robocal metrology ...` end to end (docs/dataset-format.md "External
-# metrology", docs/plugins.md): simulate both kinds, calibrate, evaluate
-# against the nominal model, import a CSV, discover a hidden joint
-# elasticity; bad input exits 2 with one line naming the file and field,
-# and writes nothing.
+# The metrology kind through the top-level commands (docs/dataset-format.md
+# "External metrology", docs/plugins.md "Sensor kinds with files of their
+# own"): `robocal simulate` both kinds, `calibrate` (with --report),
+# `evaluate` against the nominal model, `import metrology-csv`, `discover` a
+# hidden joint elasticity; bad input exits 2 with one line naming the file and
+# field, and writes nothing.
 source "$(dirname "${BASH_SOURCE[0]}")/../../../tests/support/cli_preamble.sh" "$@"
 
 for kind in tracker 6dof; do
-  expect_ok "sim_$kind" "$robocal" metrology simulate --scenario "metrology_$kind" --out "$work/$kind" --seed 3
+  expect_ok "sim_$kind" "$robocal" simulate --scenario "metrology_$kind" --out "$work/$kind" --seed 3
   for file in dataset holdout truth; do
     [[ -f "$work/$kind/$file.json" ]] || fail "simulate $kind wrote no $file.json"
   done
-  expect_ok "cal_$kind" "$robocal" metrology calibrate "$work/$kind/dataset.json" -o "$work/$kind/result.json"
+  expect_ok "cal_$kind" "$robocal" calibrate "$work/$kind/dataset.json" -o "$work/$kind/result.json" \
+    --report "$work/$kind/report"
   expect_grep "sigma0 = (0\.[89]|1\.[01])" "$work/cal_$kind.out" "$kind: sigma0 near 1"
   grep -q '"functional_model": "gauss_markov"' "$work/$kind/result.json" || fail "$kind: result.json is not gauss_markov"
-  expect_ok "eval_$kind" "$robocal" metrology evaluate "$work/$kind/dataset.json" --result "$work/$kind/result.json" \
+  grep -q '"dataset_fingerprint": "[0-9a-f]' "$work/$kind/result.json" || fail "$kind: result.json lacks the dataset fingerprint"
+  [[ -f "$work/$kind/report/residuals_per_capture.svg" ]] || fail "$kind: calibrate --report wrote no figure"
+  expect_ok "eval_$kind" "$robocal" evaluate "$work/$kind/dataset.json" --result "$work/$kind/result.json" \
     --holdout "$work/$kind/holdout.json" -o "$work/$kind/evaluation.json"
   expect_grep "^nominal " "$work/eval_$kind.out" "$kind: the nominal model's row"
   expect_grep "^calibrated " "$work/eval_$kind.out" "$kind: the calibrated model's row"
@@ -22,7 +26,7 @@ for kind in tracker 6dof; do
 done
 
 # The same seed, the same dataset.
-expect_ok again "$robocal" metrology simulate --scenario metrology_tracker --out "$work/again" --seed 3
+expect_ok again "$robocal" simulate --scenario metrology_tracker --out "$work/again" --seed 3
 cmp -s "$work/tracker/dataset.json" "$work/again/dataset.json" || fail "the same seed gave another dataset"
 
 # A CSV import, then a calibration of it.
@@ -45,31 +49,71 @@ for s in d["stations"]:
         p = c["pose"]
         print(",".join(repr(v) for v in q + p["t_mm"] + p["q_wxyz"]))
 PY
-expect_ok import "$robocal" metrology import-csv "$work/cell.csv" -o "$work/imported.json"
+expect_ok import "$robocal" import metrology-csv "$work/cell.csv" -o "$work/imported.json"
 expect_grep "imported 20 captures" "$work/import.out" "import counts the captures"
-expect_ok cal_imported "$robocal" metrology calibrate "$work/imported.json" -o "$work/imported_result.json"
+expect_ok cal_imported "$robocal" calibrate "$work/imported.json" -o "$work/imported_result.json"
 
 # Discovery of a hidden elasticity of joint 2.
-expect_ok sim_elastic "$robocal" metrology simulate --scenario metrology_tracker --out "$work/elastic" --poses 40 \
-  --hidden joint_elastic=0,2e-5,0,0,0,0
-expect_ok discover "$robocal" metrology discover "$work/elastic/dataset.json" -o "$work/elastic/discovery.json"
+expect_ok sim_elastic "$robocal" simulate --scenario metrology_tracker --out "$work/elastic" --poses 40 \
+  --inject joint_elastic=0,2e-5,0,0,0,0
+expect_ok discover "$robocal" discover "$work/elastic/dataset.json" -o "$work/elastic/discovery"
 expect_grep "^named: joint2.elastic" "$work/discover.out" "discover names the elasticity of joint 2"
-[[ -f "$work/elastic/discovery.json" ]] || fail "discover wrote no discovery.json"
+for file in discovery result; do
+  [[ -f "$work/elastic/discovery/$file.json" ]] || fail "discover wrote no $file.json"
+done
+# The model discover found evaluates like any result.
+expect_ok eval_discovered "$robocal" evaluate "$work/elastic/dataset.json" --result "$work/elastic/discovery/result.json" \
+  --holdout "$work/elastic/holdout.json" -o "$work/elastic/evaluation.json"
 
 # Bad input: exit 2, one line, the file and the field, nothing written.
 sed 's/"kind": "tracker_points"/"kind": "tracker_laser"/' "$work/tracker/dataset.json" > "$work/bad_kind.json"
-expect_fail 2 bad_kind "$robocal" metrology calibrate "$work/bad_kind.json" -o "$work/bad/result.json"
+expect_fail 2 bad_kind "$robocal" calibrate "$work/bad_kind.json" -o "$work/bad/result.json"
 expect_grep "bad_kind.json: sensor.kind: expected" "$work/bad_kind.err" "names the file and the field"
 [[ "$(wc -l < "$work/bad_kind.err")" -eq 1 ]] || fail "bad kind: more than one line on stderr"
 [[ ! -e "$work/bad" ]] || fail "a failed calibrate wrote something"
 printf '# robocal-metrology-csv 1\n# robot: ur5e\n# kind: tracker_points\n# sigma_xyz_mm: 0.01 0.01 0.01\n# reflectors: r1\nj1,j2,j3,j4,j5,j6,reflector,x,y,z\n0,-90,90,-90,-90,0,r1,2000,0,x300\n' > "$work/bad.csv"
-expect_fail 2 bad_csv "$robocal" metrology import-csv "$work/bad.csv" -o "$work/bad_csv.json"
+expect_fail 2 bad_csv "$robocal" import metrology-csv "$work/bad.csv" -o "$work/bad_csv.json"
 expect_grep "bad.csv:7: column \"z\": expected a number" "$work/bad_csv.err" "names the line and the column"
 [[ ! -e "$work/bad_csv.json" ]] || fail "a failed import wrote a dataset"
-expect_fail 2 missing "$robocal" metrology calibrate "$work/nothing.json" -o "$work/r.json"
-expect_fail 2 same_output "$robocal" metrology calibrate "$work/tracker/dataset.json" -o "$work/tracker/dataset.json"
-expect_fail 2 hidden_syntax "$robocal" metrology simulate --out "$work/h" --hidden joint_elastic
+one_line() { [[ "$(wc -l < "$work/$1.err")" -eq 1 ]] || fail "$1: more than one line on stderr"; }
+expect_fail 2 missing "$robocal" calibrate "$work/nothing.json" -o "$work/r.json"
+expect_grep "nothing.json" "$work/missing.err" "a missing dataset is named"
+one_line missing
+[[ ! -e "$work/r.json" ]] || fail "a calibrate of a missing dataset wrote a result"
+cp "$work/tracker/dataset.json" "$work/before.json"
+expect_fail 2 same_output "$robocal" calibrate "$work/tracker/dataset.json" -o "$work/tracker/dataset.json"
+one_line same_output
+cmp -s "$work/tracker/dataset.json" "$work/before.json" || fail "calibrate wrote over its input"
+expect_fail 2 report_over_input "$robocal" calibrate "$work/tracker/dataset.json" -o "$work/rr/result.json" \
+  --report "$work/tracker/dataset.json"
+[[ ! -e "$work/rr" ]] || fail "a refused calibrate --report wrote something"
+expect_fail 2 inject_syntax "$robocal" simulate --scenario metrology_tracker --out "$work/h" --inject joint_elastic
+expect_grep "inject: expected KIND=v1,v2,..." "$work/inject_syntax.err" "names the option and the syntax"
+one_line inject_syntax
+expect_fail 2 camera_option "$robocal" simulate --scenario metrology_6dof --out "$work/h" --noise-px 0.1
+expect_grep "simulate --noise-px: scenario .*metrology_6dof.json is a metrology scenario" "$work/camera_option.err" \
+  "a camera option on a metrology scenario is refused"
+expect_fail 2 noise_factor_camera "$robocal" simulate --out "$work/h" --noise-factor 2
 [[ ! -e "$work/h" ]] || fail "a refused simulate wrote something"
+sed 's/"joints": \[/"joints": ["x", /' "$work/tracker/holdout.json" > "$work/bad_holdout.json"
+expect_fail 2 bad_holdout "$robocal" evaluate "$work/tracker/dataset.json" --result "$work/tracker/result.json" \
+  --holdout "$work/bad_holdout.json" -o "$work/bad_eval.json"
+expect_grep "bad_holdout.json: " "$work/bad_holdout.err" "evaluate names the bad held-out file"
+one_line bad_holdout
+[[ ! -e "$work/bad_eval.json" ]] || fail "a refused evaluate wrote something"
+expect_fail 2 eval_over_input "$robocal" evaluate "$work/tracker/dataset.json" --holdout "$work/tracker/holdout.json" \
+  -o "$work/tracker/holdout.json"
+expect_fail 2 discover_missing "$robocal" discover "$work/nothing.json" -o "$work/d"
+one_line discover_missing
+[[ ! -e "$work/d" ]] || fail "a refused discover wrote something"
+cp "$work/bad_kind.json" "$work/bad_kind_copy.json"
+expect_fail 2 discover_bad "$robocal" discover "$work/bad_kind.json" -o "$work/d"
+expect_grep "bad_kind.json: sensor.kind: expected" "$work/discover_bad.err" "discover names the file and the field"
+[[ ! -e "$work/d" ]] || fail "a refused discover wrote something"
+
+# robocal --help shows the kind's examples (from its registry entry).
+expect_ok help "$robocal" --help
+expect_grep "metrology +robocal simulate --scenario metrology_tracker" "$work/help.out" "--help shows the metrology examples"
 
 # A robocal-dataset (pixels or clouds) with the metrology sensor: refused in
 # one line by the camera/3D pipeline, not a failed internal check.
