@@ -1,8 +1,8 @@
 // Sensor kinds with a file format of their own (issue 22; docs/plugins.md
 // "What a new sensor kind touches"). Cameras and 3D point sensors share the
-// robocal-dataset and run_calibration.h; a further kind (external metrology,
-// plugins/metrology) has its own dataset and scenario formats and registers,
-// from its own folder, one entry keyed by them:
+// robocal-dataset and run_calibration.h; a further kind has its own dataset
+// and scenario formats and registers, from its own plugins/<kind>/ folder,
+// one entry keyed by them:
 //
 //   ROBOCAL_REGISTER_SENSOR_KIND(MakeMyKind);   // in a .cc linked into robocal
 //
@@ -34,8 +34,8 @@ struct KindOutputFile {
   std::string text;
 };
 
-// What every kind's run gives back besides its files: the lines the command
-// prints (its summary), in order.
+// Each run gives back its files and the lines the command prints (its
+// summary), in order.
 struct KindSimulateRequest {
   std::string scenario_path;  // resolved by FindKindScenario
   std::string out;            // the output folder as given (paths inside the files)
@@ -95,13 +95,13 @@ struct KindImport {
   std::vector<std::string> lines;
 };
 struct KindImporter {
-  std::string format;       // e.g. "metrology-csv"
+  std::string format;       // the FORMAT argument of `robocal import`
   std::string description;  // one line for `robocal import --help`
   std::function<StatusOr<KindImport>(const KindImportRequest&)> run;
 };
 
 struct SensorKindEntry {
-  std::string name;             // "metrology"
+  std::string name;             // the plugin folder's name, shown in robocal --help
   std::string dataset_format;   // the "format" of its dataset files
   std::string scenario_format;  // the "format" of its scenario files
   // The kind's own scenarios (its folder's scenarios/, found here in the
