@@ -32,6 +32,7 @@ set(TEST_CAMERA_SOURCES
 )
 set(TEST_PLUGIN_SOURCES
   test_plugin_registry.cc
+  test_sensor_kind_registry.cc
   test_cad_frustum_plugin.cc
   test_report_render.cc
   test_report_figures.cc
