@@ -44,6 +44,7 @@ struct EvaluateArguments {
   double noise_px = 0.0;    // on the simulated evaluation images (docs/evaluation.md "Noise")
   bool noisy_scans = false; // 3D cells: the sensor's noise on the evaluation scans
   std::string holdout;      // kinds with files of their own: the held-out captures
+  std::vector<std::string> camera_or_scan_options;  // those given (simulated cells only)
 };
 
 SystemState StateFromFile(const SystemState& layout, const std::string& file) {
@@ -57,6 +58,12 @@ SystemState StateFromFile(const SystemState& layout, const std::string& file) {
 // (robocal/sensor_kind_registry.h): the calibrated and the nominal model on held-out
 // captures of the same cell, no truth needed.
 void RunEvaluateKind(const SensorKindEntry& kind, const EvaluateArguments& arguments) {
+  if (!arguments.camera_or_scan_options.empty()) {
+    throw CommandError(kExitBadInput, "evaluate " + arguments.camera_or_scan_options.front() + ": " +
+                                          arguments.dataset + " is a " + kind.name +
+                                          " dataset, evaluated on held-out captures; it takes "
+                                          "--result, --holdout, -o and --ignore-fingerprint");
+  }
   const std::vector<std::string> inputs = {arguments.dataset, arguments.result, arguments.holdout};
   CheckOutput(arguments.out, inputs);
   if (!arguments.result.empty()) {
@@ -238,6 +245,11 @@ void AddEvaluateCommand(CLI::App& app) {
       throw CommandError(kExitBadInput,
                          "evaluate: expected DATASET and -o evaluation.json (see robocal "
                          "evaluate --help)");
+    }
+    arguments->camera_or_scan_options.clear();
+    for (const char* option : {"--truth", "--nominal-result", "--poses", "--distance-m", "--seed",
+                               "--noise-px", "--noisy-scans"}) {
+      if (command->count(option) > 0) arguments->camera_or_scan_options.push_back(option);
     }
     RunEvaluateSimulated(*arguments);
   });

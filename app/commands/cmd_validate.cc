@@ -13,6 +13,7 @@
 #include "robocal/point_cloud_io.h"
 #include "robocal/run_calibration.h"
 #include "robocal/scan_pipeline.h"
+#include "robocal/sensor_kind_registry.h"
 
 namespace robocal::cli {
 namespace {
@@ -145,6 +146,13 @@ void AddValidateCommand(CLI::App& app) {
                     "that an empty, truncated or millimetre cloud, or one without the object, is "
                     "reported here)");
   command->callback([dataset_path, skip_plugins, skip_clouds] {
+    // A dataset of a sensor kind with files of its own (sensor_kind_registry.h).
+    if (const SensorKindEntry* kind = FindSensorKindOfDataset(*dataset_path)) {
+      for (const std::string& line : ValueOrThrow(kind->validate(*dataset_path))) {
+        std::cout << line << "\n";
+      }
+      return;
+    }
     const Dataset dataset = ValueOrThrow(LoadDataset(*dataset_path));
     if (!*skip_plugins) {
       CheckPluginInstalled(dataset, PluginKind::kSensor, dataset.sensor.plugin, "sensor.plugin");

@@ -121,6 +121,28 @@ StatusOr<KindSimulation> Simulate(const KindSimulateRequest& request) {
   return out;
 }
 
+StatusOr<std::vector<std::string>> Validate(const std::string& path) {
+  const StatusOr<MetrologyDataset> dataset = LoadMetrologyDataset(path);
+  if (!dataset.ok()) return dataset.status();
+  const StatusOr<SystemState> start = MetrologyStartState(*dataset);
+  if (!start.ok()) return start.status();
+  const StatusOr<std::vector<std::string>> estimated =
+      MetrologyEstimatedNames(*dataset, *start, {}, {});
+  if (!estimated.ok()) return estimated.status();
+  return std::vector<std::string>{
+      path + ": a valid " + kMetrologyFormatName + " dataset, format version " +
+          std::to_string(kMetrologyFormatVersion),
+      "  robot:    " + dataset->robot.name + ", " + std::to_string(dataset->robot.NumJoints()) +
+          " joints",
+      "  sensor:   metrology, " + KindName(dataset->sensor.kind),
+      "  captures: " + std::to_string(dataset->captures.size()) + " (" +
+          std::to_string(dataset->NumObservations()) +
+          (dataset->sensor.kind == MetrologyKind::kTrackerPoints ? " reflector positions"
+                                                                 : " poses") +
+          ") at " + std::to_string(dataset->NumStations()) + " station(s)",
+      "  estimated: " + std::to_string(estimated->size()) + " parameters by default"};
+}
+
 StatusOr<KindCalibration> Calibrate(const std::string& path, const CalibrationJob& job,
                                     PipelineStage* stage) {
   *stage = PipelineStage::kInput;
@@ -248,6 +270,7 @@ SensorKindEntry MetrologyKindEntry() {
       "robocal calibrate met/dataset.json -o met/result.json",
       "robocal evaluate met/dataset.json --result met/result.json --holdout met/holdout.json -o met/evaluation.json",
       "robocal import metrology-csv cell.csv -o met/dataset.json"};
+  kind.validate = Validate;
   kind.simulate = Simulate;
   kind.calibrate = Calibrate;
   kind.evaluate = Evaluate;

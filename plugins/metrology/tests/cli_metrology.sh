@@ -103,6 +103,10 @@ one_line bad_holdout
 [[ ! -e "$work/bad_eval.json" ]] || fail "a refused evaluate wrote something"
 expect_fail 2 eval_over_input "$robocal" evaluate "$work/tracker/dataset.json" --holdout "$work/tracker/holdout.json" \
   -o "$work/tracker/holdout.json"
+expect_fail 2 eval_truth "$robocal" evaluate "$work/tracker/dataset.json" --truth "$work/tracker/truth.json" \
+  -o "$work/eval_truth.json"
+expect_grep "evaluate --truth: .*dataset.json is a metrology dataset" "$work/eval_truth.err" "--truth is refused for a metrology dataset"
+[[ ! -e "$work/eval_truth.json" ]] || fail "a refused evaluate wrote something"
 expect_fail 2 discover_missing "$robocal" discover "$work/nothing.json" -o "$work/d"
 one_line discover_missing
 [[ ! -e "$work/d" ]] || fail "a refused discover wrote something"
@@ -110,6 +114,12 @@ cp "$work/bad_kind.json" "$work/bad_kind_copy.json"
 expect_fail 2 discover_bad "$robocal" discover "$work/bad_kind.json" -o "$work/d"
 expect_grep "bad_kind.json: sensor.kind: expected" "$work/discover_bad.err" "discover names the file and the field"
 [[ ! -e "$work/d" ]] || fail "a refused discover wrote something"
+
+# validate: the loader's checks and those before the adjustment.
+expect_ok validate "$robocal" validate "$work/tracker/dataset.json"
+expect_grep "a valid robocal-metrology dataset" "$work/validate.out" "validate summarises a metrology dataset"
+expect_fail 2 validate_bad "$robocal" validate "$work/bad_kind.json"
+expect_grep "bad_kind.json: sensor.kind: expected" "$work/validate_bad.err" "validate names the file and the field"
 
 # robocal --help shows the kind's examples (from its registry entry).
 expect_ok help "$robocal" --help

@@ -6,7 +6,8 @@
 //
 //   ROBOCAL_REGISTER_SENSOR_KIND(MakeMyKind);   // in a .cc linked into robocal
 //
-// The top-level commands (simulate, calibrate, evaluate, discover, import)
+// The top-level commands (simulate, validate, calibrate, evaluate, discover,
+// import)
 // read the input's "format" first (FindSensorKindOfDataset,
 // FindKindScenario) and hand a registered kind's files to its entry, with the
 // options they share; they check and write the outputs themselves (all files
@@ -108,6 +109,9 @@ struct SensorKindEntry {
   // build tree; installed beside share/scenarios); "" for none.
   std::string scenario_folder;
   std::vector<std::string> help_examples;  // command lines for `robocal --help`
+  // `robocal validate`: the loader's checks and those calibrate makes before
+  // the adjustment; the summary lines.
+  std::function<StatusOr<std::vector<std::string>>(const std::string& dataset)> validate;
   std::function<StatusOr<KindSimulation>(const KindSimulateRequest&)> simulate;
   std::function<StatusOr<KindCalibration>(const std::string& dataset, const CalibrationJob& job,
                                           PipelineStage* stage)>
