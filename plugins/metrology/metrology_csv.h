@@ -1,5 +1,5 @@
 // A plain CSV of joint readings and tracker measurements (issue 22 item 4),
-// read into a metrology dataset; `robocal metrology import-csv` writes it as
+// read into a metrology dataset; `robocal import metrology-csv` writes it as
 // a robocal-metrology file (docs/dataset-format.md "Metrology CSV").
 //
 //   # robocal-metrology-csv 1

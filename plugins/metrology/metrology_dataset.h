@@ -11,7 +11,7 @@
 //        {"joints_deg": [...], "time_s": 1.0, "reflectors_mm": {"r1": [x, y, z]}},   tracker_points
 //        {"joints_deg": [...], "pose": {"t_mm": [x, y, z], "q_wxyz": [w, x, y, z]}}  tracker_6dof
 //    ]}]}
-// `robocal metrology import-csv` writes one from a plain CSV (metrology_csv.h).
+// `robocal import metrology-csv` writes one from a plain CSV (metrology_csv.h).
 #pragma once
 
 #include <map>

@@ -7,7 +7,7 @@
 // beside the same numbers of the nominal model: the calibration on the same
 // fit captures with the joint offsets fixed at 0 (poses and reflector offsets
 // still estimated), so that the difference is the kinematic calibration's.
-// The held-out captures come from a second file (robocal metrology simulate
+// The held-out captures come from a second file (robocal simulate
 // writes holdout.json) or every k-th capture of the dataset (SplitHoldout).
 #pragma once
 
