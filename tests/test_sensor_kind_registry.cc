@@ -1,7 +1,8 @@
 // The sensor-kind registry (robocal/sensor_kind_registry.h): a kind
 // registered by this file alone is found by its dataset format, its scenario
 // format (a file, or a name in its scenario folder) and its importer's name;
-// other files (a robocal-dataset, a missing file, no JSON) find no kind.
+// other files (a robocal-dataset, a nested "format", a missing file, no
+// JSON) find no kind.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -60,6 +61,13 @@ TEST(SensorKindRegistry, FindsTheKindOfADatasetByItsFormat) {
   ASSERT_NE(kind, nullptr);
   EXPECT_EQ(kind->name, "test_kind");
   EXPECT_EQ(FindSensorKindOfDataset(WriteFile(folder, "camera.json", R"({"format": "robocal-dataset"})")),
+            nullptr);
+  // Only the top-level "format" counts, wherever it stands.
+  const std::string late = WriteFile(
+      folder, "late.json", R"({"a": [1, {"format": "x"}, [true, null]], "b": 2.5, "format": "robocal-test-kind"})");
+  EXPECT_NE(FindSensorKindOfDataset(late), nullptr);
+  EXPECT_EQ(FindSensorKindOfDataset(WriteFile(folder, "nested.json",
+                                              R"({"robot": {"format": "robocal-test-kind"}, "format": 3})")),
             nullptr);
   EXPECT_EQ(FindSensorKindOfDataset(WriteFile(folder, "broken.json", "{\"format\": ")), nullptr);
   EXPECT_EQ(FindSensorKindOfDataset(WriteFile(folder, "list.json", "[1, 2]")), nullptr);

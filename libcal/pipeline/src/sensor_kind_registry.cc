@@ -1,11 +1,11 @@
 #include "robocal/sensor_kind_registry.h"
 
 #include <filesystem>
+#include <fstream>
 #include <utility>
 
 #include <nlohmann/json.hpp>
 
-#include "robocal/file_io.h"
 #include "robocal/share_files.h"
 
 namespace robocal {
@@ -16,16 +16,64 @@ std::vector<SensorKindEntry>& Registry() {
   return kinds;
 }
 
-// The "format" string of a JSON file, "" when it has none.
+// Reads a JSON document up to its top-level "format" string and stops there
+// (a camera dataset with inline points is not parsed twice).
+class TopLevelFormat : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  const std::string& format() const { return format_; }
+
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool string(string_t& value) override {
+    if (!format_key_) return Value();
+    format_ = value;
+    return false;  // found: stop
+  }
+  bool start_object(std::size_t) override { return Open(); }
+  bool start_array(std::size_t) override { return Open() && depth_ > 1; }  // a top-level array: no format
+  bool end_object() override { return Close(); }
+  bool end_array() override { return Close(); }
+  bool key(string_t& name) override {
+    format_key_ = depth_ == 1 && name == "format";
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  bool Value() {
+    format_key_ = false;
+    return depth_ > 0;
+  }
+  bool Open() {
+    format_key_ = false;
+    ++depth_;
+    return true;
+  }
+  bool Close() {
+    --depth_;
+    return depth_ > 0;
+  }
+
+  int depth_ = 0;
+  bool format_key_ = false;
+  std::string format_;
+};
+
+// The top-level "format" string of a JSON file, "" when it has none.
 std::string FormatOfFile(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) return "";
-  const StatusOr<std::string> text = ReadTextFile(path);
-  if (!text.ok()) return "";
-  const nlohmann::json root = nlohmann::json::parse(*text, nullptr, false);
-  if (!root.is_object()) return "";
-  const auto format = root.find("format");
-  return format != root.end() && format->is_string() ? format->get<std::string>() : "";
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) return "";
+  TopLevelFormat reader;
+  nlohmann::json::sax_parse(stream, &reader);
+  return reader.format();
 }
 
 }  // namespace
