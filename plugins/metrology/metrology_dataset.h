@@ -11,7 +11,7 @@
 //        {"joints_deg": [...], "time_s": 1.0, "reflectors_mm": {"r1": [x, y, z]}},   tracker_points
 //        {"joints_deg": [...], "pose": {"t_mm": [x, y, z], "q_wxyz": [w, x, y, z]}}  tracker_6dof
 //    ]}]}
-// `robocal metrology import-csv` writes one from a plain CSV (metrology_csv.h).
+// `robocal import metrology-csv` writes one from a plain CSV (metrology_csv.h).
 #pragma once
 
 #include <map>
@@ -70,6 +70,8 @@ StatusOr<MetrologyDataset> MetrologyDatasetFromJsonText(const std::string& text,
 // Writes the dataset (captures inline, joints in SI, positions in mm, the
 // robot inline) atomically; LoadMetrologyDataset gives it back.
 Status SaveMetrologyDataset(const MetrologyDataset& dataset, const std::string& path);
+// The text SaveMetrologyDataset writes.
+std::string MetrologyDatasetJson(const MetrologyDataset& dataset);
 
 // Joint i of `robot` in SI from the unit of robot controllers (and of the
 // "joints_deg" keys): revolute joints in degrees, prismatic joints in mm.
