@@ -20,6 +20,7 @@ set(TEST_KINEMATICS_SOURCES
   test_parameter_selection.cc
   test_inverse_kinematics.cc
   test_robot_io.cc
+  test_joint_coupling.cc  # coupled joints: q = C r + q0
   test_urdf_robot.cc
   test_export.cc
 )
@@ -88,6 +89,7 @@ set(TEST_SIMULATION_SOURCES
   test_evaluation.cc
   test_calibration_statistics.cc
   test_urdf_recovery.cc  # robots from URDF: 7-axis arms, the SCARA
+  test_coupled_recovery.cc  # coupled joints through the dataset file
   test_scan_evaluation.cc
 )
 set(TEST_DETECTION_SOURCES

@@ -6,6 +6,7 @@
 #include "robocal/urdf_robot.h"
 
 #include <filesystem>
+#include <map>
 #include <random>
 #include <set>
 
@@ -16,6 +17,7 @@
 #include "kinematics_test_util.h"
 #include "robocal/dhhm_conversion.h"
 #include "robocal/file_io.h"
+#include "robocal/joint_coupling.h"
 #include "robocal/kinematics.h"
 #include "robocal/parameter_selection.h"
 #include "robocal/robot_io.h"
@@ -397,16 +399,101 @@ TEST(UrdfRobotTest, BadInputGivesOneClearLine) {
   }
 }
 
-TEST(UrdfRobotTest, MimicJointsAreRefusedInOneLine) {
-  const std::string text = Replace(kTwoJoints, "<axis xyz=\"0 0 1\"/></joint>",
-                                   "<axis xyz=\"0 0 1\"/><mimic joint=\"j1\" multiplier=\"-1\"/></joint>");
-  const StatusOr<RobotModel> robot = RobotModelFromUrdfText(text, "two.urdf", "tool0");
+// A four-axis arm whose third joint mimics the second (a parallelogram:
+// q3 = -1.25 q2 + 0.3), a prismatic fourth joint mimicking nothing.
+const char kMimicArm[] = R"(<robot name="mimic_arm">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="l4"/><link name="tool0"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.1 0.02 0.4" rpy="1.5707963267948966 0 0.1"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.5 0.05 0" rpy="0 0 0.2"/><axis xyz="0 0 1"/>
+    <limit lower="-4" upper="4" effort="1" velocity="1"/><mimic joint="j2" multiplier="-1.25" offset="0.3"/></joint>
+  <joint name="j4" type="prismatic"><parent link="l3"/><child link="l4"/>
+    <origin xyz="0.4 0 0" rpy="0 1.5707963267948966 0"/><axis xyz="0 0 1"/>
+    <limit lower="-0.2" upper="0.2" effort="1" velocity="1"/></joint>
+  <joint name="tool" type="fixed"><parent link="l4"/><child link="tool0"/><origin xyz="0 0 0.1"/></joint>
+</robot>)";
+
+// Issue 22's acceptance for mimic joints: the URDF with a mimic joint
+// becomes a coupled model (3 readings, 4 joints) whose forward kinematics
+// from the readings equals urdfdom's chain with the mimic applied there
+// (q_mimic = multiplier q_followed + offset, from urdfdom's parse), below
+// 1e-12 m and rad over 100 random readings.
+TEST(UrdfRobotTest, MimicJointBecomesACouplingWithTheUrdfsForwardKinematics) {
+  const StatusOr<RobotModel> robot = RobotModelFromUrdfText(kMimicArm, "mimic_arm.urdf");
+  ASSERT_TRUE(robot.ok()) << robot.message();
+  ASSERT_EQ(robot->NumJoints(), 4);
+  ASSERT_EQ(robot->NumReadings(), 3);
+  EXPECT_EQ(robot->coupling.reading_joints, (std::vector<int>{0, 1, 3}));
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(kMimicArm);
+  ASSERT_TRUE(model);
+  UrdfdomChain reference;
+  for (urdf::LinkConstSharedPtr link = model->getLink("tool0"); link && link->parent_joint;
+       link = model->getLink(link->parent_joint->parent_link_name)) {
+    reference.joints.insert(reference.joints.begin(), link->parent_joint);
+  }
+  std::mt19937 rng(20261225u);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double worst_translation = 0.0, worst_rotation = 0.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const std::vector<double> r = {3.0 * unit(rng), 2.0 * unit(rng), 0.2 * unit(rng)};
+    // The URDF's joint values: readings in chain order, mimic joints from theirs.
+    std::map<std::string, double> value;
+    std::vector<double> q_urdf;
+    size_t next = 0;
+    for (const urdf::JointConstSharedPtr& joint : reference.joints) {
+      if (joint->type == urdf::Joint::FIXED) continue;
+      value[joint->name] = joint->mimic ? joint->mimic->multiplier * value.at(joint->mimic->joint_name) +
+                                              joint->mimic->offset
+                                        : r[next++];
+      q_urdf.push_back(value[joint->name]);
+    }
+    const Rigid3d urdf = reference.Forward(q_urdf);
+    const Rigid3d dhhm = ForwardKinematics(*robot, JointAnglesFromReadings(*robot, r));
+    worst_translation = std::max(worst_translation, (urdf.translation - dhhm.translation).norm());
+    worst_rotation = std::max(worst_rotation, RotationError(urdf, dhhm));
+  }
+  std::printf("mimic_arm.urdf: 4 joints, 3 readings, max |dt| = %.2e m, max rotation %.2e rad\n",
+              worst_translation, worst_rotation);
+  EXPECT_LT(worst_translation, 1e-12);
+  EXPECT_LT(worst_rotation, 1e-12);
+  // The parameter selection works on the coupled model (random readings).
+  const ParameterSelection selection = SelectEstimatedOffsets(*robot);
+  EXPECT_GT(selection.minimal_count, 0);
+}
+
+// A mimic joint that follows no moving joint of the chain, or a mimic joint:
+// one line. Off the chain a mimic joint does not matter.
+TEST(UrdfRobotTest, MimicJointsOfNoChainJointOrOfMimicsAreRefusedInOneLine) {
+  const std::string off_chain = Replace(kTwoJoints, "<axis xyz=\"0 0 1\"/></joint>",
+                                        "<axis xyz=\"0 0 1\"/><mimic joint=\"cam\" multiplier=\"-1\"/></joint>");
+  const StatusOr<RobotModel> robot = RobotModelFromUrdfText(off_chain, "two.urdf", "tool0");
   ASSERT_FALSE(robot.ok());
   EXPECT_EQ(robot.message(),
-            "two.urdf: line 5: joint \"j2\": mimic joints are not supported (it follows joint \"j1\"; "
-            "robocal needs one reading per moving joint of the chain)");
-  // Off the chain a mimic joint does not matter.
-  EXPECT_TRUE(RobotModelFromUrdfText(text, "two.urdf", "camera").ok());
+            "two.urdf: line 5: joint \"j2\": <mimic joint=\"cam\">: expected a moving joint of the chain "
+            "\"base\" -> \"tool0\"");
+  const std::string unknown = Replace(kTwoJoints, "<axis xyz=\"0 0 1\"/></joint>",
+                                      "<axis xyz=\"0 0 1\"/><mimic joint=\"j9\"/></joint>");
+  EXPECT_EQ(RobotModelFromUrdfText(unknown, "two.urdf", "tool0").message(),
+            "two.urdf: line 5: joint \"j2\": <mimic joint=\"j9\">: expected a moving joint of the chain "
+            "\"base\" -> \"tool0\" (no joint of this name)");
+  const std::string chained = Replace(kMimicArm, "<limit lower=\"-0.2\" upper=\"0.2\" effort=\"1\" velocity=\"1\"/>",
+                                      "<limit lower=\"-0.2\" upper=\"0.2\" effort=\"1\" velocity=\"1\"/><mimic joint=\"j3\"/>");
+  EXPECT_EQ(RobotModelFromUrdfText(chained, "mimic_arm.urdf").message(),
+            "mimic_arm.urdf: line 11: joint \"j4\": <mimic joint=\"j3\">: expected a joint with its own reading, "
+            "got a mimic joint (chains of mimic joints are not supported)");
+  const std::string bad_multiplier = Replace(kMimicArm, "multiplier=\"-1.25\"", "multiplier=\"x\"");
+  EXPECT_EQ(RobotModelFromUrdfText(bad_multiplier, "mimic_arm.urdf").message(),
+            "mimic_arm.urdf: line 10: joint \"j3\": <mimic multiplier>: expected 1 number, got \"x\"");
+  const std::string mimic = Replace(kTwoJoints, "<axis xyz=\"0 0 1\"/></joint>",
+                                    "<axis xyz=\"0 0 1\"/><mimic joint=\"j1\" multiplier=\"-1\"/></joint>");
+  EXPECT_TRUE(RobotModelFromUrdfText(mimic, "two.urdf", "camera").ok());
+  const StatusOr<RobotModel> coupled = RobotModelFromUrdfText(mimic, "two.urdf", "tool0");
+  ASSERT_TRUE(coupled.ok()) << coupled.message();
+  EXPECT_EQ(coupled->NumReadings(), 1);
 }
 
 TEST(UrdfRobotTest, ChainsOfMoreThanEightJointsAreRefused) {

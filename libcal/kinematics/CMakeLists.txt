@@ -7,6 +7,7 @@ robocal_add_module(NAME kinematics
     src/robot_model.cc
     src/kinematics.cc
     src/kinematics_jacobian.cc
+    src/joint_coupling.cc
     src/robot_io.cc
     src/serial_chain.cc
     src/dhhm_conversion.cc

@@ -175,6 +175,11 @@ StatusOr<MetrologyDataset> MetrologyDatasetFromJsonText(const std::string& text,
   if (dataset.robot.NumJoints() > kMaxJoints) {
     return root.Field("robot").Expected("a robot of at most " + std::to_string(kMaxJoints) + " joints");
   }
+  if (dataset.robot.Coupled()) {
+    return root.Field("robot").Expected(
+        "a robot without joint_coupling or mimic joints (metrology datasets carry joint angles; "
+        "coupled joints are read by robocal-dataset files, docs/kinematics.md \"Coupled joints\")");
+  }
   StatusOr<MetrologyConfig> sensor = ParseMetrologyConfig(root.Field("sensor").Value().dump());
   if (!sensor.ok()) return sensor.status().WithPrefix(path + ": ");
   dataset.sensor = std::move(sensor).value();

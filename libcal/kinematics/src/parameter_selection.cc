@@ -11,6 +11,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "robocal/joint_coupling.h"
 #include "robocal/kinematics.h"
 #include "robocal/parameter_name.h"
 
@@ -35,9 +36,19 @@ std::vector<std::vector<double>> RandomConfigurations(const RobotModel& robot, i
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), slide(-1.0, 1.0);
   std::vector<std::vector<double>> configurations(static_cast<size_t>(count));
   for (std::vector<double>& q : configurations) {
-    for (const NominalJoint& joint : robot.joints) {
-      q.push_back(joint.type == JointType::kRevolute ? angle(rng) : slide(rng));
+    if (!robot.Coupled()) {
+      for (const NominalJoint& joint : robot.joints) {
+        q.push_back(joint.type == JointType::kRevolute ? angle(rng) : slide(rng));
+      }
+      continue;
     }
+    // Coupled joints: random readings r, the angles q = C r + q0.
+    std::vector<double> readings;
+    for (int joint : robot.coupling.reading_joints) {
+      readings.push_back(robot.joints[static_cast<size_t>(joint)].type == JointType::kRevolute ? angle(rng)
+                                                                                              : slide(rng));
+    }
+    q = JointAnglesFromReadings(robot, readings);
   }
   return configurations;
 }

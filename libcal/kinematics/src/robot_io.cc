@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "robocal/file_io.h"
+#include "robocal/joint_coupling.h"
 #include "json_node.h"
 #include "robocal/share_files.h"
 #include "robot_io_json.h"
@@ -86,6 +87,81 @@ Status ReadJoint(const JsonNode& node, NominalJoint* joint) {
   return ReadLimits(node, joint);
 }
 
+// Unit of joint j's values in "<x>_deg" fields: deg (revolute) or mm (prismatic).
+double DisplayUnit(const NominalJoint& joint) {
+  return joint.type == JointType::kRevolute ? kDegree : 1e-3;
+}
+
+// "joint_coupling": {"matrix": [[C_11, ..., C_1m], ... n rows],
+//                    "reading_joints": [1-based joint of each reading],   (optional for m = n)
+//                    "offset_deg": [q0 in deg / mm] or "offset": [q0 in rad / m]}   (optional, 0)
+// for q = C r + q0 (docs/kinematics.md "Coupled joints").
+Status ReadJointCoupling(const JsonNode& node, RobotModel* robot) {
+  const int n = robot->NumJoints();
+  const std::string expected = "a coupling object {\"matrix\", \"reading_joints\", \"offset_deg\"}";
+  if (!node.IsObject()) return node.Expected(expected);
+  ROBOCAL_RETURN_IF_ERROR(node.ExpectObject({"matrix", "reading_joints", "offset_deg", "offset"}));
+  JointCoupling coupling;
+  const JsonNode matrix = node.Field("matrix");
+  const std::string expected_matrix = "an array of " + std::to_string(n) +
+                                      " rows (one per joint) of 1 to " + std::to_string(n) +
+                                      " numbers each (one per reading)";
+  if (!matrix.IsArray() || static_cast<int>(matrix.Size()) != n) return matrix.Expected(expected_matrix);
+  const JsonNode first = matrix.Element(0);
+  if (!first.IsArray() || first.Size() == 0 || static_cast<int>(first.Size()) > n) {
+    return first.Expected(expected_matrix);
+  }
+  const int m = static_cast<int>(first.Size());
+  for (int j = 0; j < n; ++j) {
+    const JsonNode row = matrix.Element(static_cast<size_t>(j));
+    if (!row.IsArray() || static_cast<int>(row.Size()) != m) {
+      return row.Expected("a row of " + std::to_string(m) + " numbers (one per reading, as row 1)");
+    }
+    std::vector<double> values;
+    ROBOCAL_RETURN_IF_ERROR(row.ReadNumberArray(m, &values));
+    coupling.matrix.insert(coupling.matrix.end(), values.begin(), values.end());
+  }
+  const JsonNode reading_joints = node.Field("reading_joints");
+  if (reading_joints.Exists()) {
+    std::vector<int> joints;
+    const std::string what = "an array of " + std::to_string(m) +
+                             " strictly increasing joint numbers 1 to " + std::to_string(n) +
+                             " (the joint whose type and unit each reading has)";
+    ROBOCAL_RETURN_IF_ERROR(reading_joints.ReadIntArray(m, 1, n, what, &joints));
+    for (int k = 0; k < m; ++k) {
+      if (k > 0 && joints[static_cast<size_t>(k)] <= joints[static_cast<size_t>(k - 1)]) {
+        return reading_joints.Expected(what);
+      }
+      coupling.reading_joints.push_back(joints[static_cast<size_t>(k)] - 1);
+    }
+  } else if (m == n) {
+    for (int k = 0; k < m; ++k) coupling.reading_joints.push_back(k);
+  } else {
+    return reading_joints.Expected("the joint (1 to " + std::to_string(n) + ") of each of the " +
+                                   std::to_string(m) + " readings, as the matrix has fewer columns than rows");
+  }
+  const JsonNode offset_deg = node.Field("offset_deg");
+  const JsonNode offset = node.Field("offset");
+  if (offset_deg.Exists() && offset.Exists()) {
+    return offset.Error("expected either offset_deg or offset (SI), not both");
+  }
+  coupling.offset.assign(static_cast<size_t>(n), 0.0);
+  if (offset_deg.Exists() || offset.Exists()) {
+    const JsonNode given = offset_deg.Exists() ? offset_deg : offset;
+    if (!given.IsArray() || static_cast<int>(given.Size()) != n) {
+      return given.Expected("an array of " + std::to_string(n) + " numbers (one per joint)");
+    }
+    ROBOCAL_RETURN_IF_ERROR(given.ReadNumberArray(n, &coupling.offset));
+    if (offset_deg.Exists()) {
+      for (int j = 0; j < n; ++j) coupling.offset[static_cast<size_t>(j)] *= DisplayUnit(robot->joints[static_cast<size_t>(j)]);
+    }
+  }
+  robot->coupling = std::move(coupling);
+  const std::string problem = JointCouplingProblem(*robot);
+  if (!problem.empty()) return matrix.Error(problem);
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<RobotModel> RobotModelFromJson(const nlohmann::json& value,
@@ -93,7 +169,7 @@ StatusOr<RobotModel> RobotModelFromJson(const nlohmann::json& value,
                                         const std::string& json_path) {
   const JsonNode root = JsonNode::At(value, json_path, file_for_messages);
   if (!root.IsObject()) return root.Expected("a robot object {\"name\", \"joints\"}");
-  ROBOCAL_RETURN_IF_ERROR(root.ExpectObject({"name", "description", "joints"}));
+  ROBOCAL_RETURN_IF_ERROR(root.ExpectObject({"name", "description", "joints", "joint_coupling"}));
   RobotModel robot;
   ROBOCAL_RETURN_IF_ERROR(root.Field("name").ReadString(&robot.name));
   const JsonNode description = root.Field("description");
@@ -109,6 +185,8 @@ StatusOr<RobotModel> RobotModelFromJson(const nlohmann::json& value,
     ROBOCAL_RETURN_IF_ERROR(ReadJoint(joints.Element(i), &nominal));
     robot.joints.push_back(nominal);
   }
+  const JsonNode coupling = root.Field("joint_coupling");
+  if (coupling.Exists()) ROBOCAL_RETURN_IF_ERROR(ReadJointCoupling(coupling, &robot));
   return robot;
 }
 
@@ -171,6 +249,22 @@ Json RobotJson(const RobotModel& robot) {
   Json value = Json::object();
   value["name"] = robot.name;
   value["joints"] = joints;
+  if (robot.Coupled()) {
+    const int n = robot.NumJoints(), m = robot.NumReadings();
+    Json matrix = Json::array();
+    for (int j = 0; j < n; ++j) {
+      Json row = Json::array();
+      for (int k = 0; k < m; ++k) row.push_back(robot.coupling.Factor(j, k));
+      matrix.push_back(row);
+    }
+    Json reading_joints = Json::array();
+    for (int joint : robot.coupling.reading_joints) reading_joints.push_back(joint + 1);
+    Json coupling = Json::object();
+    coupling["matrix"] = matrix;
+    coupling["reading_joints"] = reading_joints;
+    coupling["offset"] = robot.coupling.offset;  // SI: bit-exact
+    value["joint_coupling"] = coupling;
+  }
   return value;
 }
 

@@ -25,6 +25,7 @@ struct UrdfJoint {
   bool has_limits = false;
   double lower = 0.0, upper = 0.0;
   std::string mimicked;  // <mimic joint="..."> or ""
+  double mimic_multiplier = 1.0, mimic_offset = 0.0;  // the URDF defaults
 };
 
 // "<file>: line N: <what>: <message>".
@@ -136,6 +137,14 @@ Status ReadJoint(const XMLElement* element, const std::string& file, UrdfJoint* 
   }
   if (const XMLElement* mimic = element->FirstChildElement("mimic")) {
     ROBOCAL_RETURN_IF_ERROR(ReadName(mimic, "joint", Where(file, mimic, what + ": <mimic>"), &joint->mimicked));
+    if (mimic->Attribute("multiplier")) {
+      ROBOCAL_RETURN_IF_ERROR(ReadNumbers(mimic->Attribute("multiplier"), 1,
+                                          Where(file, mimic, what + ": <mimic multiplier>"), &joint->mimic_multiplier));
+    }
+    if (mimic->Attribute("offset")) {
+      ROBOCAL_RETURN_IF_ERROR(ReadNumbers(mimic->Attribute("offset"), 1,
+                                          Where(file, mimic, what + ": <mimic offset>"), &joint->mimic_offset));
+    }
   }
   return Status::Ok();
 }
@@ -151,6 +160,55 @@ StatusOr<std::vector<const UrdfJoint*>> ChainToTip(const std::map<std::string, U
     if (chain.size() > by_child.size()) return Status::Error("the joints form a cycle through link \"" + link + "\"");
   }
   return chain;
+}
+
+// The index in chain.joints of the joint a mimic joint follows: a moving
+// joint of the chain that is no mimic joint itself.
+Status FollowedJoint(const SerialChain& chain, const UrdfJoint& joint,
+                     const std::map<std::string, const UrdfJoint*>& by_name, const std::string& what, int* index) {
+  const std::string mimic = what + ": <mimic joint=\"" + joint.mimicked + "\">: ";
+  for (size_t k = 0; k < chain.joints.size(); ++k) {
+    if (chain.joints[k].name != joint.mimicked) continue;
+    if (!by_name.at(joint.mimicked)->mimicked.empty()) {
+      return Status::Error(mimic + "expected a joint with its own reading, got a mimic joint "
+                           "(chains of mimic joints are not supported)");
+    }
+    *index = static_cast<int>(k);
+    return Status::Ok();
+  }
+  return Status::Error(mimic + "expected a moving joint of the chain \"" + chain.root_link + "\" -> \"" +
+                       chain.tip_link + "\"" + (by_name.count(joint.mimicked) ? "" : " (no joint of this name)"));
+}
+
+// The coupling of the mimic joints (robot_model.h JointCoupling): the joints
+// with their own reading give the readings, in chain order; for those
+//   q_j = r_k   (C_jk = 1),
+// for a mimic joint j following joint i (reading k)
+//   q_j = multiplier * r_k + offset   (C_jk = multiplier, q0_j = offset).
+// No mimic joint: no coupling.
+JointCoupling CouplingFromMimics(const SerialChain& chain) {
+  JointCoupling coupling;
+  const int n = static_cast<int>(chain.joints.size());
+  std::vector<int> reading_of(static_cast<size_t>(n), -1);
+  for (int j = 0; j < n; ++j) {
+    if (chain.joints[static_cast<size_t>(j)].mimic_of >= 0) continue;
+    reading_of[static_cast<size_t>(j)] = coupling.NumReadings();
+    coupling.reading_joints.push_back(j);
+  }
+  const int m = coupling.NumReadings();
+  if (m == n) return JointCoupling();
+  coupling.matrix.assign(static_cast<size_t>(n * m), 0.0);
+  coupling.offset.assign(static_cast<size_t>(n), 0.0);
+  for (int j = 0; j < n; ++j) {
+    const ChainJoint& joint = chain.joints[static_cast<size_t>(j)];
+    if (joint.mimic_of < 0) {
+      coupling.matrix[static_cast<size_t>(j * m + reading_of[static_cast<size_t>(j)])] = 1.0;
+    } else {
+      coupling.matrix[static_cast<size_t>(j * m + reading_of[static_cast<size_t>(joint.mimic_of)])] = joint.mimic_multiplier;
+      coupling.offset[static_cast<size_t>(j)] = joint.mimic_offset;
+    }
+  }
+  return coupling;
 }
 
 }  // namespace
@@ -233,12 +291,9 @@ StatusOr<SerialChain> SerialChainFromUrdfText(const std::string& text, const std
   StatusOr<std::vector<const UrdfJoint*>> path = ChainToTip(by_child, chain.tip_link);
   if (!path.ok()) return path.status().WithPrefix(file + ": ");
   Rigid3d fixed = Rigid3d::Identity();  // fixed joints since the last moving joint
+  std::vector<std::pair<size_t, const UrdfJoint*>> mimics;  // (index in chain.joints, joint)
   for (const UrdfJoint* joint : *path) {
     const std::string what = file + ": line " + std::to_string(joint->line) + ": joint \"" + joint->name + "\"";
-    if (!joint->mimicked.empty()) {
-      return Status::Error(what + ": mimic joints are not supported (it follows joint \"" + joint->mimicked +
-                           "\"; robocal needs one reading per moving joint of the chain)");
-    }
     if (joint->type == "floating" || joint->type == "planar") {
       return Status::Error(what + ": expected a fixed, revolute, continuous or prismatic joint on the chain \"" +
                            chain.root_link + "\" -> \"" + chain.tip_link + "\", got " + joint->type);
@@ -253,10 +308,18 @@ StatusOr<SerialChain> SerialChainFromUrdfText(const std::string& text, const std
     moving.has_limits = joint->has_limits;
     moving.q_min = joint->lower;
     moving.q_max = joint->upper;
+    if (!joint->mimicked.empty()) mimics.emplace_back(chain.joints.size(), joint);
     chain.joints.push_back(moving);
     fixed = Rigid3d::Identity();
   }
   chain.T_last_tip = fixed;
+  for (const auto& [index, joint] : mimics) {
+    const std::string what = file + ": line " + std::to_string(joint->line) + ": joint \"" + joint->name + "\"";
+    ChainJoint& moving = chain.joints[index];
+    ROBOCAL_RETURN_IF_ERROR(FollowedJoint(chain, *joint, by_name, what, &moving.mimic_of));
+    moving.mimic_multiplier = joint->mimic_multiplier;
+    moving.mimic_offset = joint->mimic_offset;
+  }
   if (chain.joints.empty() || chain.joints.size() > static_cast<size_t>(kMaxJoints)) {
     return Status::Error(file + ": the chain \"" + chain.root_link + "\" -> \"" + chain.tip_link + "\" has " +
                          std::to_string(chain.joints.size()) + " moving joints: expected 1 to " +
@@ -274,6 +337,7 @@ StatusOr<RobotModel> RobotModelFromUrdfText(const std::string& text, const std::
   RobotModel robot;
   robot.name = chain->name;
   robot.joints = std::move(joints).value();
+  robot.coupling = CouplingFromMimics(*chain);
   return robot;
 }
 

@@ -7,6 +7,7 @@
 
 #include "dataset_internal.h"
 #include "robocal/file_io.h"
+#include "robocal/joint_coupling.h"
 
 namespace robocal {
 namespace {
@@ -135,12 +136,13 @@ json FlangePoseToJson(const Rigid3d& T_b_t) {
           {"gamma_deg", pose[kPoseGamma] / kDegree}};
 }
 
-StatusOr<json> CaptureToJson(const Capture& capture, const std::filesystem::path& folder,
-                             const std::string& where) {
+StatusOr<json> CaptureToJson(const Capture& capture, const RobotModel& robot,
+                             const std::filesystem::path& folder, const std::string& where) {
   json object = json::object();
   ROBOCAL_CHECK(capture.joints.has_value() != capture.T_b_t.has_value(),
                 where << ": exactly one of joints and T_b_t must be set");
-  if (capture.joints) object["joints"] = *capture.joints;
+  // The controller's readings r (q itself without coupling: bit-exact).
+  if (capture.joints) object["joints"] = ReadingsFromJointAngles(robot, *capture.joints);
   if (capture.T_b_t) object["flange_pose"] = FlangePoseToJson(*capture.T_b_t);
   if (capture.time_s) object["time_s"] = *capture.time_s;
 
@@ -183,7 +185,7 @@ Status SaveDataset(const Dataset& dataset, const std::string& path) {
     for (size_t k = 0; k < station.captures.size(); ++k) {
       const std::string where = path + ": stations[" + std::to_string(l) + "].captures[" +
                                 std::to_string(k) + "]";
-      StatusOr<json> capture = CaptureToJson(station.captures[k], folder, where);
+      StatusOr<json> capture = CaptureToJson(station.captures[k], dataset.robot, folder, where);
       if (!capture.ok()) return capture.status();
       captures.push_back(*capture);
     }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dataset_internal.h"
+#include "robocal/joint_coupling.h"
 
 namespace robocal::internal {
 namespace {
@@ -42,9 +43,10 @@ std::string Listed(const std::vector<std::string>& keys) {
 }
 
 // joints_deg: revolute joints in degrees, prismatic joints in millimetres;
-// joints: SI (rad, m).
-Status ReadJoints(const JsonNode& node, bool in_degrees, const RobotModel& robot,
-                  std::vector<double>* joints) {
+// joints: SI (rad, m). Without coupling the readings are the joint angles and
+// each must lie within its joint's limits.
+Status ReadUncoupledJoints(const JsonNode& node, bool in_degrees, const RobotModel& robot,
+                           std::vector<double>* joints) {
   const int n = robot.NumJoints();
   if (!node.IsArray() || static_cast<int>(node.Size()) != n) {
     return node.Expected("an array of " + std::to_string(n) + " numbers (robot " + robot.name +
@@ -66,6 +68,47 @@ Status ReadJoints(const JsonNode& node, bool in_degrees, const RobotModel& robot
     }
   }
   return Status::Ok();
+}
+
+// Coupled joints (docs/kinematics.md "Coupled joints"): the m readings r
+// (reading k in the unit of joint reading_joints[k]) become the model's joint
+// angles q = C r + q0, each within its joint's limits.
+Status ReadCoupledJoints(const JsonNode& node, bool in_degrees, const RobotModel& robot,
+                         std::vector<double>* joints) {
+  const int n = robot.NumJoints(), m = robot.NumReadings();
+  if (!node.IsArray() || static_cast<int>(node.Size()) != m) {
+    return node.Expected("an array of " + std::to_string(m) + " numbers (robot " + robot.name + " has " +
+                         std::to_string(m) + " joint readings for its " + std::to_string(n) +
+                         " coupled joints)");
+  }
+  std::vector<double> readings;
+  ROBOCAL_RETURN_IF_ERROR(node.ReadNumberArray(m, &readings));
+  for (int k = 0; k < m; ++k) {
+    const bool revolute = robot.joints[robot.coupling.reading_joints[k]].type == JointType::kRevolute;
+    if (in_degrees) readings[k] *= revolute ? kDegree : kMillimetre;
+  }
+  *joints = JointAnglesFromReadings(robot, readings);
+  for (int i = 0; i < n; ++i) {
+    const bool revolute = robot.joints[i].type == JointType::kRevolute;
+    const double unit = in_degrees ? (revolute ? kDegree : kMillimetre) : 1.0;
+    const std::string unit_name = in_degrees ? (revolute ? " deg" : " mm") : (revolute ? " rad" : " m");
+    const auto [q_min, q_max] = JointLimits(robot.joints[i]);
+    if ((*joints)[i] < q_min || (*joints)[i] > q_max) {
+      std::ostringstream limits;
+      limits << "readings whose joint angle q" << i + 1 << " = (C r + q0)_" << i + 1 << " = "
+             << (*joints)[i] / unit << unit_name << " lies within its limits [" << q_min / unit << ", "
+             << q_max / unit << "]" << unit_name << " (robot " << robot.name << ")";
+      return node.Expected(limits.str());
+    }
+  }
+  return Status::Ok();
+}
+
+// The joint angles of a capture from its readings (joints_deg or joints).
+Status ReadJoints(const JsonNode& node, bool in_degrees, const RobotModel& robot,
+                  std::vector<double>* joints) {
+  if (robot.Coupled()) return ReadCoupledJoints(node, in_degrees, robot, joints);
+  return ReadUncoupledJoints(node, in_degrees, robot, joints);
 }
 
 // flange_pose: T_b_t as {tx, ty, tz (m), alpha_deg, beta_deg, gamma_deg},

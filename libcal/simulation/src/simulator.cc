@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "robocal/model_inverse_kinematics.h"
+#include "robocal/joint_coupling.h"
 #include "robocal/kinematics.h"
 #include "robocal/parameter_selection.h"
 #include "simulation_internal.h"
@@ -236,6 +237,10 @@ Status DrawStationPoses(const Scenario& scenario, const SimulationOptions& optio
         for (int i = 0; i < num_joints; ++i) {
           if (truth.robot.joints[i].type == JointType::kRevolute) (*joints)[i] = WrapAngle((*joints)[i]);
         }
+        // Coupled joints: the angles of the readings r = C^+ (q - q0) the
+        // controller reports, q = C r + q0 (q unchanged for a square C, up to
+        // rounding; a mimic joint follows its joint, the reached pose below).
+        *joints = ReachableJointAngles(truth.robot, *joints);
         // The sensor pose the true robot actually reaches (equal up to the IK tolerance).
         const Rigid3d T_s_w_reached = SensorFromWorld(T_s_t, truth.T_b_t(*joints), T_b_w);
         Capture capture;

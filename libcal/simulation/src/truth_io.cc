@@ -4,6 +4,7 @@
 
 #include "json_node.h"
 #include "robocal/file_io.h"
+#include "robocal/joint_coupling.h"
 #include "robocal/parameter_blocks.h"
 #include "robocal/parameter_name.h"
 
@@ -56,7 +57,10 @@ std::string TruthJson(const Simulation& simulation, const Scenario& scenario,
   nlohmann::json captures = nlohmann::json::array();
   for (const SimulatedCapture& capture : simulation.captures) {
     std::vector<double> joints_deg;
-    for (double q : capture.joints) joints_deg.push_back(q * 180.0 / M_PI);
+    // The readings, as in the dataset (the joint angles without coupling).
+    for (double r : ReadingsFromJointAngles(simulation.truth.robot, capture.joints)) {
+      joints_deg.push_back(r * 180.0 / M_PI);
+    }
     captures.push_back({{"station", capture.station},
                         {"joints_deg", joints_deg},
                         {"tilt_deg", capture.tilt * 180.0 / M_PI},

@@ -33,11 +33,33 @@ struct NominalJoint {
 // The limits a reading of `joint` must lie in: its own, or the default.
 std::pair<double, double> JointLimits(const NominalJoint& joint);
 
+// Coupled joints (docs/kinematics.md "Coupled joints"): the model's joint
+// angles q (n, one per joint of the chain, rad or m) from the controller's
+// readings r (m <= n, the values a dataset's captures carry):
+//   q = C r + q0,   C an n x m matrix of rank m, q0 an n-vector.
+// Reading k has the type and unit of joint reading_joints[k] (deg / mm in
+// joints_deg). No coupling (an empty matrix): q = r, m = n.
+struct JointCoupling {
+  std::vector<double> matrix;       // C, n x m, row-major
+  std::vector<double> offset;       // q0, n entries (SI)
+  std::vector<int> reading_joints;  // m strictly increasing joint indices (0-based)
+
+  bool Empty() const { return matrix.empty(); }
+  int NumReadings() const { return static_cast<int>(reading_joints.size()); }
+  double Factor(int joint, int reading) const {
+    return matrix[static_cast<size_t>(joint * NumReadings() + reading)];
+  }
+};
+
 struct RobotModel {
   std::string name;
   std::vector<NominalJoint> joints;
+  JointCoupling coupling;  // empty = readings are the joint angles
 
   int NumJoints() const { return static_cast<int>(joints.size()); }
+  bool Coupled() const { return !coupling.Empty(); }
+  // m: the readings per capture (NumJoints() without coupling).
+  int NumReadings() const { return Coupled() ? coupling.NumReadings() : NumJoints(); }
   int NumRevolute() const;
   int NumPrismatic() const;
 };

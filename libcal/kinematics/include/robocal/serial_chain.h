@@ -27,6 +27,13 @@ struct ChainJoint {
   bool has_limits = false;  // limits of the reading q (rad or m)
   double q_min = 0.0;
   double q_max = 0.0;
+  // A URDF mimic joint (<mimic joint multiplier offset>) has no reading of
+  // its own: q = mimic_multiplier * q_{mimic_of} + mimic_offset (rad or m),
+  // mimic_of the index of the followed moving joint in SerialChain::joints;
+  // -1 for a joint with its own reading.
+  int mimic_of = -1;
+  double mimic_multiplier = 1.0;
+  double mimic_offset = 0.0;
 };
 
 struct SerialChain {

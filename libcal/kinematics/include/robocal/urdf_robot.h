@@ -8,7 +8,11 @@
 // child) to the tip link (given, or the tree's one leaf). Fixed joints are
 // folded into their neighbours; revolute, continuous and prismatic joints
 // become the robot's joints (1 to kMaxJoints), revolute and prismatic with
-// their <limit>. A mimic, floating or planar joint on the chain is refused.
+// their <limit>. A floating or planar joint on the chain is refused. A mimic
+// joint <mimic joint="j" multiplier="m" offset="o"/> of the chain has no
+// reading: q = m q_j + o (o in rad or m), the robot's joint coupling
+// (robot_model.h JointCoupling, docs/kinematics.md "Coupled joints"); it must
+// follow a moving joint of the chain that is no mimic joint itself.
 // The chain is then converted to the nominal DHHM model (dhhm_conversion.h).
 // Every error is one line naming the file, the line, the element and the
 // expectation, e.g.

@@ -1,0 +1,77 @@
+// Zero-noise recovery with coupled joints (docs/kinematics.md "Coupled
+// joints"): the paper's camera cell with the UR5e's controller reporting J3
+// relative to J2 (q3 = r3 - r2, the parallelogram convention). The simulator
+// writes readings, the dataset is saved and loaded (readings -> angles) and
+// calibrated: every estimated parameter comes back to 1e-9.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "dataset_test_util.h"
+#include "robocal/calibration.h"
+#include "robocal/camera_calibration.h"
+#include "robocal/dataset.h"
+#include "robocal/joint_coupling.h"
+#include "robocal/robot_io.h"
+#include "robocal/simulator.h"
+#include "support/parameter_errors.h"
+
+namespace robocal {
+namespace {
+
+// q = C r with C = I but C_32 = -1: q3 = r3 - r2.
+JointCoupling ParallelogramCoupling(int n) {
+  JointCoupling coupling;
+  coupling.matrix.assign(static_cast<size_t>(n * n), 0.0);
+  for (int j = 0; j < n; ++j) coupling.matrix[static_cast<size_t>(j * n + j)] = 1.0;
+  coupling.matrix[static_cast<size_t>(2 * n + 1)] = -1.0;
+  coupling.offset.assign(static_cast<size_t>(n), 0.0);
+  for (int k = 0; k < n; ++k) coupling.reading_joints.push_back(k);
+  return coupling;
+}
+
+TEST(CoupledRobotRecovery, ParallelogramCoupledArmRecoversTheTruthWithoutNoise) {
+  Scenario scenario = LoadDefaultScenario().value();
+  scenario.robot.coupling = ParallelogramCoupling(scenario.robot.NumJoints());
+  ASSERT_EQ(JointCouplingProblem(scenario.robot), "");
+  scenario.robot_file.clear();
+  SimulationOptions options;
+  options.seed = 5;
+  options.noise_px = 0.0;
+  options.poses = 12;
+  const StatusOr<Simulation> simulation = Simulate(scenario, options);
+  ASSERT_TRUE(simulation.ok()) << simulation.message();
+
+  // Through the file: the captures carry readings r3 = q3 + q2.
+  const std::string path = (dataset_test::ScratchFolder() / "dataset.json").string();
+  ASSERT_TRUE(SaveDataset(simulation->dataset, path).ok());
+  const nlohmann::json document = dataset_test::ReadJsonFile(path);
+  const std::vector<double>& q = *simulation->dataset.stations[0].captures[0].joints;
+  const nlohmann::json& r = document["stations"][0]["captures"][0]["joints"];
+  EXPECT_NEAR(r[2].get<double>(), q[2] + q[1], 1e-15);
+  StatusOr<Dataset> dataset = LoadDataset(path);
+  ASSERT_TRUE(dataset.ok()) << dataset.message();
+  ASSERT_TRUE(dataset->robot.Coupled());
+
+  StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&*dataset, CameraCalibrationJob());
+  ASSERT_TRUE(run.ok()) << run.message();
+  SystemState truth = simulation->truth;
+  double worst = 0.0;
+  std::string worst_name;
+  int offsets = 0;
+  for (const ParameterEstimate& estimate : run->result.parameters) {
+    if (!estimate.estimated) continue;
+    if (estimate.name.rfind("joint", 0) == 0) ++offsets;
+    const double error = std::abs(estimate.value - *FindNamedValue(estimate.name, &truth));
+    if (error > worst) worst = error, worst_name = estimate.name;
+  }
+  std::printf("UR5e with q3 = r3 - r2 (seed %llu): %d offsets estimated, rms %.2e px, largest |estimate - truth| "
+              "%.2e (%s)\n",
+              static_cast<unsigned long long>(options.seed), offsets, run->result.rms_px, worst, worst_name.c_str());
+  EXPECT_EQ(offsets, 18);
+  EXPECT_LT(worst, 1e-9) << worst_name;
+}
+
+}  // namespace
+}  // namespace robocal
