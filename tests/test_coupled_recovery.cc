@@ -13,6 +13,7 @@
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
 #include "robocal/joint_coupling.h"
+#include "robocal/plugin_context.h"
 #include "robocal/robot_io.h"
 #include "robocal/simulator.h"
 #include "support/parameter_errors.h"

@@ -24,7 +24,11 @@ std::string Summary(const Dataset& dataset) {
   if (dataset.robot.NumJoints() > 0) {
     text << "  robot:    " << dataset.robot.name << ", " << dataset.robot.NumJoints()
          << " joints (" << dataset.robot.NumRevolute() << " revolute, "
-         << dataset.robot.NumPrismatic() << " prismatic)\n";
+         << dataset.robot.NumPrismatic() << " prismatic)"
+         << (dataset.robot.Coupled()
+                 ? ", coupled: " + std::to_string(dataset.robot.NumReadings()) + " readings, q = C r + q0"
+                 : std::string())
+         << "\n";
     text << "  offsets:  "
          << ParameterSelectionReport(dataset.robot, SelectEstimatedOffsets(dataset.robot)) << "\n";
   } else {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Robots from URDF on the command line (docs/kinematics.md "Robots from
 # URDF", docs/dataset-format.md "Robot"): a dataset whose robot is a URDF
-# with a mimic joint on its chain is refused in one line naming the file, the
-# joint and why (validate and calibrate, exit 2); a scenario whose robot is
+# with a mimic joint on its chain is a coupled robot: its captures carry one
+# reading less, and the wrong count is refused in one line naming the file and
+# the field (validate and calibrate, exit 2); a scenario whose robot is
 # {"urdf": ..., "tip_link": ...} simulates, and the dataset calibrates
 # noise-free to sub-micropixel residuals; a URDF given as "arm.urdf" beside the
 # dataset is read, and the several-leaves error shows the object form.
@@ -21,7 +22,7 @@ cat > "$work/coupled.urdf" <<'XML'
     <limit lower="-3" upper="3" effort="1" velocity="1"/><mimic joint="j1" multiplier="-1"/></joint>
 </robot>
 XML
-write_dataset() {  # $1 file, $2 robot JSON
+write_dataset() {  # $1 file, $2 robot JSON, $3 joints_deg (default [10, -20])
   cat > "$1" <<JSON
 {
   "format": "robocal-dataset",
@@ -31,22 +32,28 @@ write_dataset() {  # $1 file, $2 robot JSON
              "start": {"c": 0.008, "kappa": 0, "sx": 5.2e-6, "sy": 5.2e-6, "cx": 640, "cy": 512}},
   "target": {"control_points": [[0, 0, 0, 0], [1, 0.04, 0, 0], [2, 0, 0.04, 0]]},
   "stations": [{"captures": [
-    {"joints_deg": [10, -20], "points": [[0, 516.9, 635.1], [1, 640.0, 635.1], [2, 516.9, 512.6]]}
+    {"joints_deg": ${3:-[10, -20]}, "points": [[0, 516.9, 635.1], [1, 640.0, 635.1], [2, 516.9, 512.6]]}
   ]}]
 }
 JSON
 }
+# The mimic joint is a coupling (q2 = -q1): the captures carry one reading.
+# Two readings are refused in one line by validate and calibrate; one validates.
 write_dataset "$work/mimic.json" '"coupled.urdf"'
-mimic_line='coupled.urdf: line 5: joint "j2": mimic joints are not supported \(it follows joint "j1"; robocal needs one reading per moving joint of the chain\)'
+mimic_line='stations\[0\]\.captures\[0\]\.joints_deg: expected an array of 1 number \(robot coupled has 1 joint reading for its 2 coupled joints\), got an array of 2 elements'
 for command in validate calibrate; do
   args=("$work/mimic.json")
   [[ "$command" == calibrate ]] && args+=(-o "$work/out/result.json" --quiet)
   expect_fail 2 "mimic_$command" "$robocal" "$command" "${args[@]}"
-  expect_grep "mimic.json: robot: .*$mimic_line$" "$work/mimic_$command.err" "mimic refused by $command"
+  expect_grep "mimic.json: $mimic_line$" "$work/mimic_$command.err" "mimic: wrong reading count refused by $command"
   lines=$(wc -l < "$work/mimic_$command.err")
   [[ "$lines" -eq 1 ]] || fail "mimic $command: $lines lines on stderr, expected 1: $(cat "$work/mimic_$command.err")"
 done
 [[ ! -e "$work/out/result.json" ]] || fail "refused calibrate wrote a result"
+write_dataset "$work/mimic_ok.json" '"coupled.urdf"' '[10]'
+expect_ok mimic_ok "$robocal" validate "$work/mimic_ok.json" --no-plugin-check
+expect_grep 'robot: +coupled, 2 joints \(2 revolute, 0 prismatic\), coupled: 1 readings, q = C r \+ q0' \
+  "$work/mimic_ok.out" "validate shows the coupled URDF robot"
 
 # Without the mimic the same file is a 2-joint robot; with a second leaf the
 # error names the leaves, and the object form picks the tip.

@@ -1,6 +1,7 @@
 #include "robocal/joint_coupling.h"
 
 #include <cmath>
+#include <sstream>
 
 #include <Eigen/Dense>
 
@@ -86,8 +87,10 @@ std::string JointCouplingProblem(const RobotModel& robot) {
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(CouplingMatrix(robot));
   const Eigen::VectorXd& sigma = svd.singularValues();
   if (!(sigma(m - 1) > kRankTolerance * sigma(0))) {
-    return "expected a " + size + " matrix of rank " + std::to_string(m) +
-           " (every reading identifiable), got one with singular values down to " + std::to_string(sigma(m - 1));
+    std::ostringstream text;
+    text << "expected a " << size << " matrix of rank " << m
+         << " (every reading identifiable), got one with singular values down to " << sigma(m - 1);
+    return text.str();
   }
   return "";
 }

@@ -130,7 +130,8 @@ Status ReadJointCoupling(const JsonNode& node, RobotModel* robot) {
     ROBOCAL_RETURN_IF_ERROR(reading_joints.ReadIntArray(m, 1, n, what, &joints));
     for (int k = 0; k < m; ++k) {
       if (k > 0 && joints[static_cast<size_t>(k)] <= joints[static_cast<size_t>(k - 1)]) {
-        return reading_joints.Expected(what);
+        return reading_joints.Error("expected " + what + ", got joint " + std::to_string(joints[static_cast<size_t>(k)]) +
+                                    " after joint " + std::to_string(joints[static_cast<size_t>(k - 1)]));
       }
       coupling.reading_joints.push_back(joints[static_cast<size_t>(k)] - 1);
     }

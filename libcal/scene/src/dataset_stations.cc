@@ -77,8 +77,9 @@ Status ReadCoupledJoints(const JsonNode& node, bool in_degrees, const RobotModel
                          std::vector<double>* joints) {
   const int n = robot.NumJoints(), m = robot.NumReadings();
   if (!node.IsArray() || static_cast<int>(node.Size()) != m) {
-    return node.Expected("an array of " + std::to_string(m) + " numbers (robot " + robot.name + " has " +
-                         std::to_string(m) + " joint readings for its " + std::to_string(n) +
+    const std::string readings = std::to_string(m) + (m == 1 ? " number" : " numbers");
+    return node.Expected("an array of " + readings + " (robot " + robot.name + " has " + std::to_string(m) +
+                         (m == 1 ? " joint reading" : " joint readings") + " for its " + std::to_string(n) +
                          " coupled joints)");
   }
   std::vector<double> readings;
