@@ -74,5 +74,51 @@ TEST(CoupledRobotRecovery, ParallelogramCoupledArmRecoversTheTruthWithoutNoise) 
   EXPECT_LT(worst, 1e-9) << worst_name;
 }
 
+// Fewer readings than joints (a mimic joint): the UR5e's joint 5 follows
+// joint 4, q5 = 0.5 q4 + 0.2 (5 readings). The simulator takes the angles of
+// the nearest readings and observes the pose they reach; the selection comes
+// from random readings; noise-free, every estimated parameter comes back.
+TEST(CoupledRobotRecovery, MimicCoupledArmRecoversTheTruthWithoutNoise) {
+  Scenario scenario = LoadDefaultScenario().value();
+  const int n = scenario.robot.NumJoints();
+  JointCoupling coupling;
+  coupling.reading_joints = {0, 1, 2, 3, 5};
+  coupling.matrix.assign(static_cast<size_t>(n * 5), 0.0);
+  for (int k = 0; k < 5; ++k) coupling.matrix[static_cast<size_t>(coupling.reading_joints[k] * 5 + k)] = 1.0;
+  coupling.matrix[static_cast<size_t>(4 * 5 + 3)] = 0.5;
+  coupling.offset.assign(static_cast<size_t>(n), 0.0);
+  coupling.offset[4] = 0.2;
+  scenario.robot.coupling = coupling;
+  ASSERT_EQ(JointCouplingProblem(scenario.robot), "");
+  scenario.robot_file.clear();
+  SimulationOptions options;
+  options.seed = 5;
+  options.noise_px = 0.0;
+  options.poses = 12;
+  const StatusOr<Simulation> simulation = Simulate(scenario, options);
+  ASSERT_TRUE(simulation.ok()) << simulation.message();
+  const std::string path = (dataset_test::ScratchFolder() / "dataset.json").string();
+  ASSERT_TRUE(SaveDataset(simulation->dataset, path).ok());
+  StatusOr<Dataset> dataset = LoadDataset(path);
+  ASSERT_TRUE(dataset.ok()) << dataset.message();
+  EXPECT_EQ(dataset->robot.NumReadings(), 5);
+  StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&*dataset, CameraCalibrationJob());
+  ASSERT_TRUE(run.ok()) << run.message();
+  SystemState truth = simulation->truth;
+  double worst = 0.0;
+  std::string worst_name;
+  int offsets = 0;
+  for (const ParameterEstimate& estimate : run->result.parameters) {
+    if (!estimate.estimated) continue;
+    if (estimate.name.rfind("joint", 0) == 0) ++offsets;
+    const double error = std::abs(estimate.value - *FindNamedValue(estimate.name, &truth));
+    if (error > worst) worst = error, worst_name = estimate.name;
+  }
+  std::printf("UR5e with q5 = 0.5 q4 + 0.2 (seed %llu): %d offsets estimated, rms %.2e px, largest |estimate - truth| "
+              "%.2e (%s)\n",
+              static_cast<unsigned long long>(options.seed), offsets, run->result.rms_px, worst, worst_name.c_str());
+  EXPECT_LT(worst, 1e-9) << worst_name;
+}
+
 }  // namespace
 }  // namespace robocal

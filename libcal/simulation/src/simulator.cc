@@ -243,6 +243,12 @@ Status DrawStationPoses(const Scenario& scenario, const SimulationOptions& optio
         *joints = ReachableJointAngles(truth.robot, *joints);
         // The sensor pose the true robot actually reaches (equal up to the IK tolerance).
         const Rigid3d T_s_w_reached = SensorFromWorld(T_s_t, truth.T_b_t(*joints), T_b_w);
+        // Fewer readings than joints: the reached pose must still see the object.
+        if (truth.robot.NumReadings() < num_joints &&
+            (PlateTilt(T_s_w_reached) > scenario.poses.max_tilt || !visible(T_s_w_reached))) {
+          ++refused.visibility;
+          continue;
+        }
         Capture capture;
         capture.joints = *joints;
         SimulatedCapture simulated;
