@@ -1,6 +1,8 @@
 // DHHM forward kinematics (paper Section 3.2, eqs. 5-13).
 //
 // Joint readings are SI: rad for revolute joints, m for prismatic joints.
+// They are the model's joint angles q; for a robot with coupled joints the
+// controller's readings r become q = C r + q0 first (joint_coupling.h).
 // Offsets are laid out as in robot_model.h (five per joint).
 #pragma once
 

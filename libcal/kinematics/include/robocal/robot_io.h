@@ -6,6 +6,8 @@
 //
 // Lengths in m; angles in degrees under "<x>_deg" or in rad under "<x>"
 // (one of the two, theta and alpha required, beta optional = 0).
+// Optional "joint_coupling": {"matrix", "reading_joints", "offset_deg"}, the
+// coupled joints q = C r + q0 (robot_model.h JointCoupling).
 // Every error names the file, the JSON path and what was expected, e.g.
 //   "ur5e.json: joints[2].alpha_deg: expected a number, got the string \"90\"".
 // (The nlohmann-json overload for inline robots lives in src/robot_io_json.h.)
