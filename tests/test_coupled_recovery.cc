@@ -32,6 +32,15 @@ JointCoupling ParallelogramCoupling(int n) {
   return coupling;
 }
 
+// How many of the estimated parameters are joint parameters.
+int EstimatedJointParameters(const CalibrationResult& result) {
+  int count = 0;
+  for (const ParameterEstimate& estimate : result.parameters) {
+    count += estimate.estimated && estimate.name.rfind("joint", 0) == 0 ? 1 : 0;
+  }
+  return count;
+}
+
 TEST(CoupledRobotRecovery, ParallelogramCoupledArmRecoversTheTruthWithoutNoise) {
   Scenario scenario = LoadDefaultScenario().value();
   scenario.robot.coupling = ParallelogramCoupling(scenario.robot.NumJoints());
@@ -57,16 +66,9 @@ TEST(CoupledRobotRecovery, ParallelogramCoupledArmRecoversTheTruthWithoutNoise) 
 
   StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&*dataset, CameraCalibrationJob());
   ASSERT_TRUE(run.ok()) << run.message();
-  SystemState truth = simulation->truth;
-  double worst = 0.0;
   std::string worst_name;
-  int offsets = 0;
-  for (const ParameterEstimate& estimate : run->result.parameters) {
-    if (!estimate.estimated) continue;
-    if (estimate.name.rfind("joint", 0) == 0) ++offsets;
-    const double error = std::abs(estimate.value - *FindNamedValue(estimate.name, &truth));
-    if (error > worst) worst = error, worst_name = estimate.name;
-  }
+  const double worst = testing::MaxParameterError(run->result, simulation->truth, &worst_name);
+  const int offsets = EstimatedJointParameters(run->result);
   std::printf("UR5e with q3 = r3 - r2 (seed %llu): %d offsets estimated, rms %.2e px, largest |estimate - truth| "
               "%.2e (%s)\n",
               static_cast<unsigned long long>(options.seed), offsets, run->result.rms_px, worst, worst_name.c_str());
@@ -104,16 +106,9 @@ TEST(CoupledRobotRecovery, MimicCoupledArmRecoversTheTruthWithoutNoise) {
   EXPECT_EQ(dataset->robot.NumReadings(), 5);
   StatusOr<CameraCalibrationRun> run = RunCameraCalibration(&*dataset, CameraCalibrationJob());
   ASSERT_TRUE(run.ok()) << run.message();
-  SystemState truth = simulation->truth;
-  double worst = 0.0;
   std::string worst_name;
-  int offsets = 0;
-  for (const ParameterEstimate& estimate : run->result.parameters) {
-    if (!estimate.estimated) continue;
-    if (estimate.name.rfind("joint", 0) == 0) ++offsets;
-    const double error = std::abs(estimate.value - *FindNamedValue(estimate.name, &truth));
-    if (error > worst) worst = error, worst_name = estimate.name;
-  }
+  const double worst = testing::MaxParameterError(run->result, simulation->truth, &worst_name);
+  const int offsets = EstimatedJointParameters(run->result);
   std::printf("UR5e with q5 = 0.5 q4 + 0.2 (seed %llu): %d offsets estimated, rms %.2e px, largest |estimate - truth| "
               "%.2e (%s)\n",
               static_cast<unsigned long long>(options.seed), offsets, run->result.rms_px, worst, worst_name.c_str());
