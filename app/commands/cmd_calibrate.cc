@@ -136,10 +136,10 @@ CalibrationJob JobOf(const CalibrateArguments& args, const std::string& fingerpr
   job.dataset_fingerprint = fingerprint;
   job.camera.bias_correction = !args.no_bias_correction;
   job.camera.correct_pre_extracted = args.correct_pre_extracted;
-  job.camera.outlier_rejection.enabled = !args.no_outlier_rejection;
-  job.camera.outlier_rejection.alpha = args.outlier_alpha;
-  job.camera.outlier_rejection.capture_alpha = args.capture_alpha;
-  job.camera.outlier_rejection.sigma0_warning_alpha = args.sigma0_warning_alpha;
+  job.outlier_rejection.enabled = !args.no_outlier_rejection;
+  job.outlier_rejection.alpha = args.outlier_alpha;
+  job.outlier_rejection.capture_alpha = args.capture_alpha;
+  job.outlier_rejection.sigma0_warning_alpha = args.sigma0_warning_alpha;
   ParseScanPointRule(args.point_selection, &job.scan.options.selection.rule);  // checked by CLI11
   return job;
 }
@@ -175,9 +175,7 @@ void RunKindCalibrate(const SensorKindEntry& kind, const CalibrateArguments& arg
     for (const std::string& note : run->result.notes) std::cout << note << "\n";
   }
   WriteCalibration(run->result, args.dataset, args, [&] {
-    StagedFolder staged(args.report_dir);
-    ThrowIfError(WriteStagedFiles(staged, run->report_files), kExitFailure);
-    ThrowIfError(staged.Commit(), kExitFailure);
+    WriteReport({args.output, args.report_dir, args.dataset, "", args.quiet, false});
   });
 }
 
@@ -210,7 +208,7 @@ void RunCalibrate(const CalibrateArguments& args) {
     for (const std::string& note : run->InitializationNotes()) std::cout << note << "\n";
     for (const std::string& note : result.notes) std::cout << note << "\n";
     PrintSummary(result, run->NumAdjustedCaptures());
-    if (run->camera && job.camera.outlier_rejection.enabled) {
+    if (run->camera && job.outlier_rejection.enabled) {
       std::cout << "gross errors: " << result.rejected_points.size() << " point(s), "
                 << result.rejected_captures.size() << " capture(s) rejected\n";
     }

@@ -28,6 +28,7 @@
 #include "robocal/discovery.h"
 #include "robocal/discovery_io.h"
 #include "robocal/effect_library.h"
+#include "robocal/fingerprint.h"
 #include "robocal/holdout_split.h"
 #include "robocal/image_observations.h"
 #include "robocal/nominal_model.h"
@@ -114,6 +115,7 @@ void RunScanDiscover(const DiscoverArguments& args, const Dataset& dataset,
     throw CommandError(stage == PipelineStage::kInput ? kExitBadInput : kExitFailure,
                        "discover: " + run.message());
   }
+  run->report.final_result.dataset_fingerprint = DatasetFingerprint(dataset);
   const DiscoveryReport& report = run->report;
   ThrowIfError(WriteFileAtomically(staged->path() + "/discovery.json",
                                    ScanDiscoveryJson(*run, dataset.path, holdout, options)));
@@ -157,8 +159,10 @@ void RunKindDiscover(const SensorKindEntry& kind, const DiscoverArguments& args,
     if (!args.quiet) std::cerr << line << std::endl;
   };
   PipelineStage stage = PipelineStage::kInput;
-  const StatusOr<KindDiscovery> run = kind.discover(request, &stage);
+  StatusOr<KindDiscovery> run = kind.discover(request, &stage);
   if (!run.ok()) throw CommandError(ExitCodeOfStage(stage), "discover: " + run.message());
+  run->final_result.dataset_fingerprint =
+      ValueOrThrow(FingerprintOfFiles({args.dataset}), kExitBadInput);
   StagedFolder staged(args.output);  // written as a whole (staged_folder.h)
   ThrowIfError(WriteStagedFiles(staged, {{"discovery.json", run->discovery_json}}), kExitFailure);
   ThrowIfError(WriteCalibrationResult(run->final_result, args.dataset, staged.path() + "/result.json"),
@@ -216,6 +220,7 @@ void RunDiscover(const DiscoverArguments& args) {
   PipelineStage stage = PipelineStage::kInput;
   StatusOr<DatasetDiscovery> run = DiscoverOnDataset(&dataset, holdout, options, job, say, &stage);
   if (!run.ok()) throw CommandError(ExitCodeOfStage(stage), "discover: " + run.message());
+  run->report.final_result.dataset_fingerprint = DatasetFingerprint(dataset);
   const DiscoveryReport* report = &run->report;
   report::DiscoveryFigureInput figures;
   figures.report = report;

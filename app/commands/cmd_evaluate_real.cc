@@ -97,7 +97,7 @@ void RunPlan(const PlanArguments& arguments) {
     plan.models.push_back(model);
   }
   ThrowIfError(WriteFileAtomically(arguments.out,
-                                   EvaluationPlanJson(plan,
+                                   EvaluationPlanJson(plan, cell.dataset.robot,
                                                       "move the robot to each joints_start_deg, record "
                                                       "one image named <image>.png in a folder, then run "
                                                       "robocal evaluate retarget")),
@@ -117,7 +117,7 @@ struct StageInput {
 StageInput LoadStage(const StageArguments& arguments, const std::string& stage,
                      const std::string& previous) {
   CheckOutput(arguments.out, {arguments.plan});
-  EvaluationPlan plan = LoadEvaluationPlan(arguments.plan);
+  EvaluationPlan plan = ReadEvaluationPlan(arguments.plan);
   CheckOutput(arguments.out, {arguments.plan, plan.dataset, plan.result});
   if (plan.stage != stage) {
     throw CommandError(kExitBadInput, arguments.plan + ": stage: expected \"" + stage +
@@ -126,6 +126,7 @@ StageInput LoadStage(const StageArguments& arguments, const std::string& stage,
   }
   RequireDirectory(arguments.images);
   EvaluationCell cell = LoadEvaluationCell(plan.dataset, plan.result, HasNominal(plan));
+  ToJointAngles(cell.dataset.robot, arguments.plan, &plan);
   const Rigid3d T_s2_w = ReferencePose(cell.points, plan.distance_m, cell.printed_side);
   return {std::move(plan), std::move(cell), T_s2_w};
 }
@@ -161,7 +162,7 @@ void RunRetarget(const StageArguments& arguments) {
   }
   plan.stage = "step7";
   ThrowIfError(WriteFileAtomically(arguments.out,
-                                   EvaluationPlanJson(plan,
+                                   EvaluationPlanJson(plan, cell.dataset.robot,
                                                       "move the robot to each joints_reference_deg, "
                                                       "record one image named <image>.png in a new "
                                                       "folder, then run robocal evaluate score")),

@@ -11,6 +11,8 @@
 #include "report_input.h"
 #include "report_renderer.h"
 #include "robocal/dataset.h"
+#include "robocal/fingerprint.h"
+#include "robocal/sensor_kind_registry.h"
 #include "staged_folder.h"
 
 namespace robocal::cli {
@@ -36,6 +38,12 @@ std::string ReportDataset(const ReportRequest& request) {
 void CheckReportFingerprint(const ReportRequest& request) {
   const std::string dataset_file = ReportDataset(request);
   if (dataset_file.empty()) return;
+  if (FindSensorKindOfDataset(dataset_file) != nullptr) {
+    CheckDatasetFingerprint(request.result_file, dataset_file,
+                            ValueOrThrow(FingerprintOfFiles({dataset_file}), kExitBadInput),
+                            request.ignore_fingerprint);
+    return;
+  }
   const StatusOr<Dataset> dataset = LoadDataset(dataset_file);
   if (!dataset.ok()) return;  // the report shows what it can, with a note
   CheckDatasetFingerprint(request.result_file, dataset_file, DatasetFingerprint(*dataset),

@@ -39,8 +39,8 @@ struct CaptureArguments {
 
 void RunCapture(const CaptureArguments& arguments) {
   CheckOutput(arguments.out, {}, OutputKind::kFolder);
-  const EvaluationPlan plan = LoadEvaluationPlan(arguments.joints);
   const Dataset dataset = ValueOrThrow(LoadDataset(arguments.dataset), kExitBadInput);
+  const EvaluationPlan plan = LoadEvaluationPlan(arguments.joints, dataset.robot);
   const std::unique_ptr<ProjectiveSensor> sensor = ValueOrThrow(DatasetCamera(dataset), kExitBadInput);
   const std::vector<ControlPoint> points = ValueOrThrow(DatasetControlPoints(dataset), kExitBadInput);
   const TruthInfo truth_info = ValueOrThrow(LoadTruth(arguments.truth), kExitBadInput);

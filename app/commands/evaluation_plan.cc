@@ -11,6 +11,7 @@
 #include "robocal/file_io.h"
 #include "robocal/image_observations.h"
 #include "robocal/image_renderer.h"
+#include "robocal/joint_coupling.h"
 #include "robocal/nominal_model.h"
 #include "robocal/plugin_context.h"
 #include "robocal/truth_io.h"
@@ -62,7 +63,7 @@ std::vector<double> Degrees(const std::vector<double>& radians) {
 
 }  // namespace
 
-EvaluationPlan LoadEvaluationPlan(const std::string& file) {
+EvaluationPlan ReadEvaluationPlan(const std::string& file) {
   const std::string text = ValueOrThrow(ReadTextFile(file), kExitBadInput);
   nlohmann::json root;
   try {
@@ -115,18 +116,47 @@ EvaluationPlan LoadEvaluationPlan(const std::string& file) {
   return plan;
 }
 
-std::string EvaluationPlanJson(const EvaluationPlan& plan, const std::string& next_step) {
+void ToJointAngles(const RobotModel& robot, const std::string& file, EvaluationPlan* plan) {
+  const size_t readings = static_cast<size_t>(robot.NumReadings());
+  for (size_t m = 0; m < plan->models.size(); ++m) {
+    for (size_t j = 0; j < plan->models[m].targets.size(); ++j) {
+      PlanTarget& target = plan->models[m].targets[j];
+      const std::string path = "models[" + std::to_string(m) + "].targets[" + std::to_string(j) + "].";
+      for (auto [joints, key] : {std::pair{&target.joints_start, "joints_start_deg"},
+                                 std::pair{&target.joints_reference, "joints_reference_deg"}}) {
+        if (joints->empty()) continue;  // no q2 (step4, or skipped)
+        if (joints->size() != readings) {
+          BadField(file, path + key,
+                   std::to_string(readings) + " joint readings of " + robot.name + " (degrees)");
+        }
+        *joints = JointAnglesFromReadings(robot, *joints);
+      }
+    }
+  }
+}
+
+EvaluationPlan LoadEvaluationPlan(const std::string& file, const RobotModel& robot) {
+  EvaluationPlan plan = ReadEvaluationPlan(file);
+  ToJointAngles(robot, file, &plan);
+  return plan;
+}
+
+std::string EvaluationPlanJson(const EvaluationPlan& plan, const RobotModel& robot,
+                               const std::string& next_step) {
+  const auto readings_deg = [&robot](const std::vector<double>& angles) {
+    return Degrees(ReadingsFromJointAngles(robot, angles));
+  };
   nlohmann::json models = nlohmann::json::array();
   for (const PlanModel& model : plan.models) {
     nlohmann::json targets = nlohmann::json::array();
     for (const PlanTarget& target : model.targets) {
       nlohmann::json entry = {{"image", target.image},
-                              {"joints_start_deg", Degrees(target.joints_start)}};
+                              {"joints_start_deg", readings_deg(target.joints_start)}};
       if (plan.stage == "step7") {
         if (!target.skipped.empty()) {
           entry["skipped"] = target.skipped;
         } else {
-          entry["joints_reference_deg"] = Degrees(target.joints_reference);
+          entry["joints_reference_deg"] = readings_deg(target.joints_reference);
         }
       }
       targets.push_back(entry);

@@ -25,7 +25,7 @@ namespace robocal::cli {
 
 struct PlanTarget {
   std::string image;                     // stem, e.g. "calibrated_pose01"
-  std::vector<double> joints_start;      // q1, rad
+  std::vector<double> joints_start;      // q1, rad (joint angles, see ReadEvaluationPlan)
   std::vector<double> joints_reference;  // q2, rad (stage step7, unless skipped)
   std::string skipped;                   // why no q2 (stage step7)
 };
@@ -44,11 +44,24 @@ struct EvaluationPlan {
   std::vector<PlanModel> models;
 };
 
+// The file holds what the robot is moved by, the controller's joint
+// readings r (degrees; docs/kinematics.md "Coupled joints"); PlanTarget the
+// model's joint angles q = C r + q0 (the same values for a robot without
+// coupling).
+//
 // Reads and checks a plan; CommandError(2) naming the file and the field.
-EvaluationPlan LoadEvaluationPlan(const std::string& file);
+// The joints stay readings until ToJointAngles: the plan names the dataset
+// whose robot converts them.
+EvaluationPlan ReadEvaluationPlan(const std::string& file);
+// Checks that every target has robot.NumReadings() readings and converts
+// them to joint angles.
+void ToJointAngles(const RobotModel& robot, const std::string& file, EvaluationPlan* plan);
+// Both, for a robot known beforehand.
+EvaluationPlan LoadEvaluationPlan(const std::string& file, const RobotModel& robot);
 
-// The plan as JSON text (joints in degrees, key "joints_start_deg" ...).
-std::string EvaluationPlanJson(const EvaluationPlan& plan, const std::string& next_step);
+// The plan as JSON text (readings in degrees, key "joints_start_deg" ...).
+std::string EvaluationPlanJson(const EvaluationPlan& plan, const RobotModel& robot,
+                               const std::string& next_step);
 
 // The dataset's camera, control points and the two models of the plan.
 struct EvaluationCell {

@@ -15,6 +15,7 @@
 #include "robocal/plugin_context.h"
 #include "robocal/result_io.h"
 #include "robocal/scan_pipeline.h"
+#include "robocal/sensor_kind_registry.h"
 #include "robocal/system_state.h"
 
 namespace robocal::report {
@@ -378,7 +379,42 @@ void AddObservedPositions(const Dataset& dataset, ReportInput* input) {
   }
 }
 
+// A dataset of a registered sensor kind: that kind's figures.
+void AddKindFigures(const SensorKindEntry& kind, const std::string& dataset_file, ReportInput* input) {
+  input->sensor_kind = kind.name;
+  if (!kind.report) {
+    input->notes.push_back(dataset_file + " is a " + kind.name + " dataset, whose kind has no figures of its own");
+    return;
+  }
+  StatusOr<KindReport> report = kind.report(input->result_file, dataset_file);
+  if (!report.ok()) {
+    input->notes.push_back(kind.name + " figures not rendered: " + report.message());
+    return;
+  }
+  for (KindReportFigure& figure : report->figures) {
+    input->kind_figures.push_back({figure.file, figure.title, figure.caption, std::move(figure.content)});
+  }
+  if (!input->state || !input->T_s_t) {
+    input->notes.push_back("no estimated state or hand_eye.* in the result: the robot is not drawn");
+    return;
+  }
+  for (size_t j = 0; j < report->captures.size(); ++j) {
+    const KindReportCapture& capture = report->captures[j];
+    if (static_cast<int>(capture.joints.size()) != input->state->robot.NumJoints()) continue;
+    CaptureScene scene;
+    scene.index = static_cast<int>(j);
+    scene.station = capture.station;
+    scene.T_b_s = input->state->T_b_t(capture.joints) * input->T_s_t->Inverse();
+    scene.joints = capture.joints;
+    input->captures.push_back(scene);
+  }
+}
+
 void AddDataset(const std::string& dataset_file, ReportInput* input) {
+  if (const SensorKindEntry* kind = FindSensorKindOfDataset(dataset_file)) {
+    AddKindFigures(*kind, dataset_file, input);
+    return;
+  }
   StatusOr<Dataset> dataset = LoadDataset(dataset_file);
   if (!dataset.ok()) {
     input->notes.push_back("dataset not used: " + dataset.message());

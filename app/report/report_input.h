@@ -118,6 +118,13 @@ struct ScanScene {
   double half_fov_x = 0.0, half_fov_y = 0.0, depth_m = 0.0;
 };
 
+// A figure a sensor kind with files of its own computed for the report
+// (SensorKindEntry::report, robocal/sensor_kind_registry.h).
+struct KindFigure {
+  std::string file, title, caption;
+  std::string content;  // the file's bytes
+};
+
 struct ReportInput {
   std::string result_file;
   std::vector<ParameterRow> parameters;
@@ -152,6 +159,10 @@ struct ReportInput {
   std::vector<CaptureScene> captures;
   CameraShape camera;
   std::optional<ScanScene> scans;  // 3D sensors only
+  // A dataset of a registered sensor kind (sensor_kind_registry.h): its
+  // name and its figures, shown instead of the image residual figures.
+  std::string sensor_kind;
+  std::vector<KindFigure> kind_figures;
 
   std::vector<std::string> notes;  // what could not be shown, and why
 };

@@ -89,8 +89,26 @@ std::vector<Figure> ScanFigures() {
   return {scene, kSceneTopFigure, residuals, kCorrelationFigure, kEvaluationFigure};
 }
 
+// A sensor kind's own figures (ReportInput::kind_figures), written as given,
+// between the cell and the correlation matrix.
+std::vector<Figure> KindFigures(const ReportInput& input) {
+  std::vector<Figure> figures = {kSceneFigure, kSceneTopFigure};
+  for (const KindFigure& kind_figure : input.kind_figures) {
+    figures.push_back({kind_figure.file, kind_figure.title, kind_figure.caption,
+                       [content = kind_figure.content](const ReportInput&, const std::string& path,
+                                                       nlohmann::json* summary) {
+                         (*summary)["bytes"] = content.size();
+                         return WriteFileAtomically(path, content);
+                       }});
+  }
+  figures.push_back(kCorrelationFigure);
+  figures.push_back(kEvaluationFigure);
+  return figures;
+}
+
 std::vector<Figure> Figures(const ReportInput& input) {
   if (input.scans) return ScanFigures();
+  if (!input.sensor_kind.empty()) return KindFigures(input);
   std::vector<Figure> figures = {
       kSceneFigure, kSceneTopFigure,
       {"residuals_per_image.png", "RMS residual per image",

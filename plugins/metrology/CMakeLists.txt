@@ -27,6 +27,7 @@ add_library(robocal_metrology STATIC
   metrology_dataset.cc
   metrology_cost.cc
   metrology_calibration.cc
+  metrology_gross_errors.cc
   metrology_simulation.cc
   metrology_evaluation.cc
   metrology_discovery.cc
@@ -59,6 +60,7 @@ if(ROBOCAL_BUILD_TESTS)
     tests/test_metrology_cost.cc
     tests/test_metrology_recovery.cc
     tests/test_metrology_statistics.cc
+    tests/test_metrology_gross_errors.cc
     tests/test_metrology_dataset.cc
     tests/test_metrology_csv.cc
     tests/test_metrology_evaluation.cc

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include <Eigen/Geometry>
+#include <ceres/loss_function.h>
 
 #include "adjustment_helpers.h"
 #include "finish_result.h"
@@ -231,7 +232,8 @@ Status AddMetrologyTerms(const MetrologyProblemInput& input, AdjustmentProblem* 
     term.sqrt_weights.assign(static_cast<size_t>(cost->NumObservations()), 1.0);
     term.observation_ids = capture.T_w_s ? std::vector<int>{0} : capture.reflectors;
     term.cost = cost.release();
-    problem->AddTerm(std::move(term));
+    problem->AddTerm(std::move(term), input.robust_scale > 0.0 ? new ceres::CauchyLoss(input.robust_scale)
+                                                                : nullptr);
   }
   return Status::Ok();
 }
@@ -264,11 +266,14 @@ StatusOr<std::vector<MetrologyResidual>> PredictResiduals(const SystemState& sta
 
 void RmsOf(const std::vector<MetrologyResidual>& residuals, double* position_m, double* rotation_rad) {
   double position = 0.0, rotation = 0.0;
+  int count = 0;
   for (const MetrologyResidual& r : residuals) {
+    if (r.rejected) continue;
+    ++count;
     position += r.error.head<3>().squaredNorm();
     if (r.error.size() == 6) rotation += r.error.tail<3>().squaredNorm();
   }
-  const double n = residuals.empty() ? 1.0 : static_cast<double>(residuals.size());
+  const double n = count == 0 ? 1.0 : static_cast<double>(count);
   *position_m = std::sqrt(position / n);
   *rotation_rad = std::sqrt(rotation / n);
 }
@@ -313,10 +318,9 @@ StatusOr<MetrologyCalibration> CalibrateMetrology(const MetrologyProblemInput& i
   return calibration;
 }
 
-StatusOr<MetrologyCalibration> CalibrateMetrologyDataset(const MetrologyDataset& dataset,
-                                                         const std::vector<std::string>& fix,
-                                                         const std::vector<std::string>& free,
-                                                         const AdjustmentOptions& options) {
+StatusOr<MetrologyProblemInput> MetrologyProblemOf(const MetrologyDataset& dataset,
+                                                   const std::vector<std::string>& fix,
+                                                   const std::vector<std::string>& free) {
   MetrologyProblemInput input;
   StatusOr<SystemState> start = MetrologyStartState(dataset);
   if (!start.ok()) return start.status();
@@ -326,7 +330,7 @@ StatusOr<MetrologyCalibration> CalibrateMetrologyDataset(const MetrologyDataset&
   input.estimated = std::move(estimated).value();
   input.captures = dataset.captures;
   input.sensor = dataset.sensor;
-  return CalibrateMetrology(input, options);
+  return input;
 }
 
 }  // namespace robocal::metrology

@@ -28,6 +28,10 @@ struct MetrologyProblemInput {
   std::vector<std::string> estimated;  // names, canonical order
   std::vector<MetrologyCapture> captures;
   MetrologyConfig sensor;
+  // > 0: each capture's term under a Cauchy loss of this scale (whitened
+  // units, i.e. x the stated sigma), the robust start of the gross-error
+  // test (metrology_gross_errors.h); its statistics are not Gauss-Markov's.
+  double robust_scale = 0.0;
 };
 
 // One observation's residual f(x^) - l, unwhitened: a reflector (3: m) or a
@@ -36,6 +40,7 @@ struct MetrologyResidual {
   int capture = 0;     // index into the input's captures
   int reflector = -1;  // tracker_points: the reflector; tracker_6dof: -1
   Eigen::VectorXd error;
+  bool rejected = false;  // left out by the gross-error test (metrology_gross_errors.h)
 };
 
 struct MetrologyCalibration {
@@ -79,16 +84,16 @@ StatusOr<std::vector<Eigen::VectorXd>> WhitenedResiduals(const SystemState& stat
                                                          const MetrologyConfig& sensor,
                                                          const std::vector<MetrologyCapture>& captures);
 
-// sqrt(mean |e_position|^2) and sqrt(mean angle^2) of residuals.
+// sqrt(mean |e_position|^2) and sqrt(mean angle^2) of the residuals not
+// rejected.
 void RmsOf(const std::vector<MetrologyResidual>& residuals, double* position_m, double* rotation_rad);
 
 StatusOr<MetrologyCalibration> CalibrateMetrology(const MetrologyProblemInput& input,
                                                   const AdjustmentOptions& options);
 
-// Dataset -> start, estimated set, adjustment (the metrology calibrate command).
-StatusOr<MetrologyCalibration> CalibrateMetrologyDataset(const MetrologyDataset& dataset,
-                                                         const std::vector<std::string>& fix,
-                                                         const std::vector<std::string>& free,
-                                                         const AdjustmentOptions& options);
+// Dataset -> start and estimated set (the problem CalibrateMetrology solves).
+StatusOr<MetrologyProblemInput> MetrologyProblemOf(const MetrologyDataset& dataset,
+                                                   const std::vector<std::string>& fix,
+                                                   const std::vector<std::string>& free);
 
 }  // namespace robocal::metrology

@@ -23,18 +23,14 @@ void SplitHoldout(const MetrologyDataset& dataset, int every, MetrologyDataset* 
 
 StatusOr<MetrologyCalibration> CalibrateNominalMetrology(const MetrologyDataset& fit,
                                                          const AdjustmentOptions& options) {
-  StatusOr<SystemState> start = MetrologyStartState(fit);
-  if (!start.ok()) return start.status();
-  StatusOr<std::vector<std::string>> estimated = MetrologyEstimatedNames(fit, *start, {}, {});
-  if (!estimated.ok()) return estimated.status();
-  MetrologyProblemInput input;
-  input.start = std::move(start).value();
-  for (const std::string& name : *estimated) {
-    if (name.rfind("joint", 0) != 0) input.estimated.push_back(name);
+  StatusOr<MetrologyProblemInput> input = MetrologyProblemOf(fit, {}, {});
+  if (!input.ok()) return input.status();
+  std::vector<std::string> poses_only;
+  for (const std::string& name : input->estimated) {
+    if (name.rfind("joint", 0) != 0) poses_only.push_back(name);
   }
-  input.captures = fit.captures;
-  input.sensor = fit.sensor;
-  return CalibrateMetrology(input, options);
+  input->estimated = std::move(poses_only);
+  return CalibrateMetrology(*input, options);
 }
 
 StatusOr<MetrologyModelScore> ScoreMetrologyModel(const std::string& model, const SystemState& state,

@@ -17,16 +17,20 @@ std::string Format(const char* format, double value) {
   return text;
 }
 
-// One panel: values[k] at column capture[k], y from 0 to the largest value.
+// One panel: values[k] at column capture[k], y from 0 to the largest value;
+// rejected values (the gross-error test) drawn as grey crosses, outside the RMS.
 void Panel(std::ostringstream& svg, double top, const std::string& title, const std::string& unit,
            const std::vector<int>& capture, const std::vector<double>& values,
-           const std::vector<int>& colour, int num_captures) {
+           const std::vector<int>& colour, const std::vector<bool>& rejected, int num_captures) {
   double max_value = 0.0, square_sum = 0.0;
-  for (double v : values) {
-    max_value = std::max(max_value, v);
-    square_sum += v * v;
+  int kept = 0;
+  for (size_t k = 0; k < values.size(); ++k) {
+    if (rejected[k]) continue;
+    max_value = std::max(max_value, values[k]);
+    square_sum += values[k] * values[k];
+    ++kept;
   }
-  const double rms = values.empty() ? 0.0 : std::sqrt(square_sum / static_cast<double>(values.size()));
+  const double rms = kept == 0 ? 0.0 : std::sqrt(square_sum / kept);
   if (!(max_value > 0.0)) max_value = 1.0;
   const double height = kPanelHeight - kTop - kBottom;
   const double plot_width = kWidth - kLeft - kRight;
@@ -49,6 +53,15 @@ void Panel(std::ostringstream& svg, double top, const std::string& title, const 
   svg << "<text x=\"" << kLeft + plot_width / 2 << "\" y=\"" << top + kPanelHeight - 8
       << "\" font-size=\"11\" text-anchor=\"middle\">capture</text>\n";
   for (size_t k = 0; k < values.size(); ++k) {
+    if (rejected[k]) {
+      // Off the scale of the kept values: at the top edge, with its value.
+      const double cx = x(capture[k]), cy = y(std::min(values[k], 1.05 * max_value));
+      svg << "<path class=\"rejected\" d=\"M" << cx - 4 << " " << cy - 4 << " L" << cx + 4 << " "
+          << cy + 4 << " M" << cx - 4 << " " << cy + 4 << " L" << cx + 4 << " " << cy - 4
+          << "\" stroke=\"#777\" stroke-width=\"1.5\"><title>rejected: " << Format("%.4g", values[k])
+          << " " << unit << "</title></path>\n";
+      continue;
+    }
     svg << "<circle class=\"residual\" cx=\"" << x(capture[k]) << "\" cy=\"" << y(values[k])
         << "\" r=\"3\" fill=\"" << kColours[colour[k] % 6] << "\"/>\n";
   }
@@ -63,9 +76,11 @@ void Panel(std::ostringstream& svg, double top, const std::string& title, const 
 std::string ResidualFigureSvg(const MetrologyCalibration& calibration, const MetrologyDataset& dataset) {
   const bool points = dataset.sensor.kind == MetrologyKind::kTrackerPoints;
   std::vector<int> capture, colour;
+  std::vector<bool> rejected;
   std::vector<double> position_um, rotation_arcsec;
   for (const MetrologyResidual& r : calibration.residuals) {
     capture.push_back(r.capture);
+    rejected.push_back(r.rejected);
     colour.push_back(std::max(0, r.reflector));
     position_um.push_back(r.error.head<3>().norm() * 1e6);
     if (r.error.size() == 6) rotation_arcsec.push_back(r.error.tail<3>().norm() * 180.0 / M_PI * 3600.0);
@@ -79,10 +94,10 @@ std::string ResidualFigureSvg(const MetrologyCalibration& calibration, const Met
   Panel(svg, 0,
         points ? "Reflector position residuals per capture |p(x^) - p^| (colour: reflector)"
                : "Body position residuals per capture |t(x^) - t^|",
-        "um", capture, position_um, colour, num_captures);
+        "um", capture, position_um, colour, rejected, num_captures);
   if (!points) {
     Panel(svg, kPanelHeight, "Body rotation residuals per capture angle(R^T R(x^))", "arcsec", capture,
-          rotation_arcsec, colour, num_captures);
+          rotation_arcsec, colour, rejected, num_captures);
   }
   if (points) {
     for (size_t k = 0; k < dataset.sensor.reflectors.size(); ++k) {

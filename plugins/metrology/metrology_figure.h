@@ -3,8 +3,10 @@
 //   tracker_points  |p(x^) - p^| of each reflector (colour per reflector), um
 //   tracker_6dof    the position error (um) and, in a second panel, the
 //                   rotation error (arc seconds) of each body pose
-// with a dashed line at the RMS over all observations. A capture that stands
-// out (a bumped reflector, a swapped reading) shows as a lone high column.
+// with a dashed line at the RMS over the observations kept. A capture that
+// stands out (a bumped reflector, a swapped reading) shows as a lone high
+// column; those the gross-error test rejected (metrology_gross_errors.h) are
+// grey crosses, at the top edge when above the kept values' scale.
 #pragma once
 
 #include <string>

@@ -15,9 +15,11 @@
 #include "metrology_discovery.h"
 #include "metrology_evaluation.h"
 #include "metrology_figure.h"
+#include "metrology_gross_errors.h"
 #include "metrology_simulation.h"
 #include "robocal/discovery_io.h"
 #include "robocal/effect_library.h"
+#include "robocal/fingerprint.h"
 #include "robocal/result_io.h"
 #include "robocal/sensor_kind_registry.h"
 
@@ -111,7 +113,10 @@ StatusOr<KindSimulation> Simulate(const KindSimulateRequest& request) {
     truth.parameters.push_back(estimate);
   }
   KindSimulation out;
-  out.files = {{"dataset.json", MetrologyDatasetJson(simulation->dataset)},
+  const std::string dataset_json = MetrologyDatasetJson(simulation->dataset);
+  // truth.json names its dataset by the fingerprint calibrate records.
+  truth.dataset_fingerprint = FingerprintOfContents({dataset_json});
+  out.files = {{"dataset.json", dataset_json},
                {"holdout.json", MetrologyDatasetJson(simulation->holdout)},
                {"truth.json", CalibrationResultJson(truth, request.out + "/dataset.json")}};
   out.lines.push_back("simulated " + scenario->name + " (" + KindName(scenario->sensor.kind) +
@@ -148,14 +153,15 @@ StatusOr<KindCalibration> Calibrate(const std::string& path, const CalibrationJo
   *stage = PipelineStage::kInput;
   const StatusOr<MetrologyDataset> dataset = LoadMetrologyDataset(path);
   if (!dataset.ok()) return dataset.status();
+  const StatusOr<MetrologyProblemInput> input = MetrologyProblemOf(*dataset, job.fix, job.free);
+  if (!input.ok()) return input.status();
   *stage = PipelineStage::kAdjustment;
   StatusOr<MetrologyCalibration> calibration =
-      CalibrateMetrologyDataset(*dataset, job.fix, job.free, job.adjustment);
+      CalibrateMetrologyScreened(*input, job.adjustment, job.outlier_rejection);
   if (!calibration.ok()) return calibration.status();
   *stage = PipelineStage::kDone;
   KindCalibration out;
   out.lines = CalibrationLines(*calibration, *dataset);
-  out.report_files = {{"residuals_per_capture.svg", ResidualFigureSvg(*calibration, *dataset)}};
   out.result = std::move(calibration->result);
   out.result.dataset_fingerprint = job.dataset_fingerprint;
   return out;
@@ -190,10 +196,14 @@ StatusOr<KindEvaluation> Evaluate(const KindEvaluateRequest& request, PipelineSt
   }
   *stage = PipelineStage::kAdjustment;
   if (request.result.empty()) {
+    StatusOr<MetrologyProblemInput> input = MetrologyProblemOf(fit, {}, {});
+    if (!input.ok()) return input.status();
     StatusOr<MetrologyCalibration> calibration =
-        CalibrateMetrologyDataset(fit, {}, {}, AdjustmentOptions{});
+        CalibrateMetrologyScreened(*input, AdjustmentOptions{}, OutlierRejectionOptions{});
     if (!calibration.ok()) return calibration.status();
     calibrated = calibration->result.state;
+    // The nominal model's poses are fitted to the same inliers.
+    fit.captures = InlierCaptures(fit.captures, calibration->result);
   }
   const StatusOr<MetrologyEvaluation> evaluation =
       EvaluateMetrology(fit, holdout, calibrated, AdjustmentOptions{});
@@ -222,8 +232,24 @@ StatusOr<KindDiscovery> Discover(const KindDiscoverRequest& request, PipelineSta
   options.max_iterations = request.max_iterations;
   options.propose_fixing = request.propose_fixing;
   *stage = PipelineStage::kAdjustment;
+  // Discovery looks for model errors among the captures calibrate keeps:
+  // gross errors (metrology_gross_errors.h) are left out first.
+  MetrologyDataset inliers = *dataset;
+  {
+    const StatusOr<MetrologyProblemInput> input = MetrologyProblemOf(*dataset, {}, {});
+    if (!input.ok()) return input.status();
+    const StatusOr<MetrologyCalibration> screening =
+        CalibrateMetrologyScreened(*input, options.calibration, OutlierRejectionOptions{});
+    if (!screening.ok()) return screening.status();
+    inliers.captures = InlierCaptures(dataset->captures, screening->result);
+    if (request.progress) {
+      request.progress("gross errors: " + std::to_string(screening->result.rejected_captures.size()) +
+                       " capture(s) and " + std::to_string(screening->result.rejected_points.size()) +
+                       " reflector position(s) left out before discovery");
+    }
+  }
   const StatusOr<MetrologyDiscovery> discovery =
-      DiscoverOnMetrologyDataset(*dataset, holdout, options, request.progress);
+      DiscoverOnMetrologyDataset(inliers, holdout, options, request.progress);
   if (!discovery.ok()) return discovery.status();
   *stage = PipelineStage::kDone;
   const DiscoveryReport& report = discovery->report;
@@ -259,6 +285,31 @@ StatusOr<KindImport> ImportCsv(const KindImportRequest& request) {
   return out;
 }
 
+StatusOr<KindReport> Report(const std::string& result_path, const std::string& dataset_path) {
+  const StatusOr<MetrologyDataset> dataset = LoadMetrologyDataset(dataset_path);
+  if (!dataset.ok()) return dataset.status();
+  StatusOr<CalibrationResult> result = ReadCalibrationResult(result_path);
+  if (!result.ok()) return result.status();
+  MetrologyCalibration calibration;
+  calibration.result = std::move(result).value();
+  ROBOCAL_RETURN_IF_ERROR(SetScreenedResiduals(dataset->captures, dataset->sensor, &calibration)
+                              .WithPrefix(result_path + ": "));
+  const bool points = dataset->sensor.kind == MetrologyKind::kTrackerPoints;
+  KindReport report;
+  for (const MetrologyCapture& capture : dataset->captures) {
+    report.captures.push_back({capture.station, capture.joints});
+  }
+  report.figures = {
+      {"residuals_per_capture.svg",
+       points ? "Reflector position residuals per capture" : "Body pose residuals per capture",
+       "The residual of every observation at the estimate, one column per capture in dataset "
+       "order (colour: reflector); observations the gross-error test rejected are grey crosses, "
+       "outside the dashed RMS. A capture far above the others holds a wrong joint reading or a "
+       "bumped reflector; a trend over the captures is a model error (robocal discover).",
+       ResidualFigureSvg(calibration, *dataset)}};
+  return report;
+}
+
 SensorKindEntry MetrologyKindEntry() {
   SensorKindEntry kind;
   kind.name = "metrology";
@@ -275,6 +326,7 @@ SensorKindEntry MetrologyKindEntry() {
   kind.calibrate = Calibrate;
   kind.evaluate = Evaluate;
   kind.discover = Discover;
+  kind.report = Report;
   kind.importers = {{"metrology-csv",
                      "a plain CSV of joint readings and laser / 6-DOF tracker measurements "
                      "(docs/dataset-format.md \"Metrology CSV\"; --robot overrides its robot)",

@@ -19,9 +19,10 @@ run() {  # run CMD...: must exit 0
 # run_flow DIR NOISE_PX: simulate a 6-pose cell (seed 3), calibrate, score it
 # with the simulated path, then run the three-stage real flow on the same
 # poses (3, d = 0.5 m, seed 7) with noise-free evaluation images.
-run_flow() {
+run_flow() {  # run_flow DIR NOISE_PX [SIMULATE OPTIONS...]
   local dir="$1" noise="$2"
-  run "$robocal" simulate --out "$dir/sim" --poses 6 --seed 3 --noise-px "$noise"
+  shift 2
+  run "$robocal" simulate --out "$dir/sim" --poses 6 --seed 3 --noise-px "$noise" "$@"
   run "$robocal" calibrate "$dir/sim/dataset.json" -o "$dir/result.json" --quiet
   run "$robocal" evaluate "$dir/sim/dataset.json" --result "$dir/result.json" \
     --truth "$dir/sim/truth.json" -o "$dir/evaluation_sim.json" --poses 3 --distance-m 0.5 --seed 7
@@ -67,6 +68,43 @@ PY
 run_flow "$work/exact" 0
 compare "$work/exact/evaluation_sim.json" "$work/exact/evaluation.json" 1e-6 1e-9 ||
   fail "noise-free: the real flow differs from the simulated path"
+# A coupled robot (docs/kinematics.md "Coupled joints"): the UR5e's
+# controller reporting J3 relative to J2 (q3 = r3 - r2). The plan holds what
+# the robot is moved by, the readings: r3 = q3 + q2 of the uncoupled cell's
+# plan (the same cell and seed, so the same joint angles); and the flow
+# agrees with the simulated path as above.
+mkdir -p "$work/coupled"
+python3 - "$(dirname "${BASH_SOURCE[0]}")/../../share" "$work/coupled" <<'PY'
+import json, sys
+share, out = sys.argv[1], sys.argv[2]
+robot = json.load(open(share + "/robots/ur5e.json"))
+n = len(robot["joints"])
+matrix = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+matrix[2][1] = -1.0
+robot["name"] = "ur5e_j3_relative"
+robot["joint_coupling"] = {"matrix": matrix}
+json.dump(robot, open(out + "/ur5e_j3_relative.json", "w"), indent=1)
+scenario = json.load(open(share + "/scenarios/paper_camera.json"))
+scenario["robot"] = "ur5e_j3_relative.json"
+json.dump(scenario, open(out + "/scenario.json", "w"), indent=1)
+PY
+run_flow "$work/coupled" 0 --scenario "$work/coupled/scenario.json"
+compare "$work/coupled/evaluation_sim.json" "$work/coupled/evaluation.json" 1e-6 1e-9 ||
+  fail "coupled robot: the real flow differs from the simulated path"
+python3 - "$work/exact/plan2.json" "$work/coupled/plan2.json" <<'PY' || fail "coupled robot: the plan does not hold the readings"
+import json, sys
+plain, coupled = (json.load(open(path))["models"] for path in sys.argv[1:3])
+worst = 0.0
+for model_plain, model_coupled in zip(plain, coupled):
+    for a, b in zip(model_plain["targets"], model_coupled["targets"]):
+        for key in ("joints_start_deg", "joints_reference_deg"):
+            q, r = a[key], b[key]
+            expected = q[:2] + [q[2] + q[1]] + q[3:]
+            worst = max(worst, max(abs(x - y) for x, y in zip(expected, r)))
+print(f"coupled plan: largest |r - (q3 + q2 | q)| = {worst:.3g} deg")
+sys.exit(0 if worst < 1e-6 else 1)
+PY
+
 # 1 px noise in the calibration data: the plan draws its poses with the
 # calibrated model (the truth is unknown), so the poses differ by the
 # calibration error and the metrics agree to ~1e-3 px only.

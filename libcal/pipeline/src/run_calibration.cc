@@ -55,6 +55,7 @@ CameraCalibrationJob CameraJobOf(const CalibrationJob& job) {
   camera.fix = job.fix;
   camera.free = job.free;
   camera.options = job.adjustment;
+  camera.outlier_rejection = job.outlier_rejection;
   return camera;
 }
 

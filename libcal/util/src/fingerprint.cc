@@ -19,6 +19,18 @@ void Mix(const unsigned char* bytes, size_t size, std::uint64_t* hash) {
   }
 }
 
+void MixSize(std::uint64_t size, std::uint64_t* hash) {
+  unsigned char size_bytes[8];
+  for (int k = 0; k < 8; ++k) size_bytes[k] = static_cast<unsigned char>(size >> (8 * k));
+  Mix(size_bytes, sizeof(size_bytes), hash);
+}
+
+std::string FingerprintText(std::uint64_t hash) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
 }  // namespace
 
 StatusOr<std::string> FingerprintOfFiles(const std::vector<std::string>& files) {
@@ -30,9 +42,7 @@ StatusOr<std::string> FingerprintOfFiles(const std::vector<std::string>& files) 
     in.seekg(0, std::ios::end);
     const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
     in.seekg(0, std::ios::beg);
-    unsigned char size_bytes[8];
-    for (int k = 0; k < 8; ++k) size_bytes[k] = static_cast<unsigned char>(size >> (8 * k));
-    Mix(size_bytes, sizeof(size_bytes), &hash);
+    MixSize(size, &hash);
     while (in) {
       in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
       Mix(reinterpret_cast<const unsigned char*>(buffer.data()), static_cast<size_t>(in.gcount()),
@@ -40,9 +50,16 @@ StatusOr<std::string> FingerprintOfFiles(const std::vector<std::string>& files) 
     }
     if (in.bad()) return Status::Error(file + ": read error while computing the fingerprint");
   }
-  char text[32];
-  std::snprintf(text, sizeof(text), "fnv1a64:%016llx", static_cast<unsigned long long>(hash));
-  return std::string(text);
+  return FingerprintText(hash);
+}
+
+std::string FingerprintOfContents(const std::vector<std::string>& contents) {
+  std::uint64_t hash = kFnvOffset;
+  for (const std::string& content : contents) {
+    MixSize(content.size(), &hash);
+    Mix(reinterpret_cast<const unsigned char*>(content.data()), content.size(), &hash);
+  }
+  return FingerprintText(hash);
 }
 
 }  // namespace robocal

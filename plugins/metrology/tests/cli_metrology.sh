@@ -18,6 +18,15 @@ for kind in tracker 6dof; do
   grep -q '"functional_model": "gauss_markov"' "$work/$kind/result.json" || fail "$kind: result.json is not gauss_markov"
   grep -q '"dataset_fingerprint": "[0-9a-f]' "$work/$kind/result.json" || fail "$kind: result.json lacks the dataset fingerprint"
   [[ -f "$work/$kind/report/residuals_per_capture.svg" ]] || fail "$kind: calibrate --report wrote no figure"
+  [[ -f "$work/$kind/report/index.html" ]] || fail "$kind: calibrate --report wrote no page"
+  grep -q 'residuals_per_capture.svg' "$work/$kind/report/index.html" || fail "$kind: the page lacks the kind's figure"
+  expect_ok "report_$kind" "$robocal" report "$work/$kind/result.json" -o "$work/$kind/report2"
+  ! grep -q "dataset not used" "$work/report_$kind.err" || fail "$kind: report did not read the metrology dataset"
+  python3 - "$work/$kind/report2/report.json" <<'PY' || fail "$kind: the cell figure lacks the robot or the captures"
+import json, sys
+scene = json.load(open(sys.argv[1]))["images"]["scene.png"]
+assert scene["robot_joints"] == 6 and scene["camera_poses"] == 20, scene
+PY
   expect_ok "eval_$kind" "$robocal" evaluate "$work/$kind/dataset.json" --result "$work/$kind/result.json" \
     --holdout "$work/$kind/holdout.json" -o "$work/$kind/evaluation.json"
   expect_grep "^nominal " "$work/eval_$kind.out" "$kind: the nominal model's row"
@@ -53,6 +62,30 @@ expect_ok import "$robocal" import metrology-csv "$work/cell.csv" -o "$work/impo
 expect_grep "imported 20 captures" "$work/import.out" "import counts the captures"
 expect_ok cal_imported "$robocal" calibrate "$work/imported.json" -o "$work/imported_result.json"
 
+# Gross errors: two captures with swapped joint readings are rejected by
+# name, and --no-outlier-rejection keeps them (sigma0 far above 1).
+python3 - "$work/tracker/dataset.json" "$work/swapped.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["stations"][0]["captures"]
+c[3]["joints"], c[11]["joints"] = c[11]["joints"], c[3]["joints"]
+json.dump(d, open(sys.argv[2], "w"))
+PY
+expect_ok cal_swapped "$robocal" calibrate "$work/swapped.json" -o "$work/swapped_result.json"
+expect_grep "^gross errors: 0 reflector position\(s\) and 2 capture\(s\) rejected" "$work/cal_swapped.out" \
+  "the swapped captures are rejected"
+expect_grep "^rejected capture stations\[0\]\.captures\[3\]:" "$work/cal_swapped.out" "capture 3 named"
+expect_grep "^rejected capture stations\[0\]\.captures\[11\]:" "$work/cal_swapped.out" "capture 11 named"
+expect_grep "sigma0 = (0\.[89]|1\.[01])" "$work/cal_swapped.out" "sigma0 near 1 without the swapped captures"
+grep -q '"rejected_captures"' "$work/swapped_result.json" || fail "result.json lists no rejected captures"
+expect_ok cal_swapped_kept "$robocal" calibrate "$work/swapped.json" -o "$work/swapped_kept.json" --no-outlier-rejection
+expect_grep "significantly above the stated" "$work/cal_swapped_kept.out" "--no-outlier-rejection: the sigma0 warning"
+
+# A result of another dataset: report refuses it by its fingerprint.
+expect_fail 2 report_other "$robocal" report "$work/tracker/result.json" --dataset "$work/swapped.json" -o "$work/report_other"
+expect_grep "fingerprint" "$work/report_other.err" "report names the fingerprint mismatch"
+[[ ! -e "$work/report_other" ]] || fail "a refused report wrote something"
+
 # Discovery of a hidden elasticity of joint 2.
 expect_ok sim_elastic "$robocal" simulate --scenario metrology_tracker --out "$work/elastic" --poses 40 \
   --inject joint_elastic=0,2e-5,0,0,0,0
@@ -61,6 +94,9 @@ expect_grep "^named: joint2.elastic" "$work/discover.out" "discover names the el
 for file in discovery result; do
   [[ -f "$work/elastic/discovery/$file.json" ]] || fail "discover wrote no $file.json"
 done
+grep -q '"dataset_fingerprint": "fnv1a64:' "$work/elastic/discovery/result.json" ||
+  fail "discover's result.json lacks the dataset fingerprint"
+grep -q '"dataset_fingerprint": "fnv1a64:' "$work/elastic/truth.json" || fail "truth.json lacks the dataset fingerprint"
 # The model discover found evaluates like any result.
 expect_ok eval_discovered "$robocal" evaluate "$work/elastic/dataset.json" --result "$work/elastic/discovery/result.json" \
   --holdout "$work/elastic/holdout.json" -o "$work/elastic/evaluation.json"

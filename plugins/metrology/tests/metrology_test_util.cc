@@ -22,8 +22,10 @@ std::string ParameterGroup(const std::string& name) {
 }
 
 MetrologyCalibration CalibrateSimulation(const MetrologySimulation& simulation) {
-  StatusOr<MetrologyCalibration> calibration =
-      CalibrateMetrologyDataset(simulation.dataset, {}, {}, AdjustmentOptions{});
+  StatusOr<MetrologyProblemInput> input = MetrologyProblemOf(simulation.dataset, {}, {});
+  EXPECT_TRUE(input.ok()) << input.status().message();
+  if (!input.ok()) return MetrologyCalibration{};
+  StatusOr<MetrologyCalibration> calibration = CalibrateMetrology(*input, AdjustmentOptions{});
   EXPECT_TRUE(calibration.ok()) << calibration.status().message();
   return calibration.ok() ? *calibration : MetrologyCalibration{};
 }

@@ -19,6 +19,7 @@
 
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
+#include "robocal/gross_errors.h"
 #include "robocal/pipeline_setup.h"
 #include "robocal/scan_pipeline.h"
 #include "robocal/status.h"
@@ -37,9 +38,14 @@ struct CalibrationJob {
   // Recorded in the result (robocal/fingerprint.h; computed by the front
   // end, which reads the files); empty: none.
   std::string dataset_fingerprint;
-  // What only one kind has. Their fix, free and adjustment options are
-  // replaced by the fields above.
-  CameraCalibrationJob camera;  // bias correction, gross errors
+  // Data snooping of the observations (gross_errors.h): of the camera's
+  // points and captures, and of a registered kind's observations and
+  // captures (sensor_kind_registry.h). The 3D path tests its scans while
+  // matching (ScanCalibrationJob).
+  OutlierRejectionOptions outlier_rejection;
+  // What only one kind has. Their fix, free, adjustment and gross-error
+  // options are replaced by the fields above.
+  CameraCalibrationJob camera;  // bias correction, point selection
   ScanCalibrationJob scan;      // point selection, matching, correspondences
 };
 

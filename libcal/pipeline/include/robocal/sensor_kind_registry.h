@@ -7,7 +7,7 @@
 //   ROBOCAL_REGISTER_SENSOR_KIND(MakeMyKind);   // in a .cc linked into robocal
 //
 // The top-level commands (simulate, validate, calibrate, evaluate, discover,
-// import)
+// import, report)
 // read the input's "format" first (FindSensorKindOfDataset,
 // FindKindScenario) and hand a registered kind's files to its entry, with the
 // options they share; they check and write the outputs themselves (all files
@@ -53,8 +53,7 @@ struct KindSimulation {
 
 struct KindCalibration {
   CalibrationResult result;                 // its dataset_fingerprint set from the job
-  std::vector<std::string> lines;           // the summary table
-  std::vector<KindOutputFile> report_files; // written into --report DIR
+  std::vector<std::string> lines;           // the summary table (--report: the entry's `report`)
 };
 
 struct KindEvaluateRequest {
@@ -101,6 +100,26 @@ struct KindImporter {
   std::function<StatusOr<KindImport>(const KindImportRequest&)> run;
 };
 
+// `robocal report` (and calibrate --report) of a kind's result: figures
+// the page shows beside the common ones (the cell, the correlation matrix,
+// the evaluation), each a file the entry computed (SVG or PNG bytes).
+struct KindReportFigure {
+  std::string file;   // e.g. "residuals_per_capture.svg"
+  std::string title;
+  std::string caption;
+  std::string content;
+};
+// A capture for the cell figure: the robot drawn at its joint angles (rad
+// or m, the model's q), the tool (sensor) frame at T_b_t(q) T_s_t^-1.
+struct KindReportCapture {
+  int station = 0;
+  std::vector<double> joints;
+};
+struct KindReport {
+  std::vector<KindReportFigure> figures;
+  std::vector<KindReportCapture> captures;  // in dataset order
+};
+
 struct SensorKindEntry {
   std::string name;             // the plugin folder's name, shown in robocal --help
   std::string dataset_format;   // the "format" of its dataset files
@@ -119,6 +138,9 @@ struct SensorKindEntry {
   std::function<StatusOr<KindEvaluation>(const KindEvaluateRequest&, PipelineStage* stage)> evaluate;
   std::function<StatusOr<KindDiscovery>(const KindDiscoverRequest&, PipelineStage* stage)> discover;
   std::vector<KindImporter> importers;
+  // The report's figures of a result of this kind's dataset; null: the
+  // common figures only.
+  std::function<StatusOr<KindReport>(const std::string& result, const std::string& dataset)> report;
 };
 
 // Every registered kind, in registration order.

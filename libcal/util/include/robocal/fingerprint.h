@@ -20,4 +20,8 @@ namespace robocal {
 // an unreadable file is an error naming it.
 StatusOr<std::string> FingerprintOfFiles(const std::vector<std::string>& files);
 
+// The same of contents held in memory (files about to be written): equal to
+// FingerprintOfFiles of files holding `contents`.
+std::string FingerprintOfContents(const std::vector<std::string>& contents);
+
 }  // namespace robocal
