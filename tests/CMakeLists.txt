@@ -26,7 +26,9 @@ set(TEST_KINEMATICS_SOURCES
 )
 # Import of other tools' data sets (renders and calibrates a simulated cell).
 set(TEST_INTEROP_SOURCES
+  hand_eye_cell_test_util.cc
   test_industrial_calibration_import.cc
+  test_poses_csv_import.cc
 )
 set(TEST_CAMERA_SOURCES
   test_camera_model.cc

@@ -24,20 +24,17 @@
 #include "robocal/camera_calibration.h"
 #include "robocal/dataset.h"
 #include "robocal/file_io.h"
-#include "robocal/image_renderer.h"
 #include "robocal/industrial_calibration_import.h"
 #include "robocal/plugin_context.h"
-#include "robocal/plugin_registry.h"
 #include "robocal/simulator.h"
 #include "robocal/system_state.h"
+#include "hand_eye_cell_test_util.h"
 #include "test_paths.h"
 
 namespace robocal {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::string kCellDir = std::string(robocal::test_paths::DataDir()) + "/industrial_calibration";
 
 std::string TempDir(const std::string& name) {
   const std::string dir = std::string(robocal::test_paths::BinaryDir()) + "/test_tmp/industrial_calibration/" + name;
@@ -91,46 +88,16 @@ struct SimulatedFolder {
 // Renders the cell of `seed` and writes it as an industrial_calibration folder.
 void WriteSimulatedFolder(std::uint64_t seed, Layout layout, const std::string& dir,
                           SimulatedFolder* folder) {
-  StatusOr<Scenario> scenario = LoadScenario(kCellDir + "/cell.json");
-  ASSERT_TRUE(scenario.ok()) << scenario.message();
-  ASSERT_TRUE(scenario->target_from_plugin) << "halcon_circles plugin not found";
-  StatusOr<std::unique_ptr<ProjectiveSensor>> sensor = CreateScenarioSensor(*scenario);
-  ASSERT_TRUE(sensor.ok()) << sensor.message();
-  StatusOr<std::string> definition = ReadTextFile(scenario->target_definition_file);
-  ASSERT_TRUE(definition.ok()) << definition.message();
-  StatusOr<std::unique_ptr<PointTarget>> target = GlobalPluginRegistry().CreatePointTarget(
-      scenario->target_plugin, *definition, kCellDir);
-  ASSERT_TRUE(target.ok()) << target.message();
-  ASSERT_EQ((*target)->PrintedSide(), 1) << "the grid is printed on +z (industrial_calibration)";
-
-  SimulationOptions options;
-  options.seed = seed;
-  options.error_factor = 0.0;  // hand-eye only: the flange poses are exact
-  options.noise_px = 0.0;      // the points come from the rendered images
-  StatusOr<Simulation> simulated = Simulate(*scenario, options);
-  ASSERT_TRUE(simulated.ok()) << simulated.message();
-  folder->simulation = std::move(simulated).value();
+  hand_eye_test::RenderedCell cell;
+  ASSERT_NO_FATAL_FAILURE(hand_eye_test::RenderCell(seed, dir, &cell));
+  folder->simulation = cell.simulation;
   const Simulation& simulation = folder->simulation;
-
-  RenderOptions render;
-  render.supersampling = 2;
-  render.noise_sigma_grey = 2.0;
-  render.num_threads = 2;
-  PixelRayCache cache;
-  fs::create_directories(dir + "/images");
   const Rigid3d T_s_t = simulation.truth.T_s_t();
   const Rigid3d T_b_w = simulation.truth.T_b_w(0);
   std::string data = "data:\n";
-  for (std::size_t k = 0; k < simulation.captures.size(); ++k) {
-    const Rigid3d& T_s_w = simulation.captures[k].T_s_w;
-    render.noise_seed = seed * 1000 + k;
-    StatusOr<GrayImage> image = RenderTargetImage(**target, **sensor, simulation.truth.intrinsics,
-                                                  T_s_w, render, &cache);
-    ASSERT_TRUE(image.ok()) << image.message();
+  for (std::size_t k = 0; k < cell.T_b_t.size(); ++k) {
     const std::string name = std::to_string(k);
-    ASSERT_TRUE(WritePng(*image, dir + "/images/" + name + ".png").ok());
-    // The flange in the base frame: T_b_t = T_b_w T_w_s T_s_t.
-    WriteText(dir + "/poses/" + name + ".yaml", PoseYaml(T_b_w * T_s_w.Inverse() * T_s_t));
+    WriteText(dir + "/poses/" + name + ".yaml", PoseYaml(cell.T_b_t[k]));
     data += "  - pose: poses/" + name + ".yaml\n    image: images/" + name + ".png\n";
   }
 
@@ -179,10 +146,7 @@ StatusOr<IndustrialCalibrationImport> ImportFolder(const SimulatedFolder& folder
   // The pixel pitch of the camera's data sheet (the truth's sy): sy is fixed
   // in the calibration, so c, kappa and sx are comparable with the truth
   // only on the true scale (import --pixel-pitch-um).
-  const SystemState& truth = folder.simulation.truth;
-  for (std::size_t k = 0; k < truth.intrinsic_names.size(); ++k) {
-    if (truth.intrinsic_names[k] == "sy") options.pixel_pitch = truth.intrinsics.at(k);
-  }
+  options.pixel_pitch = hand_eye_test::TruthPixelPitch(folder.simulation.truth);
   options.dataset_path = out_dir + "/dataset.json";
   options.target_path = out_dir + "/dataset_target.json";
   StatusOr<IndustrialCalibrationImport> imported =
@@ -227,27 +191,8 @@ void ExpectCalibratesToTruth(std::uint64_t seed, Layout layout) {
   EXPECT_EQ(run->detection.images, dataset->NumCaptures());
   EXPECT_EQ(run->detection.detected, dataset->NumCaptures());
 
-  std::map<std::string, double> truth;
-  for (const NamedValue& value : FlattenState(folder.simulation.truth)) truth[value.name] = value.value;
-  int compared = 0;
-  for (const ParameterEstimate& estimate : result.parameters) {
-    if (!estimate.estimated) continue;
-    ASSERT_TRUE(truth.count(estimate.name)) << estimate.name;
-    double error = estimate.value - truth[estimate.name];
-    if (estimate.name.find("alpha") != std::string::npos ||
-        estimate.name.find("beta") != std::string::npos ||
-        estimate.name.find("gamma") != std::string::npos) {
-      error = WrapAngle(error);
-    }
-    std::printf("seed %llu %-22s error %+.3e  sigma %.3e  (%+.2f sigma)\n",
-                static_cast<unsigned long long>(seed), estimate.name.c_str(), error, estimate.std,
-                error / estimate.std);
-    EXPECT_GT(estimate.std, 0.0) << estimate.name;
-    EXPECT_LE(std::abs(error), 3.0 * estimate.std)
-        << "seed " << seed << ": " << estimate.name << " is " << error / estimate.std
-        << " sigma from the truth";
-    ++compared;
-  }
+  const int compared = hand_eye_test::ExpectWithinThreeSigma(result, folder.simulation.truth,
+                                                             "seed " + std::to_string(seed));
   // Hand-eye-only mode: 6 hand-eye, 6 world-base, c kappa sx cx cy (sy fixed).
   EXPECT_EQ(compared, 17);
 }

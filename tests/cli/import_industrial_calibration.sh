@@ -7,6 +7,7 @@
 # type, static camera, missing intrinsics, output over an input) exits with 2,
 # one line naming the file and the field, and writes nothing.
 # The calibration to the simulated truth is tests/test_industrial_calibration_import.cc.
+# Then `robocal import poses-csv` on the same images: import, validate, refusals.
 # Usage: bash import_industrial_calibration.sh PATH/TO/robocal
 source "$(dirname "${BASH_SOURCE[0]}")/../support/cli_preamble.sh" "$@"
 cell="$here/../data/industrial_calibration/cell.json"
@@ -117,14 +118,15 @@ if grep -q '"K1"' "$work/poly/cell.json"; then fail "distortion start values wri
 expect_grep '"mark_diameter_mm": 14' "$work/poly/grid.json" "--mark-diameter-mm"
 
 # Bad input: exit 2, one line naming file and field, no output.
-bad_case() {
-  local label="$1" pattern="$2"
-  shift 2
-  expect_fail 2 "$label" "$robocal" import industrial-calibration "$@" -o "$work/bad/dataset.json"
+bad_import() {  # bad_import FORMAT LABEL PATTERN ARGS...
+  local format="$1" label="$2" pattern="$3"
+  shift 3
+  expect_fail 2 "$label" "$robocal" import "$format" "$@" -o "$work/bad/dataset.json"
   expect_grep "$pattern" "$work/$label.err" "$label: message"
   [[ "$(wc -l < "$work/$label.err")" -eq 1 ]] || fail "$label: not one line on stderr"
   [[ ! -e "$work/bad" ]] || fail "$label: output written despite the error"
 }
+bad_case() { bad_import industrial-calibration "$@"; }
 copy_case() {  # copy_case NAME: a fresh copy of the folder in $work/NAME
   rm -rf "$work/$1"
   cp -r "$ic" "$work/$1"
@@ -184,5 +186,39 @@ grep -q "^qw: 0.7071068$" "$ic/poses/0.yaml" || fail "an input was overwritten"
 expect_fail 2 target_over_input "$robocal" import industrial-calibration "$ic/cal_data.yaml" \
   -o "$work/t/dataset.json" --target-out "$ic/cal_data.yaml"
 [[ ! -e "$work/t/dataset.json" ]] || fail "dataset written although the target path is an input"
+
+
+# poses-csv (docs/interop.md "Import: poses-csv"): the same three images with
+# their poses in a CSV (mm, rotation vector in degrees), imported and
+# validated; the calibration to a simulated truth is
+# tests/test_poses_csv_import.cc.
+{
+  echo "# translation: mm"
+  echo "# pose: flange_in_base"
+  echo "# angles: deg"
+  echo "image,x,y,z,rx,ry,rz,stamp"
+  for k in 0 1 2; do echo "images/$k.png,${k}00,200,500,0,0,90,$k"; done
+} > "$ic/poses.csv"
+expect_ok csv_import "$robocal" import poses-csv "$ic/poses.csv" --target-plugin halcon_circles \
+  --target-definition "$work/poly/grid.json" -o "$work/csv/dataset.json" --focal-px 1600
+expect_grep "imported 3 flange poses \(rotation vector\), images 1280 x 1024 px, focal length guess 1600 px" \
+  "$work/csv_import.out" "poses-csv summary"
+expect_grep "ignored columns: stamp" "$work/csv_import.out" "poses-csv lists the ignored column"
+expect_ok csv_validate "$robocal" validate "$work/csv/dataset.json"
+python3 - "$work/csv/dataset.json" <<'PY' || fail "poses-csv: the flange pose is not (0.1, 0.2, 0.5) m, Rz(90 deg)"
+import json, sys
+pose = json.load(open(sys.argv[1]))["stations"][0]["captures"][1]["flange_pose"]
+expected = {"tx": 0.1, "ty": 0.2, "tz": 0.5, "alpha_deg": 0.0, "beta_deg": 0.0, "gamma_deg": 90.0}
+assert all(abs(pose[k] - v) < 1e-9 for k, v in expected.items()), pose
+PY
+csv_bad() { bad_import poses-csv "$@"; }
+csv_bad csv_no_target "expected --target-plugin .* and --target-definition FILE" "$ic/poses.csv"
+csv_bad csv_config "--target-out, --config and the mark diameters belong to industrial-calibration" \
+  "$ic/poses.csv" --target-plugin halcon_circles --target-definition "$work/poly/grid.json" --config "$ic/cal_data.yaml"
+sed 's/^images\/1.png,100,/images\/1.png,1O0,/' "$ic/poses.csv" > "$ic/typo.csv"
+csv_bad csv_typo "typo.csv:6: x: expected a finite number, got \"1O0\"" \
+  "$ic/typo.csv" --target-plugin halcon_circles --target-definition "$work/poly/grid.json"
+expect_fail 2 ic_focal "$robocal" import industrial-calibration "$ic/cal_data.yaml" -o "$work/bad/dataset.json" --focal-px 1000
+expect_grep "belong to poses-csv" "$work/ic_focal.err" "industrial-calibration refuses the poses-csv options"
 
 finish import_industrial_calibration

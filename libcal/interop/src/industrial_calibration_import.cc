@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "robocal/file_io.h"
+#include "hand_eye_import.h"
 #include "yaml_field.h"
 
 namespace robocal {
@@ -25,24 +26,13 @@ using interop_yaml::ReadNumber;
 using interop_yaml::ReadPose;
 using interop_yaml::ReadString;
 using interop_yaml::YamlField;
+using interop_import::CameraStartJson;
+using interop_import::FlangePoseJson;
+using interop_import::PoseText;
+using interop_import::RelativeTo;
+using interop_import::Resolve;
 
 constexpr int kMaxGridSide = 1000;  // marks per side (docs/targets.md kMaxTargetMarks = 1e6)
-
-// Where a file named in `from_file` (relative to its folder) is.
-std::string Resolve(const std::string& from_file, const std::string& name) {
-  const fs::path path(name);
-  if (path.is_absolute()) return path.lexically_normal().string();
-  return (fs::path(from_file).parent_path() / path).lexically_normal().string();
-}
-
-// `path` relative to `folder` (both made absolute), for portable datasets.
-std::string RelativeTo(const std::string& path, const std::string& folder) {
-  std::error_code error;
-  const fs::path absolute = fs::weakly_canonical(fs::absolute(path, error), error);
-  const fs::path base = fs::weakly_canonical(fs::absolute(folder, error), error);
-  const fs::path relative = absolute.lexically_relative(base);
-  return relative.empty() ? absolute.string() : relative.string();
-}
 
 Status CheckRegularFile(const YamlField& field, const std::string& name,
                         const std::string& resolved, const std::string& what) {
@@ -182,26 +172,6 @@ StatusOr<Intrinsics> ReadIntrinsics(const ConfigSources& sources) {
     *values[k] = value.value();
   }
   return intrinsics;
-}
-
-// "x y z [m], alpha beta gamma [deg]" of a pose, for the description.
-std::string PoseText(const Rigid3d& pose) {
-  const Pose6d p = PoseFromRigid(pose);
-  std::ostringstream text;
-  text.precision(6);
-  text << "(" << p[0] << ", " << p[1] << ", " << p[2] << ") m, (" << p[3] * 180.0 / M_PI << ", "
-       << p[4] * 180.0 / M_PI << ", " << p[5] * 180.0 / M_PI << ") deg";
-  return text.str();
-}
-
-nlohmann::json FlangePoseJson(const Rigid3d& T_b_t) {
-  const Pose6d p = PoseFromRigid(T_b_t);
-  return {{"tx", p[0]},
-          {"ty", p[1]},
-          {"tz", p[2]},
-          {"alpha_deg", p[3] * 180.0 / M_PI},
-          {"beta_deg", p[4] * 180.0 / M_PI},
-          {"gamma_deg", p[5] * 180.0 / M_PI}};
 }
 
 // The halcon_circles definition of the grid in industrial_calibration's
@@ -366,18 +336,9 @@ StatusOr<IndustrialCalibrationImport> ImportIndustrialCalibration(
   imported.image_width = image.cols;
   imported.image_height = image.rows;
 
-  // Camera start values, HALCON units (conventions.md): fx = c / sx, fy = c / sy.
   const Intrinsics& guess = intrinsics.value();
-  const double sy = options.pixel_pitch;
-  const double c = guess.fy * sy;
-  nlohmann::ordered_json start;
-  // The distortion starts at the camera's own zero-effect values
-  // (SensorModel::StartValues), whichever model options.distortion names.
-  start["c"] = c;
-  start["sx"] = c / guess.fx;
-  start["sy"] = sy;
-  start["cx"] = guess.cx;
-  start["cy"] = guess.cy;
+  const nlohmann::ordered_json start =
+      CameraStartJson(guess.fx, guess.fy, guess.cx, guess.cy, options.pixel_pitch);
 
   std::string description = "Imported from the industrial_calibration data set " + cal_data_path +
                             " (" + std::to_string(captures.size()) + " observations) by robocal "
