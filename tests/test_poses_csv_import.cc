@@ -73,44 +73,37 @@ std::string CsvOf(const hand_eye_test::RenderedCell& cell, Convention convention
   return text;
 }
 
-PosesCsvImportOptions OptionsFor(const hand_eye_test::RenderedCell& cell, const std::string& out_dir) {
+PosesCsvImportOptions OptionsFor(const std::string& target_definition, double pixel_pitch,
+                                 const std::string& out_dir) {
   PosesCsvImportOptions options;
   options.target_plugin = "halcon_circles";
-  options.target_definition = cell.target_definition;
-  options.pixel_pitch = hand_eye_test::TruthPixelPitch(cell.simulation.truth);
+  options.target_definition = target_definition;
+  options.pixel_pitch = pixel_pitch;
   options.focal_px = 1540.0;  // the data sheet's, 12 % off
   options.dataset_path = out_dir + "/dataset.json";
   return options;
 }
 
-class PosesCsvImportTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(TempDir("cell"));
-    cell_ = new hand_eye_test::RenderedCell;
-    hand_eye_test::RenderCell(11, *dir_, cell_);
-  }
-  static void TearDownTestSuite() {
-    delete cell_;
-    delete dir_;
-  }
-  static std::string* dir_;
-  static hand_eye_test::RenderedCell* cell_;
-};
-std::string* PosesCsvImportTest::dir_ = nullptr;
-hand_eye_test::RenderedCell* PosesCsvImportTest::cell_ = nullptr;
+// Each test has folders of its own: ctest runs the tests of this file as
+// separate processes at the same time.
+TEST(PosesCsvImport, EveryConventionCalibratesToTheSimulatedTruth) {
+  const std::string dir = TempDir("every_convention");
+  hand_eye_test::RenderedCell cell;
+  ASSERT_NO_FATAL_FAILURE(hand_eye_test::RenderCell(11, dir + "/cell", &cell));
+  const double pixel_pitch = hand_eye_test::TruthPixelPitch(cell.simulation.truth);
 
-TEST_F(PosesCsvImportTest, EveryConventionCalibratesToTheSimulatedTruth) {
-  ASSERT_FALSE(cell_->images.empty());
+  ASSERT_FALSE(cell.images.empty());
   for (const Convention convention : {Convention::kMillimetresRotationVectorDeg, Convention::kMetresQuaternion,
                                       Convention::kBaseInFlangeQuaternion}) {
     const std::string label = "convention " + std::to_string(static_cast<int>(convention));
-    const std::string csv = *dir_ + "/poses.csv";
-    WriteText(csv, CsvOf(*cell_, convention));
-    const std::string out = TempDir("out" + std::to_string(static_cast<int>(convention)));
-    StatusOr<PosesCsvImport> imported = ImportPosesCsv(csv, OptionsFor(*cell_, out));
+    const std::string csv = dir + "/cell/poses.csv";
+    WriteText(csv, CsvOf(cell, convention));
+    const std::string out = dir + "/out" + std::to_string(static_cast<int>(convention));
+    fs::create_directories(out);
+    StatusOr<PosesCsvImport> imported =
+        ImportPosesCsv(csv, OptionsFor(cell.target_definition, pixel_pitch, out));
     ASSERT_TRUE(imported.ok()) << imported.message();
-    EXPECT_EQ(imported->observations, static_cast<int>(cell_->images.size()));
+    EXPECT_EQ(imported->observations, static_cast<int>(cell.images.size()));
     EXPECT_EQ(imported->image_width, 1280);
     EXPECT_EQ(imported->image_height, 1024);
     EXPECT_EQ(imported->ignored_columns,
@@ -125,14 +118,15 @@ TEST_F(PosesCsvImportTest, EveryConventionCalibratesToTheSimulatedTruth) {
     EXPECT_TRUE(run->result.converged);
     EXPECT_EQ(run->detection.detected, dataset->NumCaptures());
     // 6 hand-eye, 6 world-base, c kappa sx cx cy (sy fixed).
-    EXPECT_EQ(hand_eye_test::ExpectWithinThreeSigma(run->result, cell_->simulation.truth, label), 17);
+    EXPECT_EQ(hand_eye_test::ExpectWithinThreeSigma(run->result, cell.simulation.truth, label), 17);
   }
 }
 
-// Each bad input: one line naming the file, the line and the column.
-TEST_F(PosesCsvImportTest, BadInputIsOneLineNamingTheFileLineAndColumn) {
-  const std::string out = TempDir("bad");
-  const std::string good = CsvOf(*cell_, Convention::kMetresQuaternion);
+// Each bad input: one line naming the file, the line and the column (every
+// case fails before an image is looked at, so none is rendered).
+TEST(PosesCsvImport, BadInputIsOneLineNamingTheFileLineAndColumn) {
+  const std::string dir = TempDir("bad_input");
+  const std::string target_definition = hand_eye_test::CellDir() + "/circle_grid_7x9.json";
   struct Case {
     std::string name, text, message;
   };
@@ -157,9 +151,9 @@ TEST_F(PosesCsvImportTest, BadInputIsOneLineNamingTheFileLineAndColumn) {
       {"no_rows", header + columns, "expected at least one capture row"},
   };
   for (const Case& c : cases) {
-    const std::string csv = *dir_ + "/poses_" + c.name + ".csv";
+    const std::string csv = dir + "/poses_" + c.name + ".csv";
     WriteText(csv, c.text);
-    const StatusOr<PosesCsvImport> imported = ImportPosesCsv(csv, OptionsFor(*cell_, out));
+    const StatusOr<PosesCsvImport> imported = ImportPosesCsv(csv, OptionsFor(target_definition, 5e-6, dir));
     ASSERT_FALSE(imported.ok()) << c.name;
     EXPECT_NE(imported.message().find(c.message), std::string::npos) << c.name << ": " << imported.message();
     EXPECT_EQ(imported.message().find('\n'), std::string::npos) << c.name;
