@@ -63,6 +63,18 @@ int NumObservations(const MetrologyCapture& capture) {
   return capture.T_w_s ? 1 : static_cast<int>(capture.reflectors.size());
 }
 
+// A capture goes as a unit when it has one observation (a pose) or more
+// than capture_fraction of its n observations fail; else the worst alone.
+bool LeavesOutCapture(int n, int failing, const OutlierRejectionOptions& rejection) {
+  return n == 1 || failing > rejection.capture_fraction * n;
+}
+
+// Removes the reflector in `slot` (its index into capture->reflectors).
+void EraseReflector(size_t slot, MetrologyCapture* capture) {
+  capture->reflectors.erase(capture->reflectors.begin() + static_cast<std::ptrdiff_t>(slot));
+  capture->p_w.erase(capture->p_w.begin() + static_cast<std::ptrdiff_t>(slot));
+}
+
 void NoteScreening(const OutlierRejectionOptions& rejection, const MetrologyConfig& sensor,
                    const std::vector<std::string>& warnings, CalibrationResult* result) {
   if (rejection.enabled) {
@@ -108,8 +120,7 @@ struct Screening {
     MetrologyCapture& capture = inliers.captures[static_cast<size_t>(k)];
     rejected_points.push_back({original[static_cast<size_t>(k)], capture.label,
                                capture.reflectors[static_cast<size_t>(slot)], T, critical, 0.0, 0.0});
-    capture.reflectors.erase(capture.reflectors.begin() + slot);
-    capture.p_w.erase(capture.p_w.begin() + slot);
+    EraseReflector(static_cast<size_t>(slot), &capture);
   }
 };
 
@@ -160,7 +171,7 @@ Status RobustStart(const AdjustmentOptions& options, const OutlierRejectionOptio
     }
     if (failing == 0) continue;
     const int n = static_cast<int>(qk.size());
-    if (n == 1 || failing > rejection.capture_fraction * n) {
+    if (LeavesOutCapture(n, failing, rejection)) {
       screening->RejectCapture(
           k, std::to_string(failing) + " of " + std::to_string(n) +
                  " observation(s) far off at the robust fit (|v|^2 = " + Format("%.4g", worst) +
@@ -224,8 +235,9 @@ StatusOr<MetrologyCalibration> CalibrateMetrologyScreened(const MetrologyProblem
     for (const TestedObservation& t : *tested) failing += (t.capture == k && t.T > t.critical) ? 1 : 0;
     const int n = NumObservations(capture);
     const std::string label = capture.label;
+    const bool whole_capture = LeavesOutCapture(n, failing, rejection);
     Screening next = screening;
-    if (n == 1 || failing > rejection.capture_fraction * n) {
+    if (whole_capture) {
       next.RejectCapture(k, std::to_string(failing) + " of " + std::to_string(n) +
                                 " observation(s) fail the test (T = " + Format("%.4g", worst->T) +
                                 " > " + Format("%.4g", worst->critical) +
@@ -236,7 +248,7 @@ StatusOr<MetrologyCalibration> CalibrateMetrologyScreened(const MetrologyProblem
     StatusOr<MetrologyCalibration> refit = CalibrateMetrology(next.inliers, options);
     if (!refit.ok()) {
       warnings.push_back("warning: gross-error rejection stopped: the fit without " +
-                         std::string(n == 1 || failing > rejection.capture_fraction * n ? "" : "a reflector of ") +
+                         std::string(whole_capture ? "" : "a reflector of ") +
                          label + " failed (" + refit.message() + "); it is kept");
       break;
     }
@@ -259,7 +271,7 @@ StatusOr<MetrologyCalibration> CalibrateMetrologyScreened(const MetrologyProblem
 }
 
 Status SetScreenedResiduals(const std::vector<MetrologyCapture>& all, const MetrologyConfig& sensor,
-                       MetrologyCalibration* calibration) {
+                            MetrologyCalibration* calibration) {
   StatusOr<std::vector<MetrologyResidual>> residuals =
       PredictResiduals(calibration->result.state, sensor, all);
   if (!residuals.ok()) return residuals.status();
@@ -287,9 +299,7 @@ std::vector<MetrologyCapture> InlierCaptures(const std::vector<MetrologyCapture>
     for (const RejectedPoint& p : result.rejected_points) {
       if (p.capture != static_cast<int>(j)) continue;
       const auto it = std::find(capture.reflectors.begin(), capture.reflectors.end(), p.point_id);
-      if (it == capture.reflectors.end()) continue;
-      capture.p_w.erase(capture.p_w.begin() + (it - capture.reflectors.begin()));
-      capture.reflectors.erase(it);
+      if (it != capture.reflectors.end()) EraseReflector(static_cast<size_t>(it - capture.reflectors.begin()), &capture);
     }
     if (NumObservations(capture) > 0) inliers.push_back(std::move(capture));
   }
